@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(skinray VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the renders and the benchmarks are meaningless in Debug.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SKINRAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SKINRAY_BUILD_TESTS "Build the unit tests and benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(SKINRAY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(embree 3.13 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+# OIIO's CMake config names a missing /usr/include/opencv4 on Debian 12: use pkg-config.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+add_subdirectory(skinning)
+add_subdirectory(scenes)
+add_subdirectory(renderer)
+
+if(SKINRAY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

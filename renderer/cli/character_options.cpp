@@ -1,0 +1,92 @@
+#include "renderer/cli/character_options.h"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "scenes/builtin_characters.h"
+#include "scenes/gltf_loader.h"
+#include "skinning/animation.h"
+
+namespace skinray::cli {
+
+void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time) {
+  command.add_option("MODEL", options.model, "glTF 2.0 file (.gltf or .glb); none: built-in")
+      ->check(CLI::ExistingFile);
+  std::string names;
+  for (const std::string& n : builtin_character_names()) names += (names.empty() ? "" : ", ") + n;
+  command
+      .add_option("--scene", options.scene,
+                  "built-in character (" + names + "); default " +
+                      std::string(kDefaultBuiltinCharacter))
+      ->excludes(command.get_option("MODEL"));
+  command.add_option("--resolution", options.resolution,
+                     "built-in character: segments around the circumference (16..128)")
+      ->check(CLI::Range(3, 1024));
+  command.add_option("--anim", options.anim, "animation index or name (default: the first)");
+  if (with_time)
+    command.add_option("--time", options.time,
+                       "seconds into the animation (default: the most bent pose)");
+}
+
+namespace {
+
+int resolve_animation(const Character& character, const std::string& anim) {
+  if (character.animations.empty()) {
+    if (!anim.empty())
+      throw InputError(character.source + ": --anim " + anim + ": the file has no animations");
+    return -1;
+  }
+  if (anim.empty()) return 0;
+  for (std::size_t i = 0; i < character.animations.size(); ++i)
+    if (character.animations[i].name == anim) return static_cast<int>(i);
+  char* end = nullptr;
+  const long index = std::strtol(anim.c_str(), &end, 10);
+  if (end != anim.c_str() && *end == '\0' && index >= 0 &&
+      index < static_cast<long>(character.animations.size()))
+    return static_cast<int>(index);
+  std::ostringstream message;
+  message << character.source << ": no animation '" << anim << "'; it has";
+  for (std::size_t i = 0; i < character.animations.size(); ++i)
+    message << (i ? ", " : " ") << i << " '" << character.animations[i].name << "'";
+  throw InputError(message.str());
+}
+
+}  // namespace
+
+LoadedCharacter load_character(const CharacterOptions& options) {
+  LoadedCharacter loaded;
+  if (!options.model.empty()) {
+    loaded.character = load_gltf(options.model);
+    loaded.label = std::filesystem::path(options.model).filename().string();
+  } else {
+    const std::string name =
+        options.scene.empty() ? std::string(kDefaultBuiltinCharacter) : options.scene;
+    loaded.character = make_builtin_character(
+        name, options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution);
+    loaded.label = name;
+  }
+  const Character& character = loaded.character;
+  loaded.animation = resolve_animation(character, options.anim);
+  if (loaded.animation < 0) {
+    loaded.animation_label = "(none)";
+    if (options.time && *options.time != 0.0)
+      throw InputError(character.source + ": --time given but there is no animation");
+    return loaded;
+  }
+  const Animation& animation = character.animations[loaded.animation];
+  loaded.animation_label = animation.name.empty() ? "#" + std::to_string(loaded.animation)
+                                                  : animation.name;
+  if (options.time) {
+    if (!std::isfinite(*options.time))
+      throw InputError("--time must be a finite number of seconds");
+    loaded.time = *options.time;
+  } else if (character.showcase_time && (options.anim.empty() || loaded.animation == 0)) {
+    loaded.time = *character.showcase_time;
+  } else {
+    loaded.time = most_bent_time(character, loaded.animation);
+  }
+  return loaded;
+}
+
+}  // namespace skinray::cli

@@ -1,0 +1,37 @@
+// Options every subcommand shares: which character ([MODEL | --scene NAME]), which animation
+// and time; and loading it.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "skinning/character.h"
+
+namespace skinray::cli {
+
+struct CharacterOptions {
+  std::string model;   // glTF path; empty: built-in
+  std::string scene;   // built-in name; empty with no model: the default built-in
+  std::string anim;    // index or name; empty: the first animation
+  std::optional<double> time;  // seconds; none: the character's showcase (most bent) time
+  int resolution = 0;  // built-in tessellation; 0: the default
+};
+
+// Adds MODEL, --scene, --anim, --time and --resolution to `command`.
+void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time = true);
+
+struct LoadedCharacter {
+  Character character;
+  int animation = -1;       // -1: the character has no animation (rest pose)
+  double time = 0.0;        // resolved time in seconds
+  std::string label;        // "arm", "CesiumMan.glb"
+  std::string animation_label;  // "bend", "#0", "(none)"
+};
+
+// Loads the built-in or the file and resolves --anim and --time. Throws InputError with a clear
+// message (unknown scene, unknown animation, time outside the animation, bad file).
+LoadedCharacter load_character(const CharacterOptions& options);
+
+}  // namespace skinray::cli

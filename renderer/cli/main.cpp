@@ -1,0 +1,40 @@
+// skinray: how wrong the usual ways of skinning normals are, in pictures and numbers.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "renderer/cli/commands.h"
+#include "skinning/character.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "skinray: ray-traced comparison of skinned-normal methods (Merry, Marais, Gain 2006).\n"
+      "Methods: exact (eq. 1), eq2 (blended inverse-transpose), eq3 (blend of\n"
+      "inverse-transposes), blended (blended matrix), recomputed (from the posed mesh)."};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  skinray::cli::add_info_command(app, exit_code);
+  skinray::cli::add_stats_command(app, exit_code);
+  skinray::cli::add_pose_command(app, exit_code);
+  skinray::cli::add_render_command(app, exit_code);
+  skinray::cli::add_compare_command(app, exit_code);
+  skinray::cli::add_turntable_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // usage errors: unknown option, bad value
+  } catch (const skinray::InputError& e) {
+    std::fprintf(stderr, "skinray: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skinray: internal error: %s\n", e.what());
+    return 1;
+  }
+  return exit_code;
+}

@@ -1,0 +1,42 @@
+// Angle between normals and its statistics, per method, against a reference method.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "skinning/normal_methods.h"
+#include "skinning/posing.h"
+
+namespace skinray {
+
+// atan2(|a x b|, a . b) in degrees: accurate near 0, unlike acos. Inputs need not be unit.
+double angle_degrees(glm::dvec3 a, glm::dvec3 b);
+
+struct AngleErrorStats {
+  std::size_t count = 0;  // vertices included
+  double mean_deg = 0, rms_deg = 0, p95_deg = 0, max_deg = 0;
+  double over5 = 0, over15 = 0, over30 = 0;  // share of vertices (0..1) above 5/15/30 degrees
+};
+
+// Statistics of the per-vertex angles; p95 by the nearest-rank method.
+AngleErrorStats summarize_angles(std::span<const double> angles_deg);
+
+// Per-method statistics over every part of a posed character.
+struct CharacterErrorStats {
+  std::size_t vertices = 0;
+  std::array<AngleErrorStats, kMethodCount> vs_exact;
+  std::array<AngleErrorStats, kMethodCount> vs_recomputed;
+  // Vertices left out of vs_recomputed: authored normal far from the face average (hard edges).
+  std::size_t excluded_from_recomputed = 0;
+};
+
+// `posed` must hold exact and recomputed normals, plus every method in `methods`.
+CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
+                                          const PosedCharacter& posed,
+                                          std::span<const NormalMethod> methods);
+
+}  // namespace skinray

@@ -1,0 +1,34 @@
+// Animation sampling (glTF 2.0 rules) and the node hierarchy to world matrices.
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "skinning/character.h"
+
+namespace skinray {
+
+// Value of one channel at `time` seconds, following the glTF 2.0 spec: times before the first
+// key and after the last clamp; STEP holds the previous key; LINEAR lerps (rotations slerp);
+// CUBICSPLINE is the Hermite spline with tangents scaled by the key interval; rotations are
+// normalized after interpolation. Returns xyz (w = 0) or a quaternion as xyzw.
+glm::dvec4 sample_channel(const AnimationChannel& channel, double time);
+
+// Local transforms of every node at `time` in animation `animation` (-1: the rest pose).
+std::vector<NodeTransform> sample_local_transforms(const Character& character, int animation,
+                                                   double time);
+
+// World matrices from local transforms; works for any node order (parents need not come
+// first). Throws InputError on a cycle.
+std::vector<glm::dmat4> world_matrices(const Character& character,
+                                       const std::vector<NodeTransform>& local);
+
+glm::dmat4 local_matrix(const NodeTransform& transform);
+
+// The time in [start, duration] at which the skinned joints are bent furthest from the rest
+// pose (largest summed rotation angle of the bone matrices), sampled at `samples` times.
+// Used as the default `--time`.
+double most_bent_time(const Character& character, int animation, int samples = 64);
+
+}  // namespace skinray

@@ -1,0 +1,119 @@
+// A skinned character as plain data: node hierarchy, skins, meshes, animations, materials.
+// scenes/ fills it (from glTF or procedurally); skinning/ prepares and poses it. No I/O here.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+namespace skinray {
+
+// Bad input (a file, a value, a parameter). The message names the source and what is wrong;
+// the command line prints it and exits with code 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Most influences a vertex may carry, in the file (JOINTS_0/1) and in the extended list
+// that the exact method uses.
+inline constexpr int kMaxInfluences = 8;
+
+// A node's local transform. glTF nodes have either TRS or a matrix; a matrix node is not
+// animatable, so `matrix` overrides TRS when set.
+struct NodeTransform {
+  glm::dvec3 translation{0.0};
+  glm::dquat rotation{1.0, 0.0, 0.0, 0.0};  // w, x, y, z
+  glm::dvec3 scale{1.0};
+  std::optional<glm::dmat4> matrix;
+};
+
+struct Node {
+  std::string name;
+  int parent = -1;  // index into Character::nodes, -1 for a root
+  NodeTransform rest;
+};
+
+// world(joint_i) * inverse_bind[i] is bone i's matrix (glTF 2.0, skins).
+struct Skin {
+  std::string name;
+  std::vector<int> joints;                // node indices
+  std::vector<glm::dmat4> inverse_bind;   // one per joint (identity when the file has none)
+};
+
+enum class Interpolation { kLinear, kStep, kCubicSpline };
+enum class AnimatedPath { kTranslation, kRotation, kScale };
+
+// One sampler bound to one node property. `values` holds xyz (w unused) for translation and
+// scale, quaternion xyzw for rotation; for CUBICSPLINE three entries per key:
+// in-tangent, value, out-tangent (glTF order).
+struct AnimationChannel {
+  int node = -1;
+  AnimatedPath path = AnimatedPath::kTranslation;
+  Interpolation interpolation = Interpolation::kLinear;
+  std::vector<float> times;       // strictly increasing seconds
+  std::vector<glm::vec4> values;  // times.size() (x3 for CUBICSPLINE)
+};
+
+struct Animation {
+  std::string name;
+  std::vector<AnimationChannel> channels;
+  double start() const;     // first key time over all channels (0 when none)
+  double duration() const;  // last key time over all channels (0 when none)
+};
+
+// Rest geometry of one primitive, as supplied (before welding and preparation).
+// One array per attribute; per-vertex influences are `influences_per_vertex` entries each,
+// vertex-major: joints[v * K + k].
+struct RestMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;  // empty: computed (area-weighted over the welded surface)
+  std::vector<glm::vec2> uvs;      // empty: untextured
+  std::vector<glm::uvec3> triangles;
+  int influences_per_vertex = 0;    // 0..kMaxInfluences; 0 means rigid (bone 0, weight 1)
+  std::vector<uint16_t> joints;     // index into the part's bone palette (skin joint list)
+  std::vector<float> weights;       // as stored; preparation normalizes them
+};
+
+struct Texture {
+  int width = 0, height = 0, channels = 0;  // 8-bit, sRGB-encoded colour
+  std::vector<uint8_t> pixels;               // row-major, top row first
+};
+
+struct Material {
+  std::string name;
+  glm::vec4 base_color_factor{1.0f};  // linear
+  int base_color_texture = -1;         // index into Character::textures
+};
+
+// One primitive of one mesh instance. Skinned when `skin >= 0` (the node's own transform is
+// then ignored, as glTF says); otherwise placed rigidly by world(node).
+struct Part {
+  std::string name;
+  int node = -1;
+  int skin = -1;
+  int material = -1;  // -1: default grey
+  RestMesh mesh;
+};
+
+struct Character {
+  std::string name;    // "arm", or the file's stem
+  std::string source;  // file path, or "built-in"
+  std::vector<Node> nodes;
+  std::vector<Skin> skins;
+  std::vector<Part> parts;  // in scene traversal order
+  std::vector<Animation> animations;
+  std::vector<Material> materials;
+  std::vector<Texture> textures;
+  // Time that best shows the methods' differences (built-ins: the most bent pose).
+  std::optional<double> showcase_time;
+  // What loading did that a user should know: welded, computed, ignored (one line each).
+  std::vector<std::string> notes;
+};
+
+}  // namespace skinray

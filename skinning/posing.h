@@ -1,0 +1,63 @@
+// A whole character at one time: bone palettes from the sampled animation, every part posed,
+// normals by any set of methods. This is the entry point the renderer and the CLI use.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "skinning/character.h"
+#include "skinning/normal_methods.h"
+#include "skinning/rest_preparation.h"
+#include "skinning/skinning_job.h"
+
+namespace skinray {
+
+struct PreparedCharacter {
+  const Character* character = nullptr;  // not owned; must outlive this
+  std::vector<PreparedMesh> parts;       // parallel to character->parts
+};
+
+// Throws InputError naming the character's source and the part on bad rest data.
+PreparedCharacter prepare_character(const Character& character,
+                                    const PrepareOptions& options = {});
+
+// Bone matrices of every part at one time. Computed in double from the node hierarchy, then
+// made relative to `origin` and rounded to float, so that normals do not lose precision when
+// the character stands far from the world origin.
+struct FramePose {
+  glm::dvec3 origin{0.0};
+  std::vector<glm::dmat4> node_world;
+  std::vector<std::vector<BoneMatrix>> part_bones;  // per part: its palette (1 bone if rigid)
+  std::vector<std::vector<BoneNormalMatrix>> part_bone_normals;
+};
+
+// animation -1: rest pose. Throws InputError on non-finite matrices.
+FramePose sample_frame_pose(const Character& character, int animation, double time);
+
+struct Vec3Soa {
+  std::vector<float> x, y, z;
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n) { x.resize(n), y.resize(n), z.resize(n); }
+  glm::vec3 operator[](std::size_t i) const { return {x[i], y[i], z[i]}; }
+};
+
+struct PosedPart {
+  Vec3Soa positions;                            // world space
+  std::array<Vec3Soa, kMethodCount> normals;    // indexed by method_index; empty if not asked
+};
+
+struct PosedCharacter {
+  std::vector<PosedPart> parts;  // parallel to character->parts
+  std::array<std::size_t, kMethodCount> fallback_vertices{};  // per method
+  glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};                 // of all posed positions
+};
+
+// Poses every part and computes normals for each method in `methods`.
+PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose& pose,
+                              std::span<const NormalMethod> methods);
+
+}  // namespace skinray

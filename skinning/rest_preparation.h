@@ -1,0 +1,86 @@
+// Rest preparation (paper section 4, shared/design/math.md): weld coincident vertices, rest
+// normals, tangent frames, weight gradients, extended influence lists, normalized weights.
+// The result is struct-of-arrays, laid out for the skinning loop.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "skinning/character.h"
+
+namespace skinray {
+
+// The right-handed orthonormal rest frame (t1, t2, n), t1 x t2 = n, as a function of the unit
+// normal alone (Duff et al. 2017, "Building an Orthonormal Basis, Revisited"). Because it is
+// a function of n, the skinning loop rebuilds it instead of loading two more vectors, and the
+// per-influence gradient scalars a = g.t1, b = g.t2 are stored relative to it.
+struct TangentFrame {
+  glm::vec3 t1, t2;
+};
+inline TangentFrame tangent_frame(glm::vec3 n) {
+  const float sign = n.z >= 0.0f ? 1.0f : -1.0f;
+  const float a = -1.0f / (sign + n.z);
+  const float b = n.x * n.y * a;
+  return {glm::vec3(1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x),
+          glm::vec3(b, sign + n.y * n.y * a, -n.y)};
+}
+
+struct PrepareOptions {
+  int max_influences = kMaxInfluences;  // cap of the extended list (1..kMaxInfluences)
+  float weld_epsilon = 0.0f;            // 0: weld bit-identical positions only
+  float hard_edge_degrees = 10.0f;      // authored vs face-averaged normal: beyond, not "smooth"
+};
+
+// What preparation did and found, for `skinray info` and `stats`.
+struct PrepareReport {
+  std::size_t input_vertices = 0;
+  std::size_t welded_groups = 0;           // distinct surface points after welding
+  bool normals_computed = false;           // the input had no normals
+  std::size_t renormalized_weights = 0;    // vertices whose weights did not sum to 1 (|s-1|>1e-6)
+  std::size_t degenerate_triangles = 0;    // zero area: contribute nothing
+  std::size_t isolated_vertices = 0;       // in no valid triangle: gradient 0
+  std::size_t capped_vertices = 0;         // extended list longer than the cap
+  double dropped_gradient_max = 0.0;       // largest |g| dropped by the cap
+  double dropped_gradient_sum = 0.0;       // sum of |g| dropped over all vertices
+  std::size_t hard_edge_vertices = 0;      // authored normal > hard_edge_degrees from face average
+  int influence_count = 0;                 // slots per vertex after extension (<= cap)
+};
+
+// Prepared rest data of one primitive. Struct-of-arrays; per-influence arrays are slot-major:
+// joint[k * vertex_count + v]. Unused slots have joint 0, weight 0, gradient 0.
+struct PreparedMesh {
+  std::size_t vertex_count = 0;
+  std::vector<float> x, y, z;     // rest positions
+  std::vector<float> nx, ny, nz;  // unit rest normals
+  int influence_count = 0;        // K: slots per vertex (all methods use the same slots)
+  std::vector<uint16_t> joint;    // bone palette index
+  std::vector<float> weight;      // normalized, sum 1 per vertex; 0 for gradient-only slots
+  std::vector<float> grad_t1;     // a_k = g_k . t1 (tangent_frame(n))
+  std::vector<float> grad_t2;     // b_k = g_k . t2
+  std::vector<glm::uvec3> triangles;   // as in the input (original vertex indices)
+  std::vector<uint32_t> weld_group;    // vertex -> welded surface point, 0..weld_group_count-1
+  std::size_t weld_group_count = 0;
+  std::vector<uint8_t> smooth;    // 1 where the rest normal agrees with the face average
+  PrepareReport report;
+};
+
+// Throws InputError (naming `what`, e.g. the file and primitive) for out-of-range indices,
+// NaN/infinite positions, normals or weights, weights that are all zero or negative.
+PreparedMesh prepare_rest_mesh(const RestMesh& mesh, const PrepareOptions& options,
+                               const std::string& what);
+
+// Area-weighted vertex normals over the welded surface: every copy of a welded point gets the
+// same normal. Used for rest normals and for the `recomputed` method. A point with no valid
+// face gets `fallback[v]` (normalized) when given, else (0, 0, 1); returns how many did.
+std::size_t area_weighted_normals(const float* x, const float* y, const float* z,
+                                  std::size_t vertex_count,
+                                  const std::vector<glm::uvec3>& triangles,
+                                  const std::vector<uint32_t>& weld_group,
+                                  std::size_t weld_group_count, const float* fallback_x,
+                                  const float* fallback_y, const float* fallback_z, float* out_x,
+                                  float* out_y, float* out_z);
+
+}  // namespace skinray

@@ -1,0 +1,71 @@
+// The per-frame skinning loop, in the manner of ozz-animation's SkinningJob: a struct of spans
+// (it owns no buffers) with Validate() and Run(). Positions by linear blend skinning; normals
+// by one of the per-vertex methods (exact, eq2, eq3, blended). `recomputed` needs the whole
+// posed mesh and lives in posing.h.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "skinning/normal_methods.h"
+#include "skinning/rest_preparation.h"
+
+namespace skinray {
+
+// An affine bone matrix M_i as three rows: p = (row[r] . (v, 1))_r. Bone matrices are given
+// relative to a frame origin (see posing.h) so that float precision does not depend on where
+// the character stands in the world.
+struct BoneMatrix {
+  glm::vec4 row[3];
+};
+
+// Per frame, per bone: what the methods need besides M_i. eq3 uses the true inverse-transpose
+// of each bone's upper 3x3 (not the cofactor: relative scale between bones matters).
+struct BoneNormalMatrix {
+  glm::mat3 inverse_transpose;  // Mbar_i^{-T}; the cofactor direction when singular
+};
+
+// Counts of vertices whose normal needed a fallback. Never NaN: a zero-length result falls
+// back in order exact -> eq2 (A^{-T} n') -> blended (A n') -> the rest normal n'.
+struct SkinningCounters {
+  std::size_t fallback_vertices = 0;
+};
+
+struct SkinningJob {
+  NormalMethod method = NormalMethod::kExact;  // kRecomputed: positions only (normals untouched)
+
+  // Per bone (palette of the part's skin), relative to the frame origin.
+  std::span<const BoneMatrix> bones;
+  std::span<const BoneNormalMatrix> bone_normals;  // required for kEq3, else may be empty
+
+  // Prepared rest data (rest_preparation.h); all spans vertex_count long, per-influence spans
+  // influence_count * vertex_count long, slot-major.
+  std::size_t vertex_count = 0;
+  int influence_count = 0;
+  std::span<const float> rest_x, rest_y, rest_z;
+  std::span<const float> rest_nx, rest_ny, rest_nz;
+  std::span<const uint16_t> joint;
+  std::span<const float> weight, grad_t1, grad_t2;  // grad_* needed for kExact only
+
+  // Outputs, vertex_count long: posed positions (relative to the frame origin), unit normals.
+  std::span<float> out_x, out_y, out_z;
+  std::span<float> out_nx, out_ny, out_nz;
+
+  // True when every span has the right length and every joint index is inside `bones`.
+  // On false, `why` (if given) says what is wrong.
+  bool Validate(std::string* why = nullptr) const;
+  // Runs the loop; returns false (doing nothing) when Validate() fails.
+  bool Run(SkinningCounters* counters = nullptr) const;
+
+  // Fills the rest-data spans from a prepared mesh.
+  void set_rest(const PreparedMesh& mesh);
+};
+
+// The per-bone normal matrices for eq3 from the bone matrices.
+void compute_bone_normals(std::span<const BoneMatrix> bones, std::span<BoneNormalMatrix> out);
+
+}  // namespace skinray

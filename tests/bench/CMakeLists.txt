@@ -1,0 +1,1 @@
+# Tests of bench/ (owner: fill in).
