@@ -1,7 +1,14 @@
 add_library(skinray_renderer
   atomic_file.cpp
+  colormap.cpp
+  compare_layout.cpp
+  compare_still.cpp
   embree_device.cpp
+  frame_renderer.cpp
+  image_output.cpp
   mesh_export.cpp
+  ray_scene.cpp
+  turntable.cpp
 )
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
   PkgConfig::OIIO)

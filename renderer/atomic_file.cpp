@@ -22,8 +22,15 @@ AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_pa
     throw InputError(final_path_.string() + ": cannot write: folder '" + folder.string() +
                      "' is not writable");
   static std::atomic<unsigned> counter{0};
-  temp_path_ = folder / ("." + final_path_.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                         "-" + std::to_string(counter++) + final_path_.extension().string());
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string.
+  std::string name(1, '.');
+  name += final_path_.stem().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  name += '-';
+  name += std::to_string(counter++);
+  name += final_path_.extension().string();
+  temp_path_ = folder / name;
 }
 
 AtomicOutput::~AtomicOutput() {

@@ -1,1 +1,158 @@
-// placeholder: being written
+#include "renderer/mesh_export.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include "renderer/atomic_file.h"
+
+namespace skinray {
+
+std::optional<MeshFormat> mesh_format_for(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".ply") return MeshFormat::kPly;
+  if (extension == ".obj") return MeshFormat::kObj;
+  return std::nullopt;
+}
+
+std::vector<MeshExportPart> posed_mesh_parts(const Character& character,
+                                             const PosedCharacter& posed, NormalMethod method) {
+  if (posed.parts.size() != character.parts.size())
+    throw std::logic_error("posed_mesh_parts: posed character does not match the character");
+  std::vector<MeshExportPart> parts;
+  for (std::size_t i = 0; i < posed.parts.size(); ++i) {
+    const PosedPart& part = posed.parts[i];
+    const Vec3Soa& normals = part.normals[method_index(method)];
+    if (normals.size() != part.positions.size())
+      throw std::logic_error("posed_mesh_parts: method '" + std::string(method_name(method)) +
+                             "' was not posed");
+    parts.push_back({character.parts[i].name, &part.positions, &normals,
+                     character.parts[i].mesh.triangles});
+  }
+  return parts;
+}
+
+namespace {
+
+std::string one_line(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  return text;
+}
+
+void check_part(const MeshExportPart& part) {
+  if (!part.positions || !part.normals || part.positions->size() != part.normals->size())
+    throw std::logic_error("mesh export: part '" + part.name + "' has mismatched arrays");
+}
+
+// Little-endian regardless of the host.
+void put_u32(std::string& out, uint32_t v) {
+  const char bytes[4] = {char(v & 0xff), char(v >> 8 & 0xff), char(v >> 16 & 0xff),
+                         char(v >> 24 & 0xff)};
+  out.append(bytes, 4);
+}
+void put_f32(std::string& out, float f) {
+  uint32_t bits;
+  std::memcpy(&bits, &f, 4);
+  put_u32(out, bits);
+}
+
+}  // namespace
+
+void write_ply(std::ostream& out, std::span<const MeshExportPart> parts,
+               const std::string& comment) {
+  std::size_t vertices = 0, faces = 0;
+  for (const MeshExportPart& part : parts) {
+    check_part(part);
+    vertices += part.positions->size();
+    faces += part.triangles.size();
+  }
+  out << "ply\nformat binary_little_endian 1.0\n";
+  if (!comment.empty()) out << "comment " << one_line(comment) << "\n";
+  out << "element vertex " << vertices << "\n"
+      << "property float x\nproperty float y\nproperty float z\n"
+      << "property float nx\nproperty float ny\nproperty float nz\n"
+      << "element face " << faces << "\n"
+      << "property list uchar uint vertex_indices\nend_header\n";
+  std::string block;
+  for (const MeshExportPart& part : parts) {
+    const Vec3Soa& p = *part.positions;
+    const Vec3Soa& n = *part.normals;
+    block.clear();
+    block.reserve(p.size() * 24);
+    for (std::size_t v = 0; v < p.size(); ++v) {
+      put_f32(block, p.x[v]), put_f32(block, p.y[v]), put_f32(block, p.z[v]);
+      put_f32(block, n.x[v]), put_f32(block, n.y[v]), put_f32(block, n.z[v]);
+    }
+    out.write(block.data(), static_cast<std::streamsize>(block.size()));
+  }
+  uint32_t offset = 0;
+  for (const MeshExportPart& part : parts) {
+    block.clear();
+    block.reserve(part.triangles.size() * 13);
+    for (const glm::uvec3& t : part.triangles) {
+      block.push_back(3);
+      put_u32(block, offset + t.x), put_u32(block, offset + t.y), put_u32(block, offset + t.z);
+    }
+    out.write(block.data(), static_cast<std::streamsize>(block.size()));
+    offset += static_cast<uint32_t>(part.positions->size());
+  }
+}
+
+void write_obj(std::ostream& out, std::span<const MeshExportPart> parts,
+               const std::string& comment) {
+  if (!comment.empty()) out << "# " << one_line(comment) << "\n";
+  char line[160];
+  std::size_t offset = 1;  // OBJ indices are 1-based and global
+  for (const MeshExportPart& part : parts) {
+    check_part(part);
+    std::string name = part.name.empty() ? "part" : part.name;
+    std::replace_if(name.begin(), name.end(), [](unsigned char c) { return std::isspace(c); },
+                    '_');
+    out << "o " << name << "\n";
+    const Vec3Soa& p = *part.positions;
+    const Vec3Soa& n = *part.normals;
+    for (std::size_t v = 0; v < p.size(); ++v) {
+      std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", p.x[v], p.y[v], p.z[v]);
+      out << line;
+    }
+    for (std::size_t v = 0; v < n.size(); ++v) {
+      std::snprintf(line, sizeof line, "vn %.9g %.9g %.9g\n", n.x[v], n.y[v], n.z[v]);
+      out << line;
+    }
+    for (const glm::uvec3& t : part.triangles) {
+      const std::size_t a = offset + t.x, b = offset + t.y, c = offset + t.z;
+      std::snprintf(line, sizeof line, "f %zu//%zu %zu//%zu %zu//%zu\n", a, a, b, b, c, c);
+      out << line;
+    }
+    offset += p.size();
+  }
+}
+
+void write_mesh_file(const std::filesystem::path& path, std::span<const MeshExportPart> parts,
+                     const std::string& comment) {
+  const std::optional<MeshFormat> format = mesh_format_for(path);
+  if (!format)
+    throw InputError(path.string() + ": unknown mesh format '" + path.extension().string() +
+                     "' (use .ply or .obj)");
+  AtomicOutput output(path);
+  {
+    std::ofstream out(output.temp_path(), std::ios::binary);
+    if (!out) throw InputError(path.string() + ": cannot open for writing");
+    if (*format == MeshFormat::kPly)
+      write_ply(out, parts, comment);
+    else
+      write_obj(out, parts, comment);
+    out.flush();
+    if (!out) throw InputError(path.string() + ": write failed (disk full?)");
+  }
+  output.commit();
+}
+
+}  // namespace skinray

@@ -1,1 +1,50 @@
-// placeholder: being written
+#include "scenes/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace skinray {
+
+glm::vec3 Camera::ray_direction(float u, float v) const {
+  const float half_height = std::tan(glm::radians(vertical_fov_deg) * 0.5f);
+  const float half_width = half_height * aspect;
+  return glm::normalize(forward + (2.0f * u - 1.0f) * half_width * right +
+                        (1.0f - 2.0f * v) * half_height * up);
+}
+
+Camera frame_camera(glm::vec3 lo, glm::vec3 hi, float aspect, const CameraFraming& framing) {
+  Camera camera;
+  camera.vertical_fov_deg = framing.vertical_fov_deg;
+  camera.aspect = aspect > 0.0f ? aspect : 1.0f;
+  const float azimuth = glm::radians(framing.azimuth_deg);
+  const float elevation = glm::radians(std::clamp(framing.elevation_deg, -89.0f, 89.0f));
+  // Azimuth 0 puts the camera on +Z looking along -Z; positive azimuth turns it about +Y.
+  const glm::vec3 to_camera(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
+                            std::cos(azimuth) * std::cos(elevation));
+  camera.forward = -to_camera;
+  camera.right = glm::normalize(glm::cross(camera.forward, glm::vec3(0.0f, 1.0f, 0.0f)));
+  camera.up = glm::cross(camera.right, camera.forward);
+
+  // The nearest distance from the box centre at which every corner is inside the view cone
+  // shrunk by the margin: |x| / (d + z) <= tan(half fov) / margin for each corner (x, y, z)
+  // in camera axes (z towards the camera).
+  const glm::vec3 center = 0.5f * (lo + hi);
+  const float margin = std::max(framing.margin, 1.0f);
+  const float tan_v = std::tan(glm::radians(camera.vertical_fov_deg) * 0.5f) / margin;
+  const float tan_h = tan_v * camera.aspect;
+  float distance = 0.0f;
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::vec3 p(corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y,
+                      corner & 4 ? hi.z : lo.z);
+    const glm::vec3 d = p - center;
+    const float x = glm::dot(d, camera.right), y = glm::dot(d, camera.up);
+    const float z = glm::dot(d, to_camera);
+    distance = std::max({distance, std::abs(x) / tan_h + z, std::abs(y) / tan_v + z});
+  }
+  const float extent = glm::length(hi - lo);
+  if (distance <= 0.0f) distance = extent > 0.0f ? extent : 1.0f;  // a point: any distance
+  camera.position = center + distance * to_camera;
+  return camera;
+}
+
+}  // namespace skinray

@@ -10,3 +10,8 @@ add_library(skinray_skinning
 target_include_directories(skinray_skinning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skinray_skinning PUBLIC glm::glm)
 target_compile_definitions(skinray_skinning PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
+# The skinning loop: let the compiler fuse multiply-adds (ISO mode turns contraction off) and
+# if-convert the selects and inline sqrt (no floating-point traps or errno are used), so that
+# the loops vectorize (check with -fopt-info-vec).
+set_source_files_properties(skinning_job.cpp PROPERTIES COMPILE_OPTIONS
+  "-ffp-contract=fast;-fno-trapping-math;-fno-math-errno")

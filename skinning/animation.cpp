@@ -1,1 +1,250 @@
-// placeholder: being written
+#include "skinning/animation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+namespace skinray {
+
+double Animation::start() const {
+  bool any = false;
+  double first = 0.0;
+  for (const AnimationChannel& channel : channels) {
+    if (channel.times.empty()) continue;
+    first = any ? std::min(first, double(channel.times.front())) : double(channel.times.front());
+    any = true;
+  }
+  return first;
+}
+
+double Animation::duration() const {
+  bool any = false;
+  double last = 0.0;
+  for (const AnimationChannel& channel : channels) {
+    if (channel.times.empty()) continue;
+    last = any ? std::max(last, double(channel.times.back())) : double(channel.times.back());
+    any = true;
+  }
+  return last;
+}
+
+namespace {
+
+glm::dquat to_quat(glm::dvec4 xyzw) {
+  return glm::dquat(xyzw.w, xyzw.x, xyzw.y, xyzw.z);
+}
+glm::dvec4 to_xyzw(glm::dquat q) {
+  return glm::dvec4(q.x, q.y, q.z, q.w);
+}
+
+// Unit quaternion; a zero one (malformed data) becomes the identity rather than NaN.
+glm::dvec4 normalized_rotation(glm::dvec4 xyzw) {
+  const double length = glm::length(xyzw);
+  return length > 0.0 ? xyzw / length : glm::dvec4(0.0, 0.0, 0.0, 1.0);
+}
+
+std::string describe(const AnimationChannel& channel) {
+  return "animation channel (node " + std::to_string(channel.node) + ")";
+}
+
+}  // namespace
+
+glm::dvec4 sample_channel(const AnimationChannel& channel, double time) {
+  const std::size_t keys = channel.times.size();
+  const bool cubic = channel.interpolation == Interpolation::kCubicSpline;
+  const bool rotation = channel.path == AnimatedPath::kRotation;
+  if (keys == 0) throw InputError(describe(channel) + ": no keys");
+  if (channel.values.size() != keys * (cubic ? 3 : 1))
+    throw InputError(describe(channel) + ": " + std::to_string(channel.values.size()) +
+                     " values for " + std::to_string(keys) + " keys");
+  if (!std::isfinite(time)) throw InputError(describe(channel) + ": sample time is not finite");
+
+  // Key value k; for CUBICSPLINE the middle of (in-tangent, value, out-tangent).
+  auto value = [&](std::size_t k) { return glm::dvec4(channel.values[cubic ? 3 * k + 1 : k]); };
+  auto finish = [&](glm::dvec4 v) {
+    if (rotation) return normalized_rotation(v);
+    v.w = 0.0;
+    return v;
+  };
+
+  if (keys == 1 || time <= channel.times.front()) return finish(value(0));
+  if (time >= channel.times.back()) return finish(value(keys - 1));
+
+  // Interval [t_k, t_{k+1}) that holds `time` (t_0 < time < t_last here).
+  const auto after = std::upper_bound(channel.times.begin(), channel.times.end(), time,
+                                      [](double t, float key) { return t < double(key); });
+  const std::size_t k = std::size_t(after - channel.times.begin()) - 1;
+
+  const double t0 = channel.times[k], t1 = channel.times[k + 1];
+  const double interval = t1 - t0;
+  const double s = interval > 0.0 ? std::clamp((time - t0) / interval, 0.0, 1.0) : 0.0;
+
+  switch (channel.interpolation) {
+    case Interpolation::kStep:
+      return finish(value(k));
+    case Interpolation::kLinear:
+      if (rotation)  // slerp (shortest path) needs unit keys; files store near-unit ones
+        return finish(to_xyzw(glm::slerp(to_quat(normalized_rotation(value(k))),
+                                         to_quat(normalized_rotation(value(k + 1))), s)));
+      return finish(glm::mix(value(k), value(k + 1), s));
+    case Interpolation::kCubicSpline: {
+      // glTF 2.0 Appendix C: tangents are per unit of the spline parameter s, hence * interval.
+      const glm::dvec4 out_tangent0 = glm::dvec4(channel.values[3 * k + 2]) * interval;
+      const glm::dvec4 in_tangent1 = glm::dvec4(channel.values[3 * (k + 1)]) * interval;
+      const double s2 = s * s, s3 = s2 * s;
+      return finish((2 * s3 - 3 * s2 + 1) * value(k) + (s3 - 2 * s2 + s) * out_tangent0 +
+                    (-2 * s3 + 3 * s2) * value(k + 1) + (s3 - s2) * in_tangent1);
+    }
+  }
+  return finish(value(k));
+}
+
+std::vector<NodeTransform> sample_local_transforms(const Character& character, int animation,
+                                                   double time) {
+  std::vector<NodeTransform> local;
+  local.reserve(character.nodes.size());
+  for (const Node& node : character.nodes) local.push_back(node.rest);
+  if (animation < 0) return local;
+  if (animation >= int(character.animations.size()))
+    throw InputError(character.source + ": animation " + std::to_string(animation) +
+                     " does not exist (it has " + std::to_string(character.animations.size()) +
+                     ")");
+  for (const AnimationChannel& channel : character.animations[animation].channels) {
+    if (channel.node < 0 || channel.node >= int(local.size()))
+      throw InputError(character.source + ": animation '" + character.animations[animation].name +
+                       "' targets node " + std::to_string(channel.node) + " of " +
+                       std::to_string(local.size()));
+    NodeTransform& transform = local[channel.node];
+    // glTF: a node with a matrix is not a valid animation target; its matrix stands.
+    if (transform.matrix) continue;
+    const glm::dvec4 v = sample_channel(channel, time);
+    switch (channel.path) {
+      case AnimatedPath::kTranslation:
+        transform.translation = glm::dvec3(v);
+        break;
+      case AnimatedPath::kRotation:
+        transform.rotation = to_quat(v);
+        break;
+      case AnimatedPath::kScale:
+        transform.scale = glm::dvec3(v);
+        break;
+    }
+  }
+  return local;
+}
+
+glm::dmat4 local_matrix(const NodeTransform& transform) {
+  if (transform.matrix) return *transform.matrix;
+  const glm::dvec4 q = normalized_rotation(to_xyzw(transform.rotation));
+  glm::dmat4 m = glm::mat4_cast(to_quat(q));  // T * R * S, glTF order
+  m[0] *= transform.scale.x;
+  m[1] *= transform.scale.y;
+  m[2] *= transform.scale.z;
+  m[3] = glm::dvec4(transform.translation, 1.0);
+  return m;
+}
+
+std::vector<glm::dmat4> world_matrices(const Character& character,
+                                       const std::vector<NodeTransform>& local) {
+  const std::size_t count = character.nodes.size();
+  if (local.size() != count)
+    throw InputError(character.source + ": " + std::to_string(local.size()) +
+                     " local transforms for " + std::to_string(count) + " nodes");
+  enum : unsigned char { kUnvisited, kOnPath, kDone };
+  std::vector<unsigned char> state(count, kUnvisited);
+  std::vector<glm::dmat4> world(count, glm::dmat4(1.0));
+  std::vector<int> path;  // from a node up to its first resolved ancestor
+  for (std::size_t start = 0; start < count; ++start) {
+    for (int node = int(start); node >= 0 && state[node] != kDone;) {
+      if (state[node] == kOnPath)
+        throw InputError(character.source + ": node hierarchy has a cycle through node " +
+                         std::to_string(node) + " '" + character.nodes[node].name + "'");
+      state[node] = kOnPath;
+      path.push_back(node);
+      const int parent = character.nodes[node].parent;
+      if (parent >= int(count) || parent < -1)
+        throw InputError(character.source + ": node " + std::to_string(node) + " '" +
+                         character.nodes[node].name + "' has parent " + std::to_string(parent) +
+                         " of " + std::to_string(count) + " nodes");
+      node = parent;
+    }
+    // Resolve from the top of the path down: each parent is done before its child.
+    for (auto it = path.rbegin(); it != path.rend(); ++it) {
+      const int parent = character.nodes[*it].parent;
+      world[*it] =
+          parent >= 0 ? world[parent] * local_matrix(local[*it]) : local_matrix(local[*it]);
+      state[*it] = kDone;
+    }
+    path.clear();
+  }
+  return world;
+}
+
+namespace {
+
+// Rotation angle (radians) of the rotation factor of a 3x3 matrix, by polar decomposition
+// (Higham's iteration R <- (R + R^{-T}) / 2), so that scale and shear do not count as bending.
+// A singular matrix counts as no rotation.
+double rotation_angle(const glm::dmat3& m) {
+  const double det = glm::determinant(m);
+  const double norm = glm::length(m[0]) + glm::length(m[1]) + glm::length(m[2]);
+  if (!std::isfinite(det) || std::abs(det) <= 1e-12 * norm * norm * norm) return 0.0;
+  glm::dmat3 r = det < 0.0 ? -m : m;  // a mirrored bone: measure the proper rotation part
+  for (int i = 0; i < 50; ++i) {
+    const glm::dmat3 next = 0.5 * (r + glm::inverse(glm::transpose(r)));
+    const glm::dmat3 diff = next - r;
+    r = next;
+    if (glm::length(diff[0]) + glm::length(diff[1]) + glm::length(diff[2]) < 1e-14) break;
+  }
+  const glm::dquat q = glm::quat_cast(r);
+  return 2.0 * std::atan2(glm::length(glm::dvec3(q.x, q.y, q.z)), std::abs(q.w));
+}
+
+}  // namespace
+
+double most_bent_time(const Character& character, int animation, int samples) {
+  if (animation < 0 || animation >= int(character.animations.size())) return 0.0;
+  const Animation& anim = character.animations[animation];
+  const double first = anim.start(), last = anim.duration();
+  // Uniform samples plus every key time: piecewise animations peak at keys.
+  std::vector<double> times;
+  const int n = std::max(samples, 2);
+  for (int i = 0; i < n; ++i) times.push_back(first + (last - first) * double(i) / double(n - 1));
+  std::vector<double> keys;
+  for (const AnimationChannel& channel : anim.channels)
+    for (float t : channel.times)
+      if (t >= first && t <= last) keys.push_back(t);
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  // Densely keyed (baked) animations are sampled finely enough by a bounded subset of keys.
+  const std::size_t key_budget = 16 * std::size_t(n);
+  const std::size_t stride = (keys.size() + key_budget - 1) / key_budget;
+  for (std::size_t i = 0; i < keys.size(); i += std::max<std::size_t>(stride, 1))
+    times.push_back(keys[i]);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+
+  double best_time = first, best_angle = -1.0;
+  for (double t : times) {
+    const std::vector<glm::dmat4> world =
+        world_matrices(character, sample_local_transforms(character, animation, t));
+    // Bone matrices world(joint) * inverse_bind are relative to the bind (rest mesh) pose.
+    double angle = 0.0;
+    for (const Skin& skin : character.skins)
+      for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+        const int joint = skin.joints[j];
+        if (joint < 0 || joint >= int(world.size())) continue;
+        const glm::dmat4 bind =
+            j < skin.inverse_bind.size() ? skin.inverse_bind[j] : glm::dmat4(1.0);
+        angle += rotation_angle(glm::dmat3(world[joint] * bind));
+      }
+    if (angle > best_angle + 1e-12) best_angle = angle, best_time = t;
+  }
+  return best_time;
+}
+
+}  // namespace skinray

@@ -26,9 +26,12 @@ std::vector<glm::dmat4> world_matrices(const Character& character,
 
 glm::dmat4 local_matrix(const NodeTransform& transform);
 
-// The time in [start, duration] at which the skinned joints are bent furthest from the rest
-// pose (largest summed rotation angle of the bone matrices), sampled at `samples` times.
-// Used as the default `--time`.
+// The time in [start, duration] at which the skinned joints are bent furthest from the bind
+// pose: the largest sum, over every skin's joints, of the rotation angle of the bone matrix
+// world(joint) * inverse_bind (its polar rotation factor, so scale does not count). Candidates
+// are `samples` evenly spaced times plus the animation's key times (piecewise animations peak
+// at keys; at most 16 * samples of them); the earliest maximum wins. Used as the default
+// `--time`; 0 for animation -1.
 double most_bent_time(const Character& character, int animation, int samples = 64);
 
 }  // namespace skinray

@@ -99,6 +99,9 @@ struct Part {
   int skin = -1;
   int material = -1;  // -1: default grey
   RestMesh mesh;
+  // Where the part came from in a file (instances of one mesh share these); -1 otherwise.
+  int source_mesh = -1;
+  int source_primitive = -1;
 };
 
 struct Character {

@@ -1,1 +1,199 @@
-// placeholder: being written
+#include "skinning/posing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "skinning/animation.h"
+
+namespace skinray {
+namespace {
+
+std::string part_label(const Character& character, std::size_t p) {
+  const Part& part = character.parts[p];
+  return character.source + ": part " + std::to_string(p) +
+         (part.name.empty() ? std::string() : " '" + part.name + "'");
+}
+
+bool finite(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+
+// Below this many vertices a part is skinned on the calling thread only.
+constexpr std::size_t kParallelVertices = 1 << 16;
+
+// Runs `job` over its vertices, split across the hardware threads for large parts.
+void run_job(const SkinningJob& job, SkinningCounters* counters) {
+  const std::size_t n = job.vertex_count;
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  if (n < kParallelVertices || threads == 1) {
+    job.Run(counters);
+    return;
+  }
+  std::vector<SkinningCounters> partial(threads);
+  std::vector<std::thread> workers;
+  for (unsigned t = 0; t < threads; ++t)
+    workers.emplace_back([&, t] {
+      job.Run(n * t / threads, n * (t + 1) / threads, &partial[t]);
+    });
+  for (std::thread& w : workers) w.join();
+  for (const SkinningCounters& c : partial) counters->fallback_vertices += c.fallback_vertices;
+}
+
+}  // namespace
+
+PreparedCharacter prepare_character(const Character& character, const PrepareOptions& options) {
+  PreparedCharacter out;
+  out.character = &character;
+  out.parts.reserve(character.parts.size());
+  for (std::size_t p = 0; p < character.parts.size(); ++p) {
+    const Part& part = character.parts[p];
+    const std::string what = part_label(character, p);
+    if (part.skin >= static_cast<int>(character.skins.size()))
+      throw InputError(what + ": skin " + std::to_string(part.skin) + " does not exist");
+    if (part.skin < 0) {
+      if (part.node < 0 || part.node >= static_cast<int>(character.nodes.size()))
+        throw InputError(what + ": node " + std::to_string(part.node) + " does not exist");
+      // Not skinned: any joints in the file are ignored (glTF); one rigid slot.
+      RestMesh rigid = part.mesh;
+      rigid.influences_per_vertex = 0;
+      rigid.joints.clear();
+      rigid.weights.clear();
+      out.parts.push_back(prepare_rest_mesh(rigid, options, what));
+      continue;
+    }
+    const Skin& skin = character.skins[part.skin];
+    if (skin.joints.empty()) throw InputError(what + ": skin '" + skin.name + "' has no joints");
+    for (uint16_t j : part.mesh.joints)
+      if (j >= skin.joints.size())
+        throw InputError(what + ": joint index " + std::to_string(j) + " is outside skin '" +
+                         skin.name + "' (" + std::to_string(skin.joints.size()) + " joints)");
+    out.parts.push_back(prepare_rest_mesh(part.mesh, options, what));
+  }
+  return out;
+}
+
+FramePose sample_frame_pose(const Character& character, int animation, double time) {
+  FramePose pose;
+  pose.node_world = world_matrices(character, sample_local_transforms(character, animation, time));
+  const std::size_t part_count = character.parts.size();
+
+  // Bone matrices in double, in world space.
+  std::vector<std::vector<glm::dmat4>> world_bones(part_count);
+  glm::dvec3 translation_sum(0.0);
+  std::size_t translation_count = 0;
+  for (std::size_t p = 0; p < part_count; ++p) {
+    const Part& part = character.parts[p];
+    if (part.skin >= 0) {
+      const Skin& skin = character.skins.at(part.skin);
+      for (std::size_t i = 0; i < skin.joints.size(); ++i) {
+        const glm::dmat4 inverse_bind =
+            i < skin.inverse_bind.size() ? skin.inverse_bind[i] : glm::dmat4(1.0);
+        world_bones[p].push_back(pose.node_world.at(skin.joints[i]) * inverse_bind);
+      }
+    } else {
+      world_bones[p].push_back(pose.node_world.at(part.node));
+    }
+    for (const glm::dmat4& m : world_bones[p]) {
+      if (!finite(m))
+        throw InputError(part_label(character, p) + ": a bone matrix is not finite at time " +
+                         std::to_string(time));
+      translation_sum += glm::dvec3(m[3]);
+      ++translation_count;
+    }
+  }
+  // The mean bone translation: near the character, so float positions keep their precision.
+  if (translation_count > 0) pose.origin = translation_sum / static_cast<double>(translation_count);
+
+  pose.part_bones.resize(part_count);
+  pose.part_bone_normals.resize(part_count);
+  for (std::size_t p = 0; p < part_count; ++p) {
+    for (glm::dmat4 m : world_bones[p]) {
+      m[3] = glm::dvec4(glm::dvec3(m[3]) - pose.origin, 1.0);
+      BoneMatrix bone;
+      for (int r = 0; r < 3; ++r)
+        bone.row[r] = glm::vec4(static_cast<float>(m[0][r]), static_cast<float>(m[1][r]),
+                                static_cast<float>(m[2][r]), static_cast<float>(m[3][r]));
+      pose.part_bones[p].push_back(bone);
+    }
+    pose.part_bone_normals[p].resize(pose.part_bones[p].size());
+    compute_bone_normals(pose.part_bones[p], pose.part_bone_normals[p]);
+  }
+  return pose;
+}
+
+PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose& pose,
+                              std::span<const NormalMethod> methods) {
+  PosedCharacter out;
+  out.parts.resize(prepared.parts.size());
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  bool want[kMethodCount] = {};
+  for (NormalMethod m : methods) want[method_index(m)] = true;
+
+  for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+    const PreparedMesh& mesh = prepared.parts[p];
+    PosedPart& posed = out.parts[p];
+    const std::size_t n = mesh.vertex_count;
+    Vec3Soa relative;  // positions relative to pose.origin
+    relative.resize(n);
+
+    SkinningJob job;
+    job.set_rest(mesh);
+    job.bones = pose.part_bones.at(p);
+    job.bone_normals = pose.part_bone_normals.at(p);
+    job.out_x = relative.x, job.out_y = relative.y, job.out_z = relative.z;
+    job.method = NormalMethod::kRecomputed;
+    std::string why;
+    if (!job.Validate(&why))
+      throw InputError(part_label(*prepared.character, p) + ": cannot be posed: " + why);
+    bool positions_done = false;
+    for (NormalMethod m : kAllMethods) {
+      if (!want[method_index(m)] || m == NormalMethod::kRecomputed) continue;
+      Vec3Soa& normals = posed.normals[method_index(m)];
+      normals.resize(n);
+      job.method = m;
+      job.out_nx = normals.x, job.out_ny = normals.y, job.out_nz = normals.z;
+      SkinningCounters counters;
+      run_job(job, &counters);
+      out.fallback_vertices[method_index(m)] += counters.fallback_vertices;
+      positions_done = true;
+    }
+    if (!positions_done) {
+      job.method = NormalMethod::kRecomputed;  // positions only
+      SkinningCounters counters;
+      run_job(job, &counters);
+    }
+    if (want[method_index(NormalMethod::kRecomputed)]) {
+      // The posed mesh's own face-averaged normals over the rest weld groups; a point with no
+      // valid posed face keeps its rest normal (counted as a fallback).
+      Vec3Soa& normals = posed.normals[method_index(NormalMethod::kRecomputed)];
+      normals.resize(n);
+      out.fallback_vertices[method_index(NormalMethod::kRecomputed)] += area_weighted_normals(
+          relative.x.data(), relative.y.data(), relative.z.data(), n, mesh.triangles,
+          mesh.weld_group, mesh.weld_group_count, mesh.nx.data(), mesh.ny.data(), mesh.nz.data(),
+          normals.x.data(), normals.y.data(), normals.z.data());
+    }
+
+    posed.positions.resize(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const glm::dvec3 world = glm::dvec3(relative[v]) + pose.origin;
+      posed.positions.x[v] = static_cast<float>(world.x);
+      posed.positions.y[v] = static_cast<float>(world.y);
+      posed.positions.z[v] = static_cast<float>(world.z);
+      lo = glm::min(lo, world);
+      hi = glm::max(hi, world);
+    }
+  }
+  if (lo.x <= hi.x) {
+    out.bounds_min = glm::vec3(lo);
+    out.bounds_max = glm::vec3(hi);
+  }
+  return out;
+}
+
+}  // namespace skinray

@@ -1,1 +1,400 @@
-// placeholder: being written
+#include "skinning/rest_preparation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <unordered_map>
+#include <utility>
+
+namespace skinray {
+namespace {
+
+// A triangle is degenerate when its doubled area |c| is below float resolution relative to its
+// longest edge: its normal and weight gradient would be noise (math.md: contributes nothing).
+bool degenerate(const glm::dvec3& cross, double max_edge2) {
+  return !(glm::length(cross) > 1e-7 * max_edge2);
+}
+
+// Doubled-area normal c = (x1 - x0) x (x2 - x0) and the longest squared edge.
+struct FaceGeometry {
+  glm::dvec3 cross;
+  double max_edge2;
+};
+
+FaceGeometry face_geometry(const glm::dvec3& x0, const glm::dvec3& x1, const glm::dvec3& x2) {
+  const glm::dvec3 e0 = x2 - x1, e1 = x0 - x2, e2 = x1 - x0;
+  return {glm::cross(e2, -e1),
+          std::max({glm::dot(e0, e0), glm::dot(e1, e1), glm::dot(e2, e2)})};
+}
+
+bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// One vertex's influences after normalization: joints ascending, weights > 0, sum 1.
+struct Influence {
+  uint16_t joint;
+  double weight;
+};
+
+std::vector<std::vector<Influence>> normalized_influences(const RestMesh& mesh,
+                                                          const std::string& what,
+                                                          std::size_t* renormalized) {
+  const std::size_t n = mesh.positions.size();
+  const int k_in = mesh.influences_per_vertex;
+  std::vector<std::vector<Influence>> out(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    std::vector<Influence>& list = out[v];
+    if (k_in == 0) {
+      list.push_back({0, 1.0});
+      continue;
+    }
+    double sum = 0.0;
+    for (int k = 0; k < k_in; ++k) {
+      const float w = mesh.weights[v * k_in + k];
+      if (!std::isfinite(w) || w < 0.0f)
+        throw InputError(what + ": vertex " + std::to_string(v) + " has an invalid weight (" +
+                         std::to_string(w) + ")");
+      if (w == 0.0f) continue;
+      const uint16_t j = mesh.joints[v * k_in + k];
+      auto it = std::find_if(list.begin(), list.end(), [j](const Influence& i) {
+        return i.joint == j;
+      });
+      if (it != list.end())
+        it->weight += w;  // the same joint twice: one influence
+      else
+        list.push_back({j, w});
+      sum += w;
+    }
+    if (!(sum > 0.0))
+      throw InputError(what + ": vertex " + std::to_string(v) + " has weights that are all zero");
+    if (std::abs(sum - 1.0) > 1e-6) ++*renormalized;
+    for (Influence& i : list) i.weight /= sum;
+    std::sort(list.begin(), list.end(),
+              [](const Influence& a, const Influence& b) { return a.joint < b.joint; });
+  }
+  return out;
+}
+
+void validate(const RestMesh& mesh, const PrepareOptions& options, const std::string& what) {
+  const std::size_t n = mesh.positions.size();
+  if (options.max_influences < 1 || options.max_influences > kMaxInfluences)
+    throw InputError(what + ": influence cap " + std::to_string(options.max_influences) +
+                     " is outside 1.." + std::to_string(kMaxInfluences));
+  if (!(options.weld_epsilon >= 0.0f) || !std::isfinite(options.weld_epsilon))
+    throw InputError(what + ": weld epsilon must be a finite value >= 0");
+  if (mesh.influences_per_vertex < 0 || mesh.influences_per_vertex > kMaxInfluences)
+    throw InputError(what + ": " + std::to_string(mesh.influences_per_vertex) +
+                     " influences per vertex (at most " + std::to_string(kMaxInfluences) + ")");
+  if (!mesh.normals.empty() && mesh.normals.size() != n)
+    throw InputError(what + ": " + std::to_string(mesh.normals.size()) + " normals for " +
+                     std::to_string(n) + " vertices");
+  const std::size_t slots = n * static_cast<std::size_t>(mesh.influences_per_vertex);
+  if (mesh.joints.size() != slots || mesh.weights.size() != slots)
+    throw InputError(what + ": joints/weights arrays do not match " + std::to_string(n) +
+                     " vertices x " + std::to_string(mesh.influences_per_vertex) + " influences");
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!finite(mesh.positions[v]))
+      throw InputError(what + ": vertex " + std::to_string(v) + " has a non-finite position");
+    if (!mesh.normals.empty() && !finite(mesh.normals[v]))
+      throw InputError(what + ": vertex " + std::to_string(v) + " has a non-finite normal");
+  }
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c)
+      if (mesh.triangles[t][c] >= n)
+        throw InputError(what + ": triangle " + std::to_string(t) + " uses vertex " +
+                         std::to_string(mesh.triangles[t][c]) + " of " + std::to_string(n));
+}
+
+// Welds vertices with the same position (within `epsilon`; 0: equal values) and the same
+// normalized influences. Returns the group of each vertex and the group count.
+std::pair<std::vector<uint32_t>, std::size_t> weld(
+    const std::vector<glm::vec3>& positions, const std::vector<std::vector<Influence>>& infl,
+    float epsilon) {
+  struct Cell {
+    int64_t x, y, z;
+    bool operator==(const Cell&) const = default;
+  };
+  struct CellHash {
+    std::size_t operator()(const Cell& c) const {
+      uint64_t h = static_cast<uint64_t>(c.x) * 0x9E3779B97F4A7C15ull;
+      h ^= static_cast<uint64_t>(c.y) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+      h ^= static_cast<uint64_t>(c.z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+      return static_cast<std::size_t>(h);
+    }
+  };
+  auto cell_of = [epsilon](glm::vec3 p) -> Cell {
+    if (epsilon == 0.0f) {
+      auto bits = [](float f) {
+        f = f == 0.0f ? 0.0f : f;  // -0 welds with +0
+        uint32_t u;
+        std::memcpy(&u, &f, sizeof u);
+        return static_cast<int64_t>(u);
+      };
+      return {bits(p.x), bits(p.y), bits(p.z)};
+    }
+    return {static_cast<int64_t>(std::floor(p.x / epsilon)),
+            static_cast<int64_t>(std::floor(p.y / epsilon)),
+            static_cast<int64_t>(std::floor(p.z / epsilon))};
+  };
+  auto same_influences = [&](std::size_t a, std::size_t b) {
+    const auto &ia = infl[a], &ib = infl[b];
+    if (ia.size() != ib.size()) return false;
+    for (std::size_t i = 0; i < ia.size(); ++i)
+      if (ia[i].joint != ib[i].joint || std::abs(ia[i].weight - ib[i].weight) > 1e-6)
+        return false;
+    return true;
+  };
+
+  std::unordered_map<Cell, std::vector<uint32_t>, CellHash> cells;  // cell -> representatives
+  std::vector<uint32_t> group(positions.size());
+  std::vector<uint32_t> representative;  // group -> first vertex
+  const int reach = epsilon == 0.0f ? 0 : 1;
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    const Cell c = cell_of(positions[v]);
+    int64_t found = -1;
+    for (int dx = -reach; dx <= reach && found < 0; ++dx)
+      for (int dy = -reach; dy <= reach && found < 0; ++dy)
+        for (int dz = -reach; dz <= reach && found < 0; ++dz) {
+          auto it = cells.find({c.x + dx, c.y + dy, c.z + dz});
+          if (it == cells.end()) continue;
+          for (uint32_t g : it->second) {
+            const std::size_t r = representative[g];
+            const bool near = epsilon == 0.0f
+                                  ? true
+                                  : glm::length(positions[r] - positions[v]) <= epsilon;
+            if (near && same_influences(r, v)) {
+              found = g;
+              break;
+            }
+          }
+        }
+    if (found < 0) {
+      found = static_cast<int64_t>(representative.size());
+      representative.push_back(static_cast<uint32_t>(v));
+      cells[c].push_back(static_cast<uint32_t>(found));
+    }
+    group[v] = static_cast<uint32_t>(found);
+  }
+  return {std::move(group), representative.size()};
+}
+
+// Per welded group: area-weighted average of the incident faces' weight gradients, per joint.
+struct GroupGradients {
+  std::vector<std::vector<std::pair<uint16_t, glm::dvec3>>> per_group;
+  std::vector<double> area;  // summed area of the valid incident faces
+};
+
+GroupGradients group_gradients(const RestMesh& mesh, const std::vector<std::vector<Influence>>& infl,
+                               const std::vector<uint32_t>& group, std::size_t group_count,
+                               std::size_t* degenerate_count) {
+  GroupGradients out;
+  out.per_group.resize(group_count);
+  out.area.assign(group_count, 0.0);
+  for (const glm::uvec3& tri : mesh.triangles) {
+    const glm::dvec3 x[3] = {glm::dvec3(mesh.positions[tri[0]]), glm::dvec3(mesh.positions[tri[1]]),
+                             glm::dvec3(mesh.positions[tri[2]])};
+    const FaceGeometry f = face_geometry(x[0], x[1], x[2]);
+    if (degenerate(f.cross, f.max_edge2) || group[tri[0]] == group[tri[1]] ||
+        group[tri[1]] == group[tri[2]] || group[tri[0]] == group[tri[2]]) {
+      ++*degenerate_count;
+      continue;
+    }
+    const double area2 = glm::dot(f.cross, f.cross);  // (2A)^2
+    const double area = 0.5 * std::sqrt(area2);
+    // n_f x e_k / (2A) = c x e_k / |c|^2, with e_k the edge opposite corner k.
+    glm::dvec3 basis[3];
+    for (int k = 0; k < 3; ++k) basis[k] = glm::cross(f.cross, x[(k + 2) % 3] - x[(k + 1) % 3]) / area2;
+    uint16_t joints[3 * kMaxInfluences];
+    int joint_count = 0;
+    for (int c = 0; c < 3; ++c)
+      for (const Influence& i : infl[tri[c]])
+        if (std::find(joints, joints + joint_count, i.joint) == joints + joint_count)
+          joints[joint_count++] = i.joint;
+    for (int c = 0; c < 3; ++c) out.area[group[tri[c]]] += area;
+    for (int j = 0; j < joint_count; ++j) {
+      glm::dvec3 grad(0.0);
+      for (int k = 0; k < 3; ++k)
+        for (const Influence& i : infl[tri[k]])
+          if (i.joint == joints[j]) grad += i.weight * basis[k];
+      for (int c = 0; c < 3; ++c) {
+        auto& list = out.per_group[group[tri[c]]];
+        auto it = std::find_if(list.begin(), list.end(),
+                               [&](const auto& e) { return e.first == joints[j]; });
+        if (it == list.end())
+          list.push_back({joints[j], area * grad});
+        else
+          it->second += area * grad;
+      }
+    }
+  }
+  for (std::size_t g = 0; g < group_count; ++g)
+    if (out.area[g] > 0.0)
+      for (auto& e : out.per_group[g]) e.second /= out.area[g];
+  return out;
+}
+
+}  // namespace
+
+std::size_t area_weighted_normals(const float* x, const float* y, const float* z,
+                                  std::size_t vertex_count,
+                                  const std::vector<glm::uvec3>& triangles,
+                                  const std::vector<uint32_t>& weld_group,
+                                  std::size_t weld_group_count, const float* fallback_x,
+                                  const float* fallback_y, const float* fallback_z, float* out_x,
+                                  float* out_y, float* out_z) {
+  // |c| = 2A, so summing c weights each face by its area.
+  std::vector<glm::dvec3> sum(weld_group_count, glm::dvec3(0.0));
+  for (const glm::uvec3& t : triangles) {
+    const glm::dvec3 p0(x[t[0]], y[t[0]], z[t[0]]), p1(x[t[1]], y[t[1]], z[t[1]]),
+        p2(x[t[2]], y[t[2]], z[t[2]]);
+    const FaceGeometry f = face_geometry(p0, p1, p2);
+    if (degenerate(f.cross, f.max_edge2)) continue;
+    for (int c = 0; c < 3; ++c) sum[weld_group[t[c]]] += f.cross;
+  }
+  std::size_t fallbacks = 0;
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    glm::dvec3 n = sum[weld_group[v]];
+    double len = glm::length(n);
+    if (!(len > 0.0) || !std::isfinite(len)) {
+      ++fallbacks;
+      n = fallback_x ? glm::dvec3(fallback_x[v], fallback_y[v], fallback_z[v]) : glm::dvec3(0.0);
+      len = glm::length(n);
+      if (!(len > 0.0) || !std::isfinite(len)) n = glm::dvec3(0.0, 0.0, 1.0), len = 1.0;
+    }
+    n /= len;
+    out_x[v] = static_cast<float>(n.x);
+    out_y[v] = static_cast<float>(n.y);
+    out_z[v] = static_cast<float>(n.z);
+  }
+  return fallbacks;
+}
+
+PreparedMesh prepare_rest_mesh(const RestMesh& mesh, const PrepareOptions& options,
+                               const std::string& what) {
+  validate(mesh, options, what);
+  const std::size_t n = mesh.positions.size();
+  PreparedMesh out;
+  PrepareReport& report = out.report;
+  report.input_vertices = n;
+  out.vertex_count = n;
+  out.triangles = mesh.triangles;
+
+  const auto infl = normalized_influences(mesh, what, &report.renormalized_weights);
+  std::tie(out.weld_group, out.weld_group_count) = weld(mesh.positions, infl, options.weld_epsilon);
+  report.welded_groups = out.weld_group_count;
+
+  out.x.resize(n), out.y.resize(n), out.z.resize(n);
+  for (std::size_t v = 0; v < n; ++v)
+    out.x[v] = mesh.positions[v].x, out.y[v] = mesh.positions[v].y, out.z[v] = mesh.positions[v].z;
+
+  // Rest normals: the file's where present (and non-zero), else the face average.
+  std::vector<float> fx(n), fy(n), fz(n);  // authored normals, fallback for isolated points
+  const bool authored = !mesh.normals.empty();
+  for (std::size_t v = 0; authored && v < n; ++v)
+    fx[v] = mesh.normals[v].x, fy[v] = mesh.normals[v].y, fz[v] = mesh.normals[v].z;
+  std::vector<float> ax(n), ay(n), az(n);  // face-averaged normals
+  area_weighted_normals(out.x.data(), out.y.data(), out.z.data(), n, mesh.triangles,
+                        out.weld_group, out.weld_group_count, authored ? fx.data() : nullptr,
+                        authored ? fy.data() : nullptr, authored ? fz.data() : nullptr, ax.data(),
+                        ay.data(), az.data());
+  report.normals_computed = !authored;
+
+  std::size_t degenerate_count = 0;
+  const GroupGradients grads =
+      group_gradients(mesh, infl, out.weld_group, out.weld_group_count, &degenerate_count);
+  report.degenerate_triangles = degenerate_count;
+
+  out.nx.resize(n), out.ny.resize(n), out.nz.resize(n);
+  out.smooth.assign(n, 0);
+  const double cos_hard = std::cos(glm::radians(static_cast<double>(options.hard_edge_degrees)));
+  for (std::size_t v = 0; v < n; ++v) {
+    const bool isolated = !(grads.area[out.weld_group[v]] > 0.0);
+    glm::dvec3 face(ax[v], ay[v], az[v]);
+    glm::dvec3 normal = face;
+    if (authored) {
+      const glm::dvec3 a(fx[v], fy[v], fz[v]);
+      if (glm::length(a) > 0.0) normal = glm::normalize(a);
+    }
+    if (isolated) {
+      ++report.isolated_vertices;
+    } else if (glm::dot(normal, face) >= cos_hard) {
+      out.smooth[v] = 1;
+    } else {
+      ++report.hard_edge_vertices;
+    }
+    out.nx[v] = static_cast<float>(normal.x);
+    out.ny[v] = static_cast<float>(normal.y);
+    out.nz[v] = static_cast<float>(normal.z);
+  }
+
+  // Extended influence lists: the vertex's own weights plus zero-weight joints of the one-ring
+  // (non-zero gradient). Ordered by weight, then gradient; the cap drops zero-weight entries
+  // with the smallest gradients first, and weighted ones (smallest weight) only when the cap
+  // is below the file's influence count, renormalizing the rest.
+  struct Entry {
+    uint16_t joint;
+    double weight;
+    glm::dvec3 gradient;
+  };
+  std::vector<std::vector<Entry>> lists(n);
+  int slots = 1;
+  const bool rigid = mesh.influences_per_vertex == 0;
+  const std::vector<std::pair<uint16_t, glm::dvec3>> no_gradients;
+  for (std::size_t v = 0; v < n; ++v) {
+    const glm::dvec3 nrm(out.nx[v], out.ny[v], out.nz[v]);
+    // A rigid part has no weight field: its single slot keeps g = 0 exactly.
+    const auto& group_list = rigid ? no_gradients : grads.per_group[out.weld_group[v]];
+    std::vector<Entry>& list = lists[v];
+    for (const Influence& i : infl[v]) list.push_back({i.joint, i.weight, glm::dvec3(0.0)});
+    for (const auto& [joint, g] : group_list) {
+      const glm::dvec3 projected = g - glm::dot(g, nrm) * nrm;
+      auto it = std::find_if(list.begin(), list.end(),
+                             [j = joint](const Entry& e) { return e.joint == j; });
+      if (it != list.end())
+        it->gradient = projected;
+      else if (glm::length(projected) > 0.0)
+        list.push_back({joint, 0.0, projected});
+    }
+    std::sort(list.begin(), list.end(), [](const Entry& a, const Entry& b) {
+      if (a.weight != b.weight) return a.weight > b.weight;
+      return glm::length(a.gradient) > glm::length(b.gradient);
+    });
+    if (list.size() > static_cast<std::size_t>(options.max_influences)) {
+      ++report.capped_vertices;
+      double dropped_weight = 0.0;
+      for (std::size_t e = options.max_influences; e < list.size(); ++e) {
+        const double g = glm::length(list[e].gradient);
+        report.dropped_gradient_max = std::max(report.dropped_gradient_max, g);
+        report.dropped_gradient_sum += g;
+        dropped_weight += list[e].weight;
+      }
+      list.resize(options.max_influences);
+      if (dropped_weight > 0.0)
+        for (Entry& e : list) e.weight /= 1.0 - dropped_weight;
+    }
+    slots = std::max(slots, static_cast<int>(list.size()));
+  }
+
+  out.influence_count = slots;
+  report.influence_count = slots;
+  const std::size_t total = static_cast<std::size_t>(slots) * n;
+  out.joint.assign(total, 0);
+  out.weight.assign(total, 0.0f);
+  out.grad_t1.assign(total, 0.0f);
+  out.grad_t2.assign(total, 0.0f);
+  for (std::size_t v = 0; v < n; ++v) {
+    const TangentFrame frame = tangent_frame(glm::vec3(out.nx[v], out.ny[v], out.nz[v]));
+    const glm::dvec3 t1(frame.t1), t2(frame.t2);
+    for (std::size_t k = 0; k < lists[v].size(); ++k) {
+      const Entry& e = lists[v][k];
+      const std::size_t s = k * n + v;
+      out.joint[s] = e.joint;
+      out.weight[s] = static_cast<float>(e.weight);
+      out.grad_t1[s] = static_cast<float>(glm::dot(e.gradient, t1));
+      out.grad_t2[s] = static_cast<float>(glm::dot(e.gradient, t2));
+    }
+  }
+  return out;
+}
+
+}  // namespace skinray

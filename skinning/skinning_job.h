@@ -30,7 +30,14 @@ struct BoneNormalMatrix {
 };
 
 // Counts of vertices whose normal needed a fallback. Never NaN: a zero-length result falls
-// back in order exact -> eq2 (A^{-T} n') -> blended (A n') -> the rest normal n'.
+// back in order exact -> eq2 (A^{-T} n') -> blended (A n') -> the rest normal n'; eq3 falls
+// back to eq2 -> blended -> n', eq2 to blended -> n', blended to n'. "Zero-length" means
+// |n|^2 <= kZeroNormalLength2, or |n|^2 <= kDegenerateSine2 times the squared length of a
+// well-conditioned result (|J t1|^2 |J t2|^2 for exact, |A|_F^4 for eq2, |A|_F^2 for blended,
+// |Q|_F^2 for eq3): there the direction is float rounding noise, e.g. a rank-1 J where a bone
+// is scaled to zero. The rest normal at the end of the chain is always defined.
+inline constexpr float kZeroNormalLength2 = 1e-30f;
+inline constexpr float kDegenerateSine2 = 1e-12f;  // sine of 1e-6
 struct SkinningCounters {
   std::size_t fallback_vertices = 0;
 };
@@ -60,12 +67,18 @@ struct SkinningJob {
   bool Validate(std::string* why = nullptr) const;
   // Runs the loop; returns false (doing nothing) when Validate() fails.
   bool Run(SkinningCounters* counters = nullptr) const;
+  // The same for vertices [begin, end) only, so that threads can share one job (the per-
+  // influence arrays are slot-major, so a vertex range is not a sub-span).
+  bool Run(std::size_t begin, std::size_t end, SkinningCounters* counters = nullptr) const;
 
   // Fills the rest-data spans from a prepared mesh.
   void set_rest(const PreparedMesh& mesh);
 };
 
-// The per-bone normal matrices for eq3 from the bone matrices.
+// The per-bone normal matrices for eq3 from the bone matrices: the true inverse-transpose of
+// each upper 3x3, computed in double. A singular bone (|det| <= 1e-12 |Mbar|_F^3) gets its
+// cofactor matrix instead (det * inverse-transpose in the limit: the right direction, and 0
+// for a bone scaled to zero), so eq3 stays finite.
 void compute_bone_normals(std::span<const BoneMatrix> bones, std::span<BoneNormalMatrix> out);
 
 }  // namespace skinray

@@ -5,7 +5,9 @@ add_executable(skinray
   info_command.cpp
   pose_command.cpp
   render_command.cpp
+  render_options.cpp
   stats_command.cpp
+  stats_json.cpp
   turntable_command.cpp
 )
 target_link_libraries(skinray PRIVATE skinray_renderer skinray_scenes CLI11::CLI11

@@ -1,5 +1,6 @@
 #include "renderer/cli/character_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -80,6 +81,16 @@ LoadedCharacter load_character(const CharacterOptions& options) {
   if (options.time) {
     if (!std::isfinite(*options.time))
       throw InputError("--time must be a finite number of seconds");
+    // Key times are floats: allow their rounding at the ends.
+    const double slack = 1e-6 * std::max(1.0, std::abs(animation.duration()));
+    if (*options.time < animation.start() - slack ||
+        *options.time > animation.duration() + slack) {
+      std::ostringstream message;
+      message << character.source << ": --time " << *options.time << " is outside animation '"
+              << loaded.animation_label << "' (" << animation.start() << " to "
+              << animation.duration() << " s)";
+      throw InputError(message.str());
+    }
     loaded.time = *options.time;
   } else if (character.showcase_time && (options.anim.empty() || loaded.animation == 0)) {
     loaded.time = *character.showcase_time;

@@ -1,11 +1,148 @@
-// TODO(owner of the compare subcommand): replace this file.
+// skinray compare: the comparison still (exact, eq2, eq3, their error maps) and its statistics.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tbb/global_control.h>
+
+#include "renderer/atomic_file.h"
+#include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/cli/render_options.h"
+#include "renderer/cli/stats_json.h"
+#include "renderer/compare_still.h"
+#include "renderer/embree_device.h"
+#include "renderer/image_output.h"
+#include "renderer/ray_scene.h"
+#include "skinning/angle_error.h"
+#include "skinning/posing.h"
 
 namespace skinray::cli {
 
+namespace {
+
+struct CompareCommand {
+  CharacterOptions character;
+  RenderSettings settings;
+  std::vector<std::string> methods = {"eq2", "eq3"};
+  std::string output = "compare.png";
+};
+
+std::vector<NormalMethod> parse_methods(const std::vector<std::string>& names) {
+  std::vector<NormalMethod> methods;
+  for (const std::string& name : names) {
+    const std::optional<NormalMethod> m = parse_method(name);
+    if (!m)
+      throw InputError("--methods " + name + ": unknown (eq2, eq3, blended, recomputed)");
+    if (*m != NormalMethod::kExact && std::find(methods.begin(), methods.end(), *m) == methods.end())
+      methods.push_back(*m);
+  }
+  if (methods.empty()) throw InputError("--methods: name at least one method besides exact");
+  return methods;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+  AtomicOutput output(path);
+  {
+    std::ofstream file(output.temp_path());
+    file << text;
+    file.close();
+    if (!file) throw InputError(path.string() + ": cannot write");
+  }
+  output.commit();
+}
+
+void run_compare(const CompareCommand& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<NormalMethod> compared = parse_methods(options.methods);
+  const std::filesystem::path image_path = options.output;
+  std::filesystem::path json_path = image_path;
+  json_path.replace_extension(".json");
+  std::unique_ptr<tbb::global_control> threads;
+  if (options.settings.threads > 0)
+    threads = std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, options.settings.threads);
+
+  const LoadedCharacter loaded = load_character(options.character);
+  const double load_seconds = seconds_since(start);
+  const PreparedCharacter prepared = prepare_character(loaded.character);
+  const FramePose pose = sample_frame_pose(loaded.character, loaded.animation, loaded.time);
+  const PosedCharacter posed = pose_character(prepared, pose, kAllMethods);
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+  const double pose_seconds = seconds_since(start) - load_seconds;
+
+  EmbreeDevice device;
+  const RayScene scene(device, prepared, posed);
+  const FrameView view = make_frame_view(posed, options.settings);
+  char title[512];
+  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s", loaded.label.c_str(),
+                loaded.animation_label.c_str(), loaded.time);
+  const CompareStill still =
+      render_compare_still(scene, posed, view, compared, title, options.settings);
+  const double before_write = seconds_since(start);
+  write_image(still.layout.image, image_path);
+  const double write_seconds = seconds_since(start) - before_write;
+
+  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
+  nlohmann::ordered_json panels = nlohmann::ordered_json::array();
+  for (const ErrorPanelStats& e : still.errors)
+    panels.push_back({{"method", std::string(method_name(e.method))},
+                      {"pixel_max_deg", e.max_deg},
+                      {"pixel_mean_deg", e.mean_deg}});
+  doc["render"] = {{"image", image_path.string()},
+                   {"panel_width", options.settings.width},
+                   {"panel_height", options.settings.height},
+                   {"spp", options.settings.spp},
+                   {"error_max_deg", options.settings.error_max_deg},
+                   {"error_panels", panels}};
+  write_text_file(json_path, doc.dump(2) + "\n");
+
+  const double total = seconds_since(start);
+  std::printf("wrote %s (%dx%d) and %s\n", image_path.string().c_str(),
+              still.layout.image.width, still.layout.image.height, json_path.string().c_str());
+  for (const ErrorPanelStats& e : still.errors) {
+    const AngleErrorStats& v = stats.vs_exact[method_index(e.method)];
+    std::printf("  %-10s vs exact: vertices max %6.2f mean %6.3f deg | pixels max %6.2f mean "
+                "%6.3f deg\n",
+                std::string(method_name(e.method)).c_str(), v.max_deg, v.mean_deg, e.max_deg,
+                e.mean_deg);
+  }
+  std::fprintf(stderr,
+               "time: load %.3f s, pose+stats %.3f s, trace %.3f s, shade %.3f s, layout %.3f s, "
+               "write %.3f s, total %.3f s\n",
+               load_seconds, pose_seconds, still.trace_seconds, still.shade_seconds,
+               still.layout_seconds, write_seconds, total);
+}
+
+}  // namespace
+
 void add_compare_command(CLI::App& app, int& exit_code) {
-  (void)exit_code;
-  app.add_subcommand("compare", "(in development)");
+  auto options = std::make_shared<CompareCommand>();
+  CLI::App* command = app.add_subcommand(
+      "compare",
+      "Comparison still: (a) exact, (b) eq2, (c) eq3, (d)(e) their angle error to exact, with\n"
+      "the statistics as JSON beside the image (same name, .json)");
+  add_character_options(*command, options->character);
+  command->add_option("--methods", options->methods,
+                      "methods compared with exact, in panel order (eq2, eq3, blended, "
+                      "recomputed)")
+      ->delimiter(',')
+      ->capture_default_str();
+  command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
+      ->capture_default_str();
+  add_render_options(*command, options->settings);
+  command->callback([options, &exit_code] {
+    run_compare(*options);
+    exit_code = 0;
+  });
 }
 
 }  // namespace skinray::cli

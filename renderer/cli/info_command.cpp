@@ -1,11 +1,133 @@
-// TODO(owner of the info subcommand): replace this file.
+// skinray info: what a character file holds and what loading and preparation did to it.
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+
 #include "renderer/cli/commands.h"
+#include "scenes/builtin_characters.h"
+#include "scenes/gltf_loader.h"
+#include "skinning/posing.h"
 
 namespace skinray::cli {
 
+namespace {
+
+struct InfoOptions {
+  std::string model;
+  std::string scene;
+  int resolution = 0;
+};
+
+std::string part_source(const Part& part, std::size_t index) {
+  if (part.source_mesh < 0) return "part " + std::to_string(index);
+  return "mesh " + std::to_string(part.source_mesh) + "." + std::to_string(part.source_primitive);
+}
+
+void print_info(const Character& character, const PreparedCharacter& prepared) {
+  // Instances of one glTF mesh share its primitives: count each primitive once.
+  std::map<std::pair<int, int>, std::size_t> primitives;  // (mesh, primitive) -> first part
+  std::map<int, int> meshes;
+  std::size_t vertices = 0, triangles = 0;
+  for (std::size_t i = 0; i < character.parts.size(); ++i) {
+    const Part& part = character.parts[i];
+    const auto key = part.source_mesh < 0 ? std::make_pair(-1 - static_cast<int>(i), 0)
+                                          : std::make_pair(part.source_mesh, part.source_primitive);
+    if (!primitives.emplace(key, i).second) continue;
+    meshes[key.first] = 1;
+    vertices += part.mesh.positions.size();
+    triangles += part.mesh.triangles.size();
+  }
+  std::printf("%-12s %s\n", "file", character.source.c_str());
+  std::printf("%-12s %zu\n", "meshes", meshes.size());
+  std::printf("%-12s %zu (%zu instanced in the scene)\n", "primitives", primitives.size(),
+              character.parts.size());
+  std::printf("%-12s %zu\n", "vertices", vertices);
+  std::printf("%-12s %zu\n", "triangles", triangles);
+  std::printf("%-12s %zu\n", "nodes", character.nodes.size());
+  // Joint counts per skin, runs of equal counts as "10 x84".
+  std::string joint_counts;
+  for (std::size_t s = 0; s < character.skins.size();) {
+    std::size_t run = 1;
+    const std::size_t joints = character.skins[s].joints.size();
+    while (s + run < character.skins.size() && character.skins[s + run].joints.size() == joints)
+      ++run;
+    joint_counts += (joint_counts.empty() ? "" : ", ") + std::to_string(joints);
+    if (run > 2) joint_counts += " x" + std::to_string(run);
+    else if (run == 2) joint_counts += ", " + std::to_string(joints);
+    s += run;
+  }
+  std::printf("%-12s %zu%s%s%s\n", "skins", character.skins.size(),
+              character.skins.empty() ? "" : " (joints: ", joint_counts.c_str(),
+              character.skins.empty() ? "" : ")");
+  std::printf("%-12s %zu\n", "materials", character.materials.size());
+  std::printf("%-12s %zu\n", "textures", character.textures.size());
+  std::printf("%-12s %zu\n", "animations", character.animations.size());
+  for (std::size_t a = 0; a < character.animations.size(); ++a) {
+    const Animation& animation = character.animations[a];
+    std::printf("  #%-3zu %-24s %7.3f s  (%zu channels)\n", a,
+                animation.name.empty() ? "(unnamed)" : animation.name.c_str(),
+                animation.duration(), animation.channels.size());
+  }
+
+  std::printf("\nprimitives (each once; after preparation):\n");
+  std::printf("  %-28s %-10s %9s %9s %9s %5s %9s %9s %9s %s\n", "name", "source", "vertices",
+              "welded", "triangles", "skin", "infl.file", "infl.used", "renormal.", "normals");
+  std::size_t input_vertices = 0, welded = 0, renormalized = 0, degenerate = 0, computed = 0;
+  for (const auto& [key, i] : primitives) {
+    const Part& part = character.parts[i];
+    const PrepareReport& report = prepared.parts[i].report;
+    input_vertices += report.input_vertices;
+    welded += report.welded_groups;
+    renormalized += report.renormalized_weights;
+    degenerate += report.degenerate_triangles;
+    computed += report.normals_computed;
+    std::printf("  %-28s %-10s %9zu %9zu %9zu %5d %9d %9d %9zu %s\n", part.name.c_str(),
+                part_source(part, i).c_str(), report.input_vertices, report.welded_groups,
+                part.mesh.triangles.size(), part.skin, part.mesh.influences_per_vertex,
+                report.influence_count, report.renormalized_weights,
+                report.normals_computed ? "computed" : "from file");
+  }
+  std::printf("\npreparation: %zu vertices welded into %zu surface points; computed normals in "
+              "%zu of %zu primitives; weights renormalized at %zu vertices; %zu zero-area "
+              "triangles\n",
+              input_vertices, welded, computed, primitives.size(), renormalized, degenerate);
+  if (!character.notes.empty()) {
+    std::printf("\nnotes:\n");
+    for (const std::string& note : character.notes) std::printf("  %s\n", note.c_str());
+  }
+}
+
+}  // namespace
+
 void add_info_command(CLI::App& app, int& exit_code) {
-  (void)exit_code;
-  app.add_subcommand("info", "(in development)");
+  auto options = std::make_shared<InfoOptions>();
+  CLI::App* command = app.add_subcommand(
+      "info",
+      "Meshes, primitives, vertex and triangle counts, skins, animations, and what loading\n"
+      "and preparation welded, computed or ignored.");
+  command->add_option("MODEL", options->model, "glTF 2.0 file (.gltf or .glb)")
+      ->check(CLI::ExistingFile);
+  command
+      ->add_option("--scene", options->scene, "a built-in character instead of a file")
+      ->excludes(command->get_option("MODEL"));
+  command->add_option("--resolution", options->resolution,
+                      "built-in character: segments around the circumference")
+      ->check(CLI::Range(3, 1024));
+  command->callback([options, &exit_code] {
+    Character character;
+    if (!options->model.empty())
+      character = load_gltf(options->model);
+    else
+      character = make_builtin_character(
+          options->scene.empty() ? std::string(kDefaultBuiltinCharacter) : options->scene,
+          options->resolution > 0 ? options->resolution : kDefaultBuiltinResolution);
+    const PreparedCharacter prepared = prepare_character(character);
+    print_info(character, prepared);
+    exit_code = 0;
+  });
 }
 
 }  // namespace skinray::cli

@@ -1,11 +1,84 @@
-// TODO(owner of the pose subcommand): replace this file.
+// skinray pose: the posed mesh, with one method's normals, as a PLY or OBJ file.
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/mesh_export.h"
+#include "skinning/normal_methods.h"
+#include "skinning/posing.h"
 
 namespace skinray::cli {
 
+namespace {
+
+struct PoseOptions {
+  CharacterOptions character;
+  std::string method;
+  std::string out;
+};
+
+std::string method_list() {
+  std::string names;
+  for (NormalMethod m : kAllMethods)
+    names += (names.empty() ? "" : ", ") + std::string(method_name(m));
+  return names;
+}
+
+void run_pose(const PoseOptions& options) {
+  // Check what needs no loading first, so that a typo fails fast.
+  const std::optional<NormalMethod> method = parse_method(options.method);
+  if (!method)
+    throw InputError("--method '" + options.method + "': unknown method (one of " +
+                     method_list() + ")");
+  if (!mesh_format_for(options.out))
+    throw InputError(options.out + ": unknown mesh format (use .ply or .obj)");
+
+  const LoadedCharacter loaded = load_character(options.character);
+  const Character& character = loaded.character;
+  const PreparedCharacter prepared = prepare_character(character);
+  const FramePose pose = sample_frame_pose(character, loaded.animation, loaded.time);
+  const std::array<NormalMethod, 1> methods = {*method};
+  const PosedCharacter posed = pose_character(prepared, pose, methods);
+  const std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, *method);
+
+  std::ostringstream comment;
+  comment << "skinray pose " << loaded.label << " animation " << loaded.animation_label
+          << " time " << loaded.time << " s, normals: " << method_name(*method);
+  write_mesh_file(options.out, parts, comment.str());
+
+  std::size_t vertices = 0, triangles = 0;
+  for (const MeshExportPart& part : parts) {
+    vertices += part.positions->size();
+    triangles += part.triangles.size();
+  }
+  std::printf("%s: %zu parts, %zu vertices, %zu triangles (%s, animation %s at %.4g s, "
+              "%s normals; %zu fallback vertices)\n",
+              options.out.c_str(), parts.size(), vertices, triangles, loaded.label.c_str(),
+              loaded.animation_label.c_str(), loaded.time,
+              std::string(method_name(*method)).c_str(),
+              posed.fallback_vertices[method_index(*method)]);
+}
+
+}  // namespace
+
 void add_pose_command(CLI::App& app, int& exit_code) {
-  (void)exit_code;
-  app.add_subcommand("pose", "(in development)");
+  auto options = std::make_shared<PoseOptions>();
+  CLI::App* command = app.add_subcommand(
+      "pose",
+      "Write the posed mesh in world space with one method's normals: binary PLY (one vertex\n"
+      "and face list for the whole scene) or OBJ (one group per primitive).");
+  add_character_options(*command, options->character);
+  command->add_option("--method", options->method, "normal method: " + method_list())
+      ->required();
+  command->add_option("--out", options->out, "output file, .ply or .obj")->required();
+  command->callback([options, &exit_code] {
+    run_pose(*options);
+    exit_code = 0;
+  });
 }
 
 }  // namespace skinray::cli

@@ -1,11 +1,91 @@
-// TODO(owner of the render subcommand): replace this file.
+// skinray render: one method's Phong image, or its error view against exact.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tbb/global_control.h>
+
+#include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/cli/render_options.h"
+#include "renderer/embree_device.h"
+#include "renderer/frame_renderer.h"
+#include "renderer/image_output.h"
+#include "renderer/ray_scene.h"
+#include "skinning/animation.h"
+#include "skinning/posing.h"
 
 namespace skinray::cli {
 
+namespace {
+
+struct RenderCommand {
+  CharacterOptions character;
+  RenderSettings settings;
+  std::string method = "exact";
+  std::string view = "shaded";
+  std::string output;
+};
+
+void run_render(const RenderCommand& options) {
+  const std::optional<NormalMethod> method = parse_method(options.method);
+  if (!method)
+    throw InputError("--method " + options.method +
+                     ": unknown (exact, eq2, eq3, blended, recomputed)");
+  const bool error_view = options.view == "error";
+  std::unique_ptr<tbb::global_control> threads;
+  if (options.settings.threads > 0)
+    threads = std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, options.settings.threads);
+
+  const LoadedCharacter loaded = load_character(options.character);
+  const PreparedCharacter prepared = prepare_character(loaded.character);
+  const FramePose pose = sample_frame_pose(loaded.character, loaded.animation, loaded.time);
+  std::vector<NormalMethod> methods = {*method};
+  if (error_view && *method != NormalMethod::kExact) methods.push_back(NormalMethod::kExact);
+  const PosedCharacter posed = pose_character(prepared, pose, methods);
+
+  EmbreeDevice device;
+  const RayScene scene(device, prepared, posed);
+  const FrameView view = make_frame_view(posed, options.settings);
+  const FrameHits hits = trace_frame(scene, view, options.settings);
+  Image image;
+  if (error_view) {
+    const ErrorView error = shade_error(hits, scene, posed, *method, options.settings);
+    image = error.image;
+    std::printf("%s vs exact: max %.2f deg, mean %.3f deg over the image\n",
+                std::string(method_name(*method)).c_str(), error.max_deg, error.mean_deg);
+  } else {
+    image = shade_method(hits, scene, posed, view, *method, options.settings);
+  }
+  write_image(image, options.output);
+  std::printf("wrote %s (%dx%d, %d spp, %s, %s at %.3f s)\n", options.output.c_str(),
+              image.width, image.height, options.settings.spp,
+              error_view ? ("error of " + options.method).c_str() : options.method.c_str(),
+              loaded.label.c_str(), loaded.time);
+}
+
+}  // namespace
+
 void add_render_command(CLI::App& app, int& exit_code) {
-  (void)exit_code;
-  app.add_subcommand("render", "(in development)");
+  auto options = std::make_shared<RenderCommand>();
+  CLI::App* command = app.add_subcommand(
+      "render", "Ray-trace one normal method (Phong, shadows) or its error view to an image");
+  add_character_options(*command, options->character);
+  command->add_option("--method", options->method, "exact, eq2, eq3, blended or recomputed")
+      ->capture_default_str();
+  command->add_option("--view", options->view,
+                      "shaded: Phong image; error: angle to the exact normal, colour-mapped")
+      ->check(CLI::IsMember({"shaded", "error"}))
+      ->capture_default_str();
+  command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
+      ->required();
+  add_render_options(*command, options->settings);
+  command->callback([options, &exit_code] {
+    run_render(*options);
+    exit_code = 0;
+  });
 }
 
 }  // namespace skinray::cli

@@ -1,11 +1,134 @@
-// TODO(owner of the stats subcommand): replace this file.
+// `skinray stats`: how far each normal method is from the exact one and from the posed mesh's
+// own normals, as an aligned table or as JSON with stable keys.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/cli/stats_json.h"
+#include "scenes/builtin_characters.h"
+#include "skinning/angle_error.h"
+#include "skinning/posing.h"
 
 namespace skinray::cli {
 
+namespace {
+
+struct StatsOptions {
+  CharacterOptions character;
+  bool json = false;
+};
+
+// Rest preparation figures summed over the parts.
+struct PreparationTotals {
+  std::size_t capped_vertices = 0;  // vertices whose extended influence list hit the cap
+  double dropped_gradient_max = 0.0, dropped_gradient_sum = 0.0;
+  std::size_t computed_normal_parts = 0, renormalized_weights = 0, degenerate_triangles = 0;
+  int influence_count = 0;  // largest over the parts
+};
+
+PreparationTotals total_preparation(const PreparedCharacter& prepared) {
+  PreparationTotals totals;
+  for (const PreparedMesh& part : prepared.parts) {
+    const PrepareReport& r = part.report;
+    totals.capped_vertices += r.capped_vertices;
+    totals.dropped_gradient_max = std::max(totals.dropped_gradient_max, r.dropped_gradient_max);
+    totals.dropped_gradient_sum += r.dropped_gradient_sum;
+    totals.computed_normal_parts += r.normals_computed ? 1 : 0;
+    totals.renormalized_weights += r.renormalized_weights;
+    totals.degenerate_triangles += r.degenerate_triangles;
+    totals.influence_count = std::max(totals.influence_count, r.influence_count);
+  }
+  return totals;
+}
+
+void print_table(const char* title, const std::array<AngleErrorStats, kMethodCount>& stats) {
+  std::printf("\n%s\n", title);
+  std::printf("  %-11s %9s %9s %9s %9s %7s %7s %7s\n", "method", "mean", "rms", "p95", "max", ">5",
+              ">15", ">30");
+  for (NormalMethod method : kAllMethods) {
+    const AngleErrorStats& s = stats[method_index(method)];
+    std::printf("  %-11s %9.4f %9.4f %9.4f %9.4f %6.2f%% %6.2f%% %6.2f%%\n",
+                std::string(method_name(method)).c_str(), s.mean_deg, s.rms_deg, s.p95_deg,
+                s.max_deg, 100.0 * s.over5, 100.0 * s.over15, 100.0 * s.over30);
+  }
+}
+
+void run_stats(const StatsOptions& options) {
+  const LoadedCharacter loaded = load_character(options.character);
+  const Character& character = loaded.character;
+  const PreparedCharacter prepared = prepare_character(character);
+  const FramePose pose = sample_frame_pose(character, loaded.animation, loaded.time);
+  const PosedCharacter posed = pose_character(prepared, pose, kAllMethods);
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+  const PreparationTotals totals = total_preparation(prepared);
+  const bool builtin = options.character.model.empty();
+
+  if (options.json) {
+    nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
+    doc["scene"] = loaded.label;
+    if (builtin)
+      doc["resolution"] = options.character.resolution > 0 ? options.character.resolution
+                                                           : kDefaultBuiltinResolution;
+    nlohmann::ordered_json fallbacks = nlohmann::ordered_json::object();
+    for (NormalMethod method : kAllMethods)
+      fallbacks[std::string(method_name(method))] = posed.fallback_vertices[method_index(method)];
+    doc["fallbacks"] = fallbacks;
+    doc["dropped_gradient"] = {{"vertices", totals.capped_vertices},
+                               {"max", totals.dropped_gradient_max},
+                               {"sum", totals.dropped_gradient_sum}};
+    doc["influences_per_vertex"] = totals.influence_count;
+    std::cout << doc.dump(2) << "\n";
+    return;
+  }
+
+  std::printf("scene       %s (%s)\n", loaded.label.c_str(), character.source.c_str());
+  std::printf("animation   %s, time %.4f s\n", loaded.animation_label.c_str(), loaded.time);
+  std::printf("vertices    %zu in %zu part(s); rest normals computed for %zu part(s)\n",
+              stats.vertices, character.parts.size(), totals.computed_normal_parts);
+  std::printf(
+      "influences  %d slots per vertex (extended by zero-weight bones of the one-ring); "
+      "%zu vertices capped, dropped |gradient| max %.4g, sum %.4g\n",
+      totals.influence_count, totals.capped_vertices, totals.dropped_gradient_max,
+      totals.dropped_gradient_sum);
+  std::printf("fallbacks  ");
+  for (NormalMethod method : kAllMethods)
+    std::printf(" %s %zu", std::string(method_name(method)).c_str(),
+                posed.fallback_vertices[method_index(method)]);
+  std::printf("  (vertices with a degenerate normal, replaced by a defined one)\n");
+  std::printf(
+      "excluded    %zu vertices from vs recomputed (authored normal far from the face "
+      "average: hard edges)\n",
+      stats.excluded_from_recomputed);
+  print_table("Angle to exact (eq. 1), degrees; share of vertices above 5/15/30 degrees",
+              stats.vs_exact);
+  print_table("Angle to recomputed (the posed mesh's face-averaged normals), degrees",
+              stats.vs_recomputed);
+}
+
+}  // namespace
+
 void add_stats_command(CLI::App& app, int& exit_code) {
-  (void)exit_code;
-  app.add_subcommand("stats", "(in development)");
+  auto options = std::make_shared<StatsOptions>();
+  CLI::App* command = app.add_subcommand(
+      "stats",
+      "Angle error of each normal method (exact, eq2, eq3, blended, recomputed) against the\n"
+      "exact normal and against the posed mesh's recomputed normals: mean, RMS, 95th\n"
+      "percentile and max in degrees, and the share of vertices above 5, 15 and 30 degrees.");
+  add_character_options(*command, options->character);
+  command->add_flag("--json", options->json,
+                    "print JSON with stable keys: methods.<method>.vs_exact|vs_recomputed."
+                    "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
+                    "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}");
+  command->callback([options, &exit_code] {
+    run_stats(*options);
+    exit_code = 0;
+  });
 }
 
 }  // namespace skinray::cli

@@ -1,11 +1,204 @@
-// TODO(owner of the turntable subcommand): replace this file.
+// skinray turntable: the camera orbits the character while its animation plays once (or a pose
+// is held), one PNG per frame, resumable and splittable; optionally a GIF or an MP4.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <tbb/global_control.h>
+
+#include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/cli/render_options.h"
+#include "renderer/compare_still.h"
+#include "renderer/embree_device.h"
+#include "renderer/turntable.h"
+#include "skinning/posing.h"
 
 namespace skinray::cli {
 
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TurntableCommand {
+  CharacterOptions character;
+  RenderSettings settings;
+  int frames = 24;
+  float orbit_deg = 360.0f;
+  std::string method = "exact";
+  bool compare = false;
+  std::string methods;  // compare: the compared methods, comma-separated
+  std::string range, shard;
+  std::string gif, mp4;
+  double fps = 12.0;
+  std::string output;
+};
+
+NormalMethod method_or_throw(const std::string& name, const char* option) {
+  const std::optional<NormalMethod> method = parse_method(name);
+  if (!method)
+    throw InputError(std::string(option) + " " + name +
+                     ": unknown method (exact, eq2, eq3, blended, recomputed)");
+  return *method;
+}
+
+std::vector<NormalMethod> parse_method_list(const std::string& list) {
+  std::vector<NormalMethod> methods;
+  std::stringstream stream(list);
+  std::string name;
+  while (std::getline(stream, name, ','))
+    if (!name.empty()) methods.push_back(method_or_throw(name, "--methods"));
+  if (methods.empty()) throw InputError("--methods '" + list + "': no method named");
+  return methods;
+}
+
+std::string frame_list(const std::vector<int>& frames) {
+  std::string text;
+  for (std::size_t i = 0; i < frames.size() && i < 10; ++i)
+    text += (i ? ", " : "") + std::to_string(frames[i]);
+  if (frames.size() > 10) text += ", ... (" + std::to_string(frames.size()) + " in all)";
+  return text;
+}
+
+void run_turntable(const TurntableCommand& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  // Checked before any work, so that a missing tool does not cost a whole render.
+  std::optional<fs::path> ffmpeg;
+  if (!options.mp4.empty()) {
+    ffmpeg = find_on_path("ffmpeg", std::getenv("PATH"));
+    if (!ffmpeg)
+      throw InputError("--mp4 " + options.mp4 +
+                       ": ffmpeg is not on PATH, so no MP4 can be made; install ffmpeg, or "
+                       "leave out --mp4 (the frames and --gif do not need it)");
+  }
+  TurntableJob job;
+  job.compare = options.compare;
+  if (options.compare)
+    job.compared = options.methods.empty() ? default_compared_methods()
+                                           : parse_method_list(options.methods);
+  else
+    job.method = method_or_throw(options.method, "--method");
+  job.frames = select_frames(
+      {.frame_count = options.frames, .range = options.range, .shard = options.shard});
+
+  const fs::path folder = options.output;
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (!fs::is_directory(folder))
+    throw InputError(options.output + ": cannot create the output folder" +
+                     (ec ? ": " + ec.message() : std::string()));
+
+  std::unique_ptr<tbb::global_control> threads;
+  if (options.settings.threads > 0)
+    threads = std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, options.settings.threads);
+
+  const LoadedCharacter loaded = load_character(options.character);
+  const PreparedCharacter prepared = prepare_character(loaded.character);
+  job.prepared = &prepared;
+  job.animation = loaded.animation;
+  job.settings = options.settings;
+  job.motion.frame_count = options.frames;
+  job.motion.azimuth0_deg = options.settings.framing.azimuth_deg;
+  job.motion.orbit_deg = options.orbit_deg;
+  if (loaded.animation >= 0 && !options.character.time) {
+    const Animation& animation = loaded.character.animations[loaded.animation];
+    job.motion.start_time = animation.start();
+    job.motion.end_time = animation.duration();
+  } else {
+    job.motion.hold_time = loaded.time;
+  }
+  job.title = loaded.label + ", animation " + loaded.animation_label;
+  job.folder = folder;
+
+  const int selected = static_cast<int>(job.frames.size());
+  job.frames = frames_to_render(folder, job.frames);
+  const int skipped = selected - static_cast<int>(job.frames.size());
+
+  EmbreeDevice device;
+  TurntableProgress progress(static_cast<int>(job.frames.size()), ::isatty(2) == 1);
+  const TurntableResult result = render_turntable(device, job, &progress);
+  progress.finish();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::printf("%s\n", turntable_summary(result.rendered, skipped, result.times, wall).c_str());
+
+  if (options.gif.empty() && options.mp4.empty()) return;
+  std::vector<int> all(options.frames);
+  for (int k = 0; k < options.frames; ++k) all[k] = k;
+  const std::vector<int> missing = frames_to_render(folder, all);
+  if (!missing.empty())
+    throw InputError(options.output + ": cannot assemble " +
+                     (options.gif.empty() ? "--mp4" : "--gif") + ": frames " +
+                     frame_list(missing) +
+                     " are not rendered yet (render the other --range or --shard parts first)");
+  if (!options.gif.empty()) {
+    std::vector<fs::path> paths;
+    for (int k : all) paths.push_back(frame_path(folder, k));
+    write_gif(paths, options.gif, options.fps);
+    std::printf("wrote %s (%d frames at %g fps)\n", options.gif.c_str(), options.frames,
+                options.fps);
+  }
+  if (ffmpeg) {
+    write_mp4(*ffmpeg, folder, options.frames, options.fps, options.mp4);
+    std::printf("wrote %s (%d frames at %g fps, ffmpeg %s)\n", options.mp4.c_str(),
+                options.frames, options.fps, ffmpeg->c_str());
+  }
+}
+
+}  // namespace
+
 void add_turntable_command(CLI::App& app, int& exit_code) {
-  (void)exit_code;
-  app.add_subcommand("turntable", "(in development)");
+  auto options = std::make_shared<TurntableCommand>();
+  CLI::App* command = app.add_subcommand(
+      "turntable",
+      "Render an orbiting-camera animation, one PNG per frame (DIR/frame_0000.png ...): the "
+      "animation plays once over the frames, or --time holds one pose. A rerun skips frames "
+      "already complete; --range and --shard split the work between jobs.");
+  add_character_options(*command, options->character);
+  command->add_option("--frames", options->frames, "number of frames of the whole turntable")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  command->add_option("--orbit", options->orbit_deg,
+                      "degrees the camera turns over the frames (from --azimuth)")
+      ->capture_default_str();
+  CLI::Option* method =
+      command->add_option("--method", options->method, "exact, eq2, eq3, blended or recomputed")
+          ->capture_default_str();
+  CLI::Option* compare = command->add_flag(
+      "--compare", options->compare,
+      "each frame is the comparison layout (exact, the --methods, their error views)");
+  compare->excludes(method);
+  command
+      ->add_option("--methods", options->methods,
+                   "with --compare: methods compared with exact, comma-separated (default "
+                   "eq2,eq3)")
+      ->needs(compare);
+  command->add_option("--range", options->range,
+                      "render frames A-B only (inclusive, 0-based), e.g. 0-11");
+  command->add_option("--shard", options->shard,
+                      "render frames whose index modulo N is K, e.g. 1/4 (job arrays)");
+  command->add_option("--gif", options->gif,
+                      "also assemble all frames into this animated GIF (needs every frame)");
+  command->add_option("--mp4", options->mp4,
+                      "also encode all frames into this H.264 MP4 with ffmpeg (must be on PATH)");
+  command->add_option("--fps", options->fps, "frames per second of --gif and --mp4")
+      ->check(CLI::Range(0.01, 100.0))
+      ->capture_default_str();
+  command->add_option("-o,--output", options->output, "folder for the frames (created if needed)")
+      ->required();
+  add_render_options(*command, options->settings);
+  command->callback([options, &exit_code] {
+    run_turntable(*options);
+    exit_code = 0;
+  });
 }
 
 }  // namespace skinray::cli

@@ -1,2 +1,245 @@
-// placeholder: being written
+// The tracer's speed on a real character: a full render (trace + shade) against a bare Embree
+// loop that casts the same primary and shadow rays with no storing or shading, in one run;
+// packets against single rays; the whole comparison still.
+//   build/tests/bench/render_bench --benchmark_counters_tabular=true
+// Character: CesiumMan from the shared models (the built-in arm at resolution 128 if absent).
+// Counter rays_per_s counts primary plus shadow rays.
 #include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <algorithm>
+#include <atomic>
+#include <limits>
+#include <memory>
+
+#include <tbb/parallel_for.h>
+
+#include "renderer/compare_still.h"
+#include "renderer/embree_device.h"
+#include "renderer/frame_renderer.h"
+#include "renderer/phong.h"
+#include "renderer/ray_scene.h"
+#include "scenes/builtin_characters.h"
+#include "scenes/gltf_loader.h"
+#include "skinning/animation.h"
+#include "skinning/posing.h"
+
+namespace skinray {
+namespace {
+
+struct Fixture {
+  Character character;
+  PreparedCharacter prepared;
+  PosedCharacter posed;
+  EmbreeDevice device;
+  std::unique_ptr<RayScene> scene;
+  RenderSettings settings;
+  FrameView view;
+
+  Fixture() {
+    const std::filesystem::path cesium =
+        std::filesystem::path(SKINRAY_SHARED_MODELS) / "CesiumMan.glb";
+    character = std::filesystem::exists(cesium) ? load_gltf(cesium)
+                                                : make_builtin_character("arm", 128);
+    prepared = prepare_character(character);
+    const int animation = character.animations.empty() ? -1 : 0;
+    const double time = animation < 0 ? 0.0 : most_bent_time(character, animation);
+    posed = pose_character(prepared, sample_frame_pose(character, animation, time), kAllMethods);
+    scene = std::make_unique<RayScene>(device, prepared, posed);
+    settings.width = 640, settings.height = 480, settings.spp = 4;
+    view = make_frame_view(posed, settings);
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void set_rays(benchmark::State& state, std::size_t rays_per_iteration) {
+  state.counters["rays_per_s"] = benchmark::Counter(
+      double(rays_per_iteration) * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_FullRender(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::size_t rays = 0;
+  for (auto _ : state) {
+    const FrameHits hits = trace_frame(*f.scene, f.view, f.settings);
+    const Image image = shade_method(hits, *f.scene, f.posed, f.view, NormalMethod::kExact,
+                                     f.settings);
+    benchmark::DoNotOptimize(image.pixels.data());
+    rays = hits.primary_rays + hits.shadow_rays;
+  }
+  set_rays(state, rays);
+}
+
+void BM_TraceOnly(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::size_t rays = 0;
+  for (auto _ : state) {
+    const FrameHits hits = trace_frame(*f.scene, f.view, f.settings);
+    benchmark::DoNotOptimize(hits.part.data());
+    rays = hits.primary_rays + hits.shadow_rays;
+  }
+  set_rays(state, rays);
+}
+
+// The same rays as trace_frame (camera, jitter, shadow rule and offset) with rtcIntersect1 and
+// rtcOccluded1, nothing stored: the floor a tracer built on Embree's single-ray API can reach.
+// Parallel over rows with TBB as the renderer is.
+void BM_BareEmbreeSingleRays(benchmark::State& state) {
+  Fixture& f = fixture();
+  const RenderSettings& s = f.settings;
+  const Camera& camera = f.view.camera;
+  const glm::vec3 extent = f.scene->bounds_max() - f.scene->bounds_min();
+  const float offset = 1e-4f * std::max({extent.x, extent.y, extent.z, 1e-3f});
+  std::atomic<std::size_t> rays{0};
+  for (auto _ : state) {
+    rays = 0;
+    tbb::parallel_for(0, s.height, [&](int y) {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      std::size_t count = 0;
+      for (int x = 0; x < s.width; ++x)
+        for (int k = 0; k < s.spp; ++k) {
+          const glm::vec2 o = pixel_sample_offset(x, y, k, s.spp);
+          const glm::vec3 d = camera.ray_direction((x + o.x) / s.width, (y + o.y) / s.height);
+          RTCRayHit ray{};
+          ray.ray.org_x = camera.position.x, ray.ray.org_y = camera.position.y;
+          ray.ray.org_z = camera.position.z;
+          ray.ray.dir_x = d.x, ray.ray.dir_y = d.y, ray.ray.dir_z = d.z;
+          ray.ray.tfar = std::numeric_limits<float>::infinity();
+          ray.ray.mask = ~0u;
+          ray.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+          rtcIntersect1(f.scene->get(), &context, &ray);
+          ++count;
+          if (ray.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+          glm::vec3 n = glm::normalize(glm::vec3(ray.hit.Ng_x, ray.hit.Ng_y, ray.hit.Ng_z));
+          if (glm::dot(n, d) > 0.0f) n = -n;
+          const glm::vec3 p = camera.position + ray.ray.tfar * d + offset * n;
+          for (const Light& light : f.view.lights) {
+            const glm::vec3 l = direction_to_light(light, p);
+            if (glm::dot(n, l) <= 0.0f || !light.casts_shadows) continue;
+            RTCRay shadow{};
+            shadow.org_x = p.x, shadow.org_y = p.y, shadow.org_z = p.z;
+            shadow.dir_x = l.x, shadow.dir_y = l.y, shadow.dir_z = l.z;
+            shadow.tfar = std::numeric_limits<float>::infinity();
+            shadow.mask = ~0u;
+            rtcOccluded1(f.scene->get(), &context, &shadow);
+            ++count;
+            benchmark::DoNotOptimize(shadow.tfar);
+          }
+        }
+      rays += count;
+    });
+  }
+  set_rays(state, rays);
+}
+
+// Primary rays only, single rays against 16-ray packets of 4 x 4 pixels (what trace_frame uses).
+void BM_PrimarySingle(benchmark::State& state) {
+  Fixture& f = fixture();
+  const RenderSettings& s = f.settings;
+  for (auto _ : state) {
+    tbb::parallel_for(0, s.height, [&](int y) {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      for (int x = 0; x < s.width; ++x)
+        for (int k = 0; k < s.spp; ++k) {
+          const glm::vec2 o = pixel_sample_offset(x, y, k, s.spp);
+          const glm::vec3 d =
+              f.view.camera.ray_direction((x + o.x) / s.width, (y + o.y) / s.height);
+          RTCRayHit ray{};
+          ray.ray.org_x = f.view.camera.position.x, ray.ray.org_y = f.view.camera.position.y;
+          ray.ray.org_z = f.view.camera.position.z;
+          ray.ray.dir_x = d.x, ray.ray.dir_y = d.y, ray.ray.dir_z = d.z;
+          ray.ray.tfar = std::numeric_limits<float>::infinity();
+          ray.ray.mask = ~0u;
+          ray.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+          rtcIntersect1(f.scene->get(), &context, &ray);
+          benchmark::DoNotOptimize(ray.hit.geomID);
+        }
+    });
+  }
+  set_rays(state, std::size_t(s.width) * s.height * s.spp);
+}
+
+void BM_PrimaryPacket16(benchmark::State& state) {
+  Fixture& f = fixture();
+  const RenderSettings& s = f.settings;
+  for (auto _ : state) {
+    tbb::parallel_for(0, (s.height + 3) / 4, [&](int row) {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      alignas(64) RTCRayHit16 packet;
+      alignas(64) int valid[16];
+      for (int bx = 0; bx < s.width; bx += 4)
+        for (int k = 0; k < s.spp; ++k) {
+          for (int i = 0; i < 16; ++i) {
+            const int x = bx + i % 4, y = row * 4 + i / 4;
+            valid[i] = x < s.width && y < s.height ? -1 : 0;
+            const glm::vec2 o = pixel_sample_offset(x, y, k, s.spp);
+            const glm::vec3 d =
+                f.view.camera.ray_direction((x + o.x) / s.width, (y + o.y) / s.height);
+            packet.ray.org_x[i] = f.view.camera.position.x;
+            packet.ray.org_y[i] = f.view.camera.position.y;
+            packet.ray.org_z[i] = f.view.camera.position.z;
+            packet.ray.dir_x[i] = d.x, packet.ray.dir_y[i] = d.y, packet.ray.dir_z[i] = d.z;
+            packet.ray.tnear[i] = 0.0f;
+            packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
+            packet.ray.time[i] = 0.0f;
+            packet.ray.mask[i] = ~0u;
+            packet.ray.flags[i] = 0;
+            packet.ray.id[i] = unsigned(i);
+            packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+          }
+          rtcIntersect16(valid, f.scene->get(), &context, &packet);
+          benchmark::DoNotOptimize(packet.hit.geomID[0]);
+        }
+    });
+  }
+  set_rays(state, std::size_t(s.width) * s.height * s.spp);
+}
+
+void BM_CompareStill(benchmark::State& state) {
+  Fixture& f = fixture();
+  const std::vector<NormalMethod> methods = default_compared_methods();
+  for (auto _ : state) {
+    const CompareStill still =
+        render_compare_still(*f.scene, f.posed, f.view, methods, "bench", f.settings);
+    benchmark::DoNotOptimize(still.layout.image.pixels.data());
+  }
+}
+
+void BM_ShadeMethod(benchmark::State& state) {
+  Fixture& f = fixture();
+  const FrameHits hits = trace_frame(*f.scene, f.view, f.settings);
+  for (auto _ : state) {
+    const Image image =
+        shade_method(hits, *f.scene, f.posed, f.view, NormalMethod::kEq2, f.settings);
+    benchmark::DoNotOptimize(image.pixels.data());
+  }
+}
+
+void BM_ShadeError(benchmark::State& state) {
+  Fixture& f = fixture();
+  const FrameHits hits = trace_frame(*f.scene, f.view, f.settings);
+  for (auto _ : state) {
+    const ErrorView error = shade_error(hits, *f.scene, f.posed, NormalMethod::kEq2, f.settings);
+    benchmark::DoNotOptimize(error.image.pixels.data());
+  }
+}
+
+BENCHMARK(BM_FullRender)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BareEmbreeSingleRays)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TraceOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PrimarySingle)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PrimaryPacket16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeMethod)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShadeError)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CompareStill)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace skinray

@@ -1,2 +1,125 @@
-// placeholder: being written
+// Skinning throughput (million vertices per second, positions + normals) per normal method,
+// 4 influences, 50k and 1M vertices, one thread and all threads. Run:
+//   build/tests/bench/skinning_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <random>
+#include <vector>
+
 #include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "skinning/skinning_job.h"
+
+namespace skinray {
+namespace {
+
+constexpr int kBones = 64;
+constexpr int kInfluences = 4;
+
+// A synthetic prepared mesh: random positions and unit normals, joints spatially coherent
+// (neighbouring vertices share bones, as in a real character), weights summing to 1 and
+// tangent-plane gradients summing to 0.
+struct BenchRig {
+  PreparedMesh mesh;
+  std::vector<BoneMatrix> bones;
+  std::vector<BoneNormalMatrix> bone_normals;
+  std::vector<float> ox, oy, oz, onx, ony, onz;
+};
+
+BenchRig make_rig(std::size_t n) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.05f, 1.0f);
+  BenchRig rig;
+  for (int b = 0; b < kBones; ++b) {
+    BoneMatrix m;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) m.row[r][c] = (r == c ? 1.0f : 0.0f) + 0.3f * u(rng);
+    rig.bones.push_back(m);
+  }
+  rig.bone_normals.resize(kBones);
+  compute_bone_normals(rig.bones, rig.bone_normals);
+  PreparedMesh& m = rig.mesh;
+  m.vertex_count = n;
+  m.influence_count = kInfluences;
+  m.x.resize(n), m.y.resize(n), m.z.resize(n), m.nx.resize(n), m.ny.resize(n), m.nz.resize(n);
+  m.joint.resize(n * kInfluences), m.weight.resize(n * kInfluences);
+  m.grad_t1.resize(n * kInfluences), m.grad_t2.resize(n * kInfluences);
+  for (std::size_t v = 0; v < n; ++v) {
+    m.x[v] = u(rng), m.y[v] = u(rng), m.z[v] = u(rng);
+    const glm::vec3 nrm = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+    m.nx[v] = nrm.x, m.ny[v] = nrm.y, m.nz[v] = nrm.z;
+    float w[kInfluences], sum = 0, sa = 0, sb = 0;
+    for (int k = 0; k < kInfluences; ++k) w[k] = pos(rng), sum += w[k];
+    for (int k = 0; k < kInfluences; ++k) {
+      const std::size_t s = k * n + v;
+      m.joint[s] = static_cast<uint16_t>((v / 256 + k * 5 + rng() % 3) % kBones);
+      m.weight[s] = w[k] / sum;
+      m.grad_t1[s] = k < kInfluences - 1 ? u(rng) : -sa;
+      m.grad_t2[s] = k < kInfluences - 1 ? u(rng) : -sb;
+      sa += m.grad_t1[s], sb += m.grad_t2[s];
+    }
+  }
+  rig.ox.resize(n), rig.oy.resize(n), rig.oz.resize(n);
+  rig.onx.resize(n), rig.ony.resize(n), rig.onz.resize(n);
+  return rig;
+}
+
+const BenchRig& rig_of(std::size_t n) {
+  static BenchRig small = make_rig(50'000), large = make_rig(1'000'000);
+  return n == 50'000 ? small : large;
+}
+
+// args: vertex count, threads (0: all hardware threads).
+void BM_Skinning(benchmark::State& state, NormalMethod method) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0));
+  const int threads = state.range(1) == 0 ? tbb::this_task_arena::max_concurrency()
+                                          : static_cast<int>(state.range(1));
+  BenchRig& rig = const_cast<BenchRig&>(rig_of(n));
+  SkinningJob job;
+  job.method = method;
+  job.bones = rig.bones;
+  job.bone_normals = rig.bone_normals;
+  job.set_rest(rig.mesh);
+  job.out_x = rig.ox, job.out_y = rig.oy, job.out_z = rig.oz;
+  job.out_nx = rig.onx, job.out_ny = rig.ony, job.out_nz = rig.onz;
+  if (!job.Validate()) {
+    state.SkipWithError("invalid job");
+    return;
+  }
+  tbb::task_arena arena(threads);
+  for (auto _ : state) {
+    if (threads == 1) {
+      job.Run();
+    } else {
+      arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                            job.Run(r.begin(), r.end());
+                          });
+      });
+    }
+    benchmark::DoNotOptimize(rig.onx.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["Mvert/s"] = benchmark::Counter(
+      static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-6,
+      benchmark::Counter::kIsRate);
+  state.counters["threads"] = threads;
+}
+
+void Args(benchmark::internal::Benchmark* b) {
+  for (int64_t n : {50'000, 1'000'000})
+    for (int64_t t : {1, 0}) b->Args({n, t});
+  b->ArgNames({"vertices", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK_CAPTURE(BM_Skinning, exact, NormalMethod::kExact)->Apply(Args);
+BENCHMARK_CAPTURE(BM_Skinning, eq2, NormalMethod::kEq2)->Apply(Args);
+BENCHMARK_CAPTURE(BM_Skinning, eq3, NormalMethod::kEq3)->Apply(Args);
+BENCHMARK_CAPTURE(BM_Skinning, blended, NormalMethod::kBlended)->Apply(Args);
+// Positions only (no normals), for scale against the methods' cost.
+BENCHMARK_CAPTURE(BM_Skinning, positions_only, NormalMethod::kRecomputed)->Apply(Args);
+
+}  // namespace
+}  // namespace skinray

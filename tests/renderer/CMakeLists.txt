@@ -1,1 +1,11 @@
-# Tests of renderer/ (owner: fill in).
+# Tests of renderer/: the tracer against closed forms, images, layouts, the camera.
+skinray_add_test(renderer_tests LABEL renderer
+  SOURCES frame_renderer_test.cpp image_output_test.cpp compare_layout_test.cpp
+  LIBS skinray_renderer skinray_scenes skinray_skinning)
+
+# Turntable frame scheduling and assembly, and the turntable command end to end.
+skinray_add_test(turntable_tests LABEL renderer
+  SOURCES turntable_test.cpp
+  LIBS skinray_renderer)
+target_compile_definitions(turntable_tests PRIVATE SKINRAY_CLI="$<TARGET_FILE:skinray>")
+add_dependencies(turntable_tests skinray)

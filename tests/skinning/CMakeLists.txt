@@ -1,1 +1,18 @@
-# Tests of skinning/ (owner: fill in).
+# Tests of skinning/ (and of the built-in characters it is tested on), one executable.
+skinray_add_test(skinning_tests LABEL skinning
+  SOURCES
+    angle_error_test.cpp
+    posing_test.cpp
+    rest_preparation_test.cpp
+    skinning_job_test.cpp
+    animation_test.cpp
+    builtin_characters_test.cpp
+    convergence_test.cpp
+  LIBS skinray_skinning skinray_scenes)
+target_include_directories(skinning_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+# `skinray stats` end to end: runs the built executable (${SKINRAY_BINARY_DIR}/renderer/cli).
+skinray_add_test(stats_cli_tests LABEL skinning
+  SOURCES stats_cli_test.cpp
+  LIBS skinray_skinning skinray_scenes nlohmann_json::nlohmann_json)
+add_dependencies(stats_cli_tests skinray)

@@ -1,0 +1,79 @@
+#include "renderer/cli/render_options.h"
+
+#include <cstdio>
+#include <string>
+
+#include "skinning/character.h"
+
+namespace skinray::cli {
+
+void parse_size(const std::string& text, int& width, int& height) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
+      w < 1 || h < 1 || w > 16384 || h > 16384)
+    throw InputError("--size " + text + ": expected WIDTHxHEIGHT, e.g. 640x480 (1..16384)");
+  width = w, height = h;
+}
+
+void add_render_options(CLI::App& command, RenderSettings& settings) {
+  const std::string size_default =
+      std::to_string(settings.width) + "x" + std::to_string(settings.height);
+  command.add_option_function<std::string>(
+      "--size", [&settings](const std::string& s) { parse_size(s, settings.width, settings.height); },
+      "image size WxH in pixels (compare: of each panel); default " + size_default);
+  command.add_option("--spp", settings.spp, "samples per pixel (stratified, jittered)")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  command.add_option("--azimuth", settings.framing.azimuth_deg,
+                     "camera angle around +Y in degrees (0 looks along -Z)")
+      ->capture_default_str();
+  command.add_option("--elevation", settings.framing.elevation_deg,
+                     "camera angle above the horizon in degrees")
+      ->check(CLI::Range(-89.0f, 89.0f))
+      ->capture_default_str();
+  command.add_option("--fov", settings.framing.vertical_fov_deg, "vertical field of view, degrees")
+      ->check(CLI::Range(1.0f, 170.0f))
+      ->capture_default_str();
+  command.add_option("--key", settings.lights.key, "key light strength (near the camera; 0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command.add_option("--fill", settings.lights.fill, "fill light strength (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command.add_option("--rim", settings.lights.rim, "rim light strength (behind; 0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  command.add_flag_callback(
+      "--no-shadows", [&settings] { settings.shading.shadows = false; }, "no shadow rays");
+  command.add_option("--ambient", settings.shading.ambient, "Phong ambient coefficient ka")
+      ->check(CLI::Range(0.0f, 10.0f))
+      ->capture_default_str();
+  command.add_option("--diffuse", settings.shading.diffuse, "Phong diffuse coefficient kd")
+      ->check(CLI::Range(0.0f, 10.0f))
+      ->capture_default_str();
+  command.add_option("--specular", settings.shading.specular, "Phong specular strength ks")
+      ->check(CLI::Range(0.0f, 10.0f))
+      ->capture_default_str();
+  command.add_option("--shininess", settings.shading.shininess, "Phong exponent s")
+      ->check(CLI::Range(0.0f, 10000.0f))
+      ->capture_default_str();
+  command.add_option_function<std::vector<float>>(
+      "--background",
+      [&settings](const std::vector<float>& c) {
+        if (c.size() != 3) throw InputError("--background: expected R,G,B (linear, 0..1)");
+        settings.shading.background = glm::vec3(c[0], c[1], c[2]);
+      },
+      "background colour R,G,B (linear, 0..1)")
+      ->delimiter(',')
+      ->expected(3);
+  command.add_option("--error-max", settings.error_max_deg,
+                     "error view: degrees at the top of the colour map")
+      ->check(CLI::Range(0.1f, 180.0f))
+      ->capture_default_str();
+  command.add_option("--threads", settings.threads, "worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+}
+
+}  // namespace skinray::cli

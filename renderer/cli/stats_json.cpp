@@ -1,0 +1,35 @@
+#include "renderer/cli/stats_json.h"
+
+#include <string>
+
+namespace skinray::cli {
+
+nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& s) {
+  return {{"count", s.count},     {"mean_deg", s.mean_deg}, {"rms_deg", s.rms_deg},
+          {"p95_deg", s.p95_deg}, {"max_deg", s.max_deg},   {"over5", s.over5},
+          {"over15", s.over15},   {"over30", s.over30}};
+}
+
+nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
+                                     const CharacterErrorStats& stats,
+                                     std::span<const NormalMethod> methods) {
+  nlohmann::ordered_json doc;
+  doc["model"] = loaded.label;
+  doc["source"] = loaded.character.source;
+  doc["animation"] = loaded.animation_label;
+  doc["time"] = loaded.time;
+  doc["vertices"] = stats.vertices;
+  doc["excluded_from_recomputed"] = stats.excluded_from_recomputed;
+  nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
+  for (NormalMethod m : methods) {
+    const int i = method_index(m);
+    per_method[std::string(method_name(m))] = {
+        {"vs_exact", angle_stats_to_json(stats.vs_exact[i])},
+        {"vs_recomputed", angle_stats_to_json(stats.vs_recomputed[i])},
+        {"fallback_vertices", posed.fallback_vertices[i]}};
+  }
+  doc["methods"] = per_method;
+  return doc;
+}
+
+}  // namespace skinray::cli

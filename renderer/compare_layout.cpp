@@ -1,0 +1,150 @@
+#include "renderer/compare_layout.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+namespace skinray {
+
+namespace {
+
+constexpr const char* kFont = "DejaVuSans";
+const glm::vec3 kCanvas(0.012f, 0.012f, 0.014f);  // linear; text is white on it
+
+// Tick step giving 3..6 ticks on [0, max]: 1, 2, 2.5 or 5 times a power of ten.
+float tick_step(float max_value) {
+  const float raw = max_value / 4.0f;
+  const float power = std::pow(10.0f, std::floor(std::log10(raw)));
+  for (float m : {1.0f, 2.0f, 2.5f, 5.0f, 10.0f})
+    if (m * power >= raw) return m * power;
+  return 10.0f * power;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+int text_width(const std::string& text, int size) {
+  const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, kFont);
+  return roi.defined() ? roi.width() : int(text.size()) * size / 2;
+}
+
+// Draws into an Image through an ImageBuf that wraps its pixels (no copies).
+class Canvas {
+ public:
+  explicit Canvas(Image& image)
+      : image_(image),
+        buffer_(OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT),
+                image.pixels.data()) {}
+
+  void paste(const Image& source, int x0, int y0) {
+    for (int y = 0; y < source.height; ++y)
+      std::memcpy(&image_.at(x0, y0 + y), &source.at(0, y), sizeof(glm::vec3) * source.width);
+  }
+  // One line; `top` is the top of the line box, `x` its left, centre or right by `align`.
+  void line(int x, int top, const std::string& text, int size,
+            OIIO::ImageBufAlgo::TextAlignX align) {
+    if (text.empty()) return;
+    const float white[3] = {1.0f, 1.0f, 1.0f};
+    const int ascent = int(std::lround(size * 0.93));  // DejaVu Sans: ascender 0.93 em
+    OIIO::ImageBufAlgo::render_text(buffer_, x, top + ascent, text, size, kFont, white, align,
+                                    OIIO::ImageBufAlgo::TextAlignY::Baseline);
+  }
+  void fill(int x0, int y0, int x1, int y1, glm::vec3 c) {
+    for (int y = std::max(0, y0); y < std::min(image_.height, y1); ++y)
+      for (int x = std::max(0, x0); x < std::min(image_.width, x1); ++x) image_.at(x, y) = c;
+  }
+
+ private:
+  Image& image_;
+  OIIO::ImageBuf buffer_;
+};
+
+}  // namespace
+
+CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::string& title,
+                             const std::optional<ColorBarSpec>& bar, const Colormap& colormap) {
+  if (panels.empty()) throw std::invalid_argument("compose_layout: no panels");
+  const int w = panels[0].image->width, h = panels[0].image->height;
+  for (const LayoutPanel& panel : panels)
+    if (panel.image->width != w || panel.image->height != h)
+      throw std::invalid_argument("compose_layout: panels differ in size");
+
+  const int n = int(panels.size());
+  const int gap = std::max(4, w / 40);
+  const int font = std::clamp(h / 18, 9, 22);
+  // Captions shrink to fit their panel.
+  int caption_font = font;
+  std::size_t caption_lines = 1;
+  std::vector<std::vector<std::string>> captions;
+  for (const LayoutPanel& panel : panels) {
+    captions.push_back(lines_of(panel.caption));
+    caption_lines = std::max(caption_lines, captions.back().size());
+    for (const std::string& line : captions.back()) {
+      const int width = text_width(line, font);
+      if (width > w - 4) caption_font = std::min(caption_font, std::max(7, font * (w - 4) / width));
+    }
+  }
+  const int line_height = int(std::lround(caption_font * 1.25));
+  const int title_font = int(std::lround(font * 1.15));
+  const int title_band = title_font * 2;
+  const int caption_band = font / 2 + int(caption_lines) * line_height + font / 2;
+  const int bar_band = bar ? font * 4 : 0;
+  const int width = n * w + (n + 1) * gap;
+  const int height = title_band + h + caption_band + bar_band;
+
+  CompareLayout layout;
+  layout.image = Image(width, height, kCanvas);
+  Canvas canvas(layout.image);
+  canvas.line(gap, title_font / 2, title, title_font, OIIO::ImageBufAlgo::TextAlignX::Left);
+  for (int i = 0; i < n; ++i) {
+    const PanelRect rect{gap + i * (w + gap), title_band, w, h};
+    canvas.paste(*panels[i].image, rect.x, rect.y);
+    for (std::size_t k = 0; k < captions[i].size(); ++k)
+      canvas.line(rect.x + w / 2, rect.y + h + font / 2 + int(k) * line_height, captions[i][k],
+                  caption_font, OIIO::ImageBufAlgo::TextAlignX::Center);
+    layout.panels.push_back(rect);
+  }
+
+  if (bar) {
+    const int bar_width = std::min(width - 2 * gap, std::max(2 * w, 200));
+    PanelRect& rect = layout.color_bar;
+    const int label_font = std::max(7, font * 4 / 5);
+    rect = {(width - bar_width) / 2, title_band + h + caption_band, bar_width, font};
+    for (int x = 0; x < rect.width; ++x)
+      canvas.fill(rect.x + x, rect.y, rect.x + x + 1, rect.y + rect.height,
+                  colormap(float(x) / float(std::max(1, rect.width - 1))));
+    const float max_value = bar->max_value > 0.0f ? bar->max_value : 1.0f;
+    const float step = tick_step(max_value);
+    const int tick = std::max(2, font / 4);
+    for (int k = 0; k * step <= max_value * 1.0001f; ++k) {
+      const float value = k * step;
+      const int x = rect.x + int(std::lround(value / max_value * (rect.width - 1)));
+      canvas.fill(x, rect.y + rect.height, x + 1, rect.y + rect.height + tick, glm::vec3(1.0f));
+      char label[32];
+      std::snprintf(label, sizeof label, "%g", value);
+      canvas.line(x, rect.y + rect.height + tick, label, label_font,
+                  OIIO::ImageBufAlgo::TextAlignX::Center);
+    }
+    // The label to the right of the bar when it fits, else under the tick labels.
+    const int label_width = text_width(bar->label, label_font);
+    if (rect.x + rect.width + gap + label_width + gap <= width)
+      canvas.line(rect.x + rect.width + gap, rect.y, bar->label, label_font,
+                  OIIO::ImageBufAlgo::TextAlignX::Left);
+    else
+      canvas.line(width / 2, rect.y + rect.height + tick + line_height, bar->label, label_font,
+                  OIIO::ImageBufAlgo::TextAlignX::Center);
+  }
+  return layout;
+}
+
+}  // namespace skinray

@@ -1,0 +1,27 @@
+// Writing images by file extension through OpenImageIO, whole or not at all (AtomicOutput).
+#pragma once
+
+#include <filesystem>
+
+#include <OpenImageIO/imagebuf.h>
+
+#include "renderer/image.h"
+
+namespace skinray {
+
+// An RGB float ImageBuf holding the same linear values.
+OIIO::ImageBuf to_image_buf(const Image& image);
+// Back from an RGB(A) ImageBuf of linear values (alpha dropped).
+Image from_image_buf(const OIIO::ImageBuf& buffer);
+
+// Writes linear RGB `image` to `path`; the format follows the extension: .exr keeps linear
+// half floats; .png, .tif/.tiff, .jpg/.jpeg are 8-bit sRGB. The file is written to a temporary
+// name in the same folder and renamed, so a failure leaves nothing under `path`. Throws
+// InputError naming the path for an unknown extension, a missing or unwritable folder, or a
+// failed write.
+void write_image(const Image& image, const std::filesystem::path& path);
+
+// Reads any OpenImageIO format as linear RGB (8-bit files are taken as sRGB). Throws InputError.
+Image read_image(const std::filesystem::path& path);
+
+}  // namespace skinray

@@ -1,0 +1,40 @@
+// Everything that controls a render besides the character and the pose: image size, samples,
+// camera framing, light strengths, Phong coefficients, background, error scale, threads.
+// The command-line options for it are in renderer/cli/render_options.h.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include "scenes/camera.h"
+
+namespace skinray {
+
+// I = ka C + sum_l vis_l Lc_l (kd C max(0, N.L) + ks max(0, R.V)^s)  (math.md, Shading).
+struct ShadingSettings {
+  float ambient = 0.10f;     // ka
+  float diffuse = 0.70f;     // kd
+  float specular = 1.00f;    // ks
+  float shininess = 20.0f;   // s
+  bool shadows = true;       // hard shadows by occlusion rays
+  glm::vec3 background{0.030f, 0.033f, 0.040f};   // linear RGB
+  glm::vec3 default_color{0.60f, 0.60f, 0.62f};  // linear; parts without a material
+};
+
+// Strengths of the default key, fill and rim lights (scenes/lights.h), 0 turns one off.
+struct LightSettings {
+  float key = 1.0f;
+  float fill = 1.0f;
+  float rim = 1.0f;
+};
+
+struct RenderSettings {
+  int width = 640, height = 480;  // pixels (for a layout: of each panel)
+  int spp = 4;                    // samples per pixel, stratified on a ceil(sqrt) grid
+  CameraFraming framing;
+  LightSettings lights;
+  ShadingSettings shading;
+  float error_max_deg = 60.0f;  // error view: the colour map's top
+  int threads = 0;              // 0: all cores
+};
+
+}  // namespace skinray

@@ -1,0 +1,149 @@
+// Turntable animations: which frames to render, where they go, what time and camera angle each
+// frame has, the framing box over the whole animation, progress and the closing summary, and
+// assembling the frames into a GIF (OpenImageIO) or an MP4 (ffmpeg, when installed).
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "renderer/embree_device.h"
+#include "renderer/frame_renderer.h"
+#include "renderer/render_settings.h"
+#include "skinning/normal_methods.h"
+#include "skinning/posing.h"
+
+namespace skinray {
+
+// Which of the frame_count frames this run renders. `range` "A-B" (inclusive, 0-based) keeps
+// frames A..B; `shard` "K/N" keeps frames whose index modulo N is K, so that N jobs given
+// shards 0/N .. N-1/N split the frames between them. Both may be given; empty means all.
+struct FrameSelection {
+  int frame_count = 24;
+  std::string range = {};
+  std::string shard = {};
+};
+
+// The chosen frame indices, ascending. Throws InputError naming the option and what is wrong
+// (malformed text, A > B, B >= frame_count, K >= N, frame_count < 1).
+std::vector<int> select_frames(const FrameSelection& selection);
+
+// "frame_0000.png": four digits at least, so that a shell glob sorts frames in order.
+std::string frame_file_name(int frame);
+std::filesystem::path frame_path(const std::filesystem::path& folder, int frame);
+
+// The frames of `frames` that have no file under their final name in `folder`. Frames are
+// written through AtomicOutput, so a file under the final name is always complete.
+std::vector<int> frames_to_render(const std::filesystem::path& folder, std::span<const int> frames);
+
+// Time and camera angle of each frame: the animation plays once over the frames
+// (t_k = start + (end - start) k / N, so frame N would be frame 0 again: a loop closes) unless
+// `hold_time` is set; the camera turns by orbit_deg over the frames (azimuth0 + orbit k / N).
+struct TurntableMotion {
+  int frame_count = 24;
+  double start_time = 0.0, end_time = 0.0;
+  std::optional<double> hold_time = {};
+  float azimuth0_deg = 30.0f;
+  float orbit_deg = 360.0f;
+
+  double time(int frame) const;
+  float azimuth_deg(int frame) const;
+};
+
+struct Box {
+  glm::vec3 lo{0.0f}, hi{0.0f};
+};
+
+// The union of the posed bounds at every time in `times` (positions only), so that a camera
+// framed on it keeps the character in the image over the whole animation.
+Box animation_bounds(const PreparedCharacter& prepared, int animation,
+                     std::span<const double> times);
+
+// The view of every frame (index = frame): the camera at motion.azimuth_deg(k), framed on
+// `box`, all at the largest of the per-frame framing distances, so that the character keeps its
+// size on screen as the camera turns and never leaves the image. Lights follow the camera.
+std::vector<FrameView> turntable_views(const Box& box, const TurntableMotion& motion,
+                                       const RenderSettings& settings);
+
+// Seconds spent per stage, summed over frames.
+struct FrameTimes {
+  double posing = 0.0;   // animation sampling and skinning (positions and normals)
+  double bvh = 0.0;      // Embree geometry update and refit (or the first build)
+  double tracing = 0.0;  // rays, shading, layout
+  double writing = 0.0;  // PNG encoding and rename (overlapped with the next frame)
+  FrameTimes& operator+=(const FrameTimes& other);
+};
+
+// "frame k of N, elapsed, time left" on one terminal line, rewritten as frames finish; silent
+// unless `enabled` (the CLI passes isatty(2)).
+class TurntableProgress {
+ public:
+  TurntableProgress(int frames_to_render, bool enabled);
+  void frame_done();
+  void finish();  // ends the progress line
+
+ private:
+  int total_, done_ = 0;
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+// "rendered 24 frames (0 skipped) in 1.92 s: 0.080 s/frame (posing 0.004, BVH 0.001,
+// tracing 0.070, writing 0.005)".
+std::string turntable_summary(int rendered, int skipped, const FrameTimes& total,
+                              double wall_seconds);
+
+// One turntable run: the frames to render of one character's animation.
+struct TurntableJob {
+  const PreparedCharacter* prepared = nullptr;  // not owned
+  int animation = -1;                           // -1: rest pose
+  TurntableMotion motion;
+  RenderSettings settings;
+  // One method's image per frame, or (compare) the comparison layout of exact against
+  // `compared` (compare_still.h).
+  bool compare = false;
+  NormalMethod method = NormalMethod::kExact;
+  std::vector<NormalMethod> compared = {};
+  std::string title = {};  // compare: the start of each frame's title line (model, animation)
+  std::filesystem::path folder;
+  std::vector<int> frames = {};  // to render, ascending (already without complete ones)
+};
+
+struct TurntableResult {
+  int rendered = 0;
+  FrameTimes times;
+};
+
+// Renders job.frames into job.folder (frame_path), each written atomically. The Embree scene is
+// built once (dynamic) and refitted for every later frame: the topology never changes. The
+// framing box is the union of the posed bounds at every frame time of the whole animation (not
+// only the selected frames), so that shards of one turntable frame it identically.
+TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job,
+                                 TurntableProgress* progress = nullptr);
+
+// Writes a frame as 8-bit sRGB PNG, atomically, with the same pixel values as write_image
+// (image_output.h) but faster: sRGB encoding by a table of the 255 code-value thresholds, and
+// zlib level 1 (frames are many and PNG stays lossless at any level).
+void write_frame_png(const Image& image, const std::filesystem::path& path);
+
+// Every frame of the animation as an animated GIF at `fps`, looping forever, written atomically.
+// Throws InputError when a frame is missing or unreadable (naming it) or the GIF cannot be
+// written.
+void write_gif(std::span<const std::filesystem::path> frames, const std::filesystem::path& gif,
+               double fps);
+
+// The first executable called `name` on $PATH, if any.
+std::optional<std::filesystem::path> find_on_path(std::string_view name, const char* path_env);
+
+// An H.264 MP4 of `folder`/frame_%04d.png (frames 0..frame_count-1) made by `ffmpeg`, written
+// atomically. Throws InputError when ffmpeg fails (with its exit status).
+void write_mp4(const std::filesystem::path& ffmpeg, const std::filesystem::path& folder,
+               int frame_count, double fps, const std::filesystem::path& mp4);
+
+}  // namespace skinray

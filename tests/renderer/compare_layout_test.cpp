@@ -1,0 +1,142 @@
+// The comparison layout: size, panel count and placement, captions drawn, the colour bar.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "renderer/compare_layout.h"
+#include "renderer/compare_still.h"
+#include "renderer/embree_device.h"
+#include "test_meshes.h"
+
+namespace skinray {
+namespace {
+
+float brightest(const Image& image, int x0, int y0, int x1, int y1) {
+  float best = 0.0f;
+  for (int y = std::max(0, y0); y < std::min(image.height, y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(image.width, x1); ++x)
+      best = std::max(best, image.at(x, y).x + image.at(x, y).y + image.at(x, y).z);
+  return best / 3.0f;
+}
+
+TEST(CompareLayout, PanelsInARowWithCaptionsAndColorBar) {
+  std::vector<Image> images;
+  for (int i = 0; i < 5; ++i) images.emplace_back(80, 60, glm::vec3(0.1f * i, 0.2f, 0.3f));
+  std::vector<LayoutPanel> panels;
+  for (int i = 0; i < 5; ++i) panels.push_back({&images[i], "panel " + std::to_string(i)});
+  const Colormap colormap;
+  const CompareLayout layout = compose_layout(panels, "title", ColorBarSpec{}, colormap);
+
+  ASSERT_EQ(layout.panels.size(), 5u);
+  EXPECT_GE(layout.image.width, 5 * 80);
+  EXPECT_LE(layout.image.width, 5 * 80 + 6 * 20);
+  EXPECT_GT(layout.image.height, 60);
+  for (int i = 0; i < 5; ++i) {
+    const PanelRect& r = layout.panels[i];
+    EXPECT_EQ(r.width, 80);
+    EXPECT_EQ(r.height, 60);
+    EXPECT_GE(r.x, 0);
+    EXPECT_LE(r.x + r.width, layout.image.width);
+    EXPECT_LE(r.y + r.height, layout.image.height);
+    if (i > 0) {
+      EXPECT_GE(r.x, layout.panels[i - 1].x + 80);  // left to right, no overlap
+    }
+    EXPECT_EQ(r.y, layout.panels[0].y);                       // one row
+    // The panel is pasted unchanged (corners included).
+    for (glm::ivec2 p : {glm::ivec2(0, 0), glm::ivec2(79, 59), glm::ivec2(40, 30)})
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(layout.image.at(r.x + p.x, r.y + p.y)[k], images[i].at(p.x, p.y)[k], 1e-6f);
+    // A caption is drawn below it (white text on the dark canvas).
+    EXPECT_GT(brightest(layout.image, r.x, r.y + r.height, r.x + r.width,
+                        r.y + r.height + 30),
+              0.5f);
+  }
+  // The title above the panels.
+  EXPECT_GT(brightest(layout.image, 0, 0, layout.image.width, layout.panels[0].y), 0.5f);
+  // The colour bar runs from the map's bottom to its top.
+  const PanelRect& bar = layout.color_bar;
+  ASSERT_GT(bar.width, 0);
+  const glm::vec3 left = layout.image.at(bar.x, bar.y + bar.height / 2);
+  const glm::vec3 right = layout.image.at(bar.x + bar.width - 1, bar.y + bar.height / 2);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(left[k], colormap(0.0f)[k], 1e-5f);
+    EXPECT_NEAR(right[k], colormap(1.0f)[k], 1e-5f);
+  }
+  // Without a bar the layout is shorter.
+  const CompareLayout plain = compose_layout(panels, "title", std::nullopt, colormap);
+  EXPECT_LT(plain.image.height, layout.image.height);
+  EXPECT_EQ(plain.color_bar.width, 0);
+  // Mismatched panel sizes are refused.
+  Image odd(81, 60);
+  panels[2].image = &odd;
+  EXPECT_THROW(compose_layout(panels, "t", std::nullopt, colormap), std::invalid_argument);
+}
+
+TEST(CompareStill, PaperOrderFivePanelsOrMoreWithMethods) {
+  test::TestScene scene;
+  const test::MeshData sphere = test::make_sphere(glm::vec3(0.0f), 1.0f, 48, 24);
+  const int part = test::add_mesh(scene, sphere, glm::vec4(0.8f));
+  std::vector<glm::vec3> tilted;
+  for (const glm::vec3& n : sphere.normals) tilted.push_back(glm::normalize(n + glm::vec3(0.3f, 0, 0)));
+  scene.set_normals(part, NormalMethod::kEq3, tilted);  // eq2 stays exact: zero error
+  EmbreeDevice device;
+  RayScene rays(device, scene.prepared, scene.posed);
+  RenderSettings settings;
+  settings.width = 64, settings.height = 48, settings.spp = 2;
+  const FrameView view = make_frame_view(scene.posed, settings);
+
+  const std::vector<NormalMethod> paper = default_compared_methods();
+  const CompareStill still = render_compare_still(rays, scene.posed, view, paper, "t", settings);
+  ASSERT_EQ(still.layout.panels.size(), 5u);
+  ASSERT_EQ(still.errors.size(), 2u);
+  EXPECT_EQ(still.errors[0].method, NormalMethod::kEq2);
+  EXPECT_EQ(still.errors[1].method, NormalMethod::kEq3);
+  EXPECT_NEAR(still.errors[0].max_deg, 0.0, 1e-6);
+  EXPECT_GT(still.errors[1].max_deg, 5.0);
+  // Panel (a) is the exact render, (e) the eq3 error view, from the same hits.
+  const FrameHits hits = trace_frame(rays, view, settings);
+  const Image exact = shade_method(hits, rays, scene.posed, view, NormalMethod::kExact, settings);
+  const ErrorView error = shade_error(hits, rays, scene.posed, NormalMethod::kEq3, settings);
+  const PanelRect& a = still.layout.panels[0];
+  const PanelRect& e = still.layout.panels[4];
+  for (int y = 0; y < 48; y += 7)
+    for (int x = 0; x < 64; x += 7)
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_FLOAT_EQ(still.layout.image.at(a.x + x, a.y + y)[k], exact.at(x, y)[k]);
+        EXPECT_FLOAT_EQ(still.layout.image.at(e.x + x, e.y + y)[k], error.image.at(x, y)[k]);
+      }
+
+  const std::vector<NormalMethod> more = {NormalMethod::kEq2, NormalMethod::kEq3,
+                                          NormalMethod::kBlended, NormalMethod::kExact};
+  const CompareStill seven = render_compare_still(rays, scene.posed, view, more, "t", settings);
+  EXPECT_EQ(seven.layout.panels.size(), 7u);  // exact listed again is not a second panel
+  EXPECT_EQ(seven.errors.size(), 3u);
+  EXPECT_GT(seven.layout.image.width, still.layout.image.width + 2 * 64);
+}
+
+TEST(Camera, FramingFitsTheBoxTightly) {
+  const glm::vec3 lo(-1.0f, 0.0f, -0.5f), hi(1.0f, 3.0f, 0.5f);
+  for (float azimuth : {0.0f, 30.0f, 90.0f, 200.0f})
+    for (float aspect : {0.5f, 4.0f / 3.0f, 3.0f}) {
+      CameraFraming framing;
+      framing.azimuth_deg = azimuth;
+      const Camera camera = frame_camera(lo, hi, aspect, framing);
+      float extreme = 0.0f;  // largest |screen coordinate| over the corners, -1..1 is the image
+      for (int c = 0; c < 8; ++c) {
+        const glm::vec3 p(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+        const glm::vec2 q = test::project(camera, p, 2, 2) - glm::vec2(1.0f);
+        extreme = std::max({extreme, std::abs(q.x), std::abs(q.y)});
+      }
+      EXPECT_LE(extreme, 1.0f / framing.margin + 1e-4f) << azimuth << " " << aspect;
+      EXPECT_GE(extreme, 1.0f / framing.margin - 1e-3f) << azimuth << " " << aspect;
+    }
+  // Azimuth 0 looks along -Z from +Z; the camera is above the centre for positive elevation.
+  const Camera front = frame_camera(lo, hi, 1.0f, CameraFraming{0.0f, 15.0f, 30.0f, 1.1f});
+  EXPECT_NEAR(front.forward.x, 0.0f, 1e-6f);
+  EXPECT_LT(front.forward.z, 0.0f);
+  EXPECT_GT(front.position.y, 1.5f);
+  EXPECT_NEAR(glm::dot(front.right, front.up), 0.0f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace skinray

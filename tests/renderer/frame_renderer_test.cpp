@@ -1,0 +1,310 @@
+// The tracer against closed forms: Phong on an analytic sphere, shadows under an occluder,
+// thread-count independence, the error view against per-vertex angles.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "renderer/colormap.h"
+#include "renderer/embree_device.h"
+#include "renderer/frame_renderer.h"
+#include "renderer/phong.h"
+#include "renderer/ray_scene.h"
+#include "test_meshes.h"
+
+namespace skinray {
+namespace {
+
+using test::TestScene;
+
+Camera looking_at(glm::vec3 position, glm::vec3 target, float fov, float aspect) {
+  Camera camera;
+  camera.position = position;
+  camera.forward = glm::normalize(target - position);
+  camera.right = glm::normalize(glm::cross(camera.forward, glm::vec3(0, 1, 0)));
+  camera.up = glm::cross(camera.right, camera.forward);
+  camera.vertical_fov_deg = fov;
+  camera.aspect = aspect;
+  return camera;
+}
+
+// The Phong formula of math.md in double, written out independently of renderer/phong.h.
+glm::dvec3 phong_oracle(glm::dvec3 color, glm::dvec3 n, glm::dvec3 v, glm::dvec3 l,
+                        glm::dvec3 light_color, const ShadingSettings& s) {
+  glm::dvec3 result = double(s.ambient) * color;
+  const double n_dot_l = glm::dot(n, l);
+  if (n_dot_l > 0.0) {
+    const glm::dvec3 r = 2.0 * n_dot_l * n - l;  // reflect(-L, N)
+    const double spec = std::pow(std::max(0.0, glm::dot(r, v)), double(s.shininess));
+    result += light_color * (double(s.diffuse) * n_dot_l * color + double(s.specular) * spec);
+  }
+  return result;
+}
+
+TEST(FrameRenderer, SphereMatchesPhongFormulaWithin1Over255) {
+  TestScene scene;
+  const glm::vec4 color(0.8f, 0.35f, 0.2f, 1.0f);
+  test::add_mesh(scene, test::make_sphere(glm::vec3(0.0f), 1.0f, 512, 256), color);
+  EmbreeDevice device;
+  RayScene rays(device, scene.prepared, scene.posed);
+
+  RenderSettings settings;
+  settings.width = settings.height = 96;
+  settings.spp = 1;  // the pixel centre
+  settings.shading.shadows = true;
+  FrameView view;
+  view.camera = looking_at({0, 0, 4}, {0, 0, 0}, 35.0f, 1.0f);
+  Light light;
+  light.direction = glm::normalize(glm::vec3(-1.0f, -0.3f, -0.5f));  // from the right
+  light.color = glm::vec3(1.0f, 0.95f, 0.9f);
+  view.lights = {light};
+  const FrameHits hits = trace_frame(rays, view, settings);
+  const Image image = shade_method(hits, rays, scene.posed, view, NormalMethod::kExact, settings);
+
+  int checked = 0, highlights = 0, unlit = 0;
+  for (int y = 0; y < settings.height; y += 3)
+    for (int x = 0; x < settings.width; x += 3) {
+      const glm::dvec3 o(view.camera.position);
+      const glm::dvec3 d(view.camera.ray_direction((x + 0.5f) / settings.width,
+                                                   (y + 0.5f) / settings.height));
+      // |o + t d| = 1
+      const double b = glm::dot(o, d), c = glm::dot(o, o) - 1.0, disc = b * b - c;
+      glm::dvec3 expected(settings.shading.background);
+      if (disc > 0.0) {
+        const glm::dvec3 p = o + (-b - std::sqrt(disc)) * d;
+        const glm::dvec3 n = glm::normalize(p);
+        // Skip the silhouette, where the facets leave the analytic sphere.
+        if (glm::dot(n, -d) < 0.2) continue;
+        expected = phong_oracle(glm::dvec3(color), n, -d, -glm::dvec3(light.direction),
+                                glm::dvec3(light.color), settings.shading);
+        if (glm::dot(n, -glm::dvec3(light.direction)) <= 0.0) ++unlit;
+        const glm::dvec3 r = 2.0 * glm::dot(n, -glm::dvec3(light.direction)) * n +
+                             glm::dvec3(light.direction);
+        if (std::pow(std::max(0.0, glm::dot(r, -d)), settings.shading.shininess) > 0.5)
+          ++highlights;
+      } else if (disc > -0.05) {
+        continue;  // near the edge
+      }
+      const glm::vec3 got = linear_to_srgb(image.at(x, y));
+      const glm::vec3 want = linear_to_srgb(glm::vec3(expected));
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(got[k], want[k], 1.0f / 255.0f) << "pixel " << x << "," << y;
+      ++checked;
+    }
+  EXPECT_GT(checked, 500);
+  EXPECT_GT(highlights, 3);  // the check covered the specular peak
+  EXPECT_GT(unlit, 3);       // and the ambient-only side
+}
+
+TEST(FrameRenderer, OccludedPointIsDarkAndOpenPointIsLit) {
+  TestScene scene;
+  const glm::vec4 color(0.5f, 0.6f, 0.7f, 1.0f);
+  const int ground = test::add_mesh(scene, test::make_quad_y(0.0f, -4, 4, -4, 4), color);
+  test::add_mesh(scene, test::make_quad_y(1.0f, -0.5f, 0.5f, -0.5f, 0.5f), color);
+  EmbreeDevice device;
+  RayScene rays(device, scene.prepared, scene.posed);
+
+  RenderSettings settings;
+  settings.width = 120, settings.height = 90, settings.spp = 1;
+  FrameView view;
+  view.camera = looking_at({0, 5, 5}, {0, 0, 0}, 50.0f, 120.0f / 90.0f);
+  Light sun;
+  sun.direction = glm::vec3(0, -1, 0);
+  view.lights = {sun};
+  const FrameHits hits = trace_frame(rays, view, settings);
+  const Image image = shade_method(hits, rays, scene.posed, view, NormalMethod::kExact, settings);
+
+  auto pixel_of = [&](glm::vec3 p) {
+    const glm::vec2 q = test::project(view.camera, p, settings.width, settings.height);
+    return glm::ivec2(int(q.x), int(q.y));
+  };
+  const ShadingSettings& s = settings.shading;
+  const glm::vec3 c(color);
+  // Straight under the occluder (and visible past its edge from this camera).
+  const glm::ivec2 shadowed = pixel_of({0.0f, 0.0f, 0.0f});
+  const std::size_t i_shadowed = std::size_t(shadowed.y * settings.width + shadowed.x);
+  ASSERT_EQ(hits.part[i_shadowed], ground);
+  EXPECT_EQ(hits.visible[i_shadowed] & 1u, 0u);
+  const glm::vec3 dark = image.at(shadowed.x, shadowed.y);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(dark[k], s.ambient * c[k], 1e-5f);
+
+  const glm::ivec2 open = pixel_of({2.0f, 0.0f, 1.0f});
+  const std::size_t i_open = std::size_t(open.y * settings.width + open.x);
+  ASSERT_EQ(hits.part[i_open], ground);
+  EXPECT_EQ(hits.visible[i_open] & 1u, 1u);
+  const glm::vec3 lit = image.at(open.x, open.y);
+  for (int k = 0; k < 3; ++k) EXPECT_GE(lit[k], (s.ambient + s.diffuse) * c[k] - 1e-5f);
+
+  // Without shadow rays the same point is lit.
+  settings.shading.shadows = false;
+  const FrameHits unshadowed = trace_frame(rays, view, settings);
+  EXPECT_EQ(unshadowed.visible[i_shadowed] & 1u, 1u);
+  EXPECT_EQ(unshadowed.shadow_rays, 0u);
+  EXPECT_GT(hits.shadow_rays, 0u);
+}
+
+TEST(FrameRenderer, SameImageWithOneAndTwoThreads) {
+  TestScene scene;
+  test::add_mesh(scene, test::make_sphere(glm::vec3(0.0f, 1.0f, 0.0f), 1.0f, 64, 32),
+                 glm::vec4(0.9f, 0.8f, 0.7f, 1.0f));
+  test::add_mesh(scene, test::make_quad_y(0.0f, -3, 3, -3, 3), glm::vec4(0.4f, 0.5f, 0.4f, 1));
+  EmbreeDevice device;
+  RayScene rays(device, scene.prepared, scene.posed);
+  RenderSettings settings;
+  settings.width = 101, settings.height = 77, settings.spp = 5;  // odd sizes: partial tiles
+  const FrameView view = make_frame_view(scene.posed, settings);
+  settings.threads = 1;
+  const Image one = render_method(rays, scene.posed, view, NormalMethod::kExact, settings);
+  settings.threads = 2;
+  const Image two = render_method(rays, scene.posed, view, NormalMethod::kExact, settings);
+  ASSERT_EQ(one.pixels.size(), two.pixels.size());
+  EXPECT_EQ(std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * 12), 0);
+  // And the samples are really jittered: more spp changes the edges.
+  settings.spp = 4;
+  const Image four = render_method(rays, scene.posed, view, NormalMethod::kExact, settings);
+  EXPECT_NE(std::memcmp(one.pixels.data(), four.pixels.data(), one.pixels.size() * 12), 0);
+}
+
+// Rotates n about `axis` by `degrees`.
+glm::vec3 rotated(glm::vec3 n, glm::vec3 axis, float degrees) {
+  const float a = glm::radians(degrees);
+  axis = glm::normalize(axis);
+  return n * std::cos(a) + glm::cross(axis, n) * std::sin(a) +
+         axis * glm::dot(axis, n) * (1.0f - std::cos(a));
+}
+
+TEST(FrameRenderer, ErrorViewAgreesWithVertexAngles) {
+  TestScene scene;
+  const test::MeshData sphere = test::make_sphere(glm::vec3(0.0f), 1.0f, 96, 48);
+  const int part = test::add_mesh(scene, sphere, glm::vec4(1.0f));
+  // "eq2" normals tilted by up to 40 degrees, most where the sphere faces the camera (+Z).
+  std::vector<glm::vec3> tilted;
+  std::vector<double> vertex_deg;
+  for (const glm::vec3& n : sphere.normals) {
+    const float degrees = 40.0f * std::max(0.0f, n.z) * std::max(0.0f, n.z);
+    tilted.push_back(rotated(n, glm::vec3(1.0f, 0.3f, 0.0f), degrees));
+    vertex_deg.push_back(glm::degrees(std::atan2(double(glm::length(glm::cross(tilted.back(), n))),
+                                                 double(glm::dot(tilted.back(), n)))));
+  }
+  scene.set_normals(part, NormalMethod::kEq2, tilted);
+  const double vertex_max = *std::max_element(vertex_deg.begin(), vertex_deg.end());
+
+  EmbreeDevice device;
+  RayScene rays(device, scene.prepared, scene.posed);
+  RenderSettings settings;
+  settings.width = settings.height = 80;
+  settings.spp = 4;
+  FrameView view;
+  view.camera = looking_at({0, 0, 4}, {0, 0, 0}, 35.0f, 1.0f);
+  const FrameHits hits = trace_frame(rays, view, settings);
+  const ErrorView error =
+      shade_error(hits, rays, scene.posed, NormalMethod::kEq2, settings, NormalMethod::kExact);
+
+  // Per sample: the angle of the interpolated normals stays within the corners' range, up to
+  // what normalizing an interpolation can add on a triangle this small.
+  double sample_max = 0.0, sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < hits.sample_count(); ++i) {
+    if (hits.part[i] < 0) continue;
+    const glm::uvec3 c = scene.prepared.parts[part].triangles[hits.triangle[i]];
+    const double corner_max = std::max({vertex_deg[c.x], vertex_deg[c.y], vertex_deg[c.z]});
+    const double angle = sample_error_deg(hits, rays, scene.posed, i, NormalMethod::kEq2,
+                                          NormalMethod::kExact);
+    EXPECT_LE(angle, corner_max + 0.05) << "sample " << i;
+    sample_max = std::max(sample_max, angle);
+    sum += angle;
+    ++count;
+  }
+  EXPECT_NEAR(error.max_deg, sample_max, 1e-3);
+  EXPECT_NEAR(error.mean_deg, sum / double(count), 1e-3);
+  EXPECT_LE(error.max_deg, vertex_max + 0.05);
+  EXPECT_GE(error.max_deg, 0.95 * vertex_max);  // the front vertex is in view
+  // The centre pixel shows the colour map at its angle (all 4 samples hit).
+  const Colormap colormap;
+  const float centre = error.pixel_deg[40 * 80 + 40];
+  EXPECT_NEAR(centre, 40.0, 1.0);
+  const glm::vec3 expected = colormap(centre / settings.error_max_deg);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(error.image.at(40, 40)[k], expected[k], 0.01f);
+  // Background pixels have no error value.
+  EXPECT_TRUE(std::isnan(error.pixel_deg[0]));
+}
+
+TEST(FrameRenderer, RefitFollowsNewPositions) {
+  TestScene scene;
+  const int part = test::add_mesh(scene, test::make_quad_y(0.0f, -1, 1, -1, 1), glm::vec4(1));
+  EmbreeDevice device;
+  RayScene rays(device, scene.prepared, scene.posed, RaySceneOptions{.dynamic = true});
+  RTCRayHit ray{};
+  auto hit_distance = [&] {
+    ray.ray.org_x = 0.25f, ray.ray.org_y = 5.0f, ray.ray.org_z = 0.25f;
+    ray.ray.dir_x = 0, ray.ray.dir_y = -1, ray.ray.dir_z = 0;
+    ray.ray.tnear = 0, ray.ray.tfar = INFINITY, ray.ray.mask = ~0u;
+    ray.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect1(rays.get(), &context, &ray);
+    return ray.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1.0f : ray.ray.tfar;
+  };
+  EXPECT_NEAR(hit_distance(), 5.0f, 1e-5f);
+  for (float& y : scene.posed.parts[part].positions.y) y = 2.0f;
+  scene.update_bounds();
+  rays.update(scene.posed);
+  EXPECT_NEAR(hit_distance(), 3.0f, 1e-5f);
+  for (float& y : scene.posed.parts[part].positions.y) y = -1.0f;
+  rays.update(scene.posed, RayScene::Update::kRebuild);
+  EXPECT_NEAR(hit_distance(), 6.0f, 1e-5f);
+  // A different vertex count is not an update.
+  PosedCharacter wrong = scene.posed;
+  wrong.parts[part].positions.resize(3);
+  EXPECT_THROW(rays.update(wrong), std::invalid_argument);
+}
+
+TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
+  TestScene scene;
+  const int part = test::add_mesh(scene, test::make_quad_y(0.0f, -1, 1, -1, 1),
+                                  glm::vec4(0.5f, 1.0f, 1.0f, 1.0f));
+  Texture texture;
+  texture.width = 3, texture.height = 2, texture.channels = 3;
+  texture.pixels = {200, 100, 50, 10, 20, 30, 255, 255, 255, 0, 0, 0, 90, 180, 240, 128, 64, 32};
+  scene.character->textures.push_back(texture);
+  scene.character->materials[scene.character->parts[part].material].base_color_texture = 0;
+  EmbreeDevice device;
+  RayScene rays(device, scene.prepared, scene.posed);
+  RenderSettings settings;
+  settings.width = settings.height = 48, settings.spp = 1;
+  settings.shading.ambient = 1.0f;  // no lights: the image is ka * C
+  FrameView view;
+  view.camera = looking_at({0.1f, 2.5f, 0.2f}, {0, 0, 0}, 60.0f, 1.0f);
+  const FrameHits hits = trace_frame(rays, view, settings);
+  const Image image = shade_method(hits, rays, scene.posed, view, NormalMethod::kExact, settings);
+
+  // Oracle: the uv of the analytic hit on the plane y = 0 (quad uv = ((x+1)/2, (z+1)/2)),
+  // bilinear over texel centres with repeat wrapping, texels decoded from sRGB first.
+  auto texel = [&](int x, int y) {
+    x = (x % 3 + 3) % 3, y = (y % 2 + 2) % 2;
+    const uint8_t* p = &texture.pixels[(y * 3 + x) * 3];
+    return glm::dvec3(srgb_to_linear(p[0] / 255.0f), srgb_to_linear(p[1] / 255.0f),
+                      srgb_to_linear(p[2] / 255.0f));
+  };
+  int checked = 0;
+  for (int y = 0; y < 48; y += 5)
+    for (int x = 0; x < 48; x += 5) {
+      const glm::dvec3 o(view.camera.position);
+      const glm::dvec3 d(view.camera.ray_direction((x + 0.5f) / 48.0f, (y + 0.5f) / 48.0f));
+      const glm::dvec3 p = o + (-o.y / d.y) * d;
+      if (std::abs(p.x) > 0.98 || std::abs(p.z) > 0.98) continue;
+      const double fx = (p.x + 1) / 2 * 3 - 0.5, fy = (p.z + 1) / 2 * 2 - 0.5;
+      const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+      const double ax = fx - x0, ay = fy - y0;
+      const glm::dvec3 expected =
+          glm::dvec3(0.5, 1, 1) * ((1 - ay) * ((1 - ax) * texel(x0, y0) + ax * texel(x0 + 1, y0)) +
+                                   ay * ((1 - ax) * texel(x0, y0 + 1) + ax * texel(x0 + 1, y0 + 1)));
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(image.at(x, y)[k], expected[k], 1e-4) << x << "," << y;
+      ++checked;
+    }
+  EXPECT_GT(checked, 40);
+}
+
+}  // namespace
+}  // namespace skinray

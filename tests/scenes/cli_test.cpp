@@ -1,0 +1,238 @@
+// `skinray info` and `skinray pose` as a user runs them: exit codes, messages, output files.
+// Skips when the skinray binary was not built (the sanitizer build builds scenes_tests only).
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/scenes/bad_inputs.h"
+
+namespace skinray {
+namespace {
+
+const std::filesystem::path kBinary = std::filesystem::path(SKINRAY_BINARY_DIR) / "renderer" /
+                                      "cli" / "skinray";
+const std::filesystem::path kModels = SKINRAY_SHARED_MODELS;
+
+#define SKIP_WITHOUT_BINARY()                   \
+  if (!std::filesystem::exists(kBinary))        \
+  GTEST_SKIP() << kBinary << " was not built; command-line tests skipped"
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout and stderr
+};
+
+CommandResult run(const std::string& arguments) {
+  const std::string command = "'" + kBinary.string() + "' " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return result;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) result.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+
+std::size_t files_in(const std::filesystem::path& dir) {
+  std::size_t count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) count += !entry.is_directory();
+  return count;
+}
+
+class CliBadInput : public ::testing::TestWithParam<test::BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoWithMessageAndWritesNothing) {
+  SKIP_WITHOUT_BINARY();
+  const test::BadInput& bad = GetParam();
+  test::TempDir dir;
+  const std::filesystem::path input = dir / bad.file;
+  bad.write(input);
+  const std::size_t files_before = files_in(dir.path());
+  for (const char* extension : {".ply", ".obj"}) {
+    const std::filesystem::path out = dir / (std::string("posed") + extension);
+    const CommandResult pose = run("pose " + quoted(input) + " --method exact --out " + quoted(out));
+    EXPECT_EQ(pose.exit_code, 2) << pose.out;
+    EXPECT_NE(pose.out.find(input.string()), std::string::npos) << pose.out;
+    EXPECT_NE(pose.out.find(bad.problem), std::string::npos) << pose.out;
+    EXPECT_EQ(pose.out.find("internal error"), std::string::npos) << pose.out;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_EQ(files_in(dir.path()), files_before);  // no temporary left behind either
+  }
+  const CommandResult info = run("info " + quoted(input));
+  EXPECT_EQ(info.exit_code, 2) << info.out;
+  EXPECT_NE(info.out.find(bad.problem), std::string::npos) << info.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, CliBadInput, ::testing::ValuesIn(test::bad_inputs()),
+                         [](const auto& info) { return info.param.name; });
+
+TEST(Cli, UnknownMethodOrExtensionExitsTwoBeforeWriting) {
+  SKIP_WITHOUT_BINARY();
+  test::TempDir dir;
+  test::make_two_bone_model().write_gltf(dir / "m.gltf");
+  const CommandResult method = run("pose " + quoted(dir / "m.gltf") + " --method phong --out " +
+                         quoted(dir / "o.ply"));
+  EXPECT_EQ(method.exit_code, 2);
+  EXPECT_NE(method.out.find("unknown method"), std::string::npos) << method.out;
+  const CommandResult extension = run("pose " + quoted(dir / "m.gltf") + " --method exact --out " +
+                            quoted(dir / "o.stl"));
+  EXPECT_EQ(extension.exit_code, 2);
+  EXPECT_NE(extension.out.find("unknown mesh format"), std::string::npos) << extension.out;
+  const CommandResult missing_out = run("pose " + quoted(dir / "m.gltf") + " --method exact");
+  EXPECT_EQ(missing_out.exit_code, 2);
+  EXPECT_EQ(files_in(dir.path()), 1u);
+}
+
+template <typename T>
+T read_le(const std::string& bytes, std::size_t& at) {
+  T value;
+  std::memcpy(&value, bytes.data() + at, sizeof(T));
+  at += sizeof(T);
+  return value;
+}
+
+// The generated two-bone model posed at rest, read back from the PLY: the hand-computed
+// positions of both parts, in traversal and accessor order, and the offset face list.
+TEST(Cli, PosePlyHoldsTheHandComputedSceneInTraversalOrder) {
+  SKIP_WITHOUT_BINARY();
+  test::TempDir dir;
+  test::make_two_bone_model().write_gltf(dir / "m.gltf");
+  const CommandResult pose = run("pose " + quoted(dir / "m.gltf") + " --method exact --out " +
+                       quoted(dir / "posed.ply"));
+  ASSERT_EQ(pose.exit_code, 0) << pose.out;
+  std::ifstream in(dir / "posed.ply", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::size_t body = bytes.find("end_header\n") + 11;
+  ASSERT_NE(bytes.find("element vertex 7\n"), std::string::npos);
+  ASSERT_NE(bytes.find("element face 3\n"), std::string::npos);
+  ASSERT_EQ(bytes.size(), body + 7 * 24 + 3 * 13);
+  std::vector<float> expected = test::kQuadPosedByHand;
+  expected.insert(expected.end(), test::kTrianglePosedByHand.begin(),
+                  test::kTrianglePosedByHand.end());
+  std::size_t at = body;
+  for (int v = 0; v < 7; ++v) {
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(read_le<float>(bytes, at), expected[3 * v + c], 1e-5) << "vertex " << v;
+    float length2 = 0;
+    for (int c = 0; c < 3; ++c) length2 += std::pow(read_le<float>(bytes, at), 2.0f);
+    EXPECT_NEAR(length2, 1.0f, 1e-4f) << "normal of vertex " << v;
+  }
+  for (const auto& face : std::vector<std::vector<uint32_t>>{{0, 1, 2}, {2, 1, 3}, {4, 5, 6}}) {
+    EXPECT_EQ(read_le<uint8_t>(bytes, at), 3);
+    for (uint32_t index : face) EXPECT_EQ(read_le<uint32_t>(bytes, at), index);
+  }
+}
+
+TEST(Cli, PoseObjHasOneGroupPerPrimitive) {
+  SKIP_WITHOUT_BINARY();
+  test::TempDir dir;
+  test::make_two_bone_model().write_gltf(dir / "m.gltf");
+  const CommandResult pose = run("pose " + quoted(dir / "m.gltf") + " --method recomputed --out " +
+                       quoted(dir / "posed.obj"));
+  ASSERT_EQ(pose.exit_code, 0) << pose.out;
+  std::ifstream in(dir / "posed.obj");
+  std::vector<std::string> groups, faces;
+  std::size_t vertices = 0, normals = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("o ", 0) == 0) groups.push_back(line);
+    if (line.rfind("v ", 0) == 0) ++vertices;
+    if (line.rfind("vn ", 0) == 0) ++normals;
+    if (line.rfind("f ", 0) == 0) faces.push_back(line);
+  }
+  EXPECT_EQ(groups, (std::vector<std::string>{"o quad", "o tri"}));
+  EXPECT_EQ(vertices, 7u);
+  EXPECT_EQ(normals, 7u);
+  EXPECT_EQ(faces, (std::vector<std::string>{"f 1//1 2//2 3//3", "f 3//3 2//2 4//4",
+                                             "f 5//5 6//6 7//7"}));
+}
+
+// `info` lines are "label value": read one as a number.
+long info_value(const std::string& out, const std::string& label) {
+  std::smatch match;
+  if (!std::regex_search(out, match, std::regex("(^|\\n)" + label + " +([0-9]+)"))) return -1;
+  return std::stol(match[2]);
+}
+
+TEST(Cli, InfoOnAGeneratedFile) {
+  SKIP_WITHOUT_BINARY();
+  test::TempDir dir;
+  test::ModelSpec spec;
+  spec.indexed = false;
+  test::make_two_bone_model(spec).write_gltf(dir / "soup.gltf");
+  const CommandResult info = run("info " + quoted(dir / "soup.gltf"));
+  ASSERT_EQ(info.exit_code, 0) << info.out;
+  EXPECT_EQ(info_value(info.out, "meshes"), 2);
+  EXPECT_EQ(info_value(info.out, "primitives"), 2);
+  EXPECT_EQ(info_value(info.out, "vertices"), 9);   // 6 corners + 3
+  EXPECT_EQ(info_value(info.out, "triangles"), 3);
+  EXPECT_EQ(info_value(info.out, "skins"), 1);
+  // The quad's 6 corners weld to its 4 distinct points; the triangle keeps 3.
+  EXPECT_NE(info.out.find("9 vertices welded into 7 surface points"), std::string::npos)
+      << info.out;
+  EXPECT_NE(info.out.find("not indexed"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("no NORMAL: normals computed"), std::string::npos) << info.out;
+}
+
+TEST(Cli, InfoOnSharedModelsMatchesTheManifest) {
+  SKIP_WITHOUT_BINARY();
+  if (!std::filesystem::is_directory(kModels))
+    GTEST_SKIP() << "shared models folder " << kModels << " is absent";
+  const CommandResult cesium = run("info " + quoted(kModels / "CesiumMan.glb"));
+  ASSERT_EQ(cesium.exit_code, 0) << cesium.out;
+  EXPECT_EQ(info_value(cesium.out, "vertices"), 3273);
+  EXPECT_EQ(info_value(cesium.out, "triangles"), 4672);
+  EXPECT_NE(cesium.out.find("skins        1 (joints: 19)"), std::string::npos) << cesium.out;
+  EXPECT_NE(cesium.out.find("(unnamed)                  2.000 s"), std::string::npos)
+      << cesium.out;
+  const CommandResult fox = run("info " + quoted(kModels / "Fox.glb"));
+  ASSERT_EQ(fox.exit_code, 0) << fox.out;
+  EXPECT_EQ(info_value(fox.out, "vertices"), 1728);
+  EXPECT_EQ(info_value(fox.out, "triangles"), 576);
+  for (const char* line : {"Survey                     3.417 s", "Walk                       0.708 s",
+                           "Run                        1.158 s"})
+    EXPECT_NE(fox.out.find(line), std::string::npos) << fox.out;
+  EXPECT_NE(fox.out.find("1728 vertices welded into"), std::string::npos) << fox.out;
+  const CommandResult robot = run("info " + quoted(kModels / "RobotExpressive.glb"));
+  ASSERT_EQ(robot.exit_code, 0) << robot.out;
+  EXPECT_EQ(info_value(robot.out, "meshes"), 14);
+  EXPECT_EQ(info_value(robot.out, "primitives"), 19);
+  EXPECT_EQ(info_value(robot.out, "vertices"), 7214);
+  EXPECT_NE(robot.out.find("skins        2 (joints: 43, 43)"), std::string::npos) << robot.out;
+  EXPECT_NE(robot.out.find("warning: morph targets ignored"), std::string::npos) << robot.out;
+}
+
+// Posing a real file at two times gives two different files.
+TEST(Cli, PoseSharedModelAtTwoTimes) {
+  SKIP_WITHOUT_BINARY();
+  if (!std::filesystem::is_directory(kModels))
+    GTEST_SKIP() << "shared models folder " << kModels << " is absent";
+  test::TempDir dir;
+  std::string bytes[2];
+  const char* times[2] = {"0.2", "0.5"};
+  for (int i = 0; i < 2; ++i) {
+    const auto out = dir / ("fox" + std::to_string(i) + ".ply");
+    const CommandResult pose = run("pose " + quoted(kModels / "Fox.glb") +
+                         " --anim Walk --time " + times[i] + " --method eq2 --out " + quoted(out));
+    ASSERT_EQ(pose.exit_code, 0) << pose.out;
+    std::ifstream in(out, std::ios::binary);
+    bytes[i].assign((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(bytes[i].find("element vertex 1728\n"), std::string::npos);
+  }
+  // Same layout, different posed vertices (the header comments differ too; compare bodies).
+  ASSERT_EQ(bytes[0].size(), bytes[1].size());
+  const std::size_t body0 = bytes[0].find("end_header\n"), body1 = bytes[1].find("end_header\n");
+  EXPECT_NE(bytes[0].substr(body0), bytes[1].substr(body1));
+}
+
+}  // namespace
+}  // namespace skinray

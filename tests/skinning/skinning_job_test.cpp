@@ -1,0 +1,425 @@
+// The skinning loop against literal double-precision implementations of math.md.
+#include "skinning/skinning_job.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "skinning/angle_error.h"
+#include "tests/skinning/test_rigs.h"
+
+namespace skinray {
+namespace {
+
+using testing::cylinder_mesh;
+using testing::grid_mesh;
+using testing::matrix_rig;
+using testing::normal_at;
+using testing::pose_all;
+using testing::rotation;
+
+BoneMatrix to_bone(const glm::dmat4& m) {
+  BoneMatrix b;
+  for (int r = 0; r < 3; ++r)
+    b.row[r] = glm::vec4(glm::dvec4(m[0][r], m[1][r], m[2][r], m[3][r]));
+  return b;
+}
+
+glm::dmat4 from_bone(const BoneMatrix& b) {
+  glm::dmat4 m(1.0);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m[c][r] = b.row[r][c];
+  return m;
+}
+
+double angle_rad(glm::dvec3 a, glm::dvec3 b) { return glm::radians(angle_degrees(a, b)); }
+
+// Owns the buffers of a hand-built PreparedMesh-like rig for the job.
+struct RandomRig {
+  std::size_t n = 0;
+  int k = 0;
+  std::vector<BoneMatrix> bones;
+  PreparedMesh mesh;
+  std::vector<glm::dvec3> g;  // gradients, slot-major like the mesh
+};
+
+// Random bones (identity + perturbation + translation), random weights summing to 1 and
+// random tangent-plane gradients summing to 0 (g = a t1 + b t2 with sum a = sum b = 0).
+RandomRig random_rig(std::size_t n, int k, int bone_count, uint32_t seed, double translation) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  RandomRig rig;
+  rig.n = n, rig.k = k;
+  for (int b = 0; b < bone_count; ++b) {
+    glm::dmat4 m(1.0);
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) m[c][r] += 0.4 * u(rng);
+    m[3] = glm::dvec4(translation * u(rng), translation * u(rng), translation * u(rng), 1.0);
+    rig.bones.push_back(to_bone(m));
+  }
+  PreparedMesh& mesh = rig.mesh;
+  mesh.vertex_count = n;
+  mesh.influence_count = k;
+  mesh.joint.resize(n * k), mesh.weight.resize(n * k);
+  mesh.grad_t1.resize(n * k), mesh.grad_t2.resize(n * k);
+  rig.g.resize(n * k);
+  for (std::size_t v = 0; v < n; ++v) {
+    mesh.x.push_back(float(u(rng))), mesh.y.push_back(float(u(rng))),
+        mesh.z.push_back(float(u(rng)));
+    const glm::vec3 nrm = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
+    mesh.nx.push_back(nrm.x), mesh.ny.push_back(nrm.y), mesh.nz.push_back(nrm.z);
+    const TangentFrame f = tangent_frame(nrm);
+    double wsum = 0, asum = 0, bsum = 0;
+    std::vector<double> w(k), a(k), b(k);
+    for (int i = 0; i < k; ++i) {
+      w[i] = pos(rng), wsum += w[i];
+      a[i] = 0.8 * u(rng), asum += a[i];
+      b[i] = 0.8 * u(rng), bsum += b[i];
+    }
+    for (int i = 0; i < k; ++i) {
+      const std::size_t s = i * n + v;
+      mesh.joint[s] = static_cast<uint16_t>((v * 7 + i * 3) % bone_count);
+      mesh.weight[s] = float(w[i] / wsum);
+      mesh.grad_t1[s] = float(a[i] - asum / k);
+      mesh.grad_t2[s] = float(b[i] - bsum / k);
+      rig.g[s] = double(mesh.grad_t1[s]) * glm::dvec3(f.t1) +
+                 double(mesh.grad_t2[s]) * glm::dvec3(f.t2);
+    }
+  }
+  return rig;
+}
+
+struct JobOutput {
+  std::vector<float> x, y, z, nx, ny, nz;
+  SkinningCounters counters;
+};
+
+JobOutput run(const RandomRig& rig, NormalMethod method) {
+  JobOutput o;
+  const std::size_t n = rig.n;
+  o.x.resize(n), o.y.resize(n), o.z.resize(n), o.nx.resize(n), o.ny.resize(n), o.nz.resize(n);
+  std::vector<BoneNormalMatrix> bone_normals(rig.bones.size());
+  compute_bone_normals(rig.bones, bone_normals);
+  SkinningJob job;
+  job.method = method;
+  job.bones = rig.bones;
+  job.bone_normals = bone_normals;
+  job.set_rest(rig.mesh);
+  job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
+  job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
+  std::string why;
+  EXPECT_TRUE(job.Validate(&why)) << why;
+  EXPECT_TRUE(job.Run(&o.counters));
+  return o;
+}
+
+// Literal paper form, double: J = A + sum_i p_i g_i^T, n = inverse(transpose(J)) n'.
+glm::dmat3 oracle_jacobian(const RandomRig& rig, std::size_t v) {
+  const glm::dvec3 rest(rig.mesh.x[v], rig.mesh.y[v], rig.mesh.z[v]);
+  glm::dmat3 j(0.0);
+  for (int i = 0; i < rig.k; ++i) {
+    const std::size_t s = i * rig.n + v;
+    const glm::dmat4 m = from_bone(rig.bones[rig.mesh.joint[s]]);
+    const glm::dvec3 p = glm::dvec3(m * glm::dvec4(rest, 1.0));
+    j += double(rig.mesh.weight[s]) * glm::dmat3(m) + glm::outerProduct(p, rig.g[s]);
+  }
+  return j;
+}
+
+// Issue test 1: the fast exact method equals inverse(transpose(J)) n' within 1e-4 rad, for
+// every influence count (each has its own fast path). Samples with det J below 0.05 (near
+// singular, float-ill-conditioned) or negative (inverted skin) are not compared.
+TEST(SkinningJob, ExactMatchesInverseTransposeOracle) {
+  for (int k = 1; k <= kMaxInfluences; ++k) {
+    const RandomRig rig = random_rig(2000, k, 11, 100 + k, 5.0);
+    const JobOutput out = run(rig, NormalMethod::kExact);
+    std::size_t compared = 0;
+    double worst = 0;
+    for (std::size_t v = 0; v < rig.n; ++v) {
+      const glm::dmat3 j = oracle_jacobian(rig, v);
+      if (glm::determinant(j) < 0.05) continue;
+      const glm::dvec3 rest_n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
+      const glm::dvec3 expected = glm::inverse(glm::transpose(j)) * rest_n;
+      const glm::dvec3 got(out.nx[v], out.ny[v], out.nz[v]);
+      EXPECT_NEAR(glm::length(got), 1.0, 1e-5);
+      worst = std::max(worst, angle_rad(got, expected));
+      ++compared;
+    }
+    EXPECT_LT(worst, 1e-4) << "K = " << k;
+    EXPECT_GT(compared, rig.n / 2) << "K = " << k;
+    EXPECT_EQ(out.counters.fallback_vertices, 0u);
+  }
+}
+
+// Positions are LBS, sum_i w_i M_i v', and the approximations are their formulas literally.
+TEST(SkinningJob, PositionsAndApproximationsMatchTheirFormulas) {
+  const RandomRig rig = random_rig(500, 4, 6, 3, 2.0);
+  const JobOutput eq2 = run(rig, NormalMethod::kEq2), eq3 = run(rig, NormalMethod::kEq3),
+                  blended = run(rig, NormalMethod::kBlended);
+  for (std::size_t v = 0; v < rig.n; ++v) {
+    const glm::dvec3 rest(rig.mesh.x[v], rig.mesh.y[v], rig.mesh.z[v]);
+    const glm::dvec3 rest_n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
+    glm::dvec3 p(0.0);
+    glm::dmat3 a(0.0), q(0.0);
+    for (int i = 0; i < rig.k; ++i) {
+      const std::size_t s = i * rig.n + v;
+      const glm::dmat4 m = from_bone(rig.bones[rig.mesh.joint[s]]);
+      const double w = rig.mesh.weight[s];
+      p += w * glm::dvec3(m * glm::dvec4(rest, 1.0));
+      a += w * glm::dmat3(m);
+      q += w * glm::inverse(glm::transpose(glm::dmat3(m)));
+    }
+    EXPECT_LT(glm::length(glm::dvec3(eq2.x[v], eq2.y[v], eq2.z[v]) - p), 1e-5);
+    const glm::dvec3 n2 = glm::inverse(glm::transpose(a)) * rest_n;
+    const glm::dvec3 n2_signed = glm::determinant(a) < 0 ? -n2 : n2;  // cof(A) n' orientation
+    EXPECT_LT(angle_rad(glm::dvec3(eq2.nx[v], eq2.ny[v], eq2.nz[v]), n2_signed), 1e-4);
+    EXPECT_LT(angle_rad(glm::dvec3(eq3.nx[v], eq3.ny[v], eq3.nz[v]), q * rest_n), 1e-4);
+    EXPECT_LT(angle_rad(glm::dvec3(blended.nx[v], blended.ny[v], blended.nz[v]), a * rest_n),
+              1e-4);
+  }
+}
+
+// Issue test 3: on a smooth analytic weight field over a plane, central finite differences of
+// the skinning map S(x) = sum_i w_i(x) M_i x along t1 and t2 match J t1, J t2 with the
+// analytic gradients; the fast job's normal matches the finite-difference normal; and the
+// job with gradients estimated by rest preparation on a fine grid approaches it.
+TEST(SkinningJob, JacobianMatchesFiniteDifferences) {
+  auto weights = [](double s, double t) {
+    const double w1 = 0.3 + 0.2 * std::sin(s + 0.5 * t), w2 = 0.3 + 0.2 * std::cos(0.7 * s - t);
+    return std::vector<double>{1 - w1 - w2, w1, w2};
+  };
+  auto gradients = [](double s, double t) {  // d/ds, d/dt of each weight
+    const glm::dvec2 g1 = 0.2 * std::cos(s + 0.5 * t) * glm::dvec2(1, 0.5);
+    const glm::dvec2 g2 = -0.2 * std::sin(0.7 * s - t) * glm::dvec2(0.7, -1);
+    return std::vector<glm::dvec2>{-g1 - g2, g1, g2};
+  };
+  const std::vector<glm::dmat4> bones = {
+      glm::translate(glm::dmat4(1.0), {0.2, 0, 0}) * rotation(10, {0, 0, 1}),
+      glm::translate(glm::dmat4(1.0), {0, 1, 0.5}) * rotation(70, {1, 1, 0}) *
+          glm::scale(glm::dmat4(1.0), {1.3, 0.8, 1.1}),
+      rotation(-40, {0, 1, 1})};
+  auto skin = [&](double s, double t) {  // the plane z = 0, (s, t) = (x, y)
+    const std::vector<double> w = weights(s, t);
+    glm::dvec3 p(0.0);
+    for (int i = 0; i < 3; ++i) p += w[i] * glm::dvec3(bones[i] * glm::dvec4(s, t, 0, 1));
+    return p;
+  };
+
+  // A fine grid; interior vertices are compared.
+  const int segments = 64;
+  const RestMesh mesh = grid_mesh(segments, -1, 1, -1, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 3,
+                                  weights);
+  const PreparedMesh prepared = prepare_rest_mesh(mesh, {}, "plane");
+  std::vector<BoneMatrix> palette;
+  for (const glm::dmat4& m : bones) palette.push_back(to_bone(m));
+
+  // The same mesh with analytic gradients in the job's (a, b) form.
+  PreparedMesh analytic = prepared;
+  for (std::size_t v = 0; v < analytic.vertex_count; ++v) {
+    const TangentFrame f =
+        tangent_frame(glm::vec3(analytic.nx[v], analytic.ny[v], analytic.nz[v]));
+    const std::vector<glm::dvec2> g = gradients(analytic.x[v], analytic.y[v]);
+    for (int k = 0; k < analytic.influence_count; ++k) {
+      const std::size_t s = k * analytic.vertex_count + v;
+      const glm::dvec3 g3(g[analytic.joint[s]], 0.0);
+      analytic.grad_t1[s] = float(glm::dot(g3, glm::dvec3(f.t1)));
+      analytic.grad_t2[s] = float(glm::dot(g3, glm::dvec3(f.t2)));
+    }
+  }
+  auto run_exact = [&](const PreparedMesh& m) {
+    std::vector<float> out(6 * m.vertex_count);
+    const std::size_t n = m.vertex_count;
+    SkinningJob job;
+    job.bones = palette;
+    job.set_rest(m);
+    job.out_x = {out.data(), n}, job.out_y = {out.data() + n, n},
+    job.out_z = {out.data() + 2 * n, n};
+    job.out_nx = {out.data() + 3 * n, n}, job.out_ny = {out.data() + 4 * n, n},
+    job.out_nz = {out.data() + 5 * n, n};
+    EXPECT_TRUE(job.Run());
+    return out;
+  };
+  const std::vector<float> fast_analytic = run_exact(analytic);
+  const std::vector<float> fast_prepared = run_exact(prepared);
+
+  const double h = 1e-5;
+  double worst_j = 0, worst_analytic = 0, worst_prepared = 0;
+  const std::size_t n = prepared.vertex_count;
+  for (std::size_t v = 0; v < n; ++v) {
+    const double s = prepared.x[v], t = prepared.y[v];
+    if (std::abs(s) > 0.95 || std::abs(t) > 0.95) continue;
+    const TangentFrame f = tangent_frame(glm::vec3(prepared.nx[v], prepared.ny[v], prepared.nz[v]));
+    const glm::dvec3 t1(f.t1), t2(f.t2);
+    const glm::dvec3 fd1 = (skin(s + h * t1.x, t + h * t1.y) - skin(s - h * t1.x, t - h * t1.y)) / (2 * h);
+    const glm::dvec3 fd2 = (skin(s + h * t2.x, t + h * t2.y) - skin(s - h * t2.x, t - h * t2.y)) / (2 * h);
+    // Analytic J = A + sum_i (p_i - v) g_i^T.
+    const std::vector<double> w = weights(s, t);
+    const std::vector<glm::dvec2> g = gradients(s, t);
+    const glm::dvec3 pv = skin(s, t);
+    glm::dmat3 j(0.0);
+    for (int i = 0; i < 3; ++i) {
+      const glm::dvec3 p = glm::dvec3(bones[i] * glm::dvec4(s, t, 0, 1));
+      j += w[i] * glm::dmat3(bones[i]) + glm::outerProduct(p - pv, glm::dvec3(g[i], 0.0));
+    }
+    worst_j = std::max({worst_j, glm::length(j * t1 - fd1), glm::length(j * t2 - fd2)});
+    const glm::dvec3 fd_normal = glm::cross(fd1, fd2);
+    worst_analytic = std::max(
+        worst_analytic, angle_rad(glm::dvec3(fast_analytic[3 * n + v], fast_analytic[4 * n + v],
+                                             fast_analytic[5 * n + v]),
+                                  fd_normal));
+    worst_prepared = std::max(
+        worst_prepared, angle_rad(glm::dvec3(fast_prepared[3 * n + v], fast_prepared[4 * n + v],
+                                             fast_prepared[5 * n + v]),
+                                  fd_normal));
+  }
+  EXPECT_LT(worst_j, 1e-7);
+  EXPECT_LT(worst_analytic, 1e-4);
+  EXPECT_LT(worst_prepared, glm::radians(0.05));  // discrete gradients, h = 2/64
+}
+
+// Issue test 2: every bone the same rotation + uniform scale: all five methods agree;
+// every bone the same general affine (shear, non-uniform scale): exact, eq2 and eq3 equal
+// its inverse-transpose applied to the rest normal.
+TEST(SkinningJob, SameMatrixOnEveryBone) {
+  const RestMesh mesh = cylinder_mesh(24, 12, 2.0, 0.4, 0.8);
+  const glm::dmat4 similarity = glm::translate(glm::dmat4(1.0), {3, -1, 2}) *
+                                rotation(50, {1, 2, 3}) * glm::scale(glm::dmat4(1.0), glm::dvec3(1.7));
+  {
+    const auto rig = pose_all(matrix_rig(mesh, {similarity, similarity}));
+    const glm::dmat3 r(similarity);
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      const PreparedMesh& m = rig.prepared.parts[0];
+      const glm::dvec3 expected = r * glm::dvec3(m.nx[v], m.ny[v], m.nz[v]);
+      for (NormalMethod method : kAllMethods)
+        EXPECT_LT(angle_rad(normal_at(rig.posed, method, v), expected), 1e-4)
+            << method_name(method) << " vertex " << v;
+    }
+  }
+  glm::dmat4 affine = glm::translate(glm::dmat4(1.0), {1, 2, 3}) * rotation(30, {0, 1, 0}) *
+                      glm::scale(glm::dmat4(1.0), {2.0, 0.5, 1.2});
+  affine[1][0] += 0.7;  // shear
+  const auto rig = pose_all(matrix_rig(mesh, {affine, affine}));
+  const glm::dmat3 inverse_transpose = glm::inverse(glm::transpose(glm::dmat3(affine)));
+  const PreparedMesh& m = rig.prepared.parts[0];
+  double worst_blended = 0;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::dvec3 rest_n(m.nx[v], m.ny[v], m.nz[v]);
+    const glm::dvec3 expected = inverse_transpose * rest_n;
+    for (NormalMethod method : {NormalMethod::kExact, NormalMethod::kEq2, NormalMethod::kEq3})
+      EXPECT_LT(angle_rad(normal_at(rig.posed, method, v), expected), 1e-4)
+          << method_name(method) << " vertex " << v;
+    worst_blended = std::max(
+        worst_blended, angle_rad(normal_at(rig.posed, NormalMethod::kBlended, v), expected));
+  }
+  EXPECT_GT(worst_blended, glm::radians(10.0));  // A n' is wrong for a general affine map
+}
+
+// Issue test 6: a bone with non-uniform scale: eq2 and eq3 differ. All bones rigid
+// (rotation + translation): eq3 equals blended (R^{-T} = R), eq2 does not (A is not a rotation).
+TEST(SkinningJob, Eq2AndEq3OnScaleAndRigidBones) {
+  const RestMesh mesh = cylinder_mesh(32, 16, 2.0, 0.4, 1.0);
+  const glm::dmat4 bent = glm::translate(glm::dmat4(1.0), {1, 0, 0}) * rotation(90, {0, 0, 1}) *
+                          glm::translate(glm::dmat4(1.0), {-1, 0, 0});
+  {
+    const glm::dmat4 scaled = bent * glm::scale(glm::dmat4(1.0), {1.0, 2.5, 0.6});
+    const auto rig = pose_all(matrix_rig(mesh, {glm::dmat4(1.0), scaled}));
+    double worst = 0;
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+      worst = std::max(worst, angle_degrees(normal_at(rig.posed, NormalMethod::kEq2, v),
+                                            normal_at(rig.posed, NormalMethod::kEq3, v)));
+    EXPECT_GT(worst, 5.0);
+  }
+  // Different axes, so that the blend A is not a similarity.
+  const auto rig = pose_all(matrix_rig(mesh, {rotation(60, {1, 0, 0}), bent}));
+  double worst_eq3 = 0, worst_eq2 = 0;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::dvec3 blended = normal_at(rig.posed, NormalMethod::kBlended, v);
+    worst_eq3 = std::max(worst_eq3, angle_rad(normal_at(rig.posed, NormalMethod::kEq3, v), blended));
+    worst_eq2 = std::max(worst_eq2, angle_rad(normal_at(rig.posed, NormalMethod::kEq2, v), blended));
+  }
+  EXPECT_LT(worst_eq3, 1e-5);
+  EXPECT_GT(worst_eq2, glm::radians(5.0));
+}
+
+// Issue test 7 (degenerate bones): a bone scaled to zero gives finite unit normals; vertices
+// fully on it fall back down the documented chain to the rest normal, and are counted.
+TEST(SkinningJob, BoneScaledToZeroGivesFiniteCountedNormals) {
+  const RestMesh mesh = cylinder_mesh(16, 8, 2.0, 0.4, 0.5);
+  const glm::dmat4 zero = glm::translate(glm::dmat4(1.0), {1, 0, 0}) *
+                          glm::scale(glm::dmat4(1.0), glm::dvec3(0.0));
+  const auto rig = pose_all(matrix_rig(mesh, {glm::dmat4(1.0), zero}));
+  const PreparedMesh& m = rig.prepared.parts[0];
+  std::size_t on_zero_bone = 0;
+  for (std::size_t v = 0; v < m.vertex_count; ++v)
+    on_zero_bone += mesh.weights[2 * v + 1] == 1.0f;
+  ASSERT_GT(on_zero_bone, 0u);
+  for (NormalMethod method : kAllMethods) {
+    for (std::size_t v = 0; v < m.vertex_count; ++v) {
+      const glm::dvec3 n = normal_at(rig.posed, method, v);
+      ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z))
+          << method_name(method);
+      EXPECT_NEAR(glm::length(n), 1.0, 1e-5) << method_name(method);
+      if (mesh.weights[2 * v + 1] == 1.0f && method != NormalMethod::kRecomputed) {
+        EXPECT_LT(angle_rad(n, glm::dvec3(m.nx[v], m.ny[v], m.nz[v])), 1e-6)
+            << method_name(method);  // A = 0: every method in the chain is zero
+      }
+    }
+    if (method != NormalMethod::kRecomputed) {
+      EXPECT_EQ(rig.posed.fallback_vertices[method_index(method)], on_zero_bone)
+          << method_name(method);
+    }
+  }
+  // All collapsed vertices sit at one point: their faces have no area.
+  EXPECT_GT(rig.posed.fallback_vertices[method_index(NormalMethod::kRecomputed)], 0u);
+}
+
+TEST(SkinningJob, ValidateRejectsBadSpans) {
+  RandomRig rig = random_rig(10, 2, 3, 1, 1.0);
+  std::vector<float> buf(10);
+  SkinningJob job;
+  job.bones = rig.bones;
+  job.set_rest(rig.mesh);
+  job.out_x = buf, job.out_y = buf, job.out_z = buf, job.out_nx = buf, job.out_ny = buf,
+  job.out_nz = buf;
+  std::string why;
+  EXPECT_TRUE(job.Validate(&why)) << why;
+  job.bones = std::span<const BoneMatrix>(rig.bones).first(2);  // joint 2 now out of range
+  EXPECT_FALSE(job.Validate(&why));
+  EXPECT_NE(why.find("joint index"), std::string::npos) << why;
+  EXPECT_FALSE(job.Run());
+  job.bones = rig.bones;
+  job.method = NormalMethod::kEq3;  // no bone normals
+  EXPECT_FALSE(job.Validate(&why));
+  job.method = NormalMethod::kExact;
+  std::vector<float> short_buf(9);
+  job.out_nz = short_buf;
+  EXPECT_FALSE(job.Validate(&why));
+  job.out_nz = buf;
+  rig.bones[1].row[2].w = NAN;
+  EXPECT_FALSE(job.Validate(&why));
+  EXPECT_NE(why.find("not finite"), std::string::npos) << why;
+}
+
+// The range overload skins exactly the vertices asked for, with the full run's values.
+TEST(SkinningJob, RangeRunEqualsFullRun) {
+  const RandomRig rig = random_rig(300, 5, 7, 9, 3.0);
+  const JobOutput full = run(rig, NormalMethod::kExact);
+  std::vector<float> x(rig.n, -7.0f), y(rig.n), z(rig.n), nx(rig.n, -7.0f), ny(rig.n), nz(rig.n);
+  SkinningJob job;
+  job.bones = rig.bones;
+  job.set_rest(rig.mesh);
+  job.out_x = x, job.out_y = y, job.out_z = z, job.out_nx = nx, job.out_ny = ny, job.out_nz = nz;
+  ASSERT_TRUE(job.Run(100, 200));
+  for (std::size_t v = 0; v < rig.n; ++v) {
+    if (v >= 100 && v < 200) {
+      EXPECT_EQ(x[v], full.x[v]);
+      EXPECT_EQ(nx[v], full.nx[v]);
+    } else {
+      EXPECT_EQ(x[v], -7.0f);
+      EXPECT_EQ(nx[v], -7.0f);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace skinray
