@@ -43,8 +43,7 @@ AtomicOutput::~AtomicOutput() {
 void AtomicOutput::commit() {
   std::error_code ec;
   fs::rename(temp_path_, final_path_, ec);
-  if (ec)
-    throw InputError(final_path_.string() + ": cannot write: " + ec.message());
+  if (ec) throw InputError(final_path_.string() + ": cannot write: " + ec.message());
   committed_ = true;
 }
 

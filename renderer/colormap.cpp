@@ -7,7 +7,6 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-
 namespace skinray {
 
 Colormap::Colormap(const char* name) {

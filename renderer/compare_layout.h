@@ -18,7 +18,7 @@ struct LayoutPanel {
 };
 
 struct ColorBarSpec {
-  float max_value = 60.0f;              // the map's top, at the right end
+  float max_value = 60.0f;  // the map's top, at the right end
   std::string label = "angle to exact normal (degrees)";
 };
 

@@ -22,8 +22,7 @@ std::string shaded_caption(char letter, NormalMethod method) {
 
 std::string error_caption(char letter, NormalMethod method, const ErrorView& error) {
   char stats[96];
-  std::snprintf(stats, sizeof stats, "max %.1f deg, mean %.2f deg", error.max_deg,
-                error.mean_deg);
+  std::snprintf(stats, sizeof stats, "max %.1f deg, mean %.2f deg", error.max_deg, error.mean_deg);
   return std::string("(") + letter + ") error of " + std::string(method_name(method)) + "\n" +
          stats;
 }
@@ -45,7 +44,8 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   start = std::chrono::steady_clock::now();
   std::vector<Image> shaded;
   shaded.push_back(shade_method(hits, scene, posed, view, NormalMethod::kExact, settings));
-  for (NormalMethod m : methods) shaded.push_back(shade_method(hits, scene, posed, view, m, settings));
+  for (NormalMethod m : methods)
+    shaded.push_back(shade_method(hits, scene, posed, view, m, settings));
   std::vector<ErrorView> errors;
   for (NormalMethod m : methods) errors.push_back(shade_error(hits, scene, posed, m, settings));
   still.shade_seconds = seconds_since(start);

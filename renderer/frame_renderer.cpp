@@ -92,18 +92,29 @@ void resize_hits(FrameHits& hits, std::size_t n) {
 
 FrameHits trace_frame(const RayScene& scene, const FrameView& view,
                       const RenderSettings& settings) {
+  FrameHits hits;
+  trace_frame(scene, view, settings, hits);
+  return hits;
+}
+
+void trace_frame(const RayScene& scene, const FrameView& view, const RenderSettings& settings,
+                 FrameHits& hits) {
   if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0)
     throw std::invalid_argument("trace_frame: size and samples must be positive");
   if (view.lights.size() > kMaxLights)
-    throw std::invalid_argument("trace_frame: at most " + std::to_string(kMaxLights) +
-                                " lights");
-  FrameHits hits;
+    throw std::invalid_argument("trace_frame: at most " + std::to_string(kMaxLights) + " lights");
   hits.width = settings.width, hits.height = settings.height, hits.spp = settings.spp;
   const int spp = settings.spp;
   const int grid = int(std::ceil(std::sqrt(double(spp))));
   resize_hits(hits, std::size_t(hits.width) * hits.height * spp);
 
   const Camera& camera = view.camera;
+  // Camera::ray_direction with its tangent hoisted out of the loop (equal up to rounding).
+  const float half_height = std::tan(glm::radians(camera.vertical_fov_deg) * 0.5f);
+  const glm::vec3 step_u = 2.0f * half_height * camera.aspect * camera.right;
+  const glm::vec3 step_v = -2.0f * half_height * camera.up;
+  const glm::vec3 corner = camera.forward - 0.5f * step_u - 0.5f * step_v;
+  const float inv_width = 1.0f / float(hits.width), inv_height = 1.0f / float(hits.height);
   const glm::vec3 extent = scene.bounds_max() - scene.bounds_min();
   // Shadow rays start this far off the surface, along the geometric normal.
   const float offset = 1e-4f * std::max({extent.x, extent.y, extent.z, 1e-3f});
@@ -143,8 +154,8 @@ FrameHits trace_frame(const RayScene& scene, const FrameView& view,
             glm::vec3 d(0.0f, 0.0f, -1.0f);
             if (valid[k]) {
               const glm::vec2 o = sample_offset(x, y, s, spp, grid);
-              d = camera.ray_direction((float(x) + o.x) / float(hits.width),
-                                       (float(y) + o.y) / float(hits.height));
+              d = glm::normalize(corner + ((float(x) + o.x) * inv_width) * step_u +
+                                 ((float(y) + o.y) * inv_height) * step_v);
               index[k] = (std::size_t(y) * hits.width + x) * spp + s;
             }
             packet.ray.dir_x[k] = d.x, packet.ray.dir_y[k] = d.y, packet.ray.dir_z[k] = d.z;
@@ -222,19 +233,16 @@ FrameHits trace_frame(const RayScene& scene, const FrameView& view,
         }
     shadow_counter += shadow_rays;
   };
-  run_with_threads(settings.threads, [&] {
-    tbb::parallel_for(0, tiles_x * tiles_y, trace_tile);
-  });
+  run_with_threads(settings.threads, [&] { tbb::parallel_for(0, tiles_x * tiles_y, trace_tile); });
   hits.primary_rays = hits.sample_count();
   hits.shadow_rays = shadow_counter;
-  return hits;
 }
 
 namespace {
 
 // What shading needs of one part, looked up once per image.
 struct PartShading {
-  glm::vec3 color{1.0f};           // base colour factor (linear)
+  glm::vec3 color{1.0f};             // base colour factor (linear)
   const Texture* texture = nullptr;  // with uvs
   const glm::vec2* uvs = nullptr;
   const glm::uvec3* triangles = nullptr;
@@ -304,8 +312,7 @@ glm::vec3 sample_texture(const Texture& texture, glm::vec2 uv, const SrgbTable& 
          ay * ((1 - ax) * texel(x0, y1) + ax * texel(x1, y1));
 }
 
-inline glm::vec3 interpolate_normal(const PartShading& part, uint32_t triangle, float u,
-                                    float v) {
+inline glm::vec3 interpolate_normal(const PartShading& part, uint32_t triangle, float u, float v) {
   const glm::uvec3 c = part.triangles[triangle];
   const float w = 1.0f - u - v;
   return {w * part.nx[c.x] + u * part.nx[c.y] + v * part.nx[c.z],
@@ -333,6 +340,7 @@ Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedChar
   const float inv_spp = 1.0f / float(spp);
   const ShadingSettings& shading = settings.shading;
   const std::span<const Light> lights(view.lights);
+  const float cutoff = specular_cutoff(shading);
   run_with_threads(settings.threads, [&] {
     tbb::parallel_for(0, hits.height, [&](int y) {
       for (int x = 0; x < hits.width; ++x) {
@@ -359,7 +367,7 @@ Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedChar
             color *= sample_texture(*part.texture, uv, srgb);
           }
           const glm::vec3 point = view.camera.position + hits.t[i] * d;
-          sum += phong(color, n, -d, point, lights, hits.visible[i], shading);
+          sum += phong(color, n, -d, point, lights, hits.visible[i], shading, cutoff);
         }
         image.at(x, y) = sum * inv_spp;
       }
@@ -382,10 +390,8 @@ float sample_error_deg(const FrameHits& hits, const RayScene& scene, const Posed
 }
 
 ErrorView shade_error(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
-                      NormalMethod method, const RenderSettings& settings,
-                      NormalMethod reference) {
-  const std::vector<PartShading> parts =
-      part_shading(scene, posed, method, settings.shading);
+                      NormalMethod method, const RenderSettings& settings, NormalMethod reference) {
+  const std::vector<PartShading> parts = part_shading(scene, posed, method, settings.shading);
   const std::vector<PartShading> reference_parts =
       part_shading(scene, posed, reference, settings.shading);
   static const Colormap colormap;

@@ -37,10 +37,10 @@ FrameView make_frame_view(const PosedCharacter& posed, const RenderSettings& set
 // (y * width + x) * spp + s.
 struct FrameHits {
   int width = 0, height = 0, spp = 0;
-  std::vector<int32_t> part;       // -1: the ray missed (background)
-  std::vector<uint32_t> triangle;  // primitive index within the part
-  std::vector<float> u, v;         // Embree barycentrics: weights of corners 1 and 2
-  std::vector<float> t;            // ray distance to the hit
+  std::vector<int32_t> part;               // -1: the ray missed (background)
+  std::vector<uint32_t> triangle;          // primitive index within the part
+  std::vector<float> u, v;                 // Embree barycentrics: weights of corners 1 and 2
+  std::vector<float> t;                    // ray distance to the hit
   std::vector<float> dir_x, dir_y, dir_z;  // unit primary ray direction
   // Unit geometric normal, turned to face the viewer.
   std::vector<float> ng_x, ng_y, ng_z;
@@ -60,8 +60,10 @@ glm::vec2 pixel_sample_offset(int x, int y, int s, int spp);
 // (the first spp cells) and jittered by a hash of (pixel, sample), so the result does not depend
 // on the thread count (settings.threads; tiles run in parallel with TBB).
 // Throws std::invalid_argument for more than kMaxLights lights or a non-positive size or spp.
-FrameHits trace_frame(const RayScene& scene, const FrameView& view,
-                      const RenderSettings& settings);
+FrameHits trace_frame(const RayScene& scene, const FrameView& view, const RenderSettings& settings);
+// The same into `hits`, reusing its storage (frame after frame: no new pages to fault in).
+void trace_frame(const RayScene& scene, const FrameView& view, const RenderSettings& settings,
+                 FrameHits& hits);
 
 // The Phong image of `method`'s normals (posed must hold them): per sample the method normal
 // interpolated with the barycentrics and normalized, the part's base colour factor times its
@@ -71,10 +73,10 @@ Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedChar
 
 // Per-pixel angle (degrees) between `method`'s and `reference`'s interpolated normals.
 struct ErrorView {
-  Image image;                    // colour map 0..settings.error_max_deg, background elsewhere
-  std::vector<float> pixel_deg;   // per pixel: mean over its hit samples; NaN if none hit
-  double max_deg = 0.0;           // over all hit samples
-  double mean_deg = 0.0;          // over all hit samples
+  Image image;                   // colour map 0..settings.error_max_deg, background elsewhere
+  std::vector<float> pixel_deg;  // per pixel: mean over its hit samples; NaN if none hit
+  double max_deg = 0.0;          // over all hit samples
+  double mean_deg = 0.0;         // over all hit samples
 };
 ErrorView shade_error(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
                       NormalMethod method, const RenderSettings& settings,

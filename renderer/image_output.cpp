@@ -4,8 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include <OpenImageIO/imagebufalgo.h>
 
@@ -18,17 +18,17 @@ namespace fs = std::filesystem;
 
 OIIO::ImageBuf to_image_buf(const Image& image) {
   OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT));
-  buffer.set_pixels(OIIO::ROI(0, image.width, 0, image.height, 0, 1, 0, 3),
-                    OIIO::TypeDesc::FLOAT, image.pixels.data());
+  buffer.set_pixels(OIIO::ROI(0, image.width, 0, image.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
+                    image.pixels.data());
   return buffer;
 }
 
 Image from_image_buf(const OIIO::ImageBuf& buffer) {
   const OIIO::ImageSpec& spec = buffer.spec();
   Image image(spec.width, spec.height);
-  buffer.get_pixels(OIIO::ROI(spec.x, spec.x + spec.width, spec.y, spec.y + spec.height, 0, 1, 0,
-                              3),
-                    OIIO::TypeDesc::FLOAT, image.pixels.data());
+  buffer.get_pixels(
+      OIIO::ROI(spec.x, spec.x + spec.width, spec.y, spec.y + spec.height, 0, 1, 0, 3),
+      OIIO::TypeDesc::FLOAT, image.pixels.data());
   return image;
 }
 
@@ -61,14 +61,20 @@ class SrgbEncoder {
 
 }  // namespace
 
-void write_image(const Image& image, const fs::path& path) {
+void check_image_path(const fs::path& path) {
   const std::string ext = lower_extension(path);
-  const bool exr = ext == ".exr";
-  if (!exr && ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" &&
+  if (ext != ".exr" && ext != ".png" && ext != ".tif" && ext != ".tiff" && ext != ".jpg" &&
       ext != ".jpeg")
     throw InputError(path.string() +
                      ": cannot write: unknown image format (use .png, .exr, .tif or .jpg)");
-  AtomicOutput output(path);  // throws InputError for a missing or unwritable folder
+  const AtomicOutput probe(path);  // throws InputError for a missing or unwritable folder
+}
+
+void write_image(const Image& image, const fs::path& path) {
+  check_image_path(path);
+  const std::string ext = lower_extension(path);
+  const bool exr = ext == ".exr";
+  AtomicOutput output(path);
 
   OIIO::ImageSpec spec(image.width, image.height, 3,
                        exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);

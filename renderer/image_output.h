@@ -21,6 +21,10 @@ Image from_image_buf(const OIIO::ImageBuf& buffer);
 // failed write.
 void write_image(const Image& image, const std::filesystem::path& path);
 
+// The checks write_image makes before writing (known extension, existing writable folder), for
+// commands to fail before the work rather than after. Throws InputError naming the path.
+void check_image_path(const std::filesystem::path& path);
+
 // Reads any OpenImageIO format as linear RGB (8-bit files are taken as sRGB). Throws InputError.
 Image read_image(const std::filesystem::path& path);
 

@@ -32,8 +32,8 @@ std::vector<MeshExportPart> posed_mesh_parts(const Character& character,
     if (normals.size() != part.positions.size())
       throw std::logic_error("posed_mesh_parts: method '" + std::string(method_name(method)) +
                              "' was not posed");
-    parts.push_back({character.parts[i].name, &part.positions, &normals,
-                     character.parts[i].mesh.triangles});
+    parts.push_back(
+        {character.parts[i].name, &part.positions, &normals, character.parts[i].mesh.triangles});
   }
   return parts;
 }
@@ -113,8 +113,8 @@ void write_obj(std::ostream& out, std::span<const MeshExportPart> parts,
   for (const MeshExportPart& part : parts) {
     check_part(part);
     std::string name = part.name.empty() ? "part" : part.name;
-    std::replace_if(name.begin(), name.end(), [](unsigned char c) { return std::isspace(c); },
-                    '_');
+    std::replace_if(
+        name.begin(), name.end(), [](unsigned char c) { return std::isspace(c); }, '_');
     out << "o " << name << "\n";
     const Vec3Soa& p = *part.positions;
     const Vec3Soa& n = *part.normals;

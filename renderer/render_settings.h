@@ -11,12 +11,12 @@ namespace skinray {
 
 // I = ka C + sum_l vis_l Lc_l (kd C max(0, N.L) + ks max(0, R.V)^s)  (math.md, Shading).
 struct ShadingSettings {
-  float ambient = 0.10f;     // ka
-  float diffuse = 0.70f;     // kd
-  float specular = 1.00f;    // ks
-  float shininess = 20.0f;   // s
-  bool shadows = true;       // hard shadows by occlusion rays
-  glm::vec3 background{0.030f, 0.033f, 0.040f};   // linear RGB
+  float ambient = 0.10f;                         // ka
+  float diffuse = 0.70f;                         // kd
+  float specular = 1.00f;                        // ks
+  float shininess = 20.0f;                       // s
+  bool shadows = true;                           // hard shadows by occlusion rays
+  glm::vec3 background{0.030f, 0.033f, 0.040f};  // linear RGB
   glm::vec3 default_color{0.60f, 0.60f, 0.62f};  // linear; parts without a material
 };
 

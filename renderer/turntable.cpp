@@ -49,15 +49,15 @@ std::vector<int> select_frames(const FrameSelection& selection) {
   if (!selection.range.empty()) {
     const std::string& text = selection.range;
     const std::size_t dash = text.find('-');
-    const std::optional<int> a =
-        dash == std::string::npos ? std::nullopt : parse_count(std::string_view(text).substr(0, dash));
+    const std::optional<int> a = dash == std::string::npos
+                                     ? std::nullopt
+                                     : parse_count(std::string_view(text).substr(0, dash));
     const std::optional<int> b = dash == std::string::npos
                                      ? std::nullopt
                                      : parse_count(std::string_view(text).substr(dash + 1));
     if (!a || !b)
       throw InputError("--range '" + text + "': expected A-B, two frame numbers such as 0-11");
-    if (*a > *b)
-      throw InputError("--range " + text + ": the first frame is after the last");
+    if (*a > *b) throw InputError("--range " + text + ": the first frame is after the last");
     if (*b >= n)
       throw InputError("--range " + text + ": frame " + std::to_string(*b) +
                        " is past the last frame " + std::to_string(n - 1) + " (--frames " +
@@ -94,7 +94,9 @@ std::string frame_file_name(int frame) {
   return name;
 }
 
-fs::path frame_path(const fs::path& folder, int frame) { return folder / frame_file_name(frame); }
+fs::path frame_path(const fs::path& folder, int frame) {
+  return folder / frame_file_name(frame);
+}
 
 std::vector<int> frames_to_render(const fs::path& folder, std::span<const int> frames) {
   std::vector<int> missing;
@@ -194,8 +196,8 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   };
   for (int frame : job.frames) {
     start = Clock::now();
-    const FramePose pose = sample_frame_pose(*prepared.character, job.animation,
-                                             job.motion.time(frame));
+    const FramePose pose =
+        sample_frame_pose(*prepared.character, job.animation, job.motion.time(frame));
     const PosedCharacter posed = pose_character(prepared, pose, methods);
     result.times.posing += seconds_since(start);
 
@@ -220,12 +222,12 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
 
     // The PNG is encoded on another thread while the next frame is posed and traced.
     finish_write();
-    writer = std::async(std::launch::async, [&result, image = std::move(image),
-                                             path = frame_path(job.folder, frame)] {
-      const auto write_start = Clock::now();
-      write_frame_png(image, path);
-      result.times.writing += seconds_since(write_start);
-    });
+    writer = std::async(std::launch::async,
+                        [&result, image = std::move(image), path = frame_path(job.folder, frame)] {
+                          const auto write_start = Clock::now();
+                          write_frame_png(image, path);
+                          result.times.writing += seconds_since(write_start);
+                        });
   }
   finish_write();
   return result;
@@ -327,16 +329,15 @@ void write_gif(std::span<const fs::path> frames, const fs::path& gif, double fps
     // ImageInput rather than ImageBuf(name): no ImageCache copy of a frame rewritten since.
     std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(frames[i].string());
     if (!in)
-      throw InputError(frames[i].string() + ": cannot read frame for the GIF: " +
-                       OIIO::geterror());
+      throw InputError(frames[i].string() + ": cannot read frame for the GIF: " + OIIO::geterror());
     const OIIO::ImageSpec& frame = in->spec();
     OIIO::ImageSpec spec(frame.width, frame.height, 3, OIIO::TypeDesc::UINT8);
     spec.attribute("FramesPerSecond", OIIO::TypeRational, frames_per_second);
     spec.attribute("oiio:Movie", 1);
     spec.attribute("oiio:LoopCount", 0);  // forever
-    const bool opened = i == 0 ? out->open(output.temp_path().string(), spec)
-                               : out->open(output.temp_path().string(), spec,
-                                           OIIO::ImageOutput::AppendSubimage);
+    const bool opened =
+        i == 0 ? out->open(output.temp_path().string(), spec)
+               : out->open(output.temp_path().string(), spec, OIIO::ImageOutput::AppendSubimage);
     if (!opened)
       throw InputError(gif.string() + ": cannot write GIF frame " + std::to_string(i) + ": " +
                        out->geterror());
@@ -345,8 +346,7 @@ void write_gif(std::span<const fs::path> frames, const fs::path& gif, double fps
     std::vector<unsigned char> file_pixels(static_cast<std::size_t>(spec.width) * spec.height *
                                            nchannels);
     if (!in->read_image(0, 0, 0, nchannels, OIIO::TypeDesc::UINT8, file_pixels.data()))
-      throw InputError(frames[i].string() + ": cannot read frame for the GIF: " +
-                       in->geterror());
+      throw InputError(frames[i].string() + ": cannot read frame for the GIF: " + in->geterror());
     std::vector<unsigned char> pixels(static_cast<std::size_t>(spec.width) * spec.height * 3);
     for (std::size_t p = 0; p < pixels.size() / 3; ++p)
       for (int c = 0; c < 3; ++c)
@@ -383,10 +383,28 @@ void write_mp4(const fs::path& ffmpeg, const fs::path& folder, int frame_count, 
   const std::string count = std::to_string(frame_count);
   const std::string temp = output.temp_path().string();
   // Even width and height for yuv420p; yuv420p so that ordinary players accept the file.
-  std::vector<std::string> args = {ffmpeg.string(), "-hide_banner", "-loglevel", "error", "-y",
-                                   "-framerate", rate, "-start_number", "0", "-i", pattern,
-                                   "-frames:v", count, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                   "-c:v", "libx264", "-pix_fmt", "yuv420p", "-f", "mp4", temp};
+  std::vector<std::string> args = {ffmpeg.string(),
+                                   "-hide_banner",
+                                   "-loglevel",
+                                   "error",
+                                   "-y",
+                                   "-framerate",
+                                   rate,
+                                   "-start_number",
+                                   "0",
+                                   "-i",
+                                   pattern,
+                                   "-frames:v",
+                                   count,
+                                   "-vf",
+                                   "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                   "-c:v",
+                                   "libx264",
+                                   "-pix_fmt",
+                                   "yuv420p",
+                                   "-f",
+                                   "mp4",
+                                   temp};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -34,8 +34,7 @@ Camera frame_camera(glm::vec3 lo, glm::vec3 hi, float aspect, const CameraFramin
   const float tan_h = tan_v * camera.aspect;
   float distance = 0.0f;
   for (int corner = 0; corner < 8; ++corner) {
-    const glm::vec3 p(corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y,
-                      corner & 4 ? hi.z : lo.z);
+    const glm::vec3 p(corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y, corner & 4 ? hi.z : lo.z);
     const glm::vec3 d = p - center;
     const float x = glm::dot(d, camera.right), y = glm::dot(d, camera.up);
     const float z = glm::dot(d, to_camera);

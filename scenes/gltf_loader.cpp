@@ -68,11 +68,17 @@ void check_glb_container(const std::string& file, const std::vector<unsigned cha
                      " bytes, the file has " + std::to_string(bytes.size()));
   const uint64_t json_length = read_u32_le(bytes.data() + 12);
   const uint32_t json_type = read_u32_le(bytes.data() + 16);
-  if (json_type != 0x4E4F534Au)
-    throw InputError(file + ": .glb: the first chunk is not JSON");
+  if (json_type != 0x4E4F534Au) throw InputError(file + ": .glb: the first chunk is not JSON");
   if (20 + json_length > length)
     throw InputError(file + ": truncated .glb: the JSON chunk (" + std::to_string(json_length) +
                      " bytes) runs past the end of the file");
+  const uint64_t bin_header = 20 + json_length;
+  if (bin_header + 8 <= length) {
+    const uint64_t bin_length = read_u32_le(bytes.data() + bin_header);
+    if (bin_header + 8 + bin_length > length)
+      throw InputError(file + ": truncated .glb: the BIN chunk (" + std::to_string(bin_length) +
+                       " bytes) runs past the end of the file");
+  }
 }
 
 bool all_finite(const std::vector<double>& values) {
@@ -107,15 +113,13 @@ class AccessorReader {
     const std::string name = what + " (accessor " + std::to_string(index) + ")";
     if (std::find(types.begin(), types.end(), accessor.type) == types.end())
       fail(name + ": unexpected type " + type_name(accessor.type));
-    if (component_types.size() &&
-        std::find(component_types.begin(), component_types.end(), accessor.componentType) ==
-            component_types.end())
+    if (component_types.size() && std::find(component_types.begin(), component_types.end(),
+                                            accessor.componentType) == component_types.end())
       fail(name + ": component type " + std::to_string(accessor.componentType) +
            " is not allowed here");
     const int component_size = tinygltf::GetComponentSizeInBytes(accessor.componentType);
     const int components = tinygltf::GetNumComponentsInType(accessor.type);
-    if (component_size <= 0 || components <= 0)
-      fail(name + ": invalid component type or type");
+    if (component_size <= 0 || components <= 0) fail(name + ": invalid component type or type");
     if (accessor.count > (std::size_t{1} << 31)) fail(name + ": count is unreasonably large");
 
     Data data;
@@ -151,13 +155,20 @@ class AccessorReader {
 
   static std::string type_name(int type) {
     switch (type) {
-      case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-      case TINYGLTF_TYPE_VEC2: return "VEC2";
-      case TINYGLTF_TYPE_VEC3: return "VEC3";
-      case TINYGLTF_TYPE_VEC4: return "VEC4";
-      case TINYGLTF_TYPE_MAT2: return "MAT2";
-      case TINYGLTF_TYPE_MAT3: return "MAT3";
-      case TINYGLTF_TYPE_MAT4: return "MAT4";
+      case TINYGLTF_TYPE_SCALAR:
+        return "SCALAR";
+      case TINYGLTF_TYPE_VEC2:
+        return "VEC2";
+      case TINYGLTF_TYPE_VEC3:
+        return "VEC3";
+      case TINYGLTF_TYPE_VEC4:
+        return "VEC4";
+      case TINYGLTF_TYPE_MAT2:
+        return "MAT2";
+      case TINYGLTF_TYPE_MAT3:
+        return "MAT3";
+      case TINYGLTF_TYPE_MAT4:
+        return "MAT4";
     }
     return std::to_string(type);
   }
@@ -173,9 +184,9 @@ class AccessorReader {
     if (view.byteOffset > buffer.data.size() ||
         view.byteLength > buffer.data.size() - view.byteOffset)
       fail(name + ": bufferView " + std::to_string(view_index) + " (bytes " +
-           std::to_string(view.byteOffset) + ".." + std::to_string(view.byteOffset + view.byteLength) +
-           ") runs past the end of buffer " + std::to_string(view.buffer) + " (" +
-           std::to_string(buffer.data.size()) + " bytes)");
+           std::to_string(view.byteOffset) + ".." +
+           std::to_string(view.byteOffset + view.byteLength) + ") runs past the end of buffer " +
+           std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) + " bytes)");
     return {buffer.data.data() + view.byteOffset, view.byteLength, view.byteStride};
   }
 
@@ -187,8 +198,8 @@ class AccessorReader {
                       (count - 1) <= (range.length - offset - element_size) / stride;
     if (!fits)
       fail(name + ": buffer too short: " + std::to_string(count) + " elements of " +
-           std::to_string(element_size) + " bytes (stride " + std::to_string(stride) +
-           ", offset " + std::to_string(offset) + ") need " +
+           std::to_string(element_size) + " bytes (stride " + std::to_string(stride) + ", offset " +
+           std::to_string(offset) + ") need " +
            std::to_string(offset + (count - 1) * stride + element_size) +
            " bytes, the bufferView has " + std::to_string(range.length));
   }
@@ -225,10 +236,18 @@ class AccessorReader {
           v = normalized ? raw / 65535.0 : raw;
           break;
         }
-        case TINYGLTF_COMPONENT_TYPE_INT: v = load<int32_t>(bytes + 4 * c); break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: v = load<uint32_t>(bytes + 4 * c); break;
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: v = load<float>(bytes + 4 * c); break;
-        case TINYGLTF_COMPONENT_TYPE_DOUBLE: v = load<double>(bytes + 8 * c); break;
+        case TINYGLTF_COMPONENT_TYPE_INT:
+          v = load<int32_t>(bytes + 4 * c);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+          v = load<uint32_t>(bytes + 4 * c);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+          v = load<float>(bytes + 4 * c);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+          v = load<double>(bytes + 8 * c);
+          break;
       }
       out[c] = v;
     }
@@ -311,9 +330,9 @@ class CharacterBuilder {
   void note_extensions() {
     std::vector<std::string> ignored, required;
     for (const std::string& extension : model_.extensionsUsed) {
-      const bool supported = std::any_of(std::begin(kSupportedExtensions),
-                                         std::end(kSupportedExtensions),
-                                         [&](const char* s) { return extension == s; });
+      const bool supported =
+          std::any_of(std::begin(kSupportedExtensions), std::end(kSupportedExtensions),
+                      [&](const char* s) { return extension == s; });
       if (supported) continue;
       const bool is_required =
           std::find(model_.extensionsRequired.begin(), model_.extensionsRequired.end(),
@@ -353,8 +372,8 @@ class CharacterBuilder {
       if (in.translation.size() == 3)
         out.rest.translation = {in.translation[0], in.translation[1], in.translation[2]};
       if (in.rotation.size() == 4) {
-        out.rest.rotation = glm::dquat(in.rotation[3], in.rotation[0], in.rotation[1],
-                                       in.rotation[2]);
+        out.rest.rotation =
+            glm::dquat(in.rotation[3], in.rotation[0], in.rotation[1], in.rotation[2]);
         if (glm::length(out.rest.rotation) < 1e-12) fail(label + ": zero rotation quaternion");
         out.rest.rotation = glm::normalize(out.rest.rotation);
       }
@@ -428,8 +447,8 @@ class CharacterBuilder {
         else if (info.index < static_cast<int>(model_.textures.size()) &&
                  model_.textures[info.index].source >= 0 &&
                  model_.textures[info.index].source < static_cast<int>(model_.images.size()))
-          out.base_color_texture = texture_for_image(model_.textures[info.index].source,
-                                                     &image_to_texture);
+          out.base_color_texture =
+              texture_for_image(model_.textures[info.index].source, &image_to_texture);
         else
           warn("material " + std::to_string(m) + ": base color texture " +
                std::to_string(info.index) + " has no image: ignored");
@@ -447,8 +466,8 @@ class CharacterBuilder {
     const int bytes_per_channel = image.bits == 16 ? 2 : 1;
     if (image.width <= 0 || image.height <= 0 || image.component <= 0 ||
         (image.bits != 8 && image.bits != 16) ||
-        image.image.size() != std::size_t(image.width) * image.height * image.component *
-                                  bytes_per_channel) {
+        image.image.size() !=
+            std::size_t(image.width) * image.height * image.component * bytes_per_channel) {
       warn(label + " could not be decoded: base color texture ignored");
       return -1;
     }
@@ -531,8 +550,7 @@ class CharacterBuilder {
       const std::string label = mesh_label(node.mesh) + " primitive " + std::to_string(p);
       has_targets |= !primitive.targets.empty();
       if (primitive.mode != TINYGLTF_MODE_TRIANGLES) {
-        warn(label + ": mode " + std::to_string(primitive.mode) +
-             " (not triangles) ignored");
+        warn(label + ": mode " + std::to_string(primitive.mode) + " (not triangles) ignored");
         continue;
       }
       Part part;
@@ -548,9 +566,8 @@ class CharacterBuilder {
       if (!indexed) unindexed_parts_.insert(character_.parts.size());
       character_.parts.push_back(std::move(part));
     }
-    if (has_targets &&
-        std::find(morph_meshes_.begin(), morph_meshes_.end(), mesh_label(node.mesh)) ==
-            morph_meshes_.end())
+    if (has_targets && std::find(morph_meshes_.begin(), morph_meshes_.end(),
+                                 mesh_label(node.mesh)) == morph_meshes_.end())
       morph_meshes_.push_back(mesh_label(node.mesh));
   }
 
@@ -565,11 +582,10 @@ class CharacterBuilder {
     RestMesh& mesh = part->mesh;
     const int position_accessor = attribute(primitive, "POSITION");
     if (position_accessor < 0) fail(label + ": no POSITION attribute");
-    const auto positions = reader_.read(position_accessor, label + " POSITION",
-                                        {TINYGLTF_TYPE_VEC3});
+    const auto positions =
+        reader_.read(position_accessor, label + " POSITION", {TINYGLTF_TYPE_VEC3});
     const std::size_t vertex_count = positions.count;
-    if (vertex_count > std::numeric_limits<uint32_t>::max())
-      fail(label + ": too many vertices");
+    if (vertex_count > std::numeric_limits<uint32_t>::max()) fail(label + ": too many vertices");
     mesh.positions.resize(vertex_count);
     for (std::size_t v = 0; v < vertex_count; ++v)
       mesh.positions[v] = glm::vec3(positions.at(v, 0), positions.at(v, 1), positions.at(v, 2));
@@ -596,10 +612,10 @@ class CharacterBuilder {
     bool indexed = primitive.indices >= 0;
     std::vector<uint32_t> indices;
     if (indexed) {
-      const auto data = reader_.read(primitive.indices, label + " indices", {TINYGLTF_TYPE_SCALAR},
-                                     {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                      TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
+      const auto data = reader_.read(
+          primitive.indices, label + " indices", {TINYGLTF_TYPE_SCALAR},
+          {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+           TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
       indices.resize(data.count);
       for (std::size_t i = 0; i < data.count; ++i) {
         if (data.values[i] >= static_cast<double>(vertex_count))
@@ -645,10 +661,9 @@ class CharacterBuilder {
     for (int set = 0; set < sets; ++set) {
       const std::string j_name = "JOINTS_" + std::to_string(set);
       const std::string w_name = "WEIGHTS_" + std::to_string(set);
-      const auto joints =
-          reader_.read(set ? joints1 : joints0, label + " " + j_name, {TINYGLTF_TYPE_VEC4},
-                       {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                        TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
+      const auto joints = reader_.read(
+          set ? joints1 : joints0, label + " " + j_name, {TINYGLTF_TYPE_VEC4},
+          {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
       const auto weights =
           reader_.read(set ? weights1 : weights0, label + " " + w_name, {TINYGLTF_TYPE_VEC4},
                        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
@@ -711,8 +726,7 @@ class CharacterBuilder {
         }
         if (channel.target_node < 0) continue;  // targets something an extension defines
         if (channel.target_node >= static_cast<int>(character_.nodes.size()))
-          fail(channel_label + ": node " + std::to_string(channel.target_node) +
-               " does not exist");
+          fail(channel_label + ": node " + std::to_string(channel.target_node) + " does not exist");
         AnimationChannel out_channel;
         out_channel.node = channel.target_node;
         if (channel.target_path == "translation")
@@ -724,8 +738,7 @@ class CharacterBuilder {
         else
           fail(channel_label + ": unknown path '" + channel.target_path + "'");
         if (channel.sampler < 0 || channel.sampler >= static_cast<int>(in.samplers.size()))
-          fail(channel_label + ": sampler " + std::to_string(channel.sampler) +
-               " does not exist");
+          fail(channel_label + ": sampler " + std::to_string(channel.sampler) + " does not exist");
         const tinygltf::AnimationSampler& sampler = in.samplers[channel.sampler];
         if (sampler.interpolation == "LINEAR" || sampler.interpolation.empty())
           out_channel.interpolation = Interpolation::kLinear;
@@ -802,8 +815,7 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& options) {
   const std::string file = path.string();
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
-    throw InputError(file + ": no such file");
+  if (!std::filesystem::is_regular_file(path, error)) throw InputError(file + ": no such file");
   const std::vector<unsigned char> bytes = read_file_bytes(path);
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   if (binary) check_glb_container(file, bytes);
@@ -813,12 +825,12 @@ Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& op
   tinygltf::Model model;
   std::string err, warn;
   const std::string base_dir = path.parent_path().string();
-  const bool ok =
-      binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                         static_cast<unsigned int>(bytes.size()), base_dir)
-             : gltf.LoadASCIIFromString(&model, &err, &warn,
-                                        reinterpret_cast<const char*>(bytes.data()),
-                                        static_cast<unsigned int>(bytes.size()), base_dir);
+  const bool ok = binary
+                      ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                                  static_cast<unsigned int>(bytes.size()), base_dir)
+                      : gltf.LoadASCIIFromString(&model, &err, &warn,
+                                                 reinterpret_cast<const char*>(bytes.data()),
+                                                 static_cast<unsigned int>(bytes.size()), base_dir);
   if (!ok) {
     std::string why = trim(err);
     if (why.empty()) why = trim(warn);
@@ -834,8 +846,7 @@ Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& op
   }
   CharacterBuilder builder(model, path, options);
   Character character = builder.build();
-  for (const std::string& line : split_lines(warn))
-    character.notes.push_back("warning: " + line);
+  for (const std::string& line : split_lines(warn)) character.notes.push_back("warning: " + line);
   return character;
 }
 

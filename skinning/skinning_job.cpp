@@ -1,7 +1,13 @@
 #include "skinning/skinning_job.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <type_traits>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace skinray {
 namespace {
@@ -184,6 +190,190 @@ const KernelFn kKernels[kMaxInfluences][kMethodCount] = {
     SKINRAY_ROW(1), SKINRAY_ROW(2), SKINRAY_ROW(3), SKINRAY_ROW(4),
     SKINRAY_ROW(5), SKINRAY_ROW(6), SKINRAY_ROW(7), SKINRAY_ROW(8)};
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define SKINRAY_HAVE_AVX512_PATH 1
+// GCC 12's AVX-512 intrinsic headers trip -Wmaybe-uninitialized (their _mm512_undefined_*).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// The AVX-512 path: 16 vertices per step, and bone matrices looked up from per-frame
+// struct-of-arrays tables held in registers (vpermt2ps: 32 bones per two registers) instead
+// of gathers, which are microcoded and slow on current Intel cores. Palettes of up to 64
+// bones; larger ones use the portable loop above. Same arithmetic as skin_kernel.
+constexpr int kTableBones = 64;
+
+struct BoneTables {
+  alignas(64) float m[12][kTableBones];  // element e of bone j: m[e][j]
+  alignas(64) float q[9][kTableBones];   // eq3: Mbar^{-T}, column-major
+};
+
+#define SKINRAY_AVX512 __attribute__((target("arch=x86-64-v4")))
+
+// Element `e` for the 16 bone indices in `idx`; Halves = 1 (<= 32 bones) or 2 (<= 64).
+template <int Halves>
+SKINRAY_AVX512 inline __m512 lookup(const float* table, __m512i idx) {
+  const __m512 lo = _mm512_permutex2var_ps(_mm512_load_ps(table), idx, _mm512_load_ps(table + 16));
+  if constexpr (Halves == 1) {
+    return lo;
+  } else {
+    const __m512 hi =
+        _mm512_permutex2var_ps(_mm512_load_ps(table + 32), idx, _mm512_load_ps(table + 48));
+    return _mm512_mask_blend_ps(_mm512_test_epi32_mask(idx, _mm512_set1_epi32(32)), lo, hi);
+  }
+}
+
+// 1/x and 1/sqrt(x) from the 14-bit estimates plus one Newton step (~1e-7 relative, far
+// below the 1e-4 rad the methods are tested to), instead of the slow full-precision divide.
+SKINRAY_AVX512 inline __m512 reciprocal(__m512 x) {
+  const __m512 y = _mm512_rcp14_ps(x);
+  return y * (_mm512_set1_ps(2.0f) - x * y);
+}
+SKINRAY_AVX512 inline __m512 reciprocal_sqrt(__m512 x) {
+  const __m512 y = _mm512_rsqrt14_ps(x);
+  return y * (_mm512_set1_ps(1.5f) - _mm512_set1_ps(0.5f) * x * y * y);
+}
+
+template <int K, NormalMethod M, int Halves>
+SKINRAY_AVX512 std::size_t skin_avx512(const KernelArgs& args, const BoneTables& t,
+                                       std::size_t begin, std::size_t end) {
+  std::size_t bad = 0;
+  const std::size_t stride = args.stride;
+  const __m512 zero = _mm512_setzero_ps();
+  std::size_t v = begin;
+  for (; v + 16 <= end; v += 16) {
+    const __m512 vx = _mm512_loadu_ps(args.x + v), vy = _mm512_loadu_ps(args.y + v),
+                 vz = _mm512_loadu_ps(args.z + v);
+    __m512 a00 = zero, a01 = zero, a02 = zero, a10 = zero, a11 = zero, a12 = zero, a20 = zero,
+           a21 = zero, a22 = zero, b0 = zero, b1 = zero, b2 = zero;
+    __m512 s1x = zero, s1y = zero, s1z = zero, s2x = zero, s2y = zero, s2z = zero, sa = zero,
+           sb = zero;
+    __m512 q00 = zero, q01 = zero, q02 = zero, q10 = zero, q11 = zero, q12 = zero, q20 = zero,
+           q21 = zero, q22 = zero;
+#pragma GCC unroll 8
+    for (int k = 0; k < K; ++k) {
+      const std::size_t s = k * stride + v;
+      const __m512i idx = _mm512_cvtepu16_epi32(
+          _mm256_loadu_si256(reinterpret_cast<const __m256i*>(args.joint + s)));
+      const __m512 w = _mm512_loadu_ps(args.weight + s);
+      const __m512 m0 = lookup<Halves>(t.m[0], idx), m1 = lookup<Halves>(t.m[1], idx),
+                   m2 = lookup<Halves>(t.m[2], idx), m3 = lookup<Halves>(t.m[3], idx),
+                   m4 = lookup<Halves>(t.m[4], idx), m5 = lookup<Halves>(t.m[5], idx),
+                   m6 = lookup<Halves>(t.m[6], idx), m7 = lookup<Halves>(t.m[7], idx),
+                   m8 = lookup<Halves>(t.m[8], idx), m9 = lookup<Halves>(t.m[9], idx),
+                   m10 = lookup<Halves>(t.m[10], idx), m11 = lookup<Halves>(t.m[11], idx);
+      a00 += w * m0, a01 += w * m1, a02 += w * m2, b0 += w * m3;
+      a10 += w * m4, a11 += w * m5, a12 += w * m6, b1 += w * m7;
+      a20 += w * m8, a21 += w * m9, a22 += w * m10, b2 += w * m11;
+      if constexpr (M == NormalMethod::kExact) {
+        const __m512 p0 = m0 * vx + m1 * vy + m2 * vz + m3;
+        const __m512 p1 = m4 * vx + m5 * vy + m6 * vz + m7;
+        const __m512 p2 = m8 * vx + m9 * vy + m10 * vz + m11;
+        const __m512 ai = _mm512_loadu_ps(args.ga + s), bi = _mm512_loadu_ps(args.gb + s);
+        s1x += ai * p0, s1y += ai * p1, s1z += ai * p2, sa += ai;
+        s2x += bi * p0, s2y += bi * p1, s2z += bi * p2, sb += bi;
+      }
+      if constexpr (M == NormalMethod::kEq3) {
+        q00 += w * lookup<Halves>(t.q[0], idx), q01 += w * lookup<Halves>(t.q[1], idx);
+        q02 += w * lookup<Halves>(t.q[2], idx), q10 += w * lookup<Halves>(t.q[3], idx);
+        q11 += w * lookup<Halves>(t.q[4], idx), q12 += w * lookup<Halves>(t.q[5], idx);
+        q20 += w * lookup<Halves>(t.q[6], idx), q21 += w * lookup<Halves>(t.q[7], idx);
+        q22 += w * lookup<Halves>(t.q[8], idx);
+      }
+    }
+    const __m512 px = a00 * vx + a01 * vy + a02 * vz + b0;
+    const __m512 py = a10 * vx + a11 * vy + a12 * vz + b1;
+    const __m512 pz = a20 * vx + a21 * vy + a22 * vz + b2;
+    _mm512_storeu_ps(args.ox + v, px);
+    _mm512_storeu_ps(args.oy + v, py);
+    _mm512_storeu_ps(args.oz + v, pz);
+    if constexpr (M != NormalMethod::kRecomputed) {
+      const __m512 rx = _mm512_loadu_ps(args.nx + v), ry = _mm512_loadu_ps(args.ny + v),
+                   rz = _mm512_loadu_ps(args.nz + v);
+      __m512 n0, n1, n2, scale2;
+      if constexpr (M == NormalMethod::kExact) {
+        const __m512 one = _mm512_set1_ps(1.0f);
+        const __m512 sign =
+            _mm512_mask_blend_ps(_mm512_cmp_ps_mask(rz, zero, _CMP_GE_OQ), -one, one);
+        const __m512 fa = -reciprocal(sign + rz);
+        const __m512 fb = rx * ry * fa;
+        const __m512 t1x = one + sign * rx * rx * fa, t1y = sign * fb, t1z = -sign * rx;
+        const __m512 t2x = fb, t2y = sign + ry * ry * fa, t2z = -ry;
+        const __m512 j1x = a00 * t1x + a01 * t1y + a02 * t1z + s1x - sa * px;
+        const __m512 j1y = a10 * t1x + a11 * t1y + a12 * t1z + s1y - sa * py;
+        const __m512 j1z = a20 * t1x + a21 * t1y + a22 * t1z + s1z - sa * pz;
+        const __m512 j2x = a00 * t2x + a01 * t2y + a02 * t2z + s2x - sb * px;
+        const __m512 j2y = a10 * t2x + a11 * t2y + a12 * t2z + s2y - sb * py;
+        const __m512 j2z = a20 * t2x + a21 * t2y + a22 * t2z + s2z - sb * pz;
+        n0 = j1y * j2z - j1z * j2y;
+        n1 = j1z * j2x - j1x * j2z;
+        n2 = j1x * j2y - j1y * j2x;
+        scale2 = (j1x * j1x + j1y * j1y + j1z * j1z) * (j2x * j2x + j2y * j2y + j2z * j2z);
+      } else if constexpr (M == NormalMethod::kEq2) {
+        n0 = rx * (a11 * a22 - a21 * a12) + ry * (a12 * a20 - a22 * a10) +
+             rz * (a10 * a21 - a20 * a11);
+        n1 = rx * (a21 * a02 - a01 * a22) + ry * (a22 * a00 - a02 * a20) +
+             rz * (a20 * a01 - a00 * a21);
+        n2 = rx * (a01 * a12 - a11 * a02) + ry * (a02 * a10 - a12 * a00) +
+             rz * (a00 * a11 - a10 * a01);
+        const __m512 f2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 +
+                          a12 * a12 + a20 * a20 + a21 * a21 + a22 * a22;
+        scale2 = f2 * f2;
+      } else if constexpr (M == NormalMethod::kEq3) {
+        n0 = q00 * rx + q10 * ry + q20 * rz;
+        n1 = q01 * rx + q11 * ry + q21 * rz;
+        n2 = q02 * rx + q12 * ry + q22 * rz;
+        scale2 = q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11 + q12 * q12 +
+                 q20 * q20 + q21 * q21 + q22 * q22;
+      } else {
+        n0 = a00 * rx + a01 * ry + a02 * rz;
+        n1 = a10 * rx + a11 * ry + a12 * rz;
+        n2 = a20 * rx + a21 * ry + a22 * rz;
+        scale2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 +
+                 a20 * a20 + a21 * a21 + a22 * a22;
+      }
+      const __m512 len2 = n0 * n0 + n1 * n1 + n2 * n2;
+      const __mmask16 ok =
+          _mm512_cmp_ps_mask(len2, _mm512_set1_ps(kZeroNormalLength2), _CMP_GT_OQ) &
+          _mm512_cmp_ps_mask(len2, _mm512_set1_ps(kDegenerateSine2) * scale2, _CMP_GT_OQ);
+      const __m512 inv = reciprocal_sqrt(_mm512_max_ps(len2, _mm512_set1_ps(kZeroNormalLength2)));
+      bad += 16 - __builtin_popcount(static_cast<unsigned>(ok));
+      _mm512_storeu_ps(args.onx + v, _mm512_maskz_mov_ps(ok, n0 * inv));
+      _mm512_storeu_ps(args.ony + v, _mm512_maskz_mov_ps(ok, n1 * inv));
+      _mm512_storeu_ps(args.onz + v, _mm512_maskz_mov_ps(ok, n2 * inv));
+    }
+  }
+  // The last < 16 vertices: the portable loop.
+  if (v < end) bad += kKernels[K - 1][method_index(M)](args, v, end);
+  return bad;
+}
+
+using Avx512Fn = std::size_t (*)(const KernelArgs&, const BoneTables&, std::size_t, std::size_t);
+
+template <int Halves>
+constexpr Avx512Fn avx512_kernel(int k, NormalMethod m) {
+  constexpr auto row = []<int K>(std::integral_constant<int, K>) {
+    return std::array<Avx512Fn, kMethodCount>{
+        skin_avx512<K, NormalMethod::kExact, Halves>, skin_avx512<K, NormalMethod::kEq2, Halves>,
+        skin_avx512<K, NormalMethod::kEq3, Halves>,
+        skin_avx512<K, NormalMethod::kBlended, Halves>,
+        skin_avx512<K, NormalMethod::kRecomputed, Halves>};
+  };
+  constexpr std::array<std::array<Avx512Fn, kMethodCount>, kMaxInfluences> table = {
+      row(std::integral_constant<int, 1>{}), row(std::integral_constant<int, 2>{}),
+      row(std::integral_constant<int, 3>{}), row(std::integral_constant<int, 4>{}),
+      row(std::integral_constant<int, 5>{}), row(std::integral_constant<int, 6>{}),
+      row(std::integral_constant<int, 7>{}), row(std::integral_constant<int, 8>{})};
+  return table[k - 1][method_index(m)];
+}
+
+bool cpu_has_avx512() {
+  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+                          __builtin_cpu_supports("avx512cd");
+  return has;
+}
+#pragma GCC diagnostic pop
+#endif
+
 double frobenius2(const glm::dmat3& m) {
   return glm::dot(m[0], m[0]) + glm::dot(m[1], m[1]) + glm::dot(m[2], m[2]);
 }
@@ -282,7 +472,12 @@ void SkinningJob::set_rest(const PreparedMesh& mesh) {
   grad_t2 = mesh.grad_t2;
 }
 
-bool SkinningJob::Validate(std::string* why) const {
+// Everything Validate() checks, with the joint indices only of vertices [begin, end), so that
+// threads running ranges of one job do not each scan the whole mesh.
+bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t end, std::string* why) {
+  const auto& [method, bones, bone_normals, vertex_count, influence_count, rest_x, rest_y, rest_z,
+               rest_nx, rest_ny, rest_nz, joint, weight, grad_t1, grad_t2, out_x, out_y, out_z,
+               out_nx, out_ny, out_nz] = job;
   auto fail = [why](std::string message) {
     if (why) *why = std::move(message);
     return false;
@@ -314,18 +509,24 @@ bool SkinningJob::Validate(std::string* why) const {
     for (const BoneNormalMatrix& m : bone_normals)
       if (!finite_matrix(&m.inverse_transpose[0].x, 9))
         return fail("a bone normal matrix is not finite");
+  if (begin > end || end > n) return fail("vertex range outside the mesh");
   uint16_t max_joint = 0;
-  for (uint16_t j : joint) max_joint = std::max(max_joint, j);
-  if (slots > 0 && max_joint >= bones.size())
+  for (int k = 0; k < influence_count; ++k)
+    for (std::size_t v = begin; v < end; ++v) max_joint = std::max(max_joint, joint[k * n + v]);
+  if (end > begin && max_joint >= bones.size())
     return fail("joint index " + std::to_string(max_joint) + " is outside the " +
                 std::to_string(bones.size()) + " bones");
   return true;
 }
 
+bool SkinningJob::Validate(std::string* why) const {
+  return validate_job(*this, 0, vertex_count, why);
+}
+
 bool SkinningJob::Run(SkinningCounters* counters) const { return Run(0, vertex_count, counters); }
 
 bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* counters) const {
-  if (begin > end || end > vertex_count || !Validate()) return false;
+  if (!validate_job(*this, begin, end, nullptr)) return false;
   const bool normals = method != NormalMethod::kRecomputed;
   const KernelArgs args{
       &bones.data()->row[0].x,
@@ -340,7 +541,24 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
       normals ? out_nx.data() : nullptr, normals ? out_ny.data() : nullptr,
       normals ? out_nz.data() : nullptr,
       vertex_count};
-  const std::size_t bad = kKernels[influence_count - 1][method_index(method)](args, begin, end);
+  std::size_t bad = 0;
+#ifdef SKINRAY_HAVE_AVX512_PATH
+  if (bones.size() <= static_cast<std::size_t>(kTableBones) && cpu_has_avx512()) {
+    BoneTables tables{};
+    for (std::size_t j = 0; j < bones.size(); ++j) {
+      for (int e = 0; e < 12; ++e) tables.m[e][j] = bones[j].row[e / 4][e % 4];
+      if (method == NormalMethod::kEq3)
+        for (int e = 0; e < 9; ++e) tables.q[e][j] = bone_normals[j].inverse_transpose[e / 3][e % 3];
+    }
+    const Avx512Fn kernel = bones.size() <= 32 ? avx512_kernel<1>(influence_count, method)
+                                               : avx512_kernel<2>(influence_count, method);
+    bad = kernel(args, tables, begin, end);
+  } else {
+    bad = kKernels[influence_count - 1][method_index(method)](args, begin, end);
+  }
+#else
+  bad = kKernels[influence_count - 1][method_index(method)](args, begin, end);
+#endif
   if (bad > 0) fix_zero_normals(args, influence_count, method, begin, end);
   if (counters) counters->fallback_vertices += bad;
   return true;

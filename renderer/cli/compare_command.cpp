@@ -36,9 +36,9 @@ std::vector<NormalMethod> parse_methods(const std::vector<std::string>& names) {
   std::vector<NormalMethod> methods;
   for (const std::string& name : names) {
     const std::optional<NormalMethod> m = parse_method(name);
-    if (!m)
-      throw InputError("--methods " + name + ": unknown (eq2, eq3, blended, recomputed)");
-    if (*m != NormalMethod::kExact && std::find(methods.begin(), methods.end(), *m) == methods.end())
+    if (!m) throw InputError("--methods " + name + ": unknown (eq2, eq3, blended, recomputed)");
+    if (*m != NormalMethod::kExact &&
+        std::find(methods.begin(), methods.end(), *m) == methods.end())
       methods.push_back(*m);
   }
   if (methods.empty()) throw InputError("--methods: name at least one method besides exact");
@@ -66,10 +66,12 @@ void run_compare(const CompareCommand& options) {
   const std::filesystem::path image_path = options.output;
   std::filesystem::path json_path = image_path;
   json_path.replace_extension(".json");
+  check_image_path(image_path);  // fail before the work, not after
+  { const AtomicOutput probe(json_path); }
   std::unique_ptr<tbb::global_control> threads;
   if (options.settings.threads > 0)
-    threads = std::make_unique<tbb::global_control>(
-        tbb::global_control::max_allowed_parallelism, options.settings.threads);
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const double load_seconds = seconds_since(start);
@@ -106,14 +108,14 @@ void run_compare(const CompareCommand& options) {
   write_text_file(json_path, doc.dump(2) + "\n");
 
   const double total = seconds_since(start);
-  std::printf("wrote %s (%dx%d) and %s\n", image_path.string().c_str(),
-              still.layout.image.width, still.layout.image.height, json_path.string().c_str());
+  std::printf("wrote %s (%dx%d) and %s\n", image_path.string().c_str(), still.layout.image.width,
+              still.layout.image.height, json_path.string().c_str());
   for (const ErrorPanelStats& e : still.errors) {
     const AngleErrorStats& v = stats.vs_exact[method_index(e.method)];
-    std::printf("  %-10s vs exact: vertices max %6.2f mean %6.3f deg | pixels max %6.2f mean "
-                "%6.3f deg\n",
-                std::string(method_name(e.method)).c_str(), v.max_deg, v.mean_deg, e.max_deg,
-                e.mean_deg);
+    std::printf(
+        "  %-10s vs exact: vertices max %6.2f mean %6.3f deg | pixels max %6.2f mean "
+        "%6.3f deg\n",
+        std::string(method_name(e.method)).c_str(), v.max_deg, v.mean_deg, e.max_deg, e.mean_deg);
   }
   std::fprintf(stderr,
                "time: load %.3f s, pose+stats %.3f s, trace %.3f s, shade %.3f s, layout %.3f s, "
@@ -131,9 +133,10 @@ void add_compare_command(CLI::App& app, int& exit_code) {
       "Comparison still: (a) exact, (b) eq2, (c) eq3, (d)(e) their angle error to exact, with\n"
       "the statistics as JSON beside the image (same name, .json)");
   add_character_options(*command, options->character);
-  command->add_option("--methods", options->methods,
-                      "methods compared with exact, in panel order (eq2, eq3, blended, "
-                      "recomputed)")
+  command
+      ->add_option("--methods", options->methods,
+                   "methods compared with exact, in panel order (eq2, eq3, blended, "
+                   "recomputed)")
       ->delimiter(',')
       ->capture_default_str();
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")

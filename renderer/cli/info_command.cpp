@@ -55,8 +55,10 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
     while (s + run < character.skins.size() && character.skins[s + run].joints.size() == joints)
       ++run;
     joint_counts += (joint_counts.empty() ? "" : ", ") + std::to_string(joints);
-    if (run > 2) joint_counts += " x" + std::to_string(run);
-    else if (run == 2) joint_counts += ", " + std::to_string(joints);
+    if (run > 2)
+      joint_counts += " x" + std::to_string(run);
+    else if (run == 2)
+      joint_counts += ", " + std::to_string(joints);
     s += run;
   }
   std::printf("%-12s %zu%s%s%s\n", "skins", character.skins.size(),
@@ -68,8 +70,8 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
   for (std::size_t a = 0; a < character.animations.size(); ++a) {
     const Animation& animation = character.animations[a];
     std::printf("  #%-3zu %-24s %7.3f s  (%zu channels)\n", a,
-                animation.name.empty() ? "(unnamed)" : animation.name.c_str(),
-                animation.duration(), animation.channels.size());
+                animation.name.empty() ? "(unnamed)" : animation.name.c_str(), animation.duration(),
+                animation.channels.size());
   }
 
   std::printf("\nprimitives (each once; after preparation):\n");
@@ -90,10 +92,11 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
                 report.influence_count, report.renormalized_weights,
                 report.normals_computed ? "computed" : "from file");
   }
-  std::printf("\npreparation: %zu vertices welded into %zu surface points; computed normals in "
-              "%zu of %zu primitives; weights renormalized at %zu vertices; %zu zero-area "
-              "triangles\n",
-              input_vertices, welded, computed, primitives.size(), renormalized, degenerate);
+  std::printf(
+      "\npreparation: %zu vertices welded into %zu surface points; computed normals in "
+      "%zu of %zu primitives; weights renormalized at %zu vertices; %zu zero-area "
+      "triangles\n",
+      input_vertices, welded, computed, primitives.size(), renormalized, degenerate);
   if (!character.notes.empty()) {
     std::printf("\nnotes:\n");
     for (const std::string& note : character.notes) std::printf("  %s\n", note.c_str());
@@ -110,11 +113,11 @@ void add_info_command(CLI::App& app, int& exit_code) {
       "and preparation welded, computed or ignored.");
   command->add_option("MODEL", options->model, "glTF 2.0 file (.gltf or .glb)")
       ->check(CLI::ExistingFile);
-  command
-      ->add_option("--scene", options->scene, "a built-in character instead of a file")
+  command->add_option("--scene", options->scene, "a built-in character instead of a file")
       ->excludes(command->get_option("MODEL"));
-  command->add_option("--resolution", options->resolution,
-                      "built-in character: segments around the circumference")
+  command
+      ->add_option("--resolution", options->resolution,
+                   "built-in character: segments around the circumference")
       ->check(CLI::Range(3, 1024));
   command->callback([options, &exit_code] {
     Character character;

@@ -32,8 +32,8 @@ void run_pose(const PoseOptions& options) {
   // Check what needs no loading first, so that a typo fails fast.
   const std::optional<NormalMethod> method = parse_method(options.method);
   if (!method)
-    throw InputError("--method '" + options.method + "': unknown method (one of " +
-                     method_list() + ")");
+    throw InputError("--method '" + options.method + "': unknown method (one of " + method_list() +
+                     ")");
   if (!mesh_format_for(options.out))
     throw InputError(options.out + ": unknown mesh format (use .ply or .obj)");
 
@@ -46,8 +46,8 @@ void run_pose(const PoseOptions& options) {
   const std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, *method);
 
   std::ostringstream comment;
-  comment << "skinray pose " << loaded.label << " animation " << loaded.animation_label
-          << " time " << loaded.time << " s, normals: " << method_name(*method);
+  comment << "skinray pose " << loaded.label << " animation " << loaded.animation_label << " time "
+          << loaded.time << " s, normals: " << method_name(*method);
   write_mesh_file(options.out, parts, comment.str());
 
   std::size_t vertices = 0, triangles = 0;
@@ -55,12 +55,12 @@ void run_pose(const PoseOptions& options) {
     vertices += part.positions->size();
     triangles += part.triangles.size();
   }
-  std::printf("%s: %zu parts, %zu vertices, %zu triangles (%s, animation %s at %.4g s, "
-              "%s normals; %zu fallback vertices)\n",
-              options.out.c_str(), parts.size(), vertices, triangles, loaded.label.c_str(),
-              loaded.animation_label.c_str(), loaded.time,
-              std::string(method_name(*method)).c_str(),
-              posed.fallback_vertices[method_index(*method)]);
+  std::printf(
+      "%s: %zu parts, %zu vertices, %zu triangles (%s, animation %s at %.4g s, "
+      "%s normals; %zu fallback vertices)\n",
+      options.out.c_str(), parts.size(), vertices, triangles, loaded.label.c_str(),
+      loaded.animation_label.c_str(), loaded.time, std::string(method_name(*method)).c_str(),
+      posed.fallback_vertices[method_index(*method)]);
 }
 
 }  // namespace
@@ -72,8 +72,7 @@ void add_pose_command(CLI::App& app, int& exit_code) {
       "Write the posed mesh in world space with one method's normals: binary PLY (one vertex\n"
       "and face list for the whole scene) or OBJ (one group per primitive).");
   add_character_options(*command, options->character);
-  command->add_option("--method", options->method, "normal method: " + method_list())
-      ->required();
+  command->add_option("--method", options->method, "normal method: " + method_list())->required();
   command->add_option("--out", options->out, "output file, .ply or .obj")->required();
   command->callback([options, &exit_code] {
     run_pose(*options);

@@ -34,10 +34,11 @@ void run_render(const RenderCommand& options) {
     throw InputError("--method " + options.method +
                      ": unknown (exact, eq2, eq3, blended, recomputed)");
   const bool error_view = options.view == "error";
+  check_image_path(options.output);  // fail before the work, not after
   std::unique_ptr<tbb::global_control> threads;
   if (options.settings.threads > 0)
-    threads = std::make_unique<tbb::global_control>(
-        tbb::global_control::max_allowed_parallelism, options.settings.threads);
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const PreparedCharacter prepared = prepare_character(loaded.character);
@@ -60,8 +61,8 @@ void run_render(const RenderCommand& options) {
     image = shade_method(hits, scene, posed, view, *method, options.settings);
   }
   write_image(image, options.output);
-  std::printf("wrote %s (%dx%d, %d spp, %s, %s at %.3f s)\n", options.output.c_str(),
-              image.width, image.height, options.settings.spp,
+  std::printf("wrote %s (%dx%d, %d spp, %s, %s at %.3f s)\n", options.output.c_str(), image.width,
+              image.height, options.settings.spp,
               error_view ? ("error of " + options.method).c_str() : options.method.c_str(),
               loaded.label.c_str(), loaded.time);
 }
@@ -75,8 +76,9 @@ void add_render_command(CLI::App& app, int& exit_code) {
   add_character_options(*command, options->character);
   command->add_option("--method", options->method, "exact, eq2, eq3, blended or recomputed")
       ->capture_default_str();
-  command->add_option("--view", options->view,
-                      "shaded: Phong image; error: angle to the exact normal, colour-mapped")
+  command
+      ->add_option("--view", options->view,
+                   "shaded: Phong image; error: angle to the exact normal, colour-mapped")
       ->check(CLI::IsMember({"shaded", "error"}))
       ->capture_default_str();
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")

@@ -20,16 +20,19 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
   const std::string size_default =
       std::to_string(settings.width) + "x" + std::to_string(settings.height);
   command.add_option_function<std::string>(
-      "--size", [&settings](const std::string& s) { parse_size(s, settings.width, settings.height); },
+      "--size",
+      [&settings](const std::string& s) { parse_size(s, settings.width, settings.height); },
       "image size WxH in pixels (compare: of each panel); default " + size_default);
   command.add_option("--spp", settings.spp, "samples per pixel (stratified, jittered)")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
-  command.add_option("--azimuth", settings.framing.azimuth_deg,
-                     "camera angle around +Y in degrees (0 looks along -Z)")
+  command
+      .add_option("--azimuth", settings.framing.azimuth_deg,
+                  "camera angle around +Y in degrees (0 looks along -Z)")
       ->capture_default_str();
-  command.add_option("--elevation", settings.framing.elevation_deg,
-                     "camera angle above the horizon in degrees")
+  command
+      .add_option("--elevation", settings.framing.elevation_deg,
+                  "camera angle above the horizon in degrees")
       ->check(CLI::Range(-89.0f, 89.0f))
       ->capture_default_str();
   command.add_option("--fov", settings.framing.vertical_fov_deg, "vertical field of view, degrees")
@@ -58,17 +61,19 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
   command.add_option("--shininess", settings.shading.shininess, "Phong exponent s")
       ->check(CLI::Range(0.0f, 10000.0f))
       ->capture_default_str();
-  command.add_option_function<std::vector<float>>(
-      "--background",
-      [&settings](const std::vector<float>& c) {
-        if (c.size() != 3) throw InputError("--background: expected R,G,B (linear, 0..1)");
-        settings.shading.background = glm::vec3(c[0], c[1], c[2]);
-      },
-      "background colour R,G,B (linear, 0..1)")
+  command
+      .add_option_function<std::vector<float>>(
+          "--background",
+          [&settings](const std::vector<float>& c) {
+            if (c.size() != 3) throw InputError("--background: expected R,G,B (linear, 0..1)");
+            settings.shading.background = glm::vec3(c[0], c[1], c[2]);
+          },
+          "background colour R,G,B (linear, 0..1)")
       ->delimiter(',')
       ->expected(3);
-  command.add_option("--error-max", settings.error_max_deg,
-                     "error view: degrees at the top of the colour map")
+  command
+      .add_option("--error-max", settings.error_max_deg,
+                  "error view: degrees at the top of the colour map")
       ->check(CLI::Range(0.1f, 180.0f))
       ->capture_default_str();
   command.add_option("--threads", settings.threads, "worker threads (0: all cores)")

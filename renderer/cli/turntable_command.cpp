@@ -81,8 +81,8 @@ void run_turntable(const TurntableCommand& options) {
   TurntableJob job;
   job.compare = options.compare;
   if (options.compare)
-    job.compared = options.methods.empty() ? default_compared_methods()
-                                           : parse_method_list(options.methods);
+    job.compared =
+        options.methods.empty() ? default_compared_methods() : parse_method_list(options.methods);
   else
     job.method = method_or_throw(options.method, "--method");
   job.frames = select_frames(
@@ -97,8 +97,8 @@ void run_turntable(const TurntableCommand& options) {
 
   std::unique_ptr<tbb::global_control> threads;
   if (options.settings.threads > 0)
-    threads = std::make_unique<tbb::global_control>(
-        tbb::global_control::max_allowed_parallelism, options.settings.threads);
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const PreparedCharacter prepared = prepare_character(loaded.character);
@@ -136,8 +136,7 @@ void run_turntable(const TurntableCommand& options) {
   const std::vector<int> missing = frames_to_render(folder, all);
   if (!missing.empty())
     throw InputError(options.output + ": cannot assemble " +
-                     (options.gif.empty() ? "--mp4" : "--gif") + ": frames " +
-                     frame_list(missing) +
+                     (options.gif.empty() ? "--mp4" : "--gif") + ": frames " + frame_list(missing) +
                      " are not rendered yet (render the other --range or --shard parts first)");
   if (!options.gif.empty()) {
     std::vector<fs::path> paths;
@@ -148,8 +147,8 @@ void run_turntable(const TurntableCommand& options) {
   }
   if (ffmpeg) {
     write_mp4(*ffmpeg, folder, options.frames, options.fps, options.mp4);
-    std::printf("wrote %s (%d frames at %g fps, ffmpeg %s)\n", options.mp4.c_str(),
-                options.frames, options.fps, ffmpeg->c_str());
+    std::printf("wrote %s (%d frames at %g fps, ffmpeg %s)\n", options.mp4.c_str(), options.frames,
+                options.fps, ffmpeg->c_str());
   }
 }
 
@@ -161,13 +160,18 @@ void add_turntable_command(CLI::App& app, int& exit_code) {
       "turntable",
       "Render an orbiting-camera animation, one PNG per frame (DIR/frame_0000.png ...): the "
       "animation plays once over the frames, or --time holds one pose. A rerun skips frames "
-      "already complete; --range and --shard split the work between jobs.");
+      "already complete (remove DIR to re-render with other settings); --range and --shard "
+      "split the work between jobs.");
   add_character_options(*command, options->character);
+  command->get_option("--time")->description(
+      "hold this pose (seconds into the animation) while the camera turns; default: the "
+      "animation plays once over the frames");
   command->add_option("--frames", options->frames, "number of frames of the whole turntable")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  command->add_option("--orbit", options->orbit_deg,
-                      "degrees the camera turns over the frames (from --azimuth)")
+  command
+      ->add_option("--orbit", options->orbit_deg,
+                   "degrees the camera turns over the frames (from --azimuth)")
       ->capture_default_str();
   CLI::Option* method =
       command->add_option("--method", options->method, "exact, eq2, eq3, blended or recomputed")

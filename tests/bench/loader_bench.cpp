@@ -1,6 +1,7 @@
 // Loading + rest preparation of the largest shared characters, and sampling + posing one
 // frame. RobotExpressive is the largest by vertices (7214), CesiumMan by triangles (4672).
-//   build/tests/bench/loader_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/tests/bench/loader_bench --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 #include <array>
 #include <filesystem>
 #include <span>
@@ -53,8 +54,9 @@ void BM_SampleAndPose(benchmark::State& state, const char* file, bool all_method
   const int animation = character.animations.empty() ? -1 : 0;
   const double time = animation < 0 ? 0.0 : 0.5 * character.animations[0].duration();
   const std::array<NormalMethod, 1> exact = {NormalMethod::kExact};
-  const std::span<const NormalMethod> methods =
-      all_methods ? std::span<const NormalMethod>(kAllMethods) : std::span<const NormalMethod>(exact);
+  const std::span<const NormalMethod> methods = all_methods
+                                                    ? std::span<const NormalMethod>(kAllMethods)
+                                                    : std::span<const NormalMethod>(exact);
   std::size_t vertices = 0;
   for (const PreparedMesh& mesh : prepared.parts) vertices += mesh.vertex_count;
   for (auto _ : state) {

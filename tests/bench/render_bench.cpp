@@ -1,14 +1,15 @@
-// The tracer's speed on a real character: a full render (trace + shade) against a bare Embree
-// loop that casts the same primary and shadow rays with no storing or shading, in one run;
+// The tracer's speed on a real character: a full render (trace + shade, hit storage reused
+// between iterations) against a bare Embree loop that casts the same primary and shadow rays
+// with no storing or shading, in one run;
 // packets against single rays; the whole comparison still.
 //   build/tests/bench/render_bench --benchmark_counters_tabular=true
 // Character: CesiumMan from the shared models (the built-in arm at resolution 128 if absent).
 // Counter rays_per_s counts primary plus shadow rays.
 #include <benchmark/benchmark.h>
 
-#include <filesystem>
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <limits>
 #include <memory>
 
@@ -39,8 +40,8 @@ struct Fixture {
   Fixture() {
     const std::filesystem::path cesium =
         std::filesystem::path(SKINRAY_SHARED_MODELS) / "CesiumMan.glb";
-    character = std::filesystem::exists(cesium) ? load_gltf(cesium)
-                                                : make_builtin_character("arm", 128);
+    character =
+        std::filesystem::exists(cesium) ? load_gltf(cesium) : make_builtin_character("arm", 128);
     prepared = prepare_character(character);
     const int animation = character.animations.empty() ? -1 : 0;
     const double time = animation < 0 ? 0.0 : most_bent_time(character, animation);
@@ -64,10 +65,11 @@ void set_rays(benchmark::State& state, std::size_t rays_per_iteration) {
 void BM_FullRender(benchmark::State& state) {
   Fixture& f = fixture();
   std::size_t rays = 0;
+  FrameHits hits;  // reused, as a turntable does
   for (auto _ : state) {
-    const FrameHits hits = trace_frame(*f.scene, f.view, f.settings);
-    const Image image = shade_method(hits, *f.scene, f.posed, f.view, NormalMethod::kExact,
-                                     f.settings);
+    trace_frame(*f.scene, f.view, f.settings, hits);
+    const Image image =
+        shade_method(hits, *f.scene, f.posed, f.view, NormalMethod::kExact, f.settings);
     benchmark::DoNotOptimize(image.pixels.data());
     rays = hits.primary_rays + hits.shadow_rays;
   }
@@ -77,8 +79,9 @@ void BM_FullRender(benchmark::State& state) {
 void BM_TraceOnly(benchmark::State& state) {
   Fixture& f = fixture();
   std::size_t rays = 0;
+  FrameHits hits;
   for (auto _ : state) {
-    const FrameHits hits = trace_frame(*f.scene, f.view, f.settings);
+    trace_frame(*f.scene, f.view, f.settings, hits);
     benchmark::DoNotOptimize(hits.part.data());
     rays = hits.primary_rays + hits.shadow_rays;
   }
@@ -124,11 +127,93 @@ void BM_BareEmbreeSingleRays(benchmark::State& state) {
             RTCRay shadow{};
             shadow.org_x = p.x, shadow.org_y = p.y, shadow.org_z = p.z;
             shadow.dir_x = l.x, shadow.dir_y = l.y, shadow.dir_z = l.z;
-            shadow.tfar = std::numeric_limits<float>::infinity();
+            shadow.tfar = light.kind == Light::Kind::kPoint
+                              ? glm::length(light.position - p)
+                              : std::numeric_limits<float>::infinity();
             shadow.mask = ~0u;
             rtcOccluded1(f.scene->get(), &context, &shadow);
             ++count;
             benchmark::DoNotOptimize(shadow.tfar);
+          }
+        }
+      rays += count;
+    });
+  }
+  set_rays(state, rays);
+}
+
+// The same rays again, through the packet API trace_frame uses (4 x 4 pixels of one sample
+// index per rtcIntersect16, shadow rays per light in rtcOccluded16), nothing stored.
+void BM_BareEmbreePackets(benchmark::State& state) {
+  Fixture& f = fixture();
+  const RenderSettings& s = f.settings;
+  const Camera& camera = f.view.camera;
+  const glm::vec3 extent = f.scene->bounds_max() - f.scene->bounds_min();
+  const float offset = 1e-4f * std::max({extent.x, extent.y, extent.z, 1e-3f});
+  std::atomic<std::size_t> rays{0};
+  for (auto _ : state) {
+    rays = 0;
+    tbb::parallel_for(0, (s.height + 3) / 4, [&](int row) {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      alignas(64) RTCRayHit16 packet;
+      alignas(64) RTCRay16 shadow;
+      alignas(64) int valid[16];
+      alignas(64) int shadow_valid[16];
+      std::size_t count = 0;
+      for (int bx = 0; bx < s.width; bx += 4)
+        for (int k = 0; k < s.spp; ++k) {
+          for (int i = 0; i < 16; ++i) {
+            const int x = bx + i % 4, y = row * 4 + i / 4;
+            valid[i] = x < s.width && y < s.height ? -1 : 0;
+            const glm::vec2 o = pixel_sample_offset(x, y, k, s.spp);
+            const glm::vec3 d = camera.ray_direction((x + o.x) / s.width, (y + o.y) / s.height);
+            packet.ray.org_x[i] = camera.position.x;
+            packet.ray.org_y[i] = camera.position.y;
+            packet.ray.org_z[i] = camera.position.z;
+            packet.ray.dir_x[i] = d.x, packet.ray.dir_y[i] = d.y, packet.ray.dir_z[i] = d.z;
+            packet.ray.tnear[i] = 0.0f;
+            packet.ray.tfar[i] = std::numeric_limits<float>::infinity();
+            packet.ray.time[i] = 0.0f;
+            packet.ray.mask[i] = ~0u;
+            packet.ray.flags[i] = 0;
+            packet.ray.id[i] = unsigned(i);
+            packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            count += valid[i] ? 1 : 0;
+          }
+          rtcIntersect16(valid, f.scene->get(), &context, &packet);
+          for (const Light& light : f.view.lights) {
+            int active = 0;
+            for (int i = 0; i < 16; ++i) {
+              shadow_valid[i] = 0;
+              if (!valid[i] || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ||
+                  !light.casts_shadows)
+                continue;
+              const glm::vec3 d(packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]);
+              glm::vec3 n = glm::normalize(
+                  glm::vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]));
+              if (glm::dot(n, d) > 0.0f) n = -n;
+              const glm::vec3 p = camera.position + packet.ray.tfar[i] * d + offset * n;
+              const glm::vec3 l = direction_to_light(light, p);
+              if (glm::dot(n, l) <= 0.0f) continue;
+              shadow.org_x[i] = p.x, shadow.org_y[i] = p.y, shadow.org_z[i] = p.z;
+              shadow.dir_x[i] = l.x, shadow.dir_y[i] = l.y, shadow.dir_z[i] = l.z;
+              shadow.tnear[i] = 0.0f;
+              shadow.tfar[i] = light.kind == Light::Kind::kPoint
+                                   ? glm::length(light.position - p)
+                                   : std::numeric_limits<float>::infinity();
+              shadow.time[i] = 0.0f;
+              shadow.mask[i] = ~0u;
+              shadow.flags[i] = 0;
+              shadow.id[i] = unsigned(i);
+              shadow_valid[i] = -1;
+              ++active;
+            }
+            if (!active) continue;
+            rtcOccluded16(shadow_valid, f.scene->get(), &context, &shadow);
+            count += std::size_t(active);
+            benchmark::DoNotOptimize(shadow.tfar[0]);
           }
         }
       rays += count;
@@ -234,6 +319,7 @@ void BM_ShadeError(benchmark::State& state) {
 
 BENCHMARK(BM_FullRender)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareEmbreeSingleRays)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BareEmbreePackets)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TraceOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PrimarySingle)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PrimaryPacket16)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -3,8 +3,8 @@
 // and a whole turntable in-process. Characters: the built-in arm tessellated to about the
 // 61.7k triangles the issue quotes, and CesiumMan (largest shared model, 4.7k triangles).
 //
-//   build/tests/bench/turntable_bench --benchmark_repetitions=3 \
-//       --benchmark_report_aggregates_only=true
+//   build/tests/bench/turntable_bench --benchmark_repetitions=3
+//       --benchmark_report_aggregates_only=true   (one line)
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
 #include <unistd.h>
 
 #include "renderer/embree_device.h"
@@ -53,9 +54,8 @@ std::unique_ptr<Animated> animate(Character character) {
   a->prepared = std::make_unique<PreparedCharacter>(prepare_character(a->character));
   for (const PreparedMesh& mesh : a->prepared->parts) a->triangles += mesh.triangles.size();
   const Animation& animation = a->character.animations.at(0);
-  a->motion = {.frame_count = kFrames,
-               .start_time = animation.start(),
-               .end_time = animation.duration()};
+  a->motion = {
+      .frame_count = kFrames, .start_time = animation.start(), .end_time = animation.duration()};
   a->settings.width = 640, a->settings.height = 480, a->settings.spp = 4;
   std::vector<double> times;
   const NormalMethod methods[] = {NormalMethod::kExact};
@@ -64,8 +64,7 @@ std::unique_ptr<Animated> animate(Character character) {
     a->frames.push_back(pose_character(
         *a->prepared, sample_frame_pose(a->character, 0, a->motion.time(k)), methods));
   }
-  a->views =
-      turntable_views(animation_bounds(*a->prepared, 0, times), a->motion, a->settings);
+  a->views = turntable_views(animation_bounds(*a->prepared, 0, times), a->motion, a->settings);
   return a;
 }
 
@@ -85,10 +84,10 @@ const Animated* character(int which) {
   return cesium.get();
 }
 
-bool have(benchmark::State& state, const Animated* a) {
+bool have(benchmark::State& state, const Animated* a, const std::string& suffix = "") {
   if (a) {
     state.SetLabel(std::string(state.range(0) == 0 ? "arm r111, " : "CesiumMan, ") +
-                   std::to_string(a->triangles) + " triangles");
+                   std::to_string(a->triangles) + " triangles" + suffix);
     return true;
   }
   state.SkipWithError("CesiumMan.glb not found under SKINRAY_SHARED_MODELS");
@@ -108,7 +107,7 @@ void BM_BvhRefit(benchmark::State& state) {
   state.counters["tris/s"] =
       benchmark::Counter(double(a->triangles), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_BvhRefit)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BvhRefit)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Rebuild: a new static scene (MEDIUM quality, what a single still uses) for each frame.
 void BM_BvhRebuildMedium(benchmark::State& state) {
@@ -121,7 +120,7 @@ void BM_BvhRebuildMedium(benchmark::State& state) {
     benchmark::DoNotOptimize(scene.get());
   }
 }
-BENCHMARK(BM_BvhRebuildMedium)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BvhRebuildMedium)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Rebuild of the dynamic scene from scratch (LOW quality), for reference.
 void BM_BvhRebuildLow(benchmark::State& state) {
@@ -134,13 +133,30 @@ void BM_BvhRebuildLow(benchmark::State& state) {
     scene.update(a->frames[k], RayScene::Update::kRebuild);
   }
 }
-BENCHMARK(BM_BvhRebuildLow)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BvhRebuildLow)->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Tracing (primary + shadow rays, 640x480, 4 spp) over the whole 24-frame turntable: on the
 // refitted dynamic scene, or on a fresh MEDIUM build per frame. Only trace_frame is timed.
+// Second argument: threads (0: all cores). With one thread the time is the thread's CPU time,
+// which other processes on a shared machine do not inflate.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 void trace_animation(benchmark::State& state, bool refit) {
   const Animated* a = character(int(state.range(0)));
-  if (!have(state, a)) return;
+  const bool cpu_clock = state.range(1) == 1;
+  if (!have(state, a, cpu_clock ? ", 1 thread (CPU time)" : ", all threads")) return;
+  RenderSettings settings = a->settings;
+  settings.threads = int(state.range(1));
+  auto now = [cpu_clock] {
+    return cpu_clock
+               ? thread_cpu_seconds()
+               : std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+                     .count();
+  };
   double rays = 0.0;
   for (auto _ : state) {
     std::unique_ptr<RayScene> dynamic;
@@ -156,9 +172,9 @@ void trace_animation(benchmark::State& state, bool refit) {
       } else {
         fresh = std::make_unique<RayScene>(device(), *a->prepared, a->frames[k]);
       }
-      const auto start = std::chrono::steady_clock::now();
-      const FrameHits hits = trace_frame(refit ? *dynamic : *fresh, a->views[k], a->settings);
-      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double start = now();
+      const FrameHits hits = trace_frame(refit ? *dynamic : *fresh, a->views[k], settings);
+      seconds += now() - start;
       rays += double(hits.primary_rays + hits.shadow_rays);
     }
     state.SetIterationTime(seconds);
@@ -167,10 +183,20 @@ void trace_animation(benchmark::State& state, bool refit) {
   state.counters["s/frame"] = benchmark::Counter(
       double(kFrames), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-void BM_TraceAfterRefits(benchmark::State& state) { trace_animation(state, true); }
-void BM_TraceFreshBuilds(benchmark::State& state) { trace_animation(state, false); }
-BENCHMARK(BM_TraceAfterRefits)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TraceFreshBuilds)->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+void BM_TraceAfterRefits(benchmark::State& state) {
+  trace_animation(state, true);
+}
+void BM_TraceFreshBuilds(benchmark::State& state) {
+  trace_animation(state, false);
+}
+BENCHMARK(BM_TraceAfterRefits)
+    ->ArgsProduct({{0, 1}, {1, 0}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TraceFreshBuilds)
+    ->ArgsProduct({{0, 1}, {1, 0}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 // A whole single-method turntable in-process (posing, refits, tracing, shading, PNG writing):
 // 24 frames of CesiumMan at 640x480, 4 spp, the issue's target setting.
@@ -195,7 +221,7 @@ void BM_TurntableCesiumMan(benchmark::State& state) {
   state.counters["s/frame"] = benchmark::Counter(
       double(kFrames), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_TurntableCesiumMan)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TurntableCesiumMan)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace skinray

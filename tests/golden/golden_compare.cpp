@@ -64,8 +64,8 @@ GoldenResult compare_png(const fs::path& render, const fs::path& golden, const f
     return result;
   }
   if (!read_float(golden, b, error)) {
-    result.message = golden.string() + ": cannot read the golden (" + error +
-                     "); the render is " + render.string() +
+    result.message = golden.string() + ": cannot read the golden (" + error + "); the render is " +
+                     render.string() +
                      "; to create goldens see tests/golden/README.md (SKINRAY_UPDATE_GOLDENS=1)";
     return result;
   }

@@ -49,10 +49,12 @@ struct GoldenCase {
   std::string builtin = {};    // built-in name, or empty
   std::string model = {};      // file under SKINRAY_SHARED_MODELS, or empty
   std::string animation = {};  // name, or "" for the first
-  double time = 0.0;      // seconds; built-ins: their showcase (most bent) time instead
+  double time = 0.0;           // seconds; built-ins: their showcase (most bent) time instead
 };
 
-std::ostream& operator<<(std::ostream& out, const GoldenCase& c) { return out << c.name; }
+std::ostream& operator<<(std::ostream& out, const GoldenCase& c) {
+  return out << c.name;
+}
 
 // A posed character with every method's normals, its scene and its view.
 struct PosedScene {
@@ -71,24 +73,26 @@ const EmbreeDevice& device() {
 
 std::unique_ptr<PosedScene> pose_case(const GoldenCase& c, const RenderSettings& settings) {
   auto s = std::make_unique<PosedScene>();
-  s->character = c.builtin.empty()
-                     ? load_gltf(fs::path(SKINRAY_SHARED_MODELS) / c.model)
-                     : make_builtin_character(c.builtin);
+  s->character = c.builtin.empty() ? load_gltf(fs::path(SKINRAY_SHARED_MODELS) / c.model)
+                                   : make_builtin_character(c.builtin);
   int animation = s->character.animations.empty() ? -1 : 0;
   for (std::size_t i = 0; i < s->character.animations.size(); ++i)
     if (!c.animation.empty() && s->character.animations[i].name == c.animation)
       animation = static_cast<int>(i);
-  const double time = !c.builtin.empty() && s->character.showcase_time
-                          ? *s->character.showcase_time
-                          : c.time;
+  const double time =
+      !c.builtin.empty() && s->character.showcase_time ? *s->character.showcase_time : c.time;
   s->prepared = std::make_unique<PreparedCharacter>(prepare_character(s->character));
   const FramePose pose = sample_frame_pose(s->character, animation, time);
   s->posed = pose_character(*s->prepared, pose, kAllMethods);
   s->scene = std::make_unique<RayScene>(device(), *s->prepared, s->posed);
   s->view = make_frame_view(s->posed, settings);
+  const std::string animation_label = animation < 0 ? "(none)"
+                                      : s->character.animations[animation].name.empty()
+                                          ? "#" + std::to_string(animation)
+                                          : s->character.animations[animation].name;
   char title[160];
   std::snprintf(title, sizeof title, "%s, animation %s, t = %.3f s", c.name.c_str(),
-                c.animation.empty() ? "#0" : c.animation.c_str(), time);
+                animation_label.c_str(), time);
   s->title = title;
   return s;
 }
@@ -109,10 +113,9 @@ std::vector<std::pair<std::string, Image>> render_case(const GoldenCase& c,
                         shade_error(hits, *s->scene, s->posed, m, settings).image);
   }
   const std::vector<NormalMethod> compared = default_compared_methods();
-  images.emplace_back(c.name + "_compare",
-                      render_compare_still(*s->scene, s->posed, s->view, compared, s->title,
-                                           settings)
-                          .layout.image);
+  images.emplace_back(c.name + "_compare", render_compare_still(*s->scene, s->posed, s->view,
+                                                                compared, s->title, settings)
+                                               .layout.image);
   return images;
 }
 
@@ -147,10 +150,12 @@ TEST_P(SharedGolden, EveryMethodErrorViewAndCompareStillMatch) {
   const GoldenCase& c = GetParam();
   const fs::path model = fs::path(SKINRAY_SHARED_MODELS) / c.model;
   if (!fs::exists(model))
-    GTEST_SKIP() << "shared model " << model << " not found (SKINRAY_SHARED_MODELS="
-                 << SKINRAY_SHARED_MODELS << "): shared-model goldens skipped";
+    GTEST_SKIP() << "shared model " << model
+                 << " not found (SKINRAY_SHARED_MODELS=" << SKINRAY_SHARED_MODELS
+                 << "): shared-model goldens skipped";
   if (!fs::is_directory(kGoldenDir / "shared") && !updating_goldens())
-    GTEST_SKIP() << kGoldenDir / "shared" << " absent: shared-model goldens skipped";
+    GTEST_SKIP() << kGoldenDir / "shared"
+                 << " absent: shared-model goldens skipped";
   expect_matches_goldens(c, kGoldenDir / "shared");
 }
 
@@ -162,11 +167,11 @@ INSTANTIATE_TEST_SUITE_P(
         GoldenCase{.name = "CesiumMan", .model = "CesiumMan.glb", .time = 1.0},
         GoldenCase{.name = "Fox", .model = "Fox.glb", .animation = "Walk", .time = 0.35},
         GoldenCase{.name = "SimpleSkin", .model = "SimpleSkin.gltf", .time = 2.0},
-        GoldenCase{
-            .name = "RecursiveSkeletons", .model = "RecursiveSkeletons.glb", .time = 1.0},
-        GoldenCase{
-            .name = "RobotExpressive", .model = "RobotExpressive.glb", .animation = "Dance",
-            .time = 1.5}),
+        GoldenCase{.name = "RecursiveSkeletons", .model = "RecursiveSkeletons.glb", .time = 1.0},
+        GoldenCase{.name = "RobotExpressive",
+                   .model = "RobotExpressive.glb",
+                   .animation = "Dance",
+                   .time = 1.5}),
     [](const auto& info) { return info.param.name; });
 
 // --- The comparison can fail ------------------------------------------------------------
@@ -183,8 +188,7 @@ INSTANTIATE_TEST_SUITE_P(
 GoldenResult compare_changed(const std::string& character, NormalMethod method,
                              const RenderSettings& settings, const std::string& golden_name,
                              const std::string& output_name) {
-  if (updating_goldens())
-    throw std::runtime_error("compare_changed while updating goldens");
+  if (updating_goldens()) throw std::runtime_error("compare_changed while updating goldens");
   const GoldenCase c{.name = character, .builtin = character};
   const std::unique_ptr<PosedScene> s = pose_case(c, settings);
   const Image image = render_method(*s->scene, s->posed, s->view, method, settings);
@@ -276,7 +280,8 @@ class GoldenTolerance160x120 : public ::testing::Test {
     if (pixels_changed < 0)
       for (uint8_t& v : changed) v = uint8_t(v + delta);
     else
-      for (int p = 0; p < pixels_changed; ++p) changed[std::size_t(p) * 613 % (kWidth * kHeight) * 3] += delta;
+      for (int p = 0; p < pixels_changed; ++p)
+        changed[std::size_t(p) * 613 % (kWidth * kHeight) * 3] += delta;
     write("render.png", changed);
     return compare_png(folder_ / "render.png", folder_ / "golden.png", folder_ / "diff.png");
   }

@@ -41,14 +41,13 @@ TEST(CompareLayout, PanelsInARowWithCaptionsAndColorBar) {
     if (i > 0) {
       EXPECT_GE(r.x, layout.panels[i - 1].x + 80);  // left to right, no overlap
     }
-    EXPECT_EQ(r.y, layout.panels[0].y);                       // one row
+    EXPECT_EQ(r.y, layout.panels[0].y);  // one row
     // The panel is pasted unchanged (corners included).
     for (glm::ivec2 p : {glm::ivec2(0, 0), glm::ivec2(79, 59), glm::ivec2(40, 30)})
       for (int k = 0; k < 3; ++k)
         EXPECT_NEAR(layout.image.at(r.x + p.x, r.y + p.y)[k], images[i].at(p.x, p.y)[k], 1e-6f);
     // A caption is drawn below it (white text on the dark canvas).
-    EXPECT_GT(brightest(layout.image, r.x, r.y + r.height, r.x + r.width,
-                        r.y + r.height + 30),
+    EXPECT_GT(brightest(layout.image, r.x, r.y + r.height, r.x + r.width, r.y + r.height + 30),
               0.5f);
   }
   // The title above the panels.
@@ -77,7 +76,8 @@ TEST(CompareStill, PaperOrderFivePanelsOrMoreWithMethods) {
   const test::MeshData sphere = test::make_sphere(glm::vec3(0.0f), 1.0f, 48, 24);
   const int part = test::add_mesh(scene, sphere, glm::vec4(0.8f));
   std::vector<glm::vec3> tilted;
-  for (const glm::vec3& n : sphere.normals) tilted.push_back(glm::normalize(n + glm::vec3(0.3f, 0, 0)));
+  for (const glm::vec3& n : sphere.normals)
+    tilted.push_back(glm::normalize(n + glm::vec3(0.3f, 0, 0)));
   scene.set_normals(part, NormalMethod::kEq3, tilted);  // eq2 stays exact: zero error
   EmbreeDevice device;
   RayScene rays(device, scene.prepared, scene.posed);

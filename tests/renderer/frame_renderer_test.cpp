@@ -66,8 +66,8 @@ TEST(FrameRenderer, SphereMatchesPhongFormulaWithin1Over255) {
   for (int y = 0; y < settings.height; y += 3)
     for (int x = 0; x < settings.width; x += 3) {
       const glm::dvec3 o(view.camera.position);
-      const glm::dvec3 d(view.camera.ray_direction((x + 0.5f) / settings.width,
-                                                   (y + 0.5f) / settings.height));
+      const glm::dvec3 d(
+          view.camera.ray_direction((x + 0.5f) / settings.width, (y + 0.5f) / settings.height));
       // |o + t d| = 1
       const double b = glm::dot(o, d), c = glm::dot(o, o) - 1.0, disc = b * b - c;
       glm::dvec3 expected(settings.shading.background);
@@ -79,8 +79,8 @@ TEST(FrameRenderer, SphereMatchesPhongFormulaWithin1Over255) {
         expected = phong_oracle(glm::dvec3(color), n, -d, -glm::dvec3(light.direction),
                                 glm::dvec3(light.color), settings.shading);
         if (glm::dot(n, -glm::dvec3(light.direction)) <= 0.0) ++unlit;
-        const glm::dvec3 r = 2.0 * glm::dot(n, -glm::dvec3(light.direction)) * n +
-                             glm::dvec3(light.direction);
+        const glm::dvec3 r =
+            2.0 * glm::dot(n, -glm::dvec3(light.direction)) * n + glm::dvec3(light.direction);
         if (std::pow(std::max(0.0, glm::dot(r, -d)), settings.shading.shininess) > 0.5)
           ++highlights;
       } else if (disc > -0.05) {
@@ -209,8 +209,8 @@ TEST(FrameRenderer, ErrorViewAgreesWithVertexAngles) {
     if (hits.part[i] < 0) continue;
     const glm::uvec3 c = scene.prepared.parts[part].triangles[hits.triangle[i]];
     const double corner_max = std::max({vertex_deg[c.x], vertex_deg[c.y], vertex_deg[c.z]});
-    const double angle = sample_error_deg(hits, rays, scene.posed, i, NormalMethod::kEq2,
-                                          NormalMethod::kExact);
+    const double angle =
+        sample_error_deg(hits, rays, scene.posed, i, NormalMethod::kEq2, NormalMethod::kExact);
     EXPECT_LE(angle, corner_max + 0.05) << "sample " << i;
     sample_max = std::max(sample_max, angle);
     sum += angle;
@@ -298,9 +298,11 @@ TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
       const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
       const double ax = fx - x0, ay = fy - y0;
       const glm::dvec3 expected =
-          glm::dvec3(0.5, 1, 1) * ((1 - ay) * ((1 - ax) * texel(x0, y0) + ax * texel(x0 + 1, y0)) +
-                                   ay * ((1 - ax) * texel(x0, y0 + 1) + ax * texel(x0 + 1, y0 + 1)));
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(image.at(x, y)[k], expected[k], 1e-4) << x << "," << y;
+          glm::dvec3(0.5, 1, 1) *
+          ((1 - ay) * ((1 - ax) * texel(x0, y0) + ax * texel(x0 + 1, y0)) +
+           ay * ((1 - ax) * texel(x0, y0 + 1) + ax * texel(x0 + 1, y0 + 1)));
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(image.at(x, y)[k], expected[k], 1e-4) << x << "," << y;
       ++checked;
     }
   EXPECT_GT(checked, 40);

@@ -23,8 +23,7 @@ fs::path fresh_folder(const std::string& name) {
 Image gradient_image() {
   Image image(17, 9);
   for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x)
-      image.at(x, y) = glm::vec3(x / 16.0f, y / 8.0f, 0.25f);
+    for (int x = 0; x < image.width; ++x) image.at(x, y) = glm::vec3(x / 16.0f, y / 8.0f, 0.25f);
   return image;
 }
 

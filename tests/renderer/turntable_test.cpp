@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@
 #include <gtest/gtest.h>
 
 #include "renderer/atomic_file.h"
+#include "renderer/embree_device.h"
+#include "renderer/image_output.h"
+#include "scenes/builtin_characters.h"
 #include "skinning/character.h"
 
 namespace skinray {
@@ -198,6 +202,99 @@ TEST(TurntableViews, SameDistanceEveryFrameAndTheBoxAlwaysInside) {
   EXPECT_NEAR(tightest, 1.0f / settings.framing.margin, 0.01f);
 }
 
+TEST(AnimationBounds, IsTheUnionOfThePosedBoundsAtTheTimes) {
+  const Character arm = make_builtin_character("arm", 16);
+  const PreparedCharacter prepared = prepare_character(arm);
+  const std::vector<double> times = {0.0, 0.3, 0.7, 1.1};
+  const Box box = animation_bounds(prepared, 0, times);
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (double t : times) {
+    const PosedCharacter posed = pose_character(prepared, sample_frame_pose(arm, 0, t), {});
+    for (const PosedPart& part : posed.parts)
+      for (std::size_t i = 0; i < part.positions.size(); ++i) {
+        lo = glm::min(lo, part.positions[i]);
+        hi = glm::max(hi, part.positions[i]);
+      }
+  }
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_FLOAT_EQ(box.lo[c], lo[c]) << c;
+    EXPECT_FLOAT_EQ(box.hi[c], hi[c]) << c;
+  }
+  // The bending arm sweeps more than its rest pose covers.
+  const Box rest = animation_bounds(prepared, 0, std::vector<double>{0.0});
+  EXPECT_GT(glm::length(box.hi - box.lo), glm::length(rest.hi - rest.lo) * 1.01f);
+}
+
+TEST(RenderTurntable, NothingLeavesTheImageAndEveryFrameIsRendered) {
+  const Character arm = make_builtin_character("arm", 16);
+  const PreparedCharacter prepared = prepare_character(arm);
+  const fs::path folder = test_folder();
+  TurntableJob job;
+  job.prepared = &prepared;
+  job.animation = 0;
+  job.motion = {.frame_count = 8,
+                .start_time = arm.animations[0].start(),
+                .end_time = arm.animations[0].duration()};
+  job.settings.width = 64, job.settings.height = 48, job.settings.spp = 1;
+  job.folder = folder;
+  job.frames = {0, 1, 2, 3, 4, 5, 6, 7};
+  const EmbreeDevice device;
+  TurntableProgress progress(8, false);
+  const TurntableResult result = render_turntable(device, job, &progress);
+  EXPECT_EQ(result.rendered, 8);
+  EXPECT_GT(result.times.tracing, 0.0);
+  EXPECT_GT(result.times.writing, 0.0);
+  // The image border is background in every frame (sRGB of the linear background colour).
+  const glm::vec3 background = linear_to_srgb(job.settings.shading.background) * 255.0f;
+  for (int f = 0; f < 8; ++f) {
+    const fs::path path = frame_path(folder, f);
+    auto in = OIIO::ImageInput::open(path.string());
+    ASSERT_TRUE(in) << path;
+    std::vector<unsigned char> rgb(64 * 48 * 3);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, rgb.data()));
+    int character_pixels = 0;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const unsigned char* p = &rgb[(y * 64 + x) * 3];
+        const bool is_background = std::abs(p[0] - background.x) <= 1.0f &&
+                                   std::abs(p[1] - background.y) <= 1.0f &&
+                                   std::abs(p[2] - background.z) <= 1.0f;
+        if (x == 0 || y == 0 || x == 63 || y == 47) {
+          EXPECT_TRUE(is_background) << "frame " << f << " pixel " << x << "," << y;
+        }
+        character_pixels += !is_background;
+      }
+    EXPECT_GT(character_pixels, 64 * 48 / 40) << "frame " << f;  // and the arm is there
+  }
+}
+
+TEST(WriteFramePng, SamePixelsAsWriteImage) {
+  const fs::path folder = test_folder();
+  // Every 8-bit code's neighbourhood: linear values on a fine ramp, plus out-of-range ones.
+  Image image(1024, 4);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 1024; ++x)
+      image.at(x, y) = glm::vec3(x / 1023.0f, (x + 0.25f * y) / 1023.0f, 1.2f * x / 1023.0f - 0.1f);
+  write_frame_png(image, folder / "fast.png");
+  write_image(image, folder / "reference.png");
+  auto read = [](const fs::path& path) {
+    auto in = OIIO::ImageInput::open(path.string());
+    std::vector<unsigned char> rgb(1024 * 4 * 3);
+    if (in) in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, rgb.data());
+    return rgb;
+  };
+  const std::vector<unsigned char> fast = read(folder / "fast.png");
+  const std::vector<unsigned char> reference = read(folder / "reference.png");
+  int different = 0, off_by_more_than_one = 0;
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    different += fast[i] != reference[i];
+    off_by_more_than_one += std::abs(int(fast[i]) - int(reference[i])) > 1;
+  }
+  EXPECT_EQ(off_by_more_than_one, 0);
+  // Float rounding right at a code boundary (pow in float, then OpenImageIO's conversion).
+  EXPECT_LE(different * 1000, int(fast.size())) << different << " of " << fast.size();
+}
+
 TEST(TurntableSummary, SecondsPerFrameSplitByStage) {
   const FrameTimes times{.posing = 0.2, .bvh = 0.1, .tracing = 1.5, .writing = 0.2};
   EXPECT_EQ(turntable_summary(20, 4, times, 2.4),
@@ -205,9 +302,38 @@ TEST(TurntableSummary, SecondsPerFrameSplitByStage) {
             "(posing 0.010, BVH 0.005, tracing 0.075, writing 0.010)");
 }
 
+TEST(TurntableProgress, ShowsFrameElapsedAndTimeLeftOnOneLine) {
+  const fs::path folder = test_folder();
+  const fs::path log = folder / "stderr.txt";
+  std::fflush(stderr);
+  const int saved = ::dup(2);
+  FILE* file = std::fopen(log.c_str(), "w");
+  ::dup2(::fileno(file), 2);
+  {
+    TurntableProgress progress(3, true);
+    progress.frame_done();
+    progress.frame_done();
+    progress.finish();
+    TurntableProgress silent(3, false);
+    silent.frame_done();
+    silent.finish();
+  }
+  std::fflush(stderr);
+  ::dup2(saved, 2);
+  ::close(saved);
+  std::fclose(file);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\rframe 1 of 3, "), std::string::npos) << text;
+  EXPECT_NE(text.find("\rframe 2 of 3, "), std::string::npos) << text;
+  EXPECT_NE(text.find(" s elapsed, about "), std::string::npos) << text;
+  EXPECT_NE(text.find(" s left"), std::string::npos) << text;
+  EXPECT_EQ(text.back(), '\n');                              // finish() ends the line
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\r'), 2);  // the silent one printed nothing
+}
+
 // Three distinct solid-colour PNG frames.
-std::vector<fs::path> write_solid_frames(const fs::path& folder, int count, int width,
-                                         int height) {
+std::vector<fs::path> write_solid_frames(const fs::path& folder, int count, int width, int height) {
   std::vector<fs::path> paths;
   for (int f = 0; f < count; ++f) {
     const fs::path path = frame_path(folder, f);
@@ -235,12 +361,13 @@ TEST(WriteGif, HasOneSubimagePerFrameAtTheFrameRate) {
     const OIIO::ImageSpec& spec = in->spec();
     EXPECT_EQ(spec.width, 64);
     EXPECT_EQ(spec.height, 48);
-    const int* fps = static_cast<const int*>(
-        spec.find_attribute("FramesPerSecond", OIIO::TypeRational)->data());
+    const int* fps =
+        static_cast<const int*>(spec.find_attribute("FramesPerSecond", OIIO::TypeRational)->data());
     EXPECT_EQ(fps[0], 100);
     EXPECT_EQ(fps[1], 4);  // 4/100 s per frame
     std::vector<unsigned char> pixels(static_cast<std::size_t>(64) * 48 * spec.nchannels);
-    ASSERT_TRUE(in->read_image(subimages, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixels.data()));
+    ASSERT_TRUE(
+        in->read_image(subimages, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixels.data()));
     EXPECT_NEAR(pixels[0], 80 * subimages, 2) << "frame " << subimages;
     EXPECT_NEAR(pixels[1], 40, 2);
     ++subimages;
@@ -320,7 +447,6 @@ TEST(WriteMp4, FailingFfmpegIsAnErrorAndLeavesNoFile) {
   EXPECT_EQ(files, 1);  // only the fake ffmpeg
 }
 
-
 // --- The command line, end to end (small frames: 64x48, 1 sample) ----------------------
 
 struct CliRun {
@@ -386,8 +512,7 @@ TEST(TurntableCli, FramesRendersEveryFrameAtTheSize) {
     EXPECT_EQ(width, 64);
     EXPECT_EQ(height, 48);
   }
-  EXPECT_NE(run.output.find("rendered 6 frames (0 already complete, skipped)"),
-            std::string::npos)
+  EXPECT_NE(run.output.find("rendered 6 frames (0 already complete, skipped)"), std::string::npos)
       << run.output;
   EXPECT_NE(run.output.find("posing"), std::string::npos);
   EXPECT_NE(run.output.find("BVH"), std::string::npos);
@@ -404,8 +529,7 @@ TEST(TurntableCli, RangeAndShardRenderTheirFramesOnly) {
   run = turntable(kSmall + "--frames 7 --shard 1/3 -o " + (folder / "shard").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(frame_files(folder / "shard"), names_of({1, 4}));
-  run = turntable(kSmall + "--frames 12 --range 3-10 --shard 0/4 -o " +
-                  (folder / "both").string());
+  run = turntable(kSmall + "--frames 12 --range 3-10 --shard 0/4 -o " + (folder / "both").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(frame_files(folder / "both"), names_of({4, 8}));
 }
@@ -414,10 +538,10 @@ TEST(TurntableCli, ShardsTogetherMakeTheSameFramesAsOneRun) {
   const fs::path folder = test_folder();
   ASSERT_EQ(turntable(kSmall + "--frames 5 -o " + (folder / "one").string()).exit_code, 0);
   for (const char* shard : {"0/2", "1/2"})
-    ASSERT_EQ(turntable(kSmall + "--frames 5 --shard " + shard + " -o " +
-                        (folder / "split").string())
-                  .exit_code,
-              0);
+    ASSERT_EQ(
+        turntable(kSmall + "--frames 5 --shard " + shard + " -o " + (folder / "split").string())
+            .exit_code,
+        0);
   // Each shard frames the camera on the whole animation, and a refitted scene traces as a
   // fresh one: the frames are the same to the bit.
   for (int f = 0; f < 5; ++f)
@@ -432,8 +556,7 @@ TEST(TurntableCli, ARerunRendersNothingNewAndFillsOnlyTheGaps) {
   for (int f = 0; f < 5; ++f) written.push_back(fs::last_write_time(frame_path(folder, f)));
   CliRun run = turntable(kSmall + "--frames 5 -o " + folder.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("rendered 0 frames (5 already complete, skipped)"),
-            std::string::npos)
+  EXPECT_NE(run.output.find("rendered 0 frames (5 already complete, skipped)"), std::string::npos)
       << run.output;
   for (int f = 0; f < 5; ++f) EXPECT_EQ(fs::last_write_time(frame_path(folder, f)), written[f]);
 
@@ -453,8 +576,8 @@ TEST(TurntableCli, AKilledRunLeavesOnlyCompleteFrames) {
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    ::execl(SKINRAY_CLI, SKINRAY_CLI, "turntable", "--size", "320x240", "--spp", "4",
-            "--frames", "400", "-o", folder.c_str(), static_cast<char*>(nullptr));
+    ::execl(SKINRAY_CLI, SKINRAY_CLI, "turntable", "--size", "320x240", "--spp", "4", "--frames",
+            "400", "-o", folder.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   // Kill it as soon as a few frames are there.
@@ -480,7 +603,7 @@ TEST(TurntableCli, GifHasOneSubimagePerFrame) {
   const fs::path folder = test_folder();
   const fs::path gif = folder / "turn.gif";
   const CliRun run = turntable(kSmall + "--frames 5 --fps 20 --gif " + gif.string() + " -o " +
-                            (folder / "frames").string());
+                               (folder / "frames").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   auto in = OIIO::ImageInput::open(gif.string());
   ASSERT_TRUE(in) << OIIO::geterror();
@@ -501,10 +624,9 @@ TEST(TurntableCli, GifOfAnIncompleteShardIsAnError) {
   const fs::path folder = test_folder();
   const fs::path gif = folder / "turn.gif";
   const CliRun run = turntable(kSmall + "--frames 4 --shard 0/2 --gif " + gif.string() + " -o " +
-                            (folder / "frames").string());
+                               (folder / "frames").string());
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_NE(run.output.find("frames 1, 3 are not rendered yet"), std::string::npos)
-      << run.output;
+  EXPECT_NE(run.output.find("frames 1, 3 are not rendered yet"), std::string::npos) << run.output;
   EXPECT_FALSE(fs::exists(gif));
   EXPECT_EQ(frame_files(folder / "frames"), names_of({0, 2}));  // the shard itself is done
 }
@@ -513,8 +635,8 @@ TEST(TurntableCli, Mp4WithoutFfmpegSaysSoPlainlyBeforeRendering) {
   const fs::path folder = test_folder();
   fs::create_directories(folder / "empty-path");
   const CliRun run = turntable(kSmall + "--frames 3 --mp4 " + (folder / "turn.mp4").string() +
-                                " -o " + (folder / "frames").string(),
-                            "PATH=" + (folder / "empty-path").string());
+                                   " -o " + (folder / "frames").string(),
+                               "PATH=" + (folder / "empty-path").string());
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("ffmpeg is not on PATH, so no MP4 can be made"), std::string::npos)
       << run.output;
@@ -529,8 +651,8 @@ TEST(TurntableCli, Mp4RunsFfmpegFromPath) {
   std::ofstream(fake) << "#!/bin/sh\nfor a; do last=$a; done\necho movie > \"$last\"\n";
   fs::permissions(fake, fs::perms::owner_all);
   const CliRun run = turntable(kSmall + "--frames 3 --mp4 " + (folder / "turn.mp4").string() +
-                                " -o " + (folder / "frames").string(),
-                            "PATH=" + (folder / "bin").string() + ":/usr/bin:/bin");
+                                   " -o " + (folder / "frames").string(),
+                               "PATH=" + (folder / "bin").string() + ":/usr/bin:/bin");
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(fs::exists(folder / "turn.mp4"));
   EXPECT_NE(run.output.find("ffmpeg " + fake.string()), std::string::npos) << run.output;
@@ -538,7 +660,8 @@ TEST(TurntableCli, Mp4RunsFfmpegFromPath) {
 
 TEST(TurntableCli, HeldPoseWithoutOrbitGivesIdenticalFrames) {
   const fs::path folder = test_folder();
-  CliRun run = turntable(kSmall + "--frames 3 --orbit 0 --time 0.5 -o " + (folder / "held").string());
+  CliRun run =
+      turntable(kSmall + "--frames 3 --orbit 0 --time 0.5 -o " + (folder / "held").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_EQ(read_rgb(frame_path(folder / "held", 0)), read_rgb(frame_path(folder / "held", 2)));
   // Without --time the animation plays: the frames differ even with the camera still.

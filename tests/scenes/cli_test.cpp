@@ -16,12 +16,12 @@
 namespace skinray {
 namespace {
 
-const std::filesystem::path kBinary = std::filesystem::path(SKINRAY_BINARY_DIR) / "renderer" /
-                                      "cli" / "skinray";
+const std::filesystem::path kBinary =
+    std::filesystem::path(SKINRAY_BINARY_DIR) / "renderer" / "cli" / "skinray";
 const std::filesystem::path kModels = SKINRAY_SHARED_MODELS;
 
-#define SKIP_WITHOUT_BINARY()                   \
-  if (!std::filesystem::exists(kBinary))        \
+#define SKIP_WITHOUT_BINARY()            \
+  if (!std::filesystem::exists(kBinary)) \
   GTEST_SKIP() << kBinary << " was not built; command-line tests skipped"
 
 struct CommandResult {
@@ -41,7 +41,9 @@ CommandResult run(const std::string& arguments) {
   return result;
 }
 
-std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
+std::string quoted(const std::filesystem::path& path) {
+  return "'" + path.string() + "'";
+}
 
 std::size_t files_in(const std::filesystem::path& dir) {
   std::size_t count = 0;
@@ -60,7 +62,8 @@ TEST_P(CliBadInput, ExitsTwoWithMessageAndWritesNothing) {
   const std::size_t files_before = files_in(dir.path());
   for (const char* extension : {".ply", ".obj"}) {
     const std::filesystem::path out = dir / (std::string("posed") + extension);
-    const CommandResult pose = run("pose " + quoted(input) + " --method exact --out " + quoted(out));
+    const CommandResult pose =
+        run("pose " + quoted(input) + " --method exact --out " + quoted(out));
     EXPECT_EQ(pose.exit_code, 2) << pose.out;
     EXPECT_NE(pose.out.find(input.string()), std::string::npos) << pose.out;
     EXPECT_NE(pose.out.find(bad.problem), std::string::npos) << pose.out;
@@ -80,12 +83,12 @@ TEST(Cli, UnknownMethodOrExtensionExitsTwoBeforeWriting) {
   SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   test::make_two_bone_model().write_gltf(dir / "m.gltf");
-  const CommandResult method = run("pose " + quoted(dir / "m.gltf") + " --method phong --out " +
-                         quoted(dir / "o.ply"));
+  const CommandResult method =
+      run("pose " + quoted(dir / "m.gltf") + " --method phong --out " + quoted(dir / "o.ply"));
   EXPECT_EQ(method.exit_code, 2);
   EXPECT_NE(method.out.find("unknown method"), std::string::npos) << method.out;
-  const CommandResult extension = run("pose " + quoted(dir / "m.gltf") + " --method exact --out " +
-                            quoted(dir / "o.stl"));
+  const CommandResult extension =
+      run("pose " + quoted(dir / "m.gltf") + " --method exact --out " + quoted(dir / "o.stl"));
   EXPECT_EQ(extension.exit_code, 2);
   EXPECT_NE(extension.out.find("unknown mesh format"), std::string::npos) << extension.out;
   const CommandResult missing_out = run("pose " + quoted(dir / "m.gltf") + " --method exact");
@@ -107,8 +110,8 @@ TEST(Cli, PosePlyHoldsTheHandComputedSceneInTraversalOrder) {
   SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   test::make_two_bone_model().write_gltf(dir / "m.gltf");
-  const CommandResult pose = run("pose " + quoted(dir / "m.gltf") + " --method exact --out " +
-                       quoted(dir / "posed.ply"));
+  const CommandResult pose =
+      run("pose " + quoted(dir / "m.gltf") + " --method exact --out " + quoted(dir / "posed.ply"));
   ASSERT_EQ(pose.exit_code, 0) << pose.out;
   std::ifstream in(dir / "posed.ply", std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});
@@ -138,7 +141,7 @@ TEST(Cli, PoseObjHasOneGroupPerPrimitive) {
   test::TempDir dir;
   test::make_two_bone_model().write_gltf(dir / "m.gltf");
   const CommandResult pose = run("pose " + quoted(dir / "m.gltf") + " --method recomputed --out " +
-                       quoted(dir / "posed.obj"));
+                                 quoted(dir / "posed.obj"));
   ASSERT_EQ(pose.exit_code, 0) << pose.out;
   std::ifstream in(dir / "posed.obj");
   std::vector<std::string> groups, faces;
@@ -152,8 +155,8 @@ TEST(Cli, PoseObjHasOneGroupPerPrimitive) {
   EXPECT_EQ(groups, (std::vector<std::string>{"o quad", "o tri"}));
   EXPECT_EQ(vertices, 7u);
   EXPECT_EQ(normals, 7u);
-  EXPECT_EQ(faces, (std::vector<std::string>{"f 1//1 2//2 3//3", "f 3//3 2//2 4//4",
-                                             "f 5//5 6//6 7//7"}));
+  EXPECT_EQ(faces,
+            (std::vector<std::string>{"f 1//1 2//2 3//3", "f 3//3 2//2 4//4", "f 5//5 6//6 7//7"}));
 }
 
 // `info` lines are "label value": read one as a number.
@@ -173,7 +176,7 @@ TEST(Cli, InfoOnAGeneratedFile) {
   ASSERT_EQ(info.exit_code, 0) << info.out;
   EXPECT_EQ(info_value(info.out, "meshes"), 2);
   EXPECT_EQ(info_value(info.out, "primitives"), 2);
-  EXPECT_EQ(info_value(info.out, "vertices"), 9);   // 6 corners + 3
+  EXPECT_EQ(info_value(info.out, "vertices"), 9);  // 6 corners + 3
   EXPECT_EQ(info_value(info.out, "triangles"), 3);
   EXPECT_EQ(info_value(info.out, "skins"), 1);
   // The quad's 6 corners weld to its 4 distinct points; the triangle keeps 3.
@@ -192,14 +195,14 @@ TEST(Cli, InfoOnSharedModelsMatchesTheManifest) {
   EXPECT_EQ(info_value(cesium.out, "vertices"), 3273);
   EXPECT_EQ(info_value(cesium.out, "triangles"), 4672);
   EXPECT_NE(cesium.out.find("skins        1 (joints: 19)"), std::string::npos) << cesium.out;
-  EXPECT_NE(cesium.out.find("(unnamed)                  2.000 s"), std::string::npos)
-      << cesium.out;
+  EXPECT_NE(cesium.out.find("(unnamed)                  2.000 s"), std::string::npos) << cesium.out;
   const CommandResult fox = run("info " + quoted(kModels / "Fox.glb"));
   ASSERT_EQ(fox.exit_code, 0) << fox.out;
   EXPECT_EQ(info_value(fox.out, "vertices"), 1728);
   EXPECT_EQ(info_value(fox.out, "triangles"), 576);
-  for (const char* line : {"Survey                     3.417 s", "Walk                       0.708 s",
-                           "Run                        1.158 s"})
+  for (const char* line :
+       {"Survey                     3.417 s", "Walk                       0.708 s",
+        "Run                        1.158 s"})
     EXPECT_NE(fox.out.find(line), std::string::npos) << fox.out;
   EXPECT_NE(fox.out.find("1728 vertices welded into"), std::string::npos) << fox.out;
   const CommandResult robot = run("info " + quoted(kModels / "RobotExpressive.glb"));
@@ -221,8 +224,8 @@ TEST(Cli, PoseSharedModelAtTwoTimes) {
   const char* times[2] = {"0.2", "0.5"};
   for (int i = 0; i < 2; ++i) {
     const auto out = dir / ("fox" + std::to_string(i) + ".ply");
-    const CommandResult pose = run("pose " + quoted(kModels / "Fox.glb") +
-                         " --anim Walk --time " + times[i] + " --method eq2 --out " + quoted(out));
+    const CommandResult pose = run("pose " + quoted(kModels / "Fox.glb") + " --anim Walk --time " +
+                                   times[i] + " --method eq2 --out " + quoted(out));
     ASSERT_EQ(pose.exit_code, 0) << pose.out;
     std::ifstream in(out, std::ios::binary);
     bytes[i].assign((std::istreambuf_iterator<char>(in)), {});

@@ -29,15 +29,14 @@ GltfFile model_with_animation() {
   const int linear_times = file.add_data(std::vector<float>{1, 3}, kFloat, "SCALAR");
   const int linear_values = file.add_data(std::vector<float>{0, 0, 0, 2, 4, -2}, kFloat, "VEC3");
   // Rotation from identity to 90 degrees about z, stored as normalized shorts (allowed).
-  const int rotation_values = file.add_data(std::vector<int16_t>{0, 0, 0, 32767, 0, 0, 23170,
-                                                                 23170},
-                                            test::kShort, "VEC4", true);
+  const int rotation_values = file.add_data(
+      std::vector<int16_t>{0, 0, 0, 32767, 0, 0, 23170, 23170}, test::kShort, "VEC4", true);
   // CUBICSPLINE translation over [0, 2]: per key (in-tangent, value, out-tangent).
   const int cubic_times = file.add_data(std::vector<float>{0, 2}, kFloat, "SCALAR");
-  const int cubic_values = file.add_data(
-      std::vector<float>{9, 9, 9, 0, 0, 0, 1, 0, 0,  // key 0: in (unused), v0, out0
-                         0, 3, 0, 2, 0, 0, 9, 9, 9},  // key 1: in1, v1, out (unused)
-      kFloat, "VEC3");
+  const int cubic_values =
+      file.add_data(std::vector<float>{9, 9, 9, 0, 0, 0, 1, 0, 0,   // key 0: in (unused), v0, out0
+                                       0, 3, 0, 2, 0, 0, 9, 9, 9},  // key 1: in1, v1, out (unused)
+                    kFloat, "VEC3");
   // CUBICSPLINE rotation with zero tangents from identity to 180 degrees about z.
   const int cubic_rotation = file.add_data(
       std::vector<float>{0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0},
@@ -108,8 +107,8 @@ TEST_F(GltfAnimation, LinearInterpolatesAndClamps) {
   expect_near4(sample_channel(channel(1), 0.0), {0, 0, 0, 0});  // before the first key
   expect_near4(sample_channel(channel(1), 5.0), {2, 4, -2, 0});
   // Halfway from identity to 90 degrees about z: 45 degrees, (0, 0, sin 22.5, cos 22.5).
-  expect_near4(sample_channel(channel(2), 2.0),
-               {0, 0, std::sin(M_PI / 8), std::cos(M_PI / 8)}, 1e-4);
+  expect_near4(sample_channel(channel(2), 2.0), {0, 0, std::sin(M_PI / 8), std::cos(M_PI / 8)},
+               1e-4);
 }
 
 TEST_F(GltfAnimation, CubicSplineScalesTangentsByTheKeyInterval) {
@@ -128,9 +127,9 @@ TEST_F(GltfAnimation, CubicSplineScalesTangentsByTheKeyInterval) {
 TEST_F(GltfAnimation, LocalTransformsCarryTheSampledValues) {
   const std::vector<NodeTransform> local = sample_local_transforms(character, 0, 1.5);
   ASSERT_EQ(local.size(), 4u);
-  EXPECT_NEAR(local[2].scale.y, 2.0, 1e-12);         // STEP key 1
-  EXPECT_NEAR(local[2].translation.x, 0.5, 1e-6);    // LINEAR
-  EXPECT_NEAR(local[0].translation.x, 5.0, 1e-12);   // unanimated: rest
+  EXPECT_NEAR(local[2].scale.y, 2.0, 1e-12);        // STEP key 1
+  EXPECT_NEAR(local[2].translation.x, 0.5, 1e-6);   // LINEAR
+  EXPECT_NEAR(local[0].translation.x, 5.0, 1e-12);  // unanimated: rest
   const std::vector<NodeTransform> rest = sample_local_transforms(character, -1, 0.0);
   EXPECT_EQ(rest[2].scale, glm::dvec3(2.0));
 }

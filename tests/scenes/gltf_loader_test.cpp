@@ -129,14 +129,13 @@ TEST_P(JointWeightTypes, DecodeToTheSameInfluences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllTypes, JointWeightTypes,
-    ::testing::Values(std::pair{test::kUnsignedByte, test::kFloat},
-                      std::pair{test::kUnsignedByte, test::kUnsignedByte},
-                      std::pair{test::kUnsignedByte, test::kUnsignedShort},
-                      std::pair{test::kUnsignedShort, test::kFloat},
-                      std::pair{test::kUnsignedShort, test::kUnsignedByte},
-                      std::pair{test::kUnsignedShort, test::kUnsignedShort}));
+INSTANTIATE_TEST_SUITE_P(AllTypes, JointWeightTypes,
+                         ::testing::Values(std::pair{test::kUnsignedByte, test::kFloat},
+                                           std::pair{test::kUnsignedByte, test::kUnsignedByte},
+                                           std::pair{test::kUnsignedByte, test::kUnsignedShort},
+                                           std::pair{test::kUnsignedShort, test::kFloat},
+                                           std::pair{test::kUnsignedShort, test::kUnsignedByte},
+                                           std::pair{test::kUnsignedShort, test::kUnsignedShort}));
 
 TEST(GltfLoader, SecondInfluenceSetGivesEightSlots) {
   TempDir dir;
@@ -173,7 +172,7 @@ TEST(GltfLoader, InterleavedAttributesWithByteStride) {
   for (int v = 0; v < 4; ++v) {
     for (int c = 0; c < 3; ++c) pn[v].p[c] = test::kQuadPositions[3 * v + c];
     pn[v].n[0] = 0, pn[v].n[1] = 0, pn[v].n[2] = v + 1.0f;  // distinct, to check the offset
-    pn[v].pad[0] = pn[v].pad[1] = NAN;                       // must never be read
+    pn[v].pad[0] = pn[v].pad[1] = NAN;                      // must never be read
     for (int k = 0; k < 4; ++k) {
       jw[v].j[k] = static_cast<uint8_t>(test::kQuadJoints[4 * v + k]);
       jw[v].w[k] = static_cast<float>(test::kQuadWeights[4 * v + k]);
@@ -259,10 +258,8 @@ TEST(GltfLoader, GlbAndExternalBufferReadTheSameData) {
   const Character external = load_gltf(dir / "external.gltf");
   for (const Character* c : {&glb, &external}) {
     ASSERT_EQ(c->parts.size(), 2u);
-    EXPECT_EQ(c->parts[0].mesh.positions, std::vector<glm::vec3>({{1, 0, 0},
-                                                                   {1, 1.5f, 0},
-                                                                   {2, 0, 0},
-                                                                   {1, 2, 0}}));
+    EXPECT_EQ(c->parts[0].mesh.positions,
+              std::vector<glm::vec3>({{1, 0, 0}, {1, 1.5f, 0}, {2, 0, 0}, {1, 2, 0}}));
     EXPECT_EQ(c->parts[0].mesh.weights[5], 0.5f);
     EXPECT_EQ(c->skins[0].inverse_bind[0][3], glm::dvec4(-1, 0, 0, 1));
   }
@@ -275,7 +272,7 @@ std::vector<uint8_t> tiny_bmp() {
   auto put = [&](uint32_t v, int bytes) {
     for (int i = 0; i < bytes; ++i) bmp.push_back(static_cast<uint8_t>(v >> (8 * i)));
   };
-  put(54 + 8, 4), put(0, 4), put(54, 4);                  // file header
+  put(54 + 8, 4), put(0, 4), put(54, 4);                    // file header
   put(40, 4), put(2, 4), put(1, 4), put(1, 2), put(24, 2);  // info header: 2x1, 24 bpp
   put(0, 4), put(8, 4), put(2835, 4), put(2835, 4), put(0, 4), put(0, 4);
   // BGR BGR, row padded to 4 bytes.
@@ -350,8 +347,9 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
       << all_notes(c);
   EXPECT_TRUE(has_note(c, "warning: unsupported extensions ignored: KHR_materials_variants"))
       << all_notes(c);
-  EXPECT_TRUE(has_note(c, "warning: required extensions not supported, loading what is "
-                          "supported: KHR_draco_mesh_compression"))
+  EXPECT_TRUE(has_note(c,
+                       "warning: required extensions not supported, loading what is "
+                       "supported: KHR_draco_mesh_compression"))
       << all_notes(c);
   EXPECT_FALSE(has_note(c, "KHR_mesh_quantization")) << all_notes(c);
   EXPECT_TRUE(has_note(c, "mesh 1 'tri' primitive 1: mode 0 (not triangles) ignored"))
@@ -389,7 +387,7 @@ TEST(GltfLoader, SeveralSkinsAndNoSceneListTraversesRoots) {
   ASSERT_EQ(c.skins.size(), 2u);
   EXPECT_EQ(c.skins[1].joints, (std::vector<int>{2, 1}));
   EXPECT_EQ(c.skins[1].inverse_bind[0], glm::dmat4(1.0));  // no inverseBindMatrices: identity
-  ASSERT_EQ(c.parts.size(), 3u);  // roots 0, 1 (-> 3), 4
+  ASSERT_EQ(c.parts.size(), 3u);                           // roots 0, 1 (-> 3), 4
   EXPECT_EQ(c.parts[0].node, 0);
   EXPECT_EQ(c.parts[1].node, 3);
   EXPECT_EQ(c.parts[2].node, 4);

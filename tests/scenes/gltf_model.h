@@ -91,8 +91,8 @@ inline GltfFile make_two_bone_model(const ModelSpec& spec = {}) {
       file.add_data(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0}, kFloat, "VEC3");
   const int rigid_normals =
       file.add_data(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}, kFloat, "VEC3");
-  const int rigid_indices = file.add_data(std::vector<uint8_t>{0, 1, 2, 0}, kUnsignedByte,
-                                          "SCALAR");
+  const int rigid_indices =
+      file.add_data(std::vector<uint8_t>{0, 1, 2, 0}, kUnsignedByte, "SCALAR");
   file.accessor(rigid_indices)["count"] = 3;  // the 4th byte is padding
 
   const std::vector<float> inverse_bind = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, 0,  0, 1,
@@ -104,14 +104,13 @@ inline GltfFile make_two_bone_model(const ModelSpec& spec = {}) {
        {"primitives",
         {{{"attributes", {{"POSITION", rigid_positions}, {"NORMAL", rigid_normals}}},
           {"indices", rigid_indices}}}}}};
-  file.doc["nodes"] = {
-      {{"name", "skinned"}, {"mesh", 0}, {"skin", 0}, {"translation", {5, 5, 5}}},
-      {{"name", "upper"},
-       {"translation", {1, 0, 0}},
-       {"rotation", {0, 0, s, s}},
-       {"children", {2, 3}}},
-      {{"name", "lower"}, {"translation", {0, 1, 0}}, {"scale", {2, 2, 2}}},
-      {{"name", "rigid"}, {"mesh", 1}, {"translation", {0, 0, 2}}}};
+  file.doc["nodes"] = {{{"name", "skinned"}, {"mesh", 0}, {"skin", 0}, {"translation", {5, 5, 5}}},
+                       {{"name", "upper"},
+                        {"translation", {1, 0, 0}},
+                        {"rotation", {0, 0, s, s}},
+                        {"children", {2, 3}}},
+                       {{"name", "lower"}, {"translation", {0, 1, 0}}, {"scale", {2, 2, 2}}},
+                       {{"name", "rigid"}, {"mesh", 1}, {"translation", {0, 0, 2}}}};
   file.doc["skins"] = {
       {{"joints", {1, 2}}, {"inverseBindMatrices", file.add_data(inverse_bind, kFloat, "MAT4")}}};
   file.doc["scenes"] = {{{"nodes", {0, 1}}}};

@@ -63,8 +63,7 @@ class GltfFile {
 
   int add_accessor(int view, std::size_t byte_offset, int component_type, std::size_t count,
                    const std::string& type, bool normalized = false) {
-    nlohmann::json accessor = {
-        {"componentType", component_type}, {"count", count}, {"type", type}};
+    nlohmann::json accessor = {{"componentType", component_type}, {"count", count}, {"type", type}};
     if (view >= 0) {
       accessor["bufferView"] = view;
       accessor["byteOffset"] = byte_offset;

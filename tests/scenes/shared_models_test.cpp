@@ -16,8 +16,8 @@ namespace {
 
 const std::filesystem::path kModels = SKINRAY_SHARED_MODELS;
 
-#define SKIP_WITHOUT_MODELS()                                                            \
-  if (!std::filesystem::is_directory(kModels))                                           \
+#define SKIP_WITHOUT_MODELS()                  \
+  if (!std::filesystem::is_directory(kModels)) \
   GTEST_SKIP() << "shared models folder " << kModels << " is absent; real-file tests skipped"
 
 struct AnimationFigure {
@@ -40,18 +40,53 @@ std::vector<ManifestRow> manifest() {
       {"RiggedSimple.glb", 1, 1, {2}, 160, 188, true, true, {{"", 2.08}}},
       {"RiggedFigure.glb", 1, 1, {19}, 370, 256, true, true, {{"", 1.25}}},
       {"CesiumMan.glb", 1, 1, {19}, 3273, 4672, true, true, {{"", 2.00}}},
-      {"Fox.glb", 1, 1, {24}, 1728, 576, false, false,
+      {"Fox.glb",
+       1,
+       1,
+       {24},
+       1728,
+       576,
+       false,
+       false,
        {{"Survey", 3.42}, {"Walk", 0.71}, {"Run", 1.16}}},
       {"SimpleSkin.gltf", 1, 1, {2}, 10, 8, false, true, {{"", 5.50}}},
-      {"RecursiveSkeletons.glb", 1, 1, std::vector<std::size_t>(84, 10), 40, 76, false, true,
+      {"RecursiveSkeletons.glb",
+       1,
+       1,
+       std::vector<std::size_t>(84, 10),
+       40,
+       76,
+       false,
+       true,
        {{"Track0", 2.00}}},
       // The MANIFEST cuts the animation list after "T"; the rest are the file's names.
-      {"RobotExpressive.glb", 14, 19, {43, 43}, 7214, 3237, true, true,
-       {{"Dance", 3.33}, {"Death", 0.96}, {"Idle", 3.33}, {"Jump", 0.71}, {"No", 1.67},
-        {"Punch", 0.83}, {"Running", 0.96}, {"Sitting", 0.42}, {"Standing", 0.42},
-        {"ThumbsUp", 1.58}, {"Walking", 0.96}, {"WalkJump", 0.83}, {"Wave", 1.83},
+      {"RobotExpressive.glb",
+       14,
+       19,
+       {43, 43},
+       7214,
+       3237,
+       true,
+       true,
+       {{"Dance", 3.33},
+        {"Death", 0.96},
+        {"Idle", 3.33},
+        {"Jump", 0.71},
+        {"No", 1.67},
+        {"Punch", 0.83},
+        {"Running", 0.96},
+        {"Sitting", 0.42},
+        {"Standing", 0.42},
+        {"ThumbsUp", 1.58},
+        {"Walking", 0.96},
+        {"WalkJump", 0.83},
+        {"Wave", 1.83},
         {"Yes", 1.67}}},
   };
+}
+
+void PrintTo(const ManifestRow& row, std::ostream* out) {
+  *out << row.file;
 }
 
 class SharedModel : public ::testing::TestWithParam<ManifestRow> {};
@@ -99,8 +134,9 @@ TEST_P(SharedModel, PosedBoundsAreFiniteAndChangeWithTime) {
   const Animation& animation = c.animations[0];
   const std::array<NormalMethod, 2> methods = {NormalMethod::kExact, NormalMethod::kEq3};
   std::array<PosedCharacter, 2> posed;
-  const std::array<double, 2> times = {animation.start() + 0.25 * (animation.duration() - animation.start()),
-                                       animation.start() + 0.6 * (animation.duration() - animation.start())};
+  const std::array<double, 2> times = {
+      animation.start() + 0.25 * (animation.duration() - animation.start()),
+      animation.start() + 0.6 * (animation.duration() - animation.start())};
   for (int i = 0; i < 2; ++i) {
     posed[i] = pose_character(prepared, sample_frame_pose(c, 0, times[i]), methods);
     for (int k = 0; k < 3; ++k) {
@@ -167,8 +203,7 @@ TEST(SharedModels, SimpleSkinPosedVerticesMatchHandValues) {
   // t = 0.25, halfway between keys 0 and 1, slerp: key 1 is stored as (0, 0, 0.383, 0.924),
   // a rotation by 2 atan2(0.383, 0.924) (~45.03 degrees), so halfway is atan2(0.383, 0.924).
   const double a = std::atan2(0.383, 0.924);
-  const glm::vec3 v9(0.5 * std::cos(a) - 1.0 * std::sin(a), 0.5 * std::sin(a) + std::cos(a) + 1,
-                     0);
+  const glm::vec3 v9(0.5 * std::cos(a) - 1.0 * std::sin(a), 0.5 * std::sin(a) + std::cos(a) + 1, 0);
   const std::vector<Expected> at_quarter = {{0, {-0.5f, 0, 0}}, {9, v9}};
   // t = 0 (rest): every vertex moves by -0.5 in x.
   const std::vector<Expected> at_rest = {{3, {0.5f, 0.5f, 0}}, {8, {-0.5f, 2, 0}}};
@@ -211,8 +246,8 @@ TEST(SharedModels, SkinTypeWeightEncodingsAgree) {
   SKIP_WITHOUT_MODELS();
   const auto folder = kModels / "Animation_SkinType";
   const Character reference = load_gltf(folder / "Animation_SkinType_00.gltf");
-  for (const auto& [file, tolerance] :
-       {std::pair{"Animation_SkinType_01.gltf", 0.5f / 255}, std::pair{"Animation_SkinType_02.gltf", 0.5f / 65535}}) {
+  for (const auto& [file, tolerance] : {std::pair{"Animation_SkinType_01.gltf", 0.5f / 255},
+                                        std::pair{"Animation_SkinType_02.gltf", 0.5f / 65535}}) {
     const Character c = load_gltf(folder / file);
     const auto& expected = reference.parts[0].mesh.weights;
     const auto& actual = c.parts[0].mesh.weights;

@@ -19,9 +19,9 @@ struct Level {
 };
 
 Level measure_at_showcase(const char* name, int resolution) {
-  const Character arm = make_builtin_character(name, resolution);
-  const PreparedCharacter prepared = prepare_character(arm);
-  const FramePose pose = sample_frame_pose(arm, 0, arm.showcase_time.value());
+  const Character character = make_builtin_character(name, resolution);
+  const PreparedCharacter prepared = prepare_character(character);
+  const FramePose pose = sample_frame_pose(character, 0, character.showcase_time.value());
   const PosedCharacter posed = pose_character(prepared, pose, kAllMethods);
   return {resolution, character_error_stats(prepared, posed, kAllMethods)};
 }

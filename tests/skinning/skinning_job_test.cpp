@@ -127,11 +127,15 @@ glm::dmat3 oracle_jacobian(const RandomRig& rig, std::size_t v) {
 }
 
 // Issue test 1: the fast exact method equals inverse(transpose(J)) n' within 1e-4 rad, for
-// every influence count (each has its own fast path). Samples with det J below 0.05 (near
-// singular, float-ill-conditioned) or negative (inverted skin) are not compared.
+// every influence count (each has its own fast path) and palettes of 11, 40 and 80 bones (the
+// AVX-512 register-table paths for <= 32 and <= 64 bones, and the portable loop beyond; 2003
+// vertices, so the < 16 tail runs too). Samples with det J below 0.05 (near singular,
+// float-ill-conditioned) or negative (inverted skin) are not compared.
 TEST(SkinningJob, ExactMatchesInverseTransposeOracle) {
+  for (int bone_count : {11, 40, 80})
   for (int k = 1; k <= kMaxInfluences; ++k) {
-    const RandomRig rig = random_rig(2000, k, 11, 100 + k, 5.0);
+    SCOPED_TRACE("bones " + std::to_string(bone_count));
+    const RandomRig rig = random_rig(2003, k, bone_count, 100 + k, 5.0);
     const JobOutput out = run(rig, NormalMethod::kExact);
     std::size_t compared = 0;
     double worst = 0;
@@ -153,7 +157,9 @@ TEST(SkinningJob, ExactMatchesInverseTransposeOracle) {
 
 // Positions are LBS, sum_i w_i M_i v', and the approximations are their formulas literally.
 TEST(SkinningJob, PositionsAndApproximationsMatchTheirFormulas) {
-  const RandomRig rig = random_rig(500, 4, 6, 3, 2.0);
+  for (int bone_count : {6, 50, 70}) {
+  SCOPED_TRACE("bones " + std::to_string(bone_count));
+  const RandomRig rig = random_rig(501, 4, bone_count, 3, 2.0);
   const JobOutput eq2 = run(rig, NormalMethod::kEq2), eq3 = run(rig, NormalMethod::kEq3),
                   blended = run(rig, NormalMethod::kBlended);
   for (std::size_t v = 0; v < rig.n; ++v) {
@@ -176,6 +182,7 @@ TEST(SkinningJob, PositionsAndApproximationsMatchTheirFormulas) {
     EXPECT_LT(angle_rad(glm::dvec3(eq3.nx[v], eq3.ny[v], eq3.nz[v]), q * rest_n), 1e-4);
     EXPECT_LT(angle_rad(glm::dvec3(blended.nx[v], blended.ny[v], blended.nz[v]), a * rest_n),
               1e-4);
+  }
   }
 }
 
@@ -400,7 +407,8 @@ TEST(SkinningJob, ValidateRejectsBadSpans) {
   EXPECT_NE(why.find("not finite"), std::string::npos) << why;
 }
 
-// The range overload skins exactly the vertices asked for, with the full run's values.
+// The range overload skins exactly the vertices asked for, with the full run's values (to
+// rounding: a range's last < 16 vertices take the portable loop instead of the AVX-512 one).
 TEST(SkinningJob, RangeRunEqualsFullRun) {
   const RandomRig rig = random_rig(300, 5, 7, 9, 3.0);
   const JobOutput full = run(rig, NormalMethod::kExact);
@@ -412,8 +420,8 @@ TEST(SkinningJob, RangeRunEqualsFullRun) {
   ASSERT_TRUE(job.Run(100, 200));
   for (std::size_t v = 0; v < rig.n; ++v) {
     if (v >= 100 && v < 200) {
-      EXPECT_EQ(x[v], full.x[v]);
-      EXPECT_EQ(nx[v], full.nx[v]);
+      EXPECT_NEAR(x[v], full.x[v], 1e-5f);
+      EXPECT_NEAR(nx[v], full.nx[v], 1e-6f);
     } else {
       EXPECT_EQ(x[v], -7.0f);
       EXPECT_EQ(nx[v], -7.0f);
