@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <future>
 #include <limits>
@@ -187,6 +188,7 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   }
 
   std::unique_ptr<RayScene> scene;
+  FrameHits hits;
   std::future<void> writer;
   auto finish_write = [&] {
     if (!writer.valid()) return;
@@ -216,7 +218,8 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
                                                 frame_title(job, frame), job.settings);
       image = std::move(still.layout.image);
     } else {
-      image = render_method(*scene, posed, view, job.method, job.settings);
+      trace_frame(*scene, view, job.settings, hits);  // reuses the buffers of the last frame
+      image = shade_method(hits, *scene, posed, view, job.method, job.settings);
     }
     result.times.tracing += seconds_since(start);
 
@@ -273,34 +276,51 @@ std::string turntable_summary(int rendered, int skipped, const FrameTimes& total
 
 namespace {
 
-// thresholds[v]: the smallest linear value that encodes to sRGB code v + 1 when the encoded
-// value is rounded to nearest (as OpenImageIO converts float to 8 bits).
-std::array<float, 255> srgb_code_thresholds() {
-  std::array<float, 255> thresholds{};
-  for (int v = 0; v < 255; ++v) {
-    // Bisect linear_to_srgb(c) * 255 >= v + 0.5 on [0, 1]: it is increasing.
-    float lo = 0.0f, hi = 1.0f;
-    for (int i = 0; i < 40; ++i) {
-      const float mid = 0.5f * (lo + hi);
-      (linear_to_srgb(mid) * 255.0f >= v + 0.5f ? hi : lo) = mid;
+// Linear to 8-bit sRGB, rounded to nearest as OpenImageIO converts float to 8 bits, without a
+// pow per channel: thresholds[v] is the smallest linear value that encodes to code v + 1, and
+// a table over 4096 bins gives the code at each bin's lower edge; a bin spans at most two codes.
+class SrgbEncoder {
+ public:
+  SrgbEncoder() {
+    for (int v = 0; v < 255; ++v) {
+      // Bisect linear_to_srgb(c) * 255 >= v + 0.5 on [0, 1]: it is increasing.
+      float lo = 0.0f, hi = 1.0f;
+      for (int i = 0; i < 40; ++i) {
+        const float mid = 0.5f * (lo + hi);
+        (linear_to_srgb(mid) * 255.0f >= v + 0.5f ? hi : lo) = mid;
+      }
+      thresholds_[v] = hi;
     }
-    thresholds[v] = hi;
+    for (int b = 0; b < kBins; ++b)
+      bin_code_[b] = static_cast<uint8_t>(
+          std::upper_bound(thresholds_.begin(), thresholds_.end(), float(b) / kBins) -
+          thresholds_.begin());
   }
-  return thresholds;
-}
+  uint8_t operator()(float c) const {
+    if (!(c > 0.0f)) return 0;  // also NaN
+    if (c >= 1.0f) return 255;
+    int code = bin_code_[static_cast<int>(c * kBins)];
+    while (code < 255 && c >= thresholds_[code]) ++code;
+    return static_cast<uint8_t>(code);
+  }
+
+ private:
+  static constexpr int kBins = 4096;
+  std::array<float, 255> thresholds_{};
+  std::array<uint8_t, kBins> bin_code_{};
+};
 
 }  // namespace
 
 void write_frame_png(const Image& image, const fs::path& path) {
-  static const std::array<float, 255> thresholds = srgb_code_thresholds();
+  static const SrgbEncoder encode;
   std::vector<unsigned char> pixels(image.pixels.size() * 3);
   tbb::parallel_for(0, image.height, [&](int y) {
     const std::size_t row = static_cast<std::size_t>(y) * image.width;
-    for (std::size_t i = row; i < row + image.width; ++i)
-      for (int c = 0; c < 3; ++c)
-        pixels[3 * i + c] = static_cast<unsigned char>(
-            std::upper_bound(thresholds.begin(), thresholds.end(), image.pixels[i][c]) -
-            thresholds.begin());
+    for (std::size_t i = row; i < row + image.width; ++i) {
+      const glm::vec3 c = image.pixels[i];
+      pixels[3 * i] = encode(c.x), pixels[3 * i + 1] = encode(c.y), pixels[3 * i + 2] = encode(c.z);
+    }
   });
   AtomicOutput output(path);
   std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(output.temp_path().string());
@@ -325,12 +345,22 @@ void write_gif(std::span<const fs::path> frames, const fs::path& gif, double fps
   // GIF stores delays in hundredths of a second: FramesPerSecond as the rational 100/delay.
   const int delay = std::max(1, static_cast<int>(std::lround(100.0 / fps)));
   const int frames_per_second[2] = {100, delay};
+  int width = 0, height = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     // ImageInput rather than ImageBuf(name): no ImageCache copy of a frame rewritten since.
     std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(frames[i].string());
     if (!in)
       throw InputError(frames[i].string() + ": cannot read frame for the GIF: " + OIIO::geterror());
     const OIIO::ImageSpec& frame = in->spec();
+    if (i == 0) {
+      width = frame.width, height = frame.height;
+    } else if (frame.width != width || frame.height != height) {
+      throw InputError(frames[i].string() + " is " + std::to_string(frame.width) + "x" +
+                       std::to_string(frame.height) + " but " + frames[0].string() + " is " +
+                       std::to_string(width) + "x" + std::to_string(height) +
+                       ": frames of different renders cannot make one GIF (remove the folder "
+                       "and render again)");
+    }
     OIIO::ImageSpec spec(frame.width, frame.height, 3, OIIO::TypeDesc::UINT8);
     spec.attribute("FramesPerSecond", OIIO::TypeRational, frames_per_second);
     spec.attribute("oiio:Movie", 1);

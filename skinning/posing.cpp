@@ -38,9 +38,7 @@ void run_job(const SkinningJob& job, SkinningCounters* counters) {
   std::vector<SkinningCounters> partial(threads);
   std::vector<std::thread> workers;
   for (unsigned t = 0; t < threads; ++t)
-    workers.emplace_back([&, t] {
-      job.Run(n * t / threads, n * (t + 1) / threads, &partial[t]);
-    });
+    workers.emplace_back([&, t] { job.Run(n * t / threads, n * (t + 1) / threads, &partial[t]); });
   for (std::thread& w : workers) w.join();
   for (const SkinningCounters& c : partial) counters->fallback_vertices += c.fallback_vertices;
 }

@@ -22,8 +22,7 @@ struct PreparedCharacter {
 };
 
 // Throws InputError naming the character's source and the part on bad rest data.
-PreparedCharacter prepare_character(const Character& character,
-                                    const PrepareOptions& options = {});
+PreparedCharacter prepare_character(const Character& character, const PrepareOptions& options = {});
 
 // Bone matrices of every part at one time. Computed in double from the node hierarchy, then
 // made relative to `origin` and rounded to float, so that normals do not lose precision when
@@ -46,14 +45,14 @@ struct Vec3Soa {
 };
 
 struct PosedPart {
-  Vec3Soa positions;                            // world space
-  std::array<Vec3Soa, kMethodCount> normals;    // indexed by method_index; empty if not asked
+  Vec3Soa positions;                          // world space
+  std::array<Vec3Soa, kMethodCount> normals;  // indexed by method_index; empty if not asked
 };
 
 struct PosedCharacter {
-  std::vector<PosedPart> parts;  // parallel to character->parts
+  std::vector<PosedPart> parts;                               // parallel to character->parts
   std::array<std::size_t, kMethodCount> fallback_vertices{};  // per method
-  glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};                 // of all posed positions
+  glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};               // of all posed positions
 };
 
 // Poses every part and computes normals for each method in `methods`.

@@ -24,11 +24,12 @@ struct FaceGeometry {
 
 FaceGeometry face_geometry(const glm::dvec3& x0, const glm::dvec3& x1, const glm::dvec3& x2) {
   const glm::dvec3 e0 = x2 - x1, e1 = x0 - x2, e2 = x1 - x0;
-  return {glm::cross(e2, -e1),
-          std::max({glm::dot(e0, e0), glm::dot(e1, e1), glm::dot(e2, e2)})};
+  return {glm::cross(e2, -e1), std::max({glm::dot(e0, e0), glm::dot(e1, e1), glm::dot(e2, e2)})};
 }
 
-bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(glm::vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // One vertex's influences after normalization: joints ascending, weights > 0, sum 1.
 struct Influence {
@@ -56,9 +57,8 @@ std::vector<std::vector<Influence>> normalized_influences(const RestMesh& mesh,
                          std::to_string(w) + ")");
       if (w == 0.0f) continue;
       const uint16_t j = mesh.joints[v * k_in + k];
-      auto it = std::find_if(list.begin(), list.end(), [j](const Influence& i) {
-        return i.joint == j;
-      });
+      auto it =
+          std::find_if(list.begin(), list.end(), [j](const Influence& i) { return i.joint == j; });
       if (it != list.end())
         it->weight += w;  // the same joint twice: one influence
       else
@@ -107,9 +107,9 @@ void validate(const RestMesh& mesh, const PrepareOptions& options, const std::st
 
 // Welds vertices with the same position (within `epsilon`; 0: equal values) and the same
 // normalized influences. Returns the group of each vertex and the group count.
-std::pair<std::vector<uint32_t>, std::size_t> weld(
-    const std::vector<glm::vec3>& positions, const std::vector<std::vector<Influence>>& infl,
-    float epsilon) {
+std::pair<std::vector<uint32_t>, std::size_t> weld(const std::vector<glm::vec3>& positions,
+                                                   const std::vector<std::vector<Influence>>& infl,
+                                                   float epsilon) {
   struct Cell {
     int64_t x, y, z;
     bool operator==(const Cell&) const = default;
@@ -140,8 +140,7 @@ std::pair<std::vector<uint32_t>, std::size_t> weld(
     const auto &ia = infl[a], &ib = infl[b];
     if (ia.size() != ib.size()) return false;
     for (std::size_t i = 0; i < ia.size(); ++i)
-      if (ia[i].joint != ib[i].joint || std::abs(ia[i].weight - ib[i].weight) > 1e-6)
-        return false;
+      if (ia[i].joint != ib[i].joint || std::abs(ia[i].weight - ib[i].weight) > 1e-6) return false;
     return true;
   };
 
@@ -159,9 +158,8 @@ std::pair<std::vector<uint32_t>, std::size_t> weld(
           if (it == cells.end()) continue;
           for (uint32_t g : it->second) {
             const std::size_t r = representative[g];
-            const bool near = epsilon == 0.0f
-                                  ? true
-                                  : glm::length(positions[r] - positions[v]) <= epsilon;
+            const bool near =
+                epsilon == 0.0f ? true : glm::length(positions[r] - positions[v]) <= epsilon;
             if (near && same_influences(r, v)) {
               found = g;
               break;
@@ -184,7 +182,8 @@ struct GroupGradients {
   std::vector<double> area;  // summed area of the valid incident faces
 };
 
-GroupGradients group_gradients(const RestMesh& mesh, const std::vector<std::vector<Influence>>& infl,
+GroupGradients group_gradients(const RestMesh& mesh,
+                               const std::vector<std::vector<Influence>>& infl,
                                const std::vector<uint32_t>& group, std::size_t group_count,
                                std::size_t* degenerate_count) {
   GroupGradients out;
@@ -203,7 +202,8 @@ GroupGradients group_gradients(const RestMesh& mesh, const std::vector<std::vect
     const double area = 0.5 * std::sqrt(area2);
     // n_f x e_k / (2A) = c x e_k / |c|^2, with e_k the edge opposite corner k.
     glm::dvec3 basis[3];
-    for (int k = 0; k < 3; ++k) basis[k] = glm::cross(f.cross, x[(k + 2) % 3] - x[(k + 1) % 3]) / area2;
+    for (int k = 0; k < 3; ++k)
+      basis[k] = glm::cross(f.cross, x[(k + 2) % 3] - x[(k + 1) % 3]) / area2;
     uint16_t joints[3 * kMaxInfluences];
     int joint_count = 0;
     for (int c = 0; c < 3; ++c)
@@ -293,8 +293,8 @@ PreparedMesh prepare_rest_mesh(const RestMesh& mesh, const PrepareOptions& optio
   for (std::size_t v = 0; authored && v < n; ++v)
     fx[v] = mesh.normals[v].x, fy[v] = mesh.normals[v].y, fz[v] = mesh.normals[v].z;
   std::vector<float> ax(n), ay(n), az(n);  // face-averaged normals
-  area_weighted_normals(out.x.data(), out.y.data(), out.z.data(), n, mesh.triangles,
-                        out.weld_group, out.weld_group_count, authored ? fx.data() : nullptr,
+  area_weighted_normals(out.x.data(), out.y.data(), out.z.data(), n, mesh.triangles, out.weld_group,
+                        out.weld_group_count, authored ? fx.data() : nullptr,
                         authored ? fy.data() : nullptr, authored ? fz.data() : nullptr, ax.data(),
                         ay.data(), az.data());
   report.normals_computed = !authored;

@@ -37,33 +37,35 @@ struct PrepareOptions {
 // What preparation did and found, for `skinray info` and `stats`.
 struct PrepareReport {
   std::size_t input_vertices = 0;
-  std::size_t welded_groups = 0;           // distinct surface points after welding
-  bool normals_computed = false;           // the input had no normals
-  std::size_t renormalized_weights = 0;    // vertices whose weights did not sum to 1 (|s-1|>1e-6)
-  std::size_t degenerate_triangles = 0;    // zero area: contribute nothing
-  std::size_t isolated_vertices = 0;       // in no valid triangle: gradient 0
-  std::size_t capped_vertices = 0;         // extended list longer than the cap
-  double dropped_gradient_max = 0.0;       // largest |g| dropped by the cap
-  double dropped_gradient_sum = 0.0;       // sum of |g| dropped over all vertices
-  std::size_t hard_edge_vertices = 0;      // authored normal > hard_edge_degrees from face average
-  int influence_count = 0;                 // slots per vertex after extension (<= cap)
+  std::size_t welded_groups = 0;         // distinct surface points after welding
+  bool normals_computed = false;         // the input had no normals
+  std::size_t renormalized_weights = 0;  // vertices whose weights did not sum to 1 (|s-1|>1e-6)
+  std::size_t degenerate_triangles = 0;  // zero area: contribute nothing
+  std::size_t isolated_vertices = 0;     // in no valid triangle: gradient 0
+  std::size_t capped_vertices = 0;       // extended list longer than the cap
+  double dropped_gradient_max = 0.0;     // largest |g| dropped by the cap
+  double dropped_gradient_sum = 0.0;     // sum of |g| dropped over all vertices
+  std::size_t hard_edge_vertices = 0;    // authored normal > hard_edge_degrees from face average
+  int influence_count = 0;               // slots per vertex after extension (<= cap)
 };
 
 // Prepared rest data of one primitive. Struct-of-arrays; per-influence arrays are slot-major:
 // joint[k * vertex_count + v]. Unused slots have joint 0, weight 0, gradient 0.
 struct PreparedMesh {
   std::size_t vertex_count = 0;
-  std::vector<float> x, y, z;     // rest positions
-  std::vector<float> nx, ny, nz;  // unit rest normals
-  int influence_count = 0;        // K: slots per vertex (all methods use the same slots)
-  std::vector<uint16_t> joint;    // bone palette index
-  std::vector<float> weight;      // normalized, sum 1 per vertex; 0 for gradient-only slots
-  std::vector<float> grad_t1;     // a_k = g_k . t1 (tangent_frame(n))
-  std::vector<float> grad_t2;     // b_k = g_k . t2
-  std::vector<glm::uvec3> triangles;   // as in the input (original vertex indices)
-  std::vector<uint32_t> weld_group;    // vertex -> welded surface point, 0..weld_group_count-1
+  std::vector<float> x, y, z;         // rest positions
+  std::vector<float> nx, ny, nz;      // unit rest normals
+  int influence_count = 0;            // K: slots per vertex (all methods use the same slots)
+  std::vector<uint16_t> joint;        // bone palette index
+  std::vector<float> weight;          // normalized, sum 1 per vertex; 0 for gradient-only slots
+  std::vector<float> grad_t1;         // a_k = g_k . t1 (tangent_frame(n))
+  std::vector<float> grad_t2;         // b_k = g_k . t2
+  std::vector<glm::uvec3> triangles;  // as in the input (original vertex indices)
+  std::vector<uint32_t> weld_group;   // vertex -> welded surface point, 0..weld_group_count-1
   std::size_t weld_group_count = 0;
-  std::vector<uint8_t> smooth;    // 1 where the rest normal agrees with the face average
+  // 1 where the rest normal agrees with the face average; 0 at hard edges and at isolated
+  // vertices (no face average): statistics against `recomputed` leave those out.
+  std::vector<uint8_t> smooth;
   PrepareReport report;
 };
 

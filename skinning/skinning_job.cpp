@@ -132,14 +132,14 @@ template <int K, NormalMethod M>
       n0 = q00 * rx + q10 * ry + q20 * rz;
       n1 = q01 * rx + q11 * ry + q21 * rz;
       n2 = q02 * rx + q12 * ry + q22 * rz;
-      scale2 = q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11 + q12 * q12 +
-               q20 * q20 + q21 * q21 + q22 * q22;
+      scale2 = q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11 + q12 * q12 + q20 * q20 +
+               q21 * q21 + q22 * q22;
     } else {  // kBlended
       n0 = a00 * rx + a01 * ry + a02 * rz;
       n1 = a10 * rx + a11 * ry + a12 * rz;
       n2 = a20 * rx + a21 * ry + a22 * rz;
-      scale2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 +
-               a20 * a20 + a21 * a21 + a22 * a22;
+      scale2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 + a20 * a20 +
+               a21 * a21 + a22 * a22;
     }
     const float len2 = n0 * n0 + n1 * n1 + n2 * n2;
     // `&`, not `&&`: no branch in the loop. False for NaN too.
@@ -162,16 +162,16 @@ using KernelFn = std::size_t (*)(const KernelArgs&, std::size_t, std::size_t);
 #define SKINRAY_CLONES
 #endif
 
-#define SKINRAY_KERNEL(K, M, name)                                                          \
-  SKINRAY_CLONES std::size_t skin_##name##_##K(const KernelArgs& a, std::size_t b,          \
-                                               std::size_t e) {                             \
-    return skin_kernel<K, NormalMethod::M>(a, b, e);                                        \
+#define SKINRAY_KERNEL(K, M, name)                                                 \
+  SKINRAY_CLONES std::size_t skin_##name##_##K(const KernelArgs& a, std::size_t b, \
+                                               std::size_t e) {                    \
+    return skin_kernel<K, NormalMethod::M>(a, b, e);                               \
   }
-#define SKINRAY_KERNELS(K)                   \
-  SKINRAY_KERNEL(K, kExact, exact)           \
-  SKINRAY_KERNEL(K, kEq2, eq2)               \
-  SKINRAY_KERNEL(K, kEq3, eq3)               \
-  SKINRAY_KERNEL(K, kBlended, blended)       \
+#define SKINRAY_KERNELS(K)             \
+  SKINRAY_KERNEL(K, kExact, exact)     \
+  SKINRAY_KERNEL(K, kEq2, eq2)         \
+  SKINRAY_KERNEL(K, kEq3, eq3)         \
+  SKINRAY_KERNEL(K, kBlended, blended) \
   SKINRAY_KERNEL(K, kRecomputed, positions)
 
 SKINRAY_KERNELS(1)
@@ -184,7 +184,7 @@ SKINRAY_KERNELS(7)
 SKINRAY_KERNELS(8)
 
 #define SKINRAY_ROW(K) \
-  {skin_exact_##K, skin_eq2_##K, skin_eq3_##K, skin_blended_##K, skin_positions_##K}
+  { skin_exact_##K, skin_eq2_##K, skin_eq3_##K, skin_blended_##K, skin_positions_##K }
 // Indexed [K - 1][method_index].
 const KernelFn kKernels[kMaxInfluences][kMethodCount] = {
     SKINRAY_ROW(1), SKINRAY_ROW(2), SKINRAY_ROW(3), SKINRAY_ROW(4),
@@ -314,21 +314,21 @@ SKINRAY_AVX512 std::size_t skin_avx512(const KernelArgs& args, const BoneTables&
              rz * (a20 * a01 - a00 * a21);
         n2 = rx * (a01 * a12 - a11 * a02) + ry * (a02 * a10 - a12 * a00) +
              rz * (a00 * a11 - a10 * a01);
-        const __m512 f2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 +
-                          a12 * a12 + a20 * a20 + a21 * a21 + a22 * a22;
+        const __m512 f2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 +
+                          a20 * a20 + a21 * a21 + a22 * a22;
         scale2 = f2 * f2;
       } else if constexpr (M == NormalMethod::kEq3) {
         n0 = q00 * rx + q10 * ry + q20 * rz;
         n1 = q01 * rx + q11 * ry + q21 * rz;
         n2 = q02 * rx + q12 * ry + q22 * rz;
-        scale2 = q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11 + q12 * q12 +
-                 q20 * q20 + q21 * q21 + q22 * q22;
+        scale2 = q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11 + q12 * q12 + q20 * q20 +
+                 q21 * q21 + q22 * q22;
       } else {
         n0 = a00 * rx + a01 * ry + a02 * rz;
         n1 = a10 * rx + a11 * ry + a12 * rz;
         n2 = a20 * rx + a21 * ry + a22 * rz;
-        scale2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 +
-                 a20 * a20 + a21 * a21 + a22 * a22;
+        scale2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 + a20 * a20 +
+                 a21 * a21 + a22 * a22;
       }
       const __m512 len2 = n0 * n0 + n1 * n1 + n2 * n2;
       const __mmask16 ok =
@@ -353,8 +353,7 @@ constexpr Avx512Fn avx512_kernel(int k, NormalMethod m) {
   constexpr auto row = []<int K>(std::integral_constant<int, K>) {
     return std::array<Avx512Fn, kMethodCount>{
         skin_avx512<K, NormalMethod::kExact, Halves>, skin_avx512<K, NormalMethod::kEq2, Halves>,
-        skin_avx512<K, NormalMethod::kEq3, Halves>,
-        skin_avx512<K, NormalMethod::kBlended, Halves>,
+        skin_avx512<K, NormalMethod::kEq3, Halves>, skin_avx512<K, NormalMethod::kBlended, Halves>,
         skin_avx512<K, NormalMethod::kRecomputed, Halves>};
   };
   constexpr std::array<std::array<Avx512Fn, kMethodCount>, kMaxInfluences> table = {
@@ -367,8 +366,8 @@ constexpr Avx512Fn avx512_kernel(int k, NormalMethod m) {
 
 bool cpu_has_avx512() {
   static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
-                          __builtin_cpu_supports("avx512cd");
+                          __builtin_cpu_supports("avx512dq") &&
+                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512cd");
   return has;
 }
 #pragma GCC diagnostic pop
@@ -417,10 +416,17 @@ glm::dvec3 vertex_normal(const KernelArgs& args, int k_count, std::size_t v, Nor
       *scale2 = glm::dot(j1, j1) * glm::dot(j2, j2);
       return glm::cross(j1, j2);
     }
-    case NormalMethod::kEq2: *scale2 = frobenius2(a) * frobenius2(a); return glm::cross(a * t1, a * t2);
-    case NormalMethod::kEq3: *scale2 = frobenius2(q); return q * n_rest;
-    case NormalMethod::kBlended: *scale2 = frobenius2(a); return a * n_rest;
-    case NormalMethod::kRecomputed: break;
+    case NormalMethod::kEq2:
+      *scale2 = frobenius2(a) * frobenius2(a);
+      return glm::cross(a * t1, a * t2);
+    case NormalMethod::kEq3:
+      *scale2 = frobenius2(q);
+      return q * n_rest;
+    case NormalMethod::kBlended:
+      *scale2 = frobenius2(a);
+      return a * n_rest;
+    case NormalMethod::kRecomputed:
+      break;
   }
   *scale2 = 0.0;
   return glm::dvec3(0.0);
@@ -474,7 +480,8 @@ void SkinningJob::set_rest(const PreparedMesh& mesh) {
 
 // Everything Validate() checks, with the joint indices only of vertices [begin, end), so that
 // threads running ranges of one job do not each scan the whole mesh.
-bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t end, std::string* why) {
+static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t end,
+                         std::string* why) {
   const auto& [method, bones, bone_normals, vertex_count, influence_count, rest_x, rest_y, rest_z,
                rest_nx, rest_ny, rest_nz, joint, weight, grad_t1, grad_t2, out_x, out_y, out_z,
                out_nx, out_ny, out_nz] = job;
@@ -523,7 +530,9 @@ bool SkinningJob::Validate(std::string* why) const {
   return validate_job(*this, 0, vertex_count, why);
 }
 
-bool SkinningJob::Run(SkinningCounters* counters) const { return Run(0, vertex_count, counters); }
+bool SkinningJob::Run(SkinningCounters* counters) const {
+  return Run(0, vertex_count, counters);
+}
 
 bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* counters) const {
   if (!validate_job(*this, begin, end, nullptr)) return false;
@@ -531,14 +540,21 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
   const KernelArgs args{
       &bones.data()->row[0].x,
       bone_normals.empty() ? nullptr : &bone_normals.data()->inverse_transpose[0].x,
-      rest_x.data(), rest_y.data(), rest_z.data(),
-      normals ? rest_nx.data() : nullptr, normals ? rest_ny.data() : nullptr,
+      rest_x.data(),
+      rest_y.data(),
+      rest_z.data(),
+      normals ? rest_nx.data() : nullptr,
+      normals ? rest_ny.data() : nullptr,
       normals ? rest_nz.data() : nullptr,
-      joint.data(), weight.data(),
+      joint.data(),
+      weight.data(),
       method == NormalMethod::kExact ? grad_t1.data() : nullptr,
       method == NormalMethod::kExact ? grad_t2.data() : nullptr,
-      out_x.data(), out_y.data(), out_z.data(),
-      normals ? out_nx.data() : nullptr, normals ? out_ny.data() : nullptr,
+      out_x.data(),
+      out_y.data(),
+      out_z.data(),
+      normals ? out_nx.data() : nullptr,
+      normals ? out_ny.data() : nullptr,
       normals ? out_nz.data() : nullptr,
       vertex_count};
   std::size_t bad = 0;
@@ -548,7 +564,8 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
     for (std::size_t j = 0; j < bones.size(); ++j) {
       for (int e = 0; e < 12; ++e) tables.m[e][j] = bones[j].row[e / 4][e % 4];
       if (method == NormalMethod::kEq3)
-        for (int e = 0; e < 9; ++e) tables.q[e][j] = bone_normals[j].inverse_transpose[e / 3][e % 3];
+        for (int e = 0; e < 9; ++e)
+          tables.q[e][j] = bone_normals[j].inverse_transpose[e / 3][e % 3];
     }
     const Avx512Fn kernel = bones.size() <= 32 ? avx512_kernel<1>(influence_count, method)
                                                : avx512_kernel<2>(influence_count, method);

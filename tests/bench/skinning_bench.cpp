@@ -1,7 +1,10 @@
 // Skinning throughput (million vertices per second, positions + normals) per normal method,
 // 4 influences, 50k and 1M vertices, one thread and all threads. Run:
-//   build/tests/bench/skinning_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/tests/bench/skinning_bench --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
+#include <map>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -14,7 +17,6 @@
 namespace skinray {
 namespace {
 
-constexpr int kBones = 64;
 constexpr int kInfluences = 4;
 
 // A synthetic prepared mesh: random positions and unit normals, joints spatially coherent
@@ -27,17 +29,17 @@ struct BenchRig {
   std::vector<float> ox, oy, oz, onx, ony, onz;
 };
 
-BenchRig make_rig(std::size_t n) {
+BenchRig make_rig(std::size_t n, int bones) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.05f, 1.0f);
   BenchRig rig;
-  for (int b = 0; b < kBones; ++b) {
+  for (int b = 0; b < bones; ++b) {
     BoneMatrix m;
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) m.row[r][c] = (r == c ? 1.0f : 0.0f) + 0.3f * u(rng);
     rig.bones.push_back(m);
   }
-  rig.bone_normals.resize(kBones);
+  rig.bone_normals.resize(bones);
   compute_bone_normals(rig.bones, rig.bone_normals);
   PreparedMesh& m = rig.mesh;
   m.vertex_count = n;
@@ -53,7 +55,7 @@ BenchRig make_rig(std::size_t n) {
     for (int k = 0; k < kInfluences; ++k) w[k] = pos(rng), sum += w[k];
     for (int k = 0; k < kInfluences; ++k) {
       const std::size_t s = k * n + v;
-      m.joint[s] = static_cast<uint16_t>((v / 256 + k * 5 + rng() % 3) % kBones);
+      m.joint[s] = static_cast<uint16_t>((v / 256 + k * 5 + rng() % 3) % bones);
       m.weight[s] = w[k] / sum;
       m.grad_t1[s] = k < kInfluences - 1 ? u(rng) : -sa;
       m.grad_t2[s] = k < kInfluences - 1 ? u(rng) : -sb;
@@ -65,17 +67,19 @@ BenchRig make_rig(std::size_t n) {
   return rig;
 }
 
-const BenchRig& rig_of(std::size_t n) {
-  static BenchRig small = make_rig(50'000), large = make_rig(1'000'000);
-  return n == 50'000 ? small : large;
+BenchRig& rig_of(std::size_t n, int bones) {
+  static std::map<std::pair<std::size_t, int>, BenchRig> rigs;
+  auto it = rigs.find({n, bones});
+  if (it == rigs.end()) it = rigs.emplace(std::pair(n, bones), make_rig(n, bones)).first;
+  return it->second;
 }
 
-// args: vertex count, threads (0: all hardware threads).
+// args: vertex count, threads (0: all hardware threads), bones in the palette.
 void BM_Skinning(benchmark::State& state, NormalMethod method) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = state.range(1) == 0 ? tbb::this_task_arena::max_concurrency()
                                           : static_cast<int>(state.range(1));
-  BenchRig& rig = const_cast<BenchRig&>(rig_of(n));
+  BenchRig& rig = rig_of(n, static_cast<int>(state.range(2)));
   SkinningJob job;
   job.method = method;
   job.bones = rig.bones;
@@ -93,25 +97,27 @@ void BM_Skinning(benchmark::State& state, NormalMethod method) {
       job.Run();
     } else {
       arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                            job.Run(r.begin(), r.end());
-                          });
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, n, 8192),
+            [&](const tbb::blocked_range<std::size_t>& r) { job.Run(r.begin(), r.end()); });
       });
     }
     benchmark::DoNotOptimize(rig.onx.data());
     benchmark::ClobberMemory();
   }
-  state.counters["Mvert/s"] = benchmark::Counter(
-      static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-6,
-      benchmark::Counter::kIsRate);
+  state.counters["Mvert/s"] =
+      benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-6,
+                         benchmark::Counter::kIsRate);
   state.counters["threads"] = threads;
 }
 
+// 64 bones (a full humanoid; the AVX-512 path's two-register tables), and 24 bones (Fox,
+// CesiumMan: one-register tables) on 1M vertices, one thread.
 void Args(benchmark::internal::Benchmark* b) {
   for (int64_t n : {50'000, 1'000'000})
-    for (int64_t t : {1, 0}) b->Args({n, t});
-  b->ArgNames({"vertices", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+    for (int64_t t : {1, 0}) b->Args({n, t, 64});
+  b->Args({1'000'000, 1, 24});
+  b->ArgNames({"vertices", "threads", "bones"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 }
 
 BENCHMARK_CAPTURE(BM_Skinning, exact, NormalMethod::kExact)->Apply(Args);

@@ -334,6 +334,7 @@ TEST(TurntableProgress, ShowsFrameElapsedAndTimeLeftOnOneLine) {
 
 // Three distinct solid-colour PNG frames.
 std::vector<fs::path> write_solid_frames(const fs::path& folder, int count, int width, int height) {
+  fs::create_directories(folder);
   std::vector<fs::path> paths;
   for (int f = 0; f < count; ++f) {
     const fs::path path = frame_path(folder, f);
@@ -389,6 +390,20 @@ TEST(WriteGif, MissingFrameIsAnErrorAndLeavesNoGif) {
   EXPECT_FALSE(fs::exists(gif));
   for (const auto& entry : fs::directory_iterator(folder))
     EXPECT_EQ(entry.path().extension(), ".png") << "left behind: " << entry.path();
+}
+
+TEST(WriteGif, FramesOfDifferentSizesAreAnError) {
+  const fs::path folder = test_folder();
+  std::vector<fs::path> frames = write_solid_frames(folder / "a", 2, 16, 16);
+  const std::vector<fs::path> other = write_solid_frames(folder / "b", 1, 20, 16);
+  frames.push_back(other[0]);
+  try {
+    write_gif(frames, folder / "turn.gif", 10.0);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is 20x16 but"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(folder / "turn.gif"));
 }
 
 TEST(FindOnPath, FindsExecutablesOnly) {

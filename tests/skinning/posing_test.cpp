@@ -55,9 +55,9 @@ TEST(Posing, TranslationInvariance) {
   const auto a = pose_all(near), b = pose_all(far);
   double worst_exact = 0;
   for (std::size_t v = 0; v < near.parts[0].mesh.positions.size(); ++v) {
-    worst_exact = std::max(worst_exact, glm::radians(angle_degrees(
-                                            normal_at(a.posed, NormalMethod::kExact, v),
-                                            normal_at(b.posed, NormalMethod::kExact, v))));
+    worst_exact = std::max(
+        worst_exact, glm::radians(angle_degrees(normal_at(a.posed, NormalMethod::kExact, v),
+                                                normal_at(b.posed, NormalMethod::kExact, v))));
     const glm::dvec3 pa(a.posed.parts[0].positions[v]), pb(b.posed.parts[0].positions[v]);
     EXPECT_LT(glm::length(pb - pa - offset), 2e-3);  // float spacing at 1e4 is 1e-3
   }
@@ -108,8 +108,8 @@ TEST(Posing, UnnormalizedWeightsDegenerateTriangleIsolatedVertex) {
       EXPECT_LT(angle_degrees(normal_at(a.posed, m, v), normal_at(b.posed, m, v)), 1e-3)
           << method_name(m);
 
-  mesh.triangles.push_back({0, 0, 1});                   // zero area
-  mesh.positions.push_back({7, 7, 7});                   // isolated
+  mesh.triangles.push_back({0, 0, 1});  // zero area
+  mesh.positions.push_back({7, 7, 7});  // isolated
   mesh.joints.push_back(0), mesh.joints.push_back(1);
   mesh.weights.push_back(0.3f), mesh.weights.push_back(0.7f);
   const auto c = pose_all(matrix_rig(mesh, bones));
@@ -142,7 +142,8 @@ TEST(Posing, RigidPartFollowsItsNode) {
   const glm::dmat4 world = glm::translate(glm::dmat4(1.0), {1, 0, 0}) *
                            glm::dmat4(glm::angleAxis(glm::radians(100.0), glm::dvec3(0, 0, 1)));
   for (std::size_t v = 0; v < hat.mesh.positions.size(); ++v) {
-    const glm::dvec3 expected = glm::dvec3(world * glm::dvec4(glm::dvec3(hat.mesh.positions[v]), 1));
+    const glm::dvec3 expected =
+        glm::dvec3(world * glm::dvec4(glm::dvec3(hat.mesh.positions[v]), 1));
     EXPECT_LT(glm::length(glm::dvec3(rig.posed.parts[1].positions[v]) - expected), 1e-5);
     for (NormalMethod m : kAllMethods)
       EXPECT_LT(angle_degrees(normal_at(rig.posed, m, v, 1),

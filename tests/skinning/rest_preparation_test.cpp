@@ -33,7 +33,8 @@ TEST(TangentFrame, RightHandedOrthonormalForAnyNormal) {
   std::mt19937 rng(7);
   std::normal_distribution<float> g;
   std::vector<glm::vec3> normals = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, 1e-7f, -1}, {0, -1, 0}};
-  for (int i = 0; i < 1000; ++i) normals.push_back(glm::normalize(glm::vec3(g(rng), g(rng), g(rng))));
+  for (int i = 0; i < 1000; ++i)
+    normals.push_back(glm::normalize(glm::vec3(g(rng), g(rng), g(rng))));
   for (glm::vec3 n : normals) {
     n = glm::normalize(n);
     const TangentFrame f = tangent_frame(n);
@@ -167,8 +168,10 @@ TEST(RestPreparation, ExtendedListAndCapReportDroppedGradients) {
 }
 
 TEST(RestPreparation, NormalizesWeights) {
-  RestMesh mesh = grid_mesh(3, 0, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2,
-                            [](double s, double) { return std::vector<double>{1 - s, s}; });
+  RestMesh mesh =
+      grid_mesh(3, 0, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, [](double s, double) {
+        return std::vector<double>{1 - s, s};
+      });
   RestMesh scaled = mesh;
   for (float& w : scaled.weights) w *= 1.004f;
   const PreparedMesh a = prepare_rest_mesh(mesh, {}, "a");
@@ -189,8 +192,10 @@ TEST(RestPreparation, NormalizesWeights) {
 
 // A zero-area triangle contributes nothing; an isolated vertex keeps g = 0 and is counted.
 TEST(RestPreparation, DegenerateTriangleAndIsolatedVertex) {
-  RestMesh mesh = grid_mesh(2, 0, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2,
-                            [](double s, double) { return std::vector<double>{1 - s, s}; });
+  RestMesh mesh =
+      grid_mesh(2, 0, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, [](double s, double) {
+        return std::vector<double>{1 - s, s};
+      });
   const PreparedMesh clean = prepare_rest_mesh(mesh, {}, "clean");
   mesh.triangles.push_back({0, 1, 2});  // collinear: zero area
   mesh.triangles.push_back({4, 4, 5});  // repeated corner
@@ -206,7 +211,7 @@ TEST(RestPreparation, DegenerateTriangleAndIsolatedVertex) {
     EXPECT_EQ(m.grad_t1[k * m.vertex_count + iso], 0.0f);
     EXPECT_EQ(m.grad_t2[k * m.vertex_count + iso], 0.0f);
   }
-  EXPECT_EQ(m.nz[iso], 1.0f);  // no face, no file normal: (0, 0, 1)
+  EXPECT_EQ(m.nz[iso], 1.0f);                             // no face, no file normal: (0, 0, 1)
   for (std::size_t v = 0; v < clean.vertex_count; ++v) {  // the rest is unchanged
     EXPECT_EQ(m.nz[v], clean.nz[v]);
     for (int k = 0; k < 2; ++k)
@@ -217,8 +222,10 @@ TEST(RestPreparation, DegenerateTriangleAndIsolatedVertex) {
 
 // Authored normals are kept; one tilted 45 degrees is a hard-edge vertex (not smooth).
 TEST(RestPreparation, AuthoredNormalsAndHardEdges) {
-  RestMesh mesh = grid_mesh(2, 0, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2,
-                            [](double s, double) { return std::vector<double>{1 - s, s}; });
+  RestMesh mesh =
+      grid_mesh(2, 0, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, [](double s, double) {
+        return std::vector<double>{1 - s, s};
+      });
   mesh.normals.assign(mesh.positions.size(), glm::vec3(0, 0, 2));  // normalized on load
   mesh.normals[4] = glm::vec3(1, 0, 1);
   const PreparedMesh m = prepare_rest_mesh(mesh, {}, "authored");
@@ -244,8 +251,10 @@ TEST(RestPreparation, RigidMeshHasOneSlot) {
 }
 
 TEST(RestPreparation, BadInputThrowsInputErrorNamingTheSource) {
-  const RestMesh good = grid_mesh(2, 0, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2,
-                                  [](double s, double) { return std::vector<double>{1 - s, s}; });
+  const RestMesh good =
+      grid_mesh(2, 0, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2, [](double s, double) {
+        return std::vector<double>{1 - s, s};
+      });
   auto expect_error = [](const RestMesh& mesh, const std::string& fragment) {
     try {
       prepare_rest_mesh(mesh, {}, "model.glb: mesh 'arm'");

@@ -20,8 +20,7 @@ using testing::rotation;
 
 BoneMatrix to_bone(const glm::dmat4& m) {
   BoneMatrix b;
-  for (int r = 0; r < 3; ++r)
-    b.row[r] = glm::vec4(glm::dvec4(m[0][r], m[1][r], m[2][r], m[3][r]));
+  for (int r = 0; r < 3; ++r) b.row[r] = glm::vec4(glm::dvec4(m[0][r], m[1][r], m[2][r], m[3][r]));
   return b;
 }
 
@@ -32,7 +31,9 @@ glm::dmat4 from_bone(const BoneMatrix& b) {
   return m;
 }
 
-double angle_rad(glm::dvec3 a, glm::dvec3 b) { return glm::radians(angle_degrees(a, b)); }
+double angle_rad(glm::dvec3 a, glm::dvec3 b) {
+  return glm::radians(angle_degrees(a, b));
+}
 
 // Owns the buffers of a hand-built PreparedMesh-like rig for the job.
 struct RandomRig {
@@ -82,8 +83,8 @@ RandomRig random_rig(std::size_t n, int k, int bone_count, uint32_t seed, double
       mesh.weight[s] = float(w[i] / wsum);
       mesh.grad_t1[s] = float(a[i] - asum / k);
       mesh.grad_t2[s] = float(b[i] - bsum / k);
-      rig.g[s] = double(mesh.grad_t1[s]) * glm::dvec3(f.t1) +
-                 double(mesh.grad_t2[s]) * glm::dvec3(f.t2);
+      rig.g[s] =
+          double(mesh.grad_t1[s]) * glm::dvec3(f.t1) + double(mesh.grad_t2[s]) * glm::dvec3(f.t2);
     }
   }
   return rig;
@@ -133,56 +134,56 @@ glm::dmat3 oracle_jacobian(const RandomRig& rig, std::size_t v) {
 // float-ill-conditioned) or negative (inverted skin) are not compared.
 TEST(SkinningJob, ExactMatchesInverseTransposeOracle) {
   for (int bone_count : {11, 40, 80})
-  for (int k = 1; k <= kMaxInfluences; ++k) {
-    SCOPED_TRACE("bones " + std::to_string(bone_count));
-    const RandomRig rig = random_rig(2003, k, bone_count, 100 + k, 5.0);
-    const JobOutput out = run(rig, NormalMethod::kExact);
-    std::size_t compared = 0;
-    double worst = 0;
-    for (std::size_t v = 0; v < rig.n; ++v) {
-      const glm::dmat3 j = oracle_jacobian(rig, v);
-      if (glm::determinant(j) < 0.05) continue;
-      const glm::dvec3 rest_n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
-      const glm::dvec3 expected = glm::inverse(glm::transpose(j)) * rest_n;
-      const glm::dvec3 got(out.nx[v], out.ny[v], out.nz[v]);
-      EXPECT_NEAR(glm::length(got), 1.0, 1e-5);
-      worst = std::max(worst, angle_rad(got, expected));
-      ++compared;
+    for (int k = 1; k <= kMaxInfluences; ++k) {
+      SCOPED_TRACE("bones " + std::to_string(bone_count));
+      const RandomRig rig = random_rig(2003, k, bone_count, 100 + k, 5.0);
+      const JobOutput out = run(rig, NormalMethod::kExact);
+      std::size_t compared = 0;
+      double worst = 0;
+      for (std::size_t v = 0; v < rig.n; ++v) {
+        const glm::dmat3 j = oracle_jacobian(rig, v);
+        if (glm::determinant(j) < 0.05) continue;
+        const glm::dvec3 rest_n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
+        const glm::dvec3 expected = glm::inverse(glm::transpose(j)) * rest_n;
+        const glm::dvec3 got(out.nx[v], out.ny[v], out.nz[v]);
+        EXPECT_NEAR(glm::length(got), 1.0, 1e-5);
+        worst = std::max(worst, angle_rad(got, expected));
+        ++compared;
+      }
+      EXPECT_LT(worst, 1e-4) << "K = " << k;
+      EXPECT_GT(compared, rig.n / 2) << "K = " << k;
+      EXPECT_EQ(out.counters.fallback_vertices, 0u);
     }
-    EXPECT_LT(worst, 1e-4) << "K = " << k;
-    EXPECT_GT(compared, rig.n / 2) << "K = " << k;
-    EXPECT_EQ(out.counters.fallback_vertices, 0u);
-  }
 }
 
 // Positions are LBS, sum_i w_i M_i v', and the approximations are their formulas literally.
 TEST(SkinningJob, PositionsAndApproximationsMatchTheirFormulas) {
   for (int bone_count : {6, 50, 70}) {
-  SCOPED_TRACE("bones " + std::to_string(bone_count));
-  const RandomRig rig = random_rig(501, 4, bone_count, 3, 2.0);
-  const JobOutput eq2 = run(rig, NormalMethod::kEq2), eq3 = run(rig, NormalMethod::kEq3),
-                  blended = run(rig, NormalMethod::kBlended);
-  for (std::size_t v = 0; v < rig.n; ++v) {
-    const glm::dvec3 rest(rig.mesh.x[v], rig.mesh.y[v], rig.mesh.z[v]);
-    const glm::dvec3 rest_n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
-    glm::dvec3 p(0.0);
-    glm::dmat3 a(0.0), q(0.0);
-    for (int i = 0; i < rig.k; ++i) {
-      const std::size_t s = i * rig.n + v;
-      const glm::dmat4 m = from_bone(rig.bones[rig.mesh.joint[s]]);
-      const double w = rig.mesh.weight[s];
-      p += w * glm::dvec3(m * glm::dvec4(rest, 1.0));
-      a += w * glm::dmat3(m);
-      q += w * glm::inverse(glm::transpose(glm::dmat3(m)));
+    SCOPED_TRACE("bones " + std::to_string(bone_count));
+    const RandomRig rig = random_rig(501, 4, bone_count, 3, 2.0);
+    const JobOutput eq2 = run(rig, NormalMethod::kEq2), eq3 = run(rig, NormalMethod::kEq3),
+                    blended = run(rig, NormalMethod::kBlended);
+    for (std::size_t v = 0; v < rig.n; ++v) {
+      const glm::dvec3 rest(rig.mesh.x[v], rig.mesh.y[v], rig.mesh.z[v]);
+      const glm::dvec3 rest_n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
+      glm::dvec3 p(0.0);
+      glm::dmat3 a(0.0), q(0.0);
+      for (int i = 0; i < rig.k; ++i) {
+        const std::size_t s = i * rig.n + v;
+        const glm::dmat4 m = from_bone(rig.bones[rig.mesh.joint[s]]);
+        const double w = rig.mesh.weight[s];
+        p += w * glm::dvec3(m * glm::dvec4(rest, 1.0));
+        a += w * glm::dmat3(m);
+        q += w * glm::inverse(glm::transpose(glm::dmat3(m)));
+      }
+      EXPECT_LT(glm::length(glm::dvec3(eq2.x[v], eq2.y[v], eq2.z[v]) - p), 1e-5);
+      const glm::dvec3 n2 = glm::inverse(glm::transpose(a)) * rest_n;
+      const glm::dvec3 n2_signed = glm::determinant(a) < 0 ? -n2 : n2;  // cof(A) n' orientation
+      EXPECT_LT(angle_rad(glm::dvec3(eq2.nx[v], eq2.ny[v], eq2.nz[v]), n2_signed), 1e-4);
+      EXPECT_LT(angle_rad(glm::dvec3(eq3.nx[v], eq3.ny[v], eq3.nz[v]), q * rest_n), 1e-4);
+      EXPECT_LT(angle_rad(glm::dvec3(blended.nx[v], blended.ny[v], blended.nz[v]), a * rest_n),
+                1e-4);
     }
-    EXPECT_LT(glm::length(glm::dvec3(eq2.x[v], eq2.y[v], eq2.z[v]) - p), 1e-5);
-    const glm::dvec3 n2 = glm::inverse(glm::transpose(a)) * rest_n;
-    const glm::dvec3 n2_signed = glm::determinant(a) < 0 ? -n2 : n2;  // cof(A) n' orientation
-    EXPECT_LT(angle_rad(glm::dvec3(eq2.nx[v], eq2.ny[v], eq2.nz[v]), n2_signed), 1e-4);
-    EXPECT_LT(angle_rad(glm::dvec3(eq3.nx[v], eq3.ny[v], eq3.nz[v]), q * rest_n), 1e-4);
-    EXPECT_LT(angle_rad(glm::dvec3(blended.nx[v], blended.ny[v], blended.nz[v]), a * rest_n),
-              1e-4);
-  }
   }
 }
 
@@ -214,8 +215,8 @@ TEST(SkinningJob, JacobianMatchesFiniteDifferences) {
 
   // A fine grid; interior vertices are compared.
   const int segments = 64;
-  const RestMesh mesh = grid_mesh(segments, -1, 1, -1, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 3,
-                                  weights);
+  const RestMesh mesh =
+      grid_mesh(segments, -1, 1, -1, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 3, weights);
   const PreparedMesh prepared = prepare_rest_mesh(mesh, {}, "plane");
   std::vector<BoneMatrix> palette;
   for (const glm::dmat4& m : bones) palette.push_back(to_bone(m));
@@ -223,8 +224,7 @@ TEST(SkinningJob, JacobianMatchesFiniteDifferences) {
   // The same mesh with analytic gradients in the job's (a, b) form.
   PreparedMesh analytic = prepared;
   for (std::size_t v = 0; v < analytic.vertex_count; ++v) {
-    const TangentFrame f =
-        tangent_frame(glm::vec3(analytic.nx[v], analytic.ny[v], analytic.nz[v]));
+    const TangentFrame f = tangent_frame(glm::vec3(analytic.nx[v], analytic.ny[v], analytic.nz[v]));
     const std::vector<glm::dvec2> g = gradients(analytic.x[v], analytic.y[v]);
     for (int k = 0; k < analytic.influence_count; ++k) {
       const std::size_t s = k * analytic.vertex_count + v;
@@ -257,8 +257,10 @@ TEST(SkinningJob, JacobianMatchesFiniteDifferences) {
     if (std::abs(s) > 0.95 || std::abs(t) > 0.95) continue;
     const TangentFrame f = tangent_frame(glm::vec3(prepared.nx[v], prepared.ny[v], prepared.nz[v]));
     const glm::dvec3 t1(f.t1), t2(f.t2);
-    const glm::dvec3 fd1 = (skin(s + h * t1.x, t + h * t1.y) - skin(s - h * t1.x, t - h * t1.y)) / (2 * h);
-    const glm::dvec3 fd2 = (skin(s + h * t2.x, t + h * t2.y) - skin(s - h * t2.x, t - h * t2.y)) / (2 * h);
+    const glm::dvec3 fd1 =
+        (skin(s + h * t1.x, t + h * t1.y) - skin(s - h * t1.x, t - h * t1.y)) / (2 * h);
+    const glm::dvec3 fd2 =
+        (skin(s + h * t2.x, t + h * t2.y) - skin(s - h * t2.x, t - h * t2.y)) / (2 * h);
     // Analytic J = A + sum_i (p_i - v) g_i^T.
     const std::vector<double> w = weights(s, t);
     const std::vector<glm::dvec2> g = gradients(s, t);
@@ -290,7 +292,8 @@ TEST(SkinningJob, JacobianMatchesFiniteDifferences) {
 TEST(SkinningJob, SameMatrixOnEveryBone) {
   const RestMesh mesh = cylinder_mesh(24, 12, 2.0, 0.4, 0.8);
   const glm::dmat4 similarity = glm::translate(glm::dmat4(1.0), {3, -1, 2}) *
-                                rotation(50, {1, 2, 3}) * glm::scale(glm::dmat4(1.0), glm::dvec3(1.7));
+                                rotation(50, {1, 2, 3}) *
+                                glm::scale(glm::dmat4(1.0), glm::dvec3(1.7));
   {
     const auto rig = pose_all(matrix_rig(mesh, {similarity, similarity}));
     const glm::dmat3 r(similarity);
@@ -315,8 +318,8 @@ TEST(SkinningJob, SameMatrixOnEveryBone) {
     for (NormalMethod method : {NormalMethod::kExact, NormalMethod::kEq2, NormalMethod::kEq3})
       EXPECT_LT(angle_rad(normal_at(rig.posed, method, v), expected), 1e-4)
           << method_name(method) << " vertex " << v;
-    worst_blended = std::max(
-        worst_blended, angle_rad(normal_at(rig.posed, NormalMethod::kBlended, v), expected));
+    worst_blended = std::max(worst_blended,
+                             angle_rad(normal_at(rig.posed, NormalMethod::kBlended, v), expected));
   }
   EXPECT_GT(worst_blended, glm::radians(10.0));  // A n' is wrong for a general affine map
 }
@@ -341,8 +344,10 @@ TEST(SkinningJob, Eq2AndEq3OnScaleAndRigidBones) {
   double worst_eq3 = 0, worst_eq2 = 0;
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     const glm::dvec3 blended = normal_at(rig.posed, NormalMethod::kBlended, v);
-    worst_eq3 = std::max(worst_eq3, angle_rad(normal_at(rig.posed, NormalMethod::kEq3, v), blended));
-    worst_eq2 = std::max(worst_eq2, angle_rad(normal_at(rig.posed, NormalMethod::kEq2, v), blended));
+    worst_eq3 =
+        std::max(worst_eq3, angle_rad(normal_at(rig.posed, NormalMethod::kEq3, v), blended));
+    worst_eq2 =
+        std::max(worst_eq2, angle_rad(normal_at(rig.posed, NormalMethod::kEq2, v), blended));
   }
   EXPECT_LT(worst_eq3, 1e-5);
   EXPECT_GT(worst_eq2, glm::radians(5.0));
@@ -352,13 +357,12 @@ TEST(SkinningJob, Eq2AndEq3OnScaleAndRigidBones) {
 // fully on it fall back down the documented chain to the rest normal, and are counted.
 TEST(SkinningJob, BoneScaledToZeroGivesFiniteCountedNormals) {
   const RestMesh mesh = cylinder_mesh(16, 8, 2.0, 0.4, 0.5);
-  const glm::dmat4 zero = glm::translate(glm::dmat4(1.0), {1, 0, 0}) *
-                          glm::scale(glm::dmat4(1.0), glm::dvec3(0.0));
+  const glm::dmat4 zero =
+      glm::translate(glm::dmat4(1.0), {1, 0, 0}) * glm::scale(glm::dmat4(1.0), glm::dvec3(0.0));
   const auto rig = pose_all(matrix_rig(mesh, {glm::dmat4(1.0), zero}));
   const PreparedMesh& m = rig.prepared.parts[0];
   std::size_t on_zero_bone = 0;
-  for (std::size_t v = 0; v < m.vertex_count; ++v)
-    on_zero_bone += mesh.weights[2 * v + 1] == 1.0f;
+  for (std::size_t v = 0; v < m.vertex_count; ++v) on_zero_bone += mesh.weights[2 * v + 1] == 1.0f;
   ASSERT_GT(on_zero_bone, 0u);
   for (NormalMethod method : kAllMethods) {
     for (std::size_t v = 0; v < m.vertex_count; ++v) {
@@ -427,6 +431,45 @@ TEST(SkinningJob, RangeRunEqualsFullRun) {
       EXPECT_EQ(nx[v], -7.0f);
     }
   }
+}
+
+}  // namespace
+}  // namespace skinray
+
+namespace skinray {
+namespace {
+
+// A capped influence list has sum_i g_i != 0; the -(sum_i a_i) v term keeps the exact normal
+// independent of where the rig stands: translating every bone leaves it unchanged, while the
+// paper's literal form A + sum_i p_i g_i^T (no correction) would change.
+TEST(SkinningJob, CappedListStaysTranslationInvariant) {
+  RandomRig rig = random_rig(1000, 3, 20, 77, 1.0);
+  for (std::size_t v = 0; v < rig.n; ++v) {  // slot 0 of every vertex: sum_i g_i != 0
+    rig.mesh.grad_t1[v] += 0.4f, rig.mesh.grad_t2[v] -= 0.3f;
+    const TangentFrame f = tangent_frame(glm::vec3(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]));
+    rig.g[v] = double(rig.mesh.grad_t1[v]) * glm::dvec3(f.t1) +
+               double(rig.mesh.grad_t2[v]) * glm::dvec3(f.t2);
+  }
+  const JobOutput here = run(rig, NormalMethod::kExact);
+  RandomRig moved = rig;
+  const glm::vec3 offset(30.0f, -20.0f, 50.0f);
+  for (BoneMatrix& b : moved.bones)
+    for (int r = 0; r < 3; ++r) b.row[r].w += offset[r];
+  const JobOutput there = run(moved, NormalMethod::kExact);
+  double worst = 0, worst_uncorrected = 0;
+  for (std::size_t v = 0; v < rig.n; ++v) {
+    const glm::dvec3 a(here.nx[v], here.ny[v], here.nz[v]),
+        b(there.nx[v], there.ny[v], there.nz[v]);
+    worst = std::max(worst, angle_rad(a, b));
+    // The uncorrected form's change: J t gains (sum_i a_i) offset.
+    const TangentFrame f = tangent_frame(glm::vec3(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]));
+    const glm::dmat3 j = oracle_jacobian(rig, v), jm = oracle_jacobian(moved, v);
+    worst_uncorrected = std::max(
+        worst_uncorrected, angle_rad(glm::cross(j * glm::dvec3(f.t1), j * glm::dvec3(f.t2)),
+                                     glm::cross(jm * glm::dvec3(f.t1), jm * glm::dvec3(f.t2))));
+  }
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(worst_uncorrected, 0.1);
 }
 
 }  // namespace

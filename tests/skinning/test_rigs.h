@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <functional>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -48,8 +48,7 @@ inline RestMesh grid_mesh(int segments, double x0, double x1, double y0, double 
 // A closed-around cylinder along x from 0 to `length`, radius `radius`, `around` segments
 // around and `along` rings, two bones with a smooth blend across x = length / 2 over
 // `blend` (weights from a smoothstep). Outward normals by the winding.
-inline RestMesh cylinder_mesh(int around, int along, double length, double radius,
-                              double blend) {
+inline RestMesh cylinder_mesh(int around, int along, double length, double radius, double blend) {
   RestMesh mesh;
   mesh.influences_per_vertex = 2;
   for (int j = 0; j <= along; ++j)
