@@ -1,13 +1,16 @@
 #include "renderer/image_output.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <OpenImageIO/imagebufalgo.h>
+#include <tbb/parallel_for.h>
 
 #include "renderer/atomic_file.h"
 #include "skinning/character.h"
@@ -41,22 +44,38 @@ std::string lower_extension(const fs::path& path) {
   return ext;
 }
 
-// Linear float to 8-bit sRGB by table: 2^16 steps over [0, 1] resolve the steep start of the
-// curve (slope 12.92) to well under a code value; rounding as lround(255 * srgb(c)).
+// Linear to 8-bit sRGB, rounded to nearest as OpenImageIO converts float to 8 bits, without a
+// pow per channel: thresholds[v] is the smallest linear value that encodes to code v + 1, and
+// a table over 4096 bins gives the code at each bin's lower edge; a bin spans at most two codes.
 class SrgbEncoder {
  public:
-  SrgbEncoder() : table_(kSteps + 1) {
-    for (int i = 0; i <= kSteps; ++i)
-      table_[i] = uint8_t(std::lround(255.0f * linear_to_srgb(float(i) / kSteps)));
+  SrgbEncoder() {
+    for (int v = 0; v < 255; ++v) {
+      // Bisect linear_to_srgb(c) * 255 >= v + 0.5 on [0, 1]: it is increasing.
+      float lo = 0.0f, hi = 1.0f;
+      for (int i = 0; i < 40; ++i) {
+        const float mid = 0.5f * (lo + hi);
+        (linear_to_srgb(mid) * 255.0f >= v + 0.5f ? hi : lo) = mid;
+      }
+      thresholds_[v] = hi;
+    }
+    for (int b = 0; b < kBins; ++b)
+      bin_code_[b] = static_cast<uint8_t>(
+          std::upper_bound(thresholds_.begin(), thresholds_.end(), float(b) / kBins) -
+          thresholds_.begin());
   }
   uint8_t operator()(float c) const {
-    if (!(c > 0.0f)) return table_[0];  // also NaN
-    return c >= 1.0f ? table_[kSteps] : table_[int(c * kSteps + 0.5f)];
+    if (!(c > 0.0f)) return 0;  // also NaN
+    if (c >= 1.0f) return 255;
+    int code = bin_code_[static_cast<int>(c * kBins)];
+    while (code < 255 && c >= thresholds_[code]) ++code;
+    return static_cast<uint8_t>(code);
   }
 
  private:
-  static constexpr int kSteps = 65536;
-  std::vector<uint8_t> table_;
+  static constexpr int kBins = 4096;
+  std::array<float, 255> thresholds_{};
+  std::array<uint8_t, kBins> bin_code_{};
 };
 
 }  // namespace
@@ -90,8 +109,11 @@ void write_image(const Image& image, const fs::path& path) {
   } else if (ok) {
     static const SrgbEncoder encode;
     std::vector<uint8_t> pixels(image.pixels.size() * 3);
-    for (std::size_t i = 0; i < image.pixels.size(); ++i)
-      for (int k = 0; k < 3; ++k) pixels[3 * i + k] = encode(image.pixels[i][k]);
+    tbb::parallel_for(0, image.height, [&](int y) {
+      const std::size_t row = static_cast<std::size_t>(y) * image.width;
+      for (std::size_t i = row; i < row + image.width; ++i)
+        for (int k = 0; k < 3; ++k) pixels[3 * i + k] = encode(image.pixels[i][k]);
+    });
     ok = out->write_image(OIIO::TypeDesc::UINT8, pixels.data());
   }
   if (!ok || !out->close()) throw InputError(path.string() + ": cannot write: " + out->geterror());
@@ -99,14 +121,17 @@ void write_image(const Image& image, const fs::path& path) {
 }
 
 Image read_image(const fs::path& path) {
-  OIIO::ImageBuf buffer(path.string());
-  if (!buffer.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-    throw InputError(path.string() + ": cannot read image: " + buffer.geterror());
-  Image image(buffer.spec().width, buffer.spec().height);
-  const int channels = buffer.nchannels();
-  const bool linear = buffer.nativespec().format.is_floating_point();
+  // ImageInput, not ImageBuf: an ImageBuf reads through OpenImageIO's shared cache, which
+  // serves stale pixels for a file that was rewritten in the same process.
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path.string());
+  if (!in) throw InputError(path.string() + ": cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec spec = in->spec();
+  Image image(spec.width, spec.height);
+  const int channels = spec.nchannels;
+  const bool linear = spec.format.is_floating_point();
   std::vector<float> pixels(std::size_t(image.width) * image.height * channels);
-  buffer.get_pixels(buffer.roi(), OIIO::TypeDesc::FLOAT, pixels.data());
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
+    throw InputError(path.string() + ": cannot read image: " + in->geterror());
   for (std::size_t i = 0; i < image.pixels.size(); ++i) {
     const float* p = &pixels[i * channels];
     glm::vec3 c = channels >= 3 ? glm::vec3(p[0], p[1], p[2]) : glm::vec3(p[0]);

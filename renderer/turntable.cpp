@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -16,7 +15,6 @@
 #include <memory>
 
 #include <OpenImageIO/imageio.h>
-#include <tbb/parallel_for.h>
 
 #include "renderer/atomic_file.h"
 #include "renderer/compare_still.h"
@@ -228,7 +226,7 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     writer = std::async(std::launch::async,
                         [&result, image = std::move(image), path = frame_path(job.folder, frame)] {
                           const auto write_start = Clock::now();
-                          write_frame_png(image, path);
+                          write_image(image, path);
                           result.times.writing += seconds_since(write_start);
                         });
   }
@@ -272,67 +270,6 @@ std::string turntable_summary(int rendered, int skipped, const FrameTimes& total
                 rendered, rendered == 1 ? "" : "s", skipped, wall_seconds, wall_seconds * per,
                 total.posing * per, total.bvh * per, total.tracing * per, total.writing * per);
   return line;
-}
-
-namespace {
-
-// Linear to 8-bit sRGB, rounded to nearest as OpenImageIO converts float to 8 bits, without a
-// pow per channel: thresholds[v] is the smallest linear value that encodes to code v + 1, and
-// a table over 4096 bins gives the code at each bin's lower edge; a bin spans at most two codes.
-class SrgbEncoder {
- public:
-  SrgbEncoder() {
-    for (int v = 0; v < 255; ++v) {
-      // Bisect linear_to_srgb(c) * 255 >= v + 0.5 on [0, 1]: it is increasing.
-      float lo = 0.0f, hi = 1.0f;
-      for (int i = 0; i < 40; ++i) {
-        const float mid = 0.5f * (lo + hi);
-        (linear_to_srgb(mid) * 255.0f >= v + 0.5f ? hi : lo) = mid;
-      }
-      thresholds_[v] = hi;
-    }
-    for (int b = 0; b < kBins; ++b)
-      bin_code_[b] = static_cast<uint8_t>(
-          std::upper_bound(thresholds_.begin(), thresholds_.end(), float(b) / kBins) -
-          thresholds_.begin());
-  }
-  uint8_t operator()(float c) const {
-    if (!(c > 0.0f)) return 0;  // also NaN
-    if (c >= 1.0f) return 255;
-    int code = bin_code_[static_cast<int>(c * kBins)];
-    while (code < 255 && c >= thresholds_[code]) ++code;
-    return static_cast<uint8_t>(code);
-  }
-
- private:
-  static constexpr int kBins = 4096;
-  std::array<float, 255> thresholds_{};
-  std::array<uint8_t, kBins> bin_code_{};
-};
-
-}  // namespace
-
-void write_frame_png(const Image& image, const fs::path& path) {
-  static const SrgbEncoder encode;
-  std::vector<unsigned char> pixels(image.pixels.size() * 3);
-  tbb::parallel_for(0, image.height, [&](int y) {
-    const std::size_t row = static_cast<std::size_t>(y) * image.width;
-    for (std::size_t i = row; i < row + image.width; ++i) {
-      const glm::vec3 c = image.pixels[i];
-      pixels[3 * i] = encode(c.x), pixels[3 * i + 1] = encode(c.y), pixels[3 * i + 2] = encode(c.z);
-    }
-  });
-  AtomicOutput output(path);
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(output.temp_path().string());
-  if (!out) throw InputError(path.string() + ": cannot write: " + OIIO::geterror());
-  OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", "sRGB");
-  spec.attribute("Software", "skinray");
-  spec.attribute("png:compressionLevel", 1);
-  if (!out->open(output.temp_path().string(), spec) ||
-      !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close())
-    throw InputError(path.string() + ": cannot write: " + out->geterror());
-  output.commit();
 }
 
 void write_gif(std::span<const fs::path> frames, const fs::path& gif, double fps) {

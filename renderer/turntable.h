@@ -127,11 +127,6 @@ struct TurntableResult {
 TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job,
                                  TurntableProgress* progress = nullptr);
 
-// Writes a frame as 8-bit sRGB PNG, atomically, with the same pixel values as write_image
-// (image_output.h) but faster: sRGB encoding by a table of the 255 code-value thresholds, and
-// zlib level 1 (frames are many and PNG stays lossless at any level).
-void write_frame_png(const Image& image, const std::filesystem::path& path);
-
 // Every frame of the animation as an animated GIF at `fps`, looping forever, written atomically.
 // Throws InputError when a frame is missing or unreadable (naming it) or the GIF cannot be
 // written.

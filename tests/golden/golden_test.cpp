@@ -1,6 +1,7 @@
 // Image-diff regression tests: small renders of every built-in character (and of the shared
 // characters where ../shared/models exists) against committed golden PNGs. Rendered in-process
 // through the renderer's API. Regenerate on purpose: see tests/golden/README.md.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -245,13 +246,20 @@ TEST(GoldenCanFail, FaintChange) {
 
 TEST(GoldenStable, OneThreadRendersTheSameImage) {
   SKIP_WHILE_UPDATING();
-  RenderSettings settings = golden_settings();
-  settings.threads = 1;
+  RenderSettings one_thread = golden_settings(), two_threads = golden_settings();
+  one_thread.threads = 1;
+  two_threads.threads = 2;
+  const std::unique_ptr<PosedScene> s =
+      pose_case({.name = "twist", .builtin = "twist"}, one_thread);
+  const Image a = render_method(*s->scene, s->posed, s->view, NormalMethod::kExact, one_thread);
+  const Image b = render_method(*s->scene, s->posed, s->view, NormalMethod::kExact, two_threads);
+  // Bit for bit in one process; against the committed golden (made on another machine,
+  // perhaps with other SIMD) within the stated tolerance.
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  EXPECT_TRUE(std::equal(a.pixels.begin(), a.pixels.end(), b.pixels.begin()));
   const GoldenResult result =
-      compare_changed("twist", NormalMethod::kExact, settings, "twist_exact", "twist_1thread");
+      compare_changed("twist", NormalMethod::kExact, one_thread, "twist_exact", "twist_1thread");
   EXPECT_TRUE(result.passed) << result.message;
-  EXPECT_EQ(result.failing_pixels, 0);
-  EXPECT_EQ(result.max_error, 0.0);
 }
 
 // --- The tolerance itself, on synthetic images ------------------------------------------
@@ -260,7 +268,9 @@ class GoldenTolerance160x120 : public ::testing::Test {
  protected:
   static constexpr int kWidth = 160, kHeight = 120;
   void SetUp() override {
-    folder_ = kOutputDir / "tolerance";
+    // One folder per test: CTest runs them as parallel processes.
+    folder_ =
+        kOutputDir / "tolerance" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::create_directories(folder_);
     base_.resize(std::size_t(kWidth) * kHeight * 3);
     for (std::size_t i = 0; i < base_.size(); ++i) base_[i] = uint8_t(40 + (i * 7) % 150);

@@ -268,33 +268,6 @@ TEST(RenderTurntable, NothingLeavesTheImageAndEveryFrameIsRendered) {
   }
 }
 
-TEST(WriteFramePng, SamePixelsAsWriteImage) {
-  const fs::path folder = test_folder();
-  // Every 8-bit code's neighbourhood: linear values on a fine ramp, plus out-of-range ones.
-  Image image(1024, 4);
-  for (int y = 0; y < 4; ++y)
-    for (int x = 0; x < 1024; ++x)
-      image.at(x, y) = glm::vec3(x / 1023.0f, (x + 0.25f * y) / 1023.0f, 1.2f * x / 1023.0f - 0.1f);
-  write_frame_png(image, folder / "fast.png");
-  write_image(image, folder / "reference.png");
-  auto read = [](const fs::path& path) {
-    auto in = OIIO::ImageInput::open(path.string());
-    std::vector<unsigned char> rgb(1024 * 4 * 3);
-    if (in) in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, rgb.data());
-    return rgb;
-  };
-  const std::vector<unsigned char> fast = read(folder / "fast.png");
-  const std::vector<unsigned char> reference = read(folder / "reference.png");
-  int different = 0, off_by_more_than_one = 0;
-  for (std::size_t i = 0; i < fast.size(); ++i) {
-    different += fast[i] != reference[i];
-    off_by_more_than_one += std::abs(int(fast[i]) - int(reference[i])) > 1;
-  }
-  EXPECT_EQ(off_by_more_than_one, 0);
-  // Float rounding right at a code boundary (pow in float, then OpenImageIO's conversion).
-  EXPECT_LE(different * 1000, int(fast.size())) << different << " of " << fast.size();
-}
-
 TEST(TurntableSummary, SecondsPerFrameSplitByStage) {
   const FrameTimes times{.posing = 0.2, .bvh = 0.1, .tracing = 1.5, .writing = 0.2};
   EXPECT_EQ(turntable_summary(20, 4, times, 2.4),
