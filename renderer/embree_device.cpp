@@ -13,10 +13,13 @@ EmbreeDevice::EmbreeDevice() {
   rtcSetDeviceErrorFunction(device_, &EmbreeDevice::on_error, this);
 }
 
-EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
+EmbreeDevice::~EmbreeDevice() {
+  rtcReleaseDevice(device_);
+}
 
 void EmbreeDevice::on_error(void* self, RTCError code, const char* message) {
   auto* device = static_cast<EmbreeDevice*>(self);
+  const std::lock_guard<std::mutex> lock(device->error_mutex_);
   if (device->error_ == RTC_ERROR_NONE) {
     device->error_ = code;
     device->error_message_ = message;
@@ -24,6 +27,7 @@ void EmbreeDevice::on_error(void* self, RTCError code, const char* message) {
 }
 
 void EmbreeDevice::check(const char* what) const {
+  const std::lock_guard<std::mutex> lock(error_mutex_);
   if (error_ == RTC_ERROR_NONE) return;
   const std::string message = std::string("Embree error during ") + what + ": " +
                               (error_message_ ? error_message_ : "unknown") + " (code " +

@@ -1,6 +1,8 @@
 // The one Embree device of a process, with errors routed to an exception.
 #pragma once
 
+#include <mutex>
+
 #include <embree3/rtcore.h>
 
 namespace skinray {
@@ -21,6 +23,8 @@ class EmbreeDevice {
  private:
   static void on_error(void* self, RTCError code, const char* message);
   RTCDevice device_ = nullptr;
+  // Embree may report from its worker threads during a commit.
+  mutable std::mutex error_mutex_;
   mutable RTCError error_ = RTC_ERROR_NONE;
   mutable const char* error_message_ = nullptr;
 };

@@ -295,6 +295,8 @@ struct SrgbTable {
 
 // Bilinear lookup with repeat wrapping (glTF's default sampler), texel centres at +0.5.
 glm::vec3 sample_texture(const Texture& texture, glm::vec2 uv, const SrgbTable& srgb) {
+  // Wrapped to [0, 1) first: a huge (finite) uv would overflow the conversion to long below.
+  uv -= glm::floor(uv);
   const float fx = uv.x * float(texture.width) - 0.5f;
   const float fy = uv.y * float(texture.height) - 0.5f;
   const float x0f = std::floor(fx), y0f = std::floor(fy);
@@ -357,8 +359,9 @@ Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedChar
           const float u = hits.u[i], v = hits.v[i];
           const glm::vec3 d(hits.dir_x[i], hits.dir_y[i], hits.dir_z[i]);
           const glm::vec3 ng(hits.ng_x[i], hits.ng_y[i], hits.ng_z[i]);
+          // Flip before the fallback: ng already faces the viewer.
           const glm::vec3 n =
-              float(hits.side[i]) * safe_normalize(interpolate_normal(part, tri, u, v), ng);
+              safe_normalize(float(hits.side[i]) * interpolate_normal(part, tri, u, v), ng);
           glm::vec3 color = part.color;
           if (part.texture) {
             const glm::uvec3 c = part.triangles[tri];

@@ -125,15 +125,23 @@ class AccessorReader {
     Data data;
     data.count = accessor.count;
     data.components = components;
-    data.values.assign(accessor.count * components, 0.0);  // no bufferView: zeros (glTF)
     const std::size_t element_size = std::size_t(component_size) * components;
+    // Sizes are checked before the allocation: a malformed count must be an error, not bad_alloc.
+    Range range;
+    std::size_t stride = element_size;
     if (accessor.bufferView >= 0) {
-      const Range range = view_range(accessor.bufferView, name);
-      const std::size_t stride = range.stride ? range.stride : element_size;
+      range = view_range(accessor.bufferView, name);
+      stride = range.stride ? range.stride : element_size;
       if (stride < element_size)
         fail(name + ": byteStride " + std::to_string(stride) + " is smaller than an element (" +
              std::to_string(element_size) + " bytes)");
       check_fits(range, accessor.byteOffset, stride, accessor.count, element_size, name);
+    } else if (accessor.count > kMaxZeroFilledElements) {
+      fail(name + ": count " + std::to_string(accessor.count) +
+           " without a bufferView is unreasonably large");
+    }
+    data.values.assign(accessor.count * components, 0.0);  // no bufferView: zeros (glTF)
+    if (accessor.bufferView >= 0) {
       for (std::size_t e = 0; e < accessor.count; ++e)
         decode(range.bytes + accessor.byteOffset + e * stride, accessor.componentType, components,
                accessor.normalized, &data.values[e * components]);
@@ -145,6 +153,10 @@ class AccessorReader {
   }
 
  private:
+  // An accessor with no bufferView is all zeros (plus its sparse values): nothing in the file
+  // bounds its size, so this does (16M elements, more than any real primitive has).
+  static constexpr std::size_t kMaxZeroFilledElements = std::size_t{1} << 24;
+
   struct Range {
     const unsigned char* bytes = nullptr;  // start of the bufferView
     std::size_t length = 0;

@@ -23,6 +23,7 @@ struct KernelArgs {
   const float *weight, *ga, *gb;
   float *ox, *oy, *oz, *onx, *ony, *onz;
   std::size_t stride;
+  bool stream;  // streaming (non-temporal) stores: outputs too large to stay in cache
 };
 
 // The loop over vertices [begin, end) for K influences and one method, written as scalar code
@@ -162,6 +163,15 @@ using KernelFn = std::size_t (*)(const KernelArgs&, std::size_t, std::size_t);
 #define SKINRAY_CLONES
 #endif
 
+// The largest of `count` joint indices. A value (not std::max's reference) accumulator so that
+// the reduction stays in registers and vectorizes (vpmaxuw); Run() checks every index on each
+// call, so this pass is part of the per-frame cost.
+SKINRAY_CLONES uint16_t max_joint_index(const uint16_t* __restrict joint, std::size_t count) {
+  uint16_t largest = 0;
+  for (std::size_t i = 0; i < count; ++i) largest = joint[i] > largest ? joint[i] : largest;
+  return largest;
+}
+
 #define SKINRAY_KERNEL(K, M, name)                                                 \
   SKINRAY_CLONES std::size_t skin_##name##_##K(const KernelArgs& a, std::size_t b, \
                                                std::size_t e) {                    \
@@ -196,28 +206,40 @@ const KernelFn kKernels[kMaxInfluences][kMethodCount] = {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // The AVX-512 path: 16 vertices per step, and bone matrices looked up from per-frame
-// struct-of-arrays tables held in registers (vpermt2ps: 32 bones per two registers) instead
-// of gathers, which are microcoded and slow on current Intel cores. Palettes of up to 64
-// bones; larger ones use the portable loop above. Same arithmetic as skin_kernel.
+// struct-of-arrays tables instead of gathers, which are microcoded and slow on current Intel
+// cores: vpermt2ps picks 16 entries of a 32-bone half table (two registers) in one uop.
+// Palettes of up to 64 bones; larger ones use the portable loop above. Same arithmetic as
+// skin_kernel.
 constexpr int kTableBones = 64;
+constexpr int kMatrixElements = 12;  // the 3x4 bone matrix, row-major
+constexpr int kNormalElements = 9;   // eq3: Mbar^{-T}, column-major
 
 struct BoneTables {
-  alignas(64) float m[12][kTableBones];  // element e of bone j: m[e][j]
-  alignas(64) float q[9][kTableBones];   // eq3: Mbar^{-T}, column-major
+  // Element e of bone j: e[e][j]; elements 12..20 are eq3's normal matrices.
+  alignas(64) float e[kMatrixElements + kNormalElements][kTableBones];
 };
 
 #define SKINRAY_AVX512 __attribute__((target("arch=x86-64-v4")))
 
-// Element `e` for the 16 bone indices in `idx`; Halves = 1 (<= 32 bones) or 2 (<= 64).
-template <int Halves>
-SKINRAY_AVX512 inline __m512 lookup(const float* table, __m512i idx) {
-  const __m512 lo = _mm512_permutex2var_ps(_mm512_load_ps(table), idx, _mm512_load_ps(table + 16));
-  if constexpr (Halves == 1) {
-    return lo;
-  } else {
-    const __m512 hi =
-        _mm512_permutex2var_ps(_mm512_load_ps(table + 32), idx, _mm512_load_ps(table + 48));
-    return _mm512_mask_blend_ps(_mm512_test_epi32_mask(idx, _mm512_set1_epi32(32)), lo, hi);
+// Row `r` (elements 4r..4r+3) of the 3x4 bone matrices, or eq3's column `r - 3` (elements
+// 3r + 3..3r + 5) when `Elements` is 3, of the 16 bone indices in `idx`. `table` points to
+// element 0's table row; when !Mixed it is offset to the 32-bone half that holds every index,
+// and vpermt2ps (which uses the low 5 index bits) picks the 16 entries in one uop. Mixed: both
+// halves and a blend by index bit 5 (`high`). A 64-bone palette needs 8 registers per element,
+// so the tables are read from L1, not held in registers.
+template <bool Mixed, int Elements = 4>
+SKINRAY_AVX512 inline void lookup_row(const float* table, int r, __m512i idx, __mmask16 high,
+                                      __m512 (&m)[Elements]) {
+  const int first = Elements == 4 ? 4 * r : 3 * r + 3;
+#pragma GCC unroll 4
+  for (int c = 0; c < Elements; ++c) {
+    const float* row = table + (first + c) * kTableBones;
+    m[c] = _mm512_permutex2var_ps(_mm512_load_ps(row), idx, _mm512_load_ps(row + 16));
+    if constexpr (Mixed) {
+      const __m512 hi =
+          _mm512_permutex2var_ps(_mm512_load_ps(row + 32), idx, _mm512_load_ps(row + 48));
+      m[c] = _mm512_mask_blend_ps(high, m[c], hi);
+    }
   }
 }
 
@@ -232,129 +254,228 @@ SKINRAY_AVX512 inline __m512 reciprocal_sqrt(__m512 x) {
   return y * (_mm512_set1_ps(1.5f) - _mm512_set1_ps(0.5f) * x * y * y);
 }
 
-template <int K, NormalMethod M, int Halves>
-SKINRAY_AVX512 std::size_t skin_avx512(const KernelArgs& args, const BoneTables& t,
-                                       std::size_t begin, std::size_t end) {
-  std::size_t bad = 0;
+// Loads and stores of one group of 16 vertices; `Masked`: only the `lanes` of a partial group
+// at either end of a range (masked-off lanes are not touched in memory). `stream`: streaming
+// stores, which need 64-byte aligned addresses.
+template <bool Masked>
+SKINRAY_AVX512 inline __m512 load(__mmask16 lanes, const float* p) {
+  if constexpr (Masked) return _mm512_maskz_loadu_ps(lanes, p);
+  return _mm512_loadu_ps(p);
+}
+template <bool Masked>
+SKINRAY_AVX512 inline __m256i load_joints(__mmask16 lanes, const uint16_t* p) {
+  if constexpr (Masked) return _mm256_maskz_loadu_epi16(lanes, p);
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+}
+template <bool Masked>
+SKINRAY_AVX512 inline void store(__mmask16 lanes, bool stream, float* p, __m512 value) {
+  if constexpr (Masked)
+    _mm512_mask_storeu_ps(p, lanes, value);
+  else if (stream)
+    _mm512_stream_ps(p, value);
+  else
+    _mm512_storeu_ps(p, value);
+}
+
+// Vertices [v, v + 16) (only `lanes` of them when Masked), with the slots' bone indices
+// `idx` and table rows `table` (see lookup_row); returns how many got a zero-length normal.
+template <int K, NormalMethod M, bool Mixed, bool Masked>
+[[gnu::always_inline]] SKINRAY_AVX512 inline int skin_group_body(
+    const KernelArgs& args, std::size_t v, __mmask16 lanes, bool stream, const __m512i (&idx)[K],
+    const __mmask16 (&high)[K], const float* const (&table)[K]) {
+  const float* __restrict x = args.x;
+  const float* __restrict y = args.y;
+  const float* __restrict z = args.z;
+  const float* __restrict nx = args.nx;
+  const float* __restrict ny = args.ny;
+  const float* __restrict nz = args.nz;
+  const float* __restrict weight = args.weight;
+  const float* __restrict ga = args.ga;
+  const float* __restrict gb = args.gb;
+  float* __restrict ox = args.ox;
+  float* __restrict oy = args.oy;
+  float* __restrict oz = args.oz;
+  float* __restrict onx = args.onx;
+  float* __restrict ony = args.ony;
+  float* __restrict onz = args.onz;
   const std::size_t stride = args.stride;
   const __m512 zero = _mm512_setzero_ps();
-  std::size_t v = begin;
-  for (; v + 16 <= end; v += 16) {
-    const __m512 vx = _mm512_loadu_ps(args.x + v), vy = _mm512_loadu_ps(args.y + v),
-                 vz = _mm512_loadu_ps(args.z + v);
-    __m512 a00 = zero, a01 = zero, a02 = zero, a10 = zero, a11 = zero, a12 = zero, a20 = zero,
-           a21 = zero, a22 = zero, b0 = zero, b1 = zero, b2 = zero;
-    __m512 s1x = zero, s1y = zero, s1z = zero, s2x = zero, s2y = zero, s2z = zero, sa = zero,
-           sb = zero;
-    __m512 q00 = zero, q01 = zero, q02 = zero, q10 = zero, q11 = zero, q12 = zero, q20 = zero,
-           q21 = zero, q22 = zero;
+  const __m512 vx = load<Masked>(lanes, x + v), vy = load<Masked>(lanes, y + v),
+               vz = load<Masked>(lanes, z + v);
+  __m512 a00 = zero, a01 = zero, a02 = zero, a10 = zero, a11 = zero, a12 = zero, a20 = zero,
+         a21 = zero, a22 = zero, b0 = zero, b1 = zero, b2 = zero;
+  __m512 s1x = zero, s1y = zero, s1z = zero, s2x = zero, s2y = zero, s2z = zero, sa = zero,
+         sb = zero;
+  __m512 q00 = zero, q01 = zero, q02 = zero, q10 = zero, q11 = zero, q12 = zero, q20 = zero,
+         q21 = zero, q22 = zero;
 #pragma GCC unroll 8
-    for (int k = 0; k < K; ++k) {
-      const std::size_t s = k * stride + v;
-      const __m512i idx = _mm512_cvtepu16_epi32(
-          _mm256_loadu_si256(reinterpret_cast<const __m256i*>(args.joint + s)));
-      const __m512 w = _mm512_loadu_ps(args.weight + s);
-      const __m512 m0 = lookup<Halves>(t.m[0], idx), m1 = lookup<Halves>(t.m[1], idx),
-                   m2 = lookup<Halves>(t.m[2], idx), m3 = lookup<Halves>(t.m[3], idx),
-                   m4 = lookup<Halves>(t.m[4], idx), m5 = lookup<Halves>(t.m[5], idx),
-                   m6 = lookup<Halves>(t.m[6], idx), m7 = lookup<Halves>(t.m[7], idx),
-                   m8 = lookup<Halves>(t.m[8], idx), m9 = lookup<Halves>(t.m[9], idx),
-                   m10 = lookup<Halves>(t.m[10], idx), m11 = lookup<Halves>(t.m[11], idx);
-      a00 += w * m0, a01 += w * m1, a02 += w * m2, b0 += w * m3;
-      a10 += w * m4, a11 += w * m5, a12 += w * m6, b1 += w * m7;
-      a20 += w * m8, a21 += w * m9, a22 += w * m10, b2 += w * m11;
-      if constexpr (M == NormalMethod::kExact) {
-        const __m512 p0 = m0 * vx + m1 * vy + m2 * vz + m3;
-        const __m512 p1 = m4 * vx + m5 * vy + m6 * vz + m7;
-        const __m512 p2 = m8 * vx + m9 * vy + m10 * vz + m11;
-        const __m512 ai = _mm512_loadu_ps(args.ga + s), bi = _mm512_loadu_ps(args.gb + s);
-        s1x += ai * p0, s1y += ai * p1, s1z += ai * p2, sa += ai;
-        s2x += bi * p0, s2y += bi * p1, s2z += bi * p2, sb += bi;
-      }
-      if constexpr (M == NormalMethod::kEq3) {
-        q00 += w * lookup<Halves>(t.q[0], idx), q01 += w * lookup<Halves>(t.q[1], idx);
-        q02 += w * lookup<Halves>(t.q[2], idx), q10 += w * lookup<Halves>(t.q[3], idx);
-        q11 += w * lookup<Halves>(t.q[4], idx), q12 += w * lookup<Halves>(t.q[5], idx);
-        q20 += w * lookup<Halves>(t.q[6], idx), q21 += w * lookup<Halves>(t.q[7], idx);
-        q22 += w * lookup<Halves>(t.q[8], idx);
-      }
+  for (int k = 0; k < K; ++k) {
+    const std::size_t s = k * stride + v;
+    const __m512 w = load<Masked>(lanes, weight + s);
+    __m512 ai = zero, bi = zero;
+    if constexpr (M == NormalMethod::kExact) {
+      ai = load<Masked>(lanes, ga + s), bi = load<Masked>(lanes, gb + s);
+      sa += ai, sb += bi;
     }
-    const __m512 px = a00 * vx + a01 * vy + a02 * vz + b0;
-    const __m512 py = a10 * vx + a11 * vy + a12 * vz + b1;
-    const __m512 pz = a20 * vx + a21 * vy + a22 * vz + b2;
-    _mm512_storeu_ps(args.ox + v, px);
-    _mm512_storeu_ps(args.oy + v, py);
-    _mm512_storeu_ps(args.oz + v, pz);
-    if constexpr (M != NormalMethod::kRecomputed) {
-      const __m512 rx = _mm512_loadu_ps(args.nx + v), ry = _mm512_loadu_ps(args.ny + v),
-                   rz = _mm512_loadu_ps(args.nz + v);
-      __m512 n0, n1, n2, scale2;
-      if constexpr (M == NormalMethod::kExact) {
-        const __m512 one = _mm512_set1_ps(1.0f);
-        const __m512 sign =
-            _mm512_mask_blend_ps(_mm512_cmp_ps_mask(rz, zero, _CMP_GE_OQ), -one, one);
-        const __m512 fa = -reciprocal(sign + rz);
-        const __m512 fb = rx * ry * fa;
-        const __m512 t1x = one + sign * rx * rx * fa, t1y = sign * fb, t1z = -sign * rx;
-        const __m512 t2x = fb, t2y = sign + ry * ry * fa, t2z = -ry;
-        const __m512 j1x = a00 * t1x + a01 * t1y + a02 * t1z + s1x - sa * px;
-        const __m512 j1y = a10 * t1x + a11 * t1y + a12 * t1z + s1y - sa * py;
-        const __m512 j1z = a20 * t1x + a21 * t1y + a22 * t1z + s1z - sa * pz;
-        const __m512 j2x = a00 * t2x + a01 * t2y + a02 * t2z + s2x - sb * px;
-        const __m512 j2y = a10 * t2x + a11 * t2y + a12 * t2z + s2y - sb * py;
-        const __m512 j2z = a20 * t2x + a21 * t2y + a22 * t2z + s2z - sb * pz;
-        n0 = j1y * j2z - j1z * j2y;
-        n1 = j1z * j2x - j1x * j2z;
-        n2 = j1x * j2y - j1y * j2x;
-        scale2 = (j1x * j1x + j1y * j1y + j1z * j1z) * (j2x * j2x + j2y * j2y + j2z * j2z);
-      } else if constexpr (M == NormalMethod::kEq2) {
-        n0 = rx * (a11 * a22 - a21 * a12) + ry * (a12 * a20 - a22 * a10) +
-             rz * (a10 * a21 - a20 * a11);
-        n1 = rx * (a21 * a02 - a01 * a22) + ry * (a22 * a00 - a02 * a20) +
-             rz * (a20 * a01 - a00 * a21);
-        n2 = rx * (a01 * a12 - a11 * a02) + ry * (a02 * a10 - a12 * a00) +
-             rz * (a00 * a11 - a10 * a01);
-        const __m512 f2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 +
-                          a20 * a20 + a21 * a21 + a22 * a22;
-        scale2 = f2 * f2;
-      } else if constexpr (M == NormalMethod::kEq3) {
-        n0 = q00 * rx + q10 * ry + q20 * rz;
-        n1 = q01 * rx + q11 * ry + q21 * rz;
-        n2 = q02 * rx + q12 * ry + q22 * rz;
-        scale2 = q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11 + q12 * q12 + q20 * q20 +
-                 q21 * q21 + q22 * q22;
-      } else {
-        n0 = a00 * rx + a01 * ry + a02 * rz;
-        n1 = a10 * rx + a11 * ry + a12 * rz;
-        n2 = a20 * rx + a21 * ry + a22 * rz;
-        scale2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 + a20 * a20 +
-                 a21 * a21 + a22 * a22;
-      }
-      const __m512 len2 = n0 * n0 + n1 * n1 + n2 * n2;
-      const __mmask16 ok =
-          _mm512_cmp_ps_mask(len2, _mm512_set1_ps(kZeroNormalLength2), _CMP_GT_OQ) &
-          _mm512_cmp_ps_mask(len2, _mm512_set1_ps(kDegenerateSine2) * scale2, _CMP_GT_OQ);
-      const __m512 inv = reciprocal_sqrt(_mm512_max_ps(len2, _mm512_set1_ps(kZeroNormalLength2)));
-      bad += 16 - __builtin_popcount(static_cast<unsigned>(ok));
-      _mm512_storeu_ps(args.onx + v, _mm512_maskz_mov_ps(ok, n0 * inv));
-      _mm512_storeu_ps(args.ony + v, _mm512_maskz_mov_ps(ok, n1 * inv));
-      _mm512_storeu_ps(args.onz + v, _mm512_maskz_mov_ps(ok, n2 * inv));
+    // Row by row, so that only one row of the bone matrix is live at a time (exact needs
+    // about 30 registers).
+    __m512 m[4];
+    lookup_row<Mixed>(table[k], 0, idx[k], high[k], m);
+    a00 += w * m[0], a01 += w * m[1], a02 += w * m[2], b0 += w * m[3];
+    if constexpr (M == NormalMethod::kExact) {
+      const __m512 p = m[0] * vx + m[1] * vy + m[2] * vz + m[3];
+      s1x += ai * p, s2x += bi * p;
+    }
+    lookup_row<Mixed>(table[k], 1, idx[k], high[k], m);
+    a10 += w * m[0], a11 += w * m[1], a12 += w * m[2], b1 += w * m[3];
+    if constexpr (M == NormalMethod::kExact) {
+      const __m512 p = m[0] * vx + m[1] * vy + m[2] * vz + m[3];
+      s1y += ai * p, s2y += bi * p;
+    }
+    lookup_row<Mixed>(table[k], 2, idx[k], high[k], m);
+    a20 += w * m[0], a21 += w * m[1], a22 += w * m[2], b2 += w * m[3];
+    if constexpr (M == NormalMethod::kExact) {
+      const __m512 p = m[0] * vx + m[1] * vy + m[2] * vz + m[3];
+      s1z += ai * p, s2z += bi * p;
+    }
+    if constexpr (M == NormalMethod::kEq3) {
+      __m512 q[3];
+      lookup_row<Mixed, 3>(table[k], 3, idx[k], high[k], q);
+      q00 += w * q[0], q01 += w * q[1], q02 += w * q[2];
+      lookup_row<Mixed, 3>(table[k], 4, idx[k], high[k], q);
+      q10 += w * q[0], q11 += w * q[1], q12 += w * q[2];
+      lookup_row<Mixed, 3>(table[k], 5, idx[k], high[k], q);
+      q20 += w * q[0], q21 += w * q[1], q22 += w * q[2];
     }
   }
-  // The last < 16 vertices: the portable loop.
-  if (v < end) bad += kKernels[K - 1][method_index(M)](args, v, end);
+  const __m512 px = a00 * vx + a01 * vy + a02 * vz + b0;
+  const __m512 py = a10 * vx + a11 * vy + a12 * vz + b1;
+  const __m512 pz = a20 * vx + a21 * vy + a22 * vz + b2;
+  store<Masked>(lanes, stream, ox + v, px);
+  store<Masked>(lanes, stream, oy + v, py);
+  store<Masked>(lanes, stream, oz + v, pz);
+  if constexpr (M == NormalMethod::kRecomputed) {
+    return 0;
+  } else {
+    const __m512 rx = load<Masked>(lanes, nx + v), ry = load<Masked>(lanes, ny + v),
+                 rz = load<Masked>(lanes, nz + v);
+    __m512 n0, n1, n2, scale2;
+    if constexpr (M == NormalMethod::kExact) {
+      const __m512 one = _mm512_set1_ps(1.0f);
+      const __m512 sign = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(rz, zero, _CMP_GE_OQ), -one, one);
+      const __m512 fa = -reciprocal(sign + rz);
+      const __m512 fb = rx * ry * fa;
+      const __m512 t1x = one + sign * rx * rx * fa, t1y = sign * fb, t1z = -sign * rx;
+      const __m512 t2x = fb, t2y = sign + ry * ry * fa, t2z = -ry;
+      const __m512 j1x = a00 * t1x + a01 * t1y + a02 * t1z + s1x - sa * px;
+      const __m512 j1y = a10 * t1x + a11 * t1y + a12 * t1z + s1y - sa * py;
+      const __m512 j1z = a20 * t1x + a21 * t1y + a22 * t1z + s1z - sa * pz;
+      const __m512 j2x = a00 * t2x + a01 * t2y + a02 * t2z + s2x - sb * px;
+      const __m512 j2y = a10 * t2x + a11 * t2y + a12 * t2z + s2y - sb * py;
+      const __m512 j2z = a20 * t2x + a21 * t2y + a22 * t2z + s2z - sb * pz;
+      n0 = j1y * j2z - j1z * j2y;
+      n1 = j1z * j2x - j1x * j2z;
+      n2 = j1x * j2y - j1y * j2x;
+      scale2 = (j1x * j1x + j1y * j1y + j1z * j1z) * (j2x * j2x + j2y * j2y + j2z * j2z);
+    } else if constexpr (M == NormalMethod::kEq2) {
+      n0 = rx * (a11 * a22 - a21 * a12) + ry * (a12 * a20 - a22 * a10) +
+           rz * (a10 * a21 - a20 * a11);
+      n1 = rx * (a21 * a02 - a01 * a22) + ry * (a22 * a00 - a02 * a20) +
+           rz * (a20 * a01 - a00 * a21);
+      n2 = rx * (a01 * a12 - a11 * a02) + ry * (a02 * a10 - a12 * a00) +
+           rz * (a00 * a11 - a10 * a01);
+      const __m512 f2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 +
+                        a20 * a20 + a21 * a21 + a22 * a22;
+      scale2 = f2 * f2;
+    } else if constexpr (M == NormalMethod::kEq3) {
+      n0 = q00 * rx + q10 * ry + q20 * rz;
+      n1 = q01 * rx + q11 * ry + q21 * rz;
+      n2 = q02 * rx + q12 * ry + q22 * rz;
+      scale2 = q00 * q00 + q01 * q01 + q02 * q02 + q10 * q10 + q11 * q11 + q12 * q12 + q20 * q20 +
+               q21 * q21 + q22 * q22;
+    } else {
+      n0 = a00 * rx + a01 * ry + a02 * rz;
+      n1 = a10 * rx + a11 * ry + a12 * rz;
+      n2 = a20 * rx + a21 * ry + a22 * rz;
+      scale2 = a00 * a00 + a01 * a01 + a02 * a02 + a10 * a10 + a11 * a11 + a12 * a12 + a20 * a20 +
+               a21 * a21 + a22 * a22;
+    }
+    const __m512 len2 = n0 * n0 + n1 * n1 + n2 * n2;
+    const __mmask16 ok =
+        _mm512_cmp_ps_mask(len2, _mm512_set1_ps(kZeroNormalLength2), _CMP_GT_OQ) &
+        _mm512_cmp_ps_mask(len2, _mm512_set1_ps(kDegenerateSine2) * scale2, _CMP_GT_OQ);
+    const __m512 inv = reciprocal_sqrt(_mm512_max_ps(len2, _mm512_set1_ps(kZeroNormalLength2)));
+    store<Masked>(lanes, stream, onx + v, _mm512_maskz_mov_ps(ok, n0 * inv));
+    store<Masked>(lanes, stream, ony + v, _mm512_maskz_mov_ps(ok, n1 * inv));
+    store<Masked>(lanes, stream, onz + v, _mm512_maskz_mov_ps(ok, n2 * inv));
+    return __builtin_popcount(static_cast<unsigned>(lanes & ~ok));
+  }
+}
+
+// Loads the group's bone indices and takes the one-half lookups when every slot's 16 indices
+// lie in one half of the table (always for <= 32 bones; most groups of a real mesh, whose
+// neighbouring vertices share bones), else the blended lookups.
+template <int K, NormalMethod M, bool Masked>
+[[gnu::always_inline]] SKINRAY_AVX512 inline int skin_group(const KernelArgs& args,
+                                                            const BoneTables& t, std::size_t v,
+                                                            __mmask16 lanes, bool stream) {
+  __m512i idx[K];
+  __mmask16 high[K];
+  const float* table[K];
+  bool mixed = false;
+#pragma GCC unroll 8
+  for (int k = 0; k < K; ++k) {
+    idx[k] = _mm512_cvtepu16_epi32(load_joints<Masked>(lanes, args.joint + k * args.stride + v));
+    high[k] = _mm512_test_epi32_mask(idx[k], _mm512_set1_epi32(kTableBones / 2));
+    mixed |= high[k] != 0 && high[k] != lanes;
+    table[k] = t.e[0] + (high[k] != 0 ? kTableBones / 2 : 0);
+  }
+  if (mixed) {
+#pragma GCC unroll 8
+    for (int k = 0; k < K; ++k) table[k] = t.e[0];
+    return skin_group_body<K, M, true, Masked>(args, v, lanes, stream, idx, high, table);
+  }
+  return skin_group_body<K, M, false, Masked>(args, v, lanes, stream, idx, high, table);
+}
+
+inline bool aligned64(const float* p) {
+  return (reinterpret_cast<std::uintptr_t>(p) & 63) == 0;
+}
+
+template <int K, NormalMethod M>
+SKINRAY_AVX512 std::size_t skin_avx512(const KernelArgs& args, const BoneTables& t,
+                                       std::size_t begin, std::size_t end) {
+  const KernelArgs a = args;  // a local copy: the pointers stay in registers across stores
+  const auto first_lanes = [](std::size_t count) {  // count < 16
+    return static_cast<__mmask16>((1u << count) - 1u);
+  };
+  std::size_t bad = 0, v = begin;
+  bool stream = false;
+  if (a.stream && v < end) {
+    // A partial group up to the first 64-byte aligned output vertex; outputs allocated alike
+    // share that offset, else the stores stay plain.
+    const std::size_t head =
+        std::min(end - v, ((0 - reinterpret_cast<std::uintptr_t>(a.ox + v)) & 63) / sizeof(float));
+    if (head > 0) bad += skin_group<K, M, true>(a, t, v, first_lanes(head), false);
+    v += head;
+    stream = aligned64(a.ox + v) && aligned64(a.oy + v) && aligned64(a.oz + v) &&
+             (M == NormalMethod::kRecomputed ||
+              (aligned64(a.onx + v) && aligned64(a.ony + v) && aligned64(a.onz + v)));
+  }
+  for (; v + 16 <= end; v += 16) bad += skin_group<K, M, false>(a, t, v, 0xffff, stream);
+  if (v < end) bad += skin_group<K, M, true>(a, t, v, first_lanes(end - v), false);
+  if (stream) _mm_sfence();  // streaming stores are weakly ordered
   return bad;
 }
 
 using Avx512Fn = std::size_t (*)(const KernelArgs&, const BoneTables&, std::size_t, std::size_t);
 
-template <int Halves>
 constexpr Avx512Fn avx512_kernel(int k, NormalMethod m) {
   constexpr auto row = []<int K>(std::integral_constant<int, K>) {
     return std::array<Avx512Fn, kMethodCount>{
-        skin_avx512<K, NormalMethod::kExact, Halves>, skin_avx512<K, NormalMethod::kEq2, Halves>,
-        skin_avx512<K, NormalMethod::kEq3, Halves>, skin_avx512<K, NormalMethod::kBlended, Halves>,
-        skin_avx512<K, NormalMethod::kRecomputed, Halves>};
+        skin_avx512<K, NormalMethod::kExact>, skin_avx512<K, NormalMethod::kEq2>,
+        skin_avx512<K, NormalMethod::kEq3>, skin_avx512<K, NormalMethod::kBlended>,
+        skin_avx512<K, NormalMethod::kRecomputed>};
   };
   constexpr std::array<std::array<Avx512Fn, kMethodCount>, kMaxInfluences> table = {
       row(std::integral_constant<int, 1>{}), row(std::integral_constant<int, 2>{}),
@@ -372,6 +493,12 @@ bool cpu_has_avx512() {
 }
 #pragma GCC diagnostic pop
 #endif
+
+// From this many vertices on, the AVX-512 path writes its outputs with streaming stores: the
+// 24 bytes per vertex then no longer fit the core's L2 cache, and a plain store would first
+// read each line from memory (an extra 24 bytes of traffic per vertex in a loop that is close
+// to memory-bound at this size).
+constexpr std::size_t kStreamVertices = std::size_t{1} << 18;
 
 double frobenius2(const glm::dmat3& m) {
   return glm::dot(m[0], m[0]) + glm::dot(m[1], m[1]) + glm::dot(m[2], m[2]);
@@ -518,8 +645,8 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
         return fail("a bone normal matrix is not finite");
   if (begin > end || end > n) return fail("vertex range outside the mesh");
   uint16_t max_joint = 0;
-  for (int k = 0; k < influence_count; ++k)
-    for (std::size_t v = begin; v < end; ++v) max_joint = std::max(max_joint, joint[k * n + v]);
+  for (int k = 0; k < influence_count && end > begin; ++k)
+    max_joint = std::max(max_joint, max_joint_index(joint.data() + k * n + begin, end - begin));
   if (end > begin && max_joint >= bones.size())
     return fail("joint index " + std::to_string(max_joint) + " is outside the " +
                 std::to_string(bones.size()) + " bones");
@@ -556,20 +683,19 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
       normals ? out_nx.data() : nullptr,
       normals ? out_ny.data() : nullptr,
       normals ? out_nz.data() : nullptr,
-      vertex_count};
+      vertex_count,
+      vertex_count >= kStreamVertices};
   std::size_t bad = 0;
 #ifdef SKINRAY_HAVE_AVX512_PATH
   if (bones.size() <= static_cast<std::size_t>(kTableBones) && cpu_has_avx512()) {
     BoneTables tables{};
     for (std::size_t j = 0; j < bones.size(); ++j) {
-      for (int e = 0; e < 12; ++e) tables.m[e][j] = bones[j].row[e / 4][e % 4];
+      for (int e = 0; e < kMatrixElements; ++e) tables.e[e][j] = bones[j].row[e / 4][e % 4];
       if (method == NormalMethod::kEq3)
-        for (int e = 0; e < 9; ++e)
-          tables.q[e][j] = bone_normals[j].inverse_transpose[e / 3][e % 3];
+        for (int e = 0; e < kNormalElements; ++e)
+          tables.e[kMatrixElements + e][j] = bone_normals[j].inverse_transpose[e / 3][e % 3];
     }
-    const Avx512Fn kernel = bones.size() <= 32 ? avx512_kernel<1>(influence_count, method)
-                                               : avx512_kernel<2>(influence_count, method);
-    bad = kernel(args, tables, begin, end);
+    bad = avx512_kernel(influence_count, method)(args, tables, begin, end);
   } else {
     bad = kKernels[influence_count - 1][method_index(method)](args, begin, end);
   }

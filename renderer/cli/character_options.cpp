@@ -17,12 +17,13 @@ void add_character_options(CLI::App& command, CharacterOptions& options, bool wi
   std::string names;
   for (const std::string& n : builtin_character_names()) names += (names.empty() ? "" : ", ") + n;
   command
-      .add_option("--scene", options.scene,
-                  "built-in character (" + names + "); default " +
-                      std::string(kDefaultBuiltinCharacter))
+      .add_option(
+          "--scene", options.scene,
+          "built-in character (" + names + "); default " + std::string(kDefaultBuiltinCharacter))
       ->excludes(command.get_option("MODEL"));
-  command.add_option("--resolution", options.resolution,
-                     "built-in character: segments around the circumference (16..128)")
+  command
+      .add_option("--resolution", options.resolution,
+                  "built-in character: segments around the circumference (16..128)")
       ->check(CLI::Range(3, 1024));
   command.add_option("--anim", options.anim, "animation index or name (default: the first)");
   if (with_time)
@@ -76,15 +77,14 @@ LoadedCharacter load_character(const CharacterOptions& options) {
     return loaded;
   }
   const Animation& animation = character.animations[loaded.animation];
-  loaded.animation_label = animation.name.empty() ? "#" + std::to_string(loaded.animation)
-                                                  : animation.name;
+  loaded.animation_label =
+      animation.name.empty() ? "#" + std::to_string(loaded.animation) : animation.name;
   if (options.time) {
     if (!std::isfinite(*options.time))
       throw InputError("--time must be a finite number of seconds");
     // Key times are floats: allow their rounding at the ends.
     const double slack = 1e-6 * std::max(1.0, std::abs(animation.duration()));
-    if (*options.time < animation.start() - slack ||
-        *options.time > animation.duration() + slack) {
+    if (*options.time < animation.start() - slack || *options.time > animation.duration() + slack) {
       std::ostringstream message;
       message << character.source << ": --time " << *options.time << " is outside animation '"
               << loaded.animation_label << "' (" << animation.start() << " to "

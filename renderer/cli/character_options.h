@@ -12,11 +12,11 @@
 namespace skinray::cli {
 
 struct CharacterOptions {
-  std::string model;   // glTF path; empty: built-in
-  std::string scene;   // built-in name; empty with no model: the default built-in
-  std::string anim;    // index or name; empty: the first animation
+  std::string model;           // glTF path; empty: built-in
+  std::string scene;           // built-in name; empty with no model: the default built-in
+  std::string anim;            // index or name; empty: the first animation
   std::optional<double> time;  // seconds; none: the character's showcase (most bent) time
-  int resolution = 0;  // built-in tessellation; 0: the default
+  int resolution = 0;          // built-in tessellation; 0: the default
 };
 
 // Adds MODEL, --scene, --anim, --time and --resolution to `command`.
@@ -24,9 +24,9 @@ void add_character_options(CLI::App& command, CharacterOptions& options, bool wi
 
 struct LoadedCharacter {
   Character character;
-  int animation = -1;       // -1: the character has no animation (rest pose)
-  double time = 0.0;        // resolved time in seconds
-  std::string label;        // "arm", "CesiumMan.glb"
+  int animation = -1;           // -1: the character has no animation (rest pose)
+  double time = 0.0;            // resolved time in seconds
+  std::string label;            // "arm", "CesiumMan.glb"
   std::string animation_label;  // "bend", "#0", "(none)"
 };
 

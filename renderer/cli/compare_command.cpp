@@ -28,41 +28,17 @@ namespace {
 struct CompareCommand {
   CharacterOptions character;
   RenderSettings settings;
-  std::vector<std::string> methods = {"eq2", "eq3"};
+  std::vector<std::string> methods;  // added to eq2 and eq3
   std::string output = "compare.png";
 };
-
-std::vector<NormalMethod> parse_methods(const std::vector<std::string>& names) {
-  std::vector<NormalMethod> methods;
-  for (const std::string& name : names) {
-    const std::optional<NormalMethod> m = parse_method(name);
-    if (!m) throw InputError("--methods " + name + ": unknown (eq2, eq3, blended, recomputed)");
-    if (*m != NormalMethod::kExact &&
-        std::find(methods.begin(), methods.end(), *m) == methods.end())
-      methods.push_back(*m);
-  }
-  if (methods.empty()) throw InputError("--methods: name at least one method besides exact");
-  return methods;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void write_text_file(const std::filesystem::path& path, const std::string& text) {
-  AtomicOutput output(path);
-  {
-    std::ofstream file(output.temp_path());
-    file << text;
-    file.close();
-    if (!file) throw InputError(path.string() + ": cannot write");
-  }
-  output.commit();
-}
-
 void run_compare(const CompareCommand& options) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<NormalMethod> compared = parse_methods(options.methods);
+  const std::vector<NormalMethod> compared = compared_methods(options.methods);
   const std::filesystem::path image_path = options.output;
   std::filesystem::path json_path = image_path;
   json_path.replace_extension(".json");
@@ -89,10 +65,6 @@ void run_compare(const CompareCommand& options) {
                 loaded.animation_label.c_str(), loaded.time);
   const CompareStill still =
       render_compare_still(scene, posed, view, compared, title, options.settings);
-  const double before_write = seconds_since(start);
-  write_image(still.layout.image, image_path);
-  const double write_seconds = seconds_since(start) - before_write;
-
   nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
   nlohmann::ordered_json panels = nlohmann::ordered_json::array();
   for (const ErrorPanelStats& e : still.errors)
@@ -105,7 +77,20 @@ void run_compare(const CompareCommand& options) {
                    {"spp", options.settings.spp},
                    {"error_max_deg", options.settings.error_max_deg},
                    {"error_panels", panels}};
-  write_text_file(json_path, doc.dump(2) + "\n");
+  // The still and its statistics appear together or not at all: the JSON waits in its temporary
+  // file until the image is written.
+  AtomicOutput json_output(json_path);
+  {
+    std::ofstream file(json_output.temp_path());
+    file << doc.dump(2) << "\n";
+    file.close();
+    if (!file) throw InputError(json_path.string() + ": cannot write");
+  }
+  const double before_write = seconds_since(start);
+  write_image(still.layout.image, image_path);
+  const double write_seconds = seconds_since(start) - before_write;
+
+  json_output.commit();
 
   const double total = seconds_since(start);
   std::printf("wrote %s (%dx%d) and %s\n", image_path.string().c_str(), still.layout.image.width,
@@ -135,10 +120,9 @@ void add_compare_command(CLI::App& app, int& exit_code) {
   add_character_options(*command, options->character);
   command
       ->add_option("--methods", options->methods,
-                   "methods compared with exact, in panel order (eq2, eq3, blended, "
-                   "recomputed)")
-      ->delimiter(',')
-      ->capture_default_str();
+                   "more methods to compare with exact after eq2 and eq3, comma-separated: "
+                   "blended, recomputed")
+      ->delimiter(',');
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->capture_default_str();
   add_render_options(*command, options->settings);

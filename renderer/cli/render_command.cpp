@@ -1,5 +1,6 @@
 // skinray render: one method's Phong image, or its error view against exact.
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"
+#include "renderer/compare_layout.h"
 #include "renderer/embree_device.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_output.h"
@@ -26,6 +28,7 @@ struct RenderCommand {
   std::string method = "exact";
   std::string view = "shaded";
   std::string output;
+  bool bare = false;  // error view without caption and colour bar
 };
 
 void run_render(const RenderCommand& options) {
@@ -54,7 +57,20 @@ void run_render(const RenderCommand& options) {
   Image image;
   if (error_view) {
     const ErrorView error = shade_error(hits, scene, posed, *method, options.settings);
-    image = error.image;
+    if (options.bare) {
+      image = error.image;
+    } else {  // the map is only readable with its scale: caption and labelled colour bar
+      char caption[160];
+      std::snprintf(caption, sizeof caption, "error of %s\nmax %.1f deg, mean %.2f deg",
+                    std::string(method_name(*method)).c_str(), error.max_deg, error.mean_deg);
+      const LayoutPanel panel{&error.image, caption};
+      char title[256];
+      std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s", loaded.label.c_str(),
+                    loaded.animation_label.c_str(), loaded.time);
+      image = compose_layout(std::span(&panel, 1), title,
+                             ColorBarSpec{.max_value = options.settings.error_max_deg})
+                  .image;
+    }
     std::printf("%s vs exact: max %.2f deg, mean %.3f deg over the image\n",
                 std::string(method_name(*method)).c_str(), error.max_deg, error.mean_deg);
   } else {
@@ -77,10 +93,15 @@ void add_render_command(CLI::App& app, int& exit_code) {
   command->add_option("--method", options->method, "exact, eq2, eq3, blended or recomputed")
       ->capture_default_str();
   command
-      ->add_option("--view", options->view,
-                   "shaded: Phong image; error: angle to the exact normal, colour-mapped")
+      ->add_option(
+          "--view", options->view,
+          "shaded: Phong image; error: angle to the exact normal, colour-mapped, with a labelled "
+          "colour bar")
       ->check(CLI::IsMember({"shaded", "error"}))
       ->capture_default_str();
+  command->add_flag("--bare", options->bare,
+                    "error view: the colour-mapped image alone, without the caption and the "
+                    "labelled colour bar that are otherwise added below it");
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->required();
   add_render_options(*command, options->settings);

@@ -1,8 +1,13 @@
 #include "renderer/cli/render_options.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <string>
 
+#include "renderer/compare_still.h"
 #include "skinning/character.h"
 
 namespace skinray::cli {
@@ -14,6 +19,17 @@ void parse_size(const std::string& text, int& width, int& height) {
       w < 1 || h < 1 || w > 16384 || h > 16384)
     throw InputError("--size " + text + ": expected WIDTHxHEIGHT, e.g. 640x480 (1..16384)");
   width = w, height = h;
+}
+
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        return end != text.c_str() && std::isfinite(value) ? std::string()
+                                                           : "must be a finite number: " + text;
+      },
+      "");
 }
 
 void add_render_options(CLI::App& command, RenderSettings& settings) {
@@ -29,37 +45,47 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
   command
       .add_option("--azimuth", settings.framing.azimuth_deg,
                   "camera angle around +Y in degrees (0 looks along -Z)")
+      ->check(finite_number())
       ->capture_default_str();
   command
       .add_option("--elevation", settings.framing.elevation_deg,
                   "camera angle above the horizon in degrees")
       ->check(CLI::Range(-89.0f, 89.0f))
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--fov", settings.framing.vertical_fov_deg, "vertical field of view, degrees")
       ->check(CLI::Range(1.0f, 170.0f))
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--key", settings.lights.key, "key light strength (near the camera; 0: off)")
       ->check(CLI::NonNegativeNumber)
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--fill", settings.lights.fill, "fill light strength (0: off)")
       ->check(CLI::NonNegativeNumber)
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--rim", settings.lights.rim, "rim light strength (behind; 0: off)")
       ->check(CLI::NonNegativeNumber)
+      ->check(finite_number())
       ->capture_default_str();
   command.add_flag_callback(
       "--no-shadows", [&settings] { settings.shading.shadows = false; }, "no shadow rays");
   command.add_option("--ambient", settings.shading.ambient, "Phong ambient coefficient ka")
       ->check(CLI::Range(0.0f, 10.0f))
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--diffuse", settings.shading.diffuse, "Phong diffuse coefficient kd")
       ->check(CLI::Range(0.0f, 10.0f))
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--specular", settings.shading.specular, "Phong specular strength ks")
       ->check(CLI::Range(0.0f, 10.0f))
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--shininess", settings.shading.shininess, "Phong exponent s")
       ->check(CLI::Range(0.0f, 10000.0f))
+      ->check(finite_number())
       ->capture_default_str();
   command
       .add_option_function<std::vector<float>>(
@@ -69,16 +95,31 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
             settings.shading.background = glm::vec3(c[0], c[1], c[2]);
           },
           "background colour R,G,B (linear, 0..1)")
+      ->check(finite_number())
       ->delimiter(',')
       ->expected(3);
   command
       .add_option("--error-max", settings.error_max_deg,
                   "error view: degrees at the top of the colour map")
       ->check(CLI::Range(0.1f, 180.0f))
+      ->check(finite_number())
       ->capture_default_str();
   command.add_option("--threads", settings.threads, "worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
+}
+
+std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added) {
+  std::vector<NormalMethod> methods = default_compared_methods();
+  for (const std::string& name : added) {
+    const std::optional<NormalMethod> method = parse_method(name);
+    if (!method)
+      throw InputError("--methods " + name + ": unknown method (eq2, eq3, blended, recomputed)");
+    if (*method != NormalMethod::kExact &&
+        std::find(methods.begin(), methods.end(), *method) == methods.end())
+      methods.push_back(*method);
+  }
+  return methods;
 }
 
 }  // namespace skinray::cli

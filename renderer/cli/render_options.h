@@ -1,9 +1,13 @@
 // The command-line options of RenderSettings, shared by render, compare and turntable.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include <CLI/CLI.hpp>
 
 #include "renderer/render_settings.h"
+#include "skinning/normal_methods.h"
 
 namespace skinray::cli {
 
@@ -12,7 +16,16 @@ namespace skinray::cli {
 // to `command`, writing into `settings` (which holds the defaults shown in --help).
 void add_render_options(CLI::App& command, RenderSettings& settings);
 
+// Rejects NaN and infinity, which CLI::Range and CLI::NonNegativeNumber let through (a NaN
+// camera angle makes Embree abort on invalid rays).
+CLI::Validator finite_number();
+
 // "640x480" -> (640, 480). Throws InputError naming the option for anything else.
 void parse_size(const std::string& text, int& width, int& height);
+
+// The methods a comparison shows besides exact: the paper's eq2 and eq3, then each method in
+// `added` (--methods: blended, recomputed) that is not there yet. Throws InputError naming an
+// unknown method.
+std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added);
 
 }  // namespace skinray::cli

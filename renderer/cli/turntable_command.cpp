@@ -34,7 +34,7 @@ struct TurntableCommand {
   float orbit_deg = 360.0f;
   std::string method = "exact";
   bool compare = false;
-  std::string methods;  // compare: the compared methods, comma-separated
+  std::vector<std::string> methods;  // --compare: added to eq2 and eq3
   std::string range, shard;
   std::string gif, mp4;
   double fps = 12.0;
@@ -47,16 +47,6 @@ NormalMethod method_or_throw(const std::string& name, const char* option) {
     throw InputError(std::string(option) + " " + name +
                      ": unknown method (exact, eq2, eq3, blended, recomputed)");
   return *method;
-}
-
-std::vector<NormalMethod> parse_method_list(const std::string& list) {
-  std::vector<NormalMethod> methods;
-  std::stringstream stream(list);
-  std::string name;
-  while (std::getline(stream, name, ','))
-    if (!name.empty()) methods.push_back(method_or_throw(name, "--methods"));
-  if (methods.empty()) throw InputError("--methods '" + list + "': no method named");
-  return methods;
 }
 
 std::string frame_list(const std::vector<int>& frames) {
@@ -81,8 +71,7 @@ void run_turntable(const TurntableCommand& options) {
   TurntableJob job;
   job.compare = options.compare;
   if (options.compare)
-    job.compared =
-        options.methods.empty() ? default_compared_methods() : parse_method_list(options.methods);
+    job.compared = compared_methods(options.methods);
   else
     job.method = method_or_throw(options.method, "--method");
   job.frames = select_frames(
@@ -172,6 +161,7 @@ void add_turntable_command(CLI::App& app, int& exit_code) {
   command
       ->add_option("--orbit", options->orbit_deg,
                    "degrees the camera turns over the frames (from --azimuth)")
+      ->check(finite_number())
       ->capture_default_str();
   CLI::Option* method =
       command->add_option("--method", options->method, "exact, eq2, eq3, blended or recomputed")
@@ -182,8 +172,9 @@ void add_turntable_command(CLI::App& app, int& exit_code) {
   compare->excludes(method);
   command
       ->add_option("--methods", options->methods,
-                   "with --compare: methods compared with exact, comma-separated (default "
-                   "eq2,eq3)")
+                   "with --compare: more methods after eq2 and eq3, comma-separated: blended, "
+                   "recomputed")
+      ->delimiter(',')
       ->needs(compare);
   command->add_option("--range", options->range,
                       "render frames A-B only (inclusive, 0-based), e.g. 0-11");
@@ -195,6 +186,7 @@ void add_turntable_command(CLI::App& app, int& exit_code) {
                       "also encode all frames into this H.264 MP4 with ffmpeg (must be on PATH)");
   command->add_option("--fps", options->fps, "frames per second of --gif and --mp4")
       ->check(CLI::Range(0.01, 100.0))
+      ->check(finite_number())
       ->capture_default_str();
   command->add_option("-o,--output", options->output, "folder for the frames (created if needed)")
       ->required();

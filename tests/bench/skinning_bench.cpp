@@ -4,6 +4,7 @@
 //   --benchmark_report_aggregates_only=true
 #include <map>
 #include <random>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -20,8 +21,9 @@ namespace {
 constexpr int kInfluences = 4;
 
 // A synthetic prepared mesh: random positions and unit normals, joints spatially coherent
-// (neighbouring vertices share bones, as in a real character), weights summing to 1 and
-// tangent-plane gradients summing to 0.
+// (neighbouring vertices share bones, as in a real character) or, for the worst case of the
+// AVX-512 path's table lookups, random; weights summing to 1 and tangent-plane gradients
+// summing to 0.
 struct BenchRig {
   PreparedMesh mesh;
   std::vector<BoneMatrix> bones;
@@ -29,7 +31,7 @@ struct BenchRig {
   std::vector<float> ox, oy, oz, onx, ony, onz;
 };
 
-BenchRig make_rig(std::size_t n, int bones) {
+BenchRig make_rig(std::size_t n, int bones, bool coherent) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), pos(0.05f, 1.0f);
   BenchRig rig;
@@ -55,7 +57,8 @@ BenchRig make_rig(std::size_t n, int bones) {
     for (int k = 0; k < kInfluences; ++k) w[k] = pos(rng), sum += w[k];
     for (int k = 0; k < kInfluences; ++k) {
       const std::size_t s = k * n + v;
-      m.joint[s] = static_cast<uint16_t>((v / 256 + k * 5 + rng() % 3) % bones);
+      m.joint[s] =
+          static_cast<uint16_t>(coherent ? (v / 256 + k * 5 + rng() % 3) % bones : rng() % bones);
       m.weight[s] = w[k] / sum;
       m.grad_t1[s] = k < kInfluences - 1 ? u(rng) : -sa;
       m.grad_t2[s] = k < kInfluences - 1 ? u(rng) : -sb;
@@ -67,19 +70,21 @@ BenchRig make_rig(std::size_t n, int bones) {
   return rig;
 }
 
-BenchRig& rig_of(std::size_t n, int bones) {
-  static std::map<std::pair<std::size_t, int>, BenchRig> rigs;
-  auto it = rigs.find({n, bones});
-  if (it == rigs.end()) it = rigs.emplace(std::pair(n, bones), make_rig(n, bones)).first;
+BenchRig& rig_of(std::size_t n, int bones, bool coherent) {
+  static std::map<std::tuple<std::size_t, int, bool>, BenchRig> rigs;
+  auto it = rigs.find({n, bones, coherent});
+  if (it == rigs.end())
+    it = rigs.emplace(std::tuple(n, bones, coherent), make_rig(n, bones, coherent)).first;
   return it->second;
 }
 
-// args: vertex count, threads (0: all hardware threads), bones in the palette.
+// args: vertex count, threads (0: all hardware threads), bones in the palette, coherent
+// joints (1) or random (0).
 void BM_Skinning(benchmark::State& state, NormalMethod method) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = state.range(1) == 0 ? tbb::this_task_arena::max_concurrency()
                                           : static_cast<int>(state.range(1));
-  BenchRig& rig = rig_of(n, static_cast<int>(state.range(2)));
+  BenchRig& rig = rig_of(n, static_cast<int>(state.range(2)), state.range(3) != 0);
   SkinningJob job;
   job.method = method;
   job.bones = rig.bones;
@@ -111,13 +116,17 @@ void BM_Skinning(benchmark::State& state, NormalMethod method) {
   state.counters["threads"] = threads;
 }
 
-// 64 bones (a full humanoid; the AVX-512 path's two-register tables), and 24 bones (Fox,
-// CesiumMan: one-register tables) on 1M vertices, one thread.
+// 64 bones (a full humanoid: the AVX-512 path's tables in two 32-bone halves), and 24 bones
+// (Fox, CesiumMan: one half) on 1M vertices, one thread; and random joints (most groups of 16
+// vertices use both halves) as the worst case.
 void Args(benchmark::internal::Benchmark* b) {
   for (int64_t n : {50'000, 1'000'000})
-    for (int64_t t : {1, 0}) b->Args({n, t, 64});
-  b->Args({1'000'000, 1, 24});
-  b->ArgNames({"vertices", "threads", "bones"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+    for (int64_t t : {1, 0}) b->Args({n, t, 64, 1});
+  b->Args({1'000'000, 1, 24, 1});
+  b->Args({1'000'000, 1, 64, 0});
+  b->ArgNames({"vertices", "threads", "bones", "coherent"})
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
 }
 
 BENCHMARK_CAPTURE(BM_Skinning, exact, NormalMethod::kExact)->Apply(Args);

@@ -687,6 +687,12 @@ TEST(TurntableCli, BadInputExitsTwoNamingTheProblem) {
   EXPECT_NE(run.output.find("--method nope: unknown method"), std::string::npos) << run.output;
   run = turntable(kSmall + "--compare --method eq2 -o " + folder.string());
   EXPECT_EQ(run.exit_code, 2) << run.output;
+  // CLI::Range lets NaN through; a NaN camera made Embree abort (exit 134).
+  for (const char* option : {"--azimuth nan ", "--elevation nan ", "--fov nan ", "--orbit inf "}) {
+    run = turntable(kSmall + option + "-o " + folder.string());
+    EXPECT_EQ(run.exit_code, 2) << option << run.output;
+    EXPECT_NE(run.output.find("must be a finite number"), std::string::npos) << run.output;
+  }
   EXPECT_TRUE(frame_files(folder).empty());
 }
 

@@ -70,6 +70,15 @@ inline std::vector<BadInput> bad_inputs() {
          file.doc["meshes"][0]["primitives"][0].erase("indices");
          file.write_gltf(path);
        }});
+  // A count with no bufferView to bound it: an error, not a multi-gigabyte allocation.
+  cases.push_back(
+      {"HugeCountWithoutBufferView", "huge.gltf", "unreasonably large", [](const auto& path) {
+         GltfFile file = make_two_bone_model();
+         const int a = file.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+         file.accessor(a).erase("bufferView");
+         file.accessor(a)["count"] = 2000000000;
+         file.write_gltf(path);
+       }});
   cases.push_back(
       {"BufferViewPastBuffer", "view.gltf", "runs past the end of buffer", [](const auto& path) {
          GltfFile file = make_two_bone_model();

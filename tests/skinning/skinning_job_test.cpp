@@ -129,9 +129,9 @@ glm::dmat3 oracle_jacobian(const RandomRig& rig, std::size_t v) {
 
 // Issue test 1: the fast exact method equals inverse(transpose(J)) n' within 1e-4 rad, for
 // every influence count (each has its own fast path) and palettes of 11, 40 and 80 bones (the
-// AVX-512 register-table paths for <= 32 and <= 64 bones, and the portable loop beyond; 2003
-// vertices, so the < 16 tail runs too). Samples with det J below 0.05 (near singular,
-// float-ill-conditioned) or negative (inverted skin) are not compared.
+// AVX-512 register-table path's one- and two-half lookups for <= 32 and <= 64 bones, and the
+// portable loop beyond; 2003 vertices, so the masked < 16 tail runs too). Samples with det J below
+// 0.05 (near singular, float-ill-conditioned) or negative (inverted skin) are not compared.
 TEST(SkinningJob, ExactMatchesInverseTransposeOracle) {
   for (int bone_count : {11, 40, 80})
     for (int k = 1; k <= kMaxInfluences; ++k) {
@@ -412,7 +412,7 @@ TEST(SkinningJob, ValidateRejectsBadSpans) {
 }
 
 // The range overload skins exactly the vertices asked for, with the full run's values (to
-// rounding: a range's last < 16 vertices take the portable loop instead of the AVX-512 one).
+// rounding, on a machine where the portable loop handles what the AVX-512 path does here).
 TEST(SkinningJob, RangeRunEqualsFullRun) {
   const RandomRig rig = random_rig(300, 5, 7, 9, 3.0);
   const JobOutput full = run(rig, NormalMethod::kExact);
