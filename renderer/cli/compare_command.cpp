@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <tbb/global_control.h>
-
 #include "renderer/atomic_file.h"
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
@@ -44,10 +42,7 @@ void run_compare(const CompareCommand& options) {
   json_path.replace_extension(".json");
   check_image_path(image_path);  // fail before the work, not after
   { const AtomicOutput probe(json_path); }
-  std::unique_ptr<tbb::global_control> threads;
-  if (options.settings.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    options.settings.threads);
+  const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const double load_seconds = seconds_since(start);

@@ -5,8 +5,6 @@
 #include <string>
 #include <vector>
 
-#include <tbb/global_control.h>
-
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"
@@ -38,10 +36,7 @@ void run_render(const RenderCommand& options) {
                      ": unknown (exact, eq2, eq3, blended, recomputed)");
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after
-  std::unique_ptr<tbb::global_control> threads;
-  if (options.settings.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    options.settings.threads);
+  const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const PreparedCharacter prepared = prepare_character(loaded.character);

@@ -122,4 +122,10 @@ std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added
   return methods;
 }
 
+std::unique_ptr<tbb::global_control> limit_threads(int threads) {
+  if (threads <= 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               threads);
+}
+
 }  // namespace skinray::cli

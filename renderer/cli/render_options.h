@@ -1,9 +1,11 @@
 // The command-line options of RenderSettings, shared by render, compare and turntable.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 
 #include "renderer/render_settings.h"
@@ -22,6 +24,10 @@ CLI::Validator finite_number();
 
 // "640x480" -> (640, 480). Throws InputError naming the option for anything else.
 void parse_size(const std::string& text, int& width, int& height);
+
+// Caps TBB's worker threads at `threads` (--threads) for as long as the result lives; 0: all
+// cores (no cap, null).
+std::unique_ptr<tbb::global_control> limit_threads(int threads);
 
 // The methods a comparison shows besides exact: the paper's eq2 and eq3, then each method in
 // `added` (--methods: blended, recomputed) that is not there yet. Throws InputError naming an

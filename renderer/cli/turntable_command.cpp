@@ -11,8 +11,6 @@
 #include <string>
 #include <vector>
 
-#include <tbb/global_control.h>
-
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"
@@ -84,10 +82,7 @@ void run_turntable(const TurntableCommand& options) {
     throw InputError(options.output + ": cannot create the output folder" +
                      (ec ? ": " + ec.message() : std::string()));
 
-  std::unique_ptr<tbb::global_control> threads;
-  if (options.settings.threads > 0)
-    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                    options.settings.threads);
+  const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const PreparedCharacter prepared = prepare_character(loaded.character);
