@@ -5,10 +5,12 @@ add_library(skinray_renderer
   compare_still.cpp
   embree_device.cpp
   frame_renderer.cpp
+  frame_tracer.cpp
   image_output.cpp
   mesh_export.cpp
   ray_scene.cpp
   turntable.cpp
+  video_output.cpp
 )
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
   PkgConfig::OIIO)

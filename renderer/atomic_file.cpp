@@ -1,9 +1,12 @@
 #include "renderer/atomic_file.h"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <string>
+#include <cerrno>
+#include <cstring>
 #include <system_error>
 
 #include "skinning/character.h"
@@ -12,8 +15,40 @@ namespace skinray {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+constexpr const char* kTempMarker = ".tmp@";
+
+fs::path folder_of(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
+// Flushes what was written to `path` (a file or a folder) to the disk.
+int sync_path(const fs::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0) return errno;
+  const int error = ::fsync(fd) == 0 ? 0 : errno;
+  ::close(fd);
+  return error;
+}
+
+}  // namespace
+
+std::string write_error(const fs::path& path, int error) {
+  return path.string() + ": cannot write: " + std::strerror(error);
+}
+
+std::string this_host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "localhost";
+  std::string host(name);
+  for (char& c : host)  // a host name never has these, but the name must stay parseable
+    if (c == '@' || c == '/') c = '_';
+  return host;
+}
+
 AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_path)) {
-  const fs::path folder = final_path_.has_parent_path() ? final_path_.parent_path() : fs::path(".");
+  const fs::path folder = folder_of(final_path_);
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
     throw InputError(final_path_.string() + ": cannot write: folder '" + folder.string() +
@@ -21,13 +56,17 @@ AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_pa
   if (::access(folder.c_str(), W_OK) != 0)
     throw InputError(final_path_.string() + ": cannot write: folder '" + folder.string() +
                      "' is not writable");
+  if (fs::is_directory(final_path_, ec))
+    throw InputError(final_path_.string() + ": cannot write: it is a folder");
   static std::atomic<unsigned> counter{0};
   // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string.
   std::string name(1, '.');
   name += final_path_.stem().string();
-  name += ".tmp";
+  name += kTempMarker;
+  name += this_host_name();
+  name += '@';
   name += std::to_string(::getpid());
-  name += '-';
+  name += '@';
   name += std::to_string(counter++);
   name += final_path_.extension().string();
   temp_path_ = folder / name;
@@ -40,11 +79,80 @@ AtomicOutput::~AtomicOutput() {
   }
 }
 
+void AtomicOutput::write(std::span<const unsigned char> bytes) {
+  const int fd = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw InputError(write_error(final_path_, errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      // write() returns 0 only for a zero-length request; treat it as "no space" to end the loop.
+      const int error = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      throw InputError(write_error(final_path_, error));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  // close() can report a delayed write error (NFS), so it is checked too.
+  if (::close(fd) != 0) throw InputError(write_error(final_path_, errno));
+}
+
 void AtomicOutput::commit() {
+  // Without the flush, a crash after the rename could leave a complete name with lost data.
+  if (const int error = sync_path(temp_path_, O_RDONLY))
+    throw InputError(write_error(final_path_, error));
   std::error_code ec;
   fs::rename(temp_path_, final_path_, ec);
   if (ec) throw InputError(final_path_.string() + ": cannot write: " + ec.message());
   committed_ = true;
+  sync_path(folder_of(final_path_), O_RDONLY | O_DIRECTORY);  // the rename itself; best effort
+}
+
+void write_file_atomically(const fs::path& path, std::span<const unsigned char> bytes) {
+  AtomicOutput output(path);
+  output.write(bytes);
+  output.commit();
+}
+
+std::optional<TempFileOwner> parse_temp_name(const std::string& file_name) {
+  if (file_name.empty() || file_name[0] != '.') return std::nullopt;
+  const std::size_t marker = file_name.find(kTempMarker);
+  if (marker == std::string::npos) return std::nullopt;
+  const std::size_t host_start = marker + std::strlen(kTempMarker);
+  const std::size_t host_end = file_name.find('@', host_start);
+  if (host_end == std::string::npos || host_end == host_start) return std::nullopt;
+  const std::size_t pid_end = file_name.find('@', host_end + 1);
+  if (pid_end == std::string::npos || pid_end == host_end + 1) return std::nullopt;
+  TempFileOwner owner;
+  owner.host = file_name.substr(host_start, host_end - host_start);
+  long pid = 0;
+  for (std::size_t i = host_end + 1; i < pid_end; ++i) {
+    if (file_name[i] < '0' || file_name[i] > '9' || pid > 100000000) return std::nullopt;
+    pid = pid * 10 + (file_name[i] - '0');
+  }
+  if (pid <= 0) return std::nullopt;
+  owner.pid = static_cast<pid_t>(pid);
+  return owner;
+}
+
+LeftoverTemps remove_leftover_temps(const fs::path& folder) {
+  LeftoverTemps result;
+  const std::string host = this_host_name();
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+    const std::optional<TempFileOwner> owner = parse_temp_name(entry.path().filename().string());
+    if (!owner) continue;
+    // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it runs).
+    const bool gone = owner->host == host && owner->pid != ::getpid() &&
+                      ::kill(owner->pid, 0) != 0 && errno == ESRCH;
+    std::error_code remove_error;
+    if (gone && fs::remove(entry.path(), remove_error))
+      result.removed.push_back(entry.path());
+    else
+      result.ignored.push_back(entry.path());
+  }
+  return result;
 }
 
 }  // namespace skinray

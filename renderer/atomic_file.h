@@ -1,29 +1,67 @@
-// Output files that appear whole or not at all: write to a temporary name in the same folder,
-// then rename over the final name (atomic on POSIX file systems).
+// Output files that appear whole or not at all: the bytes go to a temporary name in the same
+// folder, every write is checked, the file is flushed to disk, and only then renamed over the
+// final name (atomic on POSIX file systems). A file under its final name is therefore complete.
 #pragma once
 
+#include <sys/types.h>
+
 #include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
 
 namespace skinray {
 
 class AtomicOutput {
  public:
-  // Throws InputError when the folder of `final_path` does not exist or is not writable.
+  // Throws InputError when the folder of `final_path` does not exist or is not writable, or
+  // when `final_path` is a folder.
   explicit AtomicOutput(std::filesystem::path final_path);
   ~AtomicOutput();  // removes the temporary file unless commit() succeeded
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
 
-  // Where to write: same folder and extension as the final path (so that writers that pick a
-  // format by extension, such as OpenImageIO, still do), hidden, with a unique part.
+  // Where to write: same folder and extension as the final path, hidden, named
+  // ".STEM.tmp@HOST@PID@N.EXT" so that a later run can tell a leftover of a killed process on
+  // this host (parse_temp_name) from a file another machine is still writing.
   const std::filesystem::path& temp_path() const { return temp_path_; }
   const std::filesystem::path& final_path() const { return final_path_; }
-  // Renames the temporary file to the final name. Throws InputError on failure.
+
+  // Writes `bytes` as the whole temporary file, checking every write. Throws InputError naming
+  // the final path and the cause (e.g. "No space left on device").
+  void write(std::span<const unsigned char> bytes);
+  // Flushes the temporary file to disk, renames it to the final name and flushes the folder.
+  // Throws InputError on failure (the temporary file is then removed by the destructor).
   void commit();
 
  private:
   std::filesystem::path final_path_, temp_path_;
   bool committed_ = false;
 };
+
+// AtomicOutput(path).write(bytes), then commit().
+void write_file_atomically(const std::filesystem::path& path, std::span<const unsigned char> bytes);
+
+// "PATH: cannot write: " + strerror(error): the message of every failed output.
+std::string write_error(const std::filesystem::path& path, int error);
+
+// The owner recorded in a temporary file's name, if `file_name` is one (".STEM.tmp@HOST@PID@N").
+struct TempFileOwner {
+  std::string host;
+  pid_t pid = 0;
+};
+std::optional<TempFileOwner> parse_temp_name(const std::string& file_name);
+
+// This machine's host name, as temporary names record it.
+std::string this_host_name();
+
+// Temporary files in `folder` that runs left behind: those whose name records this host and a
+// process that no longer runs are removed; the others (another host's, or a live process's)
+// are listed and left alone, since shards on other machines may share the folder.
+struct LeftoverTemps {
+  std::vector<std::filesystem::path> removed, ignored;
+};
+LeftoverTemps remove_leftover_temps(const std::filesystem::path& folder);
 
 }  // namespace skinray

@@ -20,7 +20,7 @@ std::string shaded_caption(char letter, NormalMethod method) {
          std::string(method_description(method));
 }
 
-std::string error_caption(char letter, NormalMethod method, const ErrorView& error) {
+std::string error_caption(char letter, NormalMethod method, const PanelImage& error) {
   char stats[96];
   std::snprintf(stats, sizeof stats, "max %.1f deg, mean %.2f deg", error.max_deg, error.mean_deg);
   return std::string("(") + letter + ") error of " + std::string(method_name(method)) + "\n" +
@@ -36,29 +36,27 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   for (NormalMethod m : compared)
     if (m != NormalMethod::kExact) methods.push_back(m);
 
-  CompareStill still;
-  auto start = std::chrono::steady_clock::now();
-  const FrameHits hits = trace_frame(scene, view, settings);
-  still.trace_seconds = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
-  std::vector<Image> shaded;
-  shaded.push_back(shade_method(hits, scene, posed, view, NormalMethod::kExact, settings));
+  // Panel order: (a) exact, the compared methods shaded, then their errors against exact.
+  std::vector<PanelSpec> specs = {{PanelSpec::Kind::kShaded, NormalMethod::kExact}};
+  for (NormalMethod m : methods) specs.push_back({PanelSpec::Kind::kShaded, m});
   for (NormalMethod m : methods)
-    shaded.push_back(shade_method(hits, scene, posed, view, m, settings));
-  std::vector<ErrorView> errors;
-  for (NormalMethod m : methods) errors.push_back(shade_error(hits, scene, posed, m, settings));
-  still.shade_seconds = seconds_since(start);
+    specs.push_back({PanelSpec::Kind::kError, m, NormalMethod::kExact});
+  CompareStill still;
+  const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs);
+  still.trace_seconds = rendered.trace_seconds;
+  still.shade_seconds = rendered.shade_seconds;
 
-  start = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
   std::vector<LayoutPanel> panels;
   char letter = 'a';
-  panels.push_back({&shaded[0], shaded_caption(letter++, NormalMethod::kExact)});
-  for (std::size_t i = 0; i < methods.size(); ++i)
-    panels.push_back({&shaded[i + 1], shaded_caption(letter++, methods[i])});
-  for (std::size_t i = 0; i < methods.size(); ++i) {
-    panels.push_back({&errors[i].image, error_caption(letter++, methods[i], errors[i])});
-    still.errors.push_back({methods[i], errors[i].max_deg, errors[i].mean_deg});
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const PanelImage& panel = rendered.panels[i];
+    if (specs[i].kind == PanelSpec::Kind::kShaded) {
+      panels.push_back({&panel.image, shaded_caption(letter++, specs[i].method)});
+    } else {
+      panels.push_back({&panel.image, error_caption(letter++, specs[i].method, panel)});
+      still.errors.push_back({specs[i].method, panel.max_deg, panel.mean_deg});
+    }
   }
   std::optional<ColorBarSpec> bar;
   if (!methods.empty()) {
@@ -68,6 +66,12 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   still.layout = compose_layout(panels, title, bar);
   still.layout_seconds = seconds_since(start);
   return still;
+}
+
+int compare_panel_count(std::span<const NormalMethod> compared) {
+  int methods = 0;
+  for (NormalMethod m : compared) methods += m != NormalMethod::kExact;
+  return 1 + 2 * methods;
 }
 
 }  // namespace skinray

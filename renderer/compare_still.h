@@ -32,4 +32,8 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
                                   const FrameView& view, std::span<const NormalMethod> compared,
                                   const std::string& title, const RenderSettings& settings);
 
+// How many panels render_compare_still lays out for `compared`: exact, then each method shaded
+// and its error.
+int compare_panel_count(std::span<const NormalMethod> compared);
+
 }  // namespace skinray

@@ -2,15 +2,15 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
-#include <tbb/blocked_range2d.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "renderer/colormap.h"
 #include "renderer/phong.h"
@@ -36,206 +36,6 @@ FrameView make_frame_view(glm::vec3 lo, glm::vec3 hi, const RenderSettings& sett
 
 FrameView make_frame_view(const PosedCharacter& posed, const RenderSettings& settings) {
   return make_frame_view(posed.bounds_min, posed.bounds_max, settings);
-}
-
-namespace {
-
-// A small integer hash (PCG output permutation): jitter that depends only on the sample.
-inline uint32_t hash_u32(uint32_t v) {
-  const uint32_t state = v * 747796405u + 2891336453u;
-  const uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-  return (word >> 22u) ^ word;
-}
-inline float hash_unit(uint32_t a, uint32_t b, uint32_t c) {
-  const uint32_t h = hash_u32(a ^ hash_u32(b ^ hash_u32(c)));
-  return float(h >> 8) * (1.0f / 16777216.0f);
-}
-
-// Position of sample s inside its pixel: cell s of an n x n grid, jittered; the centre for 1 spp.
-inline glm::vec2 sample_offset(int x, int y, int s, int spp, int grid) {
-  if (spp == 1) return {0.5f, 0.5f};
-  const uint32_t pixel = uint32_t(y) * 65536u + uint32_t(x);
-  const float jx = hash_unit(pixel, uint32_t(s), 0x9e3779b9u);
-  const float jy = hash_unit(pixel, uint32_t(s), 0x85ebca6bu);
-  return {(float(s % grid) + jx) / float(grid), (float(s / grid) + jy) / float(grid)};
-}
-
-}  // namespace
-
-glm::vec2 pixel_sample_offset(int x, int y, int s, int spp) {
-  const int grid = int(std::ceil(std::sqrt(double(spp))));
-  return sample_offset(x, y, s, spp, grid);
-}
-
-namespace {
-
-template <typename Body>
-void run_with_threads(int threads, Body&& body) {
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute(body);
-}
-
-constexpr int kTile = 16;  // pixels; packets are 4 x 4 pixels of one sample index
-constexpr int kPacket = 4;
-
-void resize_hits(FrameHits& hits, std::size_t n) {
-  hits.part.assign(n, -1);
-  hits.triangle.resize(n);
-  hits.u.resize(n), hits.v.resize(n), hits.t.resize(n);
-  hits.dir_x.resize(n), hits.dir_y.resize(n), hits.dir_z.resize(n);
-  hits.ng_x.resize(n), hits.ng_y.resize(n), hits.ng_z.resize(n);
-  hits.side.resize(n);
-  hits.visible.resize(n);
-}
-
-}  // namespace
-
-FrameHits trace_frame(const RayScene& scene, const FrameView& view,
-                      const RenderSettings& settings) {
-  FrameHits hits;
-  trace_frame(scene, view, settings, hits);
-  return hits;
-}
-
-void trace_frame(const RayScene& scene, const FrameView& view, const RenderSettings& settings,
-                 FrameHits& hits) {
-  if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0)
-    throw std::invalid_argument("trace_frame: size and samples must be positive");
-  if (view.lights.size() > kMaxLights)
-    throw std::invalid_argument("trace_frame: at most " + std::to_string(kMaxLights) + " lights");
-  hits.width = settings.width, hits.height = settings.height, hits.spp = settings.spp;
-  const int spp = settings.spp;
-  const int grid = int(std::ceil(std::sqrt(double(spp))));
-  resize_hits(hits, std::size_t(hits.width) * hits.height * spp);
-
-  const Camera& camera = view.camera;
-  // Camera::ray_direction with its tangent hoisted out of the loop (equal up to rounding).
-  const float half_height = std::tan(glm::radians(camera.vertical_fov_deg) * 0.5f);
-  const glm::vec3 step_u = 2.0f * half_height * camera.aspect * camera.right;
-  const glm::vec3 step_v = -2.0f * half_height * camera.up;
-  const glm::vec3 corner = camera.forward - 0.5f * step_u - 0.5f * step_v;
-  const float inv_width = 1.0f / float(hits.width), inv_height = 1.0f / float(hits.height);
-  const glm::vec3 extent = scene.bounds_max() - scene.bounds_min();
-  // Shadow rays start this far off the surface, along the geometric normal.
-  const float offset = 1e-4f * std::max({extent.x, extent.y, extent.z, 1e-3f});
-  const bool shadows = settings.shading.shadows;
-  const int light_count = int(view.lights.size());
-  std::atomic<std::size_t> shadow_counter{0};
-
-  const int tiles_x = (hits.width + kTile - 1) / kTile;
-  const int tiles_y = (hits.height + kTile - 1) / kTile;
-  auto trace_tile = [&](int tile) {
-    const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    std::size_t shadow_rays = 0;
-    alignas(64) RTCRayHit16 packet;
-    alignas(64) RTCRay16 shadow;
-    alignas(64) int valid[16];
-    alignas(64) int shadow_valid[16];
-    std::array<std::size_t, 16> index{};
-    for (int by = ty; by < std::min(ty + kTile, hits.height); by += kPacket)
-      for (int bx = tx; bx < std::min(tx + kTile, hits.width); bx += kPacket)
-        for (int s = 0; s < spp; ++s) {
-          for (int k = 0; k < 16; ++k) {
-            const int x = bx + k % kPacket, y = by + k / kPacket;
-            valid[k] = (x < hits.width && y < hits.height) ? -1 : 0;
-            packet.ray.org_x[k] = camera.position.x;
-            packet.ray.org_y[k] = camera.position.y;
-            packet.ray.org_z[k] = camera.position.z;
-            packet.ray.tnear[k] = 0.0f;
-            packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
-            packet.ray.time[k] = 0.0f;
-            packet.ray.mask[k] = 0xffffffffu;
-            packet.ray.id[k] = unsigned(k);
-            packet.ray.flags[k] = 0;
-            packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-            glm::vec3 d(0.0f, 0.0f, -1.0f);
-            if (valid[k]) {
-              const glm::vec2 o = sample_offset(x, y, s, spp, grid);
-              d = glm::normalize(corner + ((float(x) + o.x) * inv_width) * step_u +
-                                 ((float(y) + o.y) * inv_height) * step_v);
-              index[k] = (std::size_t(y) * hits.width + x) * spp + s;
-            }
-            packet.ray.dir_x[k] = d.x, packet.ray.dir_y[k] = d.y, packet.ray.dir_z[k] = d.z;
-          }
-          rtcIntersect16(valid, scene.get(), &context, &packet);
-
-          std::array<glm::vec3, 16> point{}, normal{};
-          for (int k = 0; k < 16; ++k) {
-            if (!valid[k]) continue;
-            const std::size_t i = index[k];
-            const glm::vec3 d(packet.ray.dir_x[k], packet.ray.dir_y[k], packet.ray.dir_z[k]);
-            hits.dir_x[i] = d.x, hits.dir_y[i] = d.y, hits.dir_z[i] = d.z;
-            hits.visible[i] = 0;
-            if (packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
-              valid[k] = 0;
-              continue;
-            }
-            const unsigned part = packet.hit.geomID[k], tri = packet.hit.primID[k];
-            hits.part[i] = int32_t(part);
-            hits.triangle[i] = tri;
-            hits.u[i] = packet.hit.u[k], hits.v[i] = packet.hit.v[k];
-            hits.t[i] = packet.ray.tfar[k];
-            // The geometric normal by the triangle's winding, turned towards the viewer.
-            const glm::uvec3 c = scene.prepared().parts[part].triangles[tri];
-            const float* p = scene.vertices(part);
-            const glm::vec3 p0(p[3 * c.x], p[3 * c.x + 1], p[3 * c.x + 2]);
-            const glm::vec3 p1(p[3 * c.y], p[3 * c.y + 1], p[3 * c.y + 2]);
-            const glm::vec3 p2(p[3 * c.z], p[3 * c.z + 1], p[3 * c.z + 2]);
-            glm::vec3 n = glm::cross(p1 - p0, p2 - p0);
-            const float length = glm::length(n);
-            n = length > 0.0f ? n / length : -d;
-            const bool back = glm::dot(n, d) > 0.0f;
-            if (back) n = -n;
-            hits.side[i] = back ? -1 : 1;
-            hits.ng_x[i] = n.x, hits.ng_y[i] = n.y, hits.ng_z[i] = n.z;
-            point[k] = camera.position + packet.ray.tfar[k] * d;
-            normal[k] = n;
-          }
-          for (int l = 0; l < light_count; ++l) {
-            const Light& light = view.lights[l];
-            const bool cast = shadows && light.casts_shadows;
-            int active = 0;
-            for (int k = 0; k < 16; ++k) {
-              shadow_valid[k] = 0;
-              if (!valid[k]) continue;
-              const glm::vec3 to_light = direction_to_light(light, point[k]);
-              // A light behind the geometric surface cannot reach the visible side.
-              if (glm::dot(normal[k], to_light) <= 0.0f) continue;
-              if (!cast) {
-                hits.visible[index[k]] |= uint8_t(1u << l);
-                continue;
-              }
-              const glm::vec3 origin = point[k] + offset * normal[k];
-              shadow.org_x[k] = origin.x, shadow.org_y[k] = origin.y, shadow.org_z[k] = origin.z;
-              shadow.dir_x[k] = to_light.x, shadow.dir_y[k] = to_light.y;
-              shadow.dir_z[k] = to_light.z;
-              shadow.tnear[k] = 0.0f;
-              shadow.tfar[k] = light.kind == Light::Kind::kPoint
-                                   ? glm::length(light.position - origin)
-                                   : std::numeric_limits<float>::infinity();
-              shadow.time[k] = 0.0f;
-              shadow.mask[k] = 0xffffffffu;
-              shadow.id[k] = unsigned(k);
-              shadow.flags[k] = 0;
-              shadow_valid[k] = -1;
-              ++active;
-            }
-            if (!active) continue;
-            rtcOccluded16(shadow_valid, scene.get(), &context, &shadow);
-            shadow_rays += std::size_t(active);
-            for (int k = 0; k < 16; ++k)
-              if (shadow_valid[k] && shadow.tfar[k] >= 0.0f)  // tfar = -inf when occluded
-                hits.visible[index[k]] |= uint8_t(1u << l);
-          }
-        }
-    shadow_counter += shadow_rays;
-  };
-  run_with_threads(settings.threads, [&] { tbb::parallel_for(0, tiles_x * tiles_y, trace_tile); });
-  hits.primary_rays = hits.sample_count();
-  hits.shadow_rays = shadow_counter;
 }
 
 namespace {
@@ -331,52 +131,156 @@ inline double angle_deg(glm::vec3 a, glm::vec3 b) {
   return glm::degrees(std::atan2(double(glm::length(glm::cross(a, b))), double(glm::dot(a, b))));
 }
 
+// A method's Phong colour of one pixel from its stored samples.
+class PhongPixels {
+ public:
+  PhongPixels(const RayScene& scene, const PosedCharacter& posed, const FrameView& view,
+              NormalMethod method, const RenderSettings& settings)
+      : parts_(part_shading(scene, posed, method, settings.shading)),
+        view_(view),
+        shading_(settings.shading),
+        cutoff_(specular_cutoff(settings.shading)) {}
+
+  // The mean over the samples of the region's pixel whose first sample is `first`.
+  glm::vec3 operator()(const FrameHits& hits, std::size_t first) const {
+    static const SrgbTable srgb;
+    glm::vec3 sum(0.0f);
+    for (std::size_t i = first; i < first + hits.spp; ++i) {
+      const int32_t p = hits.part[i];
+      if (p < 0) {
+        sum += shading_.background;
+        continue;
+      }
+      const PartShading& part = parts_[p];
+      const uint32_t tri = hits.triangle[i];
+      const float u = hits.u[i], v = hits.v[i];
+      const glm::vec3 d(hits.dir_x[i], hits.dir_y[i], hits.dir_z[i]);
+      const glm::vec3 ng(hits.ng_x[i], hits.ng_y[i], hits.ng_z[i]);
+      // Flip before the fallback: ng already faces the viewer.
+      const glm::vec3 n =
+          safe_normalize(float(hits.side[i]) * interpolate_normal(part, tri, u, v), ng);
+      glm::vec3 color = part.color;
+      if (part.texture) {
+        const glm::uvec3 c = part.triangles[tri];
+        const glm::vec2 uv = (1.0f - u - v) * part.uvs[c.x] + u * part.uvs[c.y] + v * part.uvs[c.z];
+        color *= sample_texture(*part.texture, uv, srgb);
+      }
+      const glm::vec3 point = view_.camera.position + hits.t[i] * d;
+      sum += phong(color, n, -d, point, view_.lights, hits.visible[i], shading_, cutoff_);
+    }
+    return sum * (1.0f / float(hits.spp));
+  }
+
+ private:
+  std::vector<PartShading> parts_;
+  const FrameView& view_;
+  const ShadingSettings& shading_;
+  float cutoff_;
+};
+
+// Angle statistics over hit samples, added up in a fixed order (so the same for any threads).
+struct AngleSum {
+  double max = 0.0, sum = 0.0;
+  std::size_t count = 0;
+  void add(const AngleSum& other) {
+    max = std::max(max, other.max);
+    sum += other.sum;
+    count += other.count;
+  }
+  double mean() const { return count ? sum / double(count) : 0.0; }
+};
+
+// One pixel of an error view: its colour and the angles of its hit samples.
+struct ErrorPixel {
+  glm::vec3 color;
+  AngleSum angles;
+};
+
+class ErrorPixels {
+ public:
+  ErrorPixels(const RayScene& scene, const PosedCharacter& posed, NormalMethod method,
+              NormalMethod reference, const RenderSettings& settings)
+      : parts_(part_shading(scene, posed, method, settings.shading)),
+        reference_(part_shading(scene, posed, reference, settings.shading)),
+        background_(settings.shading.background),
+        scale_(settings.error_max_deg > 0.0f ? 1.0f / settings.error_max_deg : 0.0f) {}
+
+  ErrorPixel operator()(const FrameHits& hits, std::size_t first) const {
+    static const Colormap colormap;
+    ErrorPixel pixel{glm::vec3(0.0f), {}};
+    for (std::size_t i = first; i < first + hits.spp; ++i) {
+      const int32_t p = hits.part[i];
+      if (p < 0) {
+        pixel.color += background_;
+        continue;
+      }
+      const uint32_t tri = hits.triangle[i];
+      const glm::vec3 a = interpolate_normal(parts_[p], tri, hits.u[i], hits.v[i]);
+      const glm::vec3 b = interpolate_normal(reference_[p], tri, hits.u[i], hits.v[i]);
+      const double angle = angle_deg(a, b);
+      pixel.color += colormap(float(angle) * scale_);
+      pixel.angles.add({angle, angle, 1});
+    }
+    pixel.color *= 1.0f / float(hits.spp);
+    return pixel;
+  }
+
+ private:
+  std::vector<PartShading> parts_, reference_;
+  glm::vec3 background_;
+  float scale_;
+};
+
+// Square tiles of at most kTileSamples samples (a multiple of the 4 x 4 packet): the memory of
+// a worker's hits, whatever the image size and spp.
+constexpr std::size_t kTileSamples = std::size_t{1} << 14;
+int tile_side(int spp) {
+  int side = 16;
+  while (side > 4 && std::size_t(side) * side * spp > kTileSamples) side /= 2;
+  return side;
+}
+
+using Clock = std::chrono::steady_clock;
+
 }  // namespace
 
 Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
                    const FrameView& view, NormalMethod method, const RenderSettings& settings) {
-  const std::vector<PartShading> parts = part_shading(scene, posed, method, settings.shading);
-  static const SrgbTable srgb;
+  const PhongPixels shade(scene, posed, view, method, settings);
   Image image(hits.width, hits.height);
-  const int spp = hits.spp;
-  const float inv_spp = 1.0f / float(spp);
-  const ShadingSettings& shading = settings.shading;
-  const std::span<const Light> lights(view.lights);
-  const float cutoff = specular_cutoff(shading);
   run_with_threads(settings.threads, [&] {
     tbb::parallel_for(0, hits.height, [&](int y) {
-      for (int x = 0; x < hits.width; ++x) {
-        glm::vec3 sum(0.0f);
-        const std::size_t first = (std::size_t(y) * hits.width + x) * spp;
-        for (std::size_t i = first; i < first + spp; ++i) {
-          const int32_t p = hits.part[i];
-          if (p < 0) {
-            sum += shading.background;
-            continue;
-          }
-          const PartShading& part = parts[p];
-          const uint32_t tri = hits.triangle[i];
-          const float u = hits.u[i], v = hits.v[i];
-          const glm::vec3 d(hits.dir_x[i], hits.dir_y[i], hits.dir_z[i]);
-          const glm::vec3 ng(hits.ng_x[i], hits.ng_y[i], hits.ng_z[i]);
-          // Flip before the fallback: ng already faces the viewer.
-          const glm::vec3 n =
-              safe_normalize(float(hits.side[i]) * interpolate_normal(part, tri, u, v), ng);
-          glm::vec3 color = part.color;
-          if (part.texture) {
-            const glm::uvec3 c = part.triangles[tri];
-            const glm::vec2 uv =
-                (1.0f - u - v) * part.uvs[c.x] + u * part.uvs[c.y] + v * part.uvs[c.z];
-            color *= sample_texture(*part.texture, uv, srgb);
-          }
-          const glm::vec3 point = view.camera.position + hits.t[i] * d;
-          sum += phong(color, n, -d, point, lights, hits.visible[i], shading, cutoff);
-        }
-        image.at(x, y) = sum * inv_spp;
-      }
+      for (int x = 0; x < hits.width; ++x)
+        image.at(x, y) = shade(hits, (std::size_t(y) * hits.width + x) * hits.spp);
     });
   });
   return image;
+}
+
+ErrorView shade_error(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
+                      NormalMethod method, const RenderSettings& settings, NormalMethod reference) {
+  const ErrorPixels shade(scene, posed, method, reference, settings);
+  ErrorView view;
+  view.image = Image(hits.width, hits.height);
+  view.pixel_deg.assign(std::size_t(hits.width) * hits.height,
+                        std::numeric_limits<float>::quiet_NaN());
+  std::vector<AngleSum> rows(hits.height);
+  run_with_threads(settings.threads, [&] {
+    tbb::parallel_for(0, hits.height, [&](int y) {
+      for (int x = 0; x < hits.width; ++x) {
+        const std::size_t pixel = std::size_t(y) * hits.width + x;
+        const ErrorPixel e = shade(hits, pixel * hits.spp);
+        view.image.at(x, y) = e.color;
+        if (e.angles.count) view.pixel_deg[pixel] = float(e.angles.sum / e.angles.count);
+        rows[y].add(e.angles);
+      }
+    });
+  });
+  AngleSum total;
+  for (const AngleSum& row : rows) total.add(row);
+  view.max_deg = total.max;
+  view.mean_deg = total.mean();
+  return view;
 }
 
 float sample_error_deg(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
@@ -392,67 +296,83 @@ float sample_error_deg(const FrameHits& hits, const RayScene& scene, const Posed
   return float(angle_deg(interpolate(method), interpolate(reference)));
 }
 
-ErrorView shade_error(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
-                      NormalMethod method, const RenderSettings& settings, NormalMethod reference) {
-  const std::vector<PartShading> parts = part_shading(scene, posed, method, settings.shading);
-  const std::vector<PartShading> reference_parts =
-      part_shading(scene, posed, reference, settings.shading);
-  static const Colormap colormap;
-  ErrorView view;
-  view.image = Image(hits.width, hits.height);
-  view.pixel_deg.assign(std::size_t(hits.width) * hits.height,
-                        std::numeric_limits<float>::quiet_NaN());
-  const int spp = hits.spp;
-  const float inv_spp = 1.0f / float(spp);
-  const float scale = settings.error_max_deg > 0.0f ? 1.0f / settings.error_max_deg : 0.0f;
-  std::vector<double> row_max(hits.height, 0.0), row_sum(hits.height, 0.0);
-  std::vector<std::size_t> row_count(hits.height, 0);
+std::size_t render_working_bytes(const RenderSettings& settings, int threads) {
+  const int side = tile_side(settings.spp);
+  return std::size_t(std::max(threads, 1)) * side * side * settings.spp *
+         FrameHits::kBytesPerSample;
+}
+
+RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
+                             const FrameView& view, const RenderSettings& settings,
+                             std::span<const PanelSpec> specs) {
+  const auto start = Clock::now();
+  std::vector<std::optional<PhongPixels>> phong(specs.size());
+  std::vector<std::optional<ErrorPixels>> error(specs.size());
+  RenderedPanels result;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    if (specs[k].kind == PanelSpec::Kind::kShaded)
+      phong[k].emplace(scene, posed, view, specs[k].method, settings);
+    else
+      error[k].emplace(scene, posed, specs[k].method, specs[k].reference, settings);
+    result.panels.push_back({Image(settings.width, settings.height)});
+  }
+
+  const int side = tile_side(settings.spp);
+  const int tiles_x = (settings.width + side - 1) / side;
+  const int tiles_y = (settings.height + side - 1) / side;
+  const int tiles = tiles_x * tiles_y;
+  // Per tile and error panel, summed in tile order afterwards: the same for any thread count.
+  std::vector<AngleSum> tile_angles(std::size_t(tiles) * specs.size());
+  std::vector<double> trace_time(tiles), shade_time(tiles);
+  tbb::enumerable_thread_specific<FrameHits> worker_hits;
   run_with_threads(settings.threads, [&] {
-    tbb::parallel_for(0, hits.height, [&](int y) {
-      for (int x = 0; x < hits.width; ++x) {
-        glm::vec3 sum(0.0f);
-        double pixel_sum = 0.0;
-        int pixel_hits = 0;
-        const std::size_t first = (std::size_t(y) * hits.width + x) * spp;
-        for (std::size_t i = first; i < first + spp; ++i) {
-          const int32_t p = hits.part[i];
-          if (p < 0) {
-            sum += settings.shading.background;
-            continue;
+    tbb::parallel_for(0, tiles, [&](int tile) {
+      const int x0 = (tile % tiles_x) * side, y0 = (tile / tiles_x) * side;
+      const PixelRect region{x0, y0, std::min(side, settings.width - x0),
+                             std::min(side, settings.height - y0)};
+      FrameHits& hits = worker_hits.local();
+      const auto traced = Clock::now();
+      trace_region(scene, view, settings, region, hits);
+      const auto shaded = Clock::now();
+      trace_time[tile] = std::chrono::duration<double>(shaded - traced).count();
+      for (std::size_t k = 0; k < specs.size(); ++k) {
+        Image& image = result.panels[k].image;
+        AngleSum& angles = tile_angles[std::size_t(tile) * specs.size() + k];
+        for (int y = 0; y < region.height; ++y)
+          for (int x = 0; x < region.width; ++x) {
+            const std::size_t first = (std::size_t(y) * region.width + x) * hits.spp;
+            glm::vec3& out = image.at(region.x + x, region.y + y);
+            if (phong[k]) {
+              out = (*phong[k])(hits, first);
+            } else {
+              const ErrorPixel e = (*error[k])(hits, first);
+              out = e.color;
+              angles.add(e.angles);
+            }
           }
-          const uint32_t tri = hits.triangle[i];
-          const glm::vec3 a = interpolate_normal(parts[p], tri, hits.u[i], hits.v[i]);
-          const glm::vec3 b = interpolate_normal(reference_parts[p], tri, hits.u[i], hits.v[i]);
-          const double angle = angle_deg(a, b);
-          sum += colormap(float(angle) * scale);
-          pixel_sum += angle;
-          ++pixel_hits;
-          row_max[y] = std::max(row_max[y], angle);
-        }
-        view.image.at(x, y) = sum * inv_spp;
-        if (pixel_hits) {
-          view.pixel_deg[std::size_t(y) * hits.width + x] = float(pixel_sum / pixel_hits);
-          row_sum[y] += pixel_sum;
-          row_count[y] += std::size_t(pixel_hits);
-        }
       }
+      shade_time[tile] = std::chrono::duration<double>(Clock::now() - shaded).count();
     });
   });
-  double total = 0.0;
-  std::size_t count = 0;
-  for (int y = 0; y < hits.height; ++y) {
-    view.max_deg = std::max(view.max_deg, row_max[y]);
-    total += row_sum[y];
-    count += row_count[y];
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    AngleSum total;
+    for (int tile = 0; tile < tiles; ++tile) total.add(tile_angles[std::size_t(tile) * specs.size() + k]);
+    result.panels[k].max_deg = total.max;
+    result.panels[k].mean_deg = total.mean();
   }
-  view.mean_deg = count ? total / double(count) : 0.0;
-  return view;
+  double trace_sum = 0.0, shade_sum = 0.0;
+  for (int tile = 0; tile < tiles; ++tile) trace_sum += trace_time[tile], shade_sum += shade_time[tile];
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const double busy = trace_sum + shade_sum;
+  result.trace_seconds = busy > 0.0 ? wall * trace_sum / busy : 0.0;
+  result.shade_seconds = busy > 0.0 ? wall * shade_sum / busy : 0.0;
+  return result;
 }
 
 Image render_method(const RayScene& scene, const PosedCharacter& posed, const FrameView& view,
                     NormalMethod method, const RenderSettings& settings) {
-  const FrameHits hits = trace_frame(scene, view, settings);
-  return shade_method(hits, scene, posed, view, method, settings);
+  const PanelSpec spec{PanelSpec::Kind::kShaded, method};
+  return std::move(render_panels(scene, posed, view, settings, std::span(&spec, 1)).panels[0].image);
 }
 
 }  // namespace skinray

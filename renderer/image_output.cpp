@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <tbb/parallel_for.h>
 
@@ -89,35 +90,46 @@ void check_image_path(const fs::path& path) {
   const AtomicOutput probe(path);  // throws InputError for a missing or unwritable folder
 }
 
-void write_image(const Image& image, const fs::path& path) {
+std::vector<unsigned char> encode_image(const Image& image, const fs::path& path) {
   check_image_path(path);
   const std::string ext = lower_extension(path);
   const bool exr = ext == ".exr";
-  AtomicOutput output(path);
-
   OIIO::ImageSpec spec(image.width, image.height, 3,
                        exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", exr ? "Linear" : "sRGB");
   spec.attribute("Software", "skinray");
   // zlib level 1: about a quarter larger than the default 6, several times faster to write.
   if (ext == ".png") spec.attribute("png:compressionLevel", 1);
-  auto out = OIIO::ImageOutput::create(output.temp_path().string());
-  if (!out) throw InputError(path.string() + ": cannot write: " + OIIO::geterror());
-  bool ok = out->open(output.temp_path().string(), spec);
+  // Encoded in memory: OpenImageIO's PNG writer, for one, reports no error when the disk fills,
+  // so the bytes are written to the file by AtomicOutput, which checks every write.
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  auto out = OIIO::ImageOutput::create(path.string(), &proxy);
+  if (!out) throw InputError(path.string() + ": cannot encode: " + OIIO::geterror());
+  bool ok = out->open(path.string(), spec);
   if (ok && exr) {
     ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
   } else if (ok) {
-    static const SrgbEncoder encode;
-    std::vector<uint8_t> pixels(image.pixels.size() * 3);
-    tbb::parallel_for(0, image.height, [&](int y) {
-      const std::size_t row = static_cast<std::size_t>(y) * image.width;
-      for (std::size_t i = row; i < row + image.width; ++i)
-        for (int k = 0; k < 3; ++k) pixels[3 * i + k] = encode(image.pixels[i][k]);
-    });
+    const std::vector<uint8_t> pixels = encode_srgb8(image);
     ok = out->write_image(OIIO::TypeDesc::UINT8, pixels.data());
   }
-  if (!ok || !out->close()) throw InputError(path.string() + ": cannot write: " + out->geterror());
-  output.commit();
+  if (!ok || !out->close()) throw InputError(path.string() + ": cannot encode: " + out->geterror());
+  return bytes;
+}
+
+std::vector<uint8_t> encode_srgb8(const Image& image) {
+  static const SrgbEncoder encode;
+  std::vector<uint8_t> pixels(image.pixels.size() * 3);
+  tbb::parallel_for(0, image.height, [&](int y) {
+    const std::size_t row = static_cast<std::size_t>(y) * image.width;
+    for (std::size_t i = row; i < row + image.width; ++i)
+      for (int k = 0; k < 3; ++k) pixels[3 * i + k] = encode(image.pixels[i][k]);
+  });
+  return pixels;
+}
+
+void write_image(const Image& image, const fs::path& path) {
+  write_file_atomically(path, encode_image(image, path));
 }
 
 Image read_image(const fs::path& path) {

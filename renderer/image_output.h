@@ -1,7 +1,9 @@
 // Writing images by file extension through OpenImageIO, whole or not at all (AtomicOutput).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include <OpenImageIO/imagebuf.h>
 
@@ -15,11 +17,17 @@ OIIO::ImageBuf to_image_buf(const Image& image);
 Image from_image_buf(const OIIO::ImageBuf& buffer);
 
 // Writes linear RGB `image` to `path`; the format follows the extension: .exr keeps linear
-// half floats; .png, .tif/.tiff, .jpg/.jpeg are 8-bit sRGB. The file is written to a temporary
-// name in the same folder and renamed, so a failure leaves nothing under `path`. Throws
-// InputError naming the path for an unknown extension, a missing or unwritable folder, or a
-// failed write.
+// half floats; .png, .tif/.tiff, .jpg/.jpeg are 8-bit sRGB. The file is encoded in memory and
+// written through AtomicOutput (checked writes, flushed, renamed), so a failure at any byte
+// leaves nothing new under `path`. Throws InputError naming the path for an unknown extension,
+// a missing or unwritable folder, or a failed write (with the cause, e.g. a full disk).
 void write_image(const Image& image, const std::filesystem::path& path);
+
+// The bytes of the file write_image writes (format by the extension of `path`).
+std::vector<unsigned char> encode_image(const Image& image, const std::filesystem::path& path);
+
+// Linear RGB to interleaved 8-bit sRGB, rounded to nearest as OpenImageIO converts.
+std::vector<uint8_t> encode_srgb8(const Image& image);
 
 // The checks write_image makes before writing (known extension, existing writable folder), for
 // commands to fail before the work rather than after. Throws InputError naming the path.

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "renderer/atomic_file.h"
@@ -142,16 +143,14 @@ void write_mesh_file(const std::filesystem::path& path, std::span<const MeshExpo
     throw InputError(path.string() + ": unknown mesh format '" + path.extension().string() +
                      "' (use .ply or .obj)");
   AtomicOutput output(path);
-  {
-    std::ofstream out(output.temp_path(), std::ios::binary);
-    if (!out) throw InputError(path.string() + ": cannot open for writing");
-    if (*format == MeshFormat::kPly)
-      write_ply(out, parts, comment);
-    else
-      write_obj(out, parts, comment);
-    out.flush();
-    if (!out) throw InputError(path.string() + ": write failed (disk full?)");
-  }
+  // Made in memory, then written by AtomicOutput, which checks every write and names the cause.
+  std::ostringstream out(std::ios::binary);
+  if (*format == MeshFormat::kPly)
+    write_ply(out, parts, comment);
+  else
+    write_obj(out, parts, comment);
+  const std::string bytes = std::move(out).str();
+  output.write(std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()));
   output.commit();
 }
 

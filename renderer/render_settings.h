@@ -35,6 +35,9 @@ struct RenderSettings {
   ShadingSettings shading;
   float error_max_deg = 60.0f;  // error view: the colour map's top
   int threads = 0;              // 0: all cores
+  // The budget for the output images, checked before any work (the CLI's --max-memory-mb);
+  // 0: half of the physical memory.
+  int max_memory_mb = 0;
 };
 
 }  // namespace skinray

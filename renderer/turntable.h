@@ -1,6 +1,6 @@
 // Turntable animations: which frames to render, where they go, what time and camera angle each
-// frame has, the framing box over the whole animation, progress and the closing summary, and
-// assembling the frames into a GIF (OpenImageIO) or an MP4 (ffmpeg, when installed).
+// frame has, the framing box over the whole animation, progress and the closing summary.
+// Assembling the frames into a GIF or an MP4 is in renderer/video_output.h.
 #pragma once
 
 #include <chrono>
@@ -126,19 +126,5 @@ struct TurntableResult {
 // only the selected frames), so that shards of one turntable frame it identically.
 TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job,
                                  TurntableProgress* progress = nullptr);
-
-// Every frame of the animation as an animated GIF at `fps`, looping forever, written atomically.
-// Throws InputError when a frame is missing or unreadable (naming it) or the GIF cannot be
-// written.
-void write_gif(std::span<const std::filesystem::path> frames, const std::filesystem::path& gif,
-               double fps);
-
-// The first executable called `name` on $PATH, if any.
-std::optional<std::filesystem::path> find_on_path(std::string_view name, const char* path_env);
-
-// An H.264 MP4 of `folder`/frame_%04d.png (frames 0..frame_count-1) made by `ffmpeg`, written
-// atomically. Throws InputError when ffmpeg fails (with its exit status).
-void write_mp4(const std::filesystem::path& ffmpeg, const std::filesystem::path& folder,
-               int frame_count, double fps, const std::filesystem::path& mp4);
 
 }  // namespace skinray

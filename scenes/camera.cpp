@@ -6,10 +6,15 @@
 namespace skinray {
 
 glm::vec3 Camera::ray_direction(float u, float v) const {
-  const float half_height = std::tan(glm::radians(vertical_fov_deg) * 0.5f);
-  const float half_width = half_height * aspect;
-  return glm::normalize(forward + (2.0f * u - 1.0f) * half_width * right +
-                        (1.0f - 2.0f * v) * half_height * up);
+  return PixelRays(*this, 1, 1).direction(u, v);
+}
+
+PixelRays::PixelRays(const Camera& camera, int width, int height)
+    : inv_width_(1.0f / float(width)), inv_height_(1.0f / float(height)) {
+  const float half_height = std::tan(glm::radians(camera.vertical_fov_deg) * 0.5f);
+  step_u_ = 2.0f * half_height * camera.aspect * camera.right;
+  step_v_ = -2.0f * half_height * camera.up;
+  corner_ = camera.forward - 0.5f * step_u_ - 0.5f * step_v_;
 }
 
 Camera frame_camera(glm::vec3 lo, glm::vec3 hi, float aspect, const CameraFraming& framing) {

@@ -16,6 +16,21 @@ struct Camera {
   glm::vec3 ray_direction(float u, float v) const;
 };
 
+// The primary rays of a width x height image of `camera`, with the per-image work (the tangent
+// of the field of view, the steps per pixel) done once: direction(px, py) for the image point at
+// pixel coordinates (px, py), (0, 0) the top-left corner, (width, height) the bottom-right.
+class PixelRays {
+ public:
+  PixelRays(const Camera& camera, int width, int height);
+  glm::vec3 direction(float px, float py) const {
+    return glm::normalize(corner_ + (px * inv_width_) * step_u_ + (py * inv_height_) * step_v_);
+  }
+
+ private:
+  glm::vec3 step_u_, step_v_, corner_;
+  float inv_width_, inv_height_;
+};
+
 struct CameraFraming {
   float azimuth_deg = 30.0f;    // around +Y, 0 looks along -Z
   float elevation_deg = 15.0f;  // above the horizon

@@ -2,7 +2,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <span>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +42,7 @@ void run_compare(const CompareCommand& options) {
   json_path.replace_extension(".json");
   check_image_path(image_path);  // fail before the work, not after
   { const AtomicOutput probe(json_path); }
+  check_output_memory(options.settings, compare_panel_count(compared));
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
@@ -72,20 +73,25 @@ void run_compare(const CompareCommand& options) {
                    {"spp", options.settings.spp},
                    {"error_max_deg", options.settings.error_max_deg},
                    {"error_panels", panels}};
-  // The still and its statistics appear together or not at all: the JSON waits in its temporary
-  // file until the image is written.
+  // The still and its statistics appear together or not at all: both are written whole to
+  // their temporary names first, then renamed, the JSON last; should that rename fail, the new
+  // still is taken away again.
+  const std::string json_text = doc.dump(2) + "\n";
   AtomicOutput json_output(json_path);
-  {
-    std::ofstream file(json_output.temp_path());
-    file << doc.dump(2) << "\n";
-    file.close();
-    if (!file) throw InputError(json_path.string() + ": cannot write");
-  }
+  json_output.write(std::span(reinterpret_cast<const unsigned char*>(json_text.data()),
+                              json_text.size()));
   const double before_write = seconds_since(start);
-  write_image(still.layout.image, image_path);
+  AtomicOutput image_output(image_path);
+  image_output.write(encode_image(still.layout.image, image_path));
+  image_output.commit();
+  try {
+    json_output.commit();
+  } catch (const InputError&) {
+    std::error_code ec;
+    std::filesystem::remove(image_path, ec);
+    throw;
+  }
   const double write_seconds = seconds_since(start) - before_write;
-
-  json_output.commit();
 
   const double total = seconds_since(start);
   std::printf("wrote %s (%dx%d) and %s\n", image_path.string().c_str(), still.layout.image.width,

@@ -1,5 +1,7 @@
 // skinray: how wrong the usual ways of skinning normals are, in pictures and numbers.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 
 #include <CLI/CLI.hpp>
@@ -35,6 +37,13 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skinray: internal error: %s\n", e.what());
     return 1;
+  }
+  // Printed results (stats --json > file) are output too: a full disk must not pass silently.
+  errno = 0;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "skinray: error: standard output: cannot write: %s\n",
+                 std::strerror(errno ? errno : EIO));
+    return 2;
   }
   return exit_code;
 }

@@ -36,6 +36,7 @@ void run_render(const RenderCommand& options) {
                      ": unknown (exact, eq2, eq3, blended, recomputed)");
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after
+  check_output_memory(options.settings, 1);
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
@@ -48,28 +49,30 @@ void run_render(const RenderCommand& options) {
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);
   const FrameView view = make_frame_view(posed, options.settings);
-  const FrameHits hits = trace_frame(scene, view, options.settings);
+  const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, *method,
+                       NormalMethod::kExact};
+  PanelImage panel =
+      std::move(render_panels(scene, posed, view, options.settings, std::span(&spec, 1)).panels[0]);
   Image image;
   if (error_view) {
-    const ErrorView error = shade_error(hits, scene, posed, *method, options.settings);
     if (options.bare) {
-      image = error.image;
+      image = std::move(panel.image);
     } else {  // the map is only readable with its scale: caption and labelled colour bar
       char caption[160];
       std::snprintf(caption, sizeof caption, "error of %s\nmax %.1f deg, mean %.2f deg",
-                    std::string(method_name(*method)).c_str(), error.max_deg, error.mean_deg);
-      const LayoutPanel panel{&error.image, caption};
+                    std::string(method_name(*method)).c_str(), panel.max_deg, panel.mean_deg);
+      const LayoutPanel layout_panel{&panel.image, caption};
       char title[256];
       std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s", loaded.label.c_str(),
                     loaded.animation_label.c_str(), loaded.time);
-      image = compose_layout(std::span(&panel, 1), title,
+      image = compose_layout(std::span(&layout_panel, 1), title,
                              ColorBarSpec{.max_value = options.settings.error_max_deg})
                   .image;
     }
     std::printf("%s vs exact: max %.2f deg, mean %.3f deg over the image\n",
-                std::string(method_name(*method)).c_str(), error.max_deg, error.mean_deg);
+                std::string(method_name(*method)).c_str(), panel.max_deg, panel.mean_deg);
   } else {
-    image = shade_method(hits, scene, posed, view, *method, options.settings);
+    image = std::move(panel.image);
   }
   write_image(image, options.output);
   std::printf("wrote %s (%dx%d, %d spp, %s, %s at %.3f s)\n", options.output.c_str(), image.width,

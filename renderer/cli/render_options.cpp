@@ -7,7 +7,12 @@
 #include <optional>
 #include <string>
 
+#include <unistd.h>
+
+#include <tbb/info.h>
+
 #include "renderer/compare_still.h"
+#include "renderer/frame_renderer.h"
 #include "skinning/character.h"
 
 namespace skinray::cli {
@@ -107,6 +112,38 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
   command.add_option("--threads", settings.threads, "worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
+  command
+      .add_option("--max-memory-mb", settings.max_memory_mb,
+                  "refuse, before any work, images whose pixels need more memory than this "
+                  "(MB; default: half of the physical memory)")
+      ->check(CLI::Range(1, 1 << 30));
+}
+
+std::size_t output_image_bytes(int width, int height, int panels) {
+  // Per pixel of each panel: the float panel (12 bytes), its copy in the layout (12), the 8-bit
+  // sRGB copy (3) and the encoded file (at most about 4).
+  constexpr std::size_t kBytesPerPixel = 12 + 12 + 3 + 4;
+  return std::size_t(width) * std::size_t(height) * std::size_t(panels) * kBytesPerPixel;
+}
+
+void check_output_memory(const RenderSettings& settings, int panels) {
+  std::size_t limit_mb = std::size_t(settings.max_memory_mb);
+  if (limit_mb == 0) {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
+    limit_mb = pages > 0 && page_size > 0 ? std::size_t(pages) * std::size_t(page_size) / 2 >> 20
+                                          : std::size_t{4096};
+  }
+  const int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
+  const std::size_t need = output_image_bytes(settings.width, settings.height, panels) +
+                           render_working_bytes(settings, threads);
+  const std::size_t need_mb = (need + (std::size_t{1} << 20) - 1) >> 20;
+  if (need_mb > limit_mb)
+    throw InputError("--size " + std::to_string(settings.width) + "x" +
+                     std::to_string(settings.height) + " with " + std::to_string(panels) +
+                     " panel image(s) needs about " + std::to_string(need_mb) +
+                     " MB, more than --max-memory-mb " + std::to_string(limit_mb) +
+                     (settings.max_memory_mb ? "" : " (half of the physical memory)") +
+                     ": use a smaller --size or raise --max-memory-mb");
 }
 
 std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added) {

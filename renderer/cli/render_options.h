@@ -1,6 +1,7 @@
 // The command-line options of RenderSettings, shared by render, compare and turntable.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,9 +15,18 @@
 namespace skinray::cli {
 
 // Adds --size WxH, --spp, --azimuth, --elevation, --fov, --key, --fill, --rim, --no-shadows,
-// --ambient, --diffuse, --specular, --shininess, --background R,G,B, --error-max and --threads
+// --ambient, --diffuse, --specular, --shininess, --background R,G,B, --error-max, --threads and --max-memory-mb
 // to `command`, writing into `settings` (which holds the defaults shown in --help).
 void add_render_options(CLI::App& command, RenderSettings& settings);
+
+// Bytes the output images of `panels` panels of width x height need (panels, layout, 8-bit
+// copy, encoded file).
+std::size_t output_image_bytes(int width, int height, int panels);
+
+// Throws InputError, before any work, when the output images of `panels` panels at
+// settings.width x settings.height (and the renderer's working memory) need more than
+// settings.max_memory_mb (--max-memory-mb; 0: half of the physical memory).
+void check_output_memory(const RenderSettings& settings, int panels);
 
 // Rejects NaN and infinity, which CLI::Range and CLI::NonNegativeNumber let through (a NaN
 // camera angle makes Embree abort on invalid rays).

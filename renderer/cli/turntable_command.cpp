@@ -11,12 +11,14 @@
 #include <string>
 #include <vector>
 
+#include "renderer/atomic_file.h"
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
 #include "renderer/turntable.h"
+#include "renderer/video_output.h"
 #include "skinning/posing.h"
 
 namespace skinray::cli {
@@ -55,6 +57,18 @@ std::string frame_list(const std::vector<int>& frames) {
   return text;
 }
 
+// A GIF or MP4 path must be writable before any frame is rendered: its folder exists (or is
+// the frame folder, which the run creates) and it is not a folder itself.
+void check_assembly_path(const std::string& path, const fs::path& frame_folder) {
+  if (path.empty()) return;
+  const fs::path file(path);
+  const fs::path parent = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::exists(parent, ec) && fs::weakly_canonical(parent, ec) == fs::weakly_canonical(frame_folder, ec))
+    return;
+  const AtomicOutput probe(file);  // throws InputError for a missing or unwritable folder
+}
+
 void run_turntable(const TurntableCommand& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   // Checked before any work, so that a missing tool does not cost a whole render.
@@ -74,13 +88,12 @@ void run_turntable(const TurntableCommand& options) {
     job.method = method_or_throw(options.method, "--method");
   job.frames = select_frames(
       {.frame_count = options.frames, .range = options.range, .shard = options.shard});
-
   const fs::path folder = options.output;
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (!fs::is_directory(folder))
-    throw InputError(options.output + ": cannot create the output folder" +
-                     (ec ? ": " + ec.message() : std::string()));
+  check_assembly_path(options.gif, folder);
+  check_assembly_path(options.mp4, folder);
+  // Two frames are in memory at once: one traced while the last one is written.
+  check_output_memory(options.settings,
+                      2 * (options.compare ? compare_panel_count(job.compared) : 1));
 
   const auto threads = limit_threads(options.settings.threads);
 
@@ -101,6 +114,20 @@ void run_turntable(const TurntableCommand& options) {
   }
   job.title = loaded.label + ", animation " + loaded.animation_label;
   job.folder = folder;
+
+  // Everything is checked: only now is the folder made (a failed run leaves nothing behind).
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (!fs::is_directory(folder))
+    throw InputError(options.output + ": cannot create the output folder" +
+                     (ec ? ": " + ec.message() : std::string()));
+  const LeftoverTemps leftovers = remove_leftover_temps(folder);
+  if (!leftovers.removed.empty())
+    std::fprintf(stderr, "removed %zu temporary file(s) of killed runs on this host\n",
+                 leftovers.removed.size());
+  for (const fs::path& path : leftovers.ignored)
+    std::fprintf(stderr, "ignored %s (another host's or a running process's temporary file)\n",
+                 path.c_str());
 
   const int selected = static_cast<int>(job.frames.size());
   job.frames = frames_to_render(folder, job.frames);

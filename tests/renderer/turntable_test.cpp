@@ -1,5 +1,6 @@
 // Turntable frame scheduling, naming, resuming, interrupted writes, GIF and MP4 assembly.
 #include "renderer/turntable.h"
+#include "renderer/video_output.h"
 
 #include <signal.h>
 #include <sys/wait.h>

@@ -1,0 +1,10 @@
+# The skinray command end to end, as a user runs it (tests/cli/cli_runner.h runs it).
+add_library(skinray_cli_runner STATIC cli_runner.cpp)
+target_include_directories(skinray_cli_runner PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(skinray_cli_runner PRIVATE SKINRAY_CLI="$<TARGET_FILE:skinray>"
+  SKINRAY_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+skinray_add_test(cli_tests LABEL cli
+  SOURCES full_disk_test.cpp output_safety_test.cpp small_disk.cpp
+  LIBS skinray_cli_runner skinray_renderer)
+add_dependencies(cli_tests skinray)

@@ -1,0 +1,150 @@
+// Outputs are made only after every option and input is checked, temporary files of killed
+// runs never count as frames, and memory is checked before work and bounded by a tile.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "renderer/atomic_file.h"
+#include "renderer/image_output.h"
+#include "skinning/character.h"
+#include "tests/cli/cli_runner.h"
+#include "tests/cli/small_disk.h"
+
+namespace skinray::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kArm = "--scene arm --resolution 16 ";
+
+// The pid of a process that has exited (and been reaped): no process has it for now.
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
+TEST(TempNames, RecordHostAndProcess) {
+  const AtomicOutput output("frame_0009.png");
+  const std::string name = output.temp_path().filename().string();
+  EXPECT_EQ(name.rfind(".frame_0009.tmp@", 0), 0u) << name;
+  EXPECT_EQ(output.temp_path().extension(), ".png");
+  const std::optional<TempFileOwner> owner = parse_temp_name(name);
+  ASSERT_TRUE(owner);
+  EXPECT_EQ(owner->host, this_host_name());
+  EXPECT_EQ(owner->pid, ::getpid());
+  EXPECT_FALSE(parse_temp_name("frame_0009.png"));
+  EXPECT_FALSE(parse_temp_name(".frame_0009.tmp@host@x@0.png"));
+  EXPECT_FALSE(parse_temp_name(".frame_0009.tmp@@12@0.png"));
+}
+
+TEST(AtomicOutputWrite, AFullDiskThrowsNamingTheFileAndLeavesNothing) {
+  SmallDisk disk(std::size_t{1} << 20);
+  if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
+  disk.leave_free(8192);
+  const std::vector<unsigned char> bytes(100000, 7);
+  try {
+    write_file_atomically(disk.path() / "big.bin", bytes);
+    FAIL() << "a write past the free space must fail";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (disk.path() / "big.bin").string() + ": cannot write: No space left on device");
+  }
+  disk.make_room();
+  EXPECT_EQ(files_in(disk.path()), std::vector<std::string>{});
+  write_file_atomically(disk.path() / "big.bin", bytes);  // with room it is written
+  EXPECT_EQ(fs::file_size(disk.path() / "big.bin"), bytes.size());
+}
+
+TEST(TurntableResume, LeftoverTempsOfDeadProcessesAreRemovedOthersListedNoneCount) {
+  const fs::path frames = fresh_folder("leftover_temps");
+  const std::string host = this_host_name();
+  const std::string dead = ".frame_0001.tmp@" + host + "@" + std::to_string(dead_pid()) + "@0.png";
+  const std::string other_host = ".frame_0002.tmp@another-host.example@4242@0.png";
+  // Process 1 always runs: its temporary may still be being written.
+  const std::string running = ".frame_0003.tmp@" + host + "@1@0.png";
+  for (const std::string& name : {dead, other_host, running})
+    std::ofstream(frames / name) << "partial frame";
+  const CliRun run =
+      run_skinray("turntable " + kArm + "--frames 4 --size 64x48 --spp 1 -o " + frames.string());
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  EXPECT_NE(run.out.find("rendered 4 frames (0 already complete"), std::string::npos) << run.out;
+  EXPECT_NE(run.err.find("removed 1 temporary file(s) of killed runs"), std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("ignored " + (frames / other_host).string()), std::string::npos);
+  EXPECT_NE(run.err.find("ignored " + (frames / running).string()), std::string::npos);
+  EXPECT_EQ(files_in(frames),
+            (std::vector<std::string>{other_host, running, "frame_0000.png", "frame_0001.png",
+                                      "frame_0002.png", "frame_0003.png"}));
+  for (int k = 0; k < 4; ++k)
+    EXPECT_EQ(read_image(frames / ("frame_000" + std::to_string(k) + ".png")).width, 64);
+}
+
+TEST(ValidateFirst, AFailedTurntableCreatesNoFolder) {
+  const fs::path parent = fresh_folder("validate_first");
+  const fs::path frames = parent / "frames";
+  for (const std::string& bad : std::vector<std::string>{
+           "--time 99", "--anim nope", "--max-memory-mb 1 --size 4096x4096",
+           "--gif " + (parent / "missing" / "t.gif").string(), "--range 3-9 --frames 4"}) {
+    const CliRun run = run_skinray("turntable " + kArm + bad + " -o " + frames.string());
+    EXPECT_EQ(run.exit_code, 2) << bad << ": " << run.all();
+    EXPECT_FALSE(fs::exists(frames)) << bad;
+  }
+  const CliRun size = run_skinray("turntable " + kArm + "--size 0x0 -o " + frames.string());
+  EXPECT_EQ(size.exit_code, 2);
+  EXPECT_FALSE(fs::exists(frames));
+}
+
+TEST(ValidateFirst, CompareWhoseJsonIsAFolderWritesNothing) {
+  const fs::path folder = fresh_folder("json_folder");
+  fs::create_directories(folder / "c.json");
+  const CliRun run =
+      run_skinray("compare " + kArm + "--size 64x48 --spp 1 -o " + (folder / "c.png").string());
+  EXPECT_EQ(run.exit_code, 2) << run.all();
+  EXPECT_NE(run.err.find((folder / "c.json").string() + ": cannot write: it is a folder"),
+            std::string::npos)
+      << run.err;
+  EXPECT_EQ(files_in(folder), std::vector<std::string>{"c.json"});
+}
+
+TEST(RenderMemory, OutputImagesAreCheckedBeforeAnyWork) {
+  const fs::path folder = fresh_folder("memory_check");
+  const CliRun render = run_skinray("render " + kArm + "--size 4096x4096 --max-memory-mb 100 -o " +
+                                    (folder / "x.png").string());
+  EXPECT_EQ(render.exit_code, 2) << render.all();
+  // 4096^2 pixels x 31 bytes (float panel, layout, 8-bit copy, file): about 496 MB.
+  EXPECT_NE(render.err.find("--size 4096x4096 with 1 panel image(s) needs about"),
+            std::string::npos)
+      << render.err;
+  EXPECT_NE(render.err.find("more than --max-memory-mb 100"), std::string::npos) << render.err;
+  // Five panels of 16384^2 need about 41.6 GB.
+  const CliRun compare =
+      run_skinray("compare " + kArm + "--size 16384x16384 --spp 1024 --max-memory-mb 30000 -o " +
+                  (folder / "c.png").string());
+  EXPECT_EQ(compare.exit_code, 2) << compare.all();
+  EXPECT_NE(compare.err.find("with 5 panel image(s) needs about 396"), std::string::npos)
+      << compare.err;
+  EXPECT_EQ(files_in(folder), std::vector<std::string>{});
+}
+
+TEST(RenderMemory, DoesNotGrowWithSamples) {
+  // 512 x 512 pixels x 64 samples: 16.8 M samples, 46 bytes each when a whole frame's hits
+  // were stored (770 MB); traced tile by tile it is a few MB.
+  const fs::path folder = fresh_folder("memory_bound");
+  const CliRun run = run_skinray("render " + kArm + "--size 512x512 --spp 64 --threads 2 -o " +
+                                 (folder / "x.png").string());
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  EXPECT_LT(run.peak_rss_kb, 300 * 1024) << "peak " << run.peak_rss_kb / 1024 << " MB";
+}
+
+}  // namespace
+}  // namespace skinray::test
