@@ -9,7 +9,7 @@
 #include <cstring>
 #include <system_error>
 
-#include "skinning/character.h"
+#include "skinning/input_error.h"
 
 namespace skinray {
 

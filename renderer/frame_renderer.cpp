@@ -356,12 +356,14 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   });
   for (std::size_t k = 0; k < specs.size(); ++k) {
     AngleSum total;
-    for (int tile = 0; tile < tiles; ++tile) total.add(tile_angles[std::size_t(tile) * specs.size() + k]);
+    for (int tile = 0; tile < tiles; ++tile)
+      total.add(tile_angles[std::size_t(tile) * specs.size() + k]);
     result.panels[k].max_deg = total.max;
     result.panels[k].mean_deg = total.mean();
   }
   double trace_sum = 0.0, shade_sum = 0.0;
-  for (int tile = 0; tile < tiles; ++tile) trace_sum += trace_time[tile], shade_sum += shade_time[tile];
+  for (int tile = 0; tile < tiles; ++tile)
+    trace_sum += trace_time[tile], shade_sum += shade_time[tile];
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   const double busy = trace_sum + shade_sum;
   result.trace_seconds = busy > 0.0 ? wall * trace_sum / busy : 0.0;
@@ -372,7 +374,8 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
 Image render_method(const RayScene& scene, const PosedCharacter& posed, const FrameView& view,
                     NormalMethod method, const RenderSettings& settings) {
   const PanelSpec spec{PanelSpec::Kind::kShaded, method};
-  return std::move(render_panels(scene, posed, view, settings, std::span(&spec, 1)).panels[0].image);
+  return std::move(
+      render_panels(scene, posed, view, settings, std::span(&spec, 1)).panels[0].image);
 }
 
 }  // namespace skinray

@@ -86,8 +86,7 @@ class Packet {
       if (valid_[k]) {
         const glm::vec2 o = sample_offset(x, y, s, frame_.spp, frame_.grid);
         d = frame_.rays.direction(float(x) + o.x, float(y) + o.y);
-        index_[k] =
-            (std::size_t(y - region.y) * hits_.width + (x - region.x)) * frame_.spp + s;
+        index_[k] = (std::size_t(y - region.y) * hits_.width + (x - region.x)) * frame_.spp + s;
       }
       ray_.ray.dir_x[k] = d.x, ray_.ray.dir_y[k] = d.y, ray_.ray.dir_z[k] = d.z;
     }
@@ -175,8 +174,7 @@ class Packet {
   std::array<glm::vec3, 16> point_{}, normal_{};
 };
 
-FrameRays frame_rays(const RayScene& scene, const FrameView& view,
-                     const RenderSettings& settings) {
+FrameRays frame_rays(const RayScene& scene, const FrameView& view, const RenderSettings& settings) {
   if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0)
     throw std::invalid_argument("trace_frame: size and samples must be positive");
   if (view.lights.size() > kMaxLights)
@@ -252,7 +250,8 @@ void trace_frame(const RayScene& scene, const FrameView& view, const RenderSetti
   run_with_threads(settings.threads, [&] {
     tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
       const int x = (tile % tiles_x) * kTile, y = (tile / tiles_x) * kTile;
-      const PixelRect block{x, y, std::min(kTile, hits.width - x), std::min(kTile, hits.height - y)};
+      const PixelRect block{x, y, std::min(kTile, hits.width - x),
+                            std::min(kTile, hits.height - y)};
       shadow_rays += trace_block(frame, block, hits);
     });
   });

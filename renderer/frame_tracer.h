@@ -31,8 +31,8 @@ struct PixelRect {
 // Stored primary hits of the pixels of `region`, struct-of-arrays. Sample s of the region's
 // pixel (x, y) (relative to the region) is at index (y * width + x) * spp + s.
 struct FrameHits {
-  PixelRect region;               // which pixels of the frame
-  int width = 0, height = 0;      // of the region
+  PixelRect region;           // which pixels of the frame
+  int width = 0, height = 0;  // of the region
   int spp = 0;
   std::vector<int32_t> part;               // -1: the ray missed (background)
   std::vector<uint32_t> triangle;          // primitive index within the part

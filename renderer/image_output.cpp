@@ -14,7 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "renderer/atomic_file.h"
-#include "skinning/character.h"
+#include "skinning/input_error.h"
 
 namespace skinray {
 

@@ -16,7 +16,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "renderer/atomic_file.h"
-#include "skinning/character.h"
+#include "skinning/input_error.h"
 
 extern char** environ;
 
@@ -58,9 +58,8 @@ void write_gif(std::span<const fs::path> frames, const fs::path& gif, double fps
     spec.attribute("FramesPerSecond", OIIO::TypeRational, frames_per_second);
     spec.attribute("oiio:Movie", 1);
     spec.attribute("oiio:LoopCount", 0);  // forever
-    const bool opened =
-        i == 0 ? out->open(gif.string(), spec)
-               : out->open(gif.string(), spec, OIIO::ImageOutput::AppendSubimage);
+    const bool opened = i == 0 ? out->open(gif.string(), spec)
+                               : out->open(gif.string(), spec, OIIO::ImageOutput::AppendSubimage);
     if (!opened)
       throw InputError(gif.string() + ": cannot write GIF frame " + std::to_string(i) + ": " +
                        out->geterror());

@@ -2,8 +2,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <span>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -78,8 +78,8 @@ void run_compare(const CompareCommand& options) {
   // still is taken away again.
   const std::string json_text = doc.dump(2) + "\n";
   AtomicOutput json_output(json_path);
-  json_output.write(std::span(reinterpret_cast<const unsigned char*>(json_text.data()),
-                              json_text.size()));
+  json_output.write(
+      std::span(reinterpret_cast<const unsigned char*>(json_text.data()), json_text.size()));
   const double before_write = seconds_since(start);
   AtomicOutput image_output(image_path);
   image_output.write(encode_image(still.layout.image, image_path));

@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "renderer/cli/commands.h"
-#include "skinning/character.h"
+#include "skinning/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{

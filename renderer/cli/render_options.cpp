@@ -13,7 +13,7 @@
 
 #include "renderer/compare_still.h"
 #include "renderer/frame_renderer.h"
-#include "skinning/character.h"
+#include "skinning/input_error.h"
 
 namespace skinray::cli {
 

@@ -15,8 +15,8 @@
 namespace skinray::cli {
 
 // Adds --size WxH, --spp, --azimuth, --elevation, --fov, --key, --fill, --rim, --no-shadows,
-// --ambient, --diffuse, --specular, --shininess, --background R,G,B, --error-max, --threads and --max-memory-mb
-// to `command`, writing into `settings` (which holds the defaults shown in --help).
+// --ambient, --diffuse, --specular, --shininess, --background R,G,B, --error-max, --threads and
+// --max-memory-mb to `command`, writing into `settings` (which holds the defaults shown in --help).
 void add_render_options(CLI::App& command, RenderSettings& settings);
 
 // Bytes the output images of `panels` panels of width x height need (panels, layout, 8-bit

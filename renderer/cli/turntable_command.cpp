@@ -64,7 +64,8 @@ void check_assembly_path(const std::string& path, const fs::path& frame_folder) 
   const fs::path file(path);
   const fs::path parent = file.has_parent_path() ? file.parent_path() : fs::path(".");
   std::error_code ec;
-  if (!fs::exists(parent, ec) && fs::weakly_canonical(parent, ec) == fs::weakly_canonical(frame_folder, ec))
+  if (!fs::exists(parent, ec) &&
+      fs::weakly_canonical(parent, ec) == fs::weakly_canonical(frame_folder, ec))
     return;
   const AtomicOutput probe(file);  // throws InputError for a missing or unwritable folder
 }

@@ -5,6 +5,7 @@ target_compile_definitions(skinray_cli_runner PRIVATE SKINRAY_CLI="$<TARGET_FILE
   SKINRAY_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 skinray_add_test(cli_tests LABEL cli
-  SOURCES full_disk_test.cpp output_safety_test.cpp small_disk.cpp
-  LIBS skinray_cli_runner skinray_renderer)
+  SOURCES full_disk_test.cpp output_safety_test.cpp small_disk.cpp turntable_cli_test.cpp
+    render_cli_test.cpp
+  LIBS skinray_cli_runner skinray_renderer PkgConfig::OIIO nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests skinray)

@@ -12,6 +12,8 @@
 #include <iterator>
 #include <sstream>
 
+extern char** environ;
+
 namespace skinray::test {
 
 namespace fs = std::filesystem;
@@ -52,6 +54,20 @@ CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& 
   for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
 
+  // The environment is made before fork: only async-signal-safe calls between fork and exec.
+  std::vector<std::string> environment = options.environment;
+  for (char** e = environ; *e; ++e) {
+    const std::string entry(*e);
+    const std::string name = entry.substr(0, entry.find('='));
+    const bool replaced = std::any_of(
+        environment.begin(), environment.end(),
+        [&](const std::string& x) { return x.compare(0, name.size() + 1, name + "=") == 0; });
+    if (!replaced) environment.push_back(entry);
+  }
+  std::vector<char*> envp;
+  for (std::string& e : environment) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
   const pid_t child = ::fork();
   if (child == 0) {
     const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -67,7 +83,7 @@ CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& 
       ::setrlimit(RLIMIT_FSIZE, &limit);
     }
     ::alarm(options.timeout_seconds);  // pending alarms survive exec
-    ::execv(binary.c_str(), argv.data());
+    ::execve(binary.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }
   CliRun run;

@@ -23,6 +23,8 @@ struct CliOptions {
   // with EFBIG as a full disk fails with ENOSPC.
   std::optional<std::size_t> file_size_limit = {};
   std::filesystem::path working_directory = {};  // empty: the test's own
+  // "NAME=value" entries that replace (or add to) the test's environment for the command.
+  std::vector<std::string> environment = {};
   // The command is killed (SIGALRM) after this long, so that a test fails rather than hangs.
   unsigned timeout_seconds = 300;
 };

@@ -124,8 +124,7 @@ TEST_F(FullDisk, TurntableFramesAreCompleteOrAbsentAndARerunRedoesTheRest) {
   const CliRun rerun = run_skinray(arguments + frames.string());
   ASSERT_EQ(rerun.exit_code, 0) << rerun.all();
   const std::string skipped = std::to_string(complete) + " already complete, skipped)";
-  EXPECT_NE(rerun.out.find(skipped), std::string::npos)
-      << rerun.out;
+  EXPECT_NE(rerun.out.find(skipped), std::string::npos) << rerun.out;
   EXPECT_EQ(files_in(frames), files_in(reference));
   for (const std::string& name : files_in(reference))
     EXPECT_EQ(read_file(frames / name), read_file(reference / name)) << name;

@@ -13,7 +13,7 @@
 
 #include "renderer/atomic_file.h"
 #include "renderer/image_output.h"
-#include "skinning/character.h"
+#include "skinning/input_error.h"
 #include "tests/cli/cli_runner.h"
 #include "tests/cli/small_disk.h"
 

@@ -4,16 +4,7 @@ skinray_add_test(renderer_tests LABEL renderer
     character_render_test.cpp
   LIBS skinray_renderer skinray_scenes skinray_skinning)
 
-# Turntable frame scheduling and assembly, and the turntable command end to end.
+# Turntable frame scheduling, motion, views and assembly (the command: tests/cli/).
 skinray_add_test(turntable_tests LABEL renderer
   SOURCES turntable_test.cpp
   LIBS skinray_renderer)
-target_compile_definitions(turntable_tests PRIVATE SKINRAY_CLI="$<TARGET_FILE:skinray>")
-add_dependencies(turntable_tests skinray)
-
-# render and compare end to end through the skinray command.
-skinray_add_test(render_cli_tests LABEL renderer
-  SOURCES render_cli_test.cpp
-  LIBS skinray_renderer nlohmann_json::nlohmann_json)
-target_compile_definitions(render_cli_tests PRIVATE SKINRAY_CLI="$<TARGET_FILE:skinray>")
-add_dependencies(render_cli_tests skinray)

@@ -308,5 +308,83 @@ TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
   EXPECT_GT(checked, 40);
 }
 
+TEST(FrameRenderer, ABackFaceIsShadedWithItsNormalsFlipped) {
+  // A quad facing +Y (by winding and normals) seen from below and lit from below: shaded as the
+  // same quad turned over (winding and normals reversed), i.e. with normal -Y.
+  test::MeshData up = test::make_quad_y(0.0f, -1.0f, 1.0f, -1.0f, 1.0f);
+  test::MeshData down = up;
+  for (glm::uvec3& t : down.triangles) std::swap(t.y, t.z);
+  for (glm::vec3& n : down.normals) n = -n;
+  RenderSettings settings;
+  settings.width = settings.height = 48;
+  settings.spp = 2;
+  FrameView view;
+  view.camera = looking_at({0.3f, -3.0f, 0.2f}, {0, 0, 0}, 40.0f, 1.0f);
+  Light light;
+  light.direction = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));  // travelling up
+  view.lights = {light};
+  std::vector<Image> images;
+  for (const test::MeshData* mesh : {&up, &down}) {
+    TestScene scene;
+    test::add_mesh(scene, *mesh, glm::vec4(0.7f, 0.6f, 0.5f, 1.0f));
+    EmbreeDevice device;
+    const RayScene rays(device, scene.prepared, scene.posed);
+    images.push_back(render_method(rays, scene.posed, view, NormalMethod::kExact, settings));
+  }
+  const Image& back = images[0];
+  const Image& front = images[1];
+  int lit = 0;
+  for (std::size_t i = 0; i < back.pixels.size(); ++i) {
+    EXPECT_EQ(back.pixels[i], front.pixels[i]) << "pixel " << i;
+    lit += back.pixels[i].x > 0.3f;
+  }
+  EXPECT_GT(lit, 200) << "the quad is lit from the side the camera sees";
+}
+
+TEST(RenderPanels, TileByTileEqualsTheWholeFrameTracedAtOnce) {
+  // The literal implementation: every sample of the frame traced, then each panel shaded.
+  TestScene scene;
+  test::add_mesh(scene, test::make_sphere(glm::vec3(0.0f), 1.0f, 64, 32),
+                 glm::vec4(0.8f, 0.4f, 0.3f, 1.0f));
+  std::vector<glm::vec3> tilted = test::make_sphere(glm::vec3(0.0f), 1.0f, 64, 32).normals;
+  for (glm::vec3& n : tilted) n = glm::normalize(n + glm::vec3(0.3f, 0.0f, 0.0f));
+  scene.set_normals(0, NormalMethod::kEq2, tilted);
+  EmbreeDevice device;
+  const RayScene rays(device, scene.prepared, scene.posed);
+  RenderSettings settings;
+  settings.width = 75, settings.height = 41;  // not a multiple of any tile
+  settings.spp = 9;
+  const FrameView view = make_frame_view(scene.posed, settings);
+  const std::vector<PanelSpec> specs = {
+      {PanelSpec::Kind::kShaded, NormalMethod::kExact},
+      {PanelSpec::Kind::kShaded, NormalMethod::kEq2},
+      {PanelSpec::Kind::kError, NormalMethod::kEq2, NormalMethod::kExact}};
+  for (int threads : {1, 2}) {
+    settings.threads = threads;
+    const RenderedPanels panels = render_panels(rays, scene.posed, view, settings, specs);
+    const FrameHits hits = trace_frame(rays, view, settings);
+    EXPECT_EQ(panels.panels[0].image.pixels,
+              shade_method(hits, rays, scene.posed, view, NormalMethod::kExact, settings).pixels);
+    EXPECT_EQ(panels.panels[1].image.pixels,
+              shade_method(hits, rays, scene.posed, view, NormalMethod::kEq2, settings).pixels);
+    const ErrorView error = shade_error(hits, rays, scene.posed, NormalMethod::kEq2, settings);
+    EXPECT_EQ(panels.panels[2].image.pixels, error.image.pixels);
+    EXPECT_EQ(panels.panels[2].max_deg, error.max_deg);
+    EXPECT_NEAR(panels.panels[2].mean_deg, error.mean_deg, 1e-12 * error.mean_deg);
+    EXPECT_GT(error.mean_deg, 1.0);
+  }
+}
+
+TEST(RenderPanels, WorkingMemoryIsATilePerThreadWhateverTheImage) {
+  RenderSettings settings;
+  settings.width = settings.height = 16384;
+  for (int spp : {1, 4, 64, 256, 1024}) {
+    settings.spp = spp;
+    // At most 2^14 samples of 46 bytes per worker: 736 KiB, so 1024 threads stay under 1 GB.
+    EXPECT_LE(render_working_bytes(settings, 1), (std::size_t{1} << 14) * 46) << spp;
+    EXPECT_LT(render_working_bytes(settings, 1024), std::size_t{1} << 30) << spp;
+  }
+}
+
 }  // namespace
 }  // namespace skinray

@@ -1,7 +1,4 @@
 // `skinray render` and `skinray compare` end to end: outputs, layout sizes, exit codes.
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -11,31 +8,23 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/image_output.h"
+#include "tests/cli/cli_runner.h"
 
-namespace skinray {
+namespace skinray::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_folder(const std::string& name) {
-  const fs::path folder = fs::path(SKINRAY_BINARY_DIR) / "render_cli_test_output" / name;
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
-}
-
-int run_skinray(const std::string& arguments) {
-  const int status =
-      std::system((std::string(SKINRAY_CLI) + " " + arguments + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+int run(const std::string& arguments) {
+  return run_skinray(arguments).exit_code;
 }
 
 TEST(CompareCli, MethodsAddPanelsAfterEq2AndEq3) {
   const fs::path folder = fresh_folder("methods");
   const fs::path still = folder / "c.png";
-  ASSERT_EQ(run_skinray("compare --scene arm --resolution 16 --size 80x60 --spp 1 --methods "
-                        "blended,eq3 -o " +
-                        still.string()),
+  ASSERT_EQ(run("compare --scene arm --resolution 16 --size 80x60 --spp 1 --methods "
+                "blended,eq3 -o " +
+                still.string()),
             0);
   std::ifstream json_file(folder / "c.json");
   ASSERT_TRUE(json_file) << "the statistics are written beside the image";
@@ -53,8 +42,8 @@ TEST(RenderCli, ErrorViewHasItsColourBarUnlessBare) {
   const std::string common =
       "render --scene scale --resolution 16 --size 80x60 --spp 1 "
       "--method eq3 --view error -o ";
-  ASSERT_EQ(run_skinray(common + (folder / "bar.png").string()), 0);
-  ASSERT_EQ(run_skinray(common + (folder / "bare.png").string() + " --bare"), 0);
+  ASSERT_EQ(run(common + (folder / "bar.png").string()), 0);
+  ASSERT_EQ(run(common + (folder / "bare.png").string() + " --bare"), 0);
   const Image bar = read_image(folder / "bar.png"), bare = read_image(folder / "bare.png");
   EXPECT_EQ(bare.width, 80);
   EXPECT_EQ(bare.height, 60);
@@ -63,14 +52,13 @@ TEST(RenderCli, ErrorViewHasItsColourBarUnlessBare) {
 
 TEST(RenderCli, BadOutputOrValuesExitTwoAndWriteNothing) {
   const fs::path folder = fresh_folder("bad");
-  EXPECT_EQ(run_skinray("render --size 80x60 -o " + (folder / "missing" / "x.png").string()), 2);
-  EXPECT_EQ(run_skinray("render --size 80x60 -o " + (folder / "x.bmpx").string()), 2);
-  EXPECT_EQ(run_skinray("render --size 80x60 --azimuth nan -o " + (folder / "x.png").string()), 2);
-  EXPECT_EQ(run_skinray("compare --size 80x60 --methods bogus -o " + (folder / "c.png").string()),
-            2);
-  EXPECT_EQ(run_skinray("render --size 80x0 -o " + (folder / "x.png").string()), 2);
+  EXPECT_EQ(run("render --size 80x60 -o " + (folder / "missing" / "x.png").string()), 2);
+  EXPECT_EQ(run("render --size 80x60 -o " + (folder / "x.bmpx").string()), 2);
+  EXPECT_EQ(run("render --size 80x60 --azimuth nan -o " + (folder / "x.png").string()), 2);
+  EXPECT_EQ(run("compare --size 80x60 --methods bogus -o " + (folder / "c.png").string()), 2);
+  EXPECT_EQ(run("render --size 80x0 -o " + (folder / "x.png").string()), 2);
   EXPECT_TRUE(fs::is_empty(folder)) << "no output and no temporary file is left";
 }
 
 }  // namespace
-}  // namespace skinray
+}  // namespace skinray::test
