@@ -5,6 +5,7 @@ add_library(skinray_skinning
   normal_methods.cpp
   posing.cpp
   rest_preparation.cpp
+  welding.cpp
   skinning_job.cpp
 )
 target_include_directories(skinray_skinning PUBLIC ${PROJECT_SOURCE_DIR})

@@ -51,6 +51,11 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
   CharacterErrorStats stats;
   for (const PreparedMesh& mesh : prepared.parts) {
     stats.vertices += mesh.vertex_count;
+    if (mesh.flat_shaded) {
+      stats.flat_shaded_vertices += mesh.vertex_count;
+      ++stats.flat_shaded_parts;
+      continue;
+    }
     for (uint8_t s : mesh.smooth) stats.excluded_from_recomputed += s == 0;
   }
   for (NormalMethod m : methods) {
@@ -58,6 +63,7 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
     vs_exact.reserve(stats.vertices);
     vs_recomputed.reserve(stats.vertices);
     for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+      if (prepared.parts[p].flat_shaded) continue;
       const Vec3Soa& normals = normals_of(p, m);
       const Vec3Soa& exact = normals_of(p, NormalMethod::kExact);
       const Vec3Soa& recomputed = normals_of(p, NormalMethod::kRecomputed);

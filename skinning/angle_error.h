@@ -32,9 +32,13 @@ struct CharacterErrorStats {
   std::array<AngleErrorStats, kMethodCount> vs_recomputed;
   // Vertices left out of vs_recomputed: authored normal far from the face average (hard edges).
   std::size_t excluded_from_recomputed = 0;
+  // Vertices of flat-shaded parts, left out of both: every method gives the face normal there.
+  std::size_t flat_shaded_vertices = 0;
+  std::size_t flat_shaded_parts = 0;
 };
 
-// `posed` must hold exact and recomputed normals, plus every method in `methods`.
+// `posed` must hold exact and recomputed normals, plus every method in `methods`. `vertices`
+// counts every part; the per-vertex statistics leave flat-shaded parts out.
 CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
                                           const PosedCharacter& posed,
                                           std::span<const NormalMethod> methods);

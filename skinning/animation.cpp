@@ -10,7 +10,7 @@
 
 namespace skinray {
 
-double Animation::start() const {
+double Animation::start_time() const {
   bool any = false;
   double first = 0.0;
   for (const AnimationChannel& channel : channels) {
@@ -21,7 +21,7 @@ double Animation::start() const {
   return first;
 }
 
-double Animation::duration() const {
+double Animation::end_time() const {
   bool any = false;
   double last = 0.0;
   for (const AnimationChannel& channel : channels) {
@@ -206,14 +206,82 @@ double rotation_angle(const glm::dmat3& m) {
 
 }  // namespace
 
+// Bounds the work of most_bent_time: candidate times x nodes evaluated per time.
+constexpr std::size_t kMostBentWorkBudget = std::size_t(1) << 20;
+
 double most_bent_time(const Character& character, int animation, int samples) {
   if (animation < 0 || animation >= int(character.animations.size())) return 0.0;
   const Animation& anim = character.animations[animation];
-  const double first = anim.start(), last = anim.duration();
-  // Uniform samples plus every key time: piecewise animations peak at keys.
+  const double first = anim.start_time(), last = anim.end_time();
+  // Validates the channels and the hierarchy (cycles, parents) once, with the messages of a
+  // single sample, and gives the world matrices of every node that no channel moves.
+  sample_local_transforms(character, animation, first);
+  const std::vector<glm::dmat4> rest_world =
+      world_matrices(character, sample_local_transforms(character, -1, first));
+
+  // Only skinned joints are measured, so only they and their ancestors matter; of those, a
+  // node whose chain no channel animates keeps its rest world matrix at every time.
+  const std::size_t count = character.nodes.size();
+  std::vector<std::vector<std::size_t>> node_channels(count);
+  for (std::size_t c = 0; c < anim.channels.size(); ++c)
+    if (!character.nodes[anim.channels[c].node].rest.matrix)
+      node_channels[anim.channels[c].node].push_back(c);
+  std::vector<unsigned char> needed(count, 0);
+  for (const Skin& skin : character.skins)
+    for (int joint : skin.joints)
+      for (int node = joint; node >= 0 && node < int(count) && !needed[node];
+           node = character.nodes[node].parent)
+        needed[node] = 1;
+  // Parents before children, by walking up from each node to the first one already placed
+  // (no recursion: depth is file-controlled); world_matrices above has ruled out cycles.
+  enum : unsigned char { kUnknown, kStatic, kMoving };
+  std::vector<unsigned char> motion(count, kUnknown);
+  std::vector<int> moving;  // needed nodes that move, parents first
+  std::vector<int> path;
+  for (std::size_t start = 0; start < count; ++start) {
+    if (!needed[start]) continue;
+    for (int node = int(start); node >= 0 && motion[node] == kUnknown;
+         node = character.nodes[node].parent)
+      path.push_back(node);
+    for (auto it = path.rbegin(); it != path.rend(); ++it) {
+      const int parent = character.nodes[*it].parent;
+      const bool moves = !node_channels[*it].empty() || (parent >= 0 && motion[parent] == kMoving);
+      motion[*it] = moves ? kMoving : kStatic;
+      if (moves) moving.push_back(*it);
+    }
+    path.clear();
+  }
+
+  // Angle of every (skin, joint) slot; static slots once, moving ones per time.
+  struct Slot {
+    int node;
+    glm::dmat4 bind;
+  };
+  std::vector<Slot> slots;
+  std::vector<double> angles;
+  std::vector<std::size_t> moving_slots;
+  for (const Skin& skin : character.skins)
+    for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+      const int joint = skin.joints[j];
+      if (joint < 0 || joint >= int(count)) continue;
+      const glm::dmat4 bind = j < skin.inverse_bind.size() ? skin.inverse_bind[j] : glm::dmat4(1.0);
+      // Bone matrices world(joint) * inverse_bind are relative to the bind (rest mesh) pose.
+      angles.push_back(
+          motion[joint] == kMoving ? 0.0 : rotation_angle(glm::dmat3(rest_world[joint] * bind)));
+      if (motion[joint] == kMoving) moving_slots.push_back(slots.size());
+      slots.push_back({joint, bind});
+    }
+
+  // Uniform samples plus key times (piecewise animations peak at keys), fewer of both when
+  // one time costs much (many moving nodes).
+  const std::size_t work_per_time = std::max<std::size_t>(1, moving.size() + moving_slots.size());
+  const std::size_t max_times = std::max<std::size_t>(8, kMostBentWorkBudget / work_per_time);
+  const std::size_t requested = std::size_t(std::max(samples, 2));
+  const std::size_t uniform = std::clamp<std::size_t>(max_times / 17, 2, requested);
+  const std::size_t key_budget = std::min(16 * requested, max_times - uniform);
   std::vector<double> times;
-  const int n = std::max(samples, 2);
-  for (int i = 0; i < n; ++i) times.push_back(first + (last - first) * double(i) / double(n - 1));
+  for (std::size_t i = 0; i < uniform; ++i)
+    times.push_back(first + (last - first) * double(i) / double(uniform - 1));
   std::vector<double> keys;
   for (const AnimationChannel& channel : anim.channels)
     for (float t : channel.times)
@@ -221,27 +289,39 @@ double most_bent_time(const Character& character, int animation, int samples) {
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   // Densely keyed (baked) animations are sampled finely enough by a bounded subset of keys.
-  const std::size_t key_budget = 16 * std::size_t(n);
-  const std::size_t stride = (keys.size() + key_budget - 1) / key_budget;
-  for (std::size_t i = 0; i < keys.size(); i += std::max<std::size_t>(stride, 1))
-    times.push_back(keys[i]);
+  const std::size_t stride = std::max<std::size_t>(1, (keys.size() + key_budget - 1) / key_budget);
+  for (std::size_t i = 0; i < keys.size(); i += stride) times.push_back(keys[i]);
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
 
+  std::vector<glm::dmat4> world = rest_world;
   double best_time = first, best_angle = -1.0;
   for (double t : times) {
-    const std::vector<glm::dmat4> world =
-        world_matrices(character, sample_local_transforms(character, animation, t));
-    // Bone matrices world(joint) * inverse_bind are relative to the bind (rest mesh) pose.
-    double angle = 0.0;
-    for (const Skin& skin : character.skins)
-      for (std::size_t j = 0; j < skin.joints.size(); ++j) {
-        const int joint = skin.joints[j];
-        if (joint < 0 || joint >= int(world.size())) continue;
-        const glm::dmat4 bind =
-            j < skin.inverse_bind.size() ? skin.inverse_bind[j] : glm::dmat4(1.0);
-        angle += rotation_angle(glm::dmat3(world[joint] * bind));
+    // The same arithmetic as world_matrices(sample_local_transforms(t)), for moving nodes only.
+    for (int node : moving) {
+      NodeTransform local = character.nodes[node].rest;
+      for (std::size_t c : node_channels[node]) {
+        const glm::dvec4 v = sample_channel(anim.channels[c], t);
+        switch (anim.channels[c].path) {
+          case AnimatedPath::kTranslation:
+            local.translation = glm::dvec3(v);
+            break;
+          case AnimatedPath::kRotation:
+            local.rotation = to_quat(v);
+            break;
+          case AnimatedPath::kScale:
+            local.scale = glm::dvec3(v);
+            break;
+        }
       }
+      const int parent = character.nodes[node].parent;
+      world[node] = parent >= 0 ? world[parent] * local_matrix(local) : local_matrix(local);
+    }
+    for (std::size_t s : moving_slots)
+      angles[s] = rotation_angle(glm::dmat3(world[slots[s].node] * slots[s].bind));
+    // Summed in skin and joint order, as before, so that ties resolve the same way.
+    double angle = 0.0;
+    for (double a : angles) angle += a;
     if (angle > best_angle + 1e-12) best_angle = angle, best_time = t;
   }
   return best_time;

@@ -26,12 +26,14 @@ std::vector<glm::dmat4> world_matrices(const Character& character,
 
 glm::dmat4 local_matrix(const NodeTransform& transform);
 
-// The time in [start, duration] at which the skinned joints are bent furthest from the bind
+// The time in [start_time, end_time] at which the skinned joints are bent furthest from the bind
 // pose: the largest sum, over every skin's joints, of the rotation angle of the bone matrix
 // world(joint) * inverse_bind (its polar rotation factor, so scale does not count). Candidates
 // are `samples` evenly spaced times plus the animation's key times (piecewise animations peak
-// at keys; at most 16 * samples of them); the earliest maximum wins. Used as the default
-// `--time`; 0 for animation -1.
+// at keys; at most 16 * samples of them), both reduced when the animated joints are so many
+// that the product of times and moving nodes would exceed about a million; the earliest
+// maximum wins. Only the skinned joints' animated chains are recomputed per time, in one
+// linear pass. Used as the default `--time`; 0 for animation -1.
 double most_bent_time(const Character& character, int animation, int samples = 64);
 
 }  // namespace skinray

@@ -45,6 +45,35 @@ void run_job(const SkinningJob& job, SkinningCounters* counters) {
 
 }  // namespace
 
+std::size_t PreparedCharacter::flat_shaded_parts() const {
+  return std::count_if(parts.begin(), parts.end(),
+                       [](const PreparedMesh& p) { return p.flat_shaded; });
+}
+
+std::size_t PreparedCharacter::flat_shaded_vertices() const {
+  std::size_t count = 0;
+  for (const PreparedMesh& p : parts) count += p.flat_shaded ? p.vertex_count : 0;
+  return count;
+}
+
+bool flat_shaded(const Part& part, const PrepareOptions& options) {
+  return part.source_mesh >= 0 && part.mesh.normals.empty() && !options.smooth_missing_normals;
+}
+
+void unweld_flat_shaded_parts(Character& character, const PrepareOptions& options) {
+  for (std::size_t p = 0; p < character.parts.size(); ++p) {
+    Part& part = character.parts[p];
+    if (!flat_shaded(part, options)) continue;
+    for (const glm::uvec3& t : part.mesh.triangles)
+      for (int c = 0; c < 3; ++c)
+        if (t[c] >= part.mesh.positions.size())
+          throw InputError(part_label(character, p) + ": triangle uses vertex " +
+                           std::to_string(t[c]) + " of " +
+                           std::to_string(part.mesh.positions.size()));
+    part.mesh = unweld_per_triangle(part.mesh);
+  }
+}
+
 PreparedCharacter prepare_character(const Character& character, const PrepareOptions& options) {
   PreparedCharacter out;
   out.character = &character;
@@ -62,7 +91,7 @@ PreparedCharacter prepare_character(const Character& character, const PrepareOpt
       rigid.influences_per_vertex = 0;
       rigid.joints.clear();
       rigid.weights.clear();
-      out.parts.push_back(prepare_rest_mesh(rigid, options, what));
+      out.parts.push_back(prepare_rest_mesh(rigid, options, what, flat_shaded(part, options)));
       continue;
     }
     const Skin& skin = character.skins[part.skin];
@@ -71,7 +100,7 @@ PreparedCharacter prepare_character(const Character& character, const PrepareOpt
       if (j >= skin.joints.size())
         throw InputError(what + ": joint index " + std::to_string(j) + " is outside skin '" +
                          skin.name + "' (" + std::to_string(skin.joints.size()) + " joints)");
-    out.parts.push_back(prepare_rest_mesh(part.mesh, options, what));
+    out.parts.push_back(prepare_rest_mesh(part.mesh, options, what, flat_shaded(part, options)));
   }
   return out;
 }
@@ -151,7 +180,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       throw InputError(part_label(*prepared.character, p) + ": cannot be posed: " + why);
     bool positions_done = false;
     for (NormalMethod m : kAllMethods) {
-      if (!want[method_index(m)] || m == NormalMethod::kRecomputed) continue;
+      if (!want[method_index(m)] || m == NormalMethod::kRecomputed || mesh.flat_shaded) continue;
       Vec3Soa& normals = posed.normals[method_index(m)];
       normals.resize(n);
       job.method = m;
@@ -166,15 +195,24 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       SkinningCounters counters;
       run_job(job, &counters);
     }
-    if (want[method_index(NormalMethod::kRecomputed)]) {
+    const bool any_normals =
+        std::any_of(std::begin(want), std::end(want), [](bool w) { return w; });
+    if (want[method_index(NormalMethod::kRecomputed)] || (mesh.flat_shaded && any_normals)) {
       // The posed mesh's own face-averaged normals over the rest weld groups; a point with no
-      // valid posed face keeps its rest normal (counted as a fallback).
-      Vec3Soa& normals = posed.normals[method_index(NormalMethod::kRecomputed)];
+      // valid posed face keeps its rest normal (counted as a fallback). Flat: no vertex is
+      // shared, so this is each face's normal, and it serves every method.
+      Vec3Soa normals;
       normals.resize(n);
-      out.fallback_vertices[method_index(NormalMethod::kRecomputed)] += area_weighted_normals(
+      const std::size_t fallbacks = area_weighted_normals(
           relative.x.data(), relative.y.data(), relative.z.data(), n, mesh.triangles,
           mesh.weld_group, mesh.weld_group_count, mesh.nx.data(), mesh.ny.data(), mesh.nz.data(),
           normals.x.data(), normals.y.data(), normals.z.data());
+      for (NormalMethod m : kAllMethods) {
+        if (!want[method_index(m)] || (!mesh.flat_shaded && m != NormalMethod::kRecomputed))
+          continue;
+        posed.normals[method_index(m)] = normals;
+        out.fallback_vertices[method_index(m)] += fallbacks;
+      }
     }
 
     posed.positions.resize(n);

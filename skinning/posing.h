@@ -19,10 +19,24 @@ namespace skinray {
 struct PreparedCharacter {
   const Character* character = nullptr;  // not owned; must outlive this
   std::vector<PreparedMesh> parts;       // parallel to character->parts
+  // Parts prepared flat (glTF primitives without NORMAL), and their vertices: for captions.
+  std::size_t flat_shaded_parts() const;
+  std::size_t flat_shaded_vertices() const;
 };
 
-// Throws InputError naming the character's source and the part on bad rest data.
+// True for a primitive from a file that has no NORMAL, unless the options ask for smooth
+// normals: glTF 2.0 says such a primitive is flat shaded. Procedural parts (source_mesh -1)
+// without normals are smooth by design.
+bool flat_shaded(const Part& part, const PrepareOptions& options);
+
+// Throws InputError naming the character's source and the part on bad rest data. Parts for
+// which flat_shaded() holds are prepared flat.
 PreparedCharacter prepare_character(const Character& character, const PrepareOptions& options = {});
+
+// Gives every flat-shaded part one vertex per triangle corner in the Character itself, so that
+// whatever indexes the Character's meshes (texture coordinates, mesh export) matches the
+// prepared vertices. prepare_character does the same internally when this was not called.
+void unweld_flat_shaded_parts(Character& character, const PrepareOptions& options);
 
 // Bone matrices of every part at one time. Computed in double from the node hierarchy, then
 // made relative to `origin` and rounded to float, so that normals do not lose precision when
@@ -55,7 +69,8 @@ struct PosedCharacter {
   glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};               // of all posed positions
 };
 
-// Poses every part and computes normals for each method in `methods`.
+// Poses every part and computes normals for each method in `methods`. In a flat-shaded part
+// every method's normal is the posed face normal.
 PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose& pose,
                               std::span<const NormalMethod> methods);
 

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <string>
-#include <unordered_map>
 #include <utility>
+
+#include "skinning/welding.h"
 
 namespace skinray {
 namespace {
@@ -30,12 +30,6 @@ FaceGeometry face_geometry(const glm::dvec3& x0, const glm::dvec3& x1, const glm
 bool finite(glm::vec3 v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
-
-// One vertex's influences after normalization: joints ascending, weights > 0, sum 1.
-struct Influence {
-  uint16_t joint;
-  double weight;
-};
 
 std::vector<std::vector<Influence>> normalized_influences(const RestMesh& mesh,
                                                           const std::string& what,
@@ -103,77 +97,6 @@ void validate(const RestMesh& mesh, const PrepareOptions& options, const std::st
       if (mesh.triangles[t][c] >= n)
         throw InputError(what + ": triangle " + std::to_string(t) + " uses vertex " +
                          std::to_string(mesh.triangles[t][c]) + " of " + std::to_string(n));
-}
-
-// Welds vertices with the same position (within `epsilon`; 0: equal values) and the same
-// normalized influences. Returns the group of each vertex and the group count.
-std::pair<std::vector<uint32_t>, std::size_t> weld(const std::vector<glm::vec3>& positions,
-                                                   const std::vector<std::vector<Influence>>& infl,
-                                                   float epsilon) {
-  struct Cell {
-    int64_t x, y, z;
-    bool operator==(const Cell&) const = default;
-  };
-  struct CellHash {
-    std::size_t operator()(const Cell& c) const {
-      uint64_t h = static_cast<uint64_t>(c.x) * 0x9E3779B97F4A7C15ull;
-      h ^= static_cast<uint64_t>(c.y) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
-      h ^= static_cast<uint64_t>(c.z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
-      return static_cast<std::size_t>(h);
-    }
-  };
-  auto cell_of = [epsilon](glm::vec3 p) -> Cell {
-    if (epsilon == 0.0f) {
-      auto bits = [](float f) {
-        f = f == 0.0f ? 0.0f : f;  // -0 welds with +0
-        uint32_t u;
-        std::memcpy(&u, &f, sizeof u);
-        return static_cast<int64_t>(u);
-      };
-      return {bits(p.x), bits(p.y), bits(p.z)};
-    }
-    return {static_cast<int64_t>(std::floor(p.x / epsilon)),
-            static_cast<int64_t>(std::floor(p.y / epsilon)),
-            static_cast<int64_t>(std::floor(p.z / epsilon))};
-  };
-  auto same_influences = [&](std::size_t a, std::size_t b) {
-    const auto &ia = infl[a], &ib = infl[b];
-    if (ia.size() != ib.size()) return false;
-    for (std::size_t i = 0; i < ia.size(); ++i)
-      if (ia[i].joint != ib[i].joint || std::abs(ia[i].weight - ib[i].weight) > 1e-6) return false;
-    return true;
-  };
-
-  std::unordered_map<Cell, std::vector<uint32_t>, CellHash> cells;  // cell -> representatives
-  std::vector<uint32_t> group(positions.size());
-  std::vector<uint32_t> representative;  // group -> first vertex
-  const int reach = epsilon == 0.0f ? 0 : 1;
-  for (std::size_t v = 0; v < positions.size(); ++v) {
-    const Cell c = cell_of(positions[v]);
-    int64_t found = -1;
-    for (int dx = -reach; dx <= reach && found < 0; ++dx)
-      for (int dy = -reach; dy <= reach && found < 0; ++dy)
-        for (int dz = -reach; dz <= reach && found < 0; ++dz) {
-          auto it = cells.find({c.x + dx, c.y + dy, c.z + dz});
-          if (it == cells.end()) continue;
-          for (uint32_t g : it->second) {
-            const std::size_t r = representative[g];
-            const bool near =
-                epsilon == 0.0f ? true : glm::length(positions[r] - positions[v]) <= epsilon;
-            if (near && same_influences(r, v)) {
-              found = g;
-              break;
-            }
-          }
-        }
-    if (found < 0) {
-      found = static_cast<int64_t>(representative.size());
-      representative.push_back(static_cast<uint32_t>(v));
-      cells[c].push_back(static_cast<uint32_t>(found));
-    }
-    group[v] = static_cast<uint32_t>(found);
-  }
-  return {std::move(group), representative.size()};
 }
 
 // Per welded group: area-weighted average of the incident faces' weight gradients, per joint.
@@ -269,18 +192,72 @@ std::size_t area_weighted_normals(const float* x, const float* y, const float* z
   return fallbacks;
 }
 
-PreparedMesh prepare_rest_mesh(const RestMesh& mesh, const PrepareOptions& options,
-                               const std::string& what) {
-  validate(mesh, options, what);
-  const std::size_t n = mesh.positions.size();
+RestMesh unweld_per_triangle(const RestMesh& mesh) {
+  const std::size_t k = static_cast<std::size_t>(mesh.influences_per_vertex);
+  RestMesh out;
+  out.influences_per_vertex = mesh.influences_per_vertex;
+  const std::size_t corners = 3 * mesh.triangles.size();
+  out.positions.reserve(corners);
+  if (!mesh.normals.empty()) out.normals.reserve(corners);
+  if (!mesh.uvs.empty()) out.uvs.reserve(corners);
+  out.joints.reserve(corners * k), out.weights.reserve(corners * k);
+  out.triangles.reserve(mesh.triangles.size());
+  for (const glm::uvec3& t : mesh.triangles) {
+    const auto first = static_cast<unsigned>(out.positions.size());
+    out.triangles.push_back({first, first + 1, first + 2});
+    for (int c = 0; c < 3; ++c) {
+      const std::size_t v = t[c];
+      out.positions.push_back(mesh.positions.at(v));
+      if (!mesh.normals.empty()) out.normals.push_back(mesh.normals.at(v));
+      if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs.at(v));
+      for (std::size_t i = 0; i < k; ++i) {
+        out.joints.push_back(mesh.joints.at(v * k + i));
+        out.weights.push_back(mesh.weights.at(v * k + i));
+      }
+    }
+  }
+  return out;
+}
+
+PreparedMesh prepare_rest_mesh(const RestMesh& input, const PrepareOptions& options,
+                               const std::string& what, bool flat_shaded) {
+  validate(input, options, what);
   PreparedMesh out;
   PrepareReport& report = out.report;
-  report.input_vertices = n;
+  report.input_vertices = input.positions.size();
+
+  // Flat: every triangle corner is its own vertex, so that its normal can be the face's. Most
+  // such files are not indexed, so their layout stays as it is.
+  RestMesh unwelded;
+  if (flat_shaded) {
+    std::vector<uint8_t> used(input.positions.size(), 0);
+    bool shared = false;
+    for (const glm::uvec3& t : input.triangles)
+      for (int c = 0; c < 3 && !shared; ++c) shared = used[t[c]]++ > 0;
+    if (shared) {
+      unwelded = unweld_per_triangle(input);
+      out.source_vertex.reserve(unwelded.positions.size());
+      for (const glm::uvec3& t : input.triangles)
+        out.source_vertex.insert(out.source_vertex.end(), {t[0], t[1], t[2]});
+    }
+  }
+  const RestMesh& mesh = out.source_vertex.empty() ? input : unwelded;
+  const std::size_t n = mesh.positions.size();
   out.vertex_count = n;
   out.triangles = mesh.triangles;
+  out.flat_shaded = flat_shaded;
+  report.flat_shaded = flat_shaded;
 
   const auto infl = normalized_influences(mesh, what, &report.renormalized_weights);
-  std::tie(out.weld_group, out.weld_group_count) = weld(mesh.positions, infl, options.weld_epsilon);
+  if (flat_shaded) {  // nothing welds: each vertex is one corner of one face
+    out.weld_group.resize(n);
+    for (std::size_t v = 0; v < n; ++v) out.weld_group[v] = static_cast<uint32_t>(v);
+    out.weld_group_count = n;
+  } else {
+    WeldResult weld = weld_vertices(mesh.positions, infl, options.weld_epsilon);
+    out.weld_group = std::move(weld.group);
+    out.weld_group_count = weld.group_count;
+  }
   report.welded_groups = out.weld_group_count;
 
   out.x.resize(n), out.y.resize(n), out.z.resize(n);
@@ -289,7 +266,7 @@ PreparedMesh prepare_rest_mesh(const RestMesh& mesh, const PrepareOptions& optio
 
   // Rest normals: the file's where present (and non-zero), else the face average.
   std::vector<float> fx(n), fy(n), fz(n);  // authored normals, fallback for isolated points
-  const bool authored = !mesh.normals.empty();
+  const bool authored = !mesh.normals.empty() && !flat_shaded;  // flat: the face's normal
   for (std::size_t v = 0; authored && v < n; ++v)
     fx[v] = mesh.normals[v].x, fy[v] = mesh.normals[v].y, fz[v] = mesh.normals[v].z;
   std::vector<float> ax(n), ay(n), az(n);  // face-averaged normals

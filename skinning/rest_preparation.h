@@ -32,6 +32,9 @@ struct PrepareOptions {
   int max_influences = kMaxInfluences;  // cap of the extended list (1..kMaxInfluences)
   float weld_epsilon = 0.0f;            // 0: weld bit-identical positions only
   float hard_edge_degrees = 10.0f;      // authored vs face-averaged normal: beyond, not "smooth"
+  // A glTF primitive without NORMAL is flat shaded, as glTF 2.0 requires (prepare_character);
+  // true welds and smooths it instead, to study the methods on such a mesh.
+  bool smooth_missing_normals = false;
 };
 
 // What preparation did and found, for `skinray info` and `stats`.
@@ -39,6 +42,7 @@ struct PrepareReport {
   std::size_t input_vertices = 0;
   std::size_t welded_groups = 0;         // distinct surface points after welding
   bool normals_computed = false;         // the input had no normals
+  bool flat_shaded = false;              // prepared flat (see PreparedMesh::flat_shaded)
   std::size_t renormalized_weights = 0;  // vertices whose weights did not sum to 1 (|s-1|>1e-6)
   std::size_t degenerate_triangles = 0;  // zero area: contribute nothing
   std::size_t isolated_vertices = 0;     // in no valid triangle: gradient 0
@@ -66,13 +70,24 @@ struct PreparedMesh {
   // 1 where the rest normal agrees with the face average; 0 at hard edges and at isolated
   // vertices (no face average): statistics against `recomputed` leave those out.
   std::vector<uint8_t> smooth;
+  // Flat shaded: nothing is welded, every vertex is a corner of one triangle, and after posing
+  // every method's normal is the posed face normal (exact for a flat face).
+  bool flat_shaded = false;
+  // Flat parts of an indexed mesh are unwelded: vertex -> input vertex. Empty: the input's own
+  // vertices (also when a flat input had one vertex per corner already).
+  std::vector<uint32_t> source_vertex;
   PrepareReport report;
 };
 
 // Throws InputError (naming `what`, e.g. the file and primitive) for out-of-range indices,
 // NaN/infinite positions, normals or weights, weights that are all zero or negative.
+// `flat_shaded`: prepare for face normals (authored normals, if any, are ignored).
 PreparedMesh prepare_rest_mesh(const RestMesh& mesh, const PrepareOptions& options,
-                               const std::string& what);
+                               const std::string& what, bool flat_shaded = false);
+
+// The same surface with every triangle corner its own vertex (attributes copied), triangles
+// (3t, 3t + 1, 3t + 2). Unused vertices are dropped. Indices must be valid.
+RestMesh unweld_per_triangle(const RestMesh& mesh);
 
 // Area-weighted vertex normals over the welded surface: every copy of a welded point gets the
 // same normal. Used for rest normals and for the `recomputed` method. A point with no valid

@@ -8,6 +8,7 @@
 #include "scenes/builtin_characters.h"
 #include "scenes/gltf_loader.h"
 #include "skinning/animation.h"
+#include "skinning/posing.h"
 
 namespace skinray::cli {
 
@@ -29,6 +30,13 @@ void add_character_options(CLI::App& command, CharacterOptions& options, bool wi
   if (with_time)
     command.add_option("--time", options.time,
                        "seconds into the animation (default: the most bent pose)");
+  add_smooth_missing_normals_flag(command, options.smooth_missing_normals);
+}
+
+void add_smooth_missing_normals_flag(CLI::App& command, bool& smooth_missing_normals) {
+  command.add_flag("--smooth-missing-normals", smooth_missing_normals,
+                   "primitives without NORMAL: weld and smooth them (as before) instead of the "
+                   "flat shading glTF 2.0 requires");
 }
 
 namespace {
@@ -68,6 +76,8 @@ LoadedCharacter load_character(const CharacterOptions& options) {
         name, options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution);
     loaded.label = name;
   }
+  loaded.prepare_options.smooth_missing_normals = options.smooth_missing_normals;
+  unweld_flat_shaded_parts(loaded.character, loaded.prepare_options);
   const Character& character = loaded.character;
   loaded.animation = resolve_animation(character, options.anim);
   if (loaded.animation < 0) {
@@ -83,12 +93,13 @@ LoadedCharacter load_character(const CharacterOptions& options) {
     if (!std::isfinite(*options.time))
       throw InputError("--time must be a finite number of seconds");
     // Key times are floats: allow their rounding at the ends.
-    const double slack = 1e-6 * std::max(1.0, std::abs(animation.duration()));
-    if (*options.time < animation.start() - slack || *options.time > animation.duration() + slack) {
+    const double slack = 1e-6 * std::max(1.0, std::abs(animation.end_time()));
+    if (*options.time < animation.start_time() - slack ||
+        *options.time > animation.end_time() + slack) {
       std::ostringstream message;
       message << character.source << ": --time " << *options.time << " is outside animation '"
-              << loaded.animation_label << "' (" << animation.start() << " to "
-              << animation.duration() << " s)";
+              << loaded.animation_label << "' (" << animation.start_time() << " to "
+              << animation.end_time() << " s)";
       throw InputError(message.str());
     }
     loaded.time = *options.time;

@@ -8,30 +8,38 @@
 #include <CLI/CLI.hpp>
 
 #include "skinning/character.h"
+#include "skinning/rest_preparation.h"
 
 namespace skinray::cli {
 
 struct CharacterOptions {
-  std::string model;           // glTF path; empty: built-in
-  std::string scene;           // built-in name; empty with no model: the default built-in
-  std::string anim;            // index or name; empty: the first animation
-  std::optional<double> time;  // seconds; none: the character's showcase (most bent) time
-  int resolution = 0;          // built-in tessellation; 0: the default
+  std::string model;                    // glTF path; empty: built-in
+  std::string scene;                    // built-in name; empty with no model: the default built-in
+  std::string anim;                     // index or name; empty: the first animation
+  std::optional<double> time;           // seconds; none: the character's showcase (most bent) time
+  int resolution = 0;                   // built-in tessellation; 0: the default
+  bool smooth_missing_normals = false;  // glTF primitives without NORMAL: smooth, not flat
 };
 
-// Adds MODEL, --scene, --anim, --time and --resolution to `command`.
+// Adds MODEL, --scene, --anim, --time, --resolution and --smooth-missing-normals to `command`.
 void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time = true);
+
+// Adds --smooth-missing-normals alone (for commands with their own character options).
+void add_smooth_missing_normals_flag(CLI::App& command, bool& smooth_missing_normals);
 
 struct LoadedCharacter {
   Character character;
-  int animation = -1;           // -1: the character has no animation (rest pose)
-  double time = 0.0;            // resolved time in seconds
-  std::string label;            // "arm", "CesiumMan.glb"
-  std::string animation_label;  // "bend", "#0", "(none)"
+  int animation = -1;              // -1: the character has no animation (rest pose)
+  double time = 0.0;               // resolved time in seconds
+  std::string label;               // "arm", "CesiumMan.glb"
+  std::string animation_label;     // "bend", "#0", "(none)"
+  PrepareOptions prepare_options;  // for prepare_character (--smooth-missing-normals)
 };
 
 // Loads the built-in or the file and resolves --anim and --time. Throws InputError with a clear
-// message (unknown scene, unknown animation, time outside the animation, bad file).
+// message (unknown scene, unknown animation, time outside the animation, bad file). Flat-shaded
+// parts (glTF primitives without NORMAL) get one vertex per triangle corner in `character`, so
+// that texture coordinates and mesh export index the prepared vertices.
 LoadedCharacter load_character(const CharacterOptions& options);
 
 }  // namespace skinray::cli

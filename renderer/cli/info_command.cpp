@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "scenes/builtin_characters.h"
 #include "scenes/gltf_loader.h"
@@ -19,11 +20,31 @@ struct InfoOptions {
   std::string model;
   std::string scene;
   int resolution = 0;
+  bool smooth_missing_normals = false;
 };
 
 std::string part_source(const Part& part, std::size_t index) {
   if (part.source_mesh < 0) return "part " + std::to_string(index);
   return "mesh " + std::to_string(part.source_mesh) + "." + std::to_string(part.source_primitive);
+}
+
+// Where a primitive's rest normals come from.
+const char* normals_source(const Part& part, const PrepareReport& report) {
+  if (report.flat_shaded) return "no NORMAL: flat shaded (glTF 2.0)";
+  if (!report.normals_computed) return "from file";
+  if (part.source_mesh < 0) return "computed";  // procedural: smooth by design
+  return "no NORMAL: smoothed (--smooth-missing-normals)";
+}
+
+// "1.250 s", or "0.500 .. 3.000 s" when the animation does not start at 0.
+std::string time_span(const Animation& animation) {
+  char text[64];
+  if (animation.start_time() == 0.0)
+    std::snprintf(text, sizeof text, "%7.3f s", animation.end_time());
+  else
+    std::snprintf(text, sizeof text, "%.3f .. %.3f s", animation.start_time(),
+                  animation.end_time());
+  return text;
 }
 
 void print_info(const Character& character, const PreparedCharacter& prepared) {
@@ -69,15 +90,16 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
   std::printf("%-12s %zu\n", "animations", character.animations.size());
   for (std::size_t a = 0; a < character.animations.size(); ++a) {
     const Animation& animation = character.animations[a];
-    std::printf("  #%-3zu %-24s %7.3f s  (%zu channels)\n", a,
-                animation.name.empty() ? "(unnamed)" : animation.name.c_str(), animation.duration(),
-                animation.channels.size());
+    std::printf("  #%-3zu %-24s %s  (%zu channels)\n", a,
+                animation.name.empty() ? "(unnamed)" : animation.name.c_str(),
+                time_span(animation).c_str(), animation.channels.size());
   }
 
   std::printf("\nprimitives (each once; after preparation):\n");
   std::printf("  %-28s %-10s %9s %9s %9s %5s %9s %9s %9s %s\n", "name", "source", "vertices",
               "welded", "triangles", "skin", "infl.file", "infl.used", "renormal.", "normals");
-  std::size_t input_vertices = 0, welded = 0, renormalized = 0, degenerate = 0, computed = 0;
+  std::size_t input_vertices = 0, welded = 0, renormalized = 0, degenerate = 0, computed = 0,
+              flat = 0;
   for (const auto& [key, i] : primitives) {
     const Part& part = character.parts[i];
     const PrepareReport& report = prepared.parts[i].report;
@@ -86,17 +108,23 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
     renormalized += report.renormalized_weights;
     degenerate += report.degenerate_triangles;
     computed += report.normals_computed;
+    flat += report.flat_shaded;
     std::printf("  %-28s %-10s %9zu %9zu %9zu %5d %9d %9d %9zu %s\n", part.name.c_str(),
                 part_source(part, i).c_str(), report.input_vertices, report.welded_groups,
                 part.mesh.triangles.size(), part.skin, part.mesh.influences_per_vertex,
-                report.influence_count, report.renormalized_weights,
-                report.normals_computed ? "computed" : "from file");
+                report.influence_count, report.renormalized_weights, normals_source(part, report));
   }
   std::printf(
       "\npreparation: %zu vertices welded into %zu surface points; computed normals in "
       "%zu of %zu primitives; weights renormalized at %zu vertices; %zu zero-area "
       "triangles\n",
       input_vertices, welded, computed, primitives.size(), renormalized, degenerate);
+  if (flat > 0)
+    std::printf(
+        "flat shading: %zu primitive(s) without NORMAL are flat shaded, as glTF 2.0 requires "
+        "(every method gives the face normal there; --smooth-missing-normals welds and smooths "
+        "them instead)\n",
+        flat);
   if (!character.notes.empty()) {
     std::printf("\nnotes:\n");
     for (const std::string& note : character.notes) std::printf("  %s\n", note.c_str());
@@ -119,6 +147,7 @@ void add_info_command(CLI::App& app, int& exit_code) {
       ->add_option("--resolution", options->resolution,
                    "built-in character: segments around the circumference")
       ->check(CLI::Range(3, 1024));
+  add_smooth_missing_normals_flag(*command, options->smooth_missing_normals);
   command->callback([options, &exit_code] {
     Character character;
     if (!options->model.empty())
@@ -127,7 +156,9 @@ void add_info_command(CLI::App& app, int& exit_code) {
       character = make_builtin_character(
           options->scene.empty() ? std::string(kDefaultBuiltinCharacter) : options->scene,
           options->resolution > 0 ? options->resolution : kDefaultBuiltinResolution);
-    const PreparedCharacter prepared = prepare_character(character);
+    PrepareOptions prepare_options;
+    prepare_options.smooth_missing_normals = options->smooth_missing_normals;
+    const PreparedCharacter prepared = prepare_character(character, prepare_options);
     print_info(character, prepared);
     exit_code = 0;
   });

@@ -62,7 +62,7 @@ void print_table(const char* title, const std::array<AngleErrorStats, kMethodCou
 void run_stats(const StatsOptions& options) {
   const LoadedCharacter loaded = load_character(options.character);
   const Character& character = loaded.character;
-  const PreparedCharacter prepared = prepare_character(character);
+  const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const FramePose pose = sample_frame_pose(character, loaded.animation, loaded.time);
   const PosedCharacter posed = pose_character(prepared, pose, kAllMethods);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
@@ -91,6 +91,16 @@ void run_stats(const StatsOptions& options) {
   std::printf("animation   %s, time %.4f s\n", loaded.animation_label.c_str(), loaded.time);
   std::printf("vertices    %zu in %zu part(s); rest normals computed for %zu part(s)\n",
               stats.vertices, character.parts.size(), totals.computed_normal_parts);
+  if (stats.flat_shaded_parts > 0)
+    std::printf(
+        "flat        %zu part(s) without NORMAL flat shaded (glTF 2.0): their %zu vertices are "
+        "left out of the statistics (every method gives the face normal there)\n",
+        stats.flat_shaded_parts, stats.flat_shaded_vertices);
+  else if (std::any_of(character.parts.begin(), character.parts.end(),
+                       [](const Part& part) { return flat_shaded(part, PrepareOptions{}); }))
+    std::printf(
+        "smoothed    parts without NORMAL are welded and smoothed (--smooth-missing-normals), "
+        "not flat shaded as glTF 2.0 says\n");
   std::printf(
       "influences  %d slots per vertex (extended by zero-weight bones of the one-ring); "
       "%zu vertices capped, dropped |gradient| max %.4g, sum %.4g\n",
@@ -124,7 +134,8 @@ void add_stats_command(CLI::App& app, int& exit_code) {
   command->add_flag("--json", options->json,
                     "print JSON with stable keys: methods.<method>.vs_exact|vs_recomputed."
                     "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
-                    "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}");
+                    "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
+                    "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals");
   command->callback([options, &exit_code] {
     run_stats(*options);
     exit_code = 0;

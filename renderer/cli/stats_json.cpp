@@ -20,6 +20,10 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
   doc["time"] = loaded.time;
   doc["vertices"] = stats.vertices;
   doc["excluded_from_recomputed"] = stats.excluded_from_recomputed;
+  // Primitives without NORMAL are flat shaded (glTF 2.0) and left out of the statistics.
+  doc["flat_shaded_parts"] = stats.flat_shaded_parts;
+  doc["flat_shaded_vertices"] = stats.flat_shaded_vertices;
+  doc["smooth_missing_normals"] = loaded.prepare_options.smooth_missing_normals;
   nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
   for (NormalMethod m : methods) {
     const int i = method_index(m);

@@ -13,6 +13,7 @@
 namespace skinray::cli {
 
 // {"model", "source", "animation", "time", "vertices", "excluded_from_recomputed",
+//  "flat_shaded_parts", "flat_shaded_vertices" (left out of every S), "smooth_missing_normals",
 //  "methods": {"<name>": {"vs_exact": S, "vs_recomputed": S, "fallback_vertices": n}}}
 // with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30"},
 // for each method in `methods` (in that order).

@@ -94,8 +94,8 @@ void run_turntable(const TurntableCommand& options) {
   job.motion.orbit_deg = options.orbit_deg;
   if (loaded.animation >= 0 && !options.character.time) {
     const Animation& animation = loaded.character.animations[loaded.animation];
-    job.motion.start_time = animation.start();
-    job.motion.end_time = animation.duration();
+    job.motion.start_time = animation.start_time();
+    job.motion.end_time = animation.end_time();
   } else {
     job.motion.hold_time = loaded.time;
   }

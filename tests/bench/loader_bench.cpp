@@ -52,7 +52,7 @@ void BM_SampleAndPose(benchmark::State& state, const char* file, bool all_method
   const Character character = load_gltf(path);
   const PreparedCharacter prepared = prepare_character(character);
   const int animation = character.animations.empty() ? -1 : 0;
-  const double time = animation < 0 ? 0.0 : 0.5 * character.animations[0].duration();
+  const double time = animation < 0 ? 0.0 : 0.5 * character.animations[0].end_time();
   const std::array<NormalMethod, 1> exact = {NormalMethod::kExact};
   const std::span<const NormalMethod> methods = all_methods
                                                     ? std::span<const NormalMethod>(kAllMethods)

@@ -233,8 +233,8 @@ TEST(RenderTurntable, NothingLeavesTheImageAndEveryFrameIsRendered) {
   job.prepared = &prepared;
   job.animation = 0;
   job.motion = {.frame_count = 8,
-                .start_time = arm.animations[0].start(),
-                .end_time = arm.animations[0].duration()};
+                .start_time = arm.animations[0].start_time(),
+                .end_time = arm.animations[0].end_time()};
   job.settings.width = 64, job.settings.height = 48, job.settings.spp = 1;
   job.folder = folder;
   job.frames = {0, 1, 2, 3, 4, 5, 6, 7};

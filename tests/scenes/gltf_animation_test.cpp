@@ -73,7 +73,7 @@ class GltfAnimation : public ::testing::Test {
 
 TEST_F(GltfAnimation, ChannelsAreReadAsStored) {
   EXPECT_EQ(character.animations[0].name, "moves");
-  EXPECT_DOUBLE_EQ(character.animations[0].duration(), 3.0);
+  EXPECT_DOUBLE_EQ(character.animations[0].end_time(), 3.0);
   EXPECT_EQ(channel(0).node, 2);
   EXPECT_EQ(channel(0).path, AnimatedPath::kScale);
   EXPECT_EQ(channel(0).interpolation, Interpolation::kStep);

@@ -119,7 +119,7 @@ TEST_P(SharedModel, MatchesTheManifest) {
   ASSERT_EQ(c.animations.size(), row.animations.size());
   for (std::size_t a = 0; a < c.animations.size(); ++a) {
     EXPECT_EQ(c.animations[a].name, row.animations[a].name);
-    EXPECT_NEAR(c.animations[a].duration(), row.animations[a].duration, 0.005)
+    EXPECT_NEAR(c.animations[a].end_time(), row.animations[a].duration, 0.005)
         << row.animations[a].name;
   }
 }
@@ -135,8 +135,8 @@ TEST_P(SharedModel, PosedBoundsAreFiniteAndChangeWithTime) {
   const std::array<NormalMethod, 2> methods = {NormalMethod::kExact, NormalMethod::kEq3};
   std::array<PosedCharacter, 2> posed;
   const std::array<double, 2> times = {
-      animation.start() + 0.25 * (animation.duration() - animation.start()),
-      animation.start() + 0.6 * (animation.duration() - animation.start())};
+      animation.start_time() + 0.25 * (animation.end_time() - animation.start_time()),
+      animation.start_time() + 0.6 * (animation.end_time() - animation.start_time())};
   for (int i = 0; i < 2; ++i) {
     posed[i] = pose_character(prepared, sample_frame_pose(c, 0, times[i]), methods);
     for (int k = 0; k < 3; ++k) {

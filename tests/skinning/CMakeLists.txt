@@ -4,6 +4,9 @@ skinray_add_test(skinning_tests LABEL skinning
     angle_error_test.cpp
     posing_test.cpp
     rest_preparation_test.cpp
+    welding_test.cpp
+    input_cost_test.cpp
+    flat_shading_test.cpp
     skinning_job_test.cpp
     animation_test.cpp
     builtin_characters_test.cpp

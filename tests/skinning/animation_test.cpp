@@ -155,16 +155,16 @@ TEST(SampleChannel, MalformedChannelsAreInputErrors) {
                InputError);
 }
 
-TEST(Animation, StartAndDurationSpanAllChannels) {
+TEST(Animation, StartAndEndTimesSpanAllChannels) {
   Animation animation;
-  EXPECT_EQ(animation.start(), 0.0);
-  EXPECT_EQ(animation.duration(), 0.0);
+  EXPECT_EQ(animation.start_time(), 0.0);
+  EXPECT_EQ(animation.end_time(), 0.0);
   animation.channels.push_back(make_channel(AnimatedPath::kTranslation, Interpolation::kLinear,
                                             {1.0f, 2.0f}, {{0, 0, 0, 0}, {1, 1, 1, 0}}));
   animation.channels.push_back(make_channel(AnimatedPath::kScale, Interpolation::kStep,
                                             {0.5f, 3.0f}, {{1, 1, 1, 0}, {2, 2, 2, 0}}));
-  EXPECT_EQ(animation.start(), 0.5);
-  EXPECT_EQ(animation.duration(), 3.0);
+  EXPECT_EQ(animation.start_time(), 0.5);
+  EXPECT_EQ(animation.end_time(), 3.0);
 }
 
 TEST(LocalMatrix, AppliesScaleThenRotationThenTranslation) {

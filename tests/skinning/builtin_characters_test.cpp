@@ -169,8 +169,8 @@ TEST(BuiltinCharacters, ArmBendsTo120DegreesAtTheShowcaseTime) {
   const Character arm = make_builtin_character("arm", 16);
   ASSERT_EQ(arm.animations.size(), 1u);
   EXPECT_EQ(arm.animations[0].name, "bend");
-  EXPECT_EQ(arm.animations[0].start(), 0.0);
-  EXPECT_EQ(arm.animations[0].duration(), 2.0);
+  EXPECT_EQ(arm.animations[0].start_time(), 0.0);
+  EXPECT_EQ(arm.animations[0].end_time(), 2.0);
   const PoseAtShowcase pose = pose_at_showcase(arm);
   EXPECT_NEAR(pose.time, 1.0, 1e-9);
   // Angle between the bone axes (+y of each joint).

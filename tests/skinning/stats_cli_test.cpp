@@ -1,11 +1,17 @@
 // `skinray stats` end to end: the JSON keys the issue fixes, values that agree with the library
 // computed in-process, the table, and exit code 2 on bad options.
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -133,6 +139,101 @@ TEST(StatsCli, BadOptionsExitWithCode2AndAClearMessage) {
     EXPECT_NE(run.out.find(message), std::string::npos) << arguments << ": " << run.out;
     EXPECT_EQ(run.out.find("Angle to"), std::string::npos) << arguments << ": no table";
   }
+}
+
+std::string base64(const std::vector<unsigned char>& bytes) {
+  static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);  // bytes in this group
+    uint32_t chunk = 0;
+    for (std::size_t k = 0; k < 3; ++k) chunk = chunk << 8 | (k < n ? bytes[i + k] : 0);
+    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[chunk >> (18 - 6 * k) & 63] : '=';
+  }
+  return out;
+}
+
+// A one-triangle glTF without NORMAL whose node moves from 0.5 s to 2 s.
+std::filesystem::path write_flat_triangle_gltf() {
+  const float floats[] = {0,    0,    0, 1, 0, 0, 0, 1, 0,  // POSITION
+                          0.5f, 2.0f,                       // key times
+                          0,    0,    0, 0, 0, 1};          // translations
+  std::vector<unsigned char> bytes(sizeof floats);
+  std::memcpy(bytes.data(), floats, sizeof floats);
+  const std::string json = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+  "nodes": [{"name": "tri", "mesh": 0}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+  "buffers": [{"byteLength": 68, "uri": "data:application/octet-stream;base64,)" +
+                           base64(bytes) + R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                  {"buffer": 0, "byteOffset": 36, "byteLength": 8},
+                  {"buffer": 0, "byteOffset": 44, "byteLength": 24}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                 "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR",
+                 "min": [0.5], "max": [2.0]},
+                {"bufferView": 2, "componentType": 5126, "count": 2, "type": "VEC3"}],
+  "animations": [{"name": "lift", "samplers": [{"input": 1, "output": 2}],
+                  "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}]})";
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("skinray_flat_triangle_" + std::to_string(::getpid()) + ".gltf");
+  std::ofstream(path) << json;
+  return path;
+}
+
+TEST(InfoCli, AnimationNotStartingAtZeroPrintsStartAndEnd) {
+  const std::filesystem::path file = write_flat_triangle_gltf();
+  const CommandResult run = run_skinray("info " + file.string());
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_NE(run.out.find("lift" + std::string(21, ' ') + "0.500 .. 2.000 s  (1 channels)"),
+            std::string::npos)
+      << run.out;
+  std::filesystem::remove(file);
+}
+
+TEST(InfoCli, PrimitiveWithoutNormalIsFlatShadedUnlessAskedToSmooth) {
+  const std::filesystem::path file = write_flat_triangle_gltf();
+  const CommandResult flat = run_skinray("info " + file.string());
+  ASSERT_EQ(flat.exit_code, 0) << flat.out;
+  EXPECT_NE(flat.out.find("no NORMAL: flat shaded (glTF 2.0)"), std::string::npos) << flat.out;
+  EXPECT_NE(flat.out.find("flat shading: 1 primitive(s) without NORMAL"), std::string::npos);
+  const CommandResult smooth = run_skinray("info --smooth-missing-normals " + file.string());
+  ASSERT_EQ(smooth.exit_code, 0) << smooth.out;
+  EXPECT_NE(smooth.out.find("no NORMAL: smoothed (--smooth-missing-normals)"), std::string::npos)
+      << smooth.out;
+  EXPECT_EQ(smooth.out.find("flat shaded"), std::string::npos);
+  // A built-in (procedural, no normals by design) is neither.
+  const CommandResult builtin = run_skinray("info --scene arm --resolution 16");
+  EXPECT_EQ(builtin.out.find("no NORMAL"), std::string::npos);
+  std::filesystem::remove(file);
+}
+
+TEST(StatsCli, FlatShadedVerticesAreLeftOutAndCounted) {
+  const std::filesystem::path file = write_flat_triangle_gltf();
+  const nlohmann::ordered_json flat = stats_json(file.string());
+  EXPECT_EQ(flat.at("vertices"), 3);
+  EXPECT_EQ(flat.at("flat_shaded_parts"), 1);
+  EXPECT_EQ(flat.at("flat_shaded_vertices"), 3);
+  EXPECT_EQ(flat.at("smooth_missing_normals"), false);
+  EXPECT_EQ(flat.at("excluded_from_recomputed"), 0);
+  for (const auto& [name, method] : flat.at("methods").items())
+    EXPECT_EQ(method.at("vs_exact").at("count"), 0) << name;
+  const nlohmann::ordered_json smooth = stats_json("--smooth-missing-normals " + file.string());
+  EXPECT_EQ(smooth.at("flat_shaded_vertices"), 0);
+  EXPECT_EQ(smooth.at("smooth_missing_normals"), true);
+  for (const auto& [name, method] : smooth.at("methods").items())
+    EXPECT_EQ(method.at("vs_exact").at("count"), 3) << name;
+  const CommandResult table = run_skinray("stats " + file.string());
+  EXPECT_NE(table.out.find("1 part(s) without NORMAL flat shaded (glTF 2.0): their 3 vertices"),
+            std::string::npos)
+      << table.out;
+  // The existing keys stay.
+  for (const char* key :
+       {"model", "source", "animation", "time", "vertices", "excluded_from_recomputed", "methods",
+        "scene", "fallbacks", "dropped_gradient", "influences_per_vertex"})
+    EXPECT_TRUE(flat.contains(key)) << key;
+  std::filesystem::remove(file);
 }
 
 }  // namespace
