@@ -42,8 +42,8 @@ struct Node {
 // world(joint_i) * inverse_bind[i] is bone i's matrix (glTF 2.0, skins).
 struct Skin {
   std::string name;
-  std::vector<int> joints;               // node indices
-  std::vector<glm::dmat4> inverse_bind;  // one per joint (identity when the file has none)
+  std::vector<int> joints;                // node indices
+  std::vector<glm::dmat4> inverse_bind;   // one per joint (identity when the file has none)
 };
 
 enum class Interpolation { kLinear, kStep, kCubicSpline };
@@ -76,20 +76,20 @@ struct RestMesh {
   std::vector<glm::vec3> normals;  // empty: computed (area-weighted over the welded surface)
   std::vector<glm::vec2> uvs;      // empty: untextured
   std::vector<glm::uvec3> triangles;
-  int influences_per_vertex = 0;  // 0..kMaxInfluences; 0 means rigid (bone 0, weight 1)
-  std::vector<uint16_t> joints;   // index into the part's bone palette (skin joint list)
-  std::vector<float> weights;     // as stored; preparation normalizes them
+  int influences_per_vertex = 0;    // 0..kMaxInfluences; 0 means rigid (bone 0, weight 1)
+  std::vector<uint16_t> joints;     // index into the part's bone palette (skin joint list)
+  std::vector<float> weights;       // as stored; preparation normalizes them
 };
 
 struct Texture {
   int width = 0, height = 0, channels = 0;  // 8-bit, sRGB-encoded colour
-  std::vector<uint8_t> pixels;              // row-major, top row first
+  std::vector<uint8_t> pixels;               // row-major, top row first
 };
 
 struct Material {
   std::string name;
   glm::vec4 base_color_factor{1.0f};  // linear
-  int base_color_texture = -1;        // index into Character::textures
+  int base_color_texture = -1;         // index into Character::textures
 };
 
 // One primitive of one mesh instance. Skinned when `skin >= 0` (the node's own transform is
