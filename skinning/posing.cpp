@@ -67,10 +67,10 @@ void unweld_flat_shaded_parts(Character& character, const PrepareOptions& option
     for (const glm::uvec3& t : part.mesh.triangles)
       for (int c = 0; c < 3; ++c)
         if (t[c] >= part.mesh.positions.size())
-          throw InputError(part_label(character, p) + ": triangle uses vertex " +
+          throw InputError(part_label(character, p) + ": a triangle uses vertex " +
                            std::to_string(t[c]) + " of " +
                            std::to_string(part.mesh.positions.size()));
-    part.mesh = unweld_per_triangle(part.mesh);
+    part.mesh = split_shared_vertices(part.mesh, nullptr);
   }
 }
 

@@ -33,9 +33,10 @@ bool flat_shaded(const Part& part, const PrepareOptions& options);
 // which flat_shaded() holds are prepared flat.
 PreparedCharacter prepare_character(const Character& character, const PrepareOptions& options = {});
 
-// Gives every flat-shaded part one vertex per triangle corner in the Character itself, so that
-// whatever indexes the Character's meshes (texture coordinates, mesh export) matches the
-// prepared vertices. prepare_character does the same internally when this was not called.
+// Splits the shared vertices of every flat-shaded part in the Character itself (see
+// split_shared_vertices), so that whatever indexes the Character's meshes (texture coordinates,
+// mesh export) matches the prepared vertices. prepare_character does the same internally when
+// this was not called; the input's vertex indices keep their meaning either way.
 void unweld_flat_shaded_parts(Character& character, const PrepareOptions& options);
 
 // Bone matrices of every part at one time. Computed in double from the node hierarchy, then

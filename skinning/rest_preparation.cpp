@@ -192,30 +192,27 @@ std::size_t area_weighted_normals(const float* x, const float* y, const float* z
   return fallbacks;
 }
 
-RestMesh unweld_per_triangle(const RestMesh& mesh) {
+RestMesh split_shared_vertices(const RestMesh& mesh, std::vector<uint32_t>* source_vertex) {
   const std::size_t k = static_cast<std::size_t>(mesh.influences_per_vertex);
-  RestMesh out;
-  out.influences_per_vertex = mesh.influences_per_vertex;
-  const std::size_t corners = 3 * mesh.triangles.size();
-  out.positions.reserve(corners);
-  if (!mesh.normals.empty()) out.normals.reserve(corners);
-  if (!mesh.uvs.empty()) out.uvs.reserve(corners);
-  out.joints.reserve(corners * k), out.weights.reserve(corners * k);
-  out.triangles.reserve(mesh.triangles.size());
-  for (const glm::uvec3& t : mesh.triangles) {
-    const auto first = static_cast<unsigned>(out.positions.size());
-    out.triangles.push_back({first, first + 1, first + 2});
+  RestMesh out = mesh;
+  std::vector<uint8_t> used(mesh.positions.size(), 0);
+  for (glm::uvec3& t : out.triangles)
     for (int c = 0; c < 3; ++c) {
       const std::size_t v = t[c];
-      out.positions.push_back(mesh.positions.at(v));
-      if (!mesh.normals.empty()) out.normals.push_back(mesh.normals.at(v));
-      if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs.at(v));
+      if (!used.at(v)) {
+        used[v] = 1;
+        continue;
+      }
+      t[c] = static_cast<unsigned>(out.positions.size());
+      if (source_vertex) source_vertex->push_back(static_cast<uint32_t>(v));
+      out.positions.push_back(mesh.positions[v]);
+      if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
+      if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs[v]);
       for (std::size_t i = 0; i < k; ++i) {
-        out.joints.push_back(mesh.joints.at(v * k + i));
-        out.weights.push_back(mesh.weights.at(v * k + i));
+        out.joints.push_back(mesh.joints[v * k + i]);
+        out.weights.push_back(mesh.weights[v * k + i]);
       }
     }
-  }
   return out;
 }
 
@@ -227,21 +224,19 @@ PreparedMesh prepare_rest_mesh(const RestMesh& input, const PrepareOptions& opti
   report.input_vertices = input.positions.size();
 
   // Flat: every triangle corner is its own vertex, so that its normal can be the face's. Most
-  // such files are not indexed, so their layout stays as it is.
-  RestMesh unwelded;
+  // such files are not indexed, and keep their layout.
+  RestMesh split;
   if (flat_shaded) {
-    std::vector<uint8_t> used(input.positions.size(), 0);
-    bool shared = false;
-    for (const glm::uvec3& t : input.triangles)
-      for (int c = 0; c < 3 && !shared; ++c) shared = used[t[c]]++ > 0;
-    if (shared) {
-      unwelded = unweld_per_triangle(input);
-      out.source_vertex.reserve(unwelded.positions.size());
-      for (const glm::uvec3& t : input.triangles)
-        out.source_vertex.insert(out.source_vertex.end(), {t[0], t[1], t[2]});
+    std::vector<uint32_t> copies;
+    split = split_shared_vertices(input, &copies);
+    if (!copies.empty()) {
+      out.source_vertex.resize(input.positions.size());
+      for (std::size_t v = 0; v < input.positions.size(); ++v)
+        out.source_vertex[v] = static_cast<uint32_t>(v);
+      out.source_vertex.insert(out.source_vertex.end(), copies.begin(), copies.end());
     }
   }
-  const RestMesh& mesh = out.source_vertex.empty() ? input : unwelded;
+  const RestMesh& mesh = out.source_vertex.empty() ? input : split;
   const std::size_t n = mesh.positions.size();
   out.vertex_count = n;
   out.triangles = mesh.triangles;

@@ -73,8 +73,9 @@ struct PreparedMesh {
   // Flat shaded: nothing is welded, every vertex is a corner of one triangle, and after posing
   // every method's normal is the posed face normal (exact for a flat face).
   bool flat_shaded = false;
-  // Flat parts of an indexed mesh are unwelded: vertex -> input vertex. Empty: the input's own
-  // vertices (also when a flat input had one vertex per corner already).
+  // Flat parts of an indexed mesh get a copy of a vertex for each further triangle that uses
+  // it, after the input's own vertices: vertex -> input vertex. Empty: the input's vertices
+  // only (also when a flat input had one vertex per corner already).
   std::vector<uint32_t> source_vertex;
   PrepareReport report;
 };
@@ -85,9 +86,11 @@ struct PreparedMesh {
 PreparedMesh prepare_rest_mesh(const RestMesh& mesh, const PrepareOptions& options,
                                const std::string& what, bool flat_shaded = false);
 
-// The same surface with every triangle corner its own vertex (attributes copied), triangles
-// (3t, 3t + 1, 3t + 2). Unused vertices are dropped. Indices must be valid.
-RestMesh unweld_per_triangle(const RestMesh& mesh);
+// The same surface with no vertex shared by two triangle corners: the input's vertices keep
+// their indices (for their first use), and each further use gets a copy appended (attributes
+// copied; `source_vertex`, if given, receives the copied vertex of each). Throws
+// std::out_of_range on an index outside the vertices.
+RestMesh split_shared_vertices(const RestMesh& mesh, std::vector<uint32_t>* source_vertex);
 
 // Area-weighted vertex normals over the welded surface: every copy of a welded point gets the
 // same normal. Used for rest normals and for the `recomputed` method. A point with no valid

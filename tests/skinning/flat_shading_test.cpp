@@ -1,6 +1,8 @@
 // glTF 2.0: a primitive without NORMAL is flat shaded. Prepared unwelded, every method's posed
 // normal is the posed face normal, statistics leave it out; --smooth-missing-normals (the
 // option) and procedural parts keep welded smooth normals.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -61,6 +63,9 @@ TEST(FlatShading, EveryMethodGivesThePosedFaceNormal) {
   EXPECT_EQ(mesh.report.input_vertices, input.positions.size());
   ASSERT_EQ(mesh.source_vertex.size(), mesh.vertex_count);
 
+  // The input's vertices keep their indices; each further use of one is a copy after them.
+  for (std::size_t v = 0; v < input.positions.size(); ++v) EXPECT_EQ(mesh.source_vertex[v], v);
+  std::vector<int> uses(mesh.vertex_count, 0);
   // Positions of each corner are those of its source vertex in the smooth (welded) posing.
   PrepareOptions smooth;
   smooth.smooth_missing_normals = true;
@@ -68,9 +73,9 @@ TEST(FlatShading, EveryMethodGivesThePosedFaceNormal) {
   const Vec3Soa& positions = rig.posed.parts[0].positions;
   for (std::size_t t = 0; t < input.triangles.size(); ++t) {
     const glm::uvec3 corners = mesh.triangles[t];
-    EXPECT_EQ(corners, glm::uvec3(3 * t, 3 * t + 1, 3 * t + 2));
     const glm::dvec3 expected = face_normal(positions, corners);
     for (int k = 0; k < 3; ++k) {
+      ++uses[corners[k]];
       EXPECT_EQ(mesh.source_vertex[corners[k]], input.triangles[t][k]);
       EXPECT_LT(glm::length(glm::dvec3(positions[corners[k]]) -
                             glm::dvec3(welded.posed.parts[0].positions[input.triangles[t][k]])),
@@ -80,6 +85,7 @@ TEST(FlatShading, EveryMethodGivesThePosedFaceNormal) {
             << method_name(m) << " triangle " << t;
     }
   }
+  EXPECT_EQ(std::count(uses.begin(), uses.end(), 1), std::ptrdiff_t(mesh.vertex_count));
   for (std::size_t f : rig.posed.fallback_vertices) EXPECT_EQ(f, 0u);
 }
 
