@@ -147,7 +147,10 @@ TEST(GltfPose, TwoLevelHierarchyMatchesHandComputedVertices) {
   test::TempDir dir;
   test::make_two_bone_model().write_gltf(dir / "pose.gltf");
   const Character character = load_gltf(dir / "pose.gltf");
-  const PreparedCharacter prepared = prepare_character(character);
+  // Welded as the hand values are indexed (without NORMAL the quad would be flat shaded, one
+  // vertex per corner).
+  const PreparedCharacter prepared =
+      prepare_character(character, PrepareOptions{.smooth_missing_normals = true});
   const FramePose pose = sample_frame_pose(character, -1, 0.0);
   const std::array<NormalMethod, 2> methods = {NormalMethod::kExact, NormalMethod::kRecomputed};
   const PosedCharacter posed = pose_character(prepared, pose, methods);
