@@ -105,7 +105,9 @@ T read_le(const std::string& bytes, std::size_t& at) {
 }
 
 // The generated two-bone model posed at rest, read back from the PLY: the hand-computed
-// positions of both parts, in traversal and accessor order, and the offset face list.
+// positions of both parts, in traversal and accessor order, and the offset face list. The quad
+// has no NORMAL, so it is flat shaded (glTF 2.0): its second triangle gets copies of the two
+// vertices it shares (4 = 2, 5 = 1) after the quad's own four.
 TEST(Cli, PosePlyHoldsTheHandComputedSceneInTraversalOrder) {
   SKIP_WITHOUT_BINARY();
   test::TempDir dir;
@@ -116,21 +118,24 @@ TEST(Cli, PosePlyHoldsTheHandComputedSceneInTraversalOrder) {
   std::ifstream in(dir / "posed.ply", std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), {});
   const std::size_t body = bytes.find("end_header\n") + 11;
-  ASSERT_NE(bytes.find("element vertex 7\n"), std::string::npos);
+  ASSERT_NE(bytes.find("element vertex 9\n"), std::string::npos);
   ASSERT_NE(bytes.find("element face 3\n"), std::string::npos);
-  ASSERT_EQ(bytes.size(), body + 7 * 24 + 3 * 13);
+  ASSERT_EQ(bytes.size(), body + 9 * 24 + 3 * 13);
   std::vector<float> expected = test::kQuadPosedByHand;
+  for (int copy : {2, 1})
+    expected.insert(expected.end(), test::kQuadPosedByHand.begin() + 3 * copy,
+                    test::kQuadPosedByHand.begin() + 3 * copy + 3);
   expected.insert(expected.end(), test::kTrianglePosedByHand.begin(),
                   test::kTrianglePosedByHand.end());
   std::size_t at = body;
-  for (int v = 0; v < 7; ++v) {
+  for (int v = 0; v < 9; ++v) {
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(read_le<float>(bytes, at), expected[3 * v + c], 1e-5) << "vertex " << v;
     float length2 = 0;
     for (int c = 0; c < 3; ++c) length2 += std::pow(read_le<float>(bytes, at), 2.0f);
     EXPECT_NEAR(length2, 1.0f, 1e-4f) << "normal of vertex " << v;
   }
-  for (const auto& face : std::vector<std::vector<uint32_t>>{{0, 1, 2}, {2, 1, 3}, {4, 5, 6}}) {
+  for (const auto& face : std::vector<std::vector<uint32_t>>{{0, 1, 2}, {4, 5, 3}, {6, 7, 8}}) {
     EXPECT_EQ(read_le<uint8_t>(bytes, at), 3);
     for (uint32_t index : face) EXPECT_EQ(read_le<uint32_t>(bytes, at), index);
   }
@@ -153,10 +158,10 @@ TEST(Cli, PoseObjHasOneGroupPerPrimitive) {
     if (line.rfind("f ", 0) == 0) faces.push_back(line);
   }
   EXPECT_EQ(groups, (std::vector<std::string>{"o quad", "o tri"}));
-  EXPECT_EQ(vertices, 7u);
-  EXPECT_EQ(normals, 7u);
+  EXPECT_EQ(vertices, 9u);  // the flat-shaded quad (no NORMAL): one vertex per corner
+  EXPECT_EQ(normals, 9u);
   EXPECT_EQ(faces,
-            (std::vector<std::string>{"f 1//1 2//2 3//3", "f 3//3 2//2 4//4", "f 5//5 6//6 7//7"}));
+            (std::vector<std::string>{"f 1//1 2//2 3//3", "f 5//5 6//6 4//4", "f 7//7 8//8 9//9"}));
 }
 
 // `info` lines are "label value": read one as a number.
@@ -179,9 +184,14 @@ TEST(Cli, InfoOnAGeneratedFile) {
   EXPECT_EQ(info_value(info.out, "vertices"), 9);  // 6 corners + 3
   EXPECT_EQ(info_value(info.out, "triangles"), 3);
   EXPECT_EQ(info_value(info.out, "skins"), 1);
-  // The quad's 6 corners weld to its 4 distinct points; the triangle keeps 3.
-  EXPECT_NE(info.out.find("9 vertices welded into 7 surface points"), std::string::npos)
+  // The quad has no NORMAL: flat shaded, its 6 corners stay apart; the triangle keeps 3.
+  EXPECT_NE(info.out.find("9 vertices welded into 9 surface points"), std::string::npos)
       << info.out;
+  EXPECT_NE(info.out.find("no NORMAL: flat shaded (glTF 2.0)"), std::string::npos) << info.out;
+  // Asked to smooth, the quad's 6 corners weld to its 4 distinct points.
+  const CommandResult smooth = run("info --smooth-missing-normals " + quoted(dir / "soup.gltf"));
+  EXPECT_NE(smooth.out.find("9 vertices welded into 7 surface points"), std::string::npos)
+      << smooth.out;
   EXPECT_NE(info.out.find("not indexed"), std::string::npos) << info.out;
   EXPECT_NE(info.out.find("no NORMAL: normals computed"), std::string::npos) << info.out;
 }
@@ -195,7 +205,9 @@ TEST(Cli, InfoOnSharedModelsMatchesTheManifest) {
   EXPECT_EQ(info_value(cesium.out, "vertices"), 3273);
   EXPECT_EQ(info_value(cesium.out, "triangles"), 4672);
   EXPECT_NE(cesium.out.find("skins        1 (joints: 19)"), std::string::npos) << cesium.out;
-  EXPECT_NE(cesium.out.find("(unnamed)                  2.000 s"), std::string::npos) << cesium.out;
+  // Its keys start at 1/24 s: info prints where the animation starts and ends, not a length.
+  EXPECT_NE(cesium.out.find("(unnamed)                0.042 .. 2.000 s"), std::string::npos)
+      << cesium.out;
   const CommandResult fox = run("info " + quoted(kModels / "Fox.glb"));
   ASSERT_EQ(fox.exit_code, 0) << fox.out;
   EXPECT_EQ(info_value(fox.out, "vertices"), 1728);
