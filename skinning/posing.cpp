@@ -195,23 +195,25 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       SkinningCounters counters;
       run_job(job, &counters);
     }
+    const int recomputed = method_index(NormalMethod::kRecomputed);
     const bool any_normals =
         std::any_of(std::begin(want), std::end(want), [](bool w) { return w; });
-    if (want[method_index(NormalMethod::kRecomputed)] || (mesh.flat_shaded && any_normals)) {
+    if (want[recomputed] || (mesh.flat_shaded && any_normals)) {
       // The posed mesh's own face-averaged normals over the rest weld groups; a point with no
       // valid posed face keeps its rest normal (counted as a fallback). Flat: no vertex is
       // shared, so this is each face's normal, and it serves every method.
-      Vec3Soa normals;
+      Vec3Soa faces;
+      Vec3Soa& normals = want[recomputed] ? posed.normals[recomputed] : faces;
       normals.resize(n);
       const std::size_t fallbacks = area_weighted_normals(
           relative.x.data(), relative.y.data(), relative.z.data(), n, mesh.triangles,
           mesh.weld_group, mesh.weld_group_count, mesh.nx.data(), mesh.ny.data(), mesh.nz.data(),
           normals.x.data(), normals.y.data(), normals.z.data());
       for (NormalMethod m : kAllMethods) {
-        if (!want[method_index(m)] || (!mesh.flat_shaded && m != NormalMethod::kRecomputed))
-          continue;
-        posed.normals[method_index(m)] = normals;
-        out.fallback_vertices[method_index(m)] += fallbacks;
+        const int i = method_index(m);
+        if (!want[i] || (!mesh.flat_shaded && i != recomputed)) continue;
+        if (i != recomputed) posed.normals[i] = normals;
+        out.fallback_vertices[i] += fallbacks;
       }
     }
 

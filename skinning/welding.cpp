@@ -151,8 +151,9 @@ WeldResult weld_vertices(const std::vector<glm::vec3>& positions,
       representative.push_back(static_cast<uint32_t>(v));
       next_in_leaf.push_back(kNone);
       key.cell = c;
-      uint32_t node = roots.try_emplace(key, node_count).first->second;
-      if (node == node_count) ++node_count;
+      const auto [root, new_root] = roots.try_emplace(key, node_count);
+      if (new_root) ++node_count;
+      uint32_t node = root->second;
       for (std::size_t level = 0; level + 1 < list.size(); ++level) {
         const auto [it, added] = children.try_emplace(edge(node, quanta[level]), node_count);
         if (added) ++node_count;
