@@ -107,8 +107,9 @@ TEST(MostBentTime, SameTimeAsRecomputingEveryNodeAtEverySample) {
   }
 }
 
-// 60,000 joints under one root, every one rotated by its own channel, all peaking at 1 s
-// (took 40 s: 1,000+ samples x a full hierarchy and 60,000 polar decompositions each).
+// 60,000 joints under one root, each turning steadily to its largest angle at the end (2 s),
+// through a key of its own at one of 500 times (took 40 s: 500+ candidate times x a full
+// hierarchy and 60,000 polar decompositions each).
 TEST(MostBentTime, SixtyThousandAnimatedJointsCostBoundedTime) {
   constexpr int kJoints = 60000;
   Character c;
@@ -121,14 +122,15 @@ TEST(MostBentTime, SixtyThousandAnimatedJointsCostBoundedTime) {
     skin.joints.push_back(j);
     skin.inverse_bind.push_back(glm::dmat4(1.0));
     const double peak = 20.0 + double(j % 7);
+    const float middle = 0.01f + 1.98f * float(j % 500) / 500.0f;
     animation.channels.push_back(
-        rotation_channel(j, {0.0f, 1.0f, 2.0f}, {0, 0, 1}, {0.0, peak, peak / 4}));
+        rotation_channel(j, {0.0f, middle, 2.0f}, {0, 0, 1}, {0.0, peak * middle / 2, peak}));
   }
   c.skins.push_back(skin);
   c.animations.push_back(animation);
   double time = -1.0;
   const double seconds = testing::seconds_of([&] { time = most_bent_time(c, 0); });
-  EXPECT_DOUBLE_EQ(time, 1.0);
+  EXPECT_DOUBLE_EQ(time, 2.0);
   EXPECT_LT(seconds, testing::kBoundSeconds);
   EXPECT_LT(testing::peak_resident_bytes(), testing::kBoundBytes);
 }
