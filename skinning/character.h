@@ -58,8 +58,9 @@ struct AnimationChannel {
 struct Animation {
   std::string name;
   std::vector<AnimationChannel> channels;
-  double start() const;     // first key time over all channels (0 when none)
-  double duration() const;  // last key time over all channels (0 when none)
+  // Key times bound the animation; it need not start at 0, so its length is end - start.
+  double start_time() const;  // first key time over all channels (0 when none)
+  double end_time() const;    // last key time over all channels (0 when none)
 };
 
 // Rest geometry of one primitive, as supplied (before welding and preparation).
