@@ -112,8 +112,7 @@ Box animation_bounds(const PreparedCharacter& prepared, int animation,
   Box box{glm::vec3(std::numeric_limits<float>::max()),
           glm::vec3(std::numeric_limits<float>::lowest())};
   for (double t : times) {
-    const FramePose pose = sample_frame_pose(*prepared.character, animation, t);
-    const PosedCharacter posed = pose_character(prepared, pose, {});
+    const PosedCharacter posed = pose_at(prepared, animation, t, {});
     box.lo = glm::min(box.lo, posed.bounds_min);
     box.hi = glm::max(box.hi, posed.bounds_max);
   }
@@ -187,9 +186,7 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   };
   for (int frame : job.frames) {
     start = Clock::now();
-    const FramePose pose =
-        sample_frame_pose(*prepared.character, job.animation, job.motion.time(frame));
-    const PosedCharacter posed = pose_character(prepared, pose, methods);
+    const PosedCharacter posed = pose_at(prepared, job.animation, job.motion.time(frame), methods);
     result.times.posing += seconds_since(start);
 
     start = Clock::now();

@@ -234,4 +234,9 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
   return out;
 }
 
+PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
+                       std::span<const NormalMethod> methods) {
+  return pose_character(prepared, sample_frame_pose(*prepared.character, animation, time), methods);
+}
+
 }  // namespace skinray

@@ -75,4 +75,9 @@ struct PosedCharacter {
 PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose& pose,
                               std::span<const NormalMethod> methods);
 
+// The prepared character posed at `time` of `animation` (-1: rest pose): sample_frame_pose,
+// then pose_character. What every command and the turntable loop call.
+PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
+                       std::span<const NormalMethod> methods);
+
 }  // namespace skinray

@@ -111,4 +111,17 @@ LoadedCharacter load_character(const CharacterOptions& options) {
   return loaded;
 }
 
+std::string missing_normals_note(const LoadedCharacter& loaded, const PreparedCharacter& prepared) {
+  const std::size_t flat = prepared.flat_shaded_parts();
+  if (flat > 0)
+    return "   " + std::to_string(flat) + (flat == 1 ? " part" : " parts") +
+           " flat-shaded (no NORMAL, glTF 2.0)";
+  const bool any_missing = std::any_of(
+      loaded.character.parts.begin(), loaded.character.parts.end(),
+      [](const Part& part) { return part.source_mesh >= 0 && part.mesh.normals.empty(); });
+  return any_missing && loaded.prepare_options.smooth_missing_normals
+             ? "   missing normals smoothed (--smooth-missing-normals)"
+             : "";
+}
+
 }  // namespace skinray::cli

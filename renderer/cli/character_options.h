@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "skinning/character.h"
+#include "skinning/posing.h"
 #include "skinning/rest_preparation.h"
 
 namespace skinray::cli {
@@ -41,5 +42,10 @@ struct LoadedCharacter {
 // parts (glTF primitives without NORMAL) get one vertex per triangle corner in `character`, so
 // that texture coordinates and mesh export index the prepared vertices.
 LoadedCharacter load_character(const CharacterOptions& options);
+
+// What a still's title says about primitives without NORMAL: "" when there are none, else
+// "   3 parts flat-shaded (no NORMAL, glTF 2.0)" or, with --smooth-missing-normals,
+// "   missing normals smoothed (--smooth-missing-normals)".
+std::string missing_normals_note(const LoadedCharacter& loaded, const PreparedCharacter& prepared);
 
 }  // namespace skinray::cli

@@ -47,9 +47,8 @@ void run_compare(const CompareCommand& options) {
 
   const LoadedCharacter loaded = load_character(options.character);
   const double load_seconds = seconds_since(start);
-  const PreparedCharacter prepared = prepare_character(loaded.character);
-  const FramePose pose = sample_frame_pose(loaded.character, loaded.animation, loaded.time);
-  const PosedCharacter posed = pose_character(prepared, pose, kAllMethods);
+  const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
+  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, kAllMethods);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
   const double pose_seconds = seconds_since(start) - load_seconds;
 
@@ -57,8 +56,9 @@ void run_compare(const CompareCommand& options) {
   const RayScene scene(device, prepared, posed);
   const FrameView view = make_frame_view(posed, options.settings);
   char title[512];
-  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s", loaded.label.c_str(),
-                loaded.animation_label.c_str(), loaded.time);
+  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s", loaded.label.c_str(),
+                loaded.animation_label.c_str(), loaded.time,
+                missing_normals_note(loaded, prepared).c_str());
   const CompareStill still =
       render_compare_still(scene, posed, view, compared, title, options.settings);
   nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);

@@ -39,10 +39,9 @@ void run_pose(const PoseOptions& options) {
 
   const LoadedCharacter loaded = load_character(options.character);
   const Character& character = loaded.character;
-  const PreparedCharacter prepared = prepare_character(character);
-  const FramePose pose = sample_frame_pose(character, loaded.animation, loaded.time);
+  const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const std::array<NormalMethod, 1> methods = {*method};
-  const PosedCharacter posed = pose_character(prepared, pose, methods);
+  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods);
   const std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, *method);
 
   std::ostringstream comment;

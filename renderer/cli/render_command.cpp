@@ -40,11 +40,10 @@ void run_render(const RenderCommand& options) {
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
-  const PreparedCharacter prepared = prepare_character(loaded.character);
-  const FramePose pose = sample_frame_pose(loaded.character, loaded.animation, loaded.time);
+  const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
   std::vector<NormalMethod> methods = {*method};
   if (error_view && *method != NormalMethod::kExact) methods.push_back(NormalMethod::kExact);
-  const PosedCharacter posed = pose_character(prepared, pose, methods);
+  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods);
 
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);

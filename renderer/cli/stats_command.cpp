@@ -63,8 +63,7 @@ void run_stats(const StatsOptions& options) {
   const LoadedCharacter loaded = load_character(options.character);
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
-  const FramePose pose = sample_frame_pose(character, loaded.animation, loaded.time);
-  const PosedCharacter posed = pose_character(prepared, pose, kAllMethods);
+  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, kAllMethods);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
   const PreparationTotals totals = total_preparation(prepared);
   const bool builtin = options.character.model.empty();

@@ -99,7 +99,7 @@ void run_turntable(const TurntableCommand& options) {
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
-  const PreparedCharacter prepared = prepare_character(loaded.character);
+  const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
   job.prepared = &prepared;
   job.animation = loaded.animation;
   job.settings = options.settings;
@@ -113,7 +113,8 @@ void run_turntable(const TurntableCommand& options) {
   } else {
     job.motion.hold_time = loaded.time;
   }
-  job.title = loaded.label + ", animation " + loaded.animation_label;
+  job.title = loaded.label + ", animation " + loaded.animation_label +
+              missing_normals_note(loaded, prepared);
   job.folder = folder;
 
   // Everything is checked: only now is the folder made (a failed run leaves nothing behind).
