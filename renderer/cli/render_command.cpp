@@ -62,8 +62,9 @@ void run_render(const RenderCommand& options) {
                     std::string(method_name(*method)).c_str(), panel.max_deg, panel.mean_deg);
       const LayoutPanel layout_panel{&panel.image, caption};
       char title[256];
-      std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s", loaded.label.c_str(),
-                    loaded.animation_label.c_str(), loaded.time);
+      std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s", loaded.label.c_str(),
+                    loaded.animation_label.c_str(), loaded.time,
+                    missing_normals_note(loaded, prepared).c_str());
       image = compose_layout(std::span(&layout_panel, 1), title,
                              ColorBarSpec{.max_value = options.settings.error_max_deg})
                   .image;
