@@ -20,65 +20,6 @@ namespace skinray {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// A whole non-negative decimal integer, or nullopt.
-std::optional<int> parse_count(std::string_view text) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end || value < 0) return std::nullopt;
-  return value;
-}
-
-}  // namespace
-
-std::vector<int> select_frames(const FrameSelection& selection) {
-  const int n = selection.frame_count;
-  if (n < 1) throw InputError("--frames " + std::to_string(n) + ": need at least one frame");
-  int first = 0, last = n - 1;
-  if (!selection.range.empty()) {
-    const std::string& text = selection.range;
-    const std::size_t dash = text.find('-');
-    const std::optional<int> a = dash == std::string::npos
-                                     ? std::nullopt
-                                     : parse_count(std::string_view(text).substr(0, dash));
-    const std::optional<int> b = dash == std::string::npos
-                                     ? std::nullopt
-                                     : parse_count(std::string_view(text).substr(dash + 1));
-    if (!a || !b)
-      throw InputError("--range '" + text + "': expected A-B, two frame numbers such as 0-11");
-    if (*a > *b) throw InputError("--range " + text + ": the first frame is after the last");
-    if (*b >= n)
-      throw InputError("--range " + text + ": frame " + std::to_string(*b) +
-                       " is past the last frame " + std::to_string(n - 1) + " (--frames " +
-                       std::to_string(n) + ")");
-    first = *a, last = *b;
-  }
-  int shard_index = 0, shard_count = 1;
-  if (!selection.shard.empty()) {
-    const std::string& text = selection.shard;
-    const std::size_t slash = text.find('/');
-    const std::optional<int> k = slash == std::string::npos
-                                     ? std::nullopt
-                                     : parse_count(std::string_view(text).substr(0, slash));
-    const std::optional<int> count = slash == std::string::npos
-                                         ? std::nullopt
-                                         : parse_count(std::string_view(text).substr(slash + 1));
-    if (!k || !count || *count < 1)
-      throw InputError("--shard '" + text + "': expected K/N with N >= 1, such as 0/4");
-    if (*k >= *count)
-      throw InputError("--shard " + text + ": K must be below N (shards 0/" +
-                       std::to_string(*count) + " .. " + std::to_string(*count - 1) + "/" +
-                       std::to_string(*count) + ")");
-    shard_index = *k, shard_count = *count;
-  }
-  std::vector<int> frames;
-  for (int f = first; f <= last; ++f)
-    if (f % shard_count == shard_index) frames.push_back(f);
-  return frames;
-}
-
 std::string frame_file_name(int frame) {
   char name[32];
   std::snprintf(name, sizeof name, "frame_%04d.png", frame);
@@ -153,8 +94,7 @@ std::string frame_title(const TurntableJob& job, int frame) {
 
 }  // namespace
 
-TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job,
-                                 TurntableProgress* progress) {
+TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job) {
   TurntableResult result;
   if (job.frames.empty()) return result;
   const PreparedCharacter& prepared = *job.prepared;
@@ -178,11 +118,12 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
 
   std::unique_ptr<RayScene> scene;
   std::future<void> writer;
+  int written_frame = -1;
   auto finish_write = [&] {
     if (!writer.valid()) return;
     writer.get();  // rethrows a write error
     ++result.rendered;
-    if (progress) progress->frame_done();
+    if (job.on_frame_written) job.on_frame_written(written_frame);
   };
   for (int frame : job.frames) {
     start = Clock::now();
@@ -210,6 +151,7 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
 
     // The PNG is encoded on another thread while the next frame is posed and traced.
     finish_write();
+    written_frame = frame;
     writer = std::async(std::launch::async,
                         [&result, image = std::move(image), path = frame_path(job.folder, frame)] {
                           const auto write_start = Clock::now();
@@ -227,36 +169,6 @@ FrameTimes& FrameTimes::operator+=(const FrameTimes& other) {
   tracing += other.tracing;
   writing += other.writing;
   return *this;
-}
-
-TurntableProgress::TurntableProgress(int frames_to_render, bool enabled)
-    : total_(frames_to_render), enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
-
-void TurntableProgress::frame_done() {
-  ++done_;
-  if (!enabled_) return;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double left = elapsed / done_ * (total_ - done_);
-  std::fprintf(stderr, "\rframe %d of %d, %.1f s elapsed, about %.1f s left   ", done_, total_,
-               elapsed, left);
-  std::fflush(stderr);
-}
-
-void TurntableProgress::finish() {
-  if (enabled_ && done_ > 0) std::fputc('\n', stderr);
-}
-
-std::string turntable_summary(int rendered, int skipped, const FrameTimes& total,
-                              double wall_seconds) {
-  char line[256];
-  const double per = rendered > 0 ? 1.0 / rendered : 0.0;
-  std::snprintf(line, sizeof line,
-                "rendered %d frame%s (%d already complete, skipped) in %.2f s: %.3f s/frame "
-                "(posing %.3f, BVH %.3f, tracing %.3f, writing %.3f)",
-                rendered, rendered == 1 ? "" : "s", skipped, wall_seconds, wall_seconds * per,
-                total.posing * per, total.bvh * per, total.tracing * per, total.writing * per);
-  return line;
 }
 
 }  // namespace skinray

@@ -1,10 +1,11 @@
-// Turntable animations: which frames to render, where they go, what time and camera angle each
-// frame has, the framing box over the whole animation, progress and the closing summary.
+// Turntable animations: where the frames go, what time and camera angle each frame has, the
+// framing box over the whole animation, and the render loop (one Embree scene, refitted).
+// Which frames a run renders (--range, --shard) and its progress line are the CLI's.
 // Assembling the frames into a GIF or an MP4 is in renderer/video_output.h.
 #pragma once
 
-#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -20,19 +21,6 @@
 #include "skinning/posing.h"
 
 namespace skinray {
-
-// Which of the frame_count frames this run renders. `range` "A-B" (inclusive, 0-based) keeps
-// frames A..B; `shard` "K/N" keeps frames whose index modulo N is K, so that N jobs given
-// shards 0/N .. N-1/N split the frames between them. Both may be given; empty means all.
-struct FrameSelection {
-  int frame_count = 24;
-  std::string range = {};
-  std::string shard = {};
-};
-
-// The chosen frame indices, ascending. Throws InputError naming the option and what is wrong
-// (malformed text, A > B, B >= frame_count, K >= N, frame_count < 1).
-std::vector<int> select_frames(const FrameSelection& selection);
 
 // "frame_0000.png": four digits at least, so that a shell glob sorts frames in order.
 std::string frame_file_name(int frame);
@@ -80,25 +68,6 @@ struct FrameTimes {
   FrameTimes& operator+=(const FrameTimes& other);
 };
 
-// "frame k of N, elapsed, time left" on one terminal line, rewritten as frames finish; silent
-// unless `enabled` (the CLI passes isatty(2)).
-class TurntableProgress {
- public:
-  TurntableProgress(int frames_to_render, bool enabled);
-  void frame_done();
-  void finish();  // ends the progress line
-
- private:
-  int total_, done_ = 0;
-  bool enabled_;
-  std::chrono::steady_clock::time_point start_;
-};
-
-// "rendered 24 frames (0 skipped) in 1.92 s: 0.080 s/frame (posing 0.004, BVH 0.001,
-// tracing 0.070, writing 0.005)".
-std::string turntable_summary(int rendered, int skipped, const FrameTimes& total,
-                              double wall_seconds);
-
 // One turntable run: the frames to render of one character's animation.
 struct TurntableJob {
   const PreparedCharacter* prepared = nullptr;  // not owned
@@ -113,6 +82,9 @@ struct TurntableJob {
   std::string title = {};  // compare: the start of each frame's title line (model, animation)
   std::filesystem::path folder;
   std::vector<int> frames = {};  // to render, ascending (already without complete ones)
+  // Called with each frame's index once its file is complete under its final name (from the
+  // thread that renders, in frame order); may be empty.
+  std::function<void(int frame)> on_frame_written = {};
 };
 
 struct TurntableResult {
@@ -124,7 +96,6 @@ struct TurntableResult {
 // built once (dynamic) and refitted for every later frame: the topology never changes. The
 // framing box is the union of the posed bounds at every frame time of the whole animation (not
 // only the selected frames), so that shards of one turntable frame it identically.
-TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job,
-                                 TurntableProgress* progress = nullptr);
+TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job);
 
 }  // namespace skinray

@@ -1,7 +1,9 @@
-add_executable(skinray
-  main.cpp
+# The skinray command: one file per subcommand, and the option parsing, progress and messages
+# they share, as a library (tests/cli/ tests it) and the executable around main.cpp.
+add_library(skinray_cli STATIC
   character_options.cpp
   compare_command.cpp
+  frame_selection.cpp
   info_command.cpp
   pose_command.cpp
   render_command.cpp
@@ -9,6 +11,10 @@ add_executable(skinray
   stats_command.cpp
   stats_json.cpp
   turntable_command.cpp
+  turntable_progress.cpp
 )
-target_link_libraries(skinray PRIVATE skinray_renderer skinray_scenes CLI11::CLI11
+target_link_libraries(skinray_cli PUBLIC skinray_renderer skinray_scenes CLI11::CLI11
   nlohmann_json::nlohmann_json)
+
+add_executable(skinray main.cpp)
+target_link_libraries(skinray PRIVATE skinray_cli)

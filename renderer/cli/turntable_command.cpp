@@ -14,7 +14,9 @@
 #include "renderer/atomic_file.h"
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/cli/frame_selection.h"
 #include "renderer/cli/render_options.h"
+#include "renderer/cli/turntable_progress.h"
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
 #include "renderer/turntable.h"
@@ -137,7 +139,8 @@ void run_turntable(const TurntableCommand& options) {
 
   EmbreeDevice device;
   TurntableProgress progress(static_cast<int>(job.frames.size()), ::isatty(2) == 1);
-  const TurntableResult result = render_turntable(device, job, &progress);
+  job.on_frame_written = [&progress](int) { progress.frame_done(); };
+  const TurntableResult result = render_turntable(device, job);
   progress.finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
