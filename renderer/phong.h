@@ -1,4 +1,4 @@
-// Phong shading of one surface point (shared/design/math.md, Shading):
+// Phong shading of one surface point (skinning/README.md, "Shading"):
 //   I = ka C + sum_l vis_l Lc_l (kd C max(0, N.L) + ks max(0, R.V)^s),  R = reflect(-L, N).
 #pragma once
 

@@ -9,7 +9,7 @@
 
 namespace skinray {
 
-// I = ka C + sum_l vis_l Lc_l (kd C max(0, N.L) + ks max(0, R.V)^s)  (math.md, Shading).
+// I = ka C + sum_l vis_l Lc_l (kd C max(0, N.L) + ks max(0, R.V)^s)  (skinning/README.md, "Shading").
 struct ShadingSettings {
   float ambient = 0.10f;                         // ka
   float diffuse = 0.70f;                         // kd

@@ -1,4 +1,4 @@
-// The five ways of producing a skinned vertex's shading normal (see shared/design/math.md).
+// The five ways of producing a skinned vertex's shading normal (see skinning/README.md).
 #pragma once
 
 #include <array>

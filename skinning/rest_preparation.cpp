@@ -11,7 +11,7 @@ namespace skinray {
 namespace {
 
 // A triangle is degenerate when its doubled area |c| is below float resolution relative to its
-// longest edge: its normal and weight gradient would be noise (math.md: contributes nothing).
+// longest edge: its normal and weight gradient would be noise (skinning/README.md: contributes nothing).
 bool degenerate(const glm::dvec3& cross, double max_edge2) {
   return !(glm::length(cross) > 1e-7 * max_edge2);
 }

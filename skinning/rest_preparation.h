@@ -1,4 +1,4 @@
-// Rest preparation (paper section 4, shared/design/math.md): weld coincident vertices, rest
+// Rest preparation (paper section 4, skinning/README.md): weld coincident vertices, rest
 // normals, tangent frames, weight gradients, extended influence lists, normalized weights.
 // The result is struct-of-arrays, laid out for the skinning loop.
 #pragma once

@@ -124,4 +124,12 @@ std::string missing_normals_note(const LoadedCharacter& loaded, const PreparedCh
              : "";
 }
 
+NormalMethod method_option(const std::string& name, const char* option) {
+  if (const std::optional<NormalMethod> method = parse_method(name)) return *method;
+  std::string names;
+  for (NormalMethod m : kAllMethods)
+    names += (names.empty() ? "" : ", ") + std::string(method_name(m));
+  throw InputError(std::string(option) + " " + name + ": unknown method (one of " + names + ")");
+}
+
 }  // namespace skinray::cli

@@ -43,6 +43,10 @@ struct LoadedCharacter {
 // that texture coordinates and mesh export index the prepared vertices.
 LoadedCharacter load_character(const CharacterOptions& options);
 
+// The method `name` given to `option` (--method, --methods). Throws InputError naming the
+// option, the value and the methods there are.
+NormalMethod method_option(const std::string& name, const char* option);
+
 // What a still's title says about primitives without NORMAL: "" when there are none, else
 // "   3 parts flat-shaded (no NORMAL, glTF 2.0)" or, with --smooth-missing-normals,
 // "   missing normals smoothed (--smooth-missing-normals)".

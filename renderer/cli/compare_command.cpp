@@ -112,7 +112,7 @@ void run_compare(const CompareCommand& options) {
 
 }  // namespace
 
-void add_compare_command(CLI::App& app, int& exit_code) {
+void add_compare_command(CLI::App& app) {
   auto options = std::make_shared<CompareCommand>();
   CLI::App* command = app.add_subcommand(
       "compare",
@@ -127,10 +127,7 @@ void add_compare_command(CLI::App& app, int& exit_code) {
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->capture_default_str();
   add_render_options(*command, options->settings);
-  command->callback([options, &exit_code] {
-    run_compare(*options);
-    exit_code = 0;
-  });
+  command->callback([options] { run_compare(*options); });
 }
 
 }  // namespace skinray::cli

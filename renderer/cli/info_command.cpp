@@ -133,7 +133,7 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
 
 }  // namespace
 
-void add_info_command(CLI::App& app, int& exit_code) {
+void add_info_command(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
   CLI::App* command = app.add_subcommand(
       "info",
@@ -148,7 +148,7 @@ void add_info_command(CLI::App& app, int& exit_code) {
                    "built-in character: segments around the circumference")
       ->check(CLI::Range(3, 1024));
   add_smooth_missing_normals_flag(*command, options->smooth_missing_normals);
-  command->callback([options, &exit_code] {
+  command->callback([options] {
     Character character;
     if (!options->model.empty())
       character = load_gltf(options->model);
@@ -160,7 +160,6 @@ void add_info_command(CLI::App& app, int& exit_code) {
     prepare_options.smooth_missing_normals = options->smooth_missing_normals;
     const PreparedCharacter prepared = prepare_character(character, prepare_options);
     print_info(character, prepared);
-    exit_code = 0;
   });
 }
 

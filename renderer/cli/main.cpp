@@ -15,13 +15,12 @@ int main(int argc, char** argv) {
       "Methods: exact (eq. 1), eq2 (blended inverse-transpose), eq3 (blend of\n"
       "inverse-transposes), blended (blended matrix), recomputed (from the posed mesh)."};
   app.require_subcommand(1);
-  int exit_code = 0;
-  skinray::cli::add_info_command(app, exit_code);
-  skinray::cli::add_stats_command(app, exit_code);
-  skinray::cli::add_pose_command(app, exit_code);
-  skinray::cli::add_render_command(app, exit_code);
-  skinray::cli::add_compare_command(app, exit_code);
-  skinray::cli::add_turntable_command(app, exit_code);
+  skinray::cli::add_info_command(app);
+  skinray::cli::add_stats_command(app);
+  skinray::cli::add_pose_command(app);
+  skinray::cli::add_render_command(app);
+  skinray::cli::add_compare_command(app);
+  skinray::cli::add_turntable_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -45,5 +44,5 @@ int main(int argc, char** argv) {
                  std::strerror(errno ? errno : EIO));
     return 2;
   }
-  return exit_code;
+  return 0;
 }

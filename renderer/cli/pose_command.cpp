@@ -30,23 +30,20 @@ std::string method_list() {
 
 void run_pose(const PoseOptions& options) {
   // Check what needs no loading first, so that a typo fails fast.
-  const std::optional<NormalMethod> method = parse_method(options.method);
-  if (!method)
-    throw InputError("--method '" + options.method + "': unknown method (one of " + method_list() +
-                     ")");
+  const NormalMethod method = method_option(options.method, "--method");
   if (!mesh_format_for(options.out))
     throw InputError(options.out + ": unknown mesh format (use .ply or .obj)");
 
   const LoadedCharacter loaded = load_character(options.character);
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
-  const std::array<NormalMethod, 1> methods = {*method};
+  const std::array<NormalMethod, 1> methods = {method};
   const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods);
-  const std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, *method);
+  const std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, method);
 
   std::ostringstream comment;
   comment << "skinray pose " << loaded.label << " animation " << loaded.animation_label << " time "
-          << loaded.time << " s, normals: " << method_name(*method);
+          << loaded.time << " s, normals: " << method_name(method);
   write_mesh_file(options.out, parts, comment.str());
 
   std::size_t vertices = 0, triangles = 0;
@@ -58,13 +55,13 @@ void run_pose(const PoseOptions& options) {
       "%s: %zu parts, %zu vertices, %zu triangles (%s, animation %s at %.4g s, "
       "%s normals; %zu fallback vertices)\n",
       options.out.c_str(), parts.size(), vertices, triangles, loaded.label.c_str(),
-      loaded.animation_label.c_str(), loaded.time, std::string(method_name(*method)).c_str(),
-      posed.fallback_vertices[method_index(*method)]);
+      loaded.animation_label.c_str(), loaded.time, std::string(method_name(method)).c_str(),
+      posed.fallback_vertices[method_index(method)]);
 }
 
 }  // namespace
 
-void add_pose_command(CLI::App& app, int& exit_code) {
+void add_pose_command(CLI::App& app) {
   auto options = std::make_shared<PoseOptions>();
   CLI::App* command = app.add_subcommand(
       "pose",
@@ -73,10 +70,7 @@ void add_pose_command(CLI::App& app, int& exit_code) {
   add_character_options(*command, options->character);
   command->add_option("--method", options->method, "normal method: " + method_list())->required();
   command->add_option("--out", options->out, "output file, .ply or .obj")->required();
-  command->callback([options, &exit_code] {
-    run_pose(*options);
-    exit_code = 0;
-  });
+  command->callback([options] { run_pose(*options); });
 }
 
 }  // namespace skinray::cli

@@ -30,10 +30,7 @@ struct RenderCommand {
 };
 
 void run_render(const RenderCommand& options) {
-  const std::optional<NormalMethod> method = parse_method(options.method);
-  if (!method)
-    throw InputError("--method " + options.method +
-                     ": unknown (exact, eq2, eq3, blended, recomputed)");
+  const NormalMethod method = method_option(options.method, "--method");
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after
   check_output_memory(options.settings, 1);
@@ -41,14 +38,14 @@ void run_render(const RenderCommand& options) {
 
   const LoadedCharacter loaded = load_character(options.character);
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
-  std::vector<NormalMethod> methods = {*method};
-  if (error_view && *method != NormalMethod::kExact) methods.push_back(NormalMethod::kExact);
+  std::vector<NormalMethod> methods = {method};
+  if (error_view && method != NormalMethod::kExact) methods.push_back(NormalMethod::kExact);
   const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods);
 
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);
   const FrameView view = make_frame_view(posed, options.settings);
-  const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, *method,
+  const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, method,
                        NormalMethod::kExact};
   PanelImage panel =
       std::move(render_panels(scene, posed, view, options.settings, std::span(&spec, 1)).panels[0]);
@@ -59,7 +56,7 @@ void run_render(const RenderCommand& options) {
     } else {  // the map is only readable with its scale: caption and labelled colour bar
       char caption[160];
       std::snprintf(caption, sizeof caption, "error of %s\nmax %.1f deg, mean %.2f deg",
-                    std::string(method_name(*method)).c_str(), panel.max_deg, panel.mean_deg);
+                    std::string(method_name(method)).c_str(), panel.max_deg, panel.mean_deg);
       const LayoutPanel layout_panel{&panel.image, caption};
       char title[256];
       std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s", loaded.label.c_str(),
@@ -70,7 +67,7 @@ void run_render(const RenderCommand& options) {
                   .image;
     }
     std::printf("%s vs exact: max %.2f deg, mean %.3f deg over the image\n",
-                std::string(method_name(*method)).c_str(), panel.max_deg, panel.mean_deg);
+                std::string(method_name(method)).c_str(), panel.max_deg, panel.mean_deg);
   } else {
     image = std::move(panel.image);
   }
@@ -83,7 +80,7 @@ void run_render(const RenderCommand& options) {
 
 }  // namespace
 
-void add_render_command(CLI::App& app, int& exit_code) {
+void add_render_command(CLI::App& app) {
   auto options = std::make_shared<RenderCommand>();
   CLI::App* command = app.add_subcommand(
       "render", "Ray-trace one normal method (Phong, shadows) or its error view to an image");
@@ -103,10 +100,7 @@ void add_render_command(CLI::App& app, int& exit_code) {
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->required();
   add_render_options(*command, options->settings);
-  command->callback([options, &exit_code] {
-    run_render(*options);
-    exit_code = 0;
-  });
+  command->callback([options] { run_render(*options); });
 }
 
 }  // namespace skinray::cli

@@ -11,6 +11,7 @@
 
 #include <tbb/info.h>
 
+#include "renderer/cli/character_options.h"
 #include "renderer/compare_still.h"
 #include "renderer/frame_renderer.h"
 #include "skinning/input_error.h"
@@ -149,12 +150,10 @@ void check_output_memory(const RenderSettings& settings, int panels) {
 std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added) {
   std::vector<NormalMethod> methods = default_compared_methods();
   for (const std::string& name : added) {
-    const std::optional<NormalMethod> method = parse_method(name);
-    if (!method)
-      throw InputError("--methods " + name + ": unknown method (eq2, eq3, blended, recomputed)");
-    if (*method != NormalMethod::kExact &&
-        std::find(methods.begin(), methods.end(), *method) == methods.end())
-      methods.push_back(*method);
+    const NormalMethod method = method_option(name, "--methods");
+    if (method != NormalMethod::kExact &&
+        std::find(methods.begin(), methods.end(), method) == methods.end())
+      methods.push_back(method);
   }
   return methods;
 }

@@ -122,7 +122,7 @@ void run_stats(const StatsOptions& options) {
 
 }  // namespace
 
-void add_stats_command(CLI::App& app, int& exit_code) {
+void add_stats_command(CLI::App& app) {
   auto options = std::make_shared<StatsOptions>();
   CLI::App* command = app.add_subcommand(
       "stats",
@@ -135,10 +135,7 @@ void add_stats_command(CLI::App& app, int& exit_code) {
                     "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
                     "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
                     "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals");
-  command->callback([options, &exit_code] {
-    run_stats(*options);
-    exit_code = 0;
-  });
+  command->callback([options] { run_stats(*options); });
 }
 
 }  // namespace skinray::cli

@@ -43,14 +43,6 @@ struct TurntableCommand {
   std::string output;
 };
 
-NormalMethod method_or_throw(const std::string& name, const char* option) {
-  const std::optional<NormalMethod> method = parse_method(name);
-  if (!method)
-    throw InputError(std::string(option) + " " + name +
-                     ": unknown method (exact, eq2, eq3, blended, recomputed)");
-  return *method;
-}
-
 std::string frame_list(const std::vector<int>& frames) {
   std::string text;
   for (std::size_t i = 0; i < frames.size() && i < 10; ++i)
@@ -88,7 +80,7 @@ void run_turntable(const TurntableCommand& options) {
   if (options.compare)
     job.compared = compared_methods(options.methods);
   else
-    job.method = method_or_throw(options.method, "--method");
+    job.method = method_option(options.method, "--method");
   job.frames = select_frames(
       {.frame_count = options.frames, .range = options.range, .shard = options.shard});
   const fs::path folder = options.output;
@@ -170,7 +162,7 @@ void run_turntable(const TurntableCommand& options) {
 
 }  // namespace
 
-void add_turntable_command(CLI::App& app, int& exit_code) {
+void add_turntable_command(CLI::App& app) {
   auto options = std::make_shared<TurntableCommand>();
   CLI::App* command = app.add_subcommand(
       "turntable",
@@ -218,10 +210,7 @@ void add_turntable_command(CLI::App& app, int& exit_code) {
   command->add_option("-o,--output", options->output, "folder for the frames (created if needed)")
       ->required();
   add_render_options(*command, options->settings);
-  command->callback([options, &exit_code] {
-    run_turntable(*options);
-    exit_code = 0;
-  });
+  command->callback([options] { run_turntable(*options); });
 }
 
 }  // namespace skinray::cli

@@ -29,7 +29,7 @@ Camera looking_at(glm::vec3 position, glm::vec3 target, float fov, float aspect)
   return camera;
 }
 
-// The Phong formula of math.md in double, written out independently of renderer/phong.h.
+// The Phong formula of skinning/README.md in double, written out independently of renderer/phong.h.
 glm::dvec3 phong_oracle(glm::dvec3 color, glm::dvec3 n, glm::dvec3 v, glm::dvec3 l,
                         glm::dvec3 light_color, const ShadingSettings& s) {
   glm::dvec3 result = double(s.ambient) * color;

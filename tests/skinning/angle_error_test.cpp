@@ -1,4 +1,4 @@
-// Angle and statistics definitions of math.md ("Angle error").
+// Angle and statistics definitions of skinning/README.md ("Angle error").
 #include "skinning/angle_error.h"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The skinning loop against literal double-precision implementations of math.md.
+// The skinning loop against literal double-precision implementations of the math in skinning/README.md.
 #include "skinning/skinning_job.h"
 
 #include <random>
