@@ -1,6 +1,6 @@
 #include "renderer/compare_still.h"
+#include "skinning/timer.h"
 
-#include <chrono>
 #include <cstdio>
 
 namespace skinray {
@@ -10,10 +10,6 @@ std::vector<NormalMethod> default_compared_methods() {
 }
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::string shaded_caption(char letter, NormalMethod method) {
   return std::string("(") + letter + ") " + std::string(method_name(method)) + "\n" +
@@ -46,7 +42,7 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   still.trace_seconds = rendered.trace_seconds;
   still.shade_seconds = rendered.shade_seconds;
 
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   std::vector<LayoutPanel> panels;
   char letter = 'a';
   for (std::size_t i = 0; i < specs.size(); ++i) {
@@ -64,7 +60,7 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     bar->max_value = settings.error_max_deg;
   }
   still.layout = compose_layout(panels, title, bar);
-  still.layout_seconds = seconds_since(start);
+  still.layout_seconds = timer.seconds();
   return still;
 }
 

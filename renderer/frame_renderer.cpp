@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -14,6 +13,7 @@
 
 #include "renderer/colormap.h"
 #include "renderer/phong.h"
+#include "skinning/timer.h"
 
 namespace skinray {
 
@@ -240,8 +240,6 @@ int tile_side(int spp) {
   return side;
 }
 
-using Clock = std::chrono::steady_clock;
-
 }  // namespace
 
 Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
@@ -305,7 +303,7 @@ std::size_t render_working_bytes(const RenderSettings& settings, int threads) {
 RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
                              const FrameView& view, const RenderSettings& settings,
                              std::span<const PanelSpec> specs) {
-  const auto start = Clock::now();
+  const Timer wall;
   std::vector<std::optional<PhongPixels>> phong(specs.size());
   std::vector<std::optional<ErrorPixels>> error(specs.size());
   RenderedPanels result;
@@ -331,10 +329,9 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
       const PixelRect region{x0, y0, std::min(side, settings.width - x0),
                              std::min(side, settings.height - y0)};
       FrameHits& hits = worker_hits.local();
-      const auto traced = Clock::now();
+      Timer timer;
       trace_region(scene, view, settings, region, hits);
-      const auto shaded = Clock::now();
-      trace_time[tile] = std::chrono::duration<double>(shaded - traced).count();
+      trace_time[tile] = timer.lap();
       for (std::size_t k = 0; k < specs.size(); ++k) {
         Image& image = result.panels[k].image;
         AngleSum& angles = tile_angles[std::size_t(tile) * specs.size() + k];
@@ -351,7 +348,7 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
             }
           }
       }
-      shade_time[tile] = std::chrono::duration<double>(Clock::now() - shaded).count();
+      shade_time[tile] = timer.seconds();
     });
   });
   for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -364,10 +361,9 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   double trace_sum = 0.0, shade_sum = 0.0;
   for (int tile = 0; tile < tiles; ++tile)
     trace_sum += trace_time[tile], shade_sum += shade_time[tile];
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  const double busy = trace_sum + shade_sum;
-  result.trace_seconds = busy > 0.0 ? wall * trace_sum / busy : 0.0;
-  result.shade_seconds = busy > 0.0 ? wall * shade_sum / busy : 0.0;
+  const double busy = trace_sum + shade_sum, seconds = wall.seconds();
+  result.trace_seconds = busy > 0.0 ? seconds * trace_sum / busy : 0.0;
+  result.shade_seconds = busy > 0.0 ? seconds * shade_sum / busy : 0.0;
   return result;
 }
 

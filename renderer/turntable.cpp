@@ -15,6 +15,7 @@
 #include "renderer/image_output.h"
 #include "renderer/ray_scene.h"
 #include "skinning/character.h"
+#include "skinning/timer.h"
 
 namespace skinray {
 
@@ -79,12 +80,6 @@ std::vector<FrameView> turntable_views(const Box& box, const TurntableMotion& mo
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 std::string frame_title(const TurntableJob& job, int frame) {
   char suffix[96];
   std::snprintf(suffix, sizeof suffix, "t = %.3f s, frame %d of %d", job.motion.time(frame),
@@ -102,10 +97,10 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
 
   std::vector<double> all_times(n);
   for (int k = 0; k < n; ++k) all_times[k] = job.motion.time(k);
-  auto start = Clock::now();
+  Timer timer;
   const Box box = animation_bounds(prepared, job.animation, all_times);
   const std::vector<FrameView> views = turntable_views(box, job.motion, job.settings);
-  result.times.posing += seconds_since(start);
+  result.times.posing += timer.lap();
 
   std::vector<NormalMethod> methods;
   if (job.compare) {
@@ -126,18 +121,18 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     if (job.on_frame_written) job.on_frame_written(written_frame);
   };
   for (int frame : job.frames) {
-    start = Clock::now();
+    timer.lap();
     const PosedCharacter posed = pose_at(prepared, job.animation, job.motion.time(frame), methods);
-    result.times.posing += seconds_since(start);
+    result.times.posing += timer.lap();
 
-    start = Clock::now();
+    timer.lap();
     if (!scene)
       scene = std::make_unique<RayScene>(device, prepared, posed, RaySceneOptions{.dynamic = true});
     else
       scene->update(posed, RayScene::Update::kRefit);
-    result.times.bvh += seconds_since(start);
+    result.times.bvh += timer.lap();
 
-    start = Clock::now();
+    timer.lap();
     const FrameView& view = views[frame];
     Image image;
     if (job.compare) {
@@ -147,16 +142,16 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     } else {
       image = render_method(*scene, posed, view, job.method, job.settings);
     }
-    result.times.tracing += seconds_since(start);
+    result.times.tracing += timer.lap();
 
     // The PNG is encoded on another thread while the next frame is posed and traced.
     finish_write();
     written_frame = frame;
     writer = std::async(std::launch::async,
                         [&result, image = std::move(image), path = frame_path(job.folder, frame)] {
-                          const auto write_start = Clock::now();
+                          const Timer write_timer;
                           write_image(image, path);
-                          result.times.writing += seconds_since(write_start);
+                          result.times.writing += write_timer.seconds();
                         });
   }
   finish_write();

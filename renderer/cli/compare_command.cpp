@@ -1,5 +1,4 @@
 // skinray compare: the comparison still (exact, eq2, eq3, their error maps) and its statistics.
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -18,6 +17,7 @@
 #include "renderer/ray_scene.h"
 #include "skinning/angle_error.h"
 #include "skinning/posing.h"
+#include "skinning/timer.h"
 
 namespace skinray::cli {
 
@@ -30,12 +30,8 @@ struct CompareCommand {
   std::string output = "compare.png";
 };
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 void run_compare(const CompareCommand& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const Timer timer;
   const std::vector<NormalMethod> compared = compared_methods(options.methods);
   const std::filesystem::path image_path = options.output;
   std::filesystem::path json_path = image_path;
@@ -46,11 +42,11 @@ void run_compare(const CompareCommand& options) {
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
-  const double load_seconds = seconds_since(start);
+  const double load_seconds = timer.seconds();
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
   const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, kAllMethods);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
-  const double pose_seconds = seconds_since(start) - load_seconds;
+  const double pose_seconds = timer.seconds() - load_seconds;
 
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);
@@ -80,7 +76,7 @@ void run_compare(const CompareCommand& options) {
   AtomicOutput json_output(json_path);
   json_output.write(
       std::span(reinterpret_cast<const unsigned char*>(json_text.data()), json_text.size()));
-  const double before_write = seconds_since(start);
+  const double before_write = timer.seconds();
   AtomicOutput image_output(image_path);
   image_output.write(encode_image(still.layout.image, image_path));
   image_output.commit();
@@ -91,9 +87,9 @@ void run_compare(const CompareCommand& options) {
     std::filesystem::remove(image_path, ec);
     throw;
   }
-  const double write_seconds = seconds_since(start) - before_write;
+  const double write_seconds = timer.seconds() - before_write;
 
-  const double total = seconds_since(start);
+  const double total = timer.seconds();
   std::printf("wrote %s (%dx%d) and %s\n", image_path.string().c_str(), still.layout.image.width,
               still.layout.image.height, json_path.string().c_str());
   for (const ErrorPanelStats& e : still.errors) {

@@ -2,7 +2,6 @@
 // is held), one PNG per frame, resumable and splittable; optionally a GIF or an MP4.
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -22,6 +21,7 @@
 #include "renderer/turntable.h"
 #include "renderer/video_output.h"
 #include "skinning/posing.h"
+#include "skinning/timer.h"
 
 namespace skinray::cli {
 
@@ -65,7 +65,7 @@ void check_assembly_path(const std::string& path, const fs::path& frame_folder) 
 }
 
 void run_turntable(const TurntableCommand& options) {
-  const auto wall_start = std::chrono::steady_clock::now();
+  const Timer wall;
   // Checked before any work, so that a missing tool does not cost a whole render.
   std::optional<fs::path> ffmpeg;
   if (!options.mp4.empty()) {
@@ -134,9 +134,8 @@ void run_turntable(const TurntableCommand& options) {
   job.on_frame_written = [&progress](int) { progress.frame_done(); };
   const TurntableResult result = render_turntable(device, job);
   progress.finish();
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  std::printf("%s\n", turntable_summary(result.rendered, skipped, result.times, wall).c_str());
+  std::printf("%s\n",
+              turntable_summary(result.rendered, skipped, result.times, wall.seconds()).c_str());
 
   if (options.gif.empty() && options.mp4.empty()) return;
   std::vector<int> all(options.frames);

@@ -5,13 +5,12 @@
 namespace skinray::cli {
 
 TurntableProgress::TurntableProgress(int frames_to_render, bool enabled)
-    : total_(frames_to_render), enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+    : total_(frames_to_render), enabled_(enabled) {}
 
 void TurntableProgress::frame_done() {
   ++done_;
   if (!enabled_) return;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double elapsed = timer_.seconds();
   const double left = elapsed / done_ * (total_ - done_);
   std::fprintf(stderr, "\rframe %d of %d, %.1f s elapsed, about %.1f s left   ", done_, total_,
                elapsed, left);

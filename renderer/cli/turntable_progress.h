@@ -1,10 +1,10 @@
 // What `skinray turntable` prints while and after it renders.
 #pragma once
 
-#include <chrono>
 #include <string>
 
 #include "renderer/turntable.h"
+#include "skinning/timer.h"
 
 namespace skinray::cli {
 
@@ -19,7 +19,7 @@ class TurntableProgress {
  private:
   int total_, done_ = 0;
   bool enabled_;
-  std::chrono::steady_clock::time_point start_;
+  Timer timer_;
 };
 
 // "rendered 24 frames (0 skipped) in 1.92 s: 0.080 s/frame (posing 0.004, BVH 0.001,
