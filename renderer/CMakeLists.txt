@@ -1,5 +1,4 @@
 add_library(skinray_renderer
-  atomic_file.cpp
   colormap.cpp
   compare_layout.cpp
   compare_still.cpp
@@ -7,7 +6,6 @@ add_library(skinray_renderer
   frame_renderer.cpp
   frame_tracer.cpp
   image_output.cpp
-  mesh_export.cpp
   ray_scene.cpp
   turntable.cpp
   video_output.cpp

@@ -13,7 +13,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <tbb/parallel_for.h>
 
-#include "renderer/atomic_file.h"
+#include "scenes/atomic_file.h"
 #include "skinning/input_error.h"
 
 namespace skinray {

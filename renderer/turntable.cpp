@@ -10,7 +10,7 @@
 #include <limits>
 #include <memory>
 
-#include "renderer/atomic_file.h"
+#include "scenes/atomic_file.h"
 #include "renderer/compare_still.h"
 #include "renderer/image_output.h"
 #include "renderer/ray_scene.h"

@@ -15,7 +15,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
-#include "renderer/atomic_file.h"
+#include "scenes/atomic_file.h"
 #include "skinning/input_error.h"
 
 extern char** environ;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/atomic_file.h"
+#include "scenes/atomic_file.h"
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"

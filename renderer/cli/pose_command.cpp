@@ -7,7 +7,7 @@
 
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
-#include "renderer/mesh_export.h"
+#include "scenes/mesh_export.h"
 #include "skinning/normal_methods.h"
 #include "skinning/posing.h"
 

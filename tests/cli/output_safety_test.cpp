@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/atomic_file.h"
+#include "scenes/atomic_file.h"
 #include "renderer/image_output.h"
 #include "skinning/input_error.h"
 #include "tests/cli/cli_runner.h"

@@ -16,7 +16,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
-#include "renderer/atomic_file.h"
+#include "scenes/atomic_file.h"
 #include "renderer/embree_device.h"
 #include "renderer/image_output.h"
 #include "scenes/builtin_characters.h"

@@ -1,5 +1,5 @@
 // PLY and OBJ export, read back byte by byte / line by line.
-#include "renderer/mesh_export.h"
+#include "scenes/mesh_export.h"
 
 #include <cstring>
 #include <fstream>

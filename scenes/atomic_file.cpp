@@ -1,4 +1,4 @@
-#include "renderer/atomic_file.h"
+#include "scenes/atomic_file.h"
 
 #include <fcntl.h>
 #include <signal.h>

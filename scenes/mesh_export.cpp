@@ -1,4 +1,4 @@
-#include "renderer/mesh_export.h"
+#include "scenes/mesh_export.h"
 
 #include <algorithm>
 #include <cctype>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "renderer/atomic_file.h"
+#include "scenes/atomic_file.h"
 
 namespace skinray {
 
