@@ -11,7 +11,8 @@ namespace skinray {
 namespace {
 
 // A triangle is degenerate when its doubled area |c| is below float resolution relative to its
-// longest edge: its normal and weight gradient would be noise (skinning/README.md: contributes nothing).
+// longest edge: its normal and weight gradient would be noise (skinning/README.md: contributes
+// nothing).
 bool degenerate(const glm::dvec3& cross, double max_edge2) {
   return !(glm::length(cross) > 1e-7 * max_edge2);
 }
@@ -367,6 +368,22 @@ PreparedMesh prepare_rest_mesh(const RestMesh& input, const PrepareOptions& opti
     }
   }
   return out;
+}
+
+void PrepareTotals::add(const PrepareReport& r) {
+  ++parts;
+  computed_normal_parts += r.normals_computed;
+  flat_shaded_parts += r.flat_shaded;
+  sum.input_vertices += r.input_vertices;
+  sum.welded_groups += r.welded_groups;
+  sum.renormalized_weights += r.renormalized_weights;
+  sum.degenerate_triangles += r.degenerate_triangles;
+  sum.isolated_vertices += r.isolated_vertices;
+  sum.capped_vertices += r.capped_vertices;
+  sum.dropped_gradient_max = std::max(sum.dropped_gradient_max, r.dropped_gradient_max);
+  sum.dropped_gradient_sum += r.dropped_gradient_sum;
+  sum.hard_edge_vertices += r.hard_edge_vertices;
+  sum.influence_count = std::max(sum.influence_count, r.influence_count);
 }
 
 }  // namespace skinray

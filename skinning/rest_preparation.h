@@ -53,6 +53,14 @@ struct PrepareReport {
   int influence_count = 0;               // slots per vertex after extension (<= cap)
 };
 
+// Reports of several parts as one: counts added, maxima (dropped_gradient_max,
+// influence_count) taken, and the flags counted in parts.
+struct PrepareTotals {
+  PrepareReport sum;  // its two flags are unused
+  std::size_t parts = 0, computed_normal_parts = 0, flat_shaded_parts = 0;
+  void add(const PrepareReport& report);
+};
+
 // Prepared rest data of one primitive. Struct-of-arrays; per-influence arrays are slot-major:
 // joint[k * vertex_count + v]. Unused slots have joint 0, weight 0, gradient 0.
 struct PreparedMesh {

@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "scenes/atomic_file.h"
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"
@@ -15,6 +14,7 @@
 #include "renderer/embree_device.h"
 #include "renderer/image_output.h"
 #include "renderer/ray_scene.h"
+#include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
 #include "skinning/posing.h"
 #include "skinning/timer.h"

@@ -98,17 +98,11 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
   std::printf("\nprimitives (each once; after preparation):\n");
   std::printf("  %-28s %-10s %9s %9s %9s %5s %9s %9s %9s %s\n", "name", "source", "vertices",
               "welded", "triangles", "skin", "infl.file", "infl.used", "renormal.", "normals");
-  std::size_t input_vertices = 0, welded = 0, renormalized = 0, degenerate = 0, computed = 0,
-              flat = 0;
+  PrepareTotals totals;
   for (const auto& [key, i] : primitives) {
     const Part& part = character.parts[i];
     const PrepareReport& report = prepared.parts[i].report;
-    input_vertices += report.input_vertices;
-    welded += report.welded_groups;
-    renormalized += report.renormalized_weights;
-    degenerate += report.degenerate_triangles;
-    computed += report.normals_computed;
-    flat += report.flat_shaded;
+    totals.add(report);
     std::printf("  %-28s %-10s %9zu %9zu %9zu %5d %9d %9d %9zu %s\n", part.name.c_str(),
                 part_source(part, i).c_str(), report.input_vertices, report.welded_groups,
                 part.mesh.triangles.size(), part.skin, part.mesh.influences_per_vertex,
@@ -118,13 +112,14 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
       "\npreparation: %zu vertices welded into %zu surface points; computed normals in "
       "%zu of %zu primitives; weights renormalized at %zu vertices; %zu zero-area "
       "triangles\n",
-      input_vertices, welded, computed, primitives.size(), renormalized, degenerate);
-  if (flat > 0)
+      totals.sum.input_vertices, totals.sum.welded_groups, totals.computed_normal_parts,
+      primitives.size(), totals.sum.renormalized_weights, totals.sum.degenerate_triangles);
+  if (totals.flat_shaded_parts > 0)
     std::printf(
         "flat shading: %zu primitive(s) without NORMAL are flat shaded, as glTF 2.0 requires "
         "(every method gives the face normal there; --smooth-missing-normals welds and smooths "
         "them instead)\n",
-        flat);
+        totals.flat_shaded_parts);
   if (!character.notes.empty()) {
     std::printf("\nnotes:\n");
     for (const std::string& note : character.notes) std::printf("  %s\n", note.c_str());

@@ -25,28 +25,6 @@ struct StatsOptions {
 };
 
 // Rest preparation figures summed over the parts.
-struct PreparationTotals {
-  std::size_t capped_vertices = 0;  // vertices whose extended influence list hit the cap
-  double dropped_gradient_max = 0.0, dropped_gradient_sum = 0.0;
-  std::size_t computed_normal_parts = 0, renormalized_weights = 0, degenerate_triangles = 0;
-  int influence_count = 0;  // largest over the parts
-};
-
-PreparationTotals total_preparation(const PreparedCharacter& prepared) {
-  PreparationTotals totals;
-  for (const PreparedMesh& part : prepared.parts) {
-    const PrepareReport& r = part.report;
-    totals.capped_vertices += r.capped_vertices;
-    totals.dropped_gradient_max = std::max(totals.dropped_gradient_max, r.dropped_gradient_max);
-    totals.dropped_gradient_sum += r.dropped_gradient_sum;
-    totals.computed_normal_parts += r.normals_computed ? 1 : 0;
-    totals.renormalized_weights += r.renormalized_weights;
-    totals.degenerate_triangles += r.degenerate_triangles;
-    totals.influence_count = std::max(totals.influence_count, r.influence_count);
-  }
-  return totals;
-}
-
 void print_table(const char* title, const std::array<AngleErrorStats, kMethodCount>& stats) {
   std::printf("\n%s\n", title);
   std::printf("  %-11s %9s %9s %9s %9s %7s %7s %7s\n", "method", "mean", "rms", "p95", "max", ">5",
@@ -65,7 +43,8 @@ void run_stats(const StatsOptions& options) {
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, kAllMethods);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
-  const PreparationTotals totals = total_preparation(prepared);
+  PrepareTotals totals;
+  for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
   const bool builtin = options.character.model.empty();
 
   if (options.json) {
@@ -78,10 +57,10 @@ void run_stats(const StatsOptions& options) {
     for (NormalMethod method : kAllMethods)
       fallbacks[std::string(method_name(method))] = posed.fallback_vertices[method_index(method)];
     doc["fallbacks"] = fallbacks;
-    doc["dropped_gradient"] = {{"vertices", totals.capped_vertices},
-                               {"max", totals.dropped_gradient_max},
-                               {"sum", totals.dropped_gradient_sum}};
-    doc["influences_per_vertex"] = totals.influence_count;
+    doc["dropped_gradient"] = {{"vertices", totals.sum.capped_vertices},
+                               {"max", totals.sum.dropped_gradient_max},
+                               {"sum", totals.sum.dropped_gradient_sum}};
+    doc["influences_per_vertex"] = totals.sum.influence_count;
     std::cout << doc.dump(2) << "\n";
     return;
   }
@@ -103,8 +82,8 @@ void run_stats(const StatsOptions& options) {
   std::printf(
       "influences  %d slots per vertex (extended by zero-weight bones of the one-ring); "
       "%zu vertices capped, dropped |gradient| max %.4g, sum %.4g\n",
-      totals.influence_count, totals.capped_vertices, totals.dropped_gradient_max,
-      totals.dropped_gradient_sum);
+      totals.sum.influence_count, totals.sum.capped_vertices, totals.sum.dropped_gradient_max,
+      totals.sum.dropped_gradient_sum);
   std::printf("fallbacks  ");
   for (NormalMethod method : kAllMethods)
     std::printf(" %s %zu", std::string(method_name(method)).c_str(),

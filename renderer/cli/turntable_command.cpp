@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "scenes/atomic_file.h"
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/frame_selection.h"
@@ -20,6 +19,7 @@
 #include "renderer/embree_device.h"
 #include "renderer/turntable.h"
 #include "renderer/video_output.h"
+#include "scenes/atomic_file.h"
 #include "skinning/posing.h"
 #include "skinning/timer.h"
 
