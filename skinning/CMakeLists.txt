@@ -2,16 +2,20 @@
 add_library(skinray_skinning
   angle_error.cpp
   animation.cpp
+  cpu_features.cpp
   normal_methods.cpp
   posing.cpp
   rest_preparation.cpp
+  skinning_avx512.cpp
   skinning_job.cpp
+  skinning_portable.cpp
 )
 target_include_directories(skinray_skinning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skinray_skinning PUBLIC glm::glm)
 target_compile_definitions(skinray_skinning PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
-# The skinning loop: let the compiler fuse multiply-adds (ISO mode turns contraction off) and
+# The skinning loops: let the compiler fuse multiply-adds (ISO mode turns contraction off) and
 # if-convert the selects and inline sqrt (no floating-point traps or errno are used), so that
 # the loops vectorize (check with -fopt-info-vec).
-set_source_files_properties(skinning_job.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(skinning_job.cpp skinning_portable.cpp skinning_avx512.cpp
+  PROPERTIES COMPILE_OPTIONS
   "-ffp-contract=fast;-fno-trapping-math;-fno-math-errno")

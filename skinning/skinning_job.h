@@ -1,7 +1,7 @@
 // The per-frame skinning loop, in the manner of ozz-animation's SkinningJob: a struct of spans
 // (it owns no buffers) with Validate() and Run(). Positions by linear blend skinning; normals
 // by one of the per-vertex methods (exact, eq2, eq3, blended). `recomputed` needs the whole
-// posed mesh and lives in posing.h.
+// posed mesh and lives in posing.h. The loop itself is skinning_kernel.h (see README.md).
 #pragma once
 
 #include <cstddef>
@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "skinning/cpu_features.h"
 #include "skinning/normal_methods.h"
 #include "skinning/rest_preparation.h"
 
@@ -38,12 +39,19 @@ struct BoneNormalMatrix {
 // is scaled to zero. The rest normal at the end of the chain is always defined.
 inline constexpr float kZeroNormalLength2 = 1e-30f;
 inline constexpr float kDegenerateSine2 = 1e-12f;  // sine of 1e-6
+// What a run did.
 struct SkinningCounters {
   std::size_t fallback_vertices = 0;
+  // The kernel the last Run() used (kAuto: no run yet). Not merged by callers that sum
+  // counters over threads.
+  SkinningKernel kernel = SkinningKernel::kAuto;
 };
 
 struct SkinningJob {
   NormalMethod method = NormalMethod::kExact;  // kRecomputed: positions only (normals untouched)
+  // Which loop runs (cpu_features.h): kAuto picks by CPU and palette size; any other value
+  // forces that kernel, and Validate() fails where the CPU or the palette does not allow it.
+  SkinningKernel kernel = SkinningKernel::kAuto;
 
   // Per bone (palette of the part's skin), relative to the frame origin.
   std::span<const BoneMatrix> bones;

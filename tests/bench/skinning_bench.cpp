@@ -2,8 +2,13 @@
 // 4 influences, 50k and 1M vertices, one thread and all threads. Run:
 //   build/tests/bench/skinning_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
+// SKINRAY_KERNEL=avx512|portable-avx512|avx2|baseline|auto forces one kernel (cpu_features.h);
+// each result's label names the kernel that ran.
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
+#include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -85,17 +90,27 @@ void BM_Skinning(benchmark::State& state, NormalMethod method) {
   const int threads = state.range(1) == 0 ? tbb::this_task_arena::max_concurrency()
                                           : static_cast<int>(state.range(1));
   BenchRig& rig = rig_of(n, static_cast<int>(state.range(2)), state.range(3) != 0);
+  static const std::optional<SkinningKernel> forced = kernel_from_env();
+  if (!forced) {
+    state.SkipWithError("SKINRAY_KERNEL names no kernel");
+    return;
+  }
   SkinningJob job;
   job.method = method;
+  job.kernel = *forced;
   job.bones = rig.bones;
   job.bone_normals = rig.bone_normals;
   job.set_rest(rig.mesh);
   job.out_x = rig.ox, job.out_y = rig.oy, job.out_z = rig.oz;
   job.out_nx = rig.onx, job.out_ny = rig.ony, job.out_nz = rig.onz;
-  if (!job.Validate()) {
-    state.SkipWithError("invalid job");
+  std::string why;
+  if (!job.Validate(&why)) {
+    state.SkipWithError(why.c_str());
     return;
   }
+  SkinningCounters counters;
+  job.Run(0, std::min<std::size_t>(n, 16), &counters);
+  state.SetLabel(std::string(kernel_name(counters.kernel)));
   tbb::task_arena arena(threads);
   for (auto _ : state) {
     if (threads == 1) {

@@ -5,6 +5,7 @@ skinray_add_test(skinning_tests LABEL skinning
     posing_test.cpp
     rest_preparation_test.cpp
     skinning_job_test.cpp
+    skinning_kernels_test.cpp
     animation_test.cpp
     builtin_characters_test.cpp
     convergence_test.cpp

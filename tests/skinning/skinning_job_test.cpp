@@ -1,191 +1,29 @@
-// The skinning loop against literal double-precision implementations of math.md.
+// The skinning job against literal double-precision implementations of math.md (the same
+// checks on every kernel: skinning_kernels_test.cpp).
 #include "skinning/skinning_job.h"
-
-#include <random>
 
 #include <gtest/gtest.h>
 
 #include "skinning/angle_error.h"
+#include "tests/skinning/random_rig.h"
 #include "tests/skinning/test_rigs.h"
 
 namespace skinray {
 namespace {
 
+using job_testing::angle_rad;
+using job_testing::JobOutput;
+using job_testing::paper_jacobian;
+using job_testing::random_rig;
+using job_testing::RandomRig;
+using job_testing::run;
+using job_testing::to_bone;
 using testing::cylinder_mesh;
 using testing::grid_mesh;
 using testing::matrix_rig;
 using testing::normal_at;
 using testing::pose_all;
 using testing::rotation;
-
-BoneMatrix to_bone(const glm::dmat4& m) {
-  BoneMatrix b;
-  for (int r = 0; r < 3; ++r) b.row[r] = glm::vec4(glm::dvec4(m[0][r], m[1][r], m[2][r], m[3][r]));
-  return b;
-}
-
-glm::dmat4 from_bone(const BoneMatrix& b) {
-  glm::dmat4 m(1.0);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c) m[c][r] = b.row[r][c];
-  return m;
-}
-
-double angle_rad(glm::dvec3 a, glm::dvec3 b) {
-  return glm::radians(angle_degrees(a, b));
-}
-
-// Owns the buffers of a hand-built PreparedMesh-like rig for the job.
-struct RandomRig {
-  std::size_t n = 0;
-  int k = 0;
-  std::vector<BoneMatrix> bones;
-  PreparedMesh mesh;
-  std::vector<glm::dvec3> g;  // gradients, slot-major like the mesh
-};
-
-// Random bones (identity + perturbation + translation), random weights summing to 1 and
-// random tangent-plane gradients summing to 0 (g = a t1 + b t2 with sum a = sum b = 0).
-RandomRig random_rig(std::size_t n, int k, int bone_count, uint32_t seed, double translation) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
-  RandomRig rig;
-  rig.n = n, rig.k = k;
-  for (int b = 0; b < bone_count; ++b) {
-    glm::dmat4 m(1.0);
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 3; ++r) m[c][r] += 0.4 * u(rng);
-    m[3] = glm::dvec4(translation * u(rng), translation * u(rng), translation * u(rng), 1.0);
-    rig.bones.push_back(to_bone(m));
-  }
-  PreparedMesh& mesh = rig.mesh;
-  mesh.vertex_count = n;
-  mesh.influence_count = k;
-  mesh.joint.resize(n * k), mesh.weight.resize(n * k);
-  mesh.grad_t1.resize(n * k), mesh.grad_t2.resize(n * k);
-  rig.g.resize(n * k);
-  for (std::size_t v = 0; v < n; ++v) {
-    mesh.x.push_back(float(u(rng))), mesh.y.push_back(float(u(rng))),
-        mesh.z.push_back(float(u(rng)));
-    const glm::vec3 nrm = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)));
-    mesh.nx.push_back(nrm.x), mesh.ny.push_back(nrm.y), mesh.nz.push_back(nrm.z);
-    const TangentFrame f = tangent_frame(nrm);
-    double wsum = 0, asum = 0, bsum = 0;
-    std::vector<double> w(k), a(k), b(k);
-    for (int i = 0; i < k; ++i) {
-      w[i] = pos(rng), wsum += w[i];
-      a[i] = 0.8 * u(rng), asum += a[i];
-      b[i] = 0.8 * u(rng), bsum += b[i];
-    }
-    for (int i = 0; i < k; ++i) {
-      const std::size_t s = i * n + v;
-      mesh.joint[s] = static_cast<uint16_t>((v * 7 + i * 3) % bone_count);
-      mesh.weight[s] = float(w[i] / wsum);
-      mesh.grad_t1[s] = float(a[i] - asum / k);
-      mesh.grad_t2[s] = float(b[i] - bsum / k);
-      rig.g[s] =
-          double(mesh.grad_t1[s]) * glm::dvec3(f.t1) + double(mesh.grad_t2[s]) * glm::dvec3(f.t2);
-    }
-  }
-  return rig;
-}
-
-struct JobOutput {
-  std::vector<float> x, y, z, nx, ny, nz;
-  SkinningCounters counters;
-};
-
-JobOutput run(const RandomRig& rig, NormalMethod method) {
-  JobOutput o;
-  const std::size_t n = rig.n;
-  o.x.resize(n), o.y.resize(n), o.z.resize(n), o.nx.resize(n), o.ny.resize(n), o.nz.resize(n);
-  std::vector<BoneNormalMatrix> bone_normals(rig.bones.size());
-  compute_bone_normals(rig.bones, bone_normals);
-  SkinningJob job;
-  job.method = method;
-  job.bones = rig.bones;
-  job.bone_normals = bone_normals;
-  job.set_rest(rig.mesh);
-  job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
-  job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
-  std::string why;
-  EXPECT_TRUE(job.Validate(&why)) << why;
-  EXPECT_TRUE(job.Run(&o.counters));
-  return o;
-}
-
-// Literal paper form, double: J = A + sum_i p_i g_i^T, n = inverse(transpose(J)) n'.
-glm::dmat3 oracle_jacobian(const RandomRig& rig, std::size_t v) {
-  const glm::dvec3 rest(rig.mesh.x[v], rig.mesh.y[v], rig.mesh.z[v]);
-  glm::dmat3 j(0.0);
-  for (int i = 0; i < rig.k; ++i) {
-    const std::size_t s = i * rig.n + v;
-    const glm::dmat4 m = from_bone(rig.bones[rig.mesh.joint[s]]);
-    const glm::dvec3 p = glm::dvec3(m * glm::dvec4(rest, 1.0));
-    j += double(rig.mesh.weight[s]) * glm::dmat3(m) + glm::outerProduct(p, rig.g[s]);
-  }
-  return j;
-}
-
-// Issue test 1: the fast exact method equals inverse(transpose(J)) n' within 1e-4 rad, for
-// every influence count (each has its own fast path) and palettes of 11, 40 and 80 bones (the
-// AVX-512 register-table path's one- and two-half lookups for <= 32 and <= 64 bones, and the
-// portable loop beyond; 2003 vertices, so the masked < 16 tail runs too). Samples with det J below
-// 0.05 (near singular, float-ill-conditioned) or negative (inverted skin) are not compared.
-TEST(SkinningJob, ExactMatchesInverseTransposeOracle) {
-  for (int bone_count : {11, 40, 80})
-    for (int k = 1; k <= kMaxInfluences; ++k) {
-      SCOPED_TRACE("bones " + std::to_string(bone_count));
-      const RandomRig rig = random_rig(2003, k, bone_count, 100 + k, 5.0);
-      const JobOutput out = run(rig, NormalMethod::kExact);
-      std::size_t compared = 0;
-      double worst = 0;
-      for (std::size_t v = 0; v < rig.n; ++v) {
-        const glm::dmat3 j = oracle_jacobian(rig, v);
-        if (glm::determinant(j) < 0.05) continue;
-        const glm::dvec3 rest_n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
-        const glm::dvec3 expected = glm::inverse(glm::transpose(j)) * rest_n;
-        const glm::dvec3 got(out.nx[v], out.ny[v], out.nz[v]);
-        EXPECT_NEAR(glm::length(got), 1.0, 1e-5);
-        worst = std::max(worst, angle_rad(got, expected));
-        ++compared;
-      }
-      EXPECT_LT(worst, 1e-4) << "K = " << k;
-      EXPECT_GT(compared, rig.n / 2) << "K = " << k;
-      EXPECT_EQ(out.counters.fallback_vertices, 0u);
-    }
-}
-
-// Positions are LBS, sum_i w_i M_i v', and the approximations are their formulas literally.
-TEST(SkinningJob, PositionsAndApproximationsMatchTheirFormulas) {
-  for (int bone_count : {6, 50, 70}) {
-    SCOPED_TRACE("bones " + std::to_string(bone_count));
-    const RandomRig rig = random_rig(501, 4, bone_count, 3, 2.0);
-    const JobOutput eq2 = run(rig, NormalMethod::kEq2), eq3 = run(rig, NormalMethod::kEq3),
-                    blended = run(rig, NormalMethod::kBlended);
-    for (std::size_t v = 0; v < rig.n; ++v) {
-      const glm::dvec3 rest(rig.mesh.x[v], rig.mesh.y[v], rig.mesh.z[v]);
-      const glm::dvec3 rest_n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
-      glm::dvec3 p(0.0);
-      glm::dmat3 a(0.0), q(0.0);
-      for (int i = 0; i < rig.k; ++i) {
-        const std::size_t s = i * rig.n + v;
-        const glm::dmat4 m = from_bone(rig.bones[rig.mesh.joint[s]]);
-        const double w = rig.mesh.weight[s];
-        p += w * glm::dvec3(m * glm::dvec4(rest, 1.0));
-        a += w * glm::dmat3(m);
-        q += w * glm::inverse(glm::transpose(glm::dmat3(m)));
-      }
-      EXPECT_LT(glm::length(glm::dvec3(eq2.x[v], eq2.y[v], eq2.z[v]) - p), 1e-5);
-      const glm::dvec3 n2 = glm::inverse(glm::transpose(a)) * rest_n;
-      const glm::dvec3 n2_signed = glm::determinant(a) < 0 ? -n2 : n2;  // cof(A) n' orientation
-      EXPECT_LT(angle_rad(glm::dvec3(eq2.nx[v], eq2.ny[v], eq2.nz[v]), n2_signed), 1e-4);
-      EXPECT_LT(angle_rad(glm::dvec3(eq3.nx[v], eq3.ny[v], eq3.nz[v]), q * rest_n), 1e-4);
-      EXPECT_LT(angle_rad(glm::dvec3(blended.nx[v], blended.ny[v], blended.nz[v]), a * rest_n),
-                1e-4);
-    }
-  }
-}
 
 // Issue test 3: on a smooth analytic weight field over a plane, central finite differences of
 // the skinning map S(x) = sum_i w_i(x) M_i x along t1 and t2 match J t1, J t2 with the
@@ -433,12 +271,6 @@ TEST(SkinningJob, RangeRunEqualsFullRun) {
   }
 }
 
-}  // namespace
-}  // namespace skinray
-
-namespace skinray {
-namespace {
-
 // A capped influence list has sum_i g_i != 0; the -(sum_i a_i) v term keeps the exact normal
 // independent of where the rig stands: translating every bone leaves it unchanged, while the
 // paper's literal form A + sum_i p_i g_i^T (no correction) would change.
@@ -463,7 +295,7 @@ TEST(SkinningJob, CappedListStaysTranslationInvariant) {
     worst = std::max(worst, angle_rad(a, b));
     // The uncorrected form's change: J t gains (sum_i a_i) offset.
     const TangentFrame f = tangent_frame(glm::vec3(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]));
-    const glm::dmat3 j = oracle_jacobian(rig, v), jm = oracle_jacobian(moved, v);
+    const glm::dmat3 j = paper_jacobian(rig, v), jm = paper_jacobian(moved, v);
     worst_uncorrected = std::max(
         worst_uncorrected, angle_rad(glm::cross(j * glm::dvec3(f.t1), j * glm::dvec3(f.t2)),
                                      glm::cross(jm * glm::dvec3(f.t1), jm * glm::dvec3(f.t2))));

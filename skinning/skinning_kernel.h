@@ -1,0 +1,316 @@
+// The skinning loop body, written once over a lane type L: float (the portable loop, which GCC
+// vectorizes across vertices), __m512 (the AVX-512 kernel, 16 vertices a step, in
+// skinning_avx512.cpp) and double (the fallback chain's re-evaluation of one vertex). The
+// arithmetic is shared (GCC's vector extensions give __m512 the scalar operators, and
+// -ffp-contract=fast fuses the same multiply-adds in each), so every kernel computes each lane
+// in the same order; what differs is spelled by Lane<L> (selects, compares, reciprocals) and by
+// the kernel's Io (how inputs are loaded, bone matrices fetched and outputs stored).
+//
+// The axes: a skinning model (LinearBlend<M>, templated over its normal method M) supplies the
+// per-influence sums, the position and the normal formulas; an Io supplies memory access;
+// skin_lanes() ties them together. Internal to skinning/: included by the kernel sources only.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+
+#include "skinning/skinning_job.h"
+
+namespace skinray::kernel {
+
+// Raw pointers for the hot loop. Bones: 12 floats each (rows of the 3x4 matrix); bone normal
+// matrices: 9 floats each (column-major 3x3). Per-influence arrays: slot k of vertex v at
+// k * stride + v.
+struct KernelArgs {
+  const float* bones;
+  const float* bone_normals;
+  std::size_t bone_count;
+  const float *x, *y, *z, *nx, *ny, *nz;
+  const uint16_t* joint;
+  const float *weight, *ga, *gb;
+  float *ox, *oy, *oz, *onx, *ony, *onz;
+  std::size_t stride;
+  bool stream;  // streaming (non-temporal) stores: outputs too large to stay in cache
+};
+
+// The per-lane operations whose spelling differs between lane types; specialized for __m512 in
+// skinning_avx512.cpp.
+template <class L>
+struct Lane;
+
+template <class T>
+struct ScalarLane {
+  using Mask = bool;
+  [[gnu::always_inline]] static T splat(float value) { return T(value); }
+  [[gnu::always_inline]] static Mask greater(T a, T b) { return a > b; }
+  [[gnu::always_inline]] static Mask nonnegative(T a) { return a >= T(0); }
+  // `&`, not `&&`: no branch in the loop.
+  [[gnu::always_inline]] static Mask both(Mask a, Mask b) { return a & b; }
+  [[gnu::always_inline]] static T select(Mask m, T a, T b) { return m ? a : b; }
+  // A select, not a product, so that a NaN value is written as 0 too.
+  [[gnu::always_inline]] static T zero_unless(Mask m, T a) { return m ? a : T(0); }
+  [[gnu::always_inline]] static T max(T a, T b) { return std::max(a, b); }
+  [[gnu::always_inline]] static T reciprocal(T a) { return T(1) / a; }
+  [[gnu::always_inline]] static T reciprocal_sqrt(T a) { return T(1) / std::sqrt(a); }
+};
+template <>
+struct Lane<float> : ScalarLane<float> {};
+template <>
+struct Lane<double> : ScalarLane<double> {};
+
+template <class L>
+struct Vec3 {
+  L x, y, z;
+};
+
+// A normal before normalization and |n|^2 of a well-conditioned result (the fallback test).
+template <class L>
+struct NormalSample {
+  L n0, n1, n2, scale2;
+};
+
+// The fallback test of skinning_job.h: |n|^2 above kZeroNormalLength2 and above
+// kDegenerateSine2 times the well-conditioned |n|^2. False for NaN. The one place for both.
+template <class L>
+[[gnu::always_inline]] inline typename Lane<L>::Mask normal_is_defined(L len2, L scale2) {
+  using Ops = Lane<L>;
+  return Ops::both(Ops::greater(len2, Ops::splat(kZeroNormalLength2)),
+                   Ops::greater(len2, Ops::splat(kDegenerateSine2) * scale2));
+}
+
+// Linear blend skinning (math.md) with normal method M. Per influence i with weight w_i and
+// bone M_i = [Mbar_i | t_i]: A = sum w_i Mbar_i, b = sum w_i t_i, position A v' + b; exact also
+// sums a_i p_i, b_i p_i, a_i, b_i (p_i = M_i v'); eq3 sums w_i Mbar_i^{-T}.
+template <NormalMethod M>
+struct LinearBlend {
+  static constexpr NormalMethod kMethod = M;
+  static constexpr bool kNormals = M != NormalMethod::kRecomputed;
+  static constexpr bool kGradients = M == NormalMethod::kExact;
+  static constexpr bool kBoneNormals = M == NormalMethod::kEq3;
+
+  template <class L>
+  struct Sums {
+    L a[3][3]{}, b[3]{};             // A (row r, column c) and b
+    L s1[3]{}, s2[3]{}, sa{}, sb{};  // exact
+    L q[3][3]{};                     // eq3: column c, row r
+  };
+
+  // Influence k (slot s) of the lanes' vertices at rest position `v`. Bone rows are fetched one
+  // at a time so that only one row is live (the AVX-512 exact kernel needs ~30 registers).
+  template <class L, class Io>
+  [[gnu::always_inline]] static void add_influence(Sums<L>& sums, const Io& io, int k,
+                                                   std::size_t s, const Vec3<L>& v) {
+    const KernelArgs& args = io.args;
+    const L w = io.load(args.weight, s);
+    L ai{}, bi{};
+    if constexpr (kGradients) {
+      ai = io.load(args.ga, s), bi = io.load(args.gb, s);
+      sums.sa += ai, sums.sb += bi;
+    }
+#pragma GCC unroll 3
+    for (int r = 0; r < 3; ++r) {
+      L m[4];
+      io.bone_row(k, s, r, m);
+      sums.a[r][0] += w * m[0], sums.a[r][1] += w * m[1], sums.a[r][2] += w * m[2];
+      sums.b[r] += w * m[3];
+      if constexpr (kGradients) {
+        const L p = m[0] * v.x + m[1] * v.y + m[2] * v.z + m[3];
+        sums.s1[r] += ai * p, sums.s2[r] += bi * p;
+      }
+    }
+    if constexpr (kBoneNormals) {
+#pragma GCC unroll 3
+      for (int c = 0; c < 3; ++c) {
+        L q[3];
+        io.normal_column(k, s, c, q);
+        sums.q[c][0] += w * q[0], sums.q[c][1] += w * q[1], sums.q[c][2] += w * q[2];
+      }
+    }
+  }
+
+  template <class L>
+  [[gnu::always_inline]] static Vec3<L> position(const Sums<L>& s, const Vec3<L>& v) {
+    const auto& a = s.a;
+    return {a[0][0] * v.x + a[0][1] * v.y + a[0][2] * v.z + s.b[0],
+            a[1][0] * v.x + a[1][1] * v.y + a[1][2] * v.z + s.b[1],
+            a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z + s.b[2]};
+  }
+
+  // The method's normal formula, at posed position p with rest normal (rx, ry, rz).
+  template <class L>
+  [[gnu::always_inline]] static NormalSample<L> normal(const Sums<L>& s, const Vec3<L>& p,
+                                                       const Vec3<L>& rest_n) {
+    using Ops = Lane<L>;
+    const L rx = rest_n.x, ry = rest_n.y, rz = rest_n.z;
+    const L a00 = s.a[0][0], a01 = s.a[0][1], a02 = s.a[0][2];
+    const L a10 = s.a[1][0], a11 = s.a[1][1], a12 = s.a[1][2];
+    const L a20 = s.a[2][0], a21 = s.a[2][1], a22 = s.a[2][2];
+    if constexpr (M == NormalMethod::kExact) {
+      // tangent_frame(n'), inlined so that it vectorizes.
+      const L sign = Ops::select(Ops::nonnegative(rz), Ops::splat(1.0f), Ops::splat(-1.0f));
+      const L fa = -Ops::reciprocal(sign + rz);
+      const L fb = rx * ry * fa;
+      const L t1x = Ops::splat(1.0f) + sign * rx * rx * fa, t1y = sign * fb, t1z = -sign * rx;
+      const L t2x = fb, t2y = sign + ry * ry * fa, t2z = -ry;
+      // J t = A t + sum_i a_i (p_i - v).
+      const L j1x = a00 * t1x + a01 * t1y + a02 * t1z + s.s1[0] - s.sa * p.x;
+      const L j1y = a10 * t1x + a11 * t1y + a12 * t1z + s.s1[1] - s.sa * p.y;
+      const L j1z = a20 * t1x + a21 * t1y + a22 * t1z + s.s1[2] - s.sa * p.z;
+      const L j2x = a00 * t2x + a01 * t2y + a02 * t2z + s.s2[0] - s.sb * p.x;
+      const L j2y = a10 * t2x + a11 * t2y + a12 * t2z + s.s2[1] - s.sb * p.y;
+      const L j2z = a20 * t2x + a21 * t2y + a22 * t2z + s.s2[2] - s.sb * p.z;
+      return {j1y * j2z - j1z * j2y, j1z * j2x - j1x * j2z, j1x * j2y - j1y * j2x,
+              (j1x * j1x + j1y * j1y + j1z * j1z) * (j2x * j2x + j2y * j2y + j2z * j2z)};
+    } else if constexpr (M == NormalMethod::kEq2) {
+      // cof(A) n' = n'x (c1 x c2) + n'y (c2 x c0) + n'z (c0 x c1), c_j the columns of A:
+      // equal to (A t1) x (A t2) for t1 x t2 = n', without the frame.
+      const L f2 = frobenius2(s.a);
+      return {rx * (a11 * a22 - a21 * a12) + ry * (a12 * a20 - a22 * a10) +
+                  rz * (a10 * a21 - a20 * a11),
+              rx * (a21 * a02 - a01 * a22) + ry * (a22 * a00 - a02 * a20) +
+                  rz * (a20 * a01 - a00 * a21),
+              rx * (a01 * a12 - a11 * a02) + ry * (a02 * a10 - a12 * a00) +
+                  rz * (a00 * a11 - a10 * a01),
+              f2 * f2};
+    } else if constexpr (M == NormalMethod::kEq3) {
+      const auto& q = s.q;
+      return {q[0][0] * rx + q[1][0] * ry + q[2][0] * rz,
+              q[0][1] * rx + q[1][1] * ry + q[2][1] * rz,
+              q[0][2] * rx + q[1][2] * ry + q[2][2] * rz, frobenius2(q)};
+    } else {  // kBlended
+      return {a00 * rx + a01 * ry + a02 * rz, a10 * rx + a11 * ry + a12 * rz,
+              a20 * rx + a21 * ry + a22 * rz, frobenius2(s.a)};
+    }
+  }
+
+  // Sum of squares, row by row.
+  template <class L>
+  [[gnu::always_inline]] static L frobenius2(const L (&m)[3][3]) {
+    return m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2] + m[1][0] * m[1][0] +
+           m[1][1] * m[1][1] + m[1][2] * m[1][2] + m[2][0] * m[2][0] + m[2][1] * m[2][1] +
+           m[2][2] * m[2][2];
+  }
+};
+
+// The sums of K influences of the lanes' vertices starting at v.
+template <int K, class Model, class Io, class L = typename Io::Lane>
+[[gnu::always_inline]] inline typename Model::template Sums<L> influence_sums(const Io& io,
+                                                                              std::size_t v,
+                                                                              const Vec3<L>& rest) {
+  typename Model::template Sums<L> sums;
+#pragma GCC unroll 8
+  for (int k = 0; k < K; ++k) Model::add_influence(sums, io, k, k * io.args.stride + v, rest);
+  return sums;
+}
+
+// Skins the lanes' vertices starting at v: writes positions and (unless the model has none)
+// unit normals, a zero-length one as (0, 0, 0). Returns the lanes whose normal is defined.
+template <int K, class Model, class Io>
+[[gnu::always_inline]] inline auto skin_lanes(const Io& io, std::size_t v) {
+  using L = typename Io::Lane;
+  using Ops = Lane<L>;
+  const KernelArgs& a = io.args;
+  const Vec3<L> rest{io.load(a.x, v), io.load(a.y, v), io.load(a.z, v)};
+  const auto sums = influence_sums<K, Model>(io, v, rest);
+  const Vec3<L> p = Model::position(sums, rest);
+  io.store(a.ox, v, p.x), io.store(a.oy, v, p.y), io.store(a.oz, v, p.z);
+  if constexpr (!Model::kNormals) {
+    return io.all_lanes();
+  } else {
+    const Vec3<L> rest_n{io.load(a.nx, v), io.load(a.ny, v), io.load(a.nz, v)};
+    const NormalSample<L> n = Model::normal(sums, p, rest_n);
+    const L len2 = n.n0 * n.n0 + n.n1 * n.n1 + n.n2 * n.n2;
+    const auto ok = normal_is_defined(len2, n.scale2);
+    const L inv = Ops::reciprocal_sqrt(Ops::max(len2, Ops::splat(kZeroNormalLength2)));
+    io.store(a.onx, v, Ops::zero_unless(ok, n.n0 * inv));
+    io.store(a.ony, v, Ops::zero_unless(ok, n.n1 * inv));
+    io.store(a.onz, v, Ops::zero_unless(ok, n.n2 * inv));
+    return ok;
+  }
+}
+
+// Memory access of one vertex (the portable loop in float, the fallback in double). An int
+// element index (not a pointer plus offset) lets GCC emit gathers.
+template <class L>
+struct ScalarIo {
+  using Lane = L;
+  const KernelArgs& args;
+  [[gnu::always_inline]] L load(const float* p, std::size_t i) const { return p[i]; }
+  [[gnu::always_inline]] void store(float* p, std::size_t i, L value) const { p[i] = value; }
+  [[gnu::always_inline]] bool all_lanes() const { return true; }
+  [[gnu::always_inline]] void bone_row(int, std::size_t s, int r, L (&m)[4]) const {
+    const int j = 12 * static_cast<int>(args.joint[s]) + 4 * r;
+    m[0] = args.bones[j], m[1] = args.bones[j + 1], m[2] = args.bones[j + 2];
+    m[3] = args.bones[j + 3];
+  }
+  [[gnu::always_inline]] void normal_column(int, std::size_t s, int c, L (&q)[3]) const {
+    const int i = 9 * static_cast<int>(args.joint[s]) + 3 * c;
+    q[0] = args.bone_normals[i], q[1] = args.bone_normals[i + 1], q[2] = args.bone_normals[i + 2];
+  }
+};
+
+// The portable loop over vertices [begin, end) as scalar code over struct-of-arrays, so that the
+// compiler vectorizes it across vertices (bone reads become gathers). Returns how many normals
+// were left at (0, 0, 0).
+template <int K, class Model>
+[[gnu::always_inline]] inline std::size_t portable_loop(const KernelArgs& args, std::size_t begin,
+                                                        std::size_t end) {
+  const ScalarIo<float> io{args};
+  std::size_t bad = 0;
+  // Outputs never alias inputs.
+#pragma GCC ivdep
+  for (std::size_t v = begin; v < end; ++v) bad += skin_lanes<K, Model>(io, v) ? 0 : 1;
+  return bad;
+}
+
+// Calls f.template operator()<K, M>() for a run-time influence count and method.
+template <class F>
+decltype(auto) with_kernel_params(int k, NormalMethod method, F&& f) {
+  using R = decltype(f.template operator()<1, NormalMethod::kExact>());
+  return [&]<int... I>(std::integer_sequence<int, I...>) {
+    R result{};
+    const auto for_k = [&]<int K>(std::integral_constant<int, K>) {
+      [&]<std::size_t... J>(std::index_sequence<J...>) {
+        ((method == kAllMethods[J] ? (void)(result = f.template operator()<K, kAllMethods[J]>())
+                                   : (void)0),
+         ...);
+      }
+      (std::make_index_sequence<kMethodCount>{});
+    };
+    ((k == I + 1 ? for_k(std::integral_constant<int, I + 1>{}) : (void)0), ...);
+    return result;
+  }
+  (std::make_integer_sequence<int, kMaxInfluences>{});
+}
+
+// A table of one kernel function per influence count K and method M of a model family
+// (LinearBlend), indexed [K - 1][method_index(M)]: &Kernel<K, Model<M>>::run.
+template <template <int, class> class Kernel, template <NormalMethod> class Model>
+constexpr auto kernel_table() {
+  using Fn = decltype(&Kernel<1, Model<NormalMethod::kExact>>::run);
+  constexpr auto row = []<int K>(std::integral_constant<int, K>) {
+    return []<std::size_t... J>(std::index_sequence<J...>) {
+      return std::array<Fn, kMethodCount>{&Kernel<K, Model<kAllMethods[J]>>::run...};
+    }
+    (std::make_index_sequence<kMethodCount>{});
+  };
+  return []<int... I>(std::integer_sequence<int, I...>, auto make_row) {
+    return std::array<std::array<Fn, kMethodCount>, kMaxInfluences>{
+        make_row(std::integral_constant<int, I + 1>{})...};
+  }
+  (std::make_integer_sequence<int, kMaxInfluences>{}, row);
+}
+
+// The kernels for a vertex range; return how many normals were left at (0, 0, 0).
+// skinning_portable.cpp: kPortableAvx512, kAvx2 or kBaseline.
+std::size_t skin_portable(SkinningKernel kernel, const KernelArgs& args, int k, NormalMethod method,
+                          std::size_t begin, std::size_t end);
+// skinning_avx512.cpp: at most kAvx512MaxBones bones; only where cpu_supports(kAvx512).
+std::size_t skin_avx512(const KernelArgs& args, int k, NormalMethod method, std::size_t begin,
+                        std::size_t end);
+
+}  // namespace skinray::kernel

@@ -1,0 +1,41 @@
+// The portable loop (skinning_kernel.h) built three times, for x86-64-v4 (AVX-512), x86-64-v3
+// (AVX2 + FMA) and baseline x86-64, as separately named functions so that a job can ask for
+// any of them (GCC's target_clones would pick one at load time).
+#include "skinning/skinning_kernel.h"
+
+namespace skinray::kernel {
+namespace {
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define SKINRAY_TARGET(arch) [[gnu::target(arch)]]
+#else
+#define SKINRAY_TARGET(arch)
+#endif
+
+// Name<K, Model>::run for one target.
+#define SKINRAY_PORTABLE(Name, target)                                                 \
+  template <int K, class Model>                                                        \
+  struct Name {                                                                        \
+    target static std::size_t run(const KernelArgs& a, std::size_t b, std::size_t e) { \
+      return portable_loop<K, Model>(a, b, e);                                         \
+    }                                                                                  \
+  };
+SKINRAY_PORTABLE(PortableV4, SKINRAY_TARGET("arch=x86-64-v4"))
+SKINRAY_PORTABLE(PortableV3, SKINRAY_TARGET("arch=x86-64-v3"))
+SKINRAY_PORTABLE(PortableBaseline, )
+
+constexpr auto kV4 = kernel_table<PortableV4, LinearBlend>();
+constexpr auto kV3 = kernel_table<PortableV3, LinearBlend>();
+constexpr auto kBaseline = kernel_table<PortableBaseline, LinearBlend>();
+
+}  // namespace
+
+std::size_t skin_portable(SkinningKernel kernel, const KernelArgs& args, int k, NormalMethod method,
+                          std::size_t begin, std::size_t end) {
+  const auto& table = kernel == SkinningKernel::kPortableAvx512 ? kV4
+                      : kernel == SkinningKernel::kAvx2         ? kV3
+                                                                : kBaseline;
+  return table[k - 1][method_index(method)](args, begin, end);
+}
+
+}  // namespace skinray::kernel
