@@ -246,11 +246,9 @@ Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedChar
                    const FrameView& view, NormalMethod method, const RenderSettings& settings) {
   const PhongPixels shade(scene, posed, view, method, settings);
   Image image(hits.width, hits.height);
-  run_with_threads(settings.threads, [&] {
-    tbb::parallel_for(0, hits.height, [&](int y) {
-      for (int x = 0; x < hits.width; ++x)
-        image.at(x, y) = shade(hits, (std::size_t(y) * hits.width + x) * hits.spp);
-    });
+  tbb::parallel_for(0, hits.height, [&](int y) {
+    for (int x = 0; x < hits.width; ++x)
+      image.at(x, y) = shade(hits, (std::size_t(y) * hits.width + x) * hits.spp);
   });
   return image;
 }
@@ -263,16 +261,14 @@ ErrorView shade_error(const FrameHits& hits, const RayScene& scene, const PosedC
   view.pixel_deg.assign(std::size_t(hits.width) * hits.height,
                         std::numeric_limits<float>::quiet_NaN());
   std::vector<AngleSum> rows(hits.height);
-  run_with_threads(settings.threads, [&] {
-    tbb::parallel_for(0, hits.height, [&](int y) {
-      for (int x = 0; x < hits.width; ++x) {
-        const std::size_t pixel = std::size_t(y) * hits.width + x;
-        const ErrorPixel e = shade(hits, pixel * hits.spp);
-        view.image.at(x, y) = e.color;
-        if (e.angles.count) view.pixel_deg[pixel] = float(e.angles.sum / e.angles.count);
-        rows[y].add(e.angles);
-      }
-    });
+  tbb::parallel_for(0, hits.height, [&](int y) {
+    for (int x = 0; x < hits.width; ++x) {
+      const std::size_t pixel = std::size_t(y) * hits.width + x;
+      const ErrorPixel e = shade(hits, pixel * hits.spp);
+      view.image.at(x, y) = e.color;
+      if (e.angles.count) view.pixel_deg[pixel] = float(e.angles.sum / e.angles.count);
+      rows[y].add(e.angles);
+    }
   });
   AngleSum total;
   for (const AngleSum& row : rows) total.add(row);
@@ -323,33 +319,31 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   std::vector<AngleSum> tile_angles(std::size_t(tiles) * specs.size());
   std::vector<double> trace_time(tiles), shade_time(tiles);
   tbb::enumerable_thread_specific<FrameHits> worker_hits;
-  run_with_threads(settings.threads, [&] {
-    tbb::parallel_for(0, tiles, [&](int tile) {
-      const int x0 = (tile % tiles_x) * side, y0 = (tile / tiles_x) * side;
-      const PixelRect region{x0, y0, std::min(side, settings.width - x0),
-                             std::min(side, settings.height - y0)};
-      FrameHits& hits = worker_hits.local();
-      Timer timer;
-      trace_region(scene, view, settings, region, hits);
-      trace_time[tile] = timer.lap();
-      for (std::size_t k = 0; k < specs.size(); ++k) {
-        Image& image = result.panels[k].image;
-        AngleSum& angles = tile_angles[std::size_t(tile) * specs.size() + k];
-        for (int y = 0; y < region.height; ++y)
-          for (int x = 0; x < region.width; ++x) {
-            const std::size_t first = (std::size_t(y) * region.width + x) * hits.spp;
-            glm::vec3& out = image.at(region.x + x, region.y + y);
-            if (phong[k]) {
-              out = (*phong[k])(hits, first);
-            } else {
-              const ErrorPixel e = (*error[k])(hits, first);
-              out = e.color;
-              angles.add(e.angles);
-            }
+  tbb::parallel_for(0, tiles, [&](int tile) {
+    const int x0 = (tile % tiles_x) * side, y0 = (tile / tiles_x) * side;
+    const PixelRect region{x0, y0, std::min(side, settings.width - x0),
+                           std::min(side, settings.height - y0)};
+    FrameHits& hits = worker_hits.local();
+    Timer timer;
+    trace_region(scene, view, settings, region, hits);
+    trace_time[tile] = timer.lap();
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      Image& image = result.panels[k].image;
+      AngleSum& angles = tile_angles[std::size_t(tile) * specs.size() + k];
+      for (int y = 0; y < region.height; ++y)
+        for (int x = 0; x < region.width; ++x) {
+          const std::size_t first = (std::size_t(y) * region.width + x) * hits.spp;
+          glm::vec3& out = image.at(region.x + x, region.y + y);
+          if (phong[k]) {
+            out = (*phong[k])(hits, first);
+          } else {
+            const ErrorPixel e = (*error[k])(hits, first);
+            out = e.color;
+            angles.add(e.angles);
           }
-      }
-      shade_time[tile] = timer.seconds();
-    });
+        }
+    }
+    shade_time[tile] = timer.seconds();
   });
   for (std::size_t k = 0; k < specs.size(); ++k) {
     AngleSum total;

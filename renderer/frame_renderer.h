@@ -44,8 +44,8 @@ struct RenderedPanels {
 };
 
 // Traces the frame once and shades every spec from the same hits, tile by tile in parallel
-// (settings.threads): the images are the same whatever the thread count. `posed` must hold the
-// normals of every method the specs name.
+// (TBB; renderer/parallel.h): the images are the same whatever the thread count. `posed` must hold
+// the normals of every method the specs name.
 RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
                              const FrameView& view, const RenderSettings& settings,
                              std::span<const PanelSpec> specs);

@@ -247,13 +247,10 @@ void trace_frame(const RayScene& scene, const FrameView& view, const RenderSetti
   const int tiles_x = (hits.width + kTile - 1) / kTile;
   const int tiles_y = (hits.height + kTile - 1) / kTile;
   std::atomic<std::size_t> shadow_rays{0};
-  run_with_threads(settings.threads, [&] {
-    tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
-      const int x = (tile % tiles_x) * kTile, y = (tile / tiles_x) * kTile;
-      const PixelRect block{x, y, std::min(kTile, hits.width - x),
-                            std::min(kTile, hits.height - y)};
-      shadow_rays += trace_block(frame, block, hits);
-    });
+  tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+    const int x = (tile % tiles_x) * kTile, y = (tile / tiles_x) * kTile;
+    const PixelRect block{x, y, std::min(kTile, hits.width - x), std::min(kTile, hits.height - y)};
+    shadow_rays += trace_block(frame, block, hits);
   });
   hits.shadow_rays = shadow_rays;
 }

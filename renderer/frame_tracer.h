@@ -64,23 +64,11 @@ glm::vec2 pixel_sample_offset(int x, int y, int s, int spp);
 void trace_region(const RayScene& scene, const FrameView& view, const RenderSettings& settings,
                   PixelRect region, FrameHits& hits);
 
-// The whole frame at once (tiles in parallel with TBB, settings.threads). Memory grows with
+// The whole frame at once (tiles in parallel with TBB). Memory grows with
 // width x height x spp (FrameHits::kBytesPerSample each): for tests and small frames; the
 // renderer (frame_renderer.h) traces tile by tile instead.
 FrameHits trace_frame(const RayScene& scene, const FrameView& view, const RenderSettings& settings);
 void trace_frame(const RayScene& scene, const FrameView& view, const RenderSettings& settings,
                  FrameHits& hits);
 
-// Runs `body` in a TBB arena of `threads` workers (0: all cores).
-template <typename Body>
-void run_with_threads(int threads, Body&& body);
-
 }  // namespace skinray
-
-#include <tbb/task_arena.h>
-
-template <typename Body>
-void skinray::run_with_threads(int threads, Body&& body) {
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute(body);
-}

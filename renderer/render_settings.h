@@ -9,7 +9,8 @@
 
 namespace skinray {
 
-// I = ka C + sum_l vis_l Lc_l (kd C max(0, N.L) + ks max(0, R.V)^s)  (skinning/README.md, "Shading").
+// I = ka C + sum_l vis_l Lc_l (kd C max(0, N.L) + ks max(0, R.V)^s)  (skinning/README.md,
+// "Shading").
 struct ShadingSettings {
   float ambient = 0.10f;                         // ka
   float diffuse = 0.70f;                         // kd
@@ -34,7 +35,9 @@ struct RenderSettings {
   LightSettings lights;
   ShadingSettings shading;
   float error_max_deg = 60.0f;  // error view: the colour map's top
-  int threads = 0;              // 0: all cores
+  // Worker threads (0: all cores). The skinray command caps TBB at this for the whole process
+  // (renderer/parallel.h); library functions do not read it.
+  int threads = 0;
   // The budget for the output images, checked before any work (the CLI's --max-memory-mb);
   // 0: half of the physical memory.
   int max_memory_mb = 0;

@@ -1,4 +1,5 @@
 #include "renderer/turntable.h"
+#include "renderer/parallel.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -10,10 +11,10 @@
 #include <limits>
 #include <memory>
 
-#include "scenes/atomic_file.h"
 #include "renderer/compare_still.h"
 #include "renderer/image_output.h"
 #include "renderer/ray_scene.h"
+#include "scenes/atomic_file.h"
 #include "skinning/character.h"
 #include "skinning/timer.h"
 
@@ -54,7 +55,7 @@ Box animation_bounds(const PreparedCharacter& prepared, int animation,
   Box box{glm::vec3(std::numeric_limits<float>::max()),
           glm::vec3(std::numeric_limits<float>::lowest())};
   for (double t : times) {
-    const PosedCharacter posed = pose_at(prepared, animation, t, {});
+    const PosedCharacter posed = pose_at(prepared, animation, t, {}, tbb_ranges());
     box.lo = glm::min(box.lo, posed.bounds_min);
     box.hi = glm::max(box.hi, posed.bounds_max);
   }
@@ -122,7 +123,8 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   };
   for (int frame : job.frames) {
     timer.lap();
-    const PosedCharacter posed = pose_at(prepared, job.animation, job.motion.time(frame), methods);
+    const PosedCharacter posed =
+        pose_at(prepared, job.animation, job.motion.time(frame), methods, tbb_ranges());
     result.times.posing += timer.lap();
 
     timer.lap();

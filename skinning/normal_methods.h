@@ -25,6 +25,8 @@ std::string_view method_name(NormalMethod method);
 // A short human description, e.g. "blended inverse-transpose (eq. 2)".
 std::string_view method_description(NormalMethod method);
 std::optional<NormalMethod> parse_method(std::string_view name);
-inline constexpr int method_index(NormalMethod method) { return static_cast<int>(method); }
+inline constexpr int method_index(NormalMethod method) {
+  return static_cast<int>(method);
+}
 
 }  // namespace skinray

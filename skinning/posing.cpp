@@ -1,10 +1,10 @@
 #include "skinning/posing.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
-#include <thread>
 
 #include "skinning/animation.h"
 
@@ -24,23 +24,23 @@ bool finite(const glm::dmat4& m) {
   return true;
 }
 
-// Below this many vertices a part is skinned on the calling thread only.
+// Below this many vertices a part is skinned in one piece on the calling thread.
 constexpr std::size_t kParallelVertices = 1 << 16;
 
-// Runs `job` over its vertices, split across the hardware threads for large parts.
-void run_job(const SkinningJob& job, SkinningCounters* counters) {
+// Runs `job` over its vertices: large parts in ranges through the caller's `parallel`.
+void run_job(const SkinningJob& job, const ParallelRanges& parallel, SkinningCounters* counters) {
   const std::size_t n = job.vertex_count;
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  if (n < kParallelVertices || threads == 1) {
+  if (n < kParallelVertices || !parallel) {
     job.Run(counters);
     return;
   }
-  std::vector<SkinningCounters> partial(threads);
-  std::vector<std::thread> workers;
-  for (unsigned t = 0; t < threads; ++t)
-    workers.emplace_back([&, t] { job.Run(n * t / threads, n * (t + 1) / threads, &partial[t]); });
-  for (std::thread& w : workers) w.join();
-  for (const SkinningCounters& c : partial) counters->fallback_vertices += c.fallback_vertices;
+  std::atomic<std::size_t> fallbacks{0};
+  parallel(n, [&](std::size_t begin, std::size_t end) {
+    SkinningCounters range;
+    job.Run(begin, end, &range);
+    fallbacks += range.fallback_vertices;
+  });
+  counters->fallback_vertices += fallbacks;
 }
 
 }  // namespace
@@ -155,7 +155,8 @@ FramePose sample_frame_pose(const Character& character, int animation, double ti
 }
 
 PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose& pose,
-                              std::span<const NormalMethod> methods) {
+                              std::span<const NormalMethod> methods,
+                              const ParallelRanges& parallel) {
   PosedCharacter out;
   out.parts.resize(prepared.parts.size());
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
@@ -170,7 +171,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
     relative.resize(n);
 
     SkinningJob job;
-    job.set_rest(mesh);
+    job.SetRest(mesh);
     job.bones = pose.part_bones.at(p);
     job.bone_normals = pose.part_bone_normals.at(p);
     job.out_x = relative.x, job.out_y = relative.y, job.out_z = relative.z;
@@ -186,14 +187,14 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       job.method = m;
       job.out_nx = normals.x, job.out_ny = normals.y, job.out_nz = normals.z;
       SkinningCounters counters;
-      run_job(job, &counters);
+      run_job(job, parallel, &counters);
       out.fallback_vertices[method_index(m)] += counters.fallback_vertices;
       positions_done = true;
     }
     if (!positions_done) {
       job.method = NormalMethod::kRecomputed;  // positions only
       SkinningCounters counters;
-      run_job(job, &counters);
+      run_job(job, parallel, &counters);
     }
     const int recomputed = method_index(NormalMethod::kRecomputed);
     const bool any_normals =
@@ -235,8 +236,9 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
 }
 
 PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
-                       std::span<const NormalMethod> methods) {
-  return pose_character(prepared, sample_frame_pose(*prepared.character, animation, time), methods);
+                       std::span<const NormalMethod> methods, const ParallelRanges& parallel) {
+  return pose_character(prepared, sample_frame_pose(*prepared.character, animation, time), methods,
+                        parallel);
 }
 
 }  // namespace skinray

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -72,12 +73,20 @@ struct PosedCharacter {
 
 // Poses every part and computes normals for each method in `methods`. In a flat-shaded part
 // every method's normal is the posed face normal.
+// How posing spreads the skinning of a large part over threads: `parallel(count, body)` must call
+// body(begin, end) for disjoint ranges covering [0, count), on any threads, and return when all
+// are done. Empty: one range on the calling thread. skinning/ starts no threads itself; the
+// renderer passes TBB's (renderer/parallel.h), so that --threads holds for posing too.
+using ParallelRanges = std::function<void(
+    std::size_t count, const std::function<void(std::size_t begin, std::size_t end)>& body)>;
+
 PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose& pose,
-                              std::span<const NormalMethod> methods);
+                              std::span<const NormalMethod> methods,
+                              const ParallelRanges& parallel = {});
 
 // The prepared character posed at `time` of `animation` (-1: rest pose): sample_frame_pose,
 // then pose_character. What every command and the turntable loop call.
 PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
-                       std::span<const NormalMethod> methods);
+                       std::span<const NormalMethod> methods, const ParallelRanges& parallel = {});
 
 }  // namespace skinray

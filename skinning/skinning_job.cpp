@@ -83,7 +83,7 @@ bool finite_matrix(const float* m, int count) {
 
 }  // namespace
 
-void SkinningJob::set_rest(const PreparedMesh& mesh) {
+void SkinningJob::SetRest(const PreparedMesh& mesh) {
   vertex_count = mesh.vertex_count;
   influence_count = mesh.influence_count;
   rest_x = mesh.x, rest_y = mesh.y, rest_z = mesh.z;

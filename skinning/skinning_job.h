@@ -80,7 +80,7 @@ struct SkinningJob {
   bool Run(std::size_t begin, std::size_t end, SkinningCounters* counters = nullptr) const;
 
   // Fills the rest-data spans from a prepared mesh.
-  void set_rest(const PreparedMesh& mesh);
+  void SetRest(const PreparedMesh& mesh);
 };
 
 // The per-bone normal matrices for eq3 from the bone matrices: the true inverse-transpose of

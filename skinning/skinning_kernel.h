@@ -82,8 +82,8 @@ template <class L>
                    Ops::greater(len2, Ops::splat(kDegenerateSine2) * scale2));
 }
 
-// Linear blend skinning (math.md) with normal method M. Per influence i with weight w_i and
-// bone M_i = [Mbar_i | t_i]: A = sum w_i Mbar_i, b = sum w_i t_i, position A v' + b; exact also
+// Linear blend skinning (skinning/README.md) with normal method M. Per influence i with weight w_i
+// and bone M_i = [Mbar_i | t_i]: A = sum w_i Mbar_i, b = sum w_i t_i, position A v' + b; exact also
 // sums a_i p_i, b_i p_i, a_i, b_i (p_i = M_i v'); eq3 sums w_i Mbar_i^{-T}.
 template <NormalMethod M>
 struct LinearBlend {

@@ -13,6 +13,7 @@
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
 #include "renderer/image_output.h"
+#include "renderer/parallel.h"
 #include "renderer/ray_scene.h"
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
@@ -44,7 +45,8 @@ void run_compare(const CompareCommand& options) {
   const LoadedCharacter loaded = load_character(options.character);
   const double load_seconds = timer.seconds();
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
-  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, kAllMethods);
+  const PosedCharacter posed =
+      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
   const double pose_seconds = timer.seconds() - load_seconds;
 

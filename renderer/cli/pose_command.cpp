@@ -7,6 +7,7 @@
 
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/parallel.h"
 #include "scenes/mesh_export.h"
 #include "skinning/normal_methods.h"
 #include "skinning/posing.h"
@@ -38,7 +39,8 @@ void run_pose(const PoseOptions& options) {
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const std::array<NormalMethod, 1> methods = {method};
-  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods);
+  const PosedCharacter posed =
+      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges());
   const std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, method);
 
   std::ostringstream comment;

@@ -12,6 +12,7 @@
 #include "renderer/embree_device.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_output.h"
+#include "renderer/parallel.h"
 #include "renderer/ray_scene.h"
 #include "skinning/animation.h"
 #include "skinning/posing.h"
@@ -40,7 +41,8 @@ void run_render(const RenderCommand& options) {
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
   std::vector<NormalMethod> methods = {method};
   if (error_view && method != NormalMethod::kExact) methods.push_back(NormalMethod::kExact);
-  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods);
+  const PosedCharacter posed =
+      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges());
 
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);

@@ -11,6 +11,7 @@
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/stats_json.h"
+#include "renderer/parallel.h"
 #include "scenes/builtin_characters.h"
 #include "skinning/angle_error.h"
 #include "skinning/posing.h"
@@ -41,7 +42,8 @@ void run_stats(const StatsOptions& options) {
   const LoadedCharacter loaded = load_character(options.character);
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
-  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, kAllMethods);
+  const PosedCharacter posed =
+      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
   PrepareTotals totals;
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);

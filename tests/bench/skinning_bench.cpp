@@ -100,7 +100,7 @@ void BM_Skinning(benchmark::State& state, NormalMethod method) {
   job.kernel = *forced;
   job.bones = rig.bones;
   job.bone_normals = rig.bone_normals;
-  job.set_rest(rig.mesh);
+  job.SetRest(rig.mesh);
   job.out_x = rig.ox, job.out_y = rig.oy, job.out_z = rig.oz;
   job.out_nx = rig.onx, job.out_ny = rig.ony, job.out_nz = rig.onz;
   std::string why;

@@ -6,10 +6,12 @@
 //   build/tests/bench/turntable_bench --benchmark_repetitions=3
 //       --benchmark_report_aggregates_only=true   (one line)
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -151,7 +153,9 @@ void trace_animation(benchmark::State& state, bool refit) {
   const bool cpu_clock = state.range(1) == 1;
   if (!have(state, a, cpu_clock ? ", 1 thread (CPU time)" : ", all threads")) return;
   RenderSettings settings = a->settings;
-  settings.threads = int(state.range(1));
+  // Threads are capped as the skinray command caps them (renderer/parallel.h).
+  std::optional<tbb::global_control> cap;
+  if (state.range(1) > 0) cap.emplace(tbb::global_control::max_allowed_parallelism, state.range(1));
   auto now = [cpu_clock] {
     return cpu_clock
                ? thread_cpu_seconds()

@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "scenes/atomic_file.h"
 #include "renderer/image_output.h"
+#include "scenes/atomic_file.h"
 #include "skinning/input_error.h"
 #include "tests/cli/cli_runner.h"
 #include "tests/cli/small_disk.h"

@@ -15,6 +15,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
@@ -246,13 +247,19 @@ TEST(GoldenCanFail, FaintChange) {
 
 TEST(GoldenStable, OneThreadRendersTheSameImage) {
   SKIP_WHILE_UPDATING();
-  RenderSettings one_thread = golden_settings(), two_threads = golden_settings();
-  one_thread.threads = 1;
-  two_threads.threads = 2;
+  const RenderSettings one_thread = golden_settings();
   const std::unique_ptr<PosedScene> s =
       pose_case({.name = "twist", .builtin = "twist"}, one_thread);
-  const Image a = render_method(*s->scene, s->posed, s->view, NormalMethod::kExact, one_thread);
-  const Image b = render_method(*s->scene, s->posed, s->view, NormalMethod::kExact, two_threads);
+  // Threads are capped as the skinray command caps them (renderer/parallel.h).
+  Image a, b;
+  {
+    const tbb::global_control cap(tbb::global_control::max_allowed_parallelism, 1);
+    a = render_method(*s->scene, s->posed, s->view, NormalMethod::kExact, one_thread);
+  }
+  {
+    const tbb::global_control cap(tbb::global_control::max_allowed_parallelism, 2);
+    b = render_method(*s->scene, s->posed, s->view, NormalMethod::kExact, one_thread);
+  }
   // Bit for bit in one process; against the committed golden (made on another machine,
   // perhaps with other SIMD) within the stated tolerance.
   ASSERT_EQ(a.pixels.size(), b.pixels.size());

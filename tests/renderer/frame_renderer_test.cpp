@@ -1,6 +1,7 @@
 // The tracer against closed forms: Phong on an analytic sphere, shadows under an occluder,
 // thread-count independence, the error view against per-vertex angles.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -154,10 +155,16 @@ TEST(FrameRenderer, SameImageWithOneAndTwoThreads) {
   RenderSettings settings;
   settings.width = 101, settings.height = 77, settings.spp = 5;  // odd sizes: partial tiles
   const FrameView view = make_frame_view(scene.posed, settings);
-  settings.threads = 1;
-  const Image one = render_method(rays, scene.posed, view, NormalMethod::kExact, settings);
-  settings.threads = 2;
-  const Image two = render_method(rays, scene.posed, view, NormalMethod::kExact, settings);
+  // Threads are capped as the skinray command caps them (renderer/parallel.h).
+  Image one, two;
+  {
+    const tbb::global_control cap(tbb::global_control::max_allowed_parallelism, 1);
+    one = render_method(rays, scene.posed, view, NormalMethod::kExact, settings);
+  }
+  {
+    const tbb::global_control cap(tbb::global_control::max_allowed_parallelism, 2);
+    two = render_method(rays, scene.posed, view, NormalMethod::kExact, settings);
+  }
   ASSERT_EQ(one.pixels.size(), two.pixels.size());
   EXPECT_EQ(std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * 12), 0);
   // And the samples are really jittered: more spp changes the edges.
@@ -360,7 +367,7 @@ TEST(RenderPanels, TileByTileEqualsTheWholeFrameTracedAtOnce) {
       {PanelSpec::Kind::kShaded, NormalMethod::kEq2},
       {PanelSpec::Kind::kError, NormalMethod::kEq2, NormalMethod::kExact}};
   for (int threads : {1, 2}) {
-    settings.threads = threads;
+    const tbb::global_control cap(tbb::global_control::max_allowed_parallelism, threads);
     const RenderedPanels panels = render_panels(rays, scene.posed, view, settings, specs);
     const FrameHits hits = trace_frame(rays, view, settings);
     EXPECT_EQ(panels.panels[0].image.pixels,

@@ -16,9 +16,9 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
-#include "scenes/atomic_file.h"
 #include "renderer/embree_device.h"
 #include "renderer/image_output.h"
+#include "scenes/atomic_file.h"
 #include "scenes/builtin_characters.h"
 #include "skinning/character.h"
 

@@ -1,5 +1,5 @@
-// Random rigs for SkinningJob and literal double-precision implementations of math.md to test
-// it against (skinning_job_test.cpp, skinning_kernels_test.cpp).
+// Random rigs for SkinningJob and literal double-precision implementations of the math in
+// skinning/README.md to test it against (skinning_job_test.cpp, skinning_kernels_test.cpp).
 #pragma once
 
 #include <random>
@@ -110,7 +110,7 @@ inline JobOutput run(const RandomRig& rig, NormalMethod method,
   job.kernel = kernel;
   job.bones = rig.bones;
   job.bone_normals = bone_normals;
-  job.set_rest(rig.mesh);
+  job.SetRest(rig.mesh);
   job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
   job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
   std::string why;
@@ -141,8 +141,8 @@ inline glm::dmat3 paper_jacobian(const RandomRig& rig, std::size_t v) {
   return jacobian_about(rig, v, glm::dvec3(0.0));
 }
 
-// math.md's form A + sum_i (p_i - v) g_i^T, v = sum_i w_i p_i the posed vertex: right for a
-// capped list too.
+// skinning/README.md's form A + sum_i (p_i - v) g_i^T, v = sum_i w_i p_i the posed vertex: right
+// for a capped list too.
 inline glm::dmat3 jacobian(const RandomRig& rig, std::size_t v) {
   glm::dvec3 posed(0.0);
   for (int i = 0; i < rig.k; ++i)

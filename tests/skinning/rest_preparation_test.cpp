@@ -1,5 +1,6 @@
 // Rest preparation: welding, rest normals, tangent frames, weight gradients, extended lists,
-// the cap, weight normalization and bad input (skinning/README.md, "Rest normals and weight gradients").
+// the cap, weight normalization and bad input (skinning/README.md, "Rest normals and weight
+// gradients").
 #include "skinning/rest_preparation.h"
 
 #include <random>

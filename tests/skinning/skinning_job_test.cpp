@@ -76,7 +76,7 @@ TEST(SkinningJob, JacobianMatchesFiniteDifferences) {
     const std::size_t n = m.vertex_count;
     SkinningJob job;
     job.bones = palette;
-    job.set_rest(m);
+    job.SetRest(m);
     job.out_x = {out.data(), n}, job.out_y = {out.data() + n, n},
     job.out_z = {out.data() + 2 * n, n};
     job.out_nx = {out.data() + 3 * n, n}, job.out_ny = {out.data() + 4 * n, n},
@@ -227,7 +227,7 @@ TEST(SkinningJob, ValidateRejectsBadSpans) {
   std::vector<float> buf(10);
   SkinningJob job;
   job.bones = rig.bones;
-  job.set_rest(rig.mesh);
+  job.SetRest(rig.mesh);
   job.out_x = buf, job.out_y = buf, job.out_z = buf, job.out_nx = buf, job.out_ny = buf,
   job.out_nz = buf;
   std::string why;
@@ -257,7 +257,7 @@ TEST(SkinningJob, RangeRunEqualsFullRun) {
   std::vector<float> x(rig.n, -7.0f), y(rig.n), z(rig.n), nx(rig.n, -7.0f), ny(rig.n), nz(rig.n);
   SkinningJob job;
   job.bones = rig.bones;
-  job.set_rest(rig.mesh);
+  job.SetRest(rig.mesh);
   job.out_x = x, job.out_y = y, job.out_z = z, job.out_nx = nx, job.out_ny = ny, job.out_nz = nz;
   ASSERT_TRUE(job.Run(100, 200));
   for (std::size_t v = 0; v < rig.n; ++v) {

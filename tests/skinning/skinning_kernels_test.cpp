@@ -1,5 +1,5 @@
 // Every skinning kernel the CPU can run (cpu_features.h), forced through SkinningJob::kernel,
-// against literal double-precision implementations of math.md.
+// against literal double-precision implementations of the math in skinning/README.md.
 #include <cstdint>
 #include <cstdlib>
 #include <vector>
@@ -159,7 +159,7 @@ TEST(SkinningKernels, LargeMeshMatchesOracleOnEveryKernel) {
     SkinningJob job;
     job.kernel = kernel;
     job.bones = rig.bones;
-    job.set_rest(rig.mesh);
+    job.SetRest(rig.mesh);
     job.out_x = buffers.array(0, n), job.out_y = buffers.array(1, n);
     job.out_z = buffers.array(2, n), job.out_nx = buffers.array(3, n);
     job.out_ny = buffers.array(4, n), job.out_nz = buffers.array(5, n);
@@ -236,7 +236,7 @@ TEST(SkinningKernels, AutoAndUnavailableKernels) {
   std::vector<float> buffer(rig.n);
   SkinningJob job;
   job.bones = rig.bones;
-  job.set_rest(rig.mesh);
+  job.SetRest(rig.mesh);
   job.out_x = buffer, job.out_y = buffer, job.out_z = buffer;
   job.out_nx = buffer, job.out_ny = buffer, job.out_nz = buffer;
   std::string why;
