@@ -17,7 +17,8 @@
 
 namespace skinray {
 
-FrameView make_frame_view(glm::vec3 lo, glm::vec3 hi, const RenderSettings& settings) {
+FrameView make_frame_view(const Bounds& bounds, const RenderSettings& settings) {
+  const glm::vec3 lo = bounds.lo, hi = bounds.hi;
   FrameView view;
   const float aspect = settings.height > 0 ? float(settings.width) / float(settings.height) : 1.0f;
   view.camera = frame_camera(lo, hi, aspect, settings.framing);
@@ -35,7 +36,7 @@ FrameView make_frame_view(glm::vec3 lo, glm::vec3 hi, const RenderSettings& sett
 }
 
 FrameView make_frame_view(const PosedCharacter& posed, const RenderSettings& settings) {
-  return make_frame_view(posed.bounds_min, posed.bounds_max, settings);
+  return make_frame_view(posed.bounds, settings);
 }
 
 namespace {

@@ -15,9 +15,9 @@
 
 namespace skinray {
 
-// The camera framed (settings.framing) on the box [lo, hi] at settings' aspect, and the default
+// The camera framed (settings.framing) on `bounds` at settings' aspect, and the default
 // key/fill/rim lights scaled by settings.lights (a light of strength 0 is left out).
-FrameView make_frame_view(glm::vec3 lo, glm::vec3 hi, const RenderSettings& settings);
+FrameView make_frame_view(const Bounds& bounds, const RenderSettings& settings);
 // The same, framed on the posed character's bounds.
 FrameView make_frame_view(const PosedCharacter& posed, const RenderSettings& settings);
 

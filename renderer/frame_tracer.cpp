@@ -179,7 +179,7 @@ FrameRays frame_rays(const RayScene& scene, const FrameView& view, const RenderS
     throw std::invalid_argument("trace_frame: size and samples must be positive");
   if (view.lights.size() > kMaxLights)
     throw std::invalid_argument("trace_frame: at most " + std::to_string(kMaxLights) + " lights");
-  const glm::vec3 extent = scene.bounds_max() - scene.bounds_min();
+  const glm::vec3 extent = scene.bounds().extent();
   return FrameRays{scene,
                    view,
                    PixelRays(view.camera, settings.width, settings.height),

@@ -78,8 +78,7 @@ void RayScene::copy_positions(const PosedCharacter& posed) {
       out[3 * i + 2] = positions.z[i];
     }
   }
-  bounds_min_ = posed.bounds_min;
-  bounds_max_ = posed.bounds_max;
+  bounds_ = posed.bounds;
 }
 
 void RayScene::update(const PosedCharacter& posed, Update how) {

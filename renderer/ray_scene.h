@@ -45,8 +45,7 @@ class RayScene {
   // triangles.
   const float* vertices(std::size_t part) const { return vertex_buffers_[part]; }
   // Posed bounds (as in PosedCharacter) of the last build or update.
-  glm::vec3 bounds_min() const { return bounds_min_; }
-  glm::vec3 bounds_max() const { return bounds_max_; }
+  const Bounds& bounds() const { return bounds_; }
 
  private:
   void build(const PosedCharacter& posed);
@@ -59,7 +58,7 @@ class RayScene {
   std::vector<RTCGeometry> geometries_;  // per part; null for a part with no triangles
   std::vector<float*> vertex_buffers_;   // per part: Embree-owned float3 (stride 12)
   std::size_t triangle_count_ = 0;
-  glm::vec3 bounds_min_{0.0f}, bounds_max_{0.0f};
+  Bounds bounds_;
 };
 
 }  // namespace skinray

@@ -50,28 +50,23 @@ float TurntableMotion::azimuth_deg(int frame) const {
   return azimuth0_deg + orbit_deg * static_cast<float>(frame) / static_cast<float>(frame_count);
 }
 
-Box animation_bounds(const PreparedCharacter& prepared, int animation,
-                     std::span<const double> times) {
-  Box box{glm::vec3(std::numeric_limits<float>::max()),
-          glm::vec3(std::numeric_limits<float>::lowest())};
-  for (double t : times) {
-    const PosedCharacter posed = pose_at(prepared, animation, t, {}, tbb_ranges());
-    box.lo = glm::min(box.lo, posed.bounds_min);
-    box.hi = glm::max(box.hi, posed.bounds_max);
-  }
-  if (times.empty()) box = Box{};
-  return box;
+Bounds animation_bounds(const PreparedCharacter& prepared, int animation,
+                        std::span<const double> times) {
+  if (times.empty()) return Bounds{glm::vec3(0.0f), glm::vec3(0.0f)};
+  Bounds bounds;
+  for (double t : times) bounds.extend(pose_at(prepared, animation, t, {}, tbb_ranges()).bounds);
+  return bounds;
 }
 
-std::vector<FrameView> turntable_views(const Box& box, const TurntableMotion& motion,
+std::vector<FrameView> turntable_views(const Bounds& box, const TurntableMotion& motion,
                                        const RenderSettings& settings) {
   std::vector<FrameView> views;
-  const glm::vec3 center = 0.5f * (box.lo + box.hi);
+  const glm::vec3 center = box.center();
   float distance = 0.0f;
   for (int k = 0; k < motion.frame_count; ++k) {
     RenderSettings frame_settings = settings;
     frame_settings.framing.azimuth_deg = motion.azimuth_deg(k);
-    views.push_back(make_frame_view(box.lo, box.hi, frame_settings));
+    views.push_back(make_frame_view(box, frame_settings));
     distance = std::max(distance, glm::length(views.back().camera.position - center));
   }
   // Moving a camera back along its axis keeps what it saw inside its view.
@@ -99,7 +94,7 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   std::vector<double> all_times(n);
   for (int k = 0; k < n; ++k) all_times[k] = job.motion.time(k);
   Timer timer;
-  const Box box = animation_bounds(prepared, job.animation, all_times);
+  const Bounds box = animation_bounds(prepared, job.animation, all_times);
   const std::vector<FrameView> views = turntable_views(box, job.motion, job.settings);
   result.times.posing += timer.lap();
 

@@ -44,19 +44,15 @@ struct TurntableMotion {
   float azimuth_deg(int frame) const;
 };
 
-struct Box {
-  glm::vec3 lo{0.0f}, hi{0.0f};
-};
-
 // The union of the posed bounds at every time in `times` (positions only), so that a camera
 // framed on it keeps the character in the image over the whole animation.
-Box animation_bounds(const PreparedCharacter& prepared, int animation,
-                     std::span<const double> times);
+Bounds animation_bounds(const PreparedCharacter& prepared, int animation,
+                        std::span<const double> times);
 
 // The view of every frame (index = frame): the camera at motion.azimuth_deg(k), framed on
 // `box`, all at the largest of the per-frame framing distances, so that the character keeps its
 // size on screen as the camera turns and never leaves the image. Lights follow the camera.
-std::vector<FrameView> turntable_views(const Box& box, const TurntableMotion& motion,
+std::vector<FrameView> turntable_views(const Bounds& box, const TurntableMotion& motion,
                                        const RenderSettings& settings);
 
 // Seconds spent per stage, summed over frames.

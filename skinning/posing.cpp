@@ -229,8 +229,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
     }
   }
   if (lo.x <= hi.x) {
-    out.bounds_min = glm::vec3(lo);
-    out.bounds_max = glm::vec3(hi);
+    out.bounds = Bounds{glm::vec3(lo), glm::vec3(hi)};
   }
   return out;
 }

@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "skinning/bounds.h"
 #include "skinning/character.h"
 #include "skinning/normal_methods.h"
 #include "skinning/rest_preparation.h"
@@ -68,7 +69,7 @@ struct PosedPart {
 struct PosedCharacter {
   std::vector<PosedPart> parts;                               // parallel to character->parts
   std::array<std::size_t, kMethodCount> fallback_vertices{};  // per method
-  glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};               // of all posed positions
+  Bounds bounds{glm::vec3(0.0f), glm::vec3(0.0f)};  // of all posed positions (none: the origin)
 };
 
 // Poses every part and computes normals for each method in `methods`. In a flat-shaded part

@@ -62,7 +62,7 @@ void BM_SampleAndPose(benchmark::State& state, const char* file, bool all_method
   for (auto _ : state) {
     const FramePose pose = sample_frame_pose(character, animation, time);
     const PosedCharacter posed = pose_character(prepared, pose, methods);
-    benchmark::DoNotOptimize(posed.bounds_max);
+    benchmark::DoNotOptimize(posed.bounds.hi);
   }
   state.counters["vertices"] = static_cast<double>(vertices);
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(vertices));

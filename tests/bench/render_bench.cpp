@@ -95,7 +95,7 @@ void BM_BareEmbreeSingleRays(benchmark::State& state) {
   Fixture& f = fixture();
   const RenderSettings& s = f.settings;
   const Camera& camera = f.view.camera;
-  const glm::vec3 extent = f.scene->bounds_max() - f.scene->bounds_min();
+  const glm::vec3 extent = f.scene->bounds().extent();
   const float offset = 1e-4f * std::max({extent.x, extent.y, extent.z, 1e-3f});
   std::atomic<std::size_t> rays{0};
   for (auto _ : state) {
@@ -148,7 +148,7 @@ void BM_BareEmbreePackets(benchmark::State& state) {
   Fixture& f = fixture();
   const RenderSettings& s = f.settings;
   const Camera& camera = f.view.camera;
-  const glm::vec3 extent = f.scene->bounds_max() - f.scene->bounds_min();
+  const glm::vec3 extent = f.scene->bounds().extent();
   const float offset = 1e-4f * std::max({extent.x, extent.y, extent.z, 1e-3f});
   std::atomic<std::size_t> rays{0};
   for (auto _ : state) {

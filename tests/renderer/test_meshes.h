@@ -72,7 +72,7 @@ struct TestScene {
         lo = glm::min(lo, p.positions[i]);
         hi = glm::max(hi, p.positions[i]);
       }
-    posed.bounds_min = lo, posed.bounds_max = hi;
+    posed.bounds = Bounds{lo, hi};
   }
 };
 

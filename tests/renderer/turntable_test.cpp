@@ -107,7 +107,7 @@ TEST(TurntableMotion, HoldTimeFreezesThePose) {
 }
 
 TEST(TurntableViews, SameDistanceEveryFrameAndTheBoxAlwaysInside) {
-  const Box box{{-1.0f, 0.0f, -0.3f}, {1.0f, 2.5f, 0.3f}};  // wide and flat: framing varies
+  const Bounds box{{-1.0f, 0.0f, -0.3f}, {1.0f, 2.5f, 0.3f}};  // wide and flat: framing varies
   const TurntableMotion motion{.frame_count = 12, .azimuth0_deg = 10.0f, .orbit_deg = 360.0f};
   RenderSettings settings;
   settings.width = 64, settings.height = 48;
@@ -148,7 +148,7 @@ TEST(AnimationBounds, IsTheUnionOfThePosedBoundsAtTheTimes) {
   const Character arm = make_builtin_character("arm", 16);
   const PreparedCharacter prepared = prepare_character(arm);
   const std::vector<double> times = {0.0, 0.3, 0.7, 1.1};
-  const Box box = animation_bounds(prepared, 0, times);
+  const Bounds box = animation_bounds(prepared, 0, times);
   glm::vec3 lo(1e30f), hi(-1e30f);
   for (double t : times) {
     const PosedCharacter posed = pose_character(prepared, sample_frame_pose(arm, 0, t), {});
@@ -163,7 +163,7 @@ TEST(AnimationBounds, IsTheUnionOfThePosedBoundsAtTheTimes) {
     EXPECT_FLOAT_EQ(box.hi[c], hi[c]) << c;
   }
   // The bending arm sweeps more than its rest pose covers.
-  const Box rest = animation_bounds(prepared, 0, std::vector<double>{0.0});
+  const Bounds rest = animation_bounds(prepared, 0, std::vector<double>{0.0});
   EXPECT_GT(glm::length(box.hi - box.lo), glm::length(rest.hi - rest.lo) * 1.01f);
 }
 

@@ -161,8 +161,8 @@ TEST(GltfPose, TwoLevelHierarchyMatchesHandComputedVertices) {
   const Vec3Soa& n = posed.parts[1].normals[method_index(NormalMethod::kExact)];
   ASSERT_EQ(n.size(), 3u);
   EXPECT_NEAR(n[0].z, 1.0f, 1e-6);
-  EXPECT_NEAR(posed.bounds_min.x, -2.0f, 1e-5);
-  EXPECT_NEAR(posed.bounds_max.z, 2.0f, 1e-5);
+  EXPECT_NEAR(posed.bounds.lo.x, -2.0f, 1e-5);
+  EXPECT_NEAR(posed.bounds.hi.z, 2.0f, 1e-5);
 }
 
 // With the animation at t = 3: upper joint rotated 90 degrees about z (its rest rotation is

@@ -140,9 +140,9 @@ TEST_P(SharedModel, PosedBoundsAreFiniteAndChangeWithTime) {
   for (int i = 0; i < 2; ++i) {
     posed[i] = pose_character(prepared, sample_frame_pose(c, 0, times[i]), methods);
     for (int k = 0; k < 3; ++k) {
-      EXPECT_TRUE(std::isfinite(posed[i].bounds_min[k]));
-      EXPECT_TRUE(std::isfinite(posed[i].bounds_max[k]));
-      EXPECT_LT(posed[i].bounds_min[k], posed[i].bounds_max[k] + 1e-6f);
+      EXPECT_TRUE(std::isfinite(posed[i].bounds.lo[k]));
+      EXPECT_TRUE(std::isfinite(posed[i].bounds.hi[k]));
+      EXPECT_LT(posed[i].bounds.lo[k], posed[i].bounds.hi[k] + 1e-6f);
     }
     for (const PosedPart& part : posed[i].parts)
       for (std::size_t v = 0; v < part.positions.size(); ++v) {
@@ -150,8 +150,8 @@ TEST_P(SharedModel, PosedBoundsAreFiniteAndChangeWithTime) {
         ASSERT_NEAR(glm::length(n), 1.0f, 1e-3f) << row.file << " vertex " << v;
       }
   }
-  const float change = glm::length(posed[0].bounds_min - posed[1].bounds_min) +
-                       glm::length(posed[0].bounds_max - posed[1].bounds_max);
+  const float change = glm::length(posed[0].bounds.lo - posed[1].bounds.lo) +
+                       glm::length(posed[0].bounds.hi - posed[1].bounds.hi);
   EXPECT_GT(change, 1e-4f) << row.file << ": bounds at t=" << times[0] << " and t=" << times[1];
 }
 
@@ -233,7 +233,7 @@ TEST(SharedModels, ConformanceSkinFilesAllLoadAndPose) {
       const std::array<NormalMethod, 1> methods = {NormalMethod::kExact};
       const PosedCharacter posed = pose_character(
           prepared, sample_frame_pose(c, c.animations.empty() ? -1 : 0, 0.5), methods);
-      for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(posed.bounds_max[k]));
+      for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(posed.bounds.hi[k]));
       ++loaded;
     }
   }

@@ -63,7 +63,7 @@ TEST(Posing, TranslationInvariance) {
   }
   EXPECT_LT(worst_exact, 1e-3);
   EXPECT_NEAR(b.pose.origin.x, a.pose.origin.x + offset.x, 1e-9);
-  EXPECT_NEAR(b.posed.bounds_min.y, a.posed.bounds_min.y + offset.y, 2e-3);
+  EXPECT_NEAR(b.posed.bounds.lo.y, a.posed.bounds.lo.y + offset.y, 2e-3);
 }
 
 // The bent elbow: the exact method is far closer to recomputed normals than eq2/eq3, and the
