@@ -1,9 +1,17 @@
 add_library(skinray_scenes
   builtin_characters.cpp
   camera.cpp
+  gltf_accessor.cpp
+  gltf_animation.cpp
+  gltf_document.cpp
+  gltf_files.cpp
   gltf_loader.cpp
+  gltf_materials.cpp
   lights.cpp
 )
-target_link_libraries(skinray_scenes PUBLIC skinray_skinning PRIVATE TinyGLTF::TinyGLTF)
-# Debian's tinygltf is a shared library whose header includes stb from here.
+# Debian's tinygltf is a shared library whose header includes stb from here; the loader
+# decodes images with the same libstb that libtinygltf links.
+find_library(STB_LIBRARY NAMES stb REQUIRED)
+target_link_libraries(skinray_scenes PUBLIC skinray_skinning
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY})
 target_include_directories(skinray_scenes PRIVATE /usr/include/stb)

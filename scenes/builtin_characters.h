@@ -18,7 +18,6 @@ std::vector<std::string> builtin_character_names();
 
 // `resolution`: segments around the circumference (16..128 must work; rings along the length
 // scale with it). Throws InputError for an unknown name or a resolution outside 3..1024.
-Character make_builtin_character(std::string_view name,
-                                 int resolution = kDefaultBuiltinResolution);
+Character make_builtin_character(std::string_view name, int resolution = kDefaultBuiltinResolution);
 
 }  // namespace skinray

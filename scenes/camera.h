@@ -20,7 +20,7 @@ struct CameraFraming {
   float azimuth_deg = 30.0f;    // around +Y, 0 looks along -Z
   float elevation_deg = 15.0f;  // above the horizon
   float vertical_fov_deg = 30.0f;
-  float margin = 1.08f;         // > 1 leaves room around the box
+  float margin = 1.08f;  // > 1 leaves room around the box
 };
 
 // The camera at `framing`'s angles that sees the whole box [lo, hi] at the given aspect.

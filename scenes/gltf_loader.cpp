@@ -4,12 +4,17 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include <tiny_gltf.h>
+
+#include "scenes/gltf_accessor.h"
+#include "scenes/gltf_animation.h"
+#include "scenes/gltf_document.h"
+#include "scenes/gltf_files.h"
+#include "scenes/gltf_materials.h"
 
 namespace skinray {
 
@@ -41,275 +46,21 @@ std::vector<std::string> split_lines(const std::string& text) {
   return lines;
 }
 
-std::vector<unsigned char> read_file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open the file");
-  return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), {});
-}
-
-uint32_t read_u32_le(const unsigned char* bytes) {
-  return uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8 | uint32_t(bytes[2]) << 16 |
-         uint32_t(bytes[3]) << 24;
-}
-
-// The GLB container's own sizes, checked before tinygltf sees it, so that a truncated file
-// gets a message that says so.
-void check_glb_container(const std::string& file, const std::vector<unsigned char>& bytes) {
-  if (bytes.size() < 20)
-    throw InputError(file + ": truncated .glb: " + std::to_string(bytes.size()) +
-                     " bytes, less than the 12-byte header and a chunk header");
-  const uint32_t version = read_u32_le(bytes.data() + 4);
-  if (version != 2)
-    throw InputError(file + ": .glb container version " + std::to_string(version) +
-                     " (only glTF 2.0 is supported)");
-  const uint32_t length = read_u32_le(bytes.data() + 8);
-  if (length > bytes.size())
-    throw InputError(file + ": truncated .glb: the header says " + std::to_string(length) +
-                     " bytes, the file has " + std::to_string(bytes.size()));
-  const uint64_t json_length = read_u32_le(bytes.data() + 12);
-  const uint32_t json_type = read_u32_le(bytes.data() + 16);
-  if (json_type != 0x4E4F534Au) throw InputError(file + ": .glb: the first chunk is not JSON");
-  if (20 + json_length > length)
-    throw InputError(file + ": truncated .glb: the JSON chunk (" + std::to_string(json_length) +
-                     " bytes) runs past the end of the file");
-  const uint64_t bin_header = 20 + json_length;
-  if (bin_header + 8 <= length) {
-    const uint64_t bin_length = read_u32_le(bytes.data() + bin_header);
-    if (bin_header + 8 + bin_length > length)
-      throw InputError(file + ": truncated .glb: the BIN chunk (" + std::to_string(bin_length) +
-                       " bytes) runs past the end of the file");
-  }
-}
-
 bool all_finite(const std::vector<double>& values) {
   return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
 }
 
-// Reads glTF accessors into plain numbers, checking every byte range against the bufferView
-// and buffer sizes (the file is untrusted input).
-class AccessorReader {
- public:
-  AccessorReader(const tinygltf::Model& model, std::string file)
-      : model_(model), file_(std::move(file)) {}
-
-  struct Data {
-    std::size_t count = 0;
-    int components = 0;
-    std::vector<double> values;  // count * components, normalized integers already in [0,1]
-    double at(std::size_t element, int component) const {
-      return values[element * components + component];
-    }
-  };
-
-  // `what` names the use ("mesh 'Body' primitive 0 POSITION") for error messages.
-  // `types` lists the allowed TINYGLTF_TYPE_*; `component_types` the allowed component types
-  // (empty: any).
-  Data read(int index, const std::string& what, std::initializer_list<int> types,
-            std::initializer_list<int> component_types = {}) const {
-    if (index < 0 || index >= static_cast<int>(model_.accessors.size()))
-      fail(what + ": accessor " + std::to_string(index) + " does not exist (the file has " +
-           std::to_string(model_.accessors.size()) + ")");
-    const tinygltf::Accessor& accessor = model_.accessors[index];
-    const std::string name = what + " (accessor " + std::to_string(index) + ")";
-    if (std::find(types.begin(), types.end(), accessor.type) == types.end())
-      fail(name + ": unexpected type " + type_name(accessor.type));
-    if (component_types.size() && std::find(component_types.begin(), component_types.end(),
-                                            accessor.componentType) == component_types.end())
-      fail(name + ": component type " + std::to_string(accessor.componentType) +
-           " is not allowed here");
-    const int component_size = tinygltf::GetComponentSizeInBytes(accessor.componentType);
-    const int components = tinygltf::GetNumComponentsInType(accessor.type);
-    if (component_size <= 0 || components <= 0) fail(name + ": invalid component type or type");
-    if (accessor.count > (std::size_t{1} << 31)) fail(name + ": count is unreasonably large");
-
-    Data data;
-    data.count = accessor.count;
-    data.components = components;
-    const std::size_t element_size = std::size_t(component_size) * components;
-    // Sizes are checked before the allocation: a malformed count must be an error, not bad_alloc.
-    Range range;
-    std::size_t stride = element_size;
-    if (accessor.bufferView >= 0) {
-      range = view_range(accessor.bufferView, name);
-      stride = range.stride ? range.stride : element_size;
-      if (stride < element_size)
-        fail(name + ": byteStride " + std::to_string(stride) + " is smaller than an element (" +
-             std::to_string(element_size) + " bytes)");
-      check_fits(range, accessor.byteOffset, stride, accessor.count, element_size, name);
-    } else if (accessor.count > kMaxZeroFilledElements) {
-      fail(name + ": count " + std::to_string(accessor.count) +
-           " without a bufferView is unreasonably large");
-    }
-    data.values.assign(accessor.count * components, 0.0);  // no bufferView: zeros (glTF)
-    if (accessor.bufferView >= 0) {
-      for (std::size_t e = 0; e < accessor.count; ++e)
-        decode(range.bytes + accessor.byteOffset + e * stride, accessor.componentType, components,
-               accessor.normalized, &data.values[e * components]);
-    }
-    if (accessor.sparse.isSparse) apply_sparse(accessor, name, element_size, &data);
-    for (double v : data.values)
-      if (!std::isfinite(v)) fail(name + ": contains NaN or infinite values");
-    return data;
-  }
-
- private:
-  // An accessor with no bufferView is all zeros (plus its sparse values): nothing in the file
-  // bounds its size, so this does (16M elements, more than any real primitive has).
-  static constexpr std::size_t kMaxZeroFilledElements = std::size_t{1} << 24;
-
-  struct Range {
-    const unsigned char* bytes = nullptr;  // start of the bufferView
-    std::size_t length = 0;
-    std::size_t stride = 0;  // 0: tightly packed
-  };
-
-  [[noreturn]] void fail(const std::string& what) const { throw InputError(file_ + ": " + what); }
-
-  static std::string type_name(int type) {
-    switch (type) {
-      case TINYGLTF_TYPE_SCALAR:
-        return "SCALAR";
-      case TINYGLTF_TYPE_VEC2:
-        return "VEC2";
-      case TINYGLTF_TYPE_VEC3:
-        return "VEC3";
-      case TINYGLTF_TYPE_VEC4:
-        return "VEC4";
-      case TINYGLTF_TYPE_MAT2:
-        return "MAT2";
-      case TINYGLTF_TYPE_MAT3:
-        return "MAT3";
-      case TINYGLTF_TYPE_MAT4:
-        return "MAT4";
-    }
-    return std::to_string(type);
-  }
-
-  Range view_range(int view_index, const std::string& name) const {
-    if (view_index < 0 || view_index >= static_cast<int>(model_.bufferViews.size()))
-      fail(name + ": bufferView " + std::to_string(view_index) + " does not exist");
-    const tinygltf::BufferView& view = model_.bufferViews[view_index];
-    if (view.buffer < 0 || view.buffer >= static_cast<int>(model_.buffers.size()))
-      fail(name + ": bufferView " + std::to_string(view_index) + " names buffer " +
-           std::to_string(view.buffer) + ", which does not exist");
-    const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
-    if (view.byteOffset > buffer.data.size() ||
-        view.byteLength > buffer.data.size() - view.byteOffset)
-      fail(name + ": bufferView " + std::to_string(view_index) + " (bytes " +
-           std::to_string(view.byteOffset) + ".." +
-           std::to_string(view.byteOffset + view.byteLength) + ") runs past the end of buffer " +
-           std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) + " bytes)");
-    return {buffer.data.data() + view.byteOffset, view.byteLength, view.byteStride};
-  }
-
-  // Elements at offset + i * stride, i < count, each element_size bytes, lie inside the range.
-  void check_fits(const Range& range, std::size_t offset, std::size_t stride, std::size_t count,
-                  std::size_t element_size, const std::string& name) const {
-    if (count == 0) return;
-    const bool fits = offset <= range.length && element_size <= range.length - offset &&
-                      (count - 1) <= (range.length - offset - element_size) / stride;
-    if (!fits)
-      fail(name + ": buffer too short: " + std::to_string(count) + " elements of " +
-           std::to_string(element_size) + " bytes (stride " + std::to_string(stride) + ", offset " +
-           std::to_string(offset) + ") need " +
-           std::to_string(offset + (count - 1) * stride + element_size) +
-           " bytes, the bufferView has " + std::to_string(range.length));
-  }
-
-  template <typename T>
-  static T load(const unsigned char* bytes) {
-    T value;
-    std::memcpy(&value, bytes, sizeof(T));  // unaligned-safe
-    return value;
-  }
-
-  static void decode(const unsigned char* bytes, int component_type, int components,
-                     bool normalized, double* out) {
-    for (int c = 0; c < components; ++c) {
-      double v = 0.0;
-      switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-          const double raw = load<int8_t>(bytes + c);
-          v = normalized ? std::max(raw / 127.0, -1.0) : raw;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-          const double raw = load<uint8_t>(bytes + c);
-          v = normalized ? raw / 255.0 : raw;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-          const double raw = load<int16_t>(bytes + 2 * c);
-          v = normalized ? std::max(raw / 32767.0, -1.0) : raw;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-          const double raw = load<uint16_t>(bytes + 2 * c);
-          v = normalized ? raw / 65535.0 : raw;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_INT:
-          v = load<int32_t>(bytes + 4 * c);
-          break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-          v = load<uint32_t>(bytes + 4 * c);
-          break;
-        case TINYGLTF_COMPONENT_TYPE_FLOAT:
-          v = load<float>(bytes + 4 * c);
-          break;
-        case TINYGLTF_COMPONENT_TYPE_DOUBLE:
-          v = load<double>(bytes + 8 * c);
-          break;
-      }
-      out[c] = v;
-    }
-  }
-
-  void apply_sparse(const tinygltf::Accessor& accessor, const std::string& name,
-                    std::size_t element_size, Data* data) const {
-    const auto& sparse = accessor.sparse;
-    const std::string sparse_name = name + " sparse";
-    if (sparse.count < 0 || static_cast<std::size_t>(sparse.count) > accessor.count)
-      fail(sparse_name + ": count " + std::to_string(sparse.count) + " exceeds the accessor's " +
-           std::to_string(accessor.count));
-    const std::size_t count = static_cast<std::size_t>(sparse.count);
-    const int index_type = sparse.indices.componentType;
-    const int index_size = tinygltf::GetComponentSizeInBytes(index_type);
-    if (index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-        index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-        index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-      fail(sparse_name + ": indices component type " + std::to_string(index_type) +
-           " is not an unsigned integer type");
-    if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0)
-      fail(sparse_name + ": negative byteOffset");
-    const Range indices = view_range(sparse.indices.bufferView, sparse_name + " indices");
-    check_fits(indices, sparse.indices.byteOffset, index_size, count, index_size,
-               sparse_name + " indices");
-    const Range values = view_range(sparse.values.bufferView, sparse_name + " values");
-    check_fits(values, sparse.values.byteOffset, element_size, count, element_size,
-               sparse_name + " values");
-    for (std::size_t i = 0; i < count; ++i) {
-      double target = 0.0;
-      decode(indices.bytes + sparse.indices.byteOffset + i * index_size, index_type, 1, false,
-             &target);
-      if (target >= static_cast<double>(accessor.count))
-        fail(sparse_name + ": index " + std::to_string(static_cast<uint64_t>(target)) +
-             " is out of range (count " + std::to_string(accessor.count) + ")");
-      decode(values.bytes + sparse.values.byteOffset + i * element_size, accessor.componentType,
-             data->components, accessor.normalized,
-             &data->values[static_cast<std::size_t>(target) * data->components]);
-    }
-  }
-
-  const tinygltf::Model& model_;
-  std::string file_;
-};
-
 class CharacterBuilder {
  public:
   CharacterBuilder(const tinygltf::Model& model, const std::filesystem::path& path,
-                   const GltfLoadOptions& options)
-      : model_(model), file_(path.string()), options_(options), reader_(model, file_) {
+                   const GltfLoadOptions& options, const std::vector<gltf::ImageSource>& images,
+                   gltf::InputBudget& budget)
+      : model_(model),
+        file_(path.string()),
+        options_(options),
+        images_(images),
+        budget_(budget),
+        reader_(model, file_, budget) {
     character_.name = path.stem().string();
     character_.source = file_;
   }
@@ -318,14 +69,18 @@ class CharacterBuilder {
     note_extensions();
     read_nodes();
     read_skins();
-    read_materials();
+    gltf::read_materials(model_, images_, options_.load_textures, reader_, budget_, &character_);
     traverse_scene();
-    read_animations();
-    if (!morph_meshes_.empty())
-      warn("morph targets ignored (rest shape used): " + join(morph_meshes_));
-    if (!morph_animations_.empty())
-      warn("morph target animation ignored in " + std::to_string(morph_animations_.size()) +
-           " animation" + (morph_animations_.size() > 1 ? "s: " : ": ") + join(morph_animations_));
+    const std::vector<std::string> morph_animations =
+        gltf::read_animations(model_, reader_, file_, &character_);
+    if (!morph_meshes_.empty()) {
+      std::vector<std::string> labels;
+      for (int mesh : morph_meshes_) labels.push_back(mesh_label(mesh));
+      warn("morph targets ignored (rest shape used): " + join(labels));
+    }
+    if (!morph_animations.empty())
+      warn("morph target animation ignored in " + std::to_string(morph_animations.size()) +
+           " animation" + (morph_animations.size() > 1 ? "s: " : ": ") + join(morph_animations));
     return std::move(character_);
   }
 
@@ -404,11 +159,21 @@ class CharacterBuilder {
       if (in.skin >= static_cast<int>(model_.skins.size()))
         fail(label + ": skin " + std::to_string(in.skin) + " does not exist");
     }
-    // A cycle through parents would make world matrices undefined.
+    // A cycle through parents would make world matrices undefined. Each node has at most one
+    // parent, so walking up until a node known to reach a root visits every node once: linear
+    // however long the chain (walking to the root from every node was quadratic).
+    enum : uint8_t { kUnknown, kOnPath, kReachesRoot };
+    std::vector<uint8_t> state(count, kUnknown);
+    std::vector<int> path;
     for (int i = 0; i < count; ++i) {
-      int steps = 0;
-      for (int n = character_.nodes[i].parent; n >= 0; n = character_.nodes[n].parent)
-        if (++steps > count) fail("node " + std::to_string(i) + " is part of a cycle");
+      path.clear();
+      int n = i;
+      for (; n >= 0 && state[n] == kUnknown; n = character_.nodes[n].parent) {
+        state[n] = kOnPath;
+        path.push_back(n);
+      }
+      if (n >= 0 && state[n] == kOnPath) fail("node " + std::to_string(n) + " is part of a cycle");
+      for (int p : path) state[p] = kReachesRoot;
     }
   }
 
@@ -440,67 +205,6 @@ class CharacterBuilder {
       }
       character_.skins.push_back(std::move(out));
     }
-  }
-
-  void read_materials() {
-    std::vector<int> image_to_texture(model_.images.size(), -1);
-    for (std::size_t m = 0; m < model_.materials.size(); ++m) {
-      const tinygltf::Material& in = model_.materials[m];
-      Material out;
-      out.name = in.name;
-      const auto& factor = in.pbrMetallicRoughness.baseColorFactor;
-      if (factor.size() == 4 && all_finite(factor))
-        out.base_color_factor = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
-      const tinygltf::TextureInfo& info = in.pbrMetallicRoughness.baseColorTexture;
-      if (info.index >= 0 && options_.load_textures) {
-        if (info.texCoord != 0)
-          warn("material " + std::to_string(m) + ": base color texture uses TEXCOORD_" +
-               std::to_string(info.texCoord) + " (only TEXCOORD_0 is read): texture ignored");
-        else if (info.index < static_cast<int>(model_.textures.size()) &&
-                 model_.textures[info.index].source >= 0 &&
-                 model_.textures[info.index].source < static_cast<int>(model_.images.size()))
-          out.base_color_texture =
-              texture_for_image(model_.textures[info.index].source, &image_to_texture);
-        else
-          warn("material " + std::to_string(m) + ": base color texture " +
-               std::to_string(info.index) + " has no image: ignored");
-      }
-      character_.materials.push_back(std::move(out));
-    }
-  }
-
-  int texture_for_image(int image_index, std::vector<int>* image_to_texture) {
-    int& slot = (*image_to_texture)[image_index];
-    if (slot >= 0) return slot;
-    const tinygltf::Image& image = model_.images[image_index];
-    const std::string label = "image " + std::to_string(image_index) +
-                              (image.name.empty() ? "" : " '" + image.name + "'");
-    const int bytes_per_channel = image.bits == 16 ? 2 : 1;
-    if (image.width <= 0 || image.height <= 0 || image.component <= 0 ||
-        (image.bits != 8 && image.bits != 16) ||
-        image.image.size() !=
-            std::size_t(image.width) * image.height * image.component * bytes_per_channel) {
-      warn(label + " could not be decoded: base color texture ignored");
-      return -1;
-    }
-    Texture texture;
-    texture.width = image.width;
-    texture.height = image.height;
-    texture.channels = image.component;
-    const std::size_t samples = std::size_t(image.width) * image.height * image.component;
-    texture.pixels.resize(samples);
-    if (bytes_per_channel == 1) {
-      std::memcpy(texture.pixels.data(), image.image.data(), samples);
-    } else {
-      for (std::size_t i = 0; i < samples; ++i) {
-        uint16_t v;
-        std::memcpy(&v, image.image.data() + 2 * i, 2);
-        texture.pixels[i] = static_cast<uint8_t>((v + 128) / 257);
-      }
-    }
-    slot = static_cast<int>(character_.textures.size());
-    character_.textures.push_back(std::move(texture));
-    return slot;
   }
 
   void traverse_scene() {
@@ -578,9 +282,7 @@ class CharacterBuilder {
       if (!indexed) unindexed_parts_.insert(character_.parts.size());
       character_.parts.push_back(std::move(part));
     }
-    if (has_targets && std::find(morph_meshes_.begin(), morph_meshes_.end(),
-                                 mesh_label(node.mesh)) == morph_meshes_.end())
-      morph_meshes_.push_back(mesh_label(node.mesh));
+    if (has_targets) morph_meshes_.insert(node.mesh);
   }
 
   int attribute(const tinygltf::Primitive& primitive, const char* name) const {
@@ -601,7 +303,7 @@ class CharacterBuilder {
     mesh.positions.resize(vertex_count);
     for (std::size_t v = 0; v < vertex_count; ++v)
       mesh.positions[v] = glm::vec3(positions.at(v, 0), positions.at(v, 1), positions.at(v, 2));
-    auto check_count = [&](const AccessorReader::Data& data, const std::string& what) {
+    auto check_count = [&](const gltf::AccessorReader::Data& data, const std::string& what) {
       if (data.count != vertex_count)
         fail(label + " " + what + ": " + std::to_string(data.count) + " elements for " +
              std::to_string(vertex_count) + " vertices");
@@ -721,104 +423,39 @@ class CharacterBuilder {
     return indexed;
   }
 
-  void read_animations() {
-    for (std::size_t a = 0; a < model_.animations.size(); ++a) {
-      const tinygltf::Animation& in = model_.animations[a];
-      const std::string label =
-          "animation " + std::to_string(a) + (in.name.empty() ? "" : " '" + in.name + "'");
-      Animation out;
-      out.name = in.name;
-      bool morph_ignored = false;
-      for (std::size_t c = 0; c < in.channels.size(); ++c) {
-        const tinygltf::AnimationChannel& channel = in.channels[c];
-        const std::string channel_label = label + " channel " + std::to_string(c);
-        if (channel.target_path == "weights") {
-          morph_ignored = true;
-          continue;
-        }
-        if (channel.target_node < 0) continue;  // targets something an extension defines
-        if (channel.target_node >= static_cast<int>(character_.nodes.size()))
-          fail(channel_label + ": node " + std::to_string(channel.target_node) + " does not exist");
-        AnimationChannel out_channel;
-        out_channel.node = channel.target_node;
-        if (channel.target_path == "translation")
-          out_channel.path = AnimatedPath::kTranslation;
-        else if (channel.target_path == "rotation")
-          out_channel.path = AnimatedPath::kRotation;
-        else if (channel.target_path == "scale")
-          out_channel.path = AnimatedPath::kScale;
-        else
-          fail(channel_label + ": unknown path '" + channel.target_path + "'");
-        if (channel.sampler < 0 || channel.sampler >= static_cast<int>(in.samplers.size()))
-          fail(channel_label + ": sampler " + std::to_string(channel.sampler) + " does not exist");
-        const tinygltf::AnimationSampler& sampler = in.samplers[channel.sampler];
-        if (sampler.interpolation == "LINEAR" || sampler.interpolation.empty())
-          out_channel.interpolation = Interpolation::kLinear;
-        else if (sampler.interpolation == "STEP")
-          out_channel.interpolation = Interpolation::kStep;
-        else if (sampler.interpolation == "CUBICSPLINE")
-          out_channel.interpolation = Interpolation::kCubicSpline;
-        else
-          fail(channel_label + ": unknown interpolation '" + sampler.interpolation + "'");
-        const auto times = reader_.read(sampler.input, channel_label + " input",
-                                        {TINYGLTF_TYPE_SCALAR}, {TINYGLTF_COMPONENT_TYPE_FLOAT});
-        const bool rotation = out_channel.path == AnimatedPath::kRotation;
-        const auto values = reader_.read(sampler.output, channel_label + " output",
-                                         {rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3});
-        if (times.count == 0) fail(channel_label + ": no keyframes");
-        out_channel.times.resize(times.count);
-        for (std::size_t k = 0; k < times.count; ++k) {
-          out_channel.times[k] = static_cast<float>(times.values[k]);
-          if (k > 0 && !(out_channel.times[k] > out_channel.times[k - 1]))
-            fail(channel_label + " input: key times are not strictly increasing at key " +
-                 std::to_string(k));
-        }
-        const std::size_t per_key =
-            out_channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
-        if (values.count != times.count * per_key)
-          fail(channel_label + " output: " + std::to_string(values.count) + " values for " +
-               std::to_string(times.count) + " keys" +
-               (per_key == 3 ? " (CUBICSPLINE needs 3 per key)" : ""));
-        out_channel.values.resize(values.count);
-        for (std::size_t k = 0; k < values.count; ++k) {
-          glm::dvec4 value(values.at(k, 0), values.at(k, 1), values.at(k, 2),
-                           rotation ? values.at(k, 3) : 0.0);
-          // Rotation keys must be unit quaternions, but files round them (SimpleSkin stores
-          // 0.383, 0.924): normalize, so that slerp sees the rotation the file means.
-          // CUBICSPLINE tangents (entries 0 and 2 of each key) are not quaternions.
-          const bool is_key_value = per_key == 1 || k % 3 == 1;
-          if (rotation && is_key_value) {
-            const double length = glm::length(value);
-            if (length < 1e-6)
-              fail(channel_label + " output: rotation key " + std::to_string(k / per_key) +
-                   " is a zero quaternion");
-            value /= length;
-          }
-          out_channel.values[k] = glm::vec4(value);
-        }
-        out.channels.push_back(std::move(out_channel));
-      }
-      if (morph_ignored)
-        morph_animations_.push_back(in.name.empty() ? "#" + std::to_string(a) : in.name);
-      character_.animations.push_back(std::move(out));
-    }
-  }
-
   const tinygltf::Model& model_;
   std::string file_;
   GltfLoadOptions options_;
-  AccessorReader reader_;
+  const std::vector<gltf::ImageSource>& images_;
+  gltf::InputBudget& budget_;
+  gltf::AccessorReader reader_;
   Character character_;
-  std::vector<std::string> morph_meshes_;
-  std::vector<std::string> morph_animations_;
+  std::set<int> morph_meshes_;
   std::set<std::size_t> unindexed_parts_;
   std::size_t renormalized_vertices_ = 0;
   std::size_t square_normalized_vertices_ = 0;
 };
 
-// Keeps tinygltf from decoding images when textures are not wanted.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                const unsigned char*, int, void*) {
+// tinygltf gets no file names and no images (gltf_document.h); should it try, it is refused.
+tinygltf::FsCallbacks no_file_access() {
+  tinygltf::FsCallbacks callbacks{};
+  callbacks.FileExists = [](const std::string&, void*) { return false; };
+  callbacks.ExpandFilePath = [](const std::string& path, void*) { return path; };
+  callbacks.ReadWholeFile = [](std::vector<unsigned char>*, std::string* err,
+                               const std::string& path, void*) {
+    if (err) *err += "refused to read " + path + ": the loader reads files itself\n";
+    return false;
+  };
+  callbacks.WriteWholeFile = [](std::string* err, const std::string&,
+                                const std::vector<unsigned char>&, void*) {
+    if (err) *err += "the loader writes no files\n";
+    return false;
+  };
+  return callbacks;
+}
+
+bool no_image_decoding(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                       const unsigned char*, int, void*) {
   return true;
 }
 
@@ -826,37 +463,29 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
 
 Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& options) {
   const std::string file = path.string();
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) throw InputError(file + ": no such file");
-  const std::vector<unsigned char> bytes = read_file_bytes(path);
-  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-  if (binary) check_glb_container(file, bytes);
+  const std::vector<uint8_t> bytes = gltf::read_regular_file(path);
+  const gltf::UriResolver files(path, options.allow_outside_uris);
+  gltf::Document document = gltf::read_document(bytes, files, options.max_input_bytes);
 
   tinygltf::TinyGLTF gltf;
-  if (!options.load_textures) gltf.SetImageLoader(skip_image, nullptr);
+  gltf.SetFsCallbacks(no_file_access());
+  gltf.SetImageLoader(no_image_decoding, nullptr);
   tinygltf::Model model;
   std::string err, warn;
-  const std::string base_dir = path.parent_path().string();
-  const bool ok = binary
-                      ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                                  static_cast<unsigned int>(bytes.size()), base_dir)
-                      : gltf.LoadASCIIFromString(&model, &err, &warn,
-                                                 reinterpret_cast<const char*>(bytes.data()),
-                                                 static_cast<unsigned int>(bytes.size()), base_dir);
+  const bool ok = gltf.LoadASCIIFromString(&model, &err, &warn, document.tinygltf_json.data(),
+                                           static_cast<unsigned int>(document.tinygltf_json.size()),
+                                           /*base_dir=*/"");
   if (!ok) {
     std::string why = trim(err);
     if (why.empty()) why = trim(warn);
     for (char& c : why)
       if (c == '\n') c = ';';
-    // nlohmann::json's messages start with "[json.exception.parse_error.101] ".
-    if (why.rfind("[json.exception.", 0) == 0) {
-      const std::size_t end = why.find("] ");
-      why = "invalid JSON: " + (end == std::string::npos ? why : why.substr(end + 2));
-    }
     throw InputError(file + ": not a valid glTF 2.0 file: " +
                      (why.empty() ? std::string("tinygltf failed to parse it") : why));
   }
-  CharacterBuilder builder(model, path, options);
+  gltf::restore(document, &model);
+  gltf::InputBudget budget(file, options.max_input_bytes, document.backing_bytes);
+  CharacterBuilder builder(model, path, options, document.images, budget);
   Character character = builder.build();
   for (const std::string& line : split_lines(warn)) character.notes.push_back("warning: " + line);
   return character;

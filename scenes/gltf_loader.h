@@ -1,6 +1,7 @@
 // glTF 2.0 (.gltf with external or data-URI buffers, .glb) to a Character, with tinygltf.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,12 +12,21 @@ namespace skinray {
 
 struct GltfLoadOptions {
   bool load_textures = true;
+  // Buffer and image URIs may name files outside the model's folder (absolute paths, `..`,
+  // links leading out). Other schemes than data: stay refused either way.
+  bool allow_outside_uris = false;
+  // Most bytes of decoded accessor data (and texture pixels) a file may produce; the limit is
+  // checked before anything is decoded. `--max-input-mb`, default 1024 MB.
+  std::size_t max_input_bytes = std::size_t{1024} << 20;
 };
 
-// Throws InputError with the file's path and what is wrong (truncated file, invalid JSON,
-// accessor out of buffer, index or joint out of range, NaN/inf, zero weights, missing buffer,
-// skin with no joints). Unsupported features (morph targets, KHR extensions) become one-line
-// warnings in Character::notes (prefixed "warning: ").
+// Throws InputError with the file's path and what is wrong (not a regular file, truncated
+// file, invalid JSON, JSON nested deeper than 128 levels, a buffer or image URI outside the
+// model's folder or with another scheme than data:, an invalid data URI, decoded data over the
+// budget, accessor out of buffer, index or joint out of range, NaN/inf, zero weights, missing
+// buffer, skin with no joints). Unsupported features (morph targets, KHR extensions) and
+// textures that cannot be decoded become one-line warnings in Character::notes (prefixed
+// "warning: ").
 Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& options = {});
 
 }  // namespace skinray

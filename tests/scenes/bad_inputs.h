@@ -71,14 +71,16 @@ inline std::vector<BadInput> bad_inputs() {
          file.write_gltf(path);
        }});
   // A count with no bufferView to bound it: an error, not a multi-gigabyte allocation.
-  cases.push_back(
-      {"HugeCountWithoutBufferView", "huge.gltf", "unreasonably large", [](const auto& path) {
-         GltfFile file = make_two_bone_model();
-         const int a = file.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
-         file.accessor(a).erase("bufferView");
-         file.accessor(a)["count"] = 2000000000;
-         file.write_gltf(path);
-       }});
+  cases.push_back({"HugeCountWithoutBufferView", "huge.gltf",
+                   "the accessors declare 24000000295 bytes of decoded data, more than the limit "
+                   "of 1024 MB (--max-input-mb)",
+                   [](const auto& path) {
+                     GltfFile file = make_two_bone_model();
+                     const int a = file.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+                     file.accessor(a).erase("bufferView");
+                     file.accessor(a)["count"] = 2000000000;
+                     file.write_gltf(path);
+                   }});
   cases.push_back(
       {"BufferViewPastBuffer", "view.gltf", "runs past the end of buffer", [](const auto& path) {
          GltfFile file = make_two_bone_model();

@@ -1,0 +1,287 @@
+#include "scenes/gltf_document.h"
+
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "scenes/gltf_accessor.h"
+#include "skinning/character.h"
+
+namespace skinray::gltf {
+
+namespace {
+
+using nlohmann::json;
+
+// tinygltf decodes this instead of each buffer; restore() puts the real bytes in its place.
+constexpr const char* kPlaceholderUri = "data:application/octet-stream;base64,AA==";
+
+uint32_t read_u32_le(const uint8_t* bytes) {
+  return uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8 | uint32_t(bytes[2]) << 16 |
+         uint32_t(bytes[3]) << 24;
+}
+
+struct GlbChunks {
+  std::string_view json;
+  const uint8_t* bin = nullptr;  // null: no BIN chunk
+  std::size_t bin_length = 0;
+};
+
+// The GLB container's own sizes, checked so that a truncated file gets a message saying so.
+GlbChunks split_glb(const std::string& file, const std::vector<uint8_t>& bytes) {
+  if (bytes.size() < 20)
+    throw InputError(file + ": truncated .glb: " + std::to_string(bytes.size()) +
+                     " bytes, less than the 12-byte header and a chunk header");
+  const uint32_t version = read_u32_le(bytes.data() + 4);
+  if (version != 2)
+    throw InputError(file + ": .glb container version " + std::to_string(version) +
+                     " (only glTF 2.0 is supported)");
+  const uint32_t length = read_u32_le(bytes.data() + 8);
+  if (length > bytes.size())
+    throw InputError(file + ": truncated .glb: the header says " + std::to_string(length) +
+                     " bytes, the file has " + std::to_string(bytes.size()));
+  const uint64_t json_length = read_u32_le(bytes.data() + 12);
+  if (read_u32_le(bytes.data() + 16) != 0x4E4F534Au)
+    throw InputError(file + ": .glb: the first chunk is not JSON");
+  if (20 + json_length > length)
+    throw InputError(file + ": truncated .glb: the JSON chunk (" + std::to_string(json_length) +
+                     " bytes) runs past the end of the file");
+  GlbChunks chunks;
+  chunks.json = {reinterpret_cast<const char*>(bytes.data()) + 20, json_length};
+  const uint64_t bin_header = 20 + json_length;
+  if (bin_header + 8 <= length) {
+    const uint64_t bin_length = read_u32_le(bytes.data() + bin_header);
+    if (bin_header + 8 + bin_length > length)
+      throw InputError(file + ": truncated .glb: the BIN chunk (" + std::to_string(bin_length) +
+                       " bytes) runs past the end of the file");
+    if (read_u32_le(bytes.data() + bin_header + 4) == 0x004E4942u) {
+      chunks.bin = bytes.data() + bin_header + 8;
+      chunks.bin_length = bin_length;
+    }
+  }
+  return chunks;
+}
+
+// nlohmann's parser is iterative; the depth check keeps tinygltf's recursive conversion of
+// `extras` (and anything else that walks the tree) within a few hundred stack frames.
+json parse_json(const std::string& file, std::string_view text) {
+  try {
+    return json::parse(
+        text.begin(), text.end(), [&file](int depth, json::parse_event_t event, json&) {
+          if ((event == json::parse_event_t::object_start ||
+               event == json::parse_event_t::array_start) &&
+              depth >= kMaxJsonNesting)
+            throw InputError(file + ": JSON nested deeper than " + std::to_string(kMaxJsonNesting) +
+                             " levels (arrays and objects) is refused");
+          return true;
+        });
+  } catch (const json::exception& e) {
+    // Messages start with "[json.exception.parse_error.101] ".
+    std::string why = e.what();
+    if (const std::size_t end = why.find("] "); why.starts_with("[json.") && end != why.npos)
+      why = why.substr(end + 2);
+    throw InputError(file + ": not a valid glTF 2.0 file: invalid JSON: " + why);
+  }
+}
+
+// A non-negative integer (glTF's integer properties), however the JSON number is stored.
+bool as_size(const json* value, std::size_t* out) {
+  if (!value) return false;
+  if (value->is_number_unsigned()) return *out = value->get<uint64_t>(), true;
+  if (value->is_number_integer()) {
+    const int64_t v = value->get<int64_t>();
+    return v >= 0 && (*out = static_cast<std::size_t>(v), true);
+  }
+  if (value->is_number_float()) {
+    const double v = value->get<double>();
+    if (!(v >= 0 && v < 1.8e19) || v != static_cast<double>(static_cast<uint64_t>(v))) return false;
+    return *out = static_cast<std::size_t>(v), true;
+  }
+  return false;
+}
+
+bool as_index(const json* value, int* out) {
+  std::size_t v = 0;
+  if (!as_size(value, &v) || v > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    return false;
+  return *out = static_cast<int>(v), true;
+}
+
+const json* member(const json& object, const char* key) {
+  if (!object.is_object()) return nullptr;
+  const auto it = object.find(key);
+  return it == object.end() ? nullptr : &*it;
+}
+
+json* array_member(json& object, const char* key) {
+  if (!object.is_object()) return nullptr;
+  const auto it = object.find(key);
+  return it == object.end() || !it->is_array() ? nullptr : &*it;
+}
+
+std::string string_member(const json& object, const char* key) {
+  const json* value = member(object, key);
+  return value && value->is_string() ? value->get<std::string>() : std::string();
+}
+
+int type_code(const std::string& type) {
+  if (type == "SCALAR") return TINYGLTF_TYPE_SCALAR;
+  if (type == "VEC2") return TINYGLTF_TYPE_VEC2;
+  if (type == "VEC3") return TINYGLTF_TYPE_VEC3;
+  if (type == "VEC4") return TINYGLTF_TYPE_VEC4;
+  if (type == "MAT2") return TINYGLTF_TYPE_MAT2;
+  if (type == "MAT3") return TINYGLTF_TYPE_MAT3;
+  if (type == "MAT4") return TINYGLTF_TYPE_MAT4;
+  return -1;
+}
+
+// Sums what the accessors declare (each once) and hides bufferView-less indices from tinygltf.
+void scan_accessors(json& doc, Document* out) {
+  json* accessors = array_member(doc, "accessors");
+  if (!accessors) return;
+  for (const json& accessor : *accessors) {
+    std::size_t count = 0;
+    int component_type = 0;
+    if (!as_size(member(accessor, "count"), &count) ||
+        !as_index(member(accessor, "componentType"), &component_type))
+      continue;  // tinygltf refuses it before anything is decoded
+    const std::size_t bytes =
+        accessor_bytes(count, component_type, type_code(string_member(accessor, "type")));
+    out->decoded_bytes = saturating_add(out->decoded_bytes, bytes);
+    if (!member(accessor, "bufferView"))
+      out->unbacked_bytes = saturating_add(out->unbacked_bytes, bytes);
+  }
+  json* meshes = array_member(doc, "meshes");
+  for (std::size_t m = 0; meshes && m < meshes->size(); ++m) {
+    json* primitives = array_member((*meshes)[m], "primitives");
+    for (std::size_t p = 0; primitives && p < primitives->size(); ++p) {
+      json& primitive = (*primitives)[p];
+      int indices = -1;
+      if (!as_index(member(primitive, "indices"), &indices) ||
+          indices >= static_cast<int>(accessors->size()) ||
+          member((*accessors)[indices], "bufferView"))
+        continue;
+      out->hidden_indices.push_back({static_cast<int>(m), static_cast<int>(p), indices});
+      primitive.erase("indices");
+    }
+  }
+}
+
+// Resolves every image URI (refusing those the folder rules refuse); reads nothing.
+void scan_images(json& doc, const UriResolver& files, Document* out) {
+  json* images = array_member(doc, "images");
+  if (!images) return;
+  for (std::size_t i = 0; i < images->size(); ++i) {
+    json& image = (*images)[i];
+    ImageSource source;
+    source.name = string_member(image, "name");
+    source.mime_type = string_member(image, "mimeType");
+    if (!as_index(member(image, "bufferView"), &source.buffer_view)) source.buffer_view = -1;
+    if (json* uri = image.is_object() && image.contains("uri") ? &image["uri"] : nullptr;
+        uri && uri->is_string() && source.buffer_view < 0) {
+      if (is_data_uri(uri->get_ref<const std::string&>())) {
+        source.data_uri = std::move(uri->get_ref<std::string&>());
+        source.uri = source.data_uri.substr(0, source.data_uri.find(','));
+      } else {
+        source.uri = uri->get<std::string>();
+        source.file = files.resolve(source.uri, "image " + std::to_string(i));
+      }
+    }
+    out->images.push_back(std::move(source));
+  }
+  doc.erase("images");
+}
+
+// Reads every buffer and replaces it, in `doc`, by a placeholder.
+void read_buffers(json& doc, const UriResolver& files, const GlbChunks* glb, Document* out,
+                  bool read) {
+  json* buffers = array_member(doc, "buffers");
+  const std::string file = files.model().string();
+  for (std::size_t i = 0; buffers && i < buffers->size(); ++i) {
+    json& buffer = (*buffers)[i];
+    const std::string what = "buffer " + std::to_string(i);
+    std::size_t length = 0;
+    if (!buffer.is_object()) throw InputError(file + ": " + what + " is not a JSON object");
+    if (!as_size(member(buffer, "byteLength"), &length))
+      throw InputError(file + ": " + what + ": byteLength is missing or not an integer >= 0");
+    const std::string uri = string_member(buffer, "uri");
+    if (!read) {  // the first pass: check the URI, count what backs the data
+      if (!uri.empty() && !is_data_uri(uri)) {
+        files.resolve(uri, what);
+        out->backing_bytes = saturating_add(out->backing_bytes, length);
+      }
+      continue;
+    }
+    std::vector<uint8_t> data;
+    if (is_data_uri(uri)) {
+      try {
+        data = decode_data_uri(uri).bytes;
+      } catch (const std::invalid_argument& e) {
+        files.fail(what, uri, std::string("invalid data URI: ") + e.what());
+      }
+      if (data.size() < length)
+        files.fail(what, uri,
+                   "the data URI holds " + std::to_string(data.size()) +
+                       " bytes, byteLength says " + std::to_string(length));
+      data.resize(length);
+      out->buffer_uris.push_back("data:");
+    } else if (!uri.empty()) {
+      data = files.read(uri, length, what);
+      out->buffer_uris.push_back(uri);
+    } else if (glb && i == 0 && glb->bin) {  // the GLB's own BIN chunk
+      if (length > glb->bin_length)
+        throw InputError(file + ": " + what + ": byteLength " + std::to_string(length) +
+                         " is more than the BIN chunk's " + std::to_string(glb->bin_length) +
+                         " bytes");
+      data.assign(glb->bin, glb->bin + length);
+      out->buffer_uris.push_back("");
+    } else {  // no data: valid while nothing reads it (the accessor reader says so otherwise)
+      out->buffer_uris.push_back("");
+    }
+    out->buffers.push_back(std::move(data));
+    buffer["byteLength"] = 1;
+    buffer["uri"] = kPlaceholderUri;
+  }
+}
+
+}  // namespace
+
+Document read_document(const std::vector<uint8_t>& bytes, const UriResolver& files,
+                       std::size_t max_decoded_bytes) {
+  const std::string file = files.model().string();
+  const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  GlbChunks glb;
+  if (binary) glb = split_glb(file, bytes);
+  json doc = parse_json(
+      file, binary ? glb.json
+                   : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  if (!doc.is_object())
+    throw InputError(file + ": not a valid glTF 2.0 file: the JSON is not an object");
+
+  Document out;
+  out.backing_bytes = bytes.size();
+  read_buffers(doc, files, binary ? &glb : nullptr, &out, /*read=*/false);
+  scan_images(doc, files, &out);
+  scan_accessors(doc, &out);
+  // Before any buffer is read or accessor decoded.
+  InputBudget(file, max_decoded_bytes, out.backing_bytes)
+      .check(out.decoded_bytes, out.unbacked_bytes, "the accessors declare");
+  read_buffers(doc, files, binary ? &glb : nullptr, &out, /*read=*/true);
+  out.tinygltf_json = doc.dump(-1, ' ', false, json::error_handler_t::replace);
+  return out;
+}
+
+void restore(Document& document, tinygltf::Model* model) {
+  if (model->buffers.size() != document.buffers.size())
+    throw std::logic_error("tinygltf read a different number of buffers");
+  for (std::size_t i = 0; i < document.buffers.size(); ++i) {
+    model->buffers[i].data = std::move(document.buffers[i]);
+    model->buffers[i].uri = document.buffer_uris[i];
+  }
+  for (const Document::HiddenIndices& hidden : document.hidden_indices)
+    model->meshes.at(hidden.mesh).primitives.at(hidden.primitive).indices = hidden.accessor;
+}
+
+}  // namespace skinray::gltf

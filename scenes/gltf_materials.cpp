@@ -1,0 +1,178 @@
+#include "scenes/gltf_materials.h"
+
+#include <climits>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+// Debian's libstb provides the implementation (libtinygltf links the same library).
+#include <stb_image.h>
+
+namespace skinray::gltf {
+
+namespace {
+
+// Extensions whose `source` names an image in a format the extension defines; the texture's
+// own `source` is then the core (PNG/JPEG) fallback for viewers without it.
+constexpr const char* kImageExtensions[] = {"EXT_texture_webp", "KHR_texture_basisu",
+                                            "MSFT_texture_dds"};
+
+std::string label(const char* kind, std::size_t index, const std::string& name) {
+  return std::string(kind) + " " + std::to_string(index) + (name.empty() ? "" : " '" + name + "'");
+}
+
+// The images a texture may use, best first: the core source, then the extensions' sources.
+std::vector<int> texture_sources(const tinygltf::Texture& texture) {
+  std::vector<int> sources;
+  if (texture.source >= 0) sources.push_back(texture.source);
+  for (const char* extension : kImageExtensions) {
+    const auto it = texture.extensions.find(extension);
+    if (it == texture.extensions.end() || !it->second.IsObject()) continue;
+    const tinygltf::Value& source = it->second.Get("source");
+    if (source.IsNumber() && source.GetNumberAsInt() >= 0)
+      sources.push_back(source.GetNumberAsInt());
+  }
+  return sources;
+}
+
+class TextureDecoder {
+ public:
+  TextureDecoder(const tinygltf::Model& model, const std::vector<ImageSource>& images,
+                 const AccessorReader& reader, InputBudget& budget, Character* character)
+      : model_(model),
+        images_(images),
+        reader_(reader),
+        budget_(budget),
+        character_(*character),
+        slots_(images.size()) {}
+
+  // The Character texture of image `index`, or -1 with *why set.
+  int texture(int index, std::string* why) {
+    if (index < 0 || index >= static_cast<int>(images_.size())) {
+      *why = "image " + std::to_string(index) + " does not exist";
+      return -1;
+    }
+    Slot& slot = slots_[index];
+    if (!slot.tried) {
+      slot.tried = true;
+      Texture texture;
+      slot.why = decode(index, &texture);
+      if (slot.why.empty()) {
+        slot.texture = static_cast<int>(character_.textures.size());
+        character_.textures.push_back(std::move(texture));
+      }
+    }
+    *why = slot.why;
+    return slot.texture;
+  }
+
+ private:
+  struct Slot {
+    bool tried = false;
+    int texture = -1;
+    std::string why;  // why it could not be decoded
+  };
+
+  // Returns "" with *out filled, or why the image could not be decoded.
+  std::string decode(int index, Texture* out) {
+    const ImageSource& image = images_[index];
+    const std::string name = label("image", index, image.name) +
+                             (image.mime_type.empty() ? "" : " (" + image.mime_type + ")");
+    std::vector<uint8_t> owned;
+    const unsigned char* bytes = nullptr;
+    std::size_t size = 0;
+    if (image.buffer_view >= 0) {
+      const AccessorReader::Range range = reader_.view_range(image.buffer_view, name);
+      bytes = range.bytes, size = range.length;
+    } else if (!image.data_uri.empty()) {
+      try {
+        owned = decode_data_uri(image.data_uri).bytes;
+      } catch (const std::invalid_argument& e) {
+        return name + ": invalid data URI: " + e.what();
+      }
+    } else if (!image.file.empty()) {
+      try {
+        owned = read_regular_file(image.file);
+      } catch (const InputError& e) {
+        return name + ": " + e.what();
+      }
+    } else {
+      return name + " has neither a uri nor a bufferView";
+    }
+    if (!bytes) bytes = owned.data(), size = owned.size();
+    int width = 0, height = 0, channels = 0;
+    if (size > INT_MAX ||
+        !stbi_info_from_memory(bytes, static_cast<int>(size), &width, &height, &channels))
+      return name + ": " + stbi_failure_reason();
+    // RGBA, as tinygltf's loader gave it; the pixels count as decoded data.
+    budget_.charge(std::size_t(width) * height * 4, true, name + " decoded");
+    stbi_uc* pixels =
+        stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height, &channels, 4);
+    if (!pixels) return name + ": " + stbi_failure_reason();
+    out->width = width;
+    out->height = height;
+    out->channels = 4;
+    out->pixels.assign(pixels, pixels + std::size_t(width) * height * 4);
+    stbi_image_free(pixels);
+    return "";
+  }
+
+  const tinygltf::Model& model_;
+  const std::vector<ImageSource>& images_;
+  const AccessorReader& reader_;
+  InputBudget& budget_;
+  Character& character_;
+  std::vector<Slot> slots_;
+};
+
+bool all_finite(const std::vector<double>& values) {
+  for (double v : values)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+}  // namespace
+
+void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
+                    bool load_textures, const AccessorReader& reader, InputBudget& budget,
+                    Character* character) {
+  TextureDecoder decoder(model, images, reader, budget, character);
+  for (std::size_t m = 0; m < model.materials.size(); ++m) {
+    const tinygltf::Material& in = model.materials[m];
+    Material out;
+    out.name = in.name;
+    const auto& factor = in.pbrMetallicRoughness.baseColorFactor;
+    if (factor.size() == 4 && all_finite(factor))
+      out.base_color_factor = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
+    const tinygltf::TextureInfo& info = in.pbrMetallicRoughness.baseColorTexture;
+    const std::string material = "material " + std::to_string(m);
+    if (info.index >= 0 && load_textures) {
+      const std::vector<int> sources = info.index < static_cast<int>(model.textures.size())
+                                           ? texture_sources(model.textures[info.index])
+                                           : std::vector<int>{};
+      if (info.texCoord != 0) {
+        character->notes.push_back("warning: " + material + ": base color texture uses TEXCOORD_" +
+                                   std::to_string(info.texCoord) +
+                                   " (only TEXCOORD_0 is read): texture ignored");
+      } else if (sources.empty()) {
+        character->notes.push_back("warning: " + material + ": base color texture " +
+                                   std::to_string(info.index) + " has no image: ignored");
+      } else {
+        std::string reasons;
+        for (int source : sources) {
+          std::string why;
+          out.base_color_texture = decoder.texture(source, &why);
+          if (out.base_color_texture >= 0) break;
+          reasons += (reasons.empty() ? "" : "; ") + why;
+        }
+        if (out.base_color_texture < 0)
+          character->notes.push_back("warning: " + material + ": base color texture " +
+                                     std::to_string(info.index) + " could not be decoded (" +
+                                     reasons + "): base colour factor used");
+      }
+    }
+    character->materials.push_back(std::move(out));
+  }
+}
+
+}  // namespace skinray::gltf

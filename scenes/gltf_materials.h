@@ -1,0 +1,23 @@
+// glTF materials (base colour factor and texture) to Character materials and textures.
+// Images are decoded here with stb_image; one that cannot be (WebP, KTX2, corrupt) never fails
+// the load: the texture's core fallback `source` is tried, else the material keeps its base
+// colour factor and a one-line warning says so.
+#pragma once
+
+#include <vector>
+
+#include <tiny_gltf.h>
+
+#include "scenes/gltf_accessor.h"
+#include "scenes/gltf_document.h"
+#include "skinning/character.h"
+
+namespace skinray::gltf {
+
+// Fills character->materials, ->textures and adds notes. `load_textures` false: factors only.
+// Decoded pixels are charged to `budget` before decoding.
+void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
+                    bool load_textures, const AccessorReader& reader, InputBudget& budget,
+                    Character* character);
+
+}  // namespace skinray::gltf
