@@ -100,7 +100,9 @@ void InputBudget::check(std::size_t decoded, std::size_t unbacked, const std::st
   if (decoded > max_decoded_)
     throw InputError(file_ + ": " + what + " " + std::to_string(decoded) +
                      " bytes of decoded data, more than the limit of " +
-                     std::to_string(max_decoded_ / kMegabyte) + " MB (--max-input-mb)");
+                     (max_decoded_ % kMegabyte ? std::to_string(max_decoded_) + " bytes"
+                                               : std::to_string(max_decoded_ / kMegabyte) + " MB") +
+                     " (--max-input-mb)");
   if (unbacked > max_unbacked_)
     throw InputError(file_ + ": " + what + " " + std::to_string(unbacked) +
                      " bytes of zeros (accessors without a bufferView), more than 64 times "

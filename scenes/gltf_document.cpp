@@ -64,19 +64,35 @@ GlbChunks split_glb(const std::string& file, const std::vector<uint8_t>& bytes) 
   return chunks;
 }
 
-// nlohmann's parser is iterative; the depth check keeps tinygltf's recursive conversion of
-// `extras` (and anything else that walks the tree) within a few hundred stack frames.
+// Refuses JSON nested deeper than kMaxJsonNesting before any parser sees it: one linear pass
+// counting brackets outside strings. (nlohmann's parse callback could count depth too, but it
+// rescans each array at every element's end: quadratic in a long array.)
+void check_nesting(const std::string& file, std::string_view text) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;  // the escaped character cannot end the string
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonNesting)
+        throw InputError(file + ": JSON nested deeper than " + std::to_string(kMaxJsonNesting) +
+                         " levels (arrays and objects) is refused");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
 json parse_json(const std::string& file, std::string_view text) {
+  check_nesting(file, text);
   try {
-    return json::parse(
-        text.begin(), text.end(), [&file](int depth, json::parse_event_t event, json&) {
-          if ((event == json::parse_event_t::object_start ||
-               event == json::parse_event_t::array_start) &&
-              depth >= kMaxJsonNesting)
-            throw InputError(file + ": JSON nested deeper than " + std::to_string(kMaxJsonNesting) +
-                             " levels (arrays and objects) is refused");
-          return true;
-        });
+    return json::parse(text.begin(), text.end());
   } catch (const json::exception& e) {
     // Messages start with "[json.exception.parse_error.101] ".
     std::string why = e.what();

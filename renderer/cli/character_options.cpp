@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "scenes/builtin_characters.h"
-#include "scenes/gltf_loader.h"
 #include "skinning/animation.h"
 
 namespace skinray::cli {
@@ -29,6 +29,25 @@ void add_character_options(CLI::App& command, CharacterOptions& options, bool wi
   if (with_time)
     command.add_option("--time", options.time,
                        "seconds into the animation (default: the most bent pose)");
+  add_model_load_options(command, options.allow_outside_uris, options.max_input_mb);
+}
+
+void add_model_load_options(CLI::App& command, bool& allow_outside_uris, int& max_input_mb) {
+  command.add_flag("--allow-outside-uris", allow_outside_uris,
+                   "let the model's buffer and image URIs name files outside its folder "
+                   "(absolute paths, '..', links); refused by default");
+  command
+      .add_option("--max-input-mb", max_input_mb,
+                  "most decoded accessor and texture data a model may produce, in MB; checked "
+                  "before decoding (default 1024)")
+      ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+}
+
+GltfLoadOptions gltf_load_options(bool allow_outside_uris, int max_input_mb) {
+  GltfLoadOptions options;
+  options.allow_outside_uris = allow_outside_uris;
+  options.max_input_bytes = static_cast<std::size_t>(max_input_mb) << 20;
+  return options;
 }
 
 namespace {
@@ -59,7 +78,8 @@ int resolve_animation(const Character& character, const std::string& anim) {
 LoadedCharacter load_character(const CharacterOptions& options) {
   LoadedCharacter loaded;
   if (!options.model.empty()) {
-    loaded.character = load_gltf(options.model);
+    loaded.character = load_gltf(
+        options.model, gltf_load_options(options.allow_outside_uris, options.max_input_mb));
     loaded.label = std::filesystem::path(options.model).filename().string();
   } else {
     const std::string name =

@@ -7,20 +7,29 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenes/gltf_loader.h"
 #include "skinning/character.h"
 
 namespace skinray::cli {
 
 struct CharacterOptions {
-  std::string model;           // glTF path; empty: built-in
-  std::string scene;           // built-in name; empty with no model: the default built-in
-  std::string anim;            // index or name; empty: the first animation
-  std::optional<double> time;  // seconds; none: the character's showcase (most bent) time
-  int resolution = 0;          // built-in tessellation; 0: the default
+  std::string model;                // glTF path; empty: built-in
+  std::string scene;                // built-in name; empty with no model: the default built-in
+  std::string anim;                 // index or name; empty: the first animation
+  std::optional<double> time;       // seconds; none: the character's showcase (most bent) time
+  int resolution = 0;               // built-in tessellation; 0: the default
+  bool allow_outside_uris = false;  // buffer/image URIs may leave the model's folder
+  int max_input_mb = 1024;          // most decoded data a model may produce, in MB (2^20 bytes)
 };
 
-// Adds MODEL, --scene, --anim, --time and --resolution to `command`.
+// Adds MODEL, --scene, --anim, --time, --resolution, --allow-outside-uris and --max-input-mb
+// to `command`.
 void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time = true);
+
+// Adds --allow-outside-uris and --max-input-mb (positive integer) to a command that loads a
+// model without the other character options.
+void add_model_load_options(CLI::App& command, bool& allow_outside_uris, int& max_input_mb);
+GltfLoadOptions gltf_load_options(bool allow_outside_uris, int max_input_mb);
 
 struct LoadedCharacter {
   Character character;

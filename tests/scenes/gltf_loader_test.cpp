@@ -266,24 +266,10 @@ TEST(GltfLoader, GlbAndExternalBufferReadTheSameData) {
   EXPECT_EQ(glb.name, "model");
 }
 
-// A 2x1 24-bit BMP (stb_image decodes it): left pixel red, right pixel blue.
-std::vector<uint8_t> tiny_bmp() {
-  std::vector<uint8_t> bmp = {'B', 'M'};
-  auto put = [&](uint32_t v, int bytes) {
-    for (int i = 0; i < bytes; ++i) bmp.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  };
-  put(54 + 8, 4), put(0, 4), put(54, 4);                    // file header
-  put(40, 4), put(2, 4), put(1, 4), put(1, 2), put(24, 2);  // info header: 2x1, 24 bpp
-  put(0, 4), put(8, 4), put(2835, 4), put(2835, 4), put(0, 4), put(0, 4);
-  // BGR BGR, row padded to 4 bytes.
-  for (uint8_t b : {0, 0, 255, 255, 0, 0, 0, 0}) bmp.push_back(b);
-  return bmp;
-}
-
 TEST(GltfLoader, MaterialsKeepBaseColorFactorAndDecodedTexture) {
   TempDir dir;
   GltfFile file = test::make_two_bone_model();
-  const int image_view = file.add_view(tiny_bmp());
+  const int image_view = file.add_view(test::tiny_bmp());
   file.doc["images"] = {{{"bufferView", image_view}, {"mimeType", "image/bmp"}}};
   file.doc["textures"] = {{{"source", 0}}};
   file.doc["materials"] = {
