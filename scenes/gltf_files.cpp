@@ -19,10 +19,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// URIs appear in messages as written, shortened: a data URI may be megabytes long.
+bool is_data(const std::string& uri);
+
+// URIs appear in messages as written, shortened: a data URI may be megabytes long (and its
+// bytes are no use in a message); a path is shown whole unless absurdly long.
 std::string shown(const std::string& uri) {
-  constexpr std::size_t kShown = 80;
-  return uri.size() <= kShown ? uri : uri.substr(0, kShown) + "...";
+  const std::size_t limit = is_data(uri) ? 80 : 1024;
+  return uri.size() <= limit ? uri : uri.substr(0, limit) + "...";
 }
 
 const char* file_kind(mode_t mode) {
@@ -88,12 +91,16 @@ int base64_value(unsigned char c) {
   return -1;
 }
 
-}  // namespace
-
-bool is_data_uri(const std::string& uri) {
+bool is_data(const std::string& uri) {
   static constexpr char kData[] = "data:";
   return uri.size() >= 5 && std::equal(uri.begin(), uri.begin() + 5, kData, kData + 5,
                                        [](char a, char b) { return std::tolower(a) == b; });
+}
+
+}  // namespace
+
+bool is_data_uri(const std::string& uri) {
+  return is_data(uri);
 }
 
 DataUri decode_data_uri(const std::string& uri) {
