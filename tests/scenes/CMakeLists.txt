@@ -11,6 +11,7 @@ skinray_add_test(scenes_tests LABEL scenes
     mesh_export_test.cpp
     gltf_budget_test.cpp
     gltf_uri_test.cpp
+    gltf_valid_files_test.cpp
   LIBS skinray_renderer skinray_scenes skinray_skinning nlohmann_json::nlohmann_json)
 
 skinray_add_test(scenes_cli_tests LABEL scenes
