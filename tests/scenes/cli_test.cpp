@@ -237,5 +237,86 @@ TEST(Cli, PoseSharedModelAtTwoTimes) {
   EXPECT_NE(bytes[0].substr(body0), bytes[1].substr(body1));
 }
 
+// The loader's limits as flags of every subcommand that loads a model (pose here).
+TEST(Cli, OutsideUrisExitTwoUnlessAllowed) {
+  SKIP_WITHOUT_BINARY();
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "model");
+  test::make_two_bone_model().write_gltf(dir / "model" / "m.gltf", "../outside.bin");
+  const std::string pose = "pose " + quoted(dir / "model" / "m.gltf") + " --method exact --out ";
+  const CommandResult refused = run(pose + quoted(dir / "refused.ply"));
+  EXPECT_EQ(refused.exit_code, 2) << refused.out;
+  EXPECT_NE(refused.out.find("buffer 0 uri '../outside.bin': '..' leaves the model's folder"),
+            std::string::npos)
+      << refused.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "refused.ply"));
+  const CommandResult allowed = run(pose + quoted(dir / "allowed.ply") + " --allow-outside-uris");
+  EXPECT_EQ(allowed.exit_code, 0) << allowed.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "allowed.ply"));
+}
+
+TEST(Cli, MaxInputMbIsAPositiveIntegerAndLimitsDecodedData) {
+  SKIP_WITHOUT_BINARY();
+  test::TempDir dir;
+  test::GltfFile file = test::make_two_bone_model();
+  file.add_accessor(-1, 0, test::kUnsignedByte, 1060000, "SCALAR");  // just over 1 MB of zeros
+  file.write_gltf(dir / "m.gltf");
+  const std::string pose = "pose " + quoted(dir / "m.gltf") + " --method exact --out " +
+                           quoted(dir / "o.ply") + " --max-input-mb ";
+  for (const char* bad : {"0", "many"}) {
+    const CommandResult result = run(pose + bad);
+    EXPECT_EQ(result.exit_code, 2) << bad << ": " << result.out;
+    EXPECT_NE(result.out.find("--max-input-mb"), std::string::npos) << result.out;
+  }
+  const CommandResult over = run(pose + "1");
+  EXPECT_EQ(over.exit_code, 2) << over.out;
+  EXPECT_NE(over.out.find("the accessors declare 1060343 bytes of decoded data, more than the "
+                          "limit of 1 MB (--max-input-mb)"),
+            std::string::npos)
+      << over.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.ply"));
+  const CommandResult within = run(pose + "2");
+  EXPECT_EQ(within.exit_code, 0) << within.out;
+}
+
+TEST(Cli, DeepJsonAndDeclaredGigabytesExitTwo) {
+  SKIP_WITHOUT_BINARY();
+  test::TempDir dir;
+  std::ofstream(dir / "deep.gltf")
+      << "{\"asset\":{\"version\":\"2.0\"},\"extras\":" << std::string(100000, '[')
+      << std::string(100000, ']') << "}";
+  const CommandResult deep = run("info " + quoted(dir / "deep.gltf"));
+  EXPECT_EQ(deep.exit_code, 2) << deep.out;
+  EXPECT_NE(deep.out.find("JSON nested deeper than 128 levels"), std::string::npos) << deep.out;
+  std::ofstream(dir / "zeros.gltf")
+      << R"({"asset":{"version":"2.0"},"accessors":[{"componentType":5126,"count":16777216,)"
+      << R"("type":"VEC3"}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+      << R"("nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}]})";
+  const CommandResult zeros = run("info " + quoted(dir / "zeros.gltf"));
+  EXPECT_EQ(zeros.exit_code, 2) << zeros.out;
+  EXPECT_NE(zeros.out.find("bytes of zeros (accessors without a bufferView)"), std::string::npos)
+      << zeros.out;
+}
+
+TEST(Cli, InfoShowsTheNoteOfATextureThatCannotBeDecoded) {
+  SKIP_WITHOUT_BINARY();
+  test::TempDir dir;
+  test::GltfFile file = test::make_two_bone_model();
+  const std::string webp("RIFF\x1a\0\0\0WEBPVP8 ", 16);
+  file.doc["images"] = {
+      {{"bufferView", file.add_view(webp.data(), webp.size())}, {"mimeType", "image/webp"}}};
+  file.doc["textures"] = {{{"extensions", {{"EXT_texture_webp", {{"source", 0}}}}}}};
+  file.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  file.doc["meshes"][0]["primitives"][0]["material"] = 0;
+  file.doc["extensionsUsed"] = {"EXT_texture_webp"};
+  file.write_gltf(dir / "webp.gltf");
+  const CommandResult info = run("info " + quoted(dir / "webp.gltf"));
+  EXPECT_EQ(info.exit_code, 0) << info.out;
+  EXPECT_NE(info.out.find("warning: material 0: base color texture 0 could not be decoded (image "
+                          "0 (image/webp): unknown image type): base colour factor used"),
+            std::string::npos)
+      << info.out;
+}
+
 }  // namespace
 }  // namespace skinray
