@@ -7,6 +7,7 @@ add_library(skinray_scenes
   gltf_files.cpp
   gltf_loader.cpp
   gltf_materials.cpp
+  gltf_primitive.cpp
   lights.cpp
 )
 # Debian's tinygltf is a shared library whose header includes stb from here; the loader

@@ -15,6 +15,7 @@
 #include "scenes/gltf_document.h"
 #include "scenes/gltf_files.h"
 #include "scenes/gltf_materials.h"
+#include "scenes/gltf_primitive.h"
 
 namespace skinray {
 
@@ -248,12 +249,12 @@ class CharacterBuilder {
     if (no_normals)
       note(std::to_string(no_normals) + of_all +
            " have no NORMAL: normals computed (area-weighted over the welded surface)");
-    if (renormalized_vertices_)
-      note(std::to_string(renormalized_vertices_) +
+    if (counts_.renormalized_vertices)
+      note(std::to_string(counts_.renormalized_vertices) +
            " vertices have weights whose sum is off one by more than 0.01: normalized at "
            "preparation");
-    if (square_normalized_vertices_)
-      note(std::to_string(square_normalized_vertices_) +
+    if (counts_.square_normalized_vertices)
+      note(std::to_string(counts_.square_normalized_vertices) +
            " of them have weights whose squares sum to one (a known exporter mistake)");
   }
 
@@ -278,149 +279,12 @@ class CharacterBuilder {
       if (primitive.material >= static_cast<int>(model_.materials.size()))
         fail(label + ": material " + std::to_string(primitive.material) + " does not exist");
       part.material = primitive.material;
-      const bool indexed = read_primitive(primitive, node.skin, label, &part);
+      const bool indexed = gltf::read_primitive(model_, primitive, node.skin, label, reader_,
+                                                &character_, &counts_, &part);
       if (!indexed) unindexed_parts_.insert(character_.parts.size());
       character_.parts.push_back(std::move(part));
     }
     if (has_targets) morph_meshes_.insert(node.mesh);
-  }
-
-  int attribute(const tinygltf::Primitive& primitive, const char* name) const {
-    const auto it = primitive.attributes.find(name);
-    return it == primitive.attributes.end() ? -1 : it->second;
-  }
-
-  // Fills part->mesh (and part->skin); returns whether the primitive was indexed.
-  bool read_primitive(const tinygltf::Primitive& primitive, int skin, const std::string& label,
-                      Part* part) {
-    RestMesh& mesh = part->mesh;
-    const int position_accessor = attribute(primitive, "POSITION");
-    if (position_accessor < 0) fail(label + ": no POSITION attribute");
-    const auto positions =
-        reader_.read(position_accessor, label + " POSITION", {TINYGLTF_TYPE_VEC3});
-    const std::size_t vertex_count = positions.count;
-    if (vertex_count > std::numeric_limits<uint32_t>::max()) fail(label + ": too many vertices");
-    mesh.positions.resize(vertex_count);
-    for (std::size_t v = 0; v < vertex_count; ++v)
-      mesh.positions[v] = glm::vec3(positions.at(v, 0), positions.at(v, 1), positions.at(v, 2));
-    auto check_count = [&](const gltf::AccessorReader::Data& data, const std::string& what) {
-      if (data.count != vertex_count)
-        fail(label + " " + what + ": " + std::to_string(data.count) + " elements for " +
-             std::to_string(vertex_count) + " vertices");
-    };
-    if (const int a = attribute(primitive, "NORMAL"); a >= 0) {
-      const auto normals = reader_.read(a, label + " NORMAL", {TINYGLTF_TYPE_VEC3});
-      check_count(normals, "NORMAL");
-      mesh.normals.resize(vertex_count);
-      for (std::size_t v = 0; v < vertex_count; ++v)
-        mesh.normals[v] = glm::vec3(normals.at(v, 0), normals.at(v, 1), normals.at(v, 2));
-    }
-    if (const int a = attribute(primitive, "TEXCOORD_0"); a >= 0) {
-      const auto uvs = reader_.read(a, label + " TEXCOORD_0", {TINYGLTF_TYPE_VEC2});
-      check_count(uvs, "TEXCOORD_0");
-      mesh.uvs.resize(vertex_count);
-      for (std::size_t v = 0; v < vertex_count; ++v)
-        mesh.uvs[v] = glm::vec2(uvs.at(v, 0), uvs.at(v, 1));
-    }
-
-    bool indexed = primitive.indices >= 0;
-    std::vector<uint32_t> indices;
-    if (indexed) {
-      const auto data = reader_.read(
-          primitive.indices, label + " indices", {TINYGLTF_TYPE_SCALAR},
-          {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-           TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT});
-      indices.resize(data.count);
-      for (std::size_t i = 0; i < data.count; ++i) {
-        if (data.values[i] >= static_cast<double>(vertex_count))
-          fail(label + " indices: index " + std::to_string(static_cast<uint64_t>(data.values[i])) +
-               " at position " + std::to_string(i) + " is out of range (" +
-               std::to_string(vertex_count) + " vertices)");
-        indices[i] = static_cast<uint32_t>(data.values[i]);
-      }
-    } else {
-      indices.resize(vertex_count);
-      for (std::size_t i = 0; i < vertex_count; ++i) indices[i] = static_cast<uint32_t>(i);
-    }
-    if (indices.size() % 3 != 0)
-      warn(label + ": " + std::to_string(indices.size()) +
-           " indices, not a multiple of 3: the last " + std::to_string(indices.size() % 3) +
-           " ignored");
-    mesh.triangles.resize(indices.size() / 3);
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-      mesh.triangles[t] = glm::uvec3(indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]);
-
-    const int joints0 = attribute(primitive, "JOINTS_0");
-    const int weights0 = attribute(primitive, "WEIGHTS_0");
-    if (skin < 0) {
-      if (joints0 >= 0) note(label + ": has JOINTS_0 but its node has no skin: placed rigidly");
-      return indexed;
-    }
-    if (joints0 < 0 || weights0 < 0) {
-      warn(label + ": its node has skin " + std::to_string(skin) +
-           " but no JOINTS_0/WEIGHTS_0: placed rigidly by the node");
-      return indexed;
-    }
-    part->skin = skin;
-    const int joints1 = attribute(primitive, "JOINTS_1");
-    const int weights1 = attribute(primitive, "WEIGHTS_1");
-    if ((joints1 >= 0) != (weights1 >= 0))
-      fail(label + ": JOINTS_1 and WEIGHTS_1 must come together");
-    const int sets = joints1 >= 0 ? 2 : 1;
-    const int K = 4 * sets;
-    mesh.influences_per_vertex = K;
-    mesh.joints.assign(vertex_count * K, 0);
-    mesh.weights.assign(vertex_count * K, 0.0f);
-    const std::size_t joint_count = character_.skins[skin].joints.size();
-    for (int set = 0; set < sets; ++set) {
-      const std::string j_name = "JOINTS_" + std::to_string(set);
-      const std::string w_name = "WEIGHTS_" + std::to_string(set);
-      const auto joints = reader_.read(
-          set ? joints1 : joints0, label + " " + j_name, {TINYGLTF_TYPE_VEC4},
-          {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
-      const auto weights =
-          reader_.read(set ? weights1 : weights0, label + " " + w_name, {TINYGLTF_TYPE_VEC4},
-                       {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                        TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT});
-      const int weight_type = model_.accessors[set ? weights1 : weights0].componentType;
-      if (weight_type != TINYGLTF_COMPONENT_TYPE_FLOAT &&
-          !model_.accessors[set ? weights1 : weights0].normalized)
-        fail(label + " " + w_name + ": integer weights must be normalized");
-      check_count(joints, j_name);
-      check_count(weights, w_name);
-      for (std::size_t v = 0; v < vertex_count; ++v)
-        for (int k = 0; k < 4; ++k) {
-          const double w = weights.at(v, k);
-          const double j = joints.at(v, k);
-          if (w < 0.0)
-            fail(label + " " + w_name + ": vertex " + std::to_string(v) + " has negative weight " +
-                 std::to_string(w));
-          if (j >= static_cast<double>(joint_count)) {
-            if (w != 0.0)
-              fail(label + " " + j_name + ": vertex " + std::to_string(v) + " joint index " +
-                   std::to_string(static_cast<uint64_t>(j)) + " is out of range (skin " +
-                   std::to_string(skin) + " has " + std::to_string(joint_count) + " joints)");
-            continue;  // unused slot
-          }
-          mesh.joints[v * K + set * 4 + k] = static_cast<uint16_t>(j);
-          mesh.weights[v * K + set * 4 + k] = static_cast<float>(w);
-        }
-    }
-    for (std::size_t v = 0; v < vertex_count; ++v) {
-      double sum = 0.0, sum_squares = 0.0;
-      for (int k = 0; k < K; ++k) {
-        sum += mesh.weights[v * K + k];
-        sum_squares += double(mesh.weights[v * K + k]) * mesh.weights[v * K + k];
-      }
-      if (sum <= 0.0)
-        fail(label + " WEIGHTS: vertex " + std::to_string(v) + " has weights that are all zero");
-      // Tolerance for unorm8 storage (1/255 per weight).
-      if (std::abs(sum - 1.0) > 0.01) {
-        ++renormalized_vertices_;
-        if (std::abs(sum_squares - 1.0) < 0.01) ++square_normalized_vertices_;
-      }
-    }
-    return indexed;
   }
 
   const tinygltf::Model& model_;
@@ -432,8 +296,7 @@ class CharacterBuilder {
   Character character_;
   std::set<int> morph_meshes_;
   std::set<std::size_t> unindexed_parts_;
-  std::size_t renormalized_vertices_ = 0;
-  std::size_t square_normalized_vertices_ = 0;
+  gltf::PrimitiveCounts counts_;
 };
 
 // tinygltf gets no file names and no images (gltf_document.h); should it try, it is refused.

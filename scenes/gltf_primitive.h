@@ -1,0 +1,28 @@
+// One glTF triangles primitive (positions, normals, UVs, indices, joints and weights) to a
+// Character part's rest mesh.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include <tiny_gltf.h>
+
+#include "scenes/gltf_accessor.h"
+#include "skinning/character.h"
+
+namespace skinray::gltf {
+
+// Vertices whose weights preparation renormalizes, over all primitives read.
+struct PrimitiveCounts {
+  std::size_t renormalized_vertices = 0;       // sum off one by more than 0.01
+  std::size_t square_normalized_vertices = 0;  // of them, squares sum to one
+};
+
+// Fills part->mesh (and part->skin when the primitive is skinned by `skin`, the node's skin or
+// -1); returns whether the primitive was indexed. Notes go to character->notes; errors are
+// InputError naming character->source. `label` names the primitive in messages.
+bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive, int skin,
+                    const std::string& label, AccessorReader& reader, Character* character,
+                    PrimitiveCounts* counts, Part* part);
+
+}  // namespace skinray::gltf
