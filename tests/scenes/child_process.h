@@ -22,8 +22,8 @@ struct ChildRun {
   long max_rss_mb = 0;  // peak resident memory of the child
 };
 
-// The child's address space is capped at `max_memory_mb`: the cases that took gigabytes
-// before the fix then fail quickly (bad_alloc) instead of swapping the machine.
+// The child's address space is capped at `max_memory_mb` (not under AddressSanitizer): the
+// cases that took gigabytes before the fix then fail quickly (bad_alloc) instead of swapping.
 inline ChildRun run_in_child(const std::function<void()>& body, long max_memory_mb = 4096) {
   int fds[2];
   if (::pipe(fds) != 0) return {};
@@ -31,9 +31,13 @@ inline ChildRun run_in_child(const std::function<void()>& body, long max_memory_
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::close(fds[0]);
+#ifndef __SANITIZE_ADDRESS__  // AddressSanitizer's shadow memory is terabytes of address space
     const rlim_t cap = static_cast<rlim_t>(max_memory_mb) << 20;
     const rlimit limit{cap, cap};
     ::setrlimit(RLIMIT_AS, &limit);
+#else
+    (void)max_memory_mb;
+#endif
     int code = 0;
     std::string message;
     try {

@@ -35,10 +35,18 @@ nlohmann::json zero_filled_file(int accessors) {
   return doc;
 }
 
+#ifdef __SANITIZE_ADDRESS__  // several times slower, and its shadow memory is resident too
+constexpr double kMaxSeconds = 10.0;
+constexpr long kMaxMegabytes = 2048;
+#else
+constexpr double kMaxSeconds = 2.0;
+constexpr long kMaxMegabytes = 1024;
+#endif
+
 void expect_bounded(const test::ChildRun& run) {
   EXPECT_EQ(run.signal, 0) << "killed by signal " << run.signal;
-  EXPECT_LT(run.seconds, 2.0);
-  EXPECT_LT(run.max_rss_mb, 1024);
+  EXPECT_LT(run.seconds, kMaxSeconds);
+  EXPECT_LT(run.max_rss_mb, kMaxMegabytes);
 }
 
 TEST(GltfBudget, ZeroFilledAccessorsAreRefusedQuicklyAndSmall) {
