@@ -210,53 +210,70 @@ void scan_images(json& doc, const UriResolver& files, Document* out) {
   doc.erase("images");
 }
 
-// Reads every buffer and replaces it, in `doc`, by a placeholder.
-void read_buffers(json& doc, const UriResolver& files, const GlbChunks* glb, Document* out,
-                  bool read) {
+// Buffer `i`'s byteLength; `what` names it in messages.
+std::size_t buffer_length(const json& buffer, const std::string& file, const std::string& what) {
+  std::size_t length = 0;
+  if (!buffer.is_object()) throw InputError(file + ": " + what + " is not a JSON object");
+  if (!as_size(member(buffer, "byteLength"), &length))
+    throw InputError(file + ": " + what + ": byteLength is missing or not an integer >= 0");
+  return length;
+}
+
+// The buffer's uri, or null (a data URI may be megabytes: not copied).
+const std::string* buffer_uri(const json& buffer) {
+  const json* uri = member(buffer, "uri");
+  return uri && uri->is_string() ? &uri->get_ref<const std::string&>() : nullptr;
+}
+
+// Resolves every external buffer URI (refusing those the folder rules refuse) and counts the
+// bytes they back; reads nothing.
+void scan_buffers(const json& doc, const UriResolver& files, Document* out) {
+  const json* buffers = member(doc, "buffers");
+  for (std::size_t i = 0; buffers && buffers->is_array() && i < buffers->size(); ++i) {
+    const std::string what = "buffer " + std::to_string(i);
+    const std::size_t length = buffer_length((*buffers)[i], files.model().string(), what);
+    const std::string* uri = buffer_uri((*buffers)[i]);
+    if (!uri || uri->empty() || is_data_uri(*uri)) continue;  // in the file already
+    files.resolve(*uri, what);
+    out->backing_bytes = saturating_add(out->backing_bytes, length);
+  }
+}
+
+// Reads every buffer (byteLength bytes) and replaces it, in `doc`, by a placeholder.
+void read_buffers(json& doc, const UriResolver& files, const GlbChunks* glb, Document* out) {
   json* buffers = array_member(doc, "buffers");
   const std::string file = files.model().string();
   for (std::size_t i = 0; buffers && i < buffers->size(); ++i) {
     json& buffer = (*buffers)[i];
     const std::string what = "buffer " + std::to_string(i);
-    std::size_t length = 0;
-    if (!buffer.is_object()) throw InputError(file + ": " + what + " is not a JSON object");
-    if (!as_size(member(buffer, "byteLength"), &length))
-      throw InputError(file + ": " + what + ": byteLength is missing or not an integer >= 0");
-    const std::string uri = string_member(buffer, "uri");
-    if (!read) {  // the first pass: check the URI, count what backs the data
-      if (!uri.empty() && !is_data_uri(uri)) {
-        files.resolve(uri, what);
-        out->backing_bytes = saturating_add(out->backing_bytes, length);
-      }
-      continue;
-    }
+    const std::size_t length = buffer_length(buffer, file, what);
+    const std::string* uri = buffer_uri(buffer);
     std::vector<uint8_t> data;
-    if (is_data_uri(uri)) {
+    std::string kept_uri;  // what restore() puts back: the accessor reader tells "no uri"
+    if (uri && is_data_uri(*uri)) {
       try {
-        data = decode_data_uri(uri).bytes;
+        data = decode_data_uri(*uri).bytes;
       } catch (const std::invalid_argument& e) {
-        files.fail(what, uri, std::string("invalid data URI: ") + e.what());
+        files.fail(what, *uri, std::string("invalid data URI: ") + e.what());
       }
       if (data.size() < length)
-        files.fail(what, uri,
+        files.fail(what, *uri,
                    "the data URI holds " + std::to_string(data.size()) +
                        " bytes, byteLength says " + std::to_string(length));
       data.resize(length);
-      out->buffer_uris.push_back("data:");
-    } else if (!uri.empty()) {
-      data = files.read(uri, length, what);
-      out->buffer_uris.push_back(uri);
+      kept_uri = "data:";
+    } else if (uri && !uri->empty()) {
+      data = files.read(*uri, length, what);
+      kept_uri = *uri;
     } else if (glb && i == 0 && glb->bin) {  // the GLB's own BIN chunk
       if (length > glb->bin_length)
         throw InputError(file + ": " + what + ": byteLength " + std::to_string(length) +
                          " is more than the BIN chunk's " + std::to_string(glb->bin_length) +
                          " bytes");
       data.assign(glb->bin, glb->bin + length);
-      out->buffer_uris.push_back("");
-    } else {  // no data: valid while nothing reads it (the accessor reader says so otherwise)
-      out->buffer_uris.push_back("");
-    }
+    }  // else no data: valid while nothing reads it
     out->buffers.push_back(std::move(data));
+    out->buffer_uris.push_back(std::move(kept_uri));
     buffer["byteLength"] = 1;
     buffer["uri"] = kPlaceholderUri;
   }
@@ -278,13 +295,13 @@ Document read_document(const std::vector<uint8_t>& bytes, const UriResolver& fil
 
   Document out;
   out.backing_bytes = bytes.size();
-  read_buffers(doc, files, binary ? &glb : nullptr, &out, /*read=*/false);
+  scan_buffers(doc, files, &out);
   scan_images(doc, files, &out);
   scan_accessors(doc, &out);
   // Before any buffer is read or accessor decoded.
   InputBudget(file, max_decoded_bytes, out.backing_bytes)
       .check(out.decoded_bytes, out.unbacked_bytes, "the accessors declare");
-  read_buffers(doc, files, binary ? &glb : nullptr, &out, /*read=*/true);
+  read_buffers(doc, files, binary ? &glb : nullptr, &out);
   out.tinygltf_json = doc.dump(-1, ' ', false, json::error_handler_t::replace);
   return out;
 }
