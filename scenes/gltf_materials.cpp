@@ -37,10 +37,9 @@ std::vector<int> texture_sources(const tinygltf::Texture& texture) {
 
 class TextureDecoder {
  public:
-  TextureDecoder(const tinygltf::Model& model, const std::vector<ImageSource>& images,
-                 const AccessorReader& reader, InputBudget& budget, Character* character)
-      : model_(model),
-        images_(images),
+  TextureDecoder(const std::vector<ImageSource>& images, const AccessorReader& reader,
+                 InputBudget& budget, Character* character)
+      : images_(images),
         reader_(reader),
         budget_(budget),
         character_(*character),
@@ -105,19 +104,38 @@ class TextureDecoder {
         !stbi_info_from_memory(bytes, static_cast<int>(size), &width, &height, &channels))
       return name + ": " + stbi_failure_reason();
     // RGBA, as tinygltf's loader gave it; the pixels count as decoded data.
-    budget_.charge(std::size_t(width) * height * 4, true, name + " decoded");
-    stbi_uc* pixels =
-        stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height, &channels, 4);
-    if (!pixels) return name + ": " + stbi_failure_reason();
+    const std::size_t samples = std::size_t(width) * height * 4;
+    budget_.charge(samples, true, name + " decoded");
     out->width = width;
     out->height = height;
     out->channels = 4;
-    out->pixels.assign(pixels, pixels + std::size_t(width) * height * 4);
-    stbi_image_free(pixels);
+    out->pixels.resize(samples);
+    // The decoders report the size again: it must be the one charged and allocated.
+    auto same_size = [&] { return std::size_t(width) * height * 4 == samples; };
+    if (stbi_is_16_bit_from_memory(bytes, static_cast<int>(size))) {
+      // 16-bit PNGs: rounded to 8 bits as before (stb's own conversion truncates).
+      stbi_us* pixels =
+          stbi_load_16_from_memory(bytes, static_cast<int>(size), &width, &height, &channels, 4);
+      if (!pixels || !same_size()) {
+        stbi_image_free(pixels);
+        return name + ": " + (pixels ? "inconsistent size" : stbi_failure_reason());
+      }
+      for (std::size_t i = 0; i < samples; ++i)
+        out->pixels[i] = static_cast<uint8_t>((pixels[i] + 128) / 257);
+      stbi_image_free(pixels);
+    } else {
+      stbi_uc* pixels =
+          stbi_load_from_memory(bytes, static_cast<int>(size), &width, &height, &channels, 4);
+      if (!pixels || !same_size()) {
+        stbi_image_free(pixels);
+        return name + ": " + (pixels ? "inconsistent size" : stbi_failure_reason());
+      }
+      std::memcpy(out->pixels.data(), pixels, samples);
+      stbi_image_free(pixels);
+    }
     return "";
   }
 
-  const tinygltf::Model& model_;
   const std::vector<ImageSource>& images_;
   const AccessorReader& reader_;
   InputBudget& budget_;
@@ -136,7 +154,7 @@ bool all_finite(const std::vector<double>& values) {
 void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
                     bool load_textures, const AccessorReader& reader, InputBudget& budget,
                     Character* character) {
-  TextureDecoder decoder(model, images, reader, budget, character);
+  TextureDecoder decoder(images, reader, budget, character);
   for (std::size_t m = 0; m < model.materials.size(); ++m) {
     const tinygltf::Material& in = model.materials[m];
     Material out;
