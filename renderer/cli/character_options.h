@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenes/gltf_loader.h"
 #include "skinning/character.h"
 #include "skinning/posing.h"
 #include "skinning/rest_preparation.h"
@@ -20,13 +21,21 @@ struct CharacterOptions {
   std::optional<double> time;           // seconds; none: the character's showcase (most bent) time
   int resolution = 0;                   // built-in tessellation; 0: the default
   bool smooth_missing_normals = false;  // glTF primitives without NORMAL: smooth, not flat
+  bool allow_outside_uris = false;      // buffer/image URIs may leave the model's folder
+  int max_input_mb = 1024;              // most decoded data a model may produce, in MB (2^20 bytes)
 };
 
-// Adds MODEL, --scene, --anim, --time, --resolution and --smooth-missing-normals to `command`.
+// Adds MODEL, --scene, --anim, --time, --resolution, --smooth-missing-normals,
+// --allow-outside-uris and --max-input-mb to `command`.
 void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time = true);
 
 // Adds --smooth-missing-normals alone (for commands with their own character options).
 void add_smooth_missing_normals_flag(CLI::App& command, bool& smooth_missing_normals);
+
+// Adds --allow-outside-uris and --max-input-mb (positive integer) to a command that loads a
+// model without the other character options.
+void add_model_load_options(CLI::App& command, bool& allow_outside_uris, int& max_input_mb);
+GltfLoadOptions gltf_load_options(bool allow_outside_uris, int max_input_mb);
 
 struct LoadedCharacter {
   Character character;

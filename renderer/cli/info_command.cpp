@@ -21,6 +21,8 @@ struct InfoOptions {
   std::string scene;
   int resolution = 0;
   bool smooth_missing_normals = false;
+  bool allow_outside_uris = false;
+  int max_input_mb = 1024;
 };
 
 std::string part_source(const Part& part, std::size_t index) {
@@ -143,10 +145,12 @@ void add_info_command(CLI::App& app) {
                    "built-in character: segments around the circumference")
       ->check(CLI::Range(3, 1024));
   add_smooth_missing_normals_flag(*command, options->smooth_missing_normals);
+  add_model_load_options(*command, options->allow_outside_uris, options->max_input_mb);
   command->callback([options] {
     Character character;
     if (!options->model.empty())
-      character = load_gltf(options->model);
+      character = load_gltf(options->model,
+                            gltf_load_options(options->allow_outside_uris, options->max_input_mb));
     else
       character = make_builtin_character(
           options->scene.empty() ? std::string(kDefaultBuiltinCharacter) : options->scene,
