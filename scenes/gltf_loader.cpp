@@ -244,10 +244,12 @@ class CharacterBuilder {
     const std::string of_all = " of " + std::to_string(primitives.size()) + " primitives";
     if (non_indexed)
       note(std::to_string(non_indexed) + of_all +
-           " not indexed: sequential triangles, coincident vertices welded at preparation");
+           " not indexed: sequential triangles (coincident vertices are welded at preparation "
+           "unless the primitive is flat-shaded)");
     if (no_normals)
       note(std::to_string(no_normals) + of_all +
-           " have no NORMAL: normals computed (area-weighted over the welded surface)");
+           " have no NORMAL: flat-shaded as glTF 2.0 requires (with --smooth-missing-normals: "
+           "area-weighted normals over the welded surface)");
     if (counts_.renormalized_vertices)
       note(std::to_string(counts_.renormalized_vertices) +
            " vertices have weights whose sum is off one by more than 0.01: normalized at "

@@ -193,7 +193,7 @@ TEST(Cli, InfoOnAGeneratedFile) {
   EXPECT_NE(smooth.out.find("9 vertices welded into 7 surface points"), std::string::npos)
       << smooth.out;
   EXPECT_NE(info.out.find("not indexed"), std::string::npos) << info.out;
-  EXPECT_NE(info.out.find("no NORMAL: normals computed"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("no NORMAL: flat-shaded as glTF 2.0 requires"), std::string::npos) << info.out;
 }
 
 TEST(Cli, InfoOnSharedModelsMatchesTheManifest) {
