@@ -68,6 +68,8 @@ CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& 
   for (std::string& e : environment) envp.push_back(e.data());
   envp.push_back(nullptr);
 
+  const std::vector<std::string> before =
+      options.watch_folder ? files_in(*options.watch_folder) : std::vector<std::string>{};
   const pid_t child = ::fork();
   if (child == 0) {
     const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -96,14 +98,29 @@ CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& 
   run.peak_rss_kb = usage.ru_maxrss;
   if (!options.stdout_file) run.out = read_file(out_path);
   run.err = read_file(err_path);
+  if (options.watch_folder)
+    for (const std::string& name : files_in(*options.watch_folder))
+      if (!std::binary_search(before.begin(), before.end(), name)) run.new_files.push_back(name);
   fs::remove_all(capture);
   return run;
 }
 
 CliRun run_skinray(const std::string& arguments, const CliOptions& options) {
+  // Words split at spaces; '...' quotes a word with spaces (as tests quote paths).
   std::vector<std::string> words;
-  std::istringstream stream(arguments);
-  for (std::string word; stream >> word;) words.push_back(word);
+  std::string word;
+  bool in_word = false, quoted = false;
+  for (char c : arguments) {
+    if (c == '\'') {
+      quoted = !quoted, in_word = true;
+    } else if (c == ' ' && !quoted) {
+      if (in_word) words.push_back(word);
+      word.clear(), in_word = false;
+    } else {
+      word += c, in_word = true;
+    }
+  }
+  if (in_word) words.push_back(word);
   return run_skinray(words, options);
 }
 

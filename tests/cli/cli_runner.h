@@ -25,6 +25,8 @@ struct CliOptions {
   std::filesystem::path working_directory = {};  // empty: the test's own
   // "NAME=value" entries that replace (or add to) the test's environment for the command.
   std::vector<std::string> environment = {};
+  // A folder whose new entries the run reports (CliRun::new_files).
+  std::optional<std::filesystem::path> watch_folder = {};
   // The command is killed (SIGALRM) after this long, so that a test fails rather than hangs.
   unsigned timeout_seconds = 300;
 };
@@ -33,14 +35,15 @@ struct CliRun {
   int exit_code = -1;  // -1: killed by a signal (see signal)
   int signal = 0;
   std::string out, err;
-  long peak_rss_kb = 0;  // the command's peak resident memory
+  long peak_rss_kb = 0;                // the command's peak resident memory
+  std::vector<std::string> new_files;  // entries of options.watch_folder it made, sorted
 
   std::string all() const { return out + err; }
 };
 
 // Runs skinray with `arguments` (each one argument, no shell).
 CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& options = {});
-// The same with the arguments split at spaces (no quoting: for paths without spaces).
+// The same with the arguments split at spaces ('...' quotes a word; no other shell syntax).
 CliRun run_skinray(const std::string& arguments, const CliOptions& options = {});
 
 // The names of the entries of `folder` (hidden ones too), sorted.

@@ -14,9 +14,3 @@ skinray_add_test(skinning_tests LABEL skinning
     convergence_test.cpp
   LIBS skinray_skinning skinray_scenes)
 target_include_directories(skinning_tests PRIVATE ${PROJECT_SOURCE_DIR})
-
-# `skinray stats` end to end: runs the built executable (${SKINRAY_BINARY_DIR}/renderer/cli).
-skinray_add_test(stats_cli_tests LABEL skinning
-  SOURCES stats_cli_test.cpp
-  LIBS skinray_skinning skinray_scenes nlohmann_json::nlohmann_json)
-add_dependencies(stats_cli_tests skinray)

@@ -19,11 +19,10 @@
 #include "scenes/builtin_characters.h"
 #include "skinning/angle_error.h"
 #include "skinning/posing.h"
+#include "tests/cli/cli_runner.h"
 
 namespace skinray {
 namespace {
-
-const std::string kSkinray = std::string(SKINRAY_BINARY_DIR) + "/renderer/cli/skinray";
 
 struct CommandResult {
   int exit_code = -1;
@@ -32,16 +31,8 @@ struct CommandResult {
 
 // Runs skinray with `arguments`; `out` is stdout (with stderr appended when `with_stderr`).
 CommandResult run_skinray(const std::string& arguments, bool with_stderr = false) {
-  CommandResult run;
-  const std::string redirect = with_stderr ? " 2>&1" : " 2>/dev/null";
-  FILE* pipe = popen((kSkinray + " " + arguments + redirect).c_str(), "r");
-  if (!pipe) return run;
-  std::array<char, 4096> buffer;
-  for (std::size_t n; (n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0;)
-    run.out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  const test::CliRun run = test::run_skinray(arguments);
+  return {run.exit_code, with_stderr ? run.all() : run.out};
 }
 
 nlohmann::ordered_json stats_json(const std::string& arguments) {

@@ -1,5 +1,4 @@
 // `skinray info` and `skinray pose` as a user runs them: exit codes, messages, output files.
-// Skips when the skinray binary was not built (the sanitizer build builds scenes_tests only).
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -11,18 +10,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/cli/cli_runner.h"
 #include "tests/scenes/bad_inputs.h"
 
 namespace skinray {
 namespace {
 
-const std::filesystem::path kBinary =
-    std::filesystem::path(SKINRAY_BINARY_DIR) / "renderer" / "cli" / "skinray";
 const std::filesystem::path kModels = SKINRAY_SHARED_MODELS;
-
-#define SKIP_WITHOUT_BINARY()            \
-  if (!std::filesystem::exists(kBinary)) \
-  GTEST_SKIP() << kBinary << " was not built; command-line tests skipped"
 
 struct CommandResult {
   int exit_code = -1;
@@ -30,15 +24,8 @@ struct CommandResult {
 };
 
 CommandResult run(const std::string& arguments) {
-  const std::string command = "'" + kBinary.string() + "' " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) result.out.append(buffer, n);
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  const test::CliRun run = test::run_skinray(arguments);
+  return {run.exit_code, run.all()};
 }
 
 std::string quoted(const std::filesystem::path& path) {
@@ -54,7 +41,6 @@ std::size_t files_in(const std::filesystem::path& dir) {
 class CliBadInput : public ::testing::TestWithParam<test::BadInput> {};
 
 TEST_P(CliBadInput, ExitsTwoWithMessageAndWritesNothing) {
-  SKIP_WITHOUT_BINARY();
   const test::BadInput& bad = GetParam();
   test::TempDir dir;
   const std::filesystem::path input = dir / bad.file;
@@ -80,7 +66,6 @@ INSTANTIATE_TEST_SUITE_P(Files, CliBadInput, ::testing::ValuesIn(test::bad_input
                          [](const auto& info) { return info.param.name; });
 
 TEST(Cli, UnknownMethodOrExtensionExitsTwoBeforeWriting) {
-  SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   test::make_two_bone_model().write_gltf(dir / "m.gltf");
   const CommandResult method =
@@ -109,7 +94,6 @@ T read_le(const std::string& bytes, std::size_t& at) {
 // has no NORMAL, so it is flat shaded (glTF 2.0): its second triangle gets copies of the two
 // vertices it shares (4 = 2, 5 = 1) after the quad's own four.
 TEST(Cli, PosePlyHoldsTheHandComputedSceneInTraversalOrder) {
-  SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   test::make_two_bone_model().write_gltf(dir / "m.gltf");
   const CommandResult pose =
@@ -142,7 +126,6 @@ TEST(Cli, PosePlyHoldsTheHandComputedSceneInTraversalOrder) {
 }
 
 TEST(Cli, PoseObjHasOneGroupPerPrimitive) {
-  SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   test::make_two_bone_model().write_gltf(dir / "m.gltf");
   const CommandResult pose = run("pose " + quoted(dir / "m.gltf") + " --method recomputed --out " +
@@ -172,7 +155,6 @@ long info_value(const std::string& out, const std::string& label) {
 }
 
 TEST(Cli, InfoOnAGeneratedFile) {
-  SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   test::ModelSpec spec;
   spec.indexed = false;
@@ -193,11 +175,11 @@ TEST(Cli, InfoOnAGeneratedFile) {
   EXPECT_NE(smooth.out.find("9 vertices welded into 7 surface points"), std::string::npos)
       << smooth.out;
   EXPECT_NE(info.out.find("not indexed"), std::string::npos) << info.out;
-  EXPECT_NE(info.out.find("no NORMAL: flat-shaded as glTF 2.0 requires"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("no NORMAL: flat-shaded as glTF 2.0 requires"), std::string::npos)
+      << info.out;
 }
 
 TEST(Cli, InfoOnSharedModelsMatchesTheManifest) {
-  SKIP_WITHOUT_BINARY();
   if (!std::filesystem::is_directory(kModels))
     GTEST_SKIP() << "shared models folder " << kModels << " is absent";
   const CommandResult cesium = run("info " + quoted(kModels / "CesiumMan.glb"));
@@ -228,7 +210,6 @@ TEST(Cli, InfoOnSharedModelsMatchesTheManifest) {
 
 // Posing a real file at two times gives two different files.
 TEST(Cli, PoseSharedModelAtTwoTimes) {
-  SKIP_WITHOUT_BINARY();
   if (!std::filesystem::is_directory(kModels))
     GTEST_SKIP() << "shared models folder " << kModels << " is absent";
   test::TempDir dir;
@@ -251,7 +232,6 @@ TEST(Cli, PoseSharedModelAtTwoTimes) {
 
 // The loader's limits as flags of every subcommand that loads a model (pose here).
 TEST(Cli, OutsideUrisExitTwoUnlessAllowed) {
-  SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   std::filesystem::create_directories(dir / "model");
   test::make_two_bone_model().write_gltf(dir / "model" / "m.gltf", "../outside.bin");
@@ -268,7 +248,6 @@ TEST(Cli, OutsideUrisExitTwoUnlessAllowed) {
 }
 
 TEST(Cli, MaxInputMbIsAPositiveIntegerAndLimitsDecodedData) {
-  SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   test::GltfFile file = test::make_two_bone_model();
   file.add_accessor(-1, 0, test::kUnsignedByte, 1060000, "SCALAR");  // just over 1 MB of zeros
@@ -292,7 +271,6 @@ TEST(Cli, MaxInputMbIsAPositiveIntegerAndLimitsDecodedData) {
 }
 
 TEST(Cli, DeepJsonAndDeclaredGigabytesExitTwo) {
-  SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   std::ofstream(dir / "deep.gltf")
       << "{\"asset\":{\"version\":\"2.0\"},\"extras\":" << std::string(100000, '[')
@@ -311,7 +289,6 @@ TEST(Cli, DeepJsonAndDeclaredGigabytesExitTwo) {
 }
 
 TEST(Cli, InfoShowsTheNoteOfATextureThatCannotBeDecoded) {
-  SKIP_WITHOUT_BINARY();
   test::TempDir dir;
   test::GltfFile file = test::make_two_bone_model();
   const std::string webp("RIFF\x1a\0\0\0WEBPVP8 ", 16);
