@@ -62,18 +62,15 @@ void set_rays(benchmark::State& state, std::size_t rays_per_iteration) {
       double(rays_per_iteration) * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// What `skinray render` does: render_method, traced and shaded tile by tile.
 void BM_FullRender(benchmark::State& state) {
   Fixture& f = fixture();
-  std::size_t rays = 0;
-  FrameHits hits;  // reused, as a turntable does
+  const FrameHits hits = trace_frame(*f.scene, f.view, f.settings);  // for the ray count
   for (auto _ : state) {
-    trace_frame(*f.scene, f.view, f.settings, hits);
-    const Image image =
-        shade_method(hits, *f.scene, f.posed, f.view, NormalMethod::kExact, f.settings);
+    const Image image = render_method(*f.scene, f.posed, f.view, NormalMethod::kExact, f.settings);
     benchmark::DoNotOptimize(image.pixels.data());
-    rays = hits.primary_rays + hits.shadow_rays;
   }
-  set_rays(state, rays);
+  set_rays(state, hits.primary_rays + hits.shadow_rays);
 }
 
 void BM_TraceOnly(benchmark::State& state) {
