@@ -98,11 +98,12 @@ InputBudget::InputBudget(std::string file, std::size_t max_decoded_bytes, std::s
 
 void InputBudget::check(std::size_t decoded, std::size_t unbacked, const std::string& what) const {
   if (decoded > max_decoded_)
-    throw InputError(file_ + ": " + what + " " + std::to_string(decoded) +
-                     " bytes of decoded data, more than the limit of " +
-                     (max_decoded_ % kMegabyte ? std::to_string(max_decoded_) + " bytes"
-                                               : std::to_string(max_decoded_ / kMegabyte) + " MB") +
-                     " (--max-input-mb)");
+    throw InputError(
+        file_ + ": " + what + " " + std::to_string(decoded) +
+            " bytes of decoded data, more than the limit of " +
+            (max_decoded_ % kMegabyte ? std::to_string(max_decoded_) + " bytes"
+                                      : std::to_string(max_decoded_ / kMegabyte) + " MB"),
+        InputError::Rule::kInputBudget);
   if (unbacked > max_unbacked_)
     throw InputError(file_ + ": " + what + " " + std::to_string(unbacked) +
                      " bytes of zeros (accessors without a bufferView), more than 64 times "

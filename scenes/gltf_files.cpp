@@ -175,9 +175,9 @@ UriResolver::UriResolver(fs::path model, bool allow_outside)
   if (error) folder_ = fs::absolute(folder).lexically_normal();
 }
 
-void UriResolver::fail(const std::string& what, const std::string& uri,
-                       const std::string& why) const {
-  throw InputError(model_.string() + ": " + what + " uri '" + shown(uri) + "': " + why);
+void UriResolver::fail(const std::string& what, const std::string& uri, const std::string& why,
+                       InputError::Rule rule) const {
+  throw InputError(model_.string() + ": " + what + " uri '" + shown(uri) + "': " + why, rule);
 }
 
 fs::path UriResolver::resolve(const std::string& uri, const std::string& what) const {
@@ -200,17 +200,17 @@ fs::path UriResolver::resolve(const std::string& uri, const std::string& what) c
     fail(what, uri, e.what());
   }
   const fs::path relative(decoded);
-  const std::string permit = " (--allow-outside-uris permits it)";
+  constexpr InputError::Rule outside = InputError::Rule::kModelFolder;
   if (relative.is_absolute()) {
     if (!allow_outside_)
-      fail(what, uri, "an absolute path; URIs must stay in the model's folder" + permit);
+      fail(what, uri, "an absolute path; URIs must stay in the model's folder", outside);
     return relative.lexically_normal();
   }
   int depth = 0;
   for (const fs::path& part : relative) {
     if (part == "..") {
       if (--depth < 0 && !allow_outside_)
-        fail(what, uri, "'..' leaves the model's folder " + folder_.string() + permit);
+        fail(what, uri, "'..' leaves the model's folder " + folder_.string(), outside);
     } else if (!part.empty() && part != ".") {
       ++depth;
     }
@@ -224,7 +224,8 @@ fs::path UriResolver::resolve(const std::string& uri, const std::string& what) c
   if (!is_inside(real, folder_))
     fail(what, uri,
          "leads (through a symbolic link) to " + real.string() + ", outside the model's folder " +
-             folder_.string() + permit);
+             folder_.string(),
+         InputError::Rule::kModelFolder);
   return real;
 }
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "skinning/input_error.h"
+
 namespace skinray::gltf {
 
 // Resolves and reads the URIs of one model. Errors are InputError naming the model, the URI
@@ -31,8 +33,8 @@ class UriResolver {
   const std::filesystem::path& model() const { return model_; }
 
   // Throws InputError "<model>: <what> uri '<uri, shortened>': <why>".
-  [[noreturn]] void fail(const std::string& what, const std::string& uri,
-                         const std::string& why) const;
+  [[noreturn]] void fail(const std::string& what, const std::string& uri, const std::string& why,
+                         InputError::Rule rule = InputError::Rule::kNone) const;
 
  private:
   std::filesystem::path model_;

@@ -248,8 +248,8 @@ class CharacterBuilder {
            "unless the primitive is flat-shaded)");
     if (no_normals)
       note(std::to_string(no_normals) + of_all +
-           " have no NORMAL: flat-shaded as glTF 2.0 requires (with --smooth-missing-normals: "
-           "area-weighted normals over the welded surface)");
+           " have no NORMAL: flat-shaded as glTF 2.0 requires, unless smoothed normals are asked "
+           "for");
     if (counts_.renormalized_vertices)
       note(std::to_string(counts_.renormalized_vertices) +
            " vertices have weights whose sum is off one by more than 0.01: normalized at "

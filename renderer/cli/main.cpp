@@ -31,7 +31,13 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;  // usage errors: unknown option, bad value
   } catch (const skinray::InputError& e) {
-    std::fprintf(stderr, "skinray: error: %s\n", e.what());
+    // The library says which rule refused the input; the command line names its option.
+    const char* option = "";
+    if (e.rule() == skinray::InputError::Rule::kModelFolder)
+      option = " (--allow-outside-uris permits it)";
+    else if (e.rule() == skinray::InputError::Rule::kInputBudget)
+      option = " (--max-input-mb)";
+    std::fprintf(stderr, "skinray: error: %s%s\n", e.what(), option);
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skinray: internal error: %s\n", e.what());

@@ -241,6 +241,9 @@ TEST(Cli, OutsideUrisExitTwoUnlessAllowed) {
   EXPECT_NE(refused.out.find("buffer 0 uri '../outside.bin': '..' leaves the model's folder"),
             std::string::npos)
       << refused.out;
+  // The library names the rule; the command line adds its option.
+  EXPECT_NE(refused.out.find(" (--allow-outside-uris permits it)"), std::string::npos)
+      << refused.out;
   EXPECT_FALSE(std::filesystem::exists(dir / "refused.ply"));
   const CommandResult allowed = run(pose + quoted(dir / "allowed.ply") + " --allow-outside-uris");
   EXPECT_EQ(allowed.exit_code, 0) << allowed.out;

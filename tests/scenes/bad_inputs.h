@@ -73,7 +73,7 @@ inline std::vector<BadInput> bad_inputs() {
   // A count with no bufferView to bound it: an error, not a multi-gigabyte allocation.
   cases.push_back({"HugeCountWithoutBufferView", "huge.gltf",
                    "the accessors declare 24000000295 bytes of decoded data, more than the limit "
-                   "of 1024 MB (--max-input-mb)",
+                   "of 1024 MB",
                    [](const auto& path) {
                      GltfFile file = make_two_bone_model();
                      const int a = file.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"];

@@ -61,9 +61,7 @@ TEST(GltfBudget, ZeroFilledAccessorsAreRefusedQuicklyAndSmall) {
     const std::string declared = path.string() + ": the accessors declare " +
                                  std::to_string(accessors * (std::size_t{12} << 24)) + " bytes";
     if (accessors == 16) {  // 3 GB: over the default limit of decoded data first
-      EXPECT_EQ(run.message, declared +
-                                 " of decoded data, more than the limit of 1024 MB "
-                                 "(--max-input-mb)");
+      EXPECT_EQ(run.message, declared + " of decoded data, more than the limit of 1024 MB");
       continue;
     }
     EXPECT_EQ(run.message, path.string() + ": the accessors declare " +
@@ -111,10 +109,10 @@ TEST(GltfBudget, DecodedDataOverTheLimitIsRefusedBeforeDecoding) {
     load_gltf(path, options);
     FAIL() << "loaded over the limit";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              path.string() + ": the accessors declare " + std::to_string(kTwoBoneBytes) +
-                  " bytes of decoded data, more than the limit of " +
-                  std::to_string(kTwoBoneBytes - 1) + " bytes (--max-input-mb)");
+    EXPECT_EQ(std::string(e.what()), path.string() + ": the accessors declare " +
+                                         std::to_string(kTwoBoneBytes) +
+                                         " bytes of decoded data, more than the limit of " +
+                                         std::to_string(kTwoBoneBytes - 1) + " bytes");
   }
 }
 

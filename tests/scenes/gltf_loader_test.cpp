@@ -84,7 +84,8 @@ TEST(GltfLoader, ReadsNodesSkinsAndPartsInTraversalOrder) {
   ASSERT_EQ(tri.mesh.normals.size(), 3u);
   expect_vec3(tri.mesh.normals[2], {0, 0, 1});
   EXPECT_EQ(tri.mesh.triangles, (std::vector<glm::uvec3>{{0, 1, 2}}));
-  EXPECT_TRUE(has_note(c, "1 of 2 primitives have no NORMAL: flat-shaded as glTF 2.0 requires")) << all_notes(c);
+  EXPECT_TRUE(has_note(c, "1 of 2 primitives have no NORMAL: flat-shaded as glTF 2.0 requires"))
+      << all_notes(c);
 }
 
 TEST(GltfLoader, NodeMatrixOverridesTrs) {

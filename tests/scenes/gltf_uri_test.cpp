@@ -50,15 +50,24 @@ struct NestedModel {
   }
 };
 
-const std::string kPermit = " (--allow-outside-uris permits it)";
+TEST(GltfUri, RefusalsNameTheirRuleSoTheCommandLineCanNameItsOption) {
+  NestedModel m;
+  m.write("../../outside.bin");
+  try {
+    load_gltf(m.model);
+    FAIL() << "an outside URI must be refused";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.rule(), InputError::Rule::kModelFolder);
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << "no flag in " << e.what();
+  }
+}
 
 TEST(GltfUri, DotDotLeavingTheFolderIsRefused) {
   NestedModel m;
   m.write("../../outside.bin");
   ASSERT_TRUE(fs::exists(m.dir / "outside.bin"));
-  EXPECT_EQ(load_error(m.model),
-            m.refused("../../outside.bin",
-                      "'..' leaves the model's folder " + m.canonical_folder() + kPermit));
+  EXPECT_EQ(load_error(m.model), m.refused("../../outside.bin", "'..' leaves the model's folder " +
+                                                                    m.canonical_folder()));
 }
 
 TEST(GltfUri, PercentEncodedDotDotIsRefused) {
@@ -66,7 +75,7 @@ TEST(GltfUri, PercentEncodedDotDotIsRefused) {
   m.write("%2E%2e/%2e%2E/outside.bin", "../../outside.bin");
   EXPECT_EQ(load_error(m.model),
             m.refused("%2E%2e/%2e%2E/outside.bin",
-                      "'..' leaves the model's folder " + m.canonical_folder() + kPermit));
+                      "'..' leaves the model's folder " + m.canonical_folder()));
 }
 
 TEST(GltfUri, DotDotThatStaysInsideAndPercentEncodingResolve) {
@@ -80,9 +89,8 @@ TEST(GltfUri, AbsolutePathIsRefused) {
   NestedModel m;
   const std::string absolute = (m.dir / "outside.bin").string();
   m.write(absolute, "../../outside.bin");
-  EXPECT_EQ(
-      load_error(m.model),
-      m.refused(absolute, "an absolute path; URIs must stay in the model's folder" + kPermit));
+  EXPECT_EQ(load_error(m.model),
+            m.refused(absolute, "an absolute path; URIs must stay in the model's folder"));
 }
 
 // Neither opened nor quoted: the message holds the URI and the reason, never the file's bytes.
@@ -140,10 +148,9 @@ TEST(GltfUri, LinksLeadingOutOfTheFolderAreRefused) {
   m.write("link.bin", "../../outside.bin");
   fs::create_symlink(m.dir / "outside.bin", m.folder / "link.bin");
   const std::string outside = fs::canonical(m.dir / "outside.bin").string();
-  EXPECT_EQ(
-      load_error(m.model),
-      m.refused("link.bin", "leads (through a symbolic link) to " + outside +
-                                ", outside the model's folder " + m.canonical_folder() + kPermit));
+  EXPECT_EQ(load_error(m.model),
+            m.refused("link.bin", "leads (through a symbolic link) to " + outside +
+                                      ", outside the model's folder " + m.canonical_folder()));
   // A linked folder, and a link inside that climbs out through "..".
   fs::create_directory_symlink(m.dir.path(), m.folder / "up");
   m.write("up/outside.bin", "../../outside.bin");
@@ -151,9 +158,9 @@ TEST(GltfUri, LinksLeadingOutOfTheFolderAreRefused) {
   // Lexically inside (folder/<name>/outside.bin), but the system resolves "up" first.
   const std::string through = "up/../" + m.dir.path().filename().string() + "/outside.bin";
   m.write(through, "../../outside.bin");
-  EXPECT_EQ(load_error(m.model), m.refused(through, "leads (through a symbolic link) to " +
-                                                        outside + ", outside the model's folder " +
-                                                        m.canonical_folder() + kPermit));
+  EXPECT_EQ(load_error(m.model),
+            m.refused(through, "leads (through a symbolic link) to " + outside +
+                                   ", outside the model's folder " + m.canonical_folder()));
 }
 
 TEST(GltfUri, LinksInsideTheFolderResolve) {
@@ -197,7 +204,7 @@ TEST(GltfUri, ImageUrisFollowTheSameRules) {
   write_textured(m.model, "../outside.bmp", m.folder / "../outside.bmp");
   EXPECT_EQ(load_error(m.model),
             m.model.string() + ": image 0 uri '../outside.bmp': '..' leaves the model's folder " +
-                m.canonical_folder() + kPermit);
+                m.canonical_folder());
   fs::create_symlink(m.folder / "../outside.bmp", m.folder / "link.bmp");
   write_textured(m.model, "link.bmp", m.folder / "../outside.bmp");
   EXPECT_NE(load_error(m.model).find("image 0 uri 'link.bmp': leads (through a symbolic link)"),
