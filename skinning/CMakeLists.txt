@@ -20,3 +20,10 @@ target_compile_definitions(skinray_skinning PUBLIC GLM_FORCE_XYZW_ONLY GLM_ENABL
 set_source_files_properties(skinning_job.cpp skinning_portable.cpp skinning_avx512.cpp
   PROPERTIES COMPILE_OPTIONS
   "-ffp-contract=fast;-fno-trapping-math;-fno-math-errno")
+# The sanitizer build exists for the glTF loader's tests. Instrumenting the kernels' many
+# template instances (and describing them in debug info) took most of its time, and they are
+# tested in the Release build, so they are built uninstrumented there.
+if(SKINRAY_SANITIZE)
+  set_property(SOURCE skinning_avx512.cpp skinning_portable.cpp APPEND PROPERTY COMPILE_OPTIONS
+    -fno-sanitize=all -g0)
+endif()
