@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -107,6 +108,7 @@ void write_mp4(const fs::path& ffmpeg, const fs::path& folder, int frame_count, 
   const std::string temp = output.temp_path().string();
   // Even width and height for yuv420p; yuv420p so that ordinary players accept the file.
   std::vector<std::string> args = {ffmpeg.string(),
+                                   "-nostdin",  // never read (or stop on) our standard input
                                    "-hide_banner",
                                    "-loglevel",
                                    "error",
@@ -135,8 +137,13 @@ void write_mp4(const fs::path& ffmpeg, const fs::path& folder, int frame_count, 
   if (posix_spawn(&pid, ffmpeg.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
     throw InputError(mp4.string() + ": cannot run " + ffmpeg.string());
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  pid_t waited = -1;
+  while ((waited = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
   }
+  // Not knowing how ffmpeg ended (SIGCHLD ignored by whoever started us) is not success.
+  if (waited != pid)
+    throw InputError(mp4.string() +
+                     ": cannot tell whether ffmpeg succeeded: " + std::strerror(errno));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw InputError(mp4.string() + ": ffmpeg failed (" +
                      (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))

@@ -58,10 +58,15 @@ AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_pa
                      "' is not writable");
   if (fs::is_directory(final_path_, ec))
     throw InputError(final_path_.string() + ": cannot write: it is a folder");
+  temp_path_ = next_temp_path();
+}
+
+fs::path AtomicOutput::next_temp_path() const {
   static std::atomic<unsigned> counter{0};
-  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string.
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string. The
+  // stem is shortened so that the temporary name stays within NAME_MAX where the final one does.
   std::string name(1, '.');
-  name += final_path_.stem().string();
+  name += final_path_.stem().string().substr(0, 96);
   name += kTempMarker;
   name += this_host_name();
   name += '@';
@@ -69,19 +74,33 @@ AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_pa
   name += '@';
   name += std::to_string(counter++);
   name += final_path_.extension().string();
-  temp_path_ = folder / name;
+  return folder_of(final_path_) / name;
 }
 
 AtomicOutput::~AtomicOutput() {
-  if (!committed_) {
+  // Only a file this object made (or handed to a writer): never one that was there before.
+  if (!committed_ && (created_ || handed_out_)) {
     std::error_code ec;
     fs::remove(temp_path_, ec);
   }
 }
 
+const fs::path& AtomicOutput::temp_path() const {
+  handed_out_ = true;
+  return temp_path_;
+}
+
 void AtomicOutput::write(std::span<const unsigned char> bytes) {
-  const int fd = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  // O_EXCL | O_NOFOLLOW: a file or link already under the temporary name (planted in a shared
+  // folder) is never written through; the next name is tried instead.
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    if (attempt > 0) temp_path_ = next_temp_path();
+    fd = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
   if (fd < 0) throw InputError(write_error(final_path_, errno));
+  created_ = true;
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -94,14 +113,22 @@ void AtomicOutput::write(std::span<const unsigned char> bytes) {
     }
     done += static_cast<std::size_t>(n);
   }
-  // close() can report a delayed write error (NFS), so it is checked too.
+  // Flushed through the descriptor that wrote; close() can report a delayed write error (NFS).
+  if (::fsync(fd) != 0) {
+    const int error = errno;
+    ::close(fd);
+    throw InputError(write_error(final_path_, error));
+  }
   if (::close(fd) != 0) throw InputError(write_error(final_path_, errno));
+  synced_ = true;
 }
 
 void AtomicOutput::commit() {
   // Without the flush, a crash after the rename could leave a complete name with lost data.
-  if (const int error = sync_path(temp_path_, O_RDONLY))
-    throw InputError(write_error(final_path_, error));
+  // (write() flushed already; a file another writer made is flushed here.)
+  if (!synced_)
+    if (const int error = sync_path(temp_path_, O_RDONLY))
+      throw InputError(write_error(final_path_, error));
   std::error_code ec;
   fs::rename(temp_path_, final_path_, ec);
   if (ec) throw InputError(final_path_.string() + ": cannot write: " + ec.message());
@@ -140,9 +167,14 @@ LeftoverTemps remove_leftover_temps(const fs::path& folder) {
   LeftoverTemps result;
   const std::string host = this_host_name();
   std::error_code ec;
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+  fs::directory_iterator it(folder, ec);
+  if (ec) throw InputError(folder.string() + ": cannot list the folder: " + ec.message());
+  for (; it != fs::directory_iterator(); it.increment(ec)) {
+    if (ec) throw InputError(folder.string() + ": cannot list the folder: " + ec.message());
+    const fs::directory_entry& entry = *it;
     const std::optional<TempFileOwner> owner = parse_temp_name(entry.path().filename().string());
-    if (!owner) continue;
+    std::error_code type_error;
+    if (!owner || !entry.is_regular_file(type_error)) continue;
     // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it runs).
     const bool gone = owner->host == host && owner->pid != ::getpid() &&
                       ::kill(owner->pid, 0) != 0 && errno == ESRCH;

@@ -25,7 +25,8 @@ class AtomicOutput {
   // Where to write: same folder and extension as the final path, hidden, named
   // ".STEM.tmp@HOST@PID@N.EXT" so that a later run can tell a leftover of a killed process on
   // this host (parse_temp_name) from a file another machine is still writing.
-  const std::filesystem::path& temp_path() const { return temp_path_; }
+  // For a writer of its own (ffmpeg); the file it makes there is then removed unless committed.
+  const std::filesystem::path& temp_path() const;
   const std::filesystem::path& final_path() const { return final_path_; }
 
   // Writes `bytes` as the whole temporary file, checking every write. Throws InputError naming
@@ -36,8 +37,13 @@ class AtomicOutput {
   void commit();
 
  private:
+  std::filesystem::path next_temp_path() const;
+
   std::filesystem::path final_path_, temp_path_;
   bool committed_ = false;
+  bool created_ = false;             // write() made the temporary file
+  bool synced_ = false;              // and flushed it
+  mutable bool handed_out_ = false;  // temp_path() was given to another writer
 };
 
 // AtomicOutput(path).write(bytes), then commit().

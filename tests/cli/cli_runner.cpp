@@ -1,6 +1,7 @@
 #include "tests/cli/cli_runner.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -11,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <stdexcept>
 
 extern char** environ;
 
@@ -44,11 +46,6 @@ std::vector<std::string> files_in(const fs::path& folder) {
 }
 
 CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& options) {
-  const fs::path capture =
-      fs::temp_directory_path() / ("skinray_cli_" + std::to_string(::getpid()));
-  fs::create_directories(capture);
-  const fs::path out_path = options.stdout_file.value_or(capture / "out");
-  const fs::path err_path = capture / "err";
   const std::string binary = skinray_binary().string();
   std::vector<char*> argv = {const_cast<char*>(binary.c_str())};
   for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
@@ -68,15 +65,22 @@ CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& 
   for (std::string& e : environment) envp.push_back(e.data());
   envp.push_back(nullptr);
 
+  // Output is captured through pipes, which RLIMIT_FSIZE does not limit (files would be).
+  int out_pipe[2], err_pipe[2];
+  if (::pipe2(out_pipe, O_CLOEXEC) != 0 || ::pipe2(err_pipe, O_CLOEXEC) != 0)
+    throw std::runtime_error("run_skinray: pipe failed");
   const std::vector<std::string> before =
       options.watch_folder ? files_in(*options.watch_folder) : std::vector<std::string>{};
+  const std::string stdout_file = options.stdout_file ? options.stdout_file->string() : "";
   const pid_t child = ::fork();
+  if (child < 0) throw std::runtime_error("run_skinray: fork failed");
   if (child == 0) {
-    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int out = stdout_file.empty()
+                        ? out_pipe[1]
+                        : ::open(stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int in = ::open("/dev/null", O_RDONLY);
-    if (out < 0 || err < 0 || in < 0) ::_exit(127);
-    ::dup2(in, 0), ::dup2(out, 1), ::dup2(err, 2);
+    if (out < 0 || in < 0) ::_exit(127);
+    ::dup2(in, 0), ::dup2(out, 1), ::dup2(err_pipe[1], 2);  // dup2 clears close-on-exec
     if (!options.working_directory.empty() && ::chdir(options.working_directory.c_str()) != 0)
       ::_exit(127);
     if (options.file_size_limit) {
@@ -88,20 +92,41 @@ CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& 
     ::execve(binary.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }
+  ::close(out_pipe[1]), ::close(err_pipe[1]);
   CliRun run;
-  int status = 0;
-  rusage usage{};
-  while (::wait4(child, &status, 0, &usage) < 0 && errno == EINTR) {
+  // Both pipes are drained together, so that neither fills up and blocks the command.
+  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+  std::string* sinks[2] = {&run.out, &run.err};
+  for (int open_pipes = 2; open_pipes > 0;) {
+    if (::poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (int k = 0; k < 2; ++k) {
+      if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      char buffer[4096];
+      const ssize_t n = ::read(fds[k].fd, buffer, sizeof buffer);
+      if (n > 0) {
+        sinks[k]->append(buffer, std::size_t(n));
+      } else if (n == 0 || errno != EINTR) {
+        ::close(fds[k].fd);
+        fds[k].fd = -1;
+        --open_pipes;
+      }
+    }
   }
+  int status = -1;
+  rusage usage{};
+  pid_t waited = -1;
+  while ((waited = ::wait4(child, &status, 0, &usage)) < 0 && errno == EINTR) {
+  }
+  if (waited != child) throw std::runtime_error("run_skinray: wait4 failed");
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
   run.peak_rss_kb = usage.ru_maxrss;
-  if (!options.stdout_file) run.out = read_file(out_path);
-  run.err = read_file(err_path);
   if (options.watch_folder)
     for (const std::string& name : files_in(*options.watch_folder))
       if (!std::binary_search(before.begin(), before.end(), name)) run.new_files.push_back(name);
-  fs::remove_all(capture);
   return run;
 }
 
