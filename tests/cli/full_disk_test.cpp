@@ -56,8 +56,11 @@ class FullDisk : public ::testing::Test {
   SmallDisk disk_;
 };
 
+// The size of the output when the disk has room, in a folder of this test's own (tests run in
+// parallel).
 std::size_t size_of_output(const std::string& arguments, const std::string& name) {
-  const fs::path folder = fresh_folder("full_disk_reference");
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path folder = fresh_folder(std::string("full_disk_reference.") + test->name());
   const CliRun run = run_skinray(arguments + (folder / name).string());
   EXPECT_EQ(run.exit_code, 0) << run.all();
   return fs::file_size(folder / name);
