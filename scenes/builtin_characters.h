@@ -1,5 +1,5 @@
 // Procedural characters that need no file: smooth, with an animation, and a tessellation
-// parameter so tests can refine them (shared/design/architecture.md).
+// parameter so tests can refine them.
 #pragma once
 
 #include <string>

@@ -1,6 +1,7 @@
 # Pure math on plain data: GLM only, no I/O.
 add_library(skinray_skinning
   angle_error.cpp
+  joint_regions.cpp
   animation.cpp
   cpu_features.cpp
   normal_methods.cpp
