@@ -29,6 +29,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
 # OIIO's CMake config names a missing /usr/include/opencv4 on Debian 12: use pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_subdirectory(skinning)
 add_subdirectory(scenes)

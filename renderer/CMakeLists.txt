@@ -3,14 +3,16 @@ add_library(skinray_renderer
   compare_layout.cpp
   compare_still.cpp
   embree_device.cpp
+  error_charts.cpp
   frame_renderer.cpp
   frame_tracer.cpp
   image_output.cpp
+  plot.cpp
   ray_scene.cpp
   turntable.cpp
   video_output.cpp
 )
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
-  PkgConfig::OIIO)
+  PkgConfig::OIIO PkgConfig::CAIRO)
 
 add_subdirectory(cli)

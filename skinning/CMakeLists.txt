@@ -1,9 +1,11 @@
 # Pure math on plain data: GLM only, no I/O.
 add_library(skinray_skinning
   angle_error.cpp
+  joint_error_stats.cpp
   joint_regions.cpp
   animation.cpp
   cpu_features.cpp
+  error_over_time.cpp
   normal_methods.cpp
   posing.cpp
   rest_preparation.cpp

@@ -14,40 +14,76 @@ AngleErrorStats summarize_angles(std::span<const double> angles_deg) {
   AngleErrorStats stats;
   stats.count = angles_deg.size();
   if (angles_deg.empty()) return stats;
-  std::vector<double> sorted(angles_deg.begin(), angles_deg.end());
-  std::sort(sorted.begin(), sorted.end());
-  double sum = 0.0, sum2 = 0.0;
+  double sum = 0.0, sum2 = 0.0, max = angles_deg.front();
   std::size_t over5 = 0, over15 = 0, over30 = 0;
-  for (double a : sorted) {
+  for (double a : angles_deg) {
     sum += a;
     sum2 += a * a;
+    max = std::max(max, a);
     over5 += a > 5.0;
     over15 += a > 15.0;
     over30 += a > 30.0;
   }
-  const double n = static_cast<double>(sorted.size());
+  const double n = static_cast<double>(angles_deg.size());
   stats.mean_deg = sum / n;
   stats.rms_deg = std::sqrt(sum2 / n);
-  // Nearest rank: the smallest value with at least 95% of the values at or below it.
+  // Nearest rank: the smallest value with at least 95% of the values at or below it. A
+  // selection, not a sort: over-time statistics summarize every method at every sample.
   const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * n));
-  stats.p95_deg = sorted[std::max<std::size_t>(rank, 1) - 1];
-  stats.max_deg = sorted.back();
+  std::vector<double> values(angles_deg.begin(), angles_deg.end());
+  const auto nth = values.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(rank, 1) - 1);
+  std::nth_element(values.begin(), nth, values.end());
+  stats.p95_deg = *nth;
+  stats.max_deg = max;
   stats.over5 = over5 / n;
   stats.over15 = over15 / n;
   stats.over30 = over30 / n;
   return stats;
 }
 
-CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
-                                          const PosedCharacter& posed,
-                                          std::span<const NormalMethod> methods) {
+VertexGroups one_group(const PreparedCharacter& prepared) {
+  VertexGroups groups;
+  groups.count = 1;
+  for (const PreparedMesh& mesh : prepared.parts)
+    groups.group_of.emplace_back(mesh.vertex_count, 0);
+  return groups;
+}
+
+std::vector<std::vector<double>> grouped_angles(const PreparedCharacter& prepared,
+                                                const PosedCharacter& posed, NormalMethod method,
+                                                NormalMethod reference,
+                                                const VertexGroups& groups) {
   auto normals_of = [&](std::size_t p, NormalMethod m) -> const Vec3Soa& {
     const Vec3Soa& normals = posed.parts.at(p).normals[method_index(m)];
     if (normals.size() != prepared.parts.at(p).vertex_count)
-      throw std::invalid_argument("character_error_stats: the posed character has no '" +
+      throw std::invalid_argument("grouped_angles: the posed character has no '" +
                                   std::string(method_name(m)) + "' normals");
     return normals;
   };
+  if (groups.group_of.size() != prepared.parts.size())
+    throw std::invalid_argument("grouped_angles: groups are not parallel to the parts");
+  std::vector<std::vector<double>> angles(groups.count);
+  const bool smooth_only = reference == NormalMethod::kRecomputed;
+  for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+    const PreparedMesh& mesh = prepared.parts[p];
+    if (mesh.flat_shaded) continue;
+    const Vec3Soa& normals = normals_of(p, method);
+    const Vec3Soa& reference_normals = normals_of(p, reference);
+    const std::vector<int>& group_of = groups.group_of[p];
+    if (group_of.size() != mesh.vertex_count)
+      throw std::invalid_argument("grouped_angles: a part's groups do not match its vertices");
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+      if (smooth_only && !mesh.smooth[v]) continue;
+      angles.at(static_cast<std::size_t>(group_of[v]))
+          .push_back(angle_degrees(glm::dvec3(normals[v]), glm::dvec3(reference_normals[v])));
+    }
+  }
+  return angles;
+}
+
+CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
+                                          const PosedCharacter& posed,
+                                          std::span<const NormalMethod> methods) {
   CharacterErrorStats stats;
   for (const PreparedMesh& mesh : prepared.parts) {
     stats.vertices += mesh.vertex_count;
@@ -58,25 +94,13 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
     }
     for (uint8_t s : mesh.smooth) stats.excluded_from_recomputed += s == 0;
   }
+  const VertexGroups everything = one_group(prepared);
   for (NormalMethod m : methods) {
-    std::vector<double> vs_exact, vs_recomputed;
-    vs_exact.reserve(stats.vertices);
-    vs_recomputed.reserve(stats.vertices);
-    for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
-      if (prepared.parts[p].flat_shaded) continue;
-      const Vec3Soa& normals = normals_of(p, m);
-      const Vec3Soa& exact = normals_of(p, NormalMethod::kExact);
-      const Vec3Soa& recomputed = normals_of(p, NormalMethod::kRecomputed);
-      const std::vector<uint8_t>& smooth = prepared.parts[p].smooth;
-      for (std::size_t v = 0; v < normals.size(); ++v) {
-        const glm::dvec3 n(normals[v]);
-        vs_exact.push_back(angle_degrees(n, glm::dvec3(exact[v])));
-        // Hard edges: the authored normal is not a face average, so recomputed is no reference.
-        if (smooth[v]) vs_recomputed.push_back(angle_degrees(n, glm::dvec3(recomputed[v])));
-      }
-    }
-    stats.vs_exact[method_index(m)] = summarize_angles(vs_exact);
-    stats.vs_recomputed[method_index(m)] = summarize_angles(vs_recomputed);
+    const int i = method_index(m);
+    stats.vs_exact[i] =
+        summarize_angles(grouped_angles(prepared, posed, m, NormalMethod::kExact, everything)[0]);
+    stats.vs_recomputed[i] = summarize_angles(
+        grouped_angles(prepared, posed, m, NormalMethod::kRecomputed, everything)[0]);
   }
   return stats;
 }

@@ -25,6 +25,25 @@ struct AngleErrorStats {
 // Statistics of the per-vertex angles; p95 by the nearest-rank method.
 AngleErrorStats summarize_angles(std::span<const double> angles_deg);
 
+// Groups of vertices whose angles are summarized together: per part (parallel to
+// prepared.parts), per prepared vertex, a group index in [0, count). The whole character is one
+// group; per-joint statistics use one group per joint.
+struct VertexGroups {
+  std::vector<std::vector<int>> group_of;
+  std::size_t count = 0;
+};
+// Every vertex of `prepared` in group 0.
+VertexGroups one_group(const PreparedCharacter& prepared);
+
+// The per-vertex angles (degrees) of `method` against `reference`, gathered per group, under the
+// rules of every statistic here: flat-shaded parts are left out (every method gives the face
+// normal there), and against kRecomputed so are vertices that are not smooth (hard edges: the
+// authored normal is no face average). `posed` must hold both methods' normals; throws
+// std::invalid_argument otherwise.
+std::vector<std::vector<double>> grouped_angles(const PreparedCharacter& prepared,
+                                                const PosedCharacter& posed, NormalMethod method,
+                                                NormalMethod reference, const VertexGroups& groups);
+
 // Per-method statistics over every part of a posed character.
 struct CharacterErrorStats {
   std::size_t vertices = 0;

@@ -1,9 +1,13 @@
 // `skinray stats`: how far each normal method is from the exact one and from the posed mesh's
 // own normals, as an aligned table or as JSON with stable keys.
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -11,9 +15,14 @@
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/stats_json.h"
+#include "renderer/error_charts.h"
 #include "renderer/parallel.h"
+#include "renderer/plot.h"
+#include "scenes/atomic_file.h"
 #include "scenes/builtin_characters.h"
 #include "skinning/angle_error.h"
+#include "skinning/error_over_time.h"
+#include "skinning/joint_error_stats.h"
 #include "skinning/posing.h"
 
 namespace skinray::cli {
@@ -23,7 +32,62 @@ namespace {
 struct StatsOptions {
   CharacterOptions character;
   bool json = false;
+  bool by_joint = false;
+  std::string rank_by = "eq2";
+  int over_time = 0;  // samples; 0: none
+  std::string plot;   // .svg or .png; empty: none
 };
+
+constexpr std::size_t kJointsShown = 10;
+constexpr int kChartWidth = 560, kChartHeight = 400;  // each chart of --plot
+
+// The format --plot's extension names; throws InputError for any other.
+ChartFormat plot_format(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".svg") return ChartFormat::kSvg;
+  if (extension == ".png") return ChartFormat::kPng;
+  throw InputError("--plot '" + path + "': the file must end in .svg or .png");
+}
+
+// One line per joint, worst first: p95 / max against exact of every method but exact.
+void print_joints(const std::vector<JointErrorStats>& joints, NormalMethod rank_by) {
+  std::printf(
+      "\nWorst joints by %s p95 against exact (%zu of %zu; a joint's region: the vertices "
+      "whose largest weight is on it), p95 / max degrees\n",
+      std::string(method_name(rank_by)).c_str(), std::min(kJointsShown, joints.size()),
+      joints.size());
+  std::printf("  %-24s %5s %8s", "joint", "node", "vertices");
+  for (NormalMethod m : kAllMethods)
+    if (m != NormalMethod::kExact) std::printf(" %15s", std::string(method_name(m)).c_str());
+  std::printf(" %7s\n", ">15");
+  for (std::size_t j = 0; j < std::min(kJointsShown, joints.size()); ++j) {
+    const JointErrorStats& joint = joints[j];
+    std::printf("  %-24s %5d %8zu", joint.name.c_str(), joint.node, joint.vertices);
+    for (NormalMethod m : kAllMethods)
+      if (m != NormalMethod::kExact)
+        std::printf(" %7.3f/%7.3f", joint.vs_exact[method_index(m)].p95_deg,
+                    joint.vs_exact[method_index(m)].max_deg);
+    std::printf(" %6.2f%%\n", 100.0 * joint.vs_exact[method_index(rank_by)].over15);
+  }
+}
+
+// The time of each method's worst p95 against exact (exact itself is 0 throughout).
+void print_over_time(const std::vector<TimeErrorStats>& over_time) {
+  std::printf("\nOver time   %zu times from %.4f to %.4f s: worst p95 against exact\n",
+              over_time.size(), over_time.front().time, over_time.back().time);
+  for (NormalMethod m : kAllMethods) {
+    if (m == NormalMethod::kExact) continue;
+    const int i = method_index(m);
+    const auto worst = std::max_element(over_time.begin(), over_time.end(),
+                                        [i](const TimeErrorStats& a, const TimeErrorStats& b) {
+                                          return a.vs_exact[i].p95_deg < b.vs_exact[i].p95_deg;
+                                        });
+    std::printf("  %-11s %9.4f deg at %.4f s\n", std::string(method_name(m)).c_str(),
+                worst->vs_exact[i].p95_deg, worst->time);
+  }
+}
 
 // Rest preparation figures summed over the parts.
 void print_table(const char* title, const std::array<AngleErrorStats, kMethodCount>& stats) {
@@ -39,12 +103,38 @@ void print_table(const char* title, const std::array<AngleErrorStats, kMethodCou
 }
 
 void run_stats(const StatsOptions& options) {
+  // Options and the plot's path are checked before any work.
+  const NormalMethod rank_by = method_option(options.rank_by, "--rank-by");
+  std::optional<ChartFormat> plot;
+  if (!options.plot.empty()) {
+    plot = plot_format(options.plot);
+    const AtomicOutput probe(options.plot);  // throws InputError for a missing or bad folder
+  }
   const LoadedCharacter loaded = load_character(options.character);
   const Character& character = loaded.character;
+  if (options.over_time > 0 && loaded.animation < 0)
+    throw InputError("--over-time: '" + loaded.label + "' has no animation (rest pose only)");
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+  std::vector<JointErrorStats> joints;
+  if (options.by_joint) joints = joint_error_stats(prepared, posed, kAllMethods, rank_by);
+  std::vector<TimeErrorStats> over_time;
+  if (options.over_time > 0)
+    over_time =
+        error_over_time(prepared, loaded.animation, options.over_time, kAllMethods, tbb_ranges());
+  if (plot) {
+    std::vector<Chart> charts = {
+        angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kExact),
+        angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kRecomputed)};
+    if (!over_time.empty()) charts.push_back(p95_over_time_chart(over_time, kAllMethods));
+    for (Chart& chart : charts) chart.title = loaded.label + ": " + chart.title;
+    const std::string bytes = encode_charts(charts, *plot, kChartWidth, kChartHeight);
+    write_file_atomically(
+        options.plot,
+        std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()));
+  }
   PrepareTotals totals;
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
   const bool builtin = options.character.model.empty();
@@ -63,6 +153,8 @@ void run_stats(const StatsOptions& options) {
                                {"max", totals.sum.dropped_gradient_max},
                                {"sum", totals.sum.dropped_gradient_sum}};
     doc["influences_per_vertex"] = totals.sum.influence_count;
+    if (options.by_joint) doc["joints"] = joints_to_json(joints, kAllMethods);
+    if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, kAllMethods);
     std::cout << doc.dump(2) << "\n";
     return;
   }
@@ -99,6 +191,9 @@ void run_stats(const StatsOptions& options) {
               stats.vs_exact);
   print_table("Angle to recomputed (the posed mesh's face-averaged normals), degrees",
               stats.vs_recomputed);
+  if (options.by_joint) print_joints(joints, rank_by);
+  if (!over_time.empty()) print_over_time(over_time);
+  if (plot) std::printf("\nplot        %s\n", options.plot.c_str());
 }
 
 }  // namespace
@@ -115,7 +210,31 @@ void add_stats_command(CLI::App& app) {
                     "print JSON with stable keys: methods.<method>.vs_exact|vs_recomputed."
                     "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
                     "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
-                    "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals");
+                    "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals; with "
+                    "--by-joint joints[] {name, index, vertices, methods.<method>.vs_exact|"
+                    "vs_recomputed}, worst first; with --over-time over_time[] {time, "
+                    "methods.<method>.vs_exact}");
+  command->add_flag("--by-joint", options->by_joint,
+                    "per-joint errors: each joint's region is the vertices whose largest weight "
+                    "is on it; prints the 10 worst joints (by p95 against exact of --rank-by); "
+                    "JSON lists every joint");
+  command
+      ->add_option("--rank-by", options->rank_by,
+                   "the method whose p95 against exact ranks the joints (default eq2)")
+      ->type_name("METHOD");
+  command
+      ->add_option("--over-time", options->over_time,
+                   "N >= 2 evenly spaced times over the animation, from its start to its end "
+                   "inclusive: the statistics against exact at each, and the time of each "
+                   "method's worst p95 (a model without animation is an error)")
+      ->type_name("N")
+      ->check(CLI::Range(2, 100000));
+  command
+      ->add_option("--plot", options->plot,
+                   "write charts side by side to FILE.svg or FILE.png: the cumulative share of "
+                   "vertices under each angle error (log scale, 0.1 to 180 degrees), against "
+                   "exact and against recomputed, and with --over-time the p95 over time")
+      ->type_name("FILE");
   command->callback([options] { run_stats(*options); });
 }
 

@@ -10,6 +10,36 @@ nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& s) {
           {"over15", s.over15},   {"over30", s.over30}};
 }
 
+nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
+                                      std::span<const NormalMethod> methods) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const JointErrorStats& joint : joints) {
+    nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
+    for (NormalMethod m : methods)
+      per_method[std::string(method_name(m))] = {
+          {"vs_exact", angle_stats_to_json(joint.vs_exact[method_index(m)])},
+          {"vs_recomputed", angle_stats_to_json(joint.vs_recomputed[method_index(m)])}};
+    list.push_back({{"name", joint.name},
+                    {"index", joint.node},
+                    {"vertices", joint.vertices},
+                    {"methods", per_method}});
+  }
+  return list;
+}
+
+nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_time,
+                                         std::span<const NormalMethod> methods) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const TimeErrorStats& at : over_time) {
+    nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
+    for (NormalMethod m : methods)
+      per_method[std::string(method_name(m))] = {
+          {"vs_exact", angle_stats_to_json(at.vs_exact[method_index(m)])}};
+    list.push_back({{"time", at.time}, {"methods", per_method}});
+  }
+  return list;
+}
+
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                      const CharacterErrorStats& stats,
                                      std::span<const NormalMethod> methods) {

@@ -8,6 +8,8 @@
 
 #include "renderer/cli/character_options.h"
 #include "skinning/angle_error.h"
+#include "skinning/error_over_time.h"
+#include "skinning/joint_error_stats.h"
 #include "skinning/posing.h"
 
 namespace skinray::cli {
@@ -22,5 +24,15 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
                                      std::span<const NormalMethod> methods);
 
 nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& stats);
+
+// The joints in the order given (joint_error_stats: worst first):
+// [{"name", "index" (node index, -1: no node), "vertices" (the region's, flat-shaded ones too),
+//   "methods": {"<name>": {"vs_exact": S, "vs_recomputed": S}}}], S as above.
+nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
+                                      std::span<const NormalMethod> methods);
+
+// [{"time" (seconds), "methods": {"<name>": {"vs_exact": S}}}], one entry per sample.
+nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_time,
+                                         std::span<const NormalMethod> methods);
 
 }  // namespace skinray::cli

@@ -3,6 +3,8 @@ skinray_add_test(skinning_tests LABEL skinning
   SOURCES
     angle_error_test.cpp
     joint_regions_test.cpp
+    joint_error_stats_test.cpp
+    error_over_time_test.cpp
     posing_test.cpp
     rest_preparation_test.cpp
     welding_test.cpp

@@ -73,6 +73,42 @@ inline RestMesh cylinder_mesh(int around, int along, double length, double radiu
   return mesh;
 }
 
+// A three-joint chain: a tube along x of `rings` rings (`around` vertices each) at
+// x = spacing * (j + 1/2), so that no ring lies on a joint; bone 0 until x = first_joint,
+// bone 1 until second_joint, bone 2 after, with a smoothstep blend of width `blend` across each
+// joint (at most two bones per vertex). A ring is on bone 0 when x < first_joint, on bone 1 when
+// first_joint < x < second_joint and on bone 2 after (its largest weight).
+inline RestMesh chain_mesh(int around, int rings, double spacing, double radius, double first_joint,
+                           double second_joint, double blend) {
+  RestMesh mesh;
+  mesh.influences_per_vertex = 3;
+  auto smooth = [blend](double x, double joint) {
+    const double s = std::clamp((x - joint) / blend + 0.5, 0.0, 1.0);
+    return s * s * (3.0 - 2.0 * s);
+  };
+  for (int j = 0; j < rings; ++j)
+    for (int i = 0; i < around; ++i) {
+      const double x = spacing * (j + 0.5);
+      const double phi = 2.0 * std::numbers::pi * i / around;
+      mesh.positions.push_back(
+          glm::vec3(glm::dvec3(x, radius * std::cos(phi), radius * std::sin(phi))));
+      const double s1 = smooth(x, first_joint), s2 = smooth(x, second_joint);
+      const double w[3] = {1.0 - s1, s1 - s2, s2};  // second_joint - first_joint > blend
+      for (int b = 0; b < 3; ++b) {
+        mesh.joints.push_back(static_cast<uint16_t>(b));
+        mesh.weights.push_back(static_cast<float>(w[b]));
+      }
+    }
+  for (int j = 0; j + 1 < rings; ++j)
+    for (int i = 0; i < around; ++i) {
+      const unsigned a = j * around + i, b = j * around + (i + 1) % around;
+      const unsigned c = a + around, d = b + around;
+      mesh.triangles.push_back({a, b, d});
+      mesh.triangles.push_back({a, d, c});
+    }
+  return mesh;
+}
+
 // A character whose bones are root nodes with the given matrices (inverse binds identity),
 // so that bone i's matrix is exactly matrices[i]; one skinned part.
 inline Character matrix_rig(const RestMesh& mesh, const std::vector<glm::dmat4>& matrices) {
