@@ -220,7 +220,8 @@ void add_stats_command(CLI::App& app) {
                     "JSON lists every joint");
   command
       ->add_option("--rank-by", options->rank_by,
-                   "the method whose p95 against exact ranks the joints (default eq2)")
+                   "with --by-joint: the method whose p95 against exact ranks the joints "
+                   "(default eq2)")
       ->type_name("METHOD");
   command
       ->add_option("--over-time", options->over_time,

@@ -112,6 +112,14 @@ TEST(StatsOverTimeCli, EvenlySpacedTimesAndTheWorstTime) {
   EXPECT_NE(one.err.find("--over-time"), std::string::npos) << one.err;
 }
 
+TEST(StatsByJointCli, HelpDescribesTheNewOptions) {
+  const test::CliRun run = test::run_skinray("stats --help");
+  ASSERT_EQ(run.exit_code, 0);
+  for (const char* text : {"--by-joint", "--rank-by", "--over-time", "--plot", "FILE.svg",
+                           "evenly spaced", "inclusive"})
+    EXPECT_NE(run.out.find(text), std::string::npos) << text;
+}
+
 TEST(StatsPlotCli, BadExtensionExitsWith2AndWritesNothing) {
   const fs::path folder = test::fresh_folder("stats_plot_bad_extension");
   for (const char* name : {"plot.txt", "plot", "plot.svg.gz"}) {

@@ -1,0 +1,65 @@
+// The work `stats --by-joint --over-time 32` adds to `stats` on the largest shared character
+// (RobotExpressive, 7214 vertices): per-joint statistics of one pose, and 32 poses with their
+// statistics against exact; and the charts of --plot.
+//   build/tests/bench/stats_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "renderer/error_charts.h"
+#include "renderer/parallel.h"
+#include "renderer/plot.h"
+#include "scenes/gltf_loader.h"
+#include "skinning/error_over_time.h"
+#include "skinning/joint_error_stats.h"
+
+namespace skinray {
+namespace {
+
+const std::filesystem::path kModel =
+    std::filesystem::path(SKINRAY_SHARED_MODELS) / "RobotExpressive.glb";
+
+void BM_JointErrorStats(benchmark::State& state) {
+  if (!std::filesystem::exists(kModel))
+    return state.SkipWithError(("shared model " + kModel.string() + " is absent").c_str());
+  const Character character = load_gltf(kModel);
+  const PreparedCharacter prepared = prepare_character(character);
+  const PosedCharacter posed = pose_at(prepared, 0, 0.5, kAllMethods, tbb_ranges());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(joint_error_stats(prepared, posed, kAllMethods, NormalMethod::kEq2));
+}
+BENCHMARK(BM_JointErrorStats)->Unit(benchmark::kMillisecond);
+
+void BM_ErrorOverTime32(benchmark::State& state) {
+  if (!std::filesystem::exists(kModel))
+    return state.SkipWithError(("shared model " + kModel.string() + " is absent").c_str());
+  const Character character = load_gltf(kModel);
+  const PreparedCharacter prepared = prepare_character(character);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(error_over_time(prepared, 0, 32, kAllMethods, tbb_ranges()));
+}
+BENCHMARK(BM_ErrorOverTime32)->Unit(benchmark::kMillisecond);
+
+void BM_PlotCharts(benchmark::State& state, ChartFormat format) {
+  if (!std::filesystem::exists(kModel))
+    return state.SkipWithError(("shared model " + kModel.string() + " is absent").c_str());
+  const Character character = load_gltf(kModel);
+  const PreparedCharacter prepared = prepare_character(character);
+  const PosedCharacter posed = pose_at(prepared, 0, 0.5, kAllMethods, tbb_ranges());
+  const std::vector<TimeErrorStats> over_time =
+      error_over_time(prepared, 0, 32, kAllMethods, tbb_ranges());
+  for (auto _ : state) {
+    const std::vector<Chart> charts = {
+        angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kExact),
+        angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kRecomputed),
+        p95_over_time_chart(over_time, kAllMethods)};
+    benchmark::DoNotOptimize(encode_charts(charts, format, 560, 400));
+  }
+}
+BENCHMARK_CAPTURE(BM_PlotCharts, svg, ChartFormat::kSvg)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PlotCharts, png, ChartFormat::kPng)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace skinray
