@@ -99,7 +99,11 @@ void draw_chart(cairo_t* cr, const Chart& chart, int width, int height) {
   cairo_rotate(cr, -M_PI / 2);
   show_text(cr, chart.y.label, 0, 0, 0.5, 0.5);
   cairo_restore(cr);
+  // The title at 14 px, smaller when that would not fit the chart's width.
   set_font(cr, 14, true);
+  cairo_text_extents_t title;
+  cairo_text_extents(cr, chart.title.c_str(), &title);
+  if (title.width > width - 16) set_font(cr, 14 * (width - 16) / title.width, true);
   show_text(cr, chart.title, 0.5 * width, 10, 0.5, 0.0);
 
   // The series, clipped to the plot area.
