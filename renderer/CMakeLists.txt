@@ -1,4 +1,6 @@
 add_library(skinray_renderer
+  close_up_focus.cpp
+  close_up_view.cpp
   colormap.cpp
   compare_layout.cpp
   compare_still.cpp
@@ -9,6 +11,7 @@ add_library(skinray_renderer
   ray_scene.cpp
   turntable.cpp
   video_output.cpp
+  visible_vertices.cpp
 )
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
   PkgConfig::OIIO)

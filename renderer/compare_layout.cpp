@@ -73,53 +73,108 @@ class Canvas {
 
 CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::string& title,
                              const std::optional<ColorBarSpec>& bar, const Colormap& colormap) {
-  if (panels.empty()) throw std::invalid_argument("compose_layout: no panels");
-  const int w = panels[0].image->width, h = panels[0].image->height;
-  for (const LayoutPanel& panel : panels)
-    if (panel.image->width != w || panel.image->height != h)
-      throw std::invalid_argument("compose_layout: panels differ in size");
+  const LayoutRow row{std::vector<LayoutPanel>(panels.begin(), panels.end())};
+  return compose_layout(std::span(&row, 1), title, bar, colormap);
+}
 
-  const int n = int(panels.size());
+CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string& title,
+                             const std::optional<ColorBarSpec>& bar, const Colormap& colormap) {
+  if (rows.empty()) throw std::invalid_argument("compose_layout: no panels");
+  for (const LayoutRow& row : rows)
+    if (row.panels.empty()) throw std::invalid_argument("compose_layout: no panels");
+  const int w = rows[0].panels[0].image->width, h = rows[0].panels[0].image->height;
+  int n = 0;  // panels of the widest row
+  for (const LayoutRow& row : rows) {
+    n = std::max(n, int(row.panels.size()));
+    for (const LayoutPanel& panel : row.panels)
+      if (panel.image->width != w || panel.image->height != h)
+        throw std::invalid_argument("compose_layout: panels differ in size");
+  }
+
   const int gap = std::max(4, w / 40);
   const int font = std::clamp(h / 18, 9, 22);
-  // Captions shrink to fit their panel.
-  int caption_font = font;
-  std::size_t caption_lines = 1;
-  std::vector<std::vector<std::string>> captions;
-  for (const LayoutPanel& panel : panels) {
-    captions.push_back(lines_of(panel.caption));
-    caption_lines = std::max(caption_lines, captions.back().size());
-    for (const std::string& line : captions.back()) {
-      const int width = text_width(line, font);
-      if (width > w - 4) caption_font = std::min(caption_font, std::max(7, font * (w - 4) / width));
+  const int width = n * w + (n + 1) * gap;
+  // Captions shrink to fit their panel, headings to fit the width; one size for all rows.
+  int caption_font = font, heading_font = font;
+  std::vector<std::vector<std::vector<std::string>>> captions;  // per row, per panel, lines
+  std::vector<std::size_t> caption_lines;                       // per row
+  for (const LayoutRow& row : rows) {
+    captions.emplace_back();
+    caption_lines.push_back(1);
+    for (const LayoutPanel& panel : row.panels) {
+      captions.back().push_back(lines_of(panel.caption));
+      caption_lines.back() = std::max(caption_lines.back(), captions.back().back().size());
+      for (const std::string& line : captions.back().back()) {
+        const int line_width = text_width(line, font);
+        if (line_width > w - 4)
+          caption_font = std::min(caption_font, std::max(7, font * (w - 4) / line_width));
+      }
     }
+    const int heading_width = row.heading.empty() ? 0 : text_width(row.heading, font);
+    if (heading_width > width - 2 * gap)
+      heading_font = std::min(heading_font, std::max(7, font * (width - 2 * gap) / heading_width));
   }
   const int line_height = int(std::lround(caption_font * 1.25));
   const int title_font = int(std::lround(font * 1.15));
   const int title_band = title_font * 2;
-  const int caption_band = font / 2 + int(caption_lines) * line_height + font / 2;
+  const int heading_band = int(std::lround(heading_font * 1.8));
+  auto caption_band = [&](std::size_t r) {
+    return font / 2 + int(caption_lines[r]) * line_height + font / 2;
+  };
   const int bar_band = bar ? font * 4 : 0;
-  const int width = n * w + (n + 1) * gap;
-  const int height = title_band + h + caption_band + bar_band;
+  int height = title_band + bar_band;
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    height += (rows[r].heading.empty() ? 0 : heading_band) + h + caption_band(r);
 
   CompareLayout layout;
   layout.image = Image(width, height, kCanvas);
   Canvas canvas(layout.image);
   canvas.line(gap, title_font / 2, title, title_font, OIIO::ImageBufAlgo::TextAlignX::Left);
-  for (int i = 0; i < n; ++i) {
-    const PanelRect rect{gap + i * (w + gap), title_band, w, h};
-    canvas.paste(*panels[i].image, rect.x, rect.y);
-    for (std::size_t k = 0; k < captions[i].size(); ++k)
-      canvas.line(rect.x + w / 2, rect.y + h + font / 2 + int(k) * line_height, captions[i][k],
-                  caption_font, OIIO::ImageBufAlgo::TextAlignX::Center);
-    layout.panels.push_back(rect);
+  // Marks: thin enough not to hide the surface next to them, bright against both the shaded
+  // panels and viridis.
+  const int mark_width = std::max(1, w / 320);
+  const glm::vec3 mark_color(1.0f, 0.25f, 0.04f);
+  int top = title_band;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (!rows[r].heading.empty()) {
+      canvas.line(gap, top + (heading_band - heading_font) / 2, rows[r].heading, heading_font,
+                  OIIO::ImageBufAlgo::TextAlignX::Left);
+      top += heading_band;
+    }
+    for (std::size_t i = 0; i < rows[r].panels.size(); ++i) {
+      const LayoutPanel& panel = rows[r].panels[i];
+      const PanelRect rect{gap + int(i) * (w + gap), top, w, h};
+      canvas.paste(*panel.image, rect.x, rect.y);
+      if (panel.mark) {
+        // The outline inside the mark's rectangle, clipped to the picture.
+        const int x0 = std::max(0, panel.mark->x), y0 = std::max(0, panel.mark->y);
+        const int x1 = std::min(w, panel.mark->x + panel.mark->width);
+        const int y1 = std::min(h, panel.mark->y + panel.mark->height);
+        if (x0 < x1 && y0 < y1) {
+          const int t = mark_width;
+          canvas.fill(rect.x + x0, rect.y + y0, rect.x + x1, rect.y + std::min(y1, y0 + t),
+                      mark_color);
+          canvas.fill(rect.x + x0, rect.y + std::max(y0, y1 - t), rect.x + x1, rect.y + y1,
+                      mark_color);
+          canvas.fill(rect.x + x0, rect.y + y0, rect.x + std::min(x1, x0 + t), rect.y + y1,
+                      mark_color);
+          canvas.fill(rect.x + std::max(x0, x1 - t), rect.y + y0, rect.x + x1, rect.y + y1,
+                      mark_color);
+        }
+      }
+      for (std::size_t k = 0; k < captions[r][i].size(); ++k)
+        canvas.line(rect.x + w / 2, rect.y + h + font / 2 + int(k) * line_height, captions[r][i][k],
+                    caption_font, OIIO::ImageBufAlgo::TextAlignX::Center);
+      layout.panels.push_back(rect);
+    }
+    top += h + caption_band(r);
   }
 
   if (bar) {
     const int bar_width = std::min(width - 2 * gap, std::max(2 * w, 200));
     PanelRect& rect = layout.color_bar;
     const int label_font = std::max(7, font * 4 / 5);
-    rect = {(width - bar_width) / 2, title_band + h + caption_band, bar_width, font};
+    rect = {(width - bar_width) / 2, top, bar_width, font};
     for (int x = 0; x < rect.width; ++x)
       canvas.fill(rect.x + x, rect.y, rect.x + x + 1, rect.y + rect.height,
                   colormap(float(x) / float(std::max(1, rect.width - 1))));

@@ -1,5 +1,6 @@
 // Panels side by side with captions, a title line and a labelled colour bar (the paper's
-// figure 1 layout). Text by OpenImageIO's render_text with the DejaVuSans font.
+// figure 1 layout), in one row or several (compare's close-ups under the full figures). Text by
+// OpenImageIO's render_text with the DejaVuSans font.
 #pragma once
 
 #include <optional>
@@ -12,9 +13,20 @@
 
 namespace skinray {
 
+struct PanelRect {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
 struct LayoutPanel {
   const Image* image = nullptr;  // not owned; all panels the same size
   std::string caption;           // one or two lines ("\n")
+  // Outlined with a thin line on the picture (pixels of the panel): a close-up's region.
+  std::optional<PanelRect> mark = {};
+};
+
+struct LayoutRow {
+  std::vector<LayoutPanel> panels;
+  std::string heading = {};  // a line above the row's pictures; empty: none
 };
 
 struct ColorBarSpec {
@@ -22,19 +34,22 @@ struct ColorBarSpec {
   std::string label = "angle to exact normal (degrees)";
 };
 
-struct PanelRect {
-  int x = 0, y = 0, width = 0, height = 0;
-};
-
 struct CompareLayout {
   Image image;                    // linear RGB
-  std::vector<PanelRect> panels;  // where each panel's picture is, in order
+  std::vector<PanelRect> panels;  // where each panel's picture is, row after row
   PanelRect color_bar;            // the gradient itself (empty without a bar)
 };
 
 // One row of panels under `title`, each captioned below; with `bar` a colour bar with ticks
 // (degrees) under the row. Throws std::invalid_argument if panels differ in size or none given.
 CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::string& title,
+                             const std::optional<ColorBarSpec>& bar,
+                             const Colormap& colormap = Colormap());
+
+// Rows of panels, top to bottom, each under its heading and captioned below, the colour bar
+// under the last; one row without a heading is the layout above. Throws std::invalid_argument
+// if panels differ in size (across rows too), or a row or all rows are empty.
+CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string& title,
                              const std::optional<ColorBarSpec>& bar,
                              const Colormap& colormap = Colormap());
 

@@ -1,4 +1,7 @@
 #include "renderer/compare_still.h"
+
+#include "renderer/close_up_view.h"
+#include "renderer/visible_vertices.h"
 #include "skinning/timer.h"
 
 #include <cstdio>
@@ -23,11 +26,36 @@ std::string error_caption(char letter, NormalMethod method, const PanelImage& er
          stats;
 }
 
+// The close-up of an error panel: the focus joint's visible-vertex errors of its method.
+std::string close_up_error_caption(char letter, const FocusMethodStats& stats) {
+  char line[96];
+  std::snprintf(line, sizeof line, "vertices p95 %.1f, max %.1f deg", stats.vs_exact.p95_deg,
+                stats.vs_exact.max_deg);
+  return std::string("(") + letter + ") error of " + std::string(method_name(stats.method)) +
+         ", close-up\n" + line;
+}
+
+// "close-up: elbow, 812 visible vertices: eq2 p95 12.3 deg, max 20.1 deg; eq3 ...".
+std::string close_up_heading(const CloseUpFocus& focus) {
+  std::string heading = "close-up: " + focus.joint + ", " + std::to_string(focus.visible_vertices) +
+                        " visible vertices";
+  if (focus.visible_vertices == 0) return heading + " (not seen in the full view)";
+  for (std::size_t m = 0; m < focus.methods.size(); ++m) {
+    char stats[128];
+    std::snprintf(stats, sizeof stats, "%s%s p95 %.1f deg, max %.1f deg", m ? "; " : ": ",
+                  std::string(method_name(focus.methods[m].method)).c_str(),
+                  focus.methods[m].vs_exact.p95_deg, focus.methods[m].vs_exact.max_deg);
+    heading += stats;
+  }
+  return heading;
+}
+
 }  // namespace
 
 CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& posed,
                                   const FrameView& view, std::span<const NormalMethod> compared,
-                                  const std::string& title, const RenderSettings& settings) {
+                                  const std::string& title, const RenderSettings& settings,
+                                  const FocusRequest& focus) {
   std::vector<NormalMethod> methods;
   for (NormalMethod m : compared)
     if (m != NormalMethod::kExact) methods.push_back(m);
@@ -38,20 +66,58 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   for (NormalMethod m : methods)
     specs.push_back({PanelSpec::Kind::kError, m, NormalMethod::kExact});
   CompareStill still;
-  const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs);
+  // With a focus, the full view's hits also say which vertices it sees.
+  std::optional<VisibleVertices> visible;
+  TileHitsObserver observe;
+  if (focus.kind != FocusRequest::Kind::kNone) {
+    visible.emplace(scene.prepared());
+    observe = [&visible](const FrameHits& hits) { visible->add(hits); };
+  }
+  const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
   still.trace_seconds = rendered.trace_seconds;
   still.shade_seconds = rendered.shade_seconds;
 
+  // The close-up row: the same panels from the same eye and lights, aimed at the region.
+  RenderedPanels close_ups;
+  if (visible) {
+    const Timer focus_timer;
+    still.focus = choose_focus(scene.prepared(), posed, *visible, focus, methods);
+    still.focus_seconds = focus_timer.seconds();
+  }
+  if (still.focus) {
+    still.close_up = close_up_view(view, still.focus->region, settings.framing.margin);
+    close_ups = render_panels(scene, posed, *still.close_up, settings, specs);
+    still.trace_seconds += close_ups.trace_seconds;
+    still.shade_seconds += close_ups.shade_seconds;
+  }
+
   const Timer timer;
-  std::vector<LayoutPanel> panels;
+  std::vector<LayoutRow> rows(still.focus ? 2 : 1);
+  const std::optional<PanelRect> mark =
+      still.focus
+          ? region_on_image(view.camera, still.focus->region, settings.width, settings.height)
+          : std::nullopt;
   char letter = 'a';
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const PanelImage& panel = rendered.panels[i];
     if (specs[i].kind == PanelSpec::Kind::kShaded) {
-      panels.push_back({&panel.image, shaded_caption(letter++, specs[i].method)});
+      rows[0].panels.push_back({&panel.image, shaded_caption(letter++, specs[i].method), mark});
     } else {
-      panels.push_back({&panel.image, error_caption(letter++, specs[i].method, panel)});
+      rows[0].panels.push_back(
+          {&panel.image, error_caption(letter++, specs[i].method, panel), mark});
       still.errors.push_back({specs[i].method, panel.max_deg, panel.mean_deg});
+    }
+  }
+  if (still.focus) {
+    rows[1].heading = close_up_heading(*still.focus);
+    std::size_t error_panel = 0;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const Image* image = &close_ups.panels[i].image;
+      if (specs[i].kind == PanelSpec::Kind::kShaded)
+        rows[1].panels.push_back({image, shaded_caption(letter++, specs[i].method)});
+      else
+        rows[1].panels.push_back(
+            {image, close_up_error_caption(letter++, still.focus->methods[error_panel++])});
     }
   }
   std::optional<ColorBarSpec> bar;
@@ -59,15 +125,15 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     bar = ColorBarSpec{};
     bar->max_value = settings.error_max_deg;
   }
-  still.layout = compose_layout(panels, title, bar);
+  still.layout = compose_layout(std::span<const LayoutRow>(rows), title, bar);
   still.layout_seconds = timer.seconds();
   return still;
 }
 
-int compare_panel_count(std::span<const NormalMethod> compared) {
+int compare_panel_count(std::span<const NormalMethod> compared, bool close_ups) {
   int methods = 0;
   for (NormalMethod m : compared) methods += m != NormalMethod::kExact;
-  return 1 + 2 * methods;
+  return (1 + 2 * methods) * (close_ups ? 2 : 1);
 }
 
 }  // namespace skinray

@@ -299,7 +299,8 @@ std::size_t render_working_bytes(const RenderSettings& settings, int threads) {
 
 RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
                              const FrameView& view, const RenderSettings& settings,
-                             std::span<const PanelSpec> specs) {
+                             std::span<const PanelSpec> specs,
+                             const TileHitsObserver& observe_hits) {
   const Timer wall;
   std::vector<std::optional<PhongPixels>> phong(specs.size());
   std::vector<std::optional<ErrorPixels>> error(specs.size());
@@ -328,6 +329,7 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
     Timer timer;
     trace_region(scene, view, settings, region, hits);
     trace_time[tile] = timer.lap();
+    if (observe_hits) observe_hits(hits);
     for (std::size_t k = 0; k < specs.size(); ++k) {
       Image& image = result.panels[k].image;
       AngleSum& angles = tile_angles[std::size_t(tile) * specs.size() + k];

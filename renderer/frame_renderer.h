@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -43,12 +44,18 @@ struct RenderedPanels {
   double trace_seconds = 0.0, shade_seconds = 0.0;
 };
 
+// Called with each tile's hits once they are traced, on the thread that traced them (so
+// concurrently for different tiles): for whatever needs the hits themselves, e.g. which vertices
+// the view sees (visible_vertices.h), without tracing again.
+using TileHitsObserver = std::function<void(const FrameHits&)>;
+
 // Traces the frame once and shades every spec from the same hits, tile by tile in parallel
 // (TBB; renderer/parallel.h): the images are the same whatever the thread count. `posed` must hold
 // the normals of every method the specs name.
 RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
                              const FrameView& view, const RenderSettings& settings,
-                             std::span<const PanelSpec> specs);
+                             std::span<const PanelSpec> specs,
+                             const TileHitsObserver& observe_hits = {});
 
 // Bytes of working memory render_panels needs beyond its output images: one tile's hits per
 // worker thread.

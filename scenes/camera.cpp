@@ -17,6 +17,17 @@ PixelRays::PixelRays(const Camera& camera, int width, int height)
   corner_ = camera.forward - 0.5f * step_u_ - 0.5f * step_v_;
 }
 
+glm::vec3 project_to_pixels(const Camera& camera, glm::vec3 p, int width, int height) {
+  // The inverse of PixelRays: direction ~ forward + (x / width - 1/2) step_u + (y / height - 1/2)
+  // step_v.
+  const glm::vec3 d = p - camera.position;
+  const float z = glm::dot(d, camera.forward);
+  const float half_height = std::tan(glm::radians(camera.vertical_fov_deg) * 0.5f);
+  const float sx = glm::dot(d, camera.right) / (z * half_height * camera.aspect);
+  const float sy = glm::dot(d, camera.up) / (z * half_height);
+  return {(0.5f + 0.5f * sx) * float(width), (0.5f - 0.5f * sy) * float(height), z};
+}
+
 Camera frame_camera(glm::vec3 lo, glm::vec3 hi, float aspect, const CameraFraming& framing) {
   Camera camera;
   camera.vertical_fov_deg = framing.vertical_fov_deg;

@@ -31,6 +31,11 @@ class PixelRays {
   float inv_width_, inv_height_;
 };
 
+// Where the point `p` appears in a width x height image of `camera`: (x, y) in the pixel
+// coordinates PixelRays takes ((0, 0) the top-left corner), z its depth along camera.forward
+// (x and y mean nothing when z <= 0: the point is behind the eye).
+glm::vec3 project_to_pixels(const Camera& camera, glm::vec3 p, int width, int height);
+
 struct CameraFraming {
   float azimuth_deg = 30.0f;    // around +Y, 0 looks along -Z
   float elevation_deg = 15.0f;  // above the horizon

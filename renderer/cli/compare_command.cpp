@@ -1,7 +1,9 @@
-// skinray compare: the comparison still (exact, eq2, eq3, their error maps) and its statistics.
+// skinray compare: the comparison still (exact, eq2, eq3, their error maps, and their close-ups of
+// one joint) and its statistics.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -17,6 +19,7 @@
 #include "renderer/ray_scene.h"
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
+#include "skinning/input_error.h"
 #include "skinning/posing.h"
 #include "skinning/timer.h"
 
@@ -28,8 +31,43 @@ struct CompareCommand {
   CharacterOptions character;
   RenderSettings settings;
   std::vector<std::string> methods;  // added to eq2 and eq3
+  std::string focus = "auto";        // auto, none or a joint name
   std::string output = "compare.png";
 };
+
+// --focus: "auto" and "none" are words; anything else names a joint of the loaded character.
+FocusRequest focus_request(const std::string& focus, const PreparedCharacter& prepared) {
+  if (focus == "none") return {};
+  if (focus == "auto") return {FocusRequest::Kind::kAuto};
+  try {
+    return {FocusRequest::Kind::kJoint, find_focus_joint(prepared, focus)};
+  } catch (const InputError& e) {
+    throw InputError(std::string("--focus: ") + e.what());
+  }
+}
+
+nlohmann::ordered_json focus_to_json(const std::optional<CloseUpFocus>& focus) {
+  if (!focus) return nullptr;
+  const Bounds& r = focus->region;
+  nlohmann::ordered_json doc = {
+      {"joint", focus->joint},
+      {"index", focus->node},
+      {"region", {{"lo", {r.lo.x, r.lo.y, r.lo.z}}, {"hi", {r.hi.x, r.hi.y, r.hi.z}}}},
+      {"visible_vertices", focus->visible_vertices}};
+  // The method that ranks the joints first, then every compared method.
+  if (!focus->methods.empty()) {
+    doc["method"] = std::string(method_name(focus->methods[0].method));
+    doc["p95_deg"] = focus->methods[0].vs_exact.p95_deg;
+    doc["max_deg"] = focus->methods[0].vs_exact.max_deg;
+  }
+  nlohmann::ordered_json methods = nlohmann::ordered_json::object();
+  for (const FocusMethodStats& m : focus->methods)
+    methods[std::string(method_name(m.method))] = {{"mean_deg", m.vs_exact.mean_deg},
+                                                   {"p95_deg", m.vs_exact.p95_deg},
+                                                   {"max_deg", m.vs_exact.max_deg}};
+  doc["methods"] = methods;
+  return doc;
+}
 
 void run_compare(const CompareCommand& options) {
   const Timer timer;
@@ -39,12 +77,13 @@ void run_compare(const CompareCommand& options) {
   json_path.replace_extension(".json");
   check_image_path(image_path);  // fail before the work, not after
   { const AtomicOutput probe(json_path); }
-  check_output_memory(options.settings, compare_panel_count(compared));
+  check_output_memory(options.settings, compare_panel_count(compared, options.focus != "none"));
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const double load_seconds = timer.seconds();
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
+  const FocusRequest focus = focus_request(options.focus, prepared);
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
@@ -58,7 +97,7 @@ void run_compare(const CompareCommand& options) {
                 loaded.animation_label.c_str(), loaded.time,
                 missing_normals_note(loaded, prepared).c_str());
   const CompareStill still =
-      render_compare_still(scene, posed, view, compared, title, options.settings);
+      render_compare_still(scene, posed, view, compared, title, options.settings, focus);
   nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
   nlohmann::ordered_json panels = nlohmann::ordered_json::array();
   for (const ErrorPanelStats& e : still.errors)
@@ -70,7 +109,8 @@ void run_compare(const CompareCommand& options) {
                    {"panel_height", options.settings.height},
                    {"spp", options.settings.spp},
                    {"error_max_deg", options.settings.error_max_deg},
-                   {"error_panels", panels}};
+                   {"error_panels", panels},
+                   {"focus", focus_to_json(still.focus)}};
   // The still and its statistics appear together or not at all: both are written whole to
   // their temporary names first, then renamed, the JSON last; should that rename fail, the new
   // still is taken away again.
@@ -101,11 +141,15 @@ void run_compare(const CompareCommand& options) {
         "%6.3f deg\n",
         std::string(method_name(e.method)).c_str(), v.max_deg, v.mean_deg, e.max_deg, e.mean_deg);
   }
+  if (still.focus)
+    std::printf("  close-up: %s, %zu visible vertices%s\n", still.focus->joint.c_str(),
+                still.focus->visible_vertices,
+                still.focus->visible_vertices ? "" : " (not seen in the full view)");
   std::fprintf(stderr,
-               "time: load %.3f s, pose+stats %.3f s, trace %.3f s, shade %.3f s, layout %.3f s, "
-               "write %.3f s, total %.3f s\n",
+               "time: load %.3f s, pose+stats %.3f s, trace %.3f s, shade %.3f s, focus %.3f s, "
+               "layout %.3f s, write %.3f s, total %.3f s\n",
                load_seconds, pose_seconds, still.trace_seconds, still.shade_seconds,
-               still.layout_seconds, write_seconds, total);
+               still.focus_seconds, still.layout_seconds, write_seconds, total);
 }
 
 }  // namespace
@@ -115,13 +159,20 @@ void add_compare_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "compare",
       "Comparison still: (a) exact, (b) eq2, (c) eq3, (d)(e) their angle error to exact, with\n"
-      "the statistics as JSON beside the image (same name, .json)");
+      "the statistics as JSON beside the image (same name, .json); under them the same panels\n"
+      "as close-ups of one joint (--focus)");
   add_character_options(*command, options->character);
   command
       ->add_option("--methods", options->methods,
                    "more methods to compare with exact after eq2 and eq3, comma-separated: "
                    "blended, recomputed")
       ->delimiter(',');
+  command
+      ->add_option("--focus", options->focus,
+                   "close-ups under the full figures: auto (the joint whose vertices seen in the "
+                   "full view have the largest p95 error of the first compared method), a joint "
+                   "name, or none")
+      ->capture_default_str();
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->capture_default_str();
   add_render_options(*command, options->settings);

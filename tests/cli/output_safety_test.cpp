@@ -126,13 +126,20 @@ TEST(RenderMemory, OutputImagesAreCheckedBeforeAnyWork) {
             std::string::npos)
       << render.err;
   EXPECT_NE(render.err.find("more than --max-memory-mb 100"), std::string::npos) << render.err;
-  // Five panels of 16384^2 need about 41.6 GB.
-  const CliRun compare =
-      run_skinray("compare " + kArm + "--size 16384x16384 --spp 1024 --max-memory-mb 30000 -o " +
-                  (folder / "c.png").string());
+  // Five panels of 16384^2 need about 41.6 GB; with the close-up row (the default) ten.
+  const CliRun compare = run_skinray("compare " + kArm +
+                                     "--size 16384x16384 --spp 1024 --max-memory-mb 30000 "
+                                     "--focus none -o " +
+                                     (folder / "c.png").string());
   EXPECT_EQ(compare.exit_code, 2) << compare.all();
   EXPECT_NE(compare.err.find("with 5 panel image(s) needs about 396"), std::string::npos)
       << compare.err;
+  const CliRun close_ups =
+      run_skinray("compare " + kArm + "--size 16384x16384 --spp 1024 --max-memory-mb 30000 -o " +
+                  (folder / "c.png").string());
+  EXPECT_EQ(close_ups.exit_code, 2) << close_ups.all();
+  EXPECT_NE(close_ups.err.find("with 10 panel image(s) needs about 793"), std::string::npos)
+      << close_ups.err;
   EXPECT_EQ(files_in(folder), std::vector<std::string>{});
 }
 

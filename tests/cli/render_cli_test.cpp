@@ -37,6 +37,46 @@ TEST(CompareCli, MethodsAddPanelsAfterEq2AndEq3) {
   EXPECT_LT(read_image(still).width, 8 * 80 + 60);
 }
 
+TEST(CompareCli, FocusAddsACloseUpRowRecordedInTheJson) {
+  const fs::path folder = fresh_folder("focus_rows");
+  const std::string common = "compare --scene arm --resolution 16 --size 80x60 --spp 1 -o ";
+  ASSERT_EQ(run(common + (folder / "auto.png").string()), 0) << "--focus auto is the default";
+  ASSERT_EQ(run(common + (folder / "elbow.png").string() + " --focus elbow"), 0);
+  ASSERT_EQ(run(common + (folder / "none.png").string() + " --focus none"), 0);
+  const auto json = [&](const char* name) {
+    std::ifstream in(folder / (std::string(name) + ".json"));
+    return nlohmann::json::parse(in)["render"]["focus"];
+  };
+  const nlohmann::json automatic = json("auto"), elbow = json("elbow"), none = json("none");
+  EXPECT_TRUE(none.is_null());
+  ASSERT_TRUE(automatic.is_object());
+  for (const char* key : {"joint", "index", "region", "visible_vertices", "p95_deg", "max_deg"})
+    EXPECT_TRUE(automatic.contains(key)) << key;
+  EXPECT_EQ(automatic["method"], "eq2");
+  EXPECT_GT(automatic["visible_vertices"].get<int>(), 0);
+  EXPECT_EQ(elbow["joint"], "elbow");
+  EXPECT_EQ(elbow["index"], 2);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(elbow["region"]["lo"][k].get<double>(), elbow["region"]["hi"][k].get<double>());
+  // One row of 60-pixel panels, or two.
+  const int one_row = read_image(folder / "none.png").height;
+  EXPECT_GT(read_image(folder / "auto.png").height, one_row + 60);
+  EXPECT_EQ(read_image(folder / "elbow.png").height, read_image(folder / "auto.png").height);
+  EXPECT_EQ(read_image(folder / "auto.png").width, read_image(folder / "none.png").width);
+}
+
+TEST(CompareCli, FocusOnAnUnknownJointExitsTwoListingTheJointsAndWritesNothing) {
+  const fs::path folder = fresh_folder("focus_unknown");
+  const CliRun result =
+      run_skinray("compare --scene arm --resolution 16 --size 80x60 --spp 1 --focus knee -o " +
+                  (folder / "c.png").string());
+  EXPECT_EQ(result.exit_code, 2) << result.all();
+  EXPECT_NE(result.err.find("--focus"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("'knee'"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("the joints are: shoulder, elbow"), std::string::npos) << result.err;
+  EXPECT_EQ(files_in(folder), std::vector<std::string>{});
+}
+
 TEST(RenderCli, ErrorViewHasItsColourBarUnlessBare) {
   const fs::path folder = fresh_folder("error_view");
   const std::string common =

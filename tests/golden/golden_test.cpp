@@ -176,6 +176,41 @@ INSTANTIATE_TEST_SUITE_P(
                    .time = 1.5}),
     [](const auto& info) { return info.param.name; });
 
+// --- The comparison still with close-ups (compare --focus) ------------------------------
+
+// The still with its close-up row of the joint --focus auto picks, as NAME_compare_focus.
+void expect_focus_still_matches_golden(const GoldenCase& c, const fs::path& golden_folder) {
+  const RenderSettings settings = golden_settings();
+  const std::unique_ptr<PosedScene> s = pose_case(c, settings);
+  const CompareStill still =
+      render_compare_still(*s->scene, s->posed, s->view, default_compared_methods(), s->title,
+                           settings, FocusRequest{FocusRequest::Kind::kAuto});
+  ASSERT_TRUE(still.focus) << c.name << ": no joint visible";
+  ASSERT_EQ(still.layout.panels.size(), 10u);
+  const std::string name = c.name + "_compare_focus";
+  const GoldenResult result =
+      check_golden(still.layout.image, golden_folder / (name + ".png"), kOutputDir / c.name);
+  EXPECT_TRUE(result.passed) << name << ": " << result.message;
+  if (result.updated) std::printf("%s\n", result.message.c_str());
+}
+
+TEST(FocusGolden, ArmCompareWithCloseUps) {
+  expect_focus_still_matches_golden({.name = "arm", .builtin = "arm"}, kGoldenDir / "builtin");
+}
+
+TEST(FocusGolden, CesiumManCompareWithCloseUps) {
+  const GoldenCase c{.name = "CesiumMan", .model = "CesiumMan.glb", .time = 1.0};
+  const fs::path model = fs::path(SKINRAY_SHARED_MODELS) / c.model;
+  if (!fs::exists(model))
+    GTEST_SKIP() << "shared model " << model
+                 << " not found (SKINRAY_SHARED_MODELS=" << SKINRAY_SHARED_MODELS
+                 << "): shared-model goldens skipped";
+  if (!fs::is_directory(kGoldenDir / "shared") && !updating_goldens())
+    GTEST_SKIP() << kGoldenDir / "shared"
+                 << " absent: shared-model goldens skipped";
+  expect_focus_still_matches_golden(c, kGoldenDir / "shared");
+}
+
 // --- The comparison can fail ------------------------------------------------------------
 
 // These compare with the goldens as they are; while goldens are being rewritten (possibly not
@@ -243,6 +278,25 @@ TEST(GoldenCanFail, FaintChange) {
       compare_changed("arm", NormalMethod::kExact, settings, "arm_exact", "arm_ambient");
   EXPECT_FALSE(result.passed) << result.message;
   EXPECT_GT(result.failing_pixels, 190) << result.message;
+}
+
+// --focus none is the still as it was before close-ups existed: the committed one-row golden
+// (byte for byte where it was made; within the tolerance on other machines).
+TEST(FocusGolden, NoFocusIsTheOneRowStill) {
+  SKIP_WHILE_UPDATING();
+  const RenderSettings settings = golden_settings();
+  const std::unique_ptr<PosedScene> s = pose_case({.name = "arm", .builtin = "arm"}, settings);
+  const CompareStill still =
+      render_compare_still(*s->scene, s->posed, s->view, default_compared_methods(), s->title,
+                           settings, FocusRequest{FocusRequest::Kind::kNone});
+  EXPECT_FALSE(still.focus);
+  const fs::path output = kOutputDir / "changed";
+  fs::create_directories(output);
+  write_image(still.layout.image, output / "arm_compare_no_focus.png");
+  const GoldenResult result =
+      compare_png(output / "arm_compare_no_focus.png", kGoldenDir / "builtin" / "arm_compare.png",
+                  output / "arm_compare_no_focus.diff.png");
+  EXPECT_TRUE(result.passed) << result.message;
 }
 
 TEST(GoldenStable, OneThreadRendersTheSameImage) {
