@@ -295,6 +295,18 @@ void BM_CompareStill(benchmark::State& state) {
   }
 }
 
+// With the close-up row (compare --focus auto): the second row should cost about the first.
+void BM_CompareStillWithCloseUps(benchmark::State& state) {
+  Fixture& f = fixture();
+  const std::vector<NormalMethod> methods = default_compared_methods();
+  for (auto _ : state) {
+    const CompareStill still =
+        render_compare_still(*f.scene, f.posed, f.view, methods, "bench", f.settings,
+                             FocusRequest{FocusRequest::Kind::kAuto});
+    benchmark::DoNotOptimize(still.layout.image.pixels.data());
+  }
+}
+
 void BM_ShadeMethod(benchmark::State& state) {
   Fixture& f = fixture();
   const FrameHits hits = trace_frame(*f.scene, f.view, f.settings);
@@ -323,6 +335,7 @@ BENCHMARK(BM_PrimaryPacket16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeMethod)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeError)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CompareStill)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CompareStillWithCloseUps)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace skinray
