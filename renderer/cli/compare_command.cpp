@@ -46,14 +46,16 @@ FocusRequest focus_request(const std::string& focus, const PreparedCharacter& pr
   }
 }
 
-nlohmann::ordered_json focus_to_json(const std::optional<CloseUpFocus>& focus) {
+nlohmann::ordered_json focus_to_json(const CompareStill& still) {
+  const std::optional<CloseUpFocus>& focus = still.focus;
   if (!focus) return nullptr;
   const Bounds& r = focus->region;
   nlohmann::ordered_json doc = {
       {"joint", focus->joint},
       {"index", focus->node},
       {"region", {{"lo", {r.lo.x, r.lo.y, r.lo.z}}, {"hi", {r.hi.x, r.hi.y, r.hi.z}}}},
-      {"visible_vertices", focus->visible_vertices}};
+      {"visible_vertices", focus->visible_vertices},
+      {"fov_deg", still.close_up->camera.vertical_fov_deg}};  // of the close-up camera
   // The method that ranks the joints first, then every compared method.
   if (!focus->methods.empty()) {
     doc["method"] = std::string(method_name(focus->methods[0].method));
@@ -110,7 +112,7 @@ void run_compare(const CompareCommand& options) {
                    {"spp", options.settings.spp},
                    {"error_max_deg", options.settings.error_max_deg},
                    {"error_panels", panels},
-                   {"focus", focus_to_json(still.focus)}};
+                   {"focus", focus_to_json(still)}};
   // The still and its statistics appear together or not at all: both are written whole to
   // their temporary names first, then renamed, the JSON last; should that rename fail, the new
   // still is taken away again.

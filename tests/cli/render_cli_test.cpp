@@ -50,10 +50,12 @@ TEST(CompareCli, FocusAddsACloseUpRowRecordedInTheJson) {
   const nlohmann::json automatic = json("auto"), elbow = json("elbow"), none = json("none");
   EXPECT_TRUE(none.is_null());
   ASSERT_TRUE(automatic.is_object());
-  for (const char* key : {"joint", "index", "region", "visible_vertices", "p95_deg", "max_deg"})
+  for (const char* key :
+       {"joint", "index", "region", "visible_vertices", "fov_deg", "p95_deg", "max_deg"})
     EXPECT_TRUE(automatic.contains(key)) << key;
   EXPECT_EQ(automatic["method"], "eq2");
   EXPECT_GT(automatic["visible_vertices"].get<int>(), 0);
+  EXPECT_LT(automatic["fov_deg"].get<double>(), 30.0) << "narrower than the full view's";
   EXPECT_EQ(elbow["joint"], "elbow");
   EXPECT_EQ(elbow["index"], 2);
   for (int k = 0; k < 3; ++k)
