@@ -71,6 +71,46 @@ TEST(CompareLayout, PanelsInARowWithCaptionsAndColorBar) {
   EXPECT_THROW(compose_layout(panels, "t", std::nullopt, colormap), std::invalid_argument);
 }
 
+TEST(CompareLayout, RowsUnderHeadingsWithMarkedPanels) {
+  const Image grey(80, 60, glm::vec3(0.2f)), blue(80, 60, glm::vec3(0.1f, 0.1f, 0.6f));
+  const PanelRect mark{10, 5, 30, 20};
+  std::vector<LayoutRow> rows(2);
+  for (int i = 0; i < 3; ++i) {
+    rows[0].panels.push_back({&grey, "full " + std::to_string(i), mark});
+    rows[1].panels.push_back({&blue, "close " + std::to_string(i)});
+  }
+  rows[1].heading = "close-up: elbow";
+  const CompareLayout two = compose_layout(std::span<const LayoutRow>(rows), "t", std::nullopt);
+  const CompareLayout one = compose_layout(rows[0].panels, "t", std::nullopt);
+  ASSERT_EQ(two.panels.size(), 6u);
+  EXPECT_EQ(two.image.width, one.image.width);
+  for (int i = 0; i < 3; ++i) {
+    const PanelRect& top = two.panels[i];
+    const PanelRect& bottom = two.panels[3 + i];
+    EXPECT_EQ(bottom.x, top.x);
+    // Under the first row's captions and the heading, which is drawn between them.
+    EXPECT_GT(bottom.y, top.y + 60 + 20);
+    EXPECT_GT(brightest(two.image, 0, top.y + 60 + 20, two.image.width, bottom.y), 0.5f);
+    EXPECT_EQ(two.image.at(bottom.x + 12, bottom.y + 8), blue.at(0, 0)) << "close-ups unmarked";
+    // The mark's outline, one pixel wide at this size; inside and outside it the panel as is.
+    const glm::vec3 edge = two.image.at(top.x + mark.x, top.y + mark.y + 10);
+    EXPECT_GT(edge.x, 0.9f);
+    EXPECT_LT(edge.z, 0.1f);
+    EXPECT_EQ(two.image.at(top.x + mark.x + mark.width - 1, top.y + mark.y + 10), edge);
+    EXPECT_EQ(two.image.at(top.x + mark.x + 10, top.y + mark.y + mark.height - 1), edge);
+    EXPECT_EQ(two.image.at(top.x + mark.x + 1, top.y + mark.y + 10), grey.at(0, 0));
+    EXPECT_EQ(two.image.at(top.x + mark.x - 1, top.y + mark.y + 10), grey.at(0, 0));
+  }
+  // A close-up of another size, or an empty row, is refused.
+  const Image small(40, 30);
+  rows[1].panels[1].image = &small;
+  EXPECT_THROW(compose_layout(std::span<const LayoutRow>(rows), "t", std::nullopt),
+               std::invalid_argument);
+  rows[1].panels.clear();
+  EXPECT_THROW(compose_layout(std::span<const LayoutRow>(rows), "t", std::nullopt),
+               std::invalid_argument);
+}
+
 TEST(CompareStill, PaperOrderFivePanelsOrMoreWithMethods) {
   test::TestScene scene;
   const test::MeshData sphere = test::make_sphere(glm::vec3(0.0f), 1.0f, 48, 24);
