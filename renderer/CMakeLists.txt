@@ -1,4 +1,5 @@
 add_library(skinray_renderer
+  auto_scale.cpp
   colormap.cpp
   compare_layout.cpp
   compare_still.cpp
@@ -6,6 +7,7 @@ add_library(skinray_renderer
   frame_renderer.cpp
   frame_tracer.cpp
   image_output.cpp
+  panel_size.cpp
   ray_scene.cpp
   turntable.cpp
   video_output.cpp

@@ -3,27 +3,55 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include "renderer/image.h"
+
 namespace skinray {
 
 Colormap::Colormap(const char* name) {
-  // A ramp 0..1 through OpenImageIO's map; its tables hold linear values (viridis at 0 is
-  // 0.058, 0.0008, 0.114: matplotlib's #440154 decoded from sRGB).
+  sample_ramp(name, {});
+}
+
+Colormap::Colormap(std::span<const glm::vec3> srgb_knots) {
+  sample_ramp(nullptr, srgb_knots);
+}
+
+Colormap Colormap::diverging() {
+  // colorbrewer2.org RdBu, 11 classes, from its blue end.
+  static constexpr unsigned kRdBu[] = {0x053061, 0x2166ac, 0x4393c3, 0x92c5de, 0xd1e5f0, 0xf7f7f7,
+                                       0xfddbc7, 0xf4a582, 0xd6604d, 0xb2182b, 0x67001f};
+  std::vector<glm::vec3> knots;
+  for (unsigned rgb : kRdBu)
+    knots.emplace_back(float(rgb >> 16) / 255.0f, float((rgb >> 8) & 0xff) / 255.0f,
+                       float(rgb & 0xff) / 255.0f);
+  return Colormap(knots);
+}
+
+void Colormap::sample_ramp(const char* name, std::span<const glm::vec3> srgb_knots) {
   OIIO::ImageBuf ramp(OIIO::ImageSpec(kSize, 1, 1, OIIO::TypeDesc::FLOAT));
   for (int i = 0; i < kSize; ++i) {
     const float t = float(i) / float(kSize - 1);
     ramp.setpixel(i, 0, &t, 1);
   }
-  const OIIO::ImageBuf mapped = OIIO::ImageBufAlgo::color_map(ramp, 0, name);
+  // OpenImageIO's named tables hold linear values (viridis at 0 is 0.058, 0.0008, 0.114:
+  // matplotlib's #440154 decoded from sRGB); knots given in sRGB are decoded after the lookup.
+  const OIIO::ImageBuf mapped =
+      name ? OIIO::ImageBufAlgo::color_map(ramp, 0, name)
+           : OIIO::ImageBufAlgo::color_map(
+                 ramp, 0, int(srgb_knots.size()), 3,
+                 OIIO::cspan<float>(&srgb_knots.data()->x, srgb_knots.size() * 3));
   if (mapped.has_error() || mapped.nchannels() < 3)
-    throw std::invalid_argument(std::string("unknown colour map '") + name + "'");
+    throw std::invalid_argument(std::string("unknown colour map '") + (name ? name : "knots") +
+                                "'");
   for (int i = 0; i < kSize; ++i) {
     float rgb[3];
     mapped.getpixel(i, 0, rgb, 3);
-    table_[i] = glm::vec3(rgb[0], rgb[1], rgb[2]);
+    const glm::vec3 value(rgb[0], rgb[1], rgb[2]);
+    table_[i] = name ? value : srgb_to_linear(value);
   }
 }
 

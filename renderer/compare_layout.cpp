@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,13 +18,20 @@ namespace {
 constexpr const char* kFont = "DejaVuSans";
 const glm::vec3 kCanvas(0.012f, 0.012f, 0.014f);  // linear; text is white on it
 
-// Tick step giving 3..6 ticks on [0, max]: 1, 2, 2.5 or 5 times a power of ten.
-float tick_step(float max_value) {
-  const float raw = max_value / 4.0f;
+// Tick step giving 3..6 ticks over `range`: 1, 2, 2.5 or 5 times a power of ten, preferring one
+// that divides the range, so that its end (an automatic scale's top) is labelled.
+float tick_step(float range) {
+  const float raw = range / 4.0f;
   const float power = std::pow(10.0f, std::floor(std::log10(raw)));
-  for (float m : {1.0f, 2.0f, 2.5f, 5.0f, 10.0f})
-    if (m * power >= raw) return m * power;
-  return 10.0f * power;
+  std::optional<float> first;
+  for (float m : {1.0f, 2.0f, 2.5f, 5.0f, 10.0f}) {
+    const float step = m * power;
+    if (step < raw || step > 2.0f * raw) continue;
+    if (!first) first = step;
+    const float ticks = range / step;
+    if (std::abs(ticks - std::round(ticks)) < 1e-3f) return step;
+  }
+  return first ? *first : 10.0f * power;
 }
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -72,7 +80,7 @@ class Canvas {
 }  // namespace
 
 CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::string& title,
-                             const std::optional<ColorBarSpec>& bar, const Colormap& colormap) {
+                             std::span<const ColorBarSpec> bars, const Colormap& colormap) {
   if (panels.empty()) throw std::invalid_argument("compose_layout: no panels");
   const int w = panels[0].image->width, h = panels[0].image->height;
   for (const LayoutPanel& panel : panels)
@@ -98,7 +106,7 @@ CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::str
   const int title_font = int(std::lround(font * 1.15));
   const int title_band = title_font * 2;
   const int caption_band = font / 2 + int(caption_lines) * line_height + font / 2;
-  const int bar_band = bar ? font * 4 : 0;
+  const int bar_band = bars.empty() ? 0 : font * 4;
   const int width = n * w + (n + 1) * gap;
   const int height = title_band + h + caption_band + bar_band;
 
@@ -115,36 +123,53 @@ CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::str
     layout.panels.push_back(rect);
   }
 
-  if (bar) {
-    const int bar_width = std::min(width - 2 * gap, std::max(2 * w, 200));
-    PanelRect& rect = layout.color_bar;
+  // Each bar in its own share of the width, centred there.
+  const int slot_width = bars.empty() ? 0 : width / int(bars.size());
+  for (std::size_t b = 0; b < bars.size(); ++b) {
+    const ColorBarSpec& bar = bars[b];
+    const Colormap& map = bar.colormap ? *bar.colormap : colormap;
+    const int slot_x = int(b) * slot_width;
+    const int bar_width = std::max(8, std::min(slot_width - 2 * gap, std::max(2 * w, 200)));
     const int label_font = std::max(7, font * 4 / 5);
-    rect = {(width - bar_width) / 2, title_band + h + caption_band, bar_width, font};
+    const PanelRect rect{slot_x + (slot_width - bar_width) / 2, title_band + h + caption_band,
+                         bar_width, font};
+    layout.color_bars.push_back(rect);
     for (int x = 0; x < rect.width; ++x)
       canvas.fill(rect.x + x, rect.y, rect.x + x + 1, rect.y + rect.height,
-                  colormap(float(x) / float(std::max(1, rect.width - 1))));
-    const float max_value = bar->max_value > 0.0f ? bar->max_value : 1.0f;
-    const float step = tick_step(max_value);
+                  map(float(x) / float(std::max(1, rect.width - 1))));
+    const float min_value = bar.min_value;
+    const float max_value = bar.max_value > min_value ? bar.max_value : min_value + 1.0f;
+    const float range = max_value - min_value;
+    const float step = tick_step(range);
     const int tick = std::max(2, font / 4);
-    for (int k = 0; k * step <= max_value * 1.0001f; ++k) {
-      const float value = k * step;
-      const int x = rect.x + int(std::lround(value / max_value * (rect.width - 1)));
+    for (int k = 0; k * step <= range * 1.0001f; ++k) {
+      float value = min_value + k * step;
+      if (std::abs(value) < step * 1e-4f) value = 0.0f;  // not "-1e-09"
+      const int x = rect.x + int(std::lround((value - min_value) / range * (rect.width - 1)));
       canvas.fill(x, rect.y + rect.height, x + 1, rect.y + rect.height + tick, glm::vec3(1.0f));
       char label[32];
       std::snprintf(label, sizeof label, "%g", value);
       canvas.line(x, rect.y + rect.height + tick, label, label_font,
                   OIIO::ImageBufAlgo::TextAlignX::Center);
     }
-    // The label to the right of the bar when it fits, else under the tick labels.
-    const int label_width = text_width(bar->label, label_font);
-    if (rect.x + rect.width + gap + label_width + gap <= width)
-      canvas.line(rect.x + rect.width + gap, rect.y, bar->label, label_font,
+    // The label to the right of the bar when it fits in its share, else under the tick labels.
+    const int label_width = text_width(bar.label, label_font);
+    if (rect.x + rect.width + gap + label_width + gap <= slot_x + slot_width)
+      canvas.line(rect.x + rect.width + gap, rect.y, bar.label, label_font,
                   OIIO::ImageBufAlgo::TextAlignX::Left);
     else
-      canvas.line(width / 2, rect.y + rect.height + tick + line_height, bar->label, label_font,
-                  OIIO::ImageBufAlgo::TextAlignX::Center);
+      canvas.line(slot_x + slot_width / 2, rect.y + rect.height + tick + line_height, bar.label,
+                  label_font, OIIO::ImageBufAlgo::TextAlignX::Center);
   }
+  if (!layout.color_bars.empty()) layout.color_bar = layout.color_bars.front();
   return layout;
+}
+
+CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::string& title,
+                             const std::optional<ColorBarSpec>& bar, const Colormap& colormap) {
+  return compose_layout(
+      panels, title,
+      bar ? std::span<const ColorBarSpec>(&*bar, 1) : std::span<const ColorBarSpec>(), colormap);
 }
 
 }  // namespace skinray

@@ -11,6 +11,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "renderer/auto_scale.h"
 #include "renderer/colormap.h"
 #include "renderer/phong.h"
 #include "skinning/timer.h"
@@ -191,46 +192,67 @@ struct AngleSum {
   double mean() const { return count ? sum / double(count) : 0.0; }
 };
 
-// One pixel of an error view: its colour and the angles of its hit samples.
-struct ErrorPixel {
-  glm::vec3 color;
-  AngleSum angles;
-};
-
+// The error view of one pixel in two steps, so that the colours can wait for a scale chosen
+// from every pixel's angles: the angle of each of its samples, then their colours' mean.
 class ErrorPixels {
  public:
   ErrorPixels(const RayScene& scene, const PosedCharacter& posed, NormalMethod method,
               NormalMethod reference, const RenderSettings& settings)
       : parts_(part_shading(scene, posed, method, settings.shading)),
         reference_(part_shading(scene, posed, reference, settings.shading)),
-        background_(settings.shading.background),
-        scale_(settings.error_max_deg > 0.0f ? 1.0f / settings.error_max_deg : 0.0f) {}
+        background_(settings.shading.background) {}
 
-  ErrorPixel operator()(const FrameHits& hits, std::size_t first) const {
-    static const Colormap colormap;
-    ErrorPixel pixel{glm::vec3(0.0f), {}};
-    for (std::size_t i = first; i < first + hits.spp; ++i) {
+  // Writes the angle (degrees) of each sample of the pixel whose first sample is `first` to
+  // sample_deg[0, spp), NaN where it missed, and returns their statistics.
+  AngleSum angles(const FrameHits& hits, std::size_t first, float* sample_deg) const {
+    AngleSum sum;
+    for (int s = 0; s < hits.spp; ++s) {
+      const std::size_t i = first + s;
       const int32_t p = hits.part[i];
       if (p < 0) {
-        pixel.color += background_;
+        sample_deg[s] = std::numeric_limits<float>::quiet_NaN();
         continue;
       }
       const uint32_t tri = hits.triangle[i];
       const glm::vec3 a = interpolate_normal(parts_[p], tri, hits.u[i], hits.v[i]);
       const glm::vec3 b = interpolate_normal(reference_[p], tri, hits.u[i], hits.v[i]);
       const double angle = angle_deg(a, b);
-      pixel.color += colormap(float(angle) * scale_);
-      pixel.angles.add({angle, angle, 1});
+      sample_deg[s] = float(angle);
+      sum.add({angle, angle, 1});
     }
-    pixel.color *= 1.0f / float(hits.spp);
-    return pixel;
+    return sum;
+  }
+
+  // The mean over the samples of the colour map at angle / error_max_deg (background where a
+  // sample missed).
+  glm::vec3 color(const float* sample_deg, int spp, float error_max_deg) const {
+    static const Colormap colormap;
+    const float scale = error_max_deg > 0.0f ? 1.0f / error_max_deg : 0.0f;
+    glm::vec3 color(0.0f);
+    for (int s = 0; s < spp; ++s)
+      color += std::isnan(sample_deg[s]) ? background_ : colormap(sample_deg[s] * scale);
+    return color * (1.0f / float(spp));
   }
 
  private:
   std::vector<PartShading> parts_, reference_;
   glm::vec3 background_;
-  float scale_;
 };
+
+// The mean angle of a pixel's hit samples, NaN if none hit.
+float pixel_mean_deg(const AngleSum& angles) {
+  return angles.count ? float(angles.sum / double(angles.count))
+                      : std::numeric_limits<float>::quiet_NaN();
+}
+
+// One pixel of a signed-difference view from the two Phong colours: `coverage` is the share of
+// its samples that hit, the rest shows the background.
+glm::vec3 diff_color(float difference, float coverage, double diff_max, glm::vec3 background) {
+  static const Colormap diverging = Colormap::diverging();
+  if (!(coverage > 0.0f)) return background;
+  const float t = 0.5f + 0.5f * difference / float(diff_max);
+  return coverage * diverging(t) + (1.0f - coverage) * background;
+}
 
 // Square tiles of at most kTileSamples samples (a multiple of the 4 x 4 packet): the memory of
 // a worker's hits, whatever the image size and spp.
@@ -263,12 +285,13 @@ ErrorView shade_error(const FrameHits& hits, const RayScene& scene, const PosedC
                         std::numeric_limits<float>::quiet_NaN());
   std::vector<AngleSum> rows(hits.height);
   tbb::parallel_for(0, hits.height, [&](int y) {
+    std::vector<float> sample_deg(hits.spp);
     for (int x = 0; x < hits.width; ++x) {
       const std::size_t pixel = std::size_t(y) * hits.width + x;
-      const ErrorPixel e = shade(hits, pixel * hits.spp);
-      view.image.at(x, y) = e.color;
-      if (e.angles.count) view.pixel_deg[pixel] = float(e.angles.sum / e.angles.count);
-      rows[y].add(e.angles);
+      const AngleSum angles = shade.angles(hits, pixel * hits.spp, sample_deg.data());
+      view.image.at(x, y) = shade.color(sample_deg.data(), hits.spp, settings.error_max_deg);
+      view.pixel_deg[pixel] = pixel_mean_deg(angles);
+      rows[y].add(angles);
     }
   });
   AngleSum total;
@@ -291,28 +314,87 @@ float sample_error_deg(const FrameHits& hits, const RayScene& scene, const Posed
   return float(angle_deg(interpolate(method), interpolate(reference)));
 }
 
-std::size_t render_working_bytes(const RenderSettings& settings, int threads) {
+std::size_t render_working_bytes(const RenderSettings& settings, int threads, int error_panels) {
   const int side = tile_side(settings.spp);
-  return std::size_t(std::max(threads, 1)) * side * side * settings.spp *
-         FrameHits::kBytesPerSample;
+  const std::size_t tiles =
+      std::size_t(std::max(threads, 1)) * side * side * settings.spp * FrameHits::kBytesPerSample;
+  const std::size_t deferred = settings.auto_error_max
+                                   ? std::size_t(std::max(error_panels, 0)) * settings.width *
+                                         settings.height * settings.spp * sizeof(float)
+                                   : 0;
+  // Per pixel of each kError panel: its mean angle.
+  const std::size_t values =
+      std::size_t(std::max(error_panels, 0)) * settings.width * settings.height * sizeof(float);
+  return tiles + deferred + values;
 }
+
+namespace {
+
+// The index of the kShaded spec of `method`, or -1.
+int shaded_spec(std::span<const PanelSpec> specs, NormalMethod method) {
+  for (std::size_t k = 0; k < specs.size(); ++k)
+    if (specs[k].kind == PanelSpec::Kind::kShaded && specs[k].method == method) return int(k);
+  return -1;
+}
+
+// All values of the panels of `kind`, for a scale shared by them.
+std::vector<float> values_of(const RenderedPanels& rendered, std::span<const PanelSpec> specs,
+                             PanelSpec::Kind kind) {
+  std::vector<float> values;
+  for (std::size_t k = 0; k < specs.size(); ++k)
+    if (specs[k].kind == kind)
+      values.insert(values.end(), rendered.panels[k].pixel_values.begin(),
+                    rendered.panels[k].pixel_values.end());
+  return values;
+}
+
+}  // namespace
 
 RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
                              const FrameView& view, const RenderSettings& settings,
                              std::span<const PanelSpec> specs) {
+  using Kind = PanelSpec::Kind;
   const Timer wall;
+  const std::size_t pixels = std::size_t(settings.width) * settings.height;
+  const int spp = settings.spp;
   std::vector<std::optional<PhongPixels>> phong(specs.size());
   std::vector<std::optional<ErrorPixels>> error(specs.size());
+  // kDiff: the Phong colours of its method and reference, from their kShaded panels when the
+  // specs have them (no second shading), else shaded here.
+  struct DiffSources {
+    int method = -1, reference = -1;
+    std::optional<PhongPixels> own_method, own_reference;
+  };
+  std::vector<DiffSources> diff(specs.size());
+  std::vector<std::vector<float>> diff_coverage(specs.size());
+  // With an automatic scale, each kError sample's angle until the scale is known.
+  std::vector<std::vector<float>> deferred_deg(specs.size());
   RenderedPanels result;
+  bool any_error = false, any_diff = false;
   for (std::size_t k = 0; k < specs.size(); ++k) {
-    if (specs[k].kind == PanelSpec::Kind::kShaded)
-      phong[k].emplace(scene, posed, view, specs[k].method, settings);
-    else
-      error[k].emplace(scene, posed, specs[k].method, specs[k].reference, settings);
-    result.panels.push_back({Image(settings.width, settings.height)});
+    const PanelSpec& spec = specs[k];
+    result.panels.push_back({.image = Image(settings.width, settings.height)});
+    if (spec.kind == Kind::kShaded) {
+      phong[k].emplace(scene, posed, view, spec.method, settings);
+    } else if (spec.kind == Kind::kError) {
+      any_error = true;
+      error[k].emplace(scene, posed, spec.method, spec.reference, settings);
+      result.panels[k].pixel_values.resize(pixels);
+      if (settings.auto_error_max) deferred_deg[k].resize(pixels * spp);
+    } else {
+      any_diff = true;
+      DiffSources& d = diff[k];
+      d.method = shaded_spec(specs, spec.method);
+      d.reference = shaded_spec(specs, spec.reference);
+      if (d.method < 0) d.own_method.emplace(scene, posed, view, spec.method, settings);
+      if (d.reference < 0) d.own_reference.emplace(scene, posed, view, spec.reference, settings);
+      result.panels[k].pixel_values.resize(pixels);
+      diff_coverage[k].resize(pixels);
+    }
   }
+  const float fixed_error_max = settings.error_max_deg;
 
-  const int side = tile_side(settings.spp);
+  const int side = tile_side(spp);
   const int tiles_x = (settings.width + side - 1) / side;
   const int tiles_y = (settings.height + side - 1) / side;
   const int tiles = tiles_x * tiles_y;
@@ -320,30 +402,51 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   std::vector<AngleSum> tile_angles(std::size_t(tiles) * specs.size());
   std::vector<double> trace_time(tiles), shade_time(tiles);
   tbb::enumerable_thread_specific<FrameHits> worker_hits;
+  const std::vector<float> no_samples(static_cast<std::size_t>(spp));
+  tbb::enumerable_thread_specific<std::vector<float>> worker_samples(no_samples);
   tbb::parallel_for(0, tiles, [&](int tile) {
     const int x0 = (tile % tiles_x) * side, y0 = (tile / tiles_x) * side;
     const PixelRect region{x0, y0, std::min(side, settings.width - x0),
                            std::min(side, settings.height - y0)};
     FrameHits& hits = worker_hits.local();
+    std::vector<float>& samples = worker_samples.local();
     Timer timer;
     trace_region(scene, view, settings, region, hits);
     trace_time[tile] = timer.lap();
-    for (std::size_t k = 0; k < specs.size(); ++k) {
-      Image& image = result.panels[k].image;
-      AngleSum& angles = tile_angles[std::size_t(tile) * specs.size() + k];
-      for (int y = 0; y < region.height; ++y)
-        for (int x = 0; x < region.width; ++x) {
-          const std::size_t first = (std::size_t(y) * region.width + x) * hits.spp;
-          glm::vec3& out = image.at(region.x + x, region.y + y);
-          if (phong[k]) {
-            out = (*phong[k])(hits, first);
-          } else {
-            const ErrorPixel e = (*error[k])(hits, first);
-            out = e.color;
-            angles.add(e.angles);
+    // kDiff last: it reads the kShaded panels' pixels of this tile.
+    for (const bool diff_pass : {false, true})
+      for (std::size_t k = 0; k < specs.size(); ++k) {
+        if ((specs[k].kind == Kind::kDiff) != diff_pass) continue;
+        PanelImage& panel = result.panels[k];
+        AngleSum& angles = tile_angles[std::size_t(tile) * specs.size() + k];
+        for (int y = 0; y < region.height; ++y)
+          for (int x = 0; x < region.width; ++x) {
+            const std::size_t first = (std::size_t(y) * region.width + x) * hits.spp;
+            const std::size_t pixel = std::size_t(region.y + y) * settings.width + region.x + x;
+            glm::vec3& out = panel.image.pixels[pixel];
+            if (phong[k]) {
+              out = (*phong[k])(hits, first);
+            } else if (error[k]) {
+              float* sample_deg =
+                  settings.auto_error_max ? &deferred_deg[k][pixel * spp] : samples.data();
+              const AngleSum e = error[k]->angles(hits, first, sample_deg);
+              if (!settings.auto_error_max) out = error[k]->color(sample_deg, spp, fixed_error_max);
+              panel.pixel_values[pixel] = pixel_mean_deg(e);
+              angles.add(e);
+            } else {
+              const DiffSources& d = diff[k];
+              const glm::vec3 a = d.method >= 0 ? result.panels[d.method].image.pixels[pixel]
+                                                : (*d.own_method)(hits, first);
+              const glm::vec3 b = d.reference >= 0 ? result.panels[d.reference].image.pixels[pixel]
+                                                   : (*d.own_reference)(hits, first);
+              int hit = 0;
+              for (int s = 0; s < spp; ++s) hit += hits.part[first + s] >= 0;
+              diff_coverage[k][pixel] = float(hit) / float(spp);
+              panel.pixel_values[pixel] = hit ? rec709_luminance(a) - rec709_luminance(b)
+                                              : std::numeric_limits<float>::quiet_NaN();
+            }
           }
-        }
-    }
+      }
     shade_time[tile] = timer.seconds();
   });
   for (std::size_t k = 0; k < specs.size(); ++k) {
@@ -353,12 +456,41 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
     result.panels[k].max_deg = total.max;
     result.panels[k].mean_deg = total.mean();
   }
+
+  // The scales need every pixel: the panels waiting for theirs are coloured now.
+  const Timer colouring;
+  if (any_error) {
+    result.error_max_deg = settings.auto_error_max
+                               ? auto_error_max_deg(values_of(result, specs, Kind::kError))
+                               : fixed_error_max;
+    if (settings.auto_error_max)
+      for (std::size_t k = 0; k < specs.size(); ++k) {
+        if (!error[k]) continue;
+        tbb::parallel_for(std::size_t{0}, pixels, [&](std::size_t pixel) {
+          result.panels[k].image.pixels[pixel] =
+              error[k]->color(&deferred_deg[k][pixel * spp], spp, float(result.error_max_deg));
+        });
+      }
+  }
+  if (any_diff) {
+    result.diff_max = auto_diff_max(values_of(result, specs, Kind::kDiff));
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      if (specs[k].kind != Kind::kDiff) continue;
+      tbb::parallel_for(std::size_t{0}, pixels, [&](std::size_t pixel) {
+        result.panels[k].image.pixels[pixel] =
+            diff_color(result.panels[k].pixel_values[pixel], diff_coverage[k][pixel],
+                       result.diff_max, settings.shading.background);
+      });
+    }
+  }
+  const double colouring_seconds = colouring.seconds();
+
   double trace_sum = 0.0, shade_sum = 0.0;
   for (int tile = 0; tile < tiles; ++tile)
     trace_sum += trace_time[tile], shade_sum += shade_time[tile];
-  const double busy = trace_sum + shade_sum, seconds = wall.seconds();
+  const double busy = trace_sum + shade_sum, seconds = wall.seconds() - colouring_seconds;
   result.trace_seconds = busy > 0.0 ? seconds * trace_sum / busy : 0.0;
-  result.shade_seconds = busy > 0.0 ? seconds * shade_sum / busy : 0.0;
+  result.shade_seconds = (busy > 0.0 ? seconds * shade_sum / busy : 0.0) + colouring_seconds;
   return result;
 }
 

@@ -21,27 +21,40 @@ FrameView make_frame_view(const Bounds& bounds, const RenderSettings& settings);
 // The same, framed on the posed character's bounds.
 FrameView make_frame_view(const PosedCharacter& posed, const RenderSettings& settings);
 
-// One image made from the shared hits: `method`'s Phong image (kShaded), or the per-sample
-// angle between `method`'s and `reference`'s interpolated normals, colour-mapped from 0 to
-// settings.error_max_deg (kError).
+// One image made from the shared hits: `method`'s Phong image (kShaded); the per-sample angle
+// between `method`'s and `reference`'s interpolated normals, colour-mapped from 0 to the error
+// scale (kError: settings.error_max_deg, or with settings.auto_error_max auto_error_max_deg of
+// every kError panel's hit pixels); or the signed Rec. 709 luminance of `method`'s Phong image
+// minus `reference`'s (kDiff), in Colormap::diverging() from -s to +s, s = auto_diff_max of
+// every kDiff panel's hit pixels (renderer/auto_scale.h).
 struct PanelSpec {
-  enum class Kind { kShaded, kError };
+  enum class Kind { kShaded, kError, kDiff };
   Kind kind = Kind::kShaded;
   NormalMethod method = NormalMethod::kExact;
-  NormalMethod reference = NormalMethod::kExact;  // kError only
+  NormalMethod reference = NormalMethod::kExact;  // kError and kDiff
 };
 
 struct PanelImage {
   Image image;
   double max_deg = 0.0;   // kError: over all hit samples
   double mean_deg = 0.0;  // kError: over all hit samples
+  // Per pixel, NaN where no sample hit: kError the mean angle of its hit samples (degrees),
+  // kDiff the luminance difference. Empty for kShaded.
+  std::vector<float> pixel_values = {};
 };
 
 struct RenderedPanels {
   std::vector<PanelImage> panels;  // one per spec, in order
+  double error_max_deg = 0.0;      // the kError panels' scale (0 without one)
+  double diff_max = 0.0;           // the kDiff panels' scale, -diff_max..diff_max (0: none)
   // Seconds spent tracing and shading, as shares of the wall time of the whole call.
   double trace_seconds = 0.0, shade_seconds = 0.0;
 };
+
+// Rec. 709 luminance Y of a linear RGB colour.
+inline float rec709_luminance(glm::vec3 c) {
+  return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;
+}
 
 // Traces the frame once and shades every spec from the same hits, tile by tile in parallel
 // (TBB; renderer/parallel.h): the images are the same whatever the thread count. `posed` must hold
@@ -51,8 +64,9 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
                              std::span<const PanelSpec> specs);
 
 // Bytes of working memory render_panels needs beyond its output images: one tile's hits per
-// worker thread.
-std::size_t render_working_bytes(const RenderSettings& settings, int threads);
+// worker thread, and with settings.auto_error_max every sample's angle of its `error_panels`
+// kError panels (their colours wait for the scale).
+std::size_t render_working_bytes(const RenderSettings& settings, int threads, int error_panels = 0);
 
 // One method's Phong image: render_panels with one kShaded spec.
 Image render_method(const RayScene& scene, const PosedCharacter& posed, const FrameView& view,
@@ -68,7 +82,7 @@ Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedChar
 
 // Per-pixel angle (degrees) between `method`'s and `reference`'s interpolated normals.
 struct ErrorView {
-  Image image;                   // colour map 0..settings.error_max_deg, background elsewhere
+  Image image;  // colour map 0..settings.error_max_deg (fixed), background elsewhere
   std::vector<float> pixel_deg;  // per pixel: mean over its hit samples; NaN if none hit
   double max_deg = 0.0;          // over all hit samples
   double mean_deg = 0.0;         // over all hit samples

@@ -35,6 +35,12 @@ struct RenderSettings {
   LightSettings lights;
   ShadingSettings shading;
   float error_max_deg = 60.0f;  // error view: the colour map's top
+  // Error views: the top from the errors themselves (auto_error_max_deg, renderer/auto_scale.h)
+  // instead of error_max_deg; render_panels and render_turntable honour it.
+  bool auto_error_max = false;
+  // width x height from auto_panel_size (renderer/panel_size.h) of the framed bounds: honoured
+  // by render_turntable and the skinray command (no --size); other calls use width x height.
+  bool auto_size = false;
   // Worker threads (0: all cores). The skinray command caps TBB at this for the whole process
   // (renderer/parallel.h); library functions do not read it.
   int threads = 0;

@@ -11,8 +11,10 @@
 #include <limits>
 #include <memory>
 
+#include "renderer/auto_scale.h"
 #include "renderer/compare_still.h"
 #include "renderer/image_output.h"
+#include "renderer/panel_size.h"
 #include "renderer/ray_scene.h"
 #include "scenes/atomic_file.h"
 #include "skinning/character.h"
@@ -74,6 +76,13 @@ std::vector<FrameView> turntable_views(const Bounds& box, const TurntableMotion&
   return views;
 }
 
+std::vector<int> scale_prepass_frames(int frame_count) {
+  const int count = std::min(frame_count, kScalePrepassFrames);
+  std::vector<int> frames;
+  for (int i = 0; i < count; ++i) frames.push_back(int(std::int64_t(i) * frame_count / count));
+  return frames;
+}
+
 namespace {
 
 std::string frame_title(const TurntableJob& job, int frame) {
@@ -95,8 +104,16 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   for (int k = 0; k < n; ++k) all_times[k] = job.motion.time(k);
   Timer timer;
   const Bounds box = animation_bounds(prepared, job.animation, all_times);
-  const std::vector<FrameView> views = turntable_views(box, job.motion, job.settings);
+  RenderSettings settings = job.settings;
+  if (settings.auto_size) {
+    std::vector<float> azimuths(n);
+    for (int k = 0; k < n; ++k) azimuths[k] = job.motion.azimuth_deg(k);
+    const PanelSize size = auto_panel_size(box, settings.framing, azimuths);
+    settings.width = size.width, settings.height = size.height;
+  }
+  const std::vector<FrameView> views = turntable_views(box, job.motion, settings);
   result.times.posing += timer.lap();
+  result.width = settings.width, result.height = settings.height;
 
   std::vector<NormalMethod> methods;
   if (job.compare) {
@@ -108,6 +125,41 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   }
 
   std::unique_ptr<RayScene> scene;
+  auto pose_frame = [&](int frame) {
+    timer.lap();
+    PosedCharacter posed =
+        pose_at(prepared, job.animation, job.motion.time(frame), methods, tbb_ranges());
+    result.times.posing += timer.lap();
+    if (!scene)
+      scene = std::make_unique<RayScene>(device, prepared, posed, RaySceneOptions{.dynamic = true});
+    else
+      scene->update(posed, RayScene::Update::kRefit);
+    result.times.bvh += timer.lap();
+    return posed;
+  };
+
+  if (job.compare && settings.auto_error_max) {
+    RenderSettings coarse = settings;
+    coarse.width = std::max(8, settings.width / kScalePrepassDivisor);
+    coarse.height = std::max(8, settings.height / kScalePrepassDivisor);
+    coarse.spp = 1;
+    std::vector<PanelSpec> specs;
+    for (std::size_t m = 1; m < methods.size(); ++m)
+      specs.push_back({PanelSpec::Kind::kError, methods[m], NormalMethod::kExact});
+    std::vector<float> pixel_deg;
+    for (int frame : scale_prepass_frames(n)) {
+      const PosedCharacter posed = pose_frame(frame);
+      timer.lap();
+      for (const PanelImage& panel :
+           render_panels(*scene, posed, views[frame], coarse, specs).panels)
+        pixel_deg.insert(pixel_deg.end(), panel.pixel_values.begin(), panel.pixel_values.end());
+      result.times.tracing += timer.lap();
+    }
+    settings.error_max_deg = float(auto_error_max_deg(pixel_deg));
+    settings.auto_error_max = false;  // one scale for every frame
+  }
+  result.error_max_deg = settings.error_max_deg;
+
   std::future<void> writer;
   int written_frame = -1;
   auto finish_write = [&] {
@@ -117,27 +169,16 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     if (job.on_frame_written) job.on_frame_written(written_frame);
   };
   for (int frame : job.frames) {
-    timer.lap();
-    const PosedCharacter posed =
-        pose_at(prepared, job.animation, job.motion.time(frame), methods, tbb_ranges());
-    result.times.posing += timer.lap();
-
-    timer.lap();
-    if (!scene)
-      scene = std::make_unique<RayScene>(device, prepared, posed, RaySceneOptions{.dynamic = true});
-    else
-      scene->update(posed, RayScene::Update::kRefit);
-    result.times.bvh += timer.lap();
-
+    const PosedCharacter posed = pose_frame(frame);
     timer.lap();
     const FrameView& view = views[frame];
     Image image;
     if (job.compare) {
       CompareStill still = render_compare_still(*scene, posed, view, job.compared,
-                                                frame_title(job, frame), job.settings);
+                                                frame_title(job, frame), settings);
       image = std::move(still.layout.image);
     } else {
-      image = render_method(*scene, posed, view, job.method, job.settings);
+      image = render_method(*scene, posed, view, job.method, settings);
     }
     result.times.tracing += timer.lap();
 

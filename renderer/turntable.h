@@ -86,12 +86,25 @@ struct TurntableJob {
 struct TurntableResult {
   int rendered = 0;
   FrameTimes times;
+  int width = 0, height = 0;   // the panel size used (settings', or automatic)
+  double error_max_deg = 0.0;  // compare: the error scale used (settings', or automatic)
 };
+
+// Frames of the automatic error scale's pre-pass: this many evenly spaced frames of the whole
+// turntable (all of them if it has fewer), each traced at kScalePrepassDivisor times fewer
+// pixels per side with one sample per pixel.
+inline constexpr int kScalePrepassFrames = 8;
+inline constexpr int kScalePrepassDivisor = 4;
+std::vector<int> scale_prepass_frames(int frame_count);
 
 // Renders job.frames into job.folder (frame_path), each written atomically. The Embree scene is
 // built once (dynamic) and refitted for every later frame: the topology never changes. The
 // framing box is the union of the posed bounds at every frame time of the whole animation (not
-// only the selected frames), so that shards of one turntable frame it identically.
+// only the selected frames), so that shards of one turntable frame it identically. For the
+// same reason the automatic choices depend on the whole turntable only: with
+// settings.auto_size the panel size is auto_panel_size of that box over every frame's azimuth;
+// with job.compare and settings.auto_error_max the error scale is auto_error_max_deg of the
+// error panels of scale_prepass_frames (a pre-pass, before the first frame), one for all frames.
 TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job);
 
 }  // namespace skinray

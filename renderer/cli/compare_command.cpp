@@ -29,6 +29,7 @@ struct CompareCommand {
   RenderSettings settings;
   std::vector<std::string> methods;  // added to eq2 and eq3
   std::string output = "compare.png";
+  bool diff = false;  // --diff: the luminance difference panels
 };
 
 void run_compare(const CompareCommand& options) {
@@ -39,7 +40,8 @@ void run_compare(const CompareCommand& options) {
   json_path.replace_extension(".json");
   check_image_path(image_path);  // fail before the work, not after
   { const AtomicOutput probe(json_path); }
-  check_output_memory(options.settings, compare_panel_count(compared));
+  const int methods = int(compared.size());  // error panels (exact is not among them)
+  check_output_memory(options.settings, compare_panel_count(compared, options.diff), methods);
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
@@ -50,27 +52,42 @@ void run_compare(const CompareCommand& options) {
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
   const double pose_seconds = timer.seconds() - load_seconds;
 
+  const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
+  check_output_memory(settings, compare_panel_count(compared, options.diff), methods);
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);
-  const FrameView view = make_frame_view(posed, options.settings);
+  const FrameView view = make_frame_view(posed, settings);
   char title[512];
   std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s", loaded.label.c_str(),
                 loaded.animation_label.c_str(), loaded.time,
                 missing_normals_note(loaded, prepared).c_str());
   const CompareStill still =
-      render_compare_still(scene, posed, view, compared, title, options.settings);
+      render_compare_still(scene, posed, view, compared, title, settings, {.diff = options.diff});
   nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
   nlohmann::ordered_json panels = nlohmann::ordered_json::array();
   for (const ErrorPanelStats& e : still.errors)
     panels.push_back({{"method", std::string(method_name(e.method))},
                       {"pixel_max_deg", e.max_deg},
                       {"pixel_mean_deg", e.mean_deg}});
-  doc["render"] = {{"image", image_path.string()},
-                   {"panel_width", options.settings.width},
-                   {"panel_height", options.settings.height},
-                   {"spp", options.settings.spp},
-                   {"error_max_deg", options.settings.error_max_deg},
-                   {"error_panels", panels}};
+  doc["render"] = {
+      {"image", image_path.string()},
+      {"panel_width", settings.width},
+      {"panel_height", settings.height},
+      {"size", settings.auto_size ? "auto" : "fixed"},
+      {"spp", settings.spp},
+      {"error_max_deg", still.error_max_deg},
+      {"error_max", settings.auto_error_max ? nlohmann::ordered_json("auto")
+                                            : nlohmann::ordered_json(settings.error_max_deg)},
+      {"error_panels", panels}};
+  if (options.diff) {
+    nlohmann::ordered_json diffs = nlohmann::ordered_json::array();
+    for (const DiffPanelStats& d : still.diffs)
+      diffs.push_back({{"method", std::string(method_name(d.method))},
+                       {"darkest", d.darkest},
+                       {"brightest", d.brightest}});
+    doc["render"]["diff_max"] = still.diff_max;
+    doc["render"]["diff_panels"] = diffs;
+  }
   // The still and its statistics appear together or not at all: both are written whole to
   // their temporary names first, then renamed, the JSON last; should that rename fail, the new
   // still is taken away again.
@@ -124,6 +141,10 @@ void add_compare_command(CLI::App& app) {
       ->delimiter(',');
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->capture_default_str();
+  command->add_flag("--diff", options->diff,
+                    "also, per compared method, its shaded image's luminance (Rec. 709) minus "
+                    "exact's: blue darker, red brighter, on a symmetric scale of its own (the "
+                    "99th percentile of |difference| rounded up to a 1-2-5 step)");
   add_render_options(*command, options->settings);
   command->callback([options] { run_compare(*options); });
 }

@@ -34,7 +34,7 @@ void run_render(const RenderCommand& options) {
   const NormalMethod method = method_option(options.method, "--method");
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after
-  check_output_memory(options.settings, 1);
+  check_output_memory(options.settings, 1, error_view ? 1 : 0);
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
@@ -44,13 +44,15 @@ void run_render(const RenderCommand& options) {
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges());
 
+  const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
+  check_output_memory(settings, 1, error_view ? 1 : 0);
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);
-  const FrameView view = make_frame_view(posed, options.settings);
+  const FrameView view = make_frame_view(posed, settings);
   const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, method,
                        NormalMethod::kExact};
-  PanelImage panel =
-      std::move(render_panels(scene, posed, view, options.settings, std::span(&spec, 1)).panels[0]);
+  RenderedPanels rendered = render_panels(scene, posed, view, settings, std::span(&spec, 1));
+  PanelImage panel = std::move(rendered.panels[0]);
   Image image;
   if (error_view) {
     if (options.bare) {
@@ -64,18 +66,20 @@ void run_render(const RenderCommand& options) {
       std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s", loaded.label.c_str(),
                     loaded.animation_label.c_str(), loaded.time,
                     missing_normals_note(loaded, prepared).c_str());
-      image = compose_layout(std::span(&layout_panel, 1), title,
-                             ColorBarSpec{.max_value = options.settings.error_max_deg})
-                  .image;
+      ColorBarSpec bar{.max_value = float(rendered.error_max_deg)};
+      if (settings.auto_error_max) bar.label += ", automatic scale";
+      image = compose_layout(std::span(&layout_panel, 1), title, bar).image;
     }
-    std::printf("%s vs exact: max %.2f deg, mean %.3f deg over the image\n",
-                std::string(method_name(method)).c_str(), panel.max_deg, panel.mean_deg);
+    std::printf(
+        "%s vs exact: max %.2f deg, mean %.3f deg over the image; colour scale 0 to %g deg\n",
+        std::string(method_name(method)).c_str(), panel.max_deg, panel.mean_deg,
+        rendered.error_max_deg);
   } else {
     image = std::move(panel.image);
   }
   write_image(image, options.output);
   std::printf("wrote %s (%dx%d, %d spp, %s, %s at %.3f s)\n", options.output.c_str(), image.width,
-              image.height, options.settings.spp,
+              image.height, settings.spp,
               error_view ? ("error of " + options.method).c_str() : options.method.c_str(),
               loaded.label.c_str(), loaded.time);
 }

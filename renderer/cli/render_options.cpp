@@ -14,6 +14,7 @@
 #include "renderer/cli/character_options.h"
 #include "renderer/compare_still.h"
 #include "renderer/frame_renderer.h"
+#include "renderer/panel_size.h"
 #include "skinning/input_error.h"
 
 namespace skinray::cli {
@@ -38,13 +39,32 @@ CLI::Validator finite_number() {
       "");
 }
 
+void parse_error_max(const std::string& text, RenderSettings& settings) {
+  if (text == "auto") {
+    settings.auto_error_max = true;
+    return;
+  }
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || value < 0.1 || value > 180.0)
+    throw InputError("--error-max " + text + ": expected auto or degrees from 0.1 to 180");
+  settings.error_max_deg = float(value);
+  settings.auto_error_max = false;
+}
+
 void add_render_options(CLI::App& command, RenderSettings& settings) {
-  const std::string size_default =
-      std::to_string(settings.width) + "x" + std::to_string(settings.height);
+  // The command line's defaults: the panel follows the figure, the error scale the errors.
+  settings.auto_size = true;
+  settings.auto_error_max = true;
   command.add_option_function<std::string>(
       "--size",
-      [&settings](const std::string& s) { parse_size(s, settings.width, settings.height); },
-      "image size WxH in pixels (compare: of each panel); default " + size_default);
+      [&settings](const std::string& s) {
+        parse_size(s, settings.width, settings.height);
+        settings.auto_size = false;
+      },
+      "image size WxH in pixels (compare: of each panel); default: the shape of the figure as "
+      "the camera sees it (from 9:16 to 16:9) at about " +
+          std::to_string(kAutoPanelPixels) + " pixels, e.g. 480x640 for a standing figure");
   command.add_option("--spp", settings.spp, "samples per pixel (stratified, jittered)")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
@@ -104,12 +124,12 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
       ->check(finite_number())
       ->delimiter(',')
       ->expected(3);
-  command
-      .add_option("--error-max", settings.error_max_deg,
-                  "error view: degrees at the top of the colour map")
-      ->check(CLI::Range(0.1f, 180.0f))
-      ->check(finite_number())
-      ->capture_default_str();
+  command.add_option_function<std::string>(
+      "--error-max", [&settings](const std::string& s) { parse_error_max(s, settings); },
+      "error views: degrees at the top of the colour map (0.1..180), or auto (default): the "
+      "99th percentile of the error panels' pixel errors rounded up to 1, 2 or 5 times a power "
+      "of ten, at least 1 (turntable: one scale for all frames, from 8 frames of the whole "
+      "turntable)");
   command.add_option("--threads", settings.threads, "worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
@@ -127,7 +147,7 @@ std::size_t output_image_bytes(int width, int height, int panels) {
   return std::size_t(width) * std::size_t(height) * std::size_t(panels) * kBytesPerPixel;
 }
 
-void check_output_memory(const RenderSettings& settings, int panels) {
+void check_output_memory(const RenderSettings& settings, int panels, int error_panels) {
   std::size_t limit_mb = std::size_t(settings.max_memory_mb);
   if (limit_mb == 0) {
     const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
@@ -136,7 +156,7 @@ void check_output_memory(const RenderSettings& settings, int panels) {
   }
   const int threads = settings.threads > 0 ? settings.threads : tbb::info::default_concurrency();
   const std::size_t need = output_image_bytes(settings.width, settings.height, panels) +
-                           render_working_bytes(settings, threads);
+                           render_working_bytes(settings, threads, error_panels);
   const std::size_t need_mb = (need + (std::size_t{1} << 20) - 1) >> 20;
   if (need_mb > limit_mb)
     throw InputError("--size " + std::to_string(settings.width) + "x" +
@@ -145,6 +165,15 @@ void check_output_memory(const RenderSettings& settings, int panels) {
                      " MB, more than --max-memory-mb " + std::to_string(limit_mb) +
                      (settings.max_memory_mb ? "" : " (half of the physical memory)") +
                      ": use a smaller --size or raise --max-memory-mb");
+}
+
+RenderSettings with_panel_size(const RenderSettings& settings, const Bounds& bounds) {
+  RenderSettings sized = settings;
+  if (settings.auto_size) {
+    const PanelSize size = auto_panel_size(bounds, settings.framing);
+    sized.width = size.width, sized.height = size.height;
+  }
+  return sized;
 }
 
 std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added) {

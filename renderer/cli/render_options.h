@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "renderer/render_settings.h"
+#include "skinning/bounds.h"
 #include "skinning/normal_methods.h"
 
 namespace skinray::cli {
@@ -17,16 +18,25 @@ namespace skinray::cli {
 // Adds --size WxH, --spp, --azimuth, --elevation, --fov, --key, --fill, --rim, --no-shadows,
 // --ambient, --diffuse, --specular, --shininess, --background R,G,B, --error-max, --threads and
 // --max-memory-mb to `command`, writing into `settings` (which holds the defaults shown in --help).
+// Sets settings.auto_size (until --size) and settings.auto_error_max (until --error-max NUMBER).
 void add_render_options(CLI::App& command, RenderSettings& settings);
+
+// --error-max TEXT: "auto" or degrees in [0.1, 180]. Throws InputError for anything else.
+void parse_error_max(const std::string& text, RenderSettings& settings);
+
+// `settings` at auto_panel_size of `bounds` seen at its framing when settings.auto_size (no
+// --size), else unchanged.
+RenderSettings with_panel_size(const RenderSettings& settings, const Bounds& bounds);
 
 // Bytes the output images of `panels` panels of width x height need (panels, layout, 8-bit
 // copy, encoded file).
 std::size_t output_image_bytes(int width, int height, int panels);
 
 // Throws InputError, before any work, when the output images of `panels` panels at
-// settings.width x settings.height (and the renderer's working memory) need more than
-// settings.max_memory_mb (--max-memory-mb; 0: half of the physical memory).
-void check_output_memory(const RenderSettings& settings, int panels);
+// settings.width x settings.height (and the renderer's working memory for `error_panels` error
+// views) need more than settings.max_memory_mb (--max-memory-mb; 0: half of the physical
+// memory). An automatic size has about as many pixels as the default 640x480.
+void check_output_memory(const RenderSettings& settings, int panels, int error_panels = 0);
 
 // Rejects NaN and infinity, which CLI::Range and CLI::NonNegativeNumber let through (a NaN
 // camera angle makes Embree abort on invalid rays).

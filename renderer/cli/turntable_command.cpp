@@ -88,7 +88,8 @@ void run_turntable(const TurntableCommand& options) {
   check_assembly_path(options.mp4, folder);
   // Two frames are in memory at once: one traced while the last one is written.
   check_output_memory(options.settings,
-                      2 * (options.compare ? compare_panel_count(job.compared) : 1));
+                      2 * (options.compare ? compare_panel_count(job.compared) : 1),
+                      options.compare ? int(job.compared.size()) : 0);
 
   const auto threads = limit_threads(options.settings.threads);
 
@@ -136,6 +137,14 @@ void run_turntable(const TurntableCommand& options) {
   progress.finish();
   std::printf("%s\n",
               turntable_summary(result.rendered, skipped, result.times, wall.seconds()).c_str());
+  if (result.rendered > 0) {
+    std::printf("panels %dx%d%s", result.width, result.height,
+                options.settings.auto_size ? " (automatic)" : "");
+    if (options.compare)
+      std::printf(", error scale 0 to %g deg%s", result.error_max_deg,
+                  options.settings.auto_error_max ? " (automatic)" : "");
+    std::printf("\n");
+  }
 
   if (options.gif.empty() && options.mp4.empty()) return;
   std::vector<int> all(options.frames);

@@ -1,4 +1,5 @@
 // `skinray render` and `skinray compare` end to end: outputs, layout sizes, exit codes.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -7,7 +8,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "renderer/auto_scale.h"
 #include "renderer/image_output.h"
+#include "renderer/panel_size.h"
+#include "scenes/builtin_characters.h"
+#include "skinning/posing.h"
 #include "tests/cli/cli_runner.h"
 
 namespace skinray::test {
@@ -35,6 +40,81 @@ TEST(CompareCli, MethodsAddPanelsAfterEq2AndEq3) {
   // Seven panels of 80 pixels: exact, eq2, eq3, blended and three error views.
   EXPECT_GE(read_image(still).width, 7 * 80);
   EXPECT_LT(read_image(still).width, 8 * 80 + 60);
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream file(path);
+  return file ? nlohmann::json::parse(file) : nlohmann::json();
+}
+
+TEST(CompareCli, WithoutSizeThePanelTakesTheFiguresShapeAndTheScaleIsAutomatic) {
+  const fs::path folder = fresh_folder("compare_auto");
+  const fs::path still = folder / "auto.png";
+  ASSERT_EQ(run("compare --scene arm --resolution 16 --spp 1 --diff -o " + still.string()), 0);
+  const nlohmann::json doc = read_json(folder / "auto.json");
+  ASSERT_TRUE(doc.contains("render"));
+  const nlohmann::json& render = doc["render"];
+  // The size the library computes for the posed arm at the default framing.
+  const Character arm = make_builtin_character("arm", 16);
+  const PreparedCharacter prepared = prepare_character(arm);
+  const PosedCharacter posed =
+      pose_character(prepared, sample_frame_pose(arm, 0, doc["time"].get<double>()), {});
+  const PanelSize size = auto_panel_size(posed.bounds, CameraFraming{});
+  EXPECT_NE(size.width, 640);  // not the fixed default: the test would not tell them apart
+  EXPECT_EQ(render["panel_width"], size.width);
+  EXPECT_EQ(render["panel_height"], size.height);
+  EXPECT_EQ(render["size"], "auto");
+  // Seven panels of that width: exact, eq2, eq3, two error views, two differences.
+  const Image image = read_image(still);
+  EXPECT_GE(image.width, 7 * size.width);
+  EXPECT_LT(image.width, 8 * size.width);
+  // The automatic scale: a 1-2-5 step of at least 1 degree, recorded as used and as asked.
+  EXPECT_EQ(render["error_max"], "auto");
+  const double scale = render["error_max_deg"];
+  EXPECT_GE(scale, 1.0);
+  EXPECT_DOUBLE_EQ(round_up_125(scale), scale);
+  // The 99th percentile is at most the largest pixel error.
+  double pixel_max = 0.0;
+  for (const auto& panel : render["error_panels"])
+    pixel_max = std::max(pixel_max, panel["pixel_max_deg"].get<double>());
+  EXPECT_LE(scale, std::max(1.0, round_up_125(pixel_max)));
+  ASSERT_EQ(render["diff_panels"].size(), 2u);
+  EXPECT_EQ(render["diff_panels"][0]["method"], "eq2");
+  const double diff_max = render["diff_max"];
+  EXPECT_DOUBLE_EQ(round_up_125(diff_max), diff_max);
+  EXPECT_LE(render["diff_panels"][1]["darkest"].get<double>(), 0.0);
+
+  // --size and a number fix them.
+  const fs::path fixed = folder / "fixed.png";
+  ASSERT_EQ(run("compare --scene arm --resolution 16 --spp 1 --size 80x60 --error-max 30 -o " +
+                fixed.string()),
+            0);
+  const nlohmann::json fixed_doc = read_json(folder / "fixed.json");
+  EXPECT_EQ(fixed_doc["render"]["panel_width"], 80);
+  EXPECT_EQ(fixed_doc["render"]["panel_height"], 60);
+  EXPECT_EQ(fixed_doc["render"]["size"], "fixed");
+  EXPECT_EQ(fixed_doc["render"]["error_max"], 30.0);
+  EXPECT_EQ(fixed_doc["render"]["error_max_deg"], 30.0);
+  EXPECT_FALSE(fixed_doc["render"].contains("diff_panels"));
+  // A bad scale is refused before any output.
+  const CliRun bad =
+      run_skinray("compare --scene arm --error-max much -o " + (folder / "bad.png").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.all().find("--error-max much"), std::string::npos) << bad.all();
+  EXPECT_FALSE(fs::exists(folder / "bad.png"));
+}
+
+TEST(RenderCli, WithoutSizeTheImageTakesTheFiguresShape) {
+  const fs::path folder = fresh_folder("render_auto");
+  const CliRun done = run_skinray(
+      "render --scene arm --resolution 16 --spp 1 --view error "
+      "--method eq2 --bare -o " +
+      (folder / "e.png").string());
+  ASSERT_EQ(done.exit_code, 0) << done.all();
+  const Image image = read_image(folder / "e.png");
+  EXPECT_NE(image.width, 640);
+  EXPECT_NEAR(double(image.width) * image.height, kAutoPanelPixels, 0.01 * kAutoPanelPixels);
+  EXPECT_NE(done.out.find("colour scale 0 to "), std::string::npos) << done.out;
 }
 
 TEST(RenderCli, ErrorViewHasItsColourBarUnlessBare) {

@@ -119,6 +119,43 @@ TEST(TurntableCli, ShardsTogetherMakeTheSameFramesAsOneRun) {
         << "frame " << f;
 }
 
+// The line the run prints about its automatic choices ("panels WxH (automatic), error scale
+// ..."), or empty.
+std::string automatic_line(const CliRun& run) {
+  const std::size_t start = run.out.find("panels ");
+  return start == std::string::npos ? std::string()
+                                    : run.out.substr(start, run.out.find('\n', start) - start);
+}
+
+TEST(TurntableCli, ShardsAgreeWithOneRunUnderAutomaticSizeAndScale) {
+  const fs::path folder = test_folder();
+  const std::string common = "--resolution 16 --spp 1 --frames 4 --compare ";
+  const CliRun one = turntable(common + "-o " + (folder / "one").string());
+  ASSERT_EQ(one.exit_code, 0) << one.all();
+  const std::string choices = automatic_line(one);
+  EXPECT_NE(choices.find("(automatic), error scale 0 to "), std::string::npos) << one.all();
+  EXPECT_NE(choices.find("deg (automatic)"), std::string::npos) << one.all();
+  for (const char* shard : {"0/2", "1/2"}) {
+    const CliRun part =
+        turntable(common + "--shard " + shard + " -o " + (folder / "split").string());
+    ASSERT_EQ(part.exit_code, 0) << part.all();
+    EXPECT_EQ(automatic_line(part), choices) << "shard " << shard;
+  }
+  const CliRun range = turntable(common + "--range 3-3 -o " + (folder / "range").string());
+  ASSERT_EQ(range.exit_code, 0) << range.all();
+  EXPECT_EQ(automatic_line(range), choices);
+  // The same panel size and error scale in every run, hence the same frames to the bit.
+  int width = 0, height = 0;
+  for (int f = 0; f < 4; ++f) {
+    const std::vector<unsigned char> full =
+        read_rgb(frame_path(folder / "one", f), &width, &height);
+    ASSERT_FALSE(full.empty());
+    EXPECT_EQ(full, read_rgb(frame_path(folder / "split", f))) << "frame " << f;
+  }
+  EXPECT_EQ(read_rgb(frame_path(folder / "one", 3)), read_rgb(frame_path(folder / "range", 3)));
+  EXPECT_GT(width, 5 * 100);  // five automatic panels side by side, not the 64 x 48 of kSmall
+}
+
 TEST(TurntableCli, ARerunRendersNothingNewAndFillsOnlyTheGaps) {
   const fs::path folder = test_folder();
   ASSERT_EQ(turntable(kSmall + "--frames 5 -o " + folder.string()).exit_code, 0);

@@ -144,6 +144,23 @@ INSTANTIATE_TEST_SUITE_P(Characters, BuiltinGolden,
                                            GoldenCase{.name = "scale", .builtin = "scale"}),
                          [](const auto& info) { return info.param.name; });
 
+// The comparison still with the luminance difference panels (compare --diff) and the automatic
+// error scale, as `skinray compare --scene arm --diff` makes it (at the goldens' size).
+TEST(BuiltinGoldenDiff, ArmCompareStillWithDifferencePanelsMatches) {
+  RenderSettings settings = golden_settings();
+  settings.auto_error_max = true;
+  const GoldenCase c{.name = "arm", .builtin = "arm"};
+  const std::unique_ptr<PosedScene> s = pose_case(c, settings);
+  const CompareStill still = render_compare_still(
+      *s->scene, s->posed, s->view, default_compared_methods(), s->title, settings, {.diff = true});
+  EXPECT_EQ(still.diffs.size(), 2u);
+  EXPECT_GT(still.diff_max, 0.0);
+  const GoldenResult result = check_golden(
+      still.layout.image, kGoldenDir / "builtin" / "arm_compare_diff.png", kOutputDir / "arm");
+  EXPECT_TRUE(result.passed) << result.message;
+  if (result.updated) std::printf("%s\n", result.message.c_str());
+}
+
 // --- Shared characters (skipped when ../shared/models is absent) ------------------------
 
 class SharedGolden : public ::testing::TestWithParam<GoldenCase> {};
