@@ -314,14 +314,25 @@ float sample_error_deg(const FrameHits& hits, const RayScene& scene, const Posed
   return float(angle_deg(interpolate(method), interpolate(reference)));
 }
 
+namespace {
+
+// Bytes of every sample's angle of `error_panels` kError panels, kept until an automatic scale
+// is known. Above kMaxDeferredBytes (many samples per pixel) render_panels finds the scale by
+// a pass of the error panels alone instead, tracing twice but bounded in memory.
+constexpr std::size_t kMaxDeferredBytes = std::size_t{256} << 20;
+std::size_t deferred_angle_bytes(const RenderSettings& settings, int error_panels) {
+  return std::size_t(std::max(error_panels, 0)) * settings.width * settings.height * settings.spp *
+         sizeof(float);
+}
+
+}  // namespace
+
 std::size_t render_working_bytes(const RenderSettings& settings, int threads, int error_panels) {
   const int side = tile_side(settings.spp);
   const std::size_t tiles =
       std::size_t(std::max(threads, 1)) * side * side * settings.spp * FrameHits::kBytesPerSample;
-  const std::size_t deferred = settings.auto_error_max
-                                   ? std::size_t(std::max(error_panels, 0)) * settings.width *
-                                         settings.height * settings.spp * sizeof(float)
-                                   : 0;
+  const std::size_t angles = deferred_angle_bytes(settings, error_panels);
+  const std::size_t deferred = settings.auto_error_max && angles <= kMaxDeferredBytes ? angles : 0;
   // Per pixel of each kError panel: its mean angle.
   const std::size_t values =
       std::size_t(std::max(error_panels, 0)) * settings.width * settings.height * sizeof(float);
@@ -354,6 +365,23 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
                              const FrameView& view, const RenderSettings& settings,
                              std::span<const PanelSpec> specs) {
   using Kind = PanelSpec::Kind;
+  std::vector<PanelSpec> error_specs;
+  for (const PanelSpec& spec : specs)
+    if (spec.kind == Kind::kError) error_specs.push_back(spec);
+  // The colours of the error panels wait for an automatic scale, unless that takes too much
+  // memory: then a first pass of the error panels alone finds the scale.
+  const bool defer = settings.auto_error_max &&
+                     deferred_angle_bytes(settings, int(error_specs.size())) <= kMaxDeferredBytes;
+  if (settings.auto_error_max && !defer) {
+    RenderSettings fixed = settings;
+    fixed.auto_error_max = false;
+    const RenderedPanels first = render_panels(scene, posed, view, fixed, error_specs);
+    fixed.error_max_deg = float(auto_error_max_deg(values_of(first, error_specs, Kind::kError)));
+    RenderedPanels result = render_panels(scene, posed, view, fixed, specs);
+    result.trace_seconds += first.trace_seconds;
+    result.shade_seconds += first.shade_seconds;
+    return result;
+  }
   const Timer wall;
   const std::size_t pixels = std::size_t(settings.width) * settings.height;
   const int spp = settings.spp;
@@ -380,7 +408,7 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
       any_error = true;
       error[k].emplace(scene, posed, spec.method, spec.reference, settings);
       result.panels[k].pixel_values.resize(pixels);
-      if (settings.auto_error_max) deferred_deg[k].resize(pixels * spp);
+      if (defer) deferred_deg[k].resize(pixels * spp);
     } else {
       any_diff = true;
       DiffSources& d = diff[k];
@@ -427,10 +455,9 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
             if (phong[k]) {
               out = (*phong[k])(hits, first);
             } else if (error[k]) {
-              float* sample_deg =
-                  settings.auto_error_max ? &deferred_deg[k][pixel * spp] : samples.data();
+              float* sample_deg = defer ? &deferred_deg[k][pixel * spp] : samples.data();
               const AngleSum e = error[k]->angles(hits, first, sample_deg);
-              if (!settings.auto_error_max) out = error[k]->color(sample_deg, spp, fixed_error_max);
+              if (!defer) out = error[k]->color(sample_deg, spp, fixed_error_max);
               panel.pixel_values[pixel] = pixel_mean_deg(e);
               angles.add(e);
             } else {
@@ -460,10 +487,9 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   // The scales need every pixel: the panels waiting for theirs are coloured now.
   const Timer colouring;
   if (any_error) {
-    result.error_max_deg = settings.auto_error_max
-                               ? auto_error_max_deg(values_of(result, specs, Kind::kError))
-                               : fixed_error_max;
-    if (settings.auto_error_max)
+    result.error_max_deg =
+        defer ? auto_error_max_deg(values_of(result, specs, Kind::kError)) : fixed_error_max;
+    if (defer)
       for (std::size_t k = 0; k < specs.size(); ++k) {
         if (!error[k]) continue;
         tbb::parallel_for(std::size_t{0}, pixels, [&](std::size_t pixel) {

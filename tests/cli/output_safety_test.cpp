@@ -126,12 +126,14 @@ TEST(RenderMemory, OutputImagesAreCheckedBeforeAnyWork) {
             std::string::npos)
       << render.err;
   EXPECT_NE(render.err.find("more than --max-memory-mb 100"), std::string::npos) << render.err;
-  // Five panels of 16384^2 need about 41.6 GB.
+  // Five panels of 16384^2 need about 41.6 GB, and the two error panels' per-pixel angles 2 GB
+  // more (4 bytes a pixel each; the samples' angles that an automatic scale keeps at fewer
+  // samples would be 2 TB here, so the scale comes from a first pass instead).
   const CliRun compare =
       run_skinray("compare " + kArm + "--size 16384x16384 --spp 1024 --max-memory-mb 30000 -o " +
                   (folder / "c.png").string());
   EXPECT_EQ(compare.exit_code, 2) << compare.all();
-  EXPECT_NE(compare.err.find("with 5 panel image(s) needs about 396"), std::string::npos)
+  EXPECT_NE(compare.err.find("with 5 panel image(s) needs about 417"), std::string::npos)
       << compare.err;
   EXPECT_EQ(files_in(folder), std::vector<std::string>{});
 }
