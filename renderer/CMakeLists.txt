@@ -1,4 +1,5 @@
 add_library(skinray_renderer
+  auto_scale.cpp
   close_up_focus.cpp
   close_up_view.cpp
   colormap.cpp
@@ -9,6 +10,7 @@ add_library(skinray_renderer
   frame_renderer.cpp
   frame_tracer.cpp
   image_output.cpp
+  panel_size.cpp
   plot.cpp
   ray_scene.cpp
   turntable.cpp

@@ -32,12 +32,15 @@ struct LayoutRow {
 struct ColorBarSpec {
   float max_value = 60.0f;  // the map's top, at the right end
   std::string label = "angle to exact normal (degrees)";
+  float min_value = 0.0f;              // the map's bottom, at the left end
+  const Colormap* colormap = nullptr;  // not owned; null: compose_layout's `colormap`
 };
 
 struct CompareLayout {
-  Image image;                    // linear RGB
-  std::vector<PanelRect> panels;  // where each panel's picture is, row after row
-  PanelRect color_bar;            // the gradient itself (empty without a bar)
+  Image image;                        // linear RGB
+  std::vector<PanelRect> panels;      // where each panel's picture is, row after row
+  PanelRect color_bar;                // the first bar's gradient (empty without a bar)
+  std::vector<PanelRect> color_bars;  // every bar's gradient
 };
 
 // One row of panels under `title`, each captioned below; with `bar` a colour bar with ticks
@@ -45,12 +48,17 @@ struct CompareLayout {
 CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::string& title,
                              const std::optional<ColorBarSpec>& bar,
                              const Colormap& colormap = Colormap());
+// The same with any number of colour bars side by side under the row (ticks from min_value to
+// max_value; a tick at 0 when the range spans it).
+CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::string& title,
+                             std::span<const ColorBarSpec> bars,
+                             const Colormap& colormap = Colormap());
 
-// Rows of panels, top to bottom, each under its heading and captioned below, the colour bar
+// Rows of panels, top to bottom, each under its heading and captioned below, the colour bars
 // under the last; one row without a heading is the layout above. Throws std::invalid_argument
 // if panels differ in size (across rows too), or a row or all rows are empty.
 CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string& title,
-                             const std::optional<ColorBarSpec>& bar,
+                             std::span<const ColorBarSpec> bars,
                              const Colormap& colormap = Colormap());
 
 }  // namespace skinray

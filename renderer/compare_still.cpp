@@ -4,6 +4,8 @@
 #include "renderer/visible_vertices.h"
 #include "skinning/timer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace skinray {
@@ -50,12 +52,25 @@ std::string close_up_heading(const CloseUpFocus& focus) {
   return heading;
 }
 
+std::string diff_caption(char letter, NormalMethod method, const PanelImage& diff,
+                         DiffPanelStats& stats) {
+  stats.method = method;
+  for (float d : diff.pixel_values)
+    if (!std::isnan(d))
+      stats.darkest = std::min(stats.darkest, double(d)),
+      stats.brightest = std::max(stats.brightest, double(d));
+  char range[96];
+  std::snprintf(range, sizeof range, "luminance %+.3f .. %+.3f", stats.darkest, stats.brightest);
+  return std::string("(") + letter + ") " + std::string(method_name(method)) + " minus exact\n" +
+         range;
+}
+
 }  // namespace
 
 CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& posed,
                                   const FrameView& view, std::span<const NormalMethod> compared,
                                   const std::string& title, const RenderSettings& settings,
-                                  const FocusRequest& focus) {
+                                  const CompareStillOptions& options) {
   std::vector<NormalMethod> methods;
   for (NormalMethod m : compared)
     if (m != NormalMethod::kExact) methods.push_back(m);
@@ -65,15 +80,20 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   for (NormalMethod m : methods) specs.push_back({PanelSpec::Kind::kShaded, m});
   for (NormalMethod m : methods)
     specs.push_back({PanelSpec::Kind::kError, m, NormalMethod::kExact});
+  if (options.diff)
+    for (NormalMethod m : methods)
+      specs.push_back({PanelSpec::Kind::kDiff, m, NormalMethod::kExact});
   CompareStill still;
   // With a focus, the full view's hits also say which vertices it sees.
   std::optional<VisibleVertices> visible;
   TileHitsObserver observe;
-  if (focus.kind != FocusRequest::Kind::kNone) {
+  if (options.focus.kind != FocusRequest::Kind::kNone) {
     visible.emplace(scene.prepared());
     observe = [&visible](const FrameHits& hits) { visible->add(hits); };
   }
   const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
+  still.error_max_deg = rendered.error_max_deg;
+  still.diff_max = rendered.diff_max;
   still.trace_seconds = rendered.trace_seconds;
   still.shade_seconds = rendered.shade_seconds;
 
@@ -81,12 +101,17 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   RenderedPanels close_ups;
   if (visible) {
     const Timer focus_timer;
-    still.focus = choose_focus(scene.prepared(), posed, *visible, focus, methods);
+    still.focus = choose_focus(scene.prepared(), posed, *visible, options.focus, methods);
     still.focus_seconds = focus_timer.seconds();
   }
   if (still.focus) {
     still.close_up = close_up_view(view, still.focus->region, settings.framing.margin);
-    close_ups = render_panels(scene, posed, *still.close_up, settings, specs);
+    // The full row's scales: one colour is one error (or difference) across the still.
+    RenderSettings close_up_settings = settings;
+    close_up_settings.auto_error_max = false;
+    close_up_settings.error_max_deg = float(still.error_max_deg);
+    close_up_settings.diff_max = float(still.diff_max);
+    close_ups = render_panels(scene, posed, *still.close_up, close_up_settings, specs);
     still.trace_seconds += close_ups.trace_seconds;
     still.shade_seconds += close_ups.shade_seconds;
   }
@@ -102,38 +127,54 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     const PanelImage& panel = rendered.panels[i];
     if (specs[i].kind == PanelSpec::Kind::kShaded) {
       rows[0].panels.push_back({&panel.image, shaded_caption(letter++, specs[i].method), mark});
-    } else {
+    } else if (specs[i].kind == PanelSpec::Kind::kError) {
       rows[0].panels.push_back(
           {&panel.image, error_caption(letter++, specs[i].method, panel), mark});
       still.errors.push_back({specs[i].method, panel.max_deg, panel.mean_deg});
+    } else {
+      still.diffs.emplace_back();
+      rows[0].panels.push_back(
+          {&panel.image, diff_caption(letter++, specs[i].method, panel, still.diffs.back()), mark});
     }
   }
   if (still.focus) {
     rows[1].heading = close_up_heading(*still.focus);
     std::size_t error_panel = 0;
     for (std::size_t i = 0; i < specs.size(); ++i) {
-      const Image* image = &close_ups.panels[i].image;
-      if (specs[i].kind == PanelSpec::Kind::kShaded)
-        rows[1].panels.push_back({image, shaded_caption(letter++, specs[i].method)});
-      else
+      const PanelImage& panel = close_ups.panels[i];
+      if (specs[i].kind == PanelSpec::Kind::kShaded) {
+        rows[1].panels.push_back({&panel.image, shaded_caption(letter++, specs[i].method)});
+      } else if (specs[i].kind == PanelSpec::Kind::kError) {
         rows[1].panels.push_back(
-            {image, close_up_error_caption(letter++, still.focus->methods[error_panel++])});
+            {&panel.image, close_up_error_caption(letter++, still.focus->methods[error_panel++])});
+      } else {
+        DiffPanelStats close_up_diff;
+        rows[1].panels.push_back(
+            {&panel.image, diff_caption(letter++, specs[i].method, panel, close_up_diff)});
+      }
     }
   }
-  std::optional<ColorBarSpec> bar;
+  std::vector<ColorBarSpec> bars;
+  const Colormap diverging = Colormap::diverging();
   if (!methods.empty()) {
-    bar = ColorBarSpec{};
-    bar->max_value = settings.error_max_deg;
+    ColorBarSpec& bar = bars.emplace_back();
+    bar.max_value = float(still.error_max_deg);
+    if (settings.auto_error_max) bar.label += ", automatic scale";
+    if (options.diff)
+      bars.push_back({.max_value = float(still.diff_max),
+                      .label = "luminance minus exact's (blue darker, red brighter)",
+                      .min_value = -float(still.diff_max),
+                      .colormap = &diverging});
   }
-  still.layout = compose_layout(std::span<const LayoutRow>(rows), title, bar);
+  still.layout = compose_layout(std::span<const LayoutRow>(rows), title, bars);
   still.layout_seconds = timer.seconds();
   return still;
 }
 
-int compare_panel_count(std::span<const NormalMethod> compared, bool close_ups) {
+int compare_panel_count(std::span<const NormalMethod> compared, bool diff, bool close_ups) {
   int methods = 0;
   for (NormalMethod m : compared) methods += m != NormalMethod::kExact;
-  return (1 + 2 * methods) * (close_ups ? 2 : 1);
+  return (1 + (diff ? 3 : 2) * methods) * (close_ups ? 2 : 1);
 }
 
 }  // namespace skinray

@@ -302,7 +302,7 @@ void BM_CompareStillWithCloseUps(benchmark::State& state) {
   for (auto _ : state) {
     const CompareStill still =
         render_compare_still(*f.scene, f.posed, f.view, methods, "bench", f.settings,
-                             FocusRequest{FocusRequest::Kind::kAuto});
+                             CompareStillOptions{.focus = {FocusRequest::Kind::kAuto}});
     benchmark::DoNotOptimize(still.layout.image.pixels.data());
   }
 }

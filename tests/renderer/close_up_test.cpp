@@ -87,8 +87,9 @@ TEST(CloseUp, ArmRegionHoldsTheWorstVisibleVertexAndTheEyeStays) {
   ASSERT_GT(eq2_error(s, worst), 1.0) << "the arm's bend makes eq2 err";
 
   const std::vector<NormalMethod> compared = default_compared_methods();
-  const CompareStill still = render_compare_still(
-      s.scene, s.posed, s.view, compared, "t", s.settings, FocusRequest{FocusRequest::Kind::kAuto});
+  const CompareStill still =
+      render_compare_still(s.scene, s.posed, s.view, compared, "t", s.settings,
+                           CompareStillOptions{.focus = {FocusRequest::Kind::kAuto}});
   ASSERT_TRUE(still.focus);
   ASSERT_TRUE(still.close_up);
   const CloseUpFocus& focus = *still.focus;
@@ -127,7 +128,7 @@ TEST(CloseUp, LightsAreTheFullViewsLights) {
   const ArmScene s;
   const CompareStill still =
       render_compare_still(s.scene, s.posed, s.view, default_compared_methods(), "t", s.settings,
-                           FocusRequest{FocusRequest::Kind::kAuto});
+                           CompareStillOptions{.focus = {FocusRequest::Kind::kAuto}});
   ASSERT_TRUE(still.close_up);
   const std::vector<Light>& full = s.view.lights;
   const std::vector<Light>& close = still.close_up->lights;
@@ -199,7 +200,7 @@ TEST(CloseUp, NamedJointOrUnknownNameListingTheJoints) {
   }
   const CompareStill still =
       render_compare_still(s.scene, s.posed, s.view, default_compared_methods(), "t", s.settings,
-                           FocusRequest{FocusRequest::Kind::kJoint, 1});
+                           CompareStillOptions{.focus = {FocusRequest::Kind::kJoint, 1}});
   ASSERT_TRUE(still.focus);
   EXPECT_EQ(still.focus->node, 1);
   EXPECT_EQ(still.focus->joint, "shoulder");
@@ -217,10 +218,11 @@ TEST(CloseUp, StillHasASecondRowAndMarksTheRegion) {
   const std::vector<NormalMethod> compared = default_compared_methods();
   const CompareStill one =
       render_compare_still(s.scene, s.posed, s.view, compared, "t", s.settings);
-  const CompareStill none =
-      render_compare_still(s.scene, s.posed, s.view, compared, "t", s.settings, FocusRequest{});
-  const CompareStill two = render_compare_still(s.scene, s.posed, s.view, compared, "t", s.settings,
-                                                FocusRequest{FocusRequest::Kind::kAuto});
+  const CompareStill none = render_compare_still(s.scene, s.posed, s.view, compared, "t",
+                                                 s.settings, CompareStillOptions{});
+  const CompareStill two =
+      render_compare_still(s.scene, s.posed, s.view, compared, "t", s.settings,
+                           CompareStillOptions{.focus = {FocusRequest::Kind::kAuto}});
   EXPECT_FALSE(one.focus);
   EXPECT_FALSE(none.focus);
   // No focus is the one-row still, pixel for pixel.
@@ -230,7 +232,7 @@ TEST(CloseUp, StillHasASecondRowAndMarksTheRegion) {
                          one.layout.image.pixels.begin()));
   ASSERT_EQ(one.layout.panels.size(), 5u);
   ASSERT_EQ(two.layout.panels.size(), 10u);
-  EXPECT_EQ(compare_panel_count(compared, true), 10);
+  EXPECT_EQ(compare_panel_count(compared, /*diff=*/false, /*close_ups=*/true), 10);
   EXPECT_EQ(two.layout.image.width, one.layout.image.width);
   EXPECT_GT(two.layout.image.height, one.layout.image.height + s.settings.height);
   for (int i = 0; i < 5; ++i) {

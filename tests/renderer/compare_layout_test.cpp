@@ -80,7 +80,7 @@ TEST(CompareLayout, RowsUnderHeadingsWithMarkedPanels) {
     rows[1].panels.push_back({&blue, "close " + std::to_string(i)});
   }
   rows[1].heading = "close-up: elbow";
-  const CompareLayout two = compose_layout(std::span<const LayoutRow>(rows), "t", std::nullopt);
+  const CompareLayout two = compose_layout(std::span<const LayoutRow>(rows), "t", {});
   const CompareLayout one = compose_layout(rows[0].panels, "t", std::nullopt);
   ASSERT_EQ(two.panels.size(), 6u);
   EXPECT_EQ(two.image.width, one.image.width);
@@ -104,11 +104,9 @@ TEST(CompareLayout, RowsUnderHeadingsWithMarkedPanels) {
   // A close-up of another size, or an empty row, is refused.
   const Image small(40, 30);
   rows[1].panels[1].image = &small;
-  EXPECT_THROW(compose_layout(std::span<const LayoutRow>(rows), "t", std::nullopt),
-               std::invalid_argument);
+  EXPECT_THROW(compose_layout(std::span<const LayoutRow>(rows), "t", {}), std::invalid_argument);
   rows[1].panels.clear();
-  EXPECT_THROW(compose_layout(std::span<const LayoutRow>(rows), "t", std::nullopt),
-               std::invalid_argument);
+  EXPECT_THROW(compose_layout(std::span<const LayoutRow>(rows), "t", {}), std::invalid_argument);
 }
 
 TEST(CompareStill, PaperOrderFivePanelsOrMoreWithMethods) {
