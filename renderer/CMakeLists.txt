@@ -5,6 +5,8 @@ add_library(skinray_renderer
   embree_device.cpp
   frame_renderer.cpp
   frame_tracer.cpp
+  image_compare.cpp
+  kernel_report.cpp
   image_output.cpp
   ray_scene.cpp
   turntable.cpp

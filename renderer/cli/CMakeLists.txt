@@ -11,6 +11,7 @@ add_library(skinray_cli STATIC
   stats_command.cpp
   stats_json.cpp
   turntable_command.cpp
+  turntable_assembly.cpp
   turntable_progress.cpp
 )
 target_link_libraries(skinray_cli PUBLIC skinray_renderer skinray_scenes CLI11::CLI11

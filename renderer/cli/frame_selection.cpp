@@ -1,6 +1,7 @@
 #include "renderer/cli/frame_selection.h"
 
 #include <charconv>
+#include <cstdlib>
 #include <optional>
 #include <string_view>
 
@@ -19,7 +20,51 @@ std::optional<int> parse_count(std::string_view text) {
   return value;
 }
 
+std::string variable_list() {
+  std::string text;
+  for (std::size_t i = 0; i < kShardIndexVariables.size(); ++i)
+    text += std::string(i ? " or " : "") + kShardIndexVariables[i];
+  return text;
+}
+
+// --shard auto: "K/N" with K from the first index variable set; --shard-count alone is refused.
+std::string shard_text(const FrameSelection& selection) {
+  if (selection.shard != "auto") {
+    if (selection.shard_count != 0)
+      throw InputError("--shard-count " + std::to_string(selection.shard_count) +
+                       ": only with --shard auto (--shard K/N names N itself)");
+    return selection.shard;
+  }
+  if (selection.shard_count < 1)
+    throw InputError(
+        "--shard auto: needs --shard-count N, the number of shards (the job array's size; the "
+        "array's own variables cannot give it when tasks are resubmitted)");
+  for (const char* name : kShardIndexVariables) {
+    const auto found = selection.environment.find(name);
+    if (found == selection.environment.end() || found->second.empty()) continue;
+    const std::optional<int> k = parse_count(found->second);
+    if (!k)
+      throw InputError("--shard auto: " + std::string(name) + "='" + found->second +
+                       "' is not a shard index (a whole number >= 0)");
+    if (*k >= selection.shard_count)
+      throw InputError("--shard auto: " + std::string(name) + "=" + found->second +
+                       " is not below --shard-count " + std::to_string(selection.shard_count) +
+                       " (indices 0 .. " + std::to_string(selection.shard_count - 1) + ")");
+    return std::to_string(*k) + "/" + std::to_string(selection.shard_count);
+  }
+  throw InputError("--shard auto: none of " + variable_list() +
+                   " is set (run it as a task of a Slurm job array or a Kubernetes Indexed Job, "
+                   "or give --shard K/N)");
+}
+
 }  // namespace
+
+std::map<std::string, std::string> shard_index_environment() {
+  std::map<std::string, std::string> environment;
+  for (const char* name : kShardIndexVariables)
+    if (const char* value = std::getenv(name)) environment[name] = value;
+  return environment;
+}
 
 std::vector<int> select_frames(const FrameSelection& selection) {
   const int n = selection.frame_count;
@@ -44,8 +89,9 @@ std::vector<int> select_frames(const FrameSelection& selection) {
     first = *a, last = *b;
   }
   int shard_index = 0, shard_count = 1;
-  if (!selection.shard.empty()) {
-    const std::string& text = selection.shard;
+  const std::string shard = shard_text(selection);
+  if (!shard.empty()) {
+    const std::string& text = shard;
     const std::size_t slash = text.find('/');
     const std::optional<int> k = slash == std::string::npos
                                      ? std::nullopt

@@ -14,9 +14,11 @@
 #include "renderer/cli/commands.h"
 #include "renderer/cli/frame_selection.h"
 #include "renderer/cli/render_options.h"
+#include "renderer/cli/turntable_assembly.h"
 #include "renderer/cli/turntable_progress.h"
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
+#include "renderer/kernel_report.h"
 #include "renderer/turntable.h"
 #include "renderer/video_output.h"
 #include "scenes/atomic_file.h"
@@ -38,18 +40,12 @@ struct TurntableCommand {
   bool compare = false;
   std::vector<std::string> methods;  // --compare: added to eq2 and eq3
   std::string range, shard;
+  int shard_count = 0;  // --shard auto
+  bool assemble = false;
   std::string gif, mp4;
   double fps = 12.0;
   std::string output;
 };
-
-std::string frame_list(const std::vector<int>& frames) {
-  std::string text;
-  for (std::size_t i = 0; i < frames.size() && i < 10; ++i)
-    text += (i ? ", " : "") + std::to_string(frames[i]);
-  if (frames.size() > 10) text += ", ... (" + std::to_string(frames.size()) + " in all)";
-  return text;
-}
 
 // A GIF or MP4 path must be writable before any frame is rendered: its folder exists (or is
 // the frame folder, which the run creates) and it is not a folder itself.
@@ -64,7 +60,33 @@ void check_assembly_path(const std::string& path, const fs::path& frame_folder) 
   const AtomicOutput probe(file);  // throws InputError for a missing or unwritable folder
 }
 
-void run_turntable(const TurntableCommand& options) {
+// --assemble: the GIF/MP4 of the frames already in the folder; nothing is loaded or rendered.
+// The frame count is the folder's manifest (written by the runs that rendered the frames).
+void run_assembly(const TurntableCommand& options, bool frames_given,
+                  const std::optional<fs::path>& ffmpeg) {
+  if (options.gif.empty() && options.mp4.empty())
+    throw InputError("--assemble: give --gif FILE and/or --mp4 FILE");
+  if (!options.range.empty() || !options.shard.empty())
+    throw InputError("--assemble builds from every frame: --range and --shard do not apply");
+  const fs::path folder = options.output;
+  if (!fs::is_directory(folder))
+    throw InputError("--assemble -o " + options.output + ": no such folder of frames");
+  const std::optional<int> frame_count = read_manifest(folder);
+  if (!frame_count)
+    throw InputError("--assemble -o " + options.output + ": no " + manifest_path(folder).string() +
+                     " (written by skinray turntable when it renders into the folder)");
+  if (frames_given) check_manifest(folder, options.frames);
+  check_assembly_path(options.gif, folder);
+  check_assembly_path(options.mp4, folder);
+  assemble_frames({.folder = folder,
+                   .frame_count = *frame_count,
+                   .gif = options.gif,
+                   .mp4 = options.mp4,
+                   .ffmpeg = ffmpeg,
+                   .fps = options.fps});
+}
+
+void run_turntable(const TurntableCommand& options, bool frames_given) {
   const Timer wall;
   // Checked before any work, so that a missing tool does not cost a whole render.
   std::optional<fs::path> ffmpeg;
@@ -75,15 +97,20 @@ void run_turntable(const TurntableCommand& options) {
                        ": ffmpeg is not on PATH, so no MP4 can be made; install ffmpeg, or "
                        "leave out --mp4 (the frames and --gif do not need it)");
   }
+  if (options.assemble) return run_assembly(options, frames_given, ffmpeg);
   TurntableJob job;
   job.compare = options.compare;
   if (options.compare)
     job.compared = compared_methods(options.methods);
   else
     job.method = method_option(options.method, "--method");
-  job.frames = select_frames(
-      {.frame_count = options.frames, .range = options.range, .shard = options.shard});
+  job.frames = select_frames({.frame_count = options.frames,
+                              .range = options.range,
+                              .shard = options.shard,
+                              .shard_count = options.shard_count,
+                              .environment = shard_index_environment()});
   const fs::path folder = options.output;
+  check_manifest(folder, options.frames);
   check_assembly_path(options.gif, folder);
   check_assembly_path(options.mp4, folder);
   // Two frames are in memory at once: one traced while the last one is written.
@@ -117,6 +144,7 @@ void run_turntable(const TurntableCommand& options) {
   if (!fs::is_directory(folder))
     throw InputError(options.output + ": cannot create the output folder" +
                      (ec ? ": " + ec.message() : std::string()));
+  write_manifest(folder, options.frames);
   const LeftoverTemps leftovers = remove_leftover_temps(folder);
   if (!leftovers.removed.empty())
     std::fprintf(stderr, "removed %zu temporary file(s) of killed runs on this host\n",
@@ -130,6 +158,12 @@ void run_turntable(const TurntableCommand& options) {
   const int skipped = selected - static_cast<int>(job.frames.size());
 
   EmbreeDevice device;
+  std::vector<std::size_t> palette_sizes;
+  for (const auto& bones :
+       sample_frame_pose(loaded.character, loaded.animation, job.motion.time(0)).part_bones)
+    palette_sizes.push_back(bones.size());
+  std::printf("%s\n", kernel_report(device, palette_sizes).c_str());
+  std::fflush(stdout);  // a job's log shows it before the frames' progress
   TurntableProgress progress(static_cast<int>(job.frames.size()), ::isatty(2) == 1);
   job.on_frame_written = [&progress](int) { progress.frame_done(); };
   const TurntableResult result = render_turntable(device, job);
@@ -138,25 +172,12 @@ void run_turntable(const TurntableCommand& options) {
               turntable_summary(result.rendered, skipped, result.times, wall.seconds()).c_str());
 
   if (options.gif.empty() && options.mp4.empty()) return;
-  std::vector<int> all(options.frames);
-  for (int k = 0; k < options.frames; ++k) all[k] = k;
-  const std::vector<int> missing = frames_to_render(folder, all);
-  if (!missing.empty())
-    throw InputError(options.output + ": cannot assemble " +
-                     (options.gif.empty() ? "--mp4" : "--gif") + ": frames " + frame_list(missing) +
-                     " are not rendered yet (render the other --range or --shard parts first)");
-  if (!options.gif.empty()) {
-    std::vector<fs::path> paths;
-    for (int k : all) paths.push_back(frame_path(folder, k));
-    write_gif(paths, options.gif, options.fps);
-    std::printf("wrote %s (%d frames at %g fps)\n", options.gif.c_str(), options.frames,
-                options.fps);
-  }
-  if (ffmpeg) {
-    write_mp4(*ffmpeg, folder, options.frames, options.fps, options.mp4);
-    std::printf("wrote %s (%d frames at %g fps, ffmpeg %s)\n", options.mp4.c_str(), options.frames,
-                options.fps, ffmpeg->c_str());
-  }
+  assemble_frames({.folder = folder,
+                   .frame_count = options.frames,
+                   .gif = options.gif,
+                   .mp4 = options.mp4,
+                   .ffmpeg = ffmpeg,
+                   .fps = options.fps});
 }
 
 }  // namespace
@@ -197,7 +218,15 @@ void add_turntable_command(CLI::App& app) {
   command->add_option("--range", options->range,
                       "render frames A-B only (inclusive, 0-based), e.g. 0-11");
   command->add_option("--shard", options->shard,
-                      "render frames whose index modulo N is K, e.g. 1/4 (job arrays)");
+                      "render frames whose index modulo N is K, e.g. 1/4 (job arrays); auto: K "
+                      "from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX, N from --shard-count");
+  command
+      ->add_option("--shard-count", options->shard_count,
+                   "with --shard auto: N, the number of shards")
+      ->check(CLI::Range(1, 100000));
+  command->add_flag("--assemble", options->assemble,
+                    "only build --gif/--mp4 from the frames already in -o DIR (its "
+                    "turntable.json gives the frame count); renders nothing, loads no model");
   command->add_option("--gif", options->gif,
                       "also assemble all frames into this animated GIF (needs every frame)");
   command->add_option("--mp4", options->mp4,
@@ -209,7 +238,8 @@ void add_turntable_command(CLI::App& app) {
   command->add_option("-o,--output", options->output, "folder for the frames (created if needed)")
       ->required();
   add_render_options(*command, options->settings);
-  command->callback([options] { run_turntable(*options); });
+  command->callback(
+      [options, command] { run_turntable(*options, command->count("--frames") > 0); });
 }
 
 }  // namespace skinray::cli

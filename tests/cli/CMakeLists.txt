@@ -10,3 +10,11 @@ skinray_add_test(cli_tests LABEL cli
   LIBS skinray_cli_runner skinray_cli skinray_renderer skinray_scenes skinray_skinning
     PkgConfig::OIIO nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests skinray)
+
+# A one-node Slurm cluster on localhost runs renderer/cli/turntable.sbatch (needs root and the
+# Debian packages slurm-wlm and munge; skipped, saying so, where the daemons cannot start).
+add_test(NAME slurm_turntable
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_turntable_test.sh $<TARGET_FILE:skinray>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_turntable)
+set_tests_properties(slurm_turntable PROPERTIES LABELS farm SKIP_RETURN_CODE 77 TIMEOUT 300
+  RUN_SERIAL TRUE)

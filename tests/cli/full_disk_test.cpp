@@ -118,6 +118,7 @@ TEST_F(FullDisk, TurntableFramesAreCompleteOrAbsentAndARerunRedoesTheRest) {
   EXPECT_NE(failed.err.find(": cannot write: " + cause()), std::string::npos) << failed.err;
   int complete = 0;
   for (const std::string& name : files_in(frames)) {
+    if (name == "turntable.json") continue;  // the manifest (compared after the rerun)
     ASSERT_EQ(name.rfind("frame_", 0), 0u) << "no temporary file is left: " << name;
     EXPECT_EQ(read_file(frames / name), read_file(reference / name)) << name << " is complete";
     ++complete;

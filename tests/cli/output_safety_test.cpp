@@ -84,7 +84,7 @@ TEST(TurntableResume, LeftoverTempsOfDeadProcessesAreRemovedOthersListedNoneCoun
   EXPECT_NE(run.err.find("ignored " + (frames / running).string()), std::string::npos);
   EXPECT_EQ(files_in(frames),
             (std::vector<std::string>{other_host, running, "frame_0000.png", "frame_0001.png",
-                                      "frame_0002.png", "frame_0003.png"}));
+                                      "frame_0002.png", "frame_0003.png", "turntable.json"}));
   for (int k = 0; k < 4; ++k)
     EXPECT_EQ(read_image(frames / ("frame_000" + std::to_string(k) + ".png")).width, 64);
 }

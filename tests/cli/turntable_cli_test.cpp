@@ -202,6 +202,66 @@ TEST(TurntableCli, GifOfAnIncompleteShardIsAnError) {
   EXPECT_EQ(frame_files(folder / "frames"), names_of({0, 2}));  // the shard itself is done
 }
 
+TEST(TurntableCli, ShardAutoReadsTheArrayIndexAndAssembleBuildsTheGifAlone) {
+  const fs::path folder = test_folder();
+  const fs::path frames = folder / "frames", gif = folder / "turn.gif";
+  for (const char* index : {"SLURM_ARRAY_TASK_ID=1", "JOB_COMPLETION_INDEX=0"}) {
+    const CliRun run =
+        turntable(kSmall + "--frames 5 --shard auto --shard-count 2 -o " + frames.string(), index);
+    ASSERT_EQ(run.exit_code, 0) << run.all();
+    EXPECT_NE(run.out.find("kernels: skinning "), std::string::npos) << run.out;
+    EXPECT_NE(run.out.find(", embree "), std::string::npos) << run.out;
+  }
+  EXPECT_EQ(frame_files(frames), names_of(iota(0, 4)));
+  EXPECT_TRUE(fs::exists(frames / "turntable.json"));
+  // No model option, no --frames: the manifest gives the count; nothing is rendered.
+  const CliRun run = turntable("--assemble -o " + frames.string() + " --gif " + gif.string());
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  EXPECT_EQ(run.out.find("kernels:"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("(5 frames at 12 fps)"), std::string::npos) << run.out;
+  auto in = OIIO::ImageInput::open(gif.string());
+  ASSERT_TRUE(in);
+  int subimages = 0;
+  while (in->seek_subimage(subimages, 0)) ++subimages;
+  EXPECT_EQ(subimages, 5);
+}
+
+TEST(TurntableCli, AssembleListsTheMissingFramesAndRefusesAnotherFrameCount) {
+  const fs::path folder = test_folder();
+  const fs::path frames = folder / "frames", gif = folder / "turn.gif";
+  CliRun run = turntable(kSmall + "--frames 6 --shard 1/3 -o " + frames.string());
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  run = turntable("--assemble -o " + frames.string() + " --gif " + gif.string());
+  EXPECT_EQ(run.exit_code, 2) << run.all();
+  EXPECT_NE(run.err.find("frames 0, 2, 3, 5 are not rendered yet"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(gif));
+  run = turntable("--assemble --frames 7 -o " + frames.string() + " --gif " + gif.string());
+  EXPECT_EQ(run.exit_code, 2) << run.all();
+  EXPECT_NE(run.err.find("holds a turntable of 6 frames"), std::string::npos) << run.err;
+  // A shard given another --frames would split another turntable: refused before rendering.
+  run = turntable(kSmall + "--frames 8 --shard 0/3 -o " + frames.string());
+  EXPECT_EQ(run.exit_code, 2) << run.all();
+  EXPECT_EQ(frame_files(frames), names_of({1, 4}));
+  run = turntable("--assemble -o " + (folder / "none").string() + " --gif " + gif.string());
+  EXPECT_EQ(run.exit_code, 2) << run.all();
+  EXPECT_NE(run.err.find("no such folder of frames"), std::string::npos) << run.err;
+  run = turntable("--assemble -o " + frames.string());
+  EXPECT_EQ(run.exit_code, 2) << run.all();
+  EXPECT_NE(run.err.find("give --gif FILE"), std::string::npos) << run.err;
+}
+
+TEST(TurntableCli, ShardAutoWithoutAnIndexVariableNamesThem) {
+  const fs::path folder = test_folder();
+  const CliRun run = turntable(
+      kSmall + "--frames 4 --shard auto --shard-count 2 -o " + (folder / "frames").string(),
+      "SLURM_ARRAY_TASK_ID=");
+  EXPECT_EQ(run.exit_code, 2) << run.all();
+  EXPECT_NE(run.err.find("none of SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX is set"),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(fs::exists(folder / "frames"));
+}
+
 TEST(TurntableCli, Mp4WithoutFfmpegSaysSoPlainlyBeforeRendering) {
   const fs::path folder = test_folder();
   fs::create_directories(folder / "empty-path");

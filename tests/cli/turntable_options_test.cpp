@@ -92,6 +92,72 @@ TEST(SelectFrames, BadInputNamesTheOption) {
             std::string::npos);
 }
 
+std::string selection_error(const FrameSelection& s) {
+  try {
+    select_frames(s);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(SelectFrames, ShardAutoTakesKFromTheJobArrayIndex) {
+  EXPECT_EQ(select_frames({.frame_count = 10,
+                           .shard = "auto",
+                           .shard_count = 3,
+                           .environment = {{"SLURM_ARRAY_TASK_ID", "2"}}}),
+            (std::vector<int>{2, 5, 8}));
+  EXPECT_EQ(select_frames({.frame_count = 10,
+                           .shard = "auto",
+                           .shard_count = 4,
+                           .environment = {{"JOB_COMPLETION_INDEX", "1"}}}),
+            (std::vector<int>{1, 5, 9}));
+  // Slurm's variable comes first; an empty one counts as unset.
+  EXPECT_EQ(
+      select_frames({.frame_count = 6,
+                     .shard = "auto",
+                     .shard_count = 2,
+                     .environment = {{"SLURM_ARRAY_TASK_ID", "1"}, {"JOB_COMPLETION_INDEX", "0"}}}),
+      (std::vector<int>{1, 3, 5}));
+  EXPECT_EQ(
+      select_frames({.frame_count = 6,
+                     .shard = "auto",
+                     .shard_count = 2,
+                     .environment = {{"SLURM_ARRAY_TASK_ID", ""}, {"JOB_COMPLETION_INDEX", "0"}}}),
+      (std::vector<int>{0, 2, 4}));
+  // A task resubmitted alone (--array=8, an array of one) still takes its 8th share.
+  EXPECT_EQ(select_frames({.frame_count = 20,
+                           .shard = "auto",
+                           .shard_count = 9,
+                           .environment = {{"SLURM_ARRAY_TASK_ID", "8"}}}),
+            (std::vector<int>{8, 17}));
+}
+
+TEST(SelectFrames, ShardAutoRefusesWhatCannotBeAShard) {
+  const std::string none = selection_error({.frame_count = 10, .shard = "auto", .shard_count = 3});
+  EXPECT_NE(none.find("SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX is set"), std::string::npos)
+      << none;
+  EXPECT_NE(selection_error({.frame_count = 10,
+                             .shard = "auto",
+                             .shard_count = 3,
+                             .environment = {{"SLURM_ARRAY_TASK_ID", "3"}}})
+                .find("SLURM_ARRAY_TASK_ID=3 is not below --shard-count 3"),
+            std::string::npos);
+  EXPECT_NE(selection_error({.frame_count = 10,
+                             .shard = "auto",
+                             .shard_count = 3,
+                             .environment = {{"JOB_COMPLETION_INDEX", "x1"}}})
+                .find("JOB_COMPLETION_INDEX='x1' is not a shard index"),
+            std::string::npos);
+  EXPECT_NE(selection_error(
+                {.frame_count = 10, .shard = "auto", .environment = {{"SLURM_ARRAY_TASK_ID", "0"}}})
+                .find("needs --shard-count N"),
+            std::string::npos);
+  EXPECT_NE(selection_error({.frame_count = 10, .shard = "1/2", .shard_count = 2})
+                .find("--shard-count 2: only with --shard auto"),
+            std::string::npos);
+}
+
 TEST(TurntableSummary, SecondsPerFrameSplitByStage) {
   const FrameTimes times{.posing = 0.2, .bvh = 0.1, .tracing = 1.5, .writing = 0.2};
   EXPECT_EQ(turntable_summary(20, 4, times, 2.4),
