@@ -1,5 +1,6 @@
 #include "renderer/image_compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -51,10 +52,10 @@ std::string ImageComparison::summary(const CompareThresholds& t) const {
 }
 
 OIIO::ImageBuf srgb8_buffer(const Image& image) {
+  // The codes themselves: OpenImageIO converts them to floats as it converts a file's.
   const std::vector<uint8_t> codes = encode_srgb8(image);
-  OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT));
-  float* values = static_cast<float*>(buffer.localpixels());
-  for (std::size_t i = 0; i < codes.size(); ++i) values[i] = codes[i] / 255.0f;
+  OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::UINT8));
+  std::copy(codes.begin(), codes.end(), static_cast<uint8_t*>(buffer.localpixels()));
   return buffer;
 }
 

@@ -40,7 +40,7 @@ struct ImageComparison {
   std::string summary(const CompareThresholds& thresholds) const;
 };
 
-// The image as the 8-bit sRGB PNG it would be written as, in a float buffer (values code/255).
+// The image as the 8-bit sRGB PNG it would be written as (an 8-bit buffer of the same codes).
 OIIO::ImageBuf srgb8_buffer(const Image& image);
 
 // An image file's values as stored (8-bit: code/255), read straight from the file (an ImageBuf

@@ -2,9 +2,13 @@
 # they share, as a library (tests/cli/ tests it) and the executable around main.cpp.
 add_library(skinray_cli STATIC
   character_options.cpp
+  check_command.cpp
+  check_run.cpp
+  check_spec.cpp
   compare_command.cpp
   frame_selection.cpp
   info_command.cpp
+  junit_report.cpp
   pose_command.cpp
   render_command.cpp
   render_options.cpp

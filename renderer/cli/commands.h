@@ -2,6 +2,8 @@
 // reports bad input by throwing InputError, which main turns into exit code 2.
 #pragma once
 
+#include <stdexcept>
+
 #include <CLI/CLI.hpp>
 
 namespace skinray::cli {
@@ -12,5 +14,12 @@ void add_pose_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_turntable_command(CLI::App& app);
+void add_check_command(CLI::App& app);
+
+// Thrown by `check` when cases fail (its results are printed): main exits 1, not 2.
+class ChecksFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 }  // namespace skinray::cli

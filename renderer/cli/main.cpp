@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   skinray::cli::add_render_command(app);
   skinray::cli::add_compare_command(app);
   skinray::cli::add_turntable_command(app);
+  skinray::cli::add_check_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -39,6 +40,9 @@ int main(int argc, char** argv) {
       option = " (--max-input-mb)";
     std::fprintf(stderr, "skinray: error: %s%s\n", e.what(), option);
     return 2;
+  } catch (const skinray::cli::ChecksFailed& e) {
+    std::fprintf(stderr, "skinray: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skinray: internal error: %s\n", e.what());
     return 1;

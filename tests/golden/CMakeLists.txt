@@ -1,6 +1,7 @@
-# Image-diff regression tests against the committed PNGs in tests/golden/{builtin,shared}.
+# Image-diff regression tests against the committed PNGs in tests/golden/{builtin,shared}, whose
+# cases are the SPEC files builtin.json and shared.json (run by skinray check the same way).
 # Regenerate on purpose: SKINRAY_UPDATE_GOLDENS=1 ctest --test-dir BUILD -L golden
 # (see tests/golden/README.md).
 skinray_add_test(golden_tests LABEL golden
   SOURCES golden_test.cpp golden_compare.cpp
-  LIBS skinray_renderer)
+  LIBS skinray_cli skinray_renderer)

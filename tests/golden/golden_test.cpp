@@ -17,26 +17,34 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include "renderer/cli/check_run.h"
+#include "renderer/cli/check_spec.h"
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_output.h"
 #include "renderer/ray_scene.h"
 #include "scenes/builtin_characters.h"
-#include "scenes/gltf_loader.h"
+#include "skinning/input_error.h"
 #include "skinning/posing.h"
 #include "tests/golden/golden_compare.h"
 
 namespace skinray::golden {
 namespace {
 
+using cli::CaseResult;
+using cli::CheckCase;
+using cli::CheckSpec;
+using cli::read_check_spec;
+using cli::run_check;
+
 namespace fs = std::filesystem;
 
 const fs::path kGoldenDir = fs::path(SKINRAY_SOURCE_DIR) / "tests" / "golden";
 const fs::path kOutputDir = fs::path(SKINRAY_BINARY_DIR) / "tests" / "golden" / "output";
 
-// 160x120, 4 samples: fast, and antialiased so that a flipped silhouette sample moves a pixel
-// by a quarter of the edge contrast at most.
+// 160x120, 4 samples (as in builtin.json's defaults): fast, and antialiased so that a flipped
+// silhouette sample moves a pixel by a quarter of the edge contrast at most.
 RenderSettings golden_settings() {
   RenderSettings settings;
   settings.width = 160;
@@ -45,27 +53,14 @@ RenderSettings golden_settings() {
   return settings;
 }
 
-// One character at one fixed time.
-struct GoldenCase {
-  std::string name = {};       // golden file prefix
-  std::string builtin = {};    // built-in name, or empty
-  std::string model = {};      // file under SKINRAY_SHARED_MODELS, or empty
-  std::string animation = {};  // name, or "" for the first
-  double time = 0.0;           // seconds; built-ins: their showcase (most bent) time instead
-};
-
-std::ostream& operator<<(std::ostream& out, const GoldenCase& c) {
-  return out << c.name;
-}
-
-// A posed character with every method's normals, its scene and its view.
+// A built-in character posed at its showcase time with every method's normals, its scene and
+// its view: for the tests that change one thing of a golden render.
 struct PosedScene {
   Character character;
   std::unique_ptr<PreparedCharacter> prepared;
   PosedCharacter posed;
   std::unique_ptr<RayScene> scene;
   FrameView view;
-  std::string title;
 };
 
 const EmbreeDevice& device() {
@@ -73,108 +68,72 @@ const EmbreeDevice& device() {
   return embree;
 }
 
-std::unique_ptr<PosedScene> pose_case(const GoldenCase& c, const RenderSettings& settings) {
+std::unique_ptr<PosedScene> pose_builtin(const std::string& name, const RenderSettings& settings) {
   auto s = std::make_unique<PosedScene>();
-  s->character = c.builtin.empty() ? load_gltf(fs::path(SKINRAY_SHARED_MODELS) / c.model)
-                                   : make_builtin_character(c.builtin);
-  int animation = s->character.animations.empty() ? -1 : 0;
-  for (std::size_t i = 0; i < s->character.animations.size(); ++i)
-    if (!c.animation.empty() && s->character.animations[i].name == c.animation)
-      animation = static_cast<int>(i);
-  const double time =
-      !c.builtin.empty() && s->character.showcase_time ? *s->character.showcase_time : c.time;
+  s->character = make_builtin_character(name);
+  const int animation = s->character.animations.empty() ? -1 : 0;
   s->prepared = std::make_unique<PreparedCharacter>(prepare_character(s->character));
-  const FramePose pose = sample_frame_pose(s->character, animation, time);
+  const FramePose pose =
+      sample_frame_pose(s->character, animation, s->character.showcase_time.value_or(0.0));
   s->posed = pose_character(*s->prepared, pose, kAllMethods);
   s->scene = std::make_unique<RayScene>(device(), *s->prepared, s->posed);
   s->view = make_frame_view(s->posed, settings);
-  const std::string animation_label = animation < 0 ? "(none)"
-                                      : s->character.animations[animation].name.empty()
-                                          ? "#" + std::to_string(animation)
-                                          : s->character.animations[animation].name;
-  char title[160];
-  std::snprintf(title, sizeof title, "%s, animation %s, t = %.3f s", c.name.c_str(),
-                animation_label.c_str(), time);
-  s->title = title;
   return s;
 }
 
-// Every golden image of a case, named as its file: NAME_METHOD, NAME_error_METHOD,
-// NAME_compare.
-std::vector<std::pair<std::string, Image>> render_case(const GoldenCase& c,
-                                                       const RenderSettings& settings) {
-  const std::unique_ptr<PosedScene> s = pose_case(c, settings);
-  std::vector<std::pair<std::string, Image>> images;
-  const FrameHits hits = trace_frame(*s->scene, s->view, settings);
-  for (NormalMethod m : kAllMethods)
-    images.emplace_back(c.name + "_" + std::string(method_name(m)),
-                        shade_method(hits, *s->scene, s->posed, s->view, m, settings));
-  for (NormalMethod m : kAllMethods) {
-    if (m == NormalMethod::kExact) continue;
-    images.emplace_back(c.name + "_error_" + std::string(method_name(m)),
-                        shade_error(hits, *s->scene, s->posed, m, settings).image);
-  }
-  const std::vector<NormalMethod> compared = default_compared_methods();
-  images.emplace_back(c.name + "_compare", render_compare_still(*s->scene, s->posed, s->view,
-                                                                compared, s->title, settings)
-                                               .layout.image);
-  return images;
-}
-
-void expect_matches_goldens(const GoldenCase& c, const fs::path& golden_folder) {
-  const fs::path output = kOutputDir / c.name;
-  for (const auto& [name, image] : render_case(c, golden_settings())) {
-    const GoldenResult result = check_golden(image, golden_folder / (name + ".png"), output);
-    EXPECT_TRUE(result.passed) << name << ": " << result.message;
-    if (result.updated) std::printf("%s\n", result.message.c_str());
+// The cases of `spec_file` (tests/golden/*.json, which `skinray check` runs too) whose names
+// start with `prefix`_, run as `skinray check` runs them (renderer/cli/check_run.h): rendered,
+// compared with the goldens, or rewritten where they differ when updating_goldens().
+void expect_matches_goldens(const CheckSpec& spec, const std::string& prefix) {
+  CheckSpec mine{.file = spec.file, .cases = {}};
+  for (const CheckCase& c : spec.cases)
+    if (c.name.rfind(prefix + "_", 0) == 0) mine.cases.push_back(c);
+  ASSERT_EQ(mine.cases.size(), 10u) << spec.file << ": the cases of " << prefix;
+  const std::vector<CaseResult> results =
+      run_check(mine, {.update = updating_goldens(), .out = kOutputDir / prefix}, device());
+  for (const CaseResult& r : results) {
+    EXPECT_TRUE(r.passed) << r.name << ": " << r.message
+                          << "; if the change is intended, regenerate (tests/golden/README.md)";
+    if (r.updated) std::printf("%s\n", r.message.c_str());
   }
 }
 
 // --- Built-in characters ----------------------------------------------------------------
 
-class BuiltinGolden : public ::testing::TestWithParam<GoldenCase> {};
+class BuiltinGolden : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BuiltinGolden, EveryMethodErrorViewAndCompareStillMatch) {
-  expect_matches_goldens(GetParam(), kGoldenDir / "builtin");
+  expect_matches_goldens(read_check_spec(kGoldenDir / "builtin.json"), GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(Characters, BuiltinGolden,
-                         ::testing::Values(GoldenCase{.name = "arm", .builtin = "arm"},
-                                           GoldenCase{.name = "twist", .builtin = "twist"},
-                                           GoldenCase{.name = "scale", .builtin = "scale"}),
-                         [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Characters, BuiltinGolden, ::testing::Values("arm", "twist", "scale"),
+                         [](const auto& info) { return info.param; });
 
 // --- Shared characters (skipped when ../shared/models is absent) ------------------------
 
-class SharedGolden : public ::testing::TestWithParam<GoldenCase> {};
+class SharedGolden : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SharedGolden, EveryMethodErrorViewAndCompareStillMatch) {
-  const GoldenCase& c = GetParam();
-  const fs::path model = fs::path(SKINRAY_SHARED_MODELS) / c.model;
-  if (!fs::exists(model))
-    GTEST_SKIP() << "shared model " << model
-                 << " not found (SKINRAY_SHARED_MODELS=" << SKINRAY_SHARED_MODELS
-                 << "): shared-model goldens skipped";
+  const fs::path models(SKINRAY_SHARED_MODELS);
+  if (!fs::is_directory(models))
+    GTEST_SKIP() << "shared models folder " << models << " not found (SKINRAY_SHARED_MODELS): "
+                 << "shared-model goldens skipped";
   if (!fs::is_directory(kGoldenDir / "shared") && !updating_goldens())
     GTEST_SKIP() << kGoldenDir / "shared"
                  << " absent: shared-model goldens skipped";
-  expect_matches_goldens(c, kGoldenDir / "shared");
+  std::optional<CheckSpec> spec;
+  try {
+    spec = read_check_spec(kGoldenDir / "shared.json", models);
+  } catch (const InputError& e) {  // a model of the SPEC is not in the folder
+    GTEST_SKIP() << e.what() << ": shared-model goldens skipped";
+  }
+  expect_matches_goldens(*spec, GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Models, SharedGolden,
-    ::testing::Values(
-        GoldenCase{.name = "RiggedSimple", .model = "RiggedSimple.glb", .time = 1.0},
-        GoldenCase{.name = "RiggedFigure", .model = "RiggedFigure.glb", .time = 0.6},
-        GoldenCase{.name = "CesiumMan", .model = "CesiumMan.glb", .time = 1.0},
-        GoldenCase{.name = "Fox", .model = "Fox.glb", .animation = "Walk", .time = 0.35},
-        GoldenCase{.name = "SimpleSkin", .model = "SimpleSkin.gltf", .time = 2.0},
-        GoldenCase{.name = "RecursiveSkeletons", .model = "RecursiveSkeletons.glb", .time = 1.0},
-        GoldenCase{.name = "RobotExpressive",
-                   .model = "RobotExpressive.glb",
-                   .animation = "Dance",
-                   .time = 1.5}),
-    [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Models, SharedGolden,
+                         ::testing::Values("RiggedSimple", "RiggedFigure", "CesiumMan", "Fox",
+                                           "SimpleSkin", "RecursiveSkeletons", "RobotExpressive"),
+                         [](const auto& info) { return info.param; });
 
 // --- The comparison can fail ------------------------------------------------------------
 
@@ -191,8 +150,7 @@ GoldenResult compare_changed(const std::string& character, NormalMethod method,
                              const RenderSettings& settings, const std::string& golden_name,
                              const std::string& output_name) {
   if (updating_goldens()) throw std::runtime_error("compare_changed while updating goldens");
-  const GoldenCase c{.name = character, .builtin = character};
-  const std::unique_ptr<PosedScene> s = pose_case(c, settings);
+  const std::unique_ptr<PosedScene> s = pose_builtin(character, settings);
   const Image image = render_method(*s->scene, s->posed, s->view, method, settings);
   const fs::path output = kOutputDir / "changed";
   fs::create_directories(output);
@@ -248,8 +206,7 @@ TEST(GoldenCanFail, FaintChange) {
 TEST(GoldenStable, OneThreadRendersTheSameImage) {
   SKIP_WHILE_UPDATING();
   const RenderSettings one_thread = golden_settings();
-  const std::unique_ptr<PosedScene> s =
-      pose_case({.name = "twist", .builtin = "twist"}, one_thread);
+  const std::unique_ptr<PosedScene> s = pose_builtin("twist", one_thread);
   // Threads are capped as the skinray command caps them (renderer/parallel.h).
   Image a, b;
   {

@@ -1,0 +1,98 @@
+// skinray check: regression tests for characters. Every case of a SPEC file is rendered and
+// compared with its expected image as idiff compares (renderer/image_compare.h).
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "renderer/cli/check_run.h"
+#include "renderer/cli/check_spec.h"
+#include "renderer/cli/commands.h"
+#include "renderer/cli/junit_report.h"
+#include "renderer/cli/render_options.h"
+#include "scenes/atomic_file.h"
+#include "skinning/input_error.h"
+#include "skinning/timer.h"
+
+namespace skinray::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CheckCommand {
+  std::string spec;
+  bool update = false;
+  std::string junit;
+  std::string out = "check_output";
+  std::string models;
+  int threads = 0;
+};
+
+void run_check_command(const CheckCommand& options) {
+  const Timer wall;
+  const CheckSpec spec = read_check_spec(
+      options.spec,
+      options.models.empty() ? std::nullopt : std::optional<fs::path>(options.models));
+  if (!options.junit.empty()) const AtomicOutput probe(options.junit);  // fails before the work
+  std::error_code ec;
+  if (fs::exists(options.out, ec) && !fs::is_directory(options.out, ec))
+    throw InputError("--out " + options.out + ": is not a folder");
+  for (const CheckCase& c : spec.cases) check_output_memory(c.settings, 4);
+  const auto threads = limit_threads(options.threads);
+
+  EmbreeDevice device;
+  const std::vector<CaseResult> results =
+      run_check(spec, {.update = options.update, .out = options.out}, device);
+  int failed = 0, updated = 0;
+  for (const CaseResult& r : results) {
+    std::printf("%s %s: %s\n",
+                r.updated  ? "UPDATED"
+                : r.passed ? "PASS"
+                           : "FAIL",
+                r.name.c_str(), r.message.c_str());
+    failed += r.passed ? 0 : 1;
+    updated += r.updated ? 1 : 0;
+  }
+  if (!options.junit.empty()) {
+    const std::string xml = junit_xml(fs::path(options.spec).stem().string(), results);
+    write_file_atomically(
+        options.junit, std::span(reinterpret_cast<const unsigned char*>(xml.data()), xml.size()));
+  }
+  std::printf(
+      "%zu cases: %zu passed, %d failed%s in %.2f s\n", results.size(), results.size() - failed,
+      failed,
+      options.update ? (", " + std::to_string(updated) + " expected images updated").c_str() : "",
+      wall.seconds());
+  std::fflush(stdout);
+  if (failed > 0)
+    throw ChecksFailed(std::to_string(failed) + " of " + std::to_string(results.size()) +
+                       " cases failed");
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app) {
+  auto options = std::make_shared<CheckCommand>();
+  CLI::App* command = app.add_subcommand(
+      "check",
+      "Render every case of a SPEC file and compare it with its expected image (idiff's fail, "
+      "failpercent, hardfail); exit 0 when all pass, 1 when any fails, 2 for bad input");
+  command->add_option("SPEC", options->spec, "the SPEC file (JSON; see the README)")->required();
+  command->add_flag("--update", options->update,
+                    "write the render as the expected image of every case that is missing or "
+                    "fails, and say which");
+  command->add_option("--junit", options->junit, "also write a JUnit XML report to this file");
+  command
+      ->add_option("--out", options->out,
+                   "folder for a failed case's render, amplified difference and side-by-side")
+      ->capture_default_str();
+  command->add_option("--models", options->models,
+                      "resolve the SPEC's model paths in this folder (instead of its "
+                      "model_folder)");
+  command->add_option("--threads", options->threads, "worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  command->callback([options] { run_check_command(*options); });
+}
+
+}  // namespace skinray::cli

@@ -1,0 +1,177 @@
+#include "renderer/cli/check_run.h"
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <tuple>
+
+#include "renderer/compare_still.h"
+#include "renderer/frame_renderer.h"
+#include "renderer/image_output.h"
+#include "renderer/parallel.h"
+#include "renderer/ray_scene.h"
+#include "skinning/posing.h"
+#include "skinning/timer.h"
+
+namespace skinray::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Cases with equal keys pose the same character the same way.
+std::tuple<std::string, std::string, std::string, std::optional<double>, int, bool> pose_key(
+    const CheckCase& c) {
+  const CharacterOptions& o = c.character;
+  return {o.model, o.scene, o.anim, o.time, o.resolution, o.smooth_missing_normals};
+}
+
+bool same_render(const RenderSettings& a, const RenderSettings& b) {
+  const auto key = [](const RenderSettings& s) {
+    return std::tuple(s.width, s.height, s.spp, s.framing.azimuth_deg, s.framing.elevation_deg,
+                      s.framing.vertical_fov_deg, s.framing.margin, s.lights.key, s.lights.fill,
+                      s.lights.rim, s.shading.ambient, s.shading.diffuse, s.shading.specular,
+                      s.shading.shininess, s.shading.shadows, s.shading.background.x,
+                      s.shading.background.y, s.shading.background.z, s.error_max_deg);
+  };
+  return key(a) == key(b);
+}
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at))
+    text.replace(at, from.size(), to), at += to.size();
+  return text;
+}
+
+std::string compare_title(const CheckCase& c, const LoadedCharacter& loaded) {
+  char time[32];
+  std::snprintf(time, sizeof time, "%.3f", loaded.time);
+  std::string title = replace_all(c.title, "{model}", loaded.label);
+  title = replace_all(title, "{animation}", loaded.animation_label);
+  return replace_all(title, "{time}", time);
+}
+
+// The images of the cases `indices` (all posing alike), in that order.
+std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::size_t>& indices,
+                                const EmbreeDevice& device) {
+  const CheckCase& first = spec.cases[indices.front()];
+  const LoadedCharacter loaded = load_character(first.character);
+  const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
+  const PosedCharacter posed =
+      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
+  const RayScene scene(device, prepared, posed);
+  std::vector<Image> images(indices.size());
+  std::vector<bool> done(indices.size(), false);
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    if (done[i]) continue;
+    const CheckCase& c = spec.cases[indices[i]];
+    const FrameView view = make_frame_view(posed, c.settings);
+    if (c.view == CheckCase::View::kCompare) {
+      images[i] = std::move(
+          render_compare_still(scene, posed, view, c.compared, compare_title(c, loaded), c.settings)
+              .layout.image);
+      done[i] = true;
+      continue;
+    }
+    // Every later shaded or error case with the same settings is shaded from the same trace.
+    std::vector<std::size_t> members;
+    std::vector<PanelSpec> panels;
+    for (std::size_t j = i; j < indices.size(); ++j) {
+      const CheckCase& other = spec.cases[indices[j]];
+      if (done[j] || other.view == CheckCase::View::kCompare ||
+          !same_render(other.settings, c.settings))
+        continue;
+      members.push_back(j);
+      panels.push_back({other.view == CheckCase::View::kError ? PanelSpec::Kind::kError
+                                                              : PanelSpec::Kind::kShaded,
+                        other.method, NormalMethod::kExact});
+    }
+    RenderedPanels rendered = render_panels(scene, posed, view, c.settings, panels);
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      images[members[k]] = std::move(rendered.panels[k].image);
+      done[members[k]] = true;
+    }
+  }
+  return images;
+}
+
+// The files a failed case leaves in --out; those of an earlier run are removed when it passes.
+struct CaseOutputs {
+  fs::path render, difference, side_by_side;
+  CaseOutputs(const fs::path& out, const std::string& name)
+      : render(out / (name + ".png")),
+        difference(out / (name + ".diff.png")),
+        side_by_side(out / (name + ".side_by_side.png")) {}
+  void remove() const {
+    std::error_code ec;
+    for (const fs::path& p : {render, difference, side_by_side}) fs::remove(p, ec);
+  }
+};
+
+CaseResult check_case(const CheckCase& c, const Image& image, const CheckOptions& options) {
+  CaseResult result;
+  result.name = c.name;
+  const CaseOutputs outputs(options.out, c.name);
+  const OIIO::ImageBuf render = srgb8_buffer(image);
+  std::error_code ec;
+  const bool have_expected = fs::is_regular_file(c.expected, ec);
+  if (have_expected) {
+    const OIIO::ImageBuf expected = read_image_values(c.expected);
+    result.comparison = compare_images(render, expected, c.thresholds);
+    result.passed = result.comparison.passed;
+    result.message = result.comparison.summary(c.thresholds);
+    if (!result.passed && !options.update && result.comparison.problem.empty()) {
+      fs::create_directories(options.out, ec);
+      write_image(image, outputs.render);
+      write_amplified_difference(render, expected, options.difference_scale, outputs.difference);
+      write_side_by_side(render, expected, options.difference_scale, outputs.side_by_side);
+      char scale[16];
+      std::snprintf(scale, sizeof scale, "%g", options.difference_scale);
+      result.message += "; render " + outputs.render.string() + ", difference (x" + scale + ") " +
+                        outputs.difference.string() + ", expected | render | difference " +
+                        outputs.side_by_side.string();
+    }
+  } else {
+    result.message = "expected image " + c.expected.string() + " is missing";
+  }
+  if (options.update && !result.passed) {
+    fs::create_directories(c.expected.parent_path(), ec);
+    write_image(image, c.expected);
+    result.updated = result.passed = true;
+    result.message = "updated " + c.expected.string() + " (" + result.message + ")";
+  } else if (!result.passed && !have_expected) {
+    fs::create_directories(options.out, ec);
+    write_image(image, outputs.render);
+    result.message += "; render " + outputs.render.string() + " (--update makes it the expected)";
+  }
+  if (result.passed) outputs.remove();
+  return result;
+}
+
+}  // namespace
+
+std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& options,
+                                  const EmbreeDevice& device) {
+  // Groups in the order of their first case, so that a character is loaded once.
+  std::vector<std::vector<std::size_t>> groups;
+  std::map<decltype(pose_key(spec.cases[0])), std::size_t> group_of;
+  for (std::size_t i = 0; i < spec.cases.size(); ++i) {
+    const auto [it, added] = group_of.emplace(pose_key(spec.cases[i]), groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(i);
+  }
+  std::vector<CaseResult> results(spec.cases.size());
+  for (const std::vector<std::size_t>& group : groups) {
+    const Timer timer;
+    const std::vector<Image> images = render_group(spec, group, device);
+    const double render_share = timer.seconds() / double(group.size());
+    for (std::size_t k = 0; k < group.size(); ++k) {
+      const Timer compare_timer;
+      results[group[k]] = check_case(spec.cases[group[k]], images[k], options);
+      results[group[k]].seconds = render_share + compare_timer.seconds();
+    }
+  }
+  return results;
+}
+
+}  // namespace skinray::cli

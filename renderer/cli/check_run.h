@@ -1,0 +1,37 @@
+// Running the cases of a `skinray check` SPEC: each rendered through the renderer's calls as
+// `render` (--bare) and `compare` make their images, compared with its expected image
+// (renderer/image_compare.h), or made its expected image (--update).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "renderer/cli/check_spec.h"
+#include "renderer/embree_device.h"
+#include "renderer/image_compare.h"
+
+namespace skinray::cli {
+
+struct CheckOptions {
+  bool update = false;            // rewrite the expected images that are missing or differ
+  std::filesystem::path out;      // where a failed case's render and difference images go
+  float difference_scale = 8.0f;  // the amplified difference: |render - expected| x this
+};
+
+struct CaseResult {
+  std::string name;
+  bool passed = false;
+  bool updated = false;  // --update wrote its expected image (it was missing or failed)
+  ImageComparison comparison;
+  std::string message;   // one line: what was compared, the figures, the files written
+  double seconds = 0.0;  // rendering (shared work split between the cases) and comparing
+};
+
+// The cases in the SPEC's order. Cases of one character, animation and time share its loading,
+// posing and Embree scene; shaded and error cases with the same settings share one trace.
+// Throws InputError for a character that does not load or a file that cannot be written.
+std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& options,
+                                  const EmbreeDevice& device);
+
+}  // namespace skinray::cli

@@ -1,0 +1,216 @@
+#include "renderer/cli/check_spec.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/cli/render_options.h"
+#include "skinning/input_error.h"
+
+namespace skinray::cli {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Where an error is: "SPEC.json: case 'arm': ".
+struct Place {
+  std::string prefix;
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(prefix + what); }
+};
+
+double number(const json& value, const std::string& key, const Place& at, double lo, double hi) {
+  if (!value.is_number()) at.fail(key + ": expected a number, got " + value.dump());
+  const double x = value.get<double>();
+  if (!std::isfinite(x) || x < lo || x > hi)
+    at.fail(key + ": " + value.dump() + " is outside " + json(lo).dump() + " .. " +
+            json(hi).dump());
+  return x;
+}
+
+std::string text(const json& value, const std::string& key, const Place& at) {
+  if (!value.is_string()) at.fail(key + ": expected a string, got " + value.dump());
+  return value.get<std::string>();
+}
+
+bool boolean(const json& value, const std::string& key, const Place& at) {
+  if (!value.is_boolean()) at.fail(key + ": expected true or false, got " + value.dump());
+  return value.get<bool>();
+}
+
+int integer(const json& value, const std::string& key, const Place& at, int lo, int hi) {
+  if (!value.is_number_integer()) at.fail(key + ": expected a whole number, got " + value.dump());
+  const long long x = value.get<long long>();
+  if (x < lo || x > hi)
+    at.fail(key + ": " + value.dump() + " is outside " + std::to_string(lo) + " .. " +
+            std::to_string(hi));
+  return int(x);
+}
+
+const double kInf = HUGE_VAL;
+
+// Applies one case key to `c`; the spec's folder resolves model paths.
+void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& folder,
+           const Place& at) {
+  RenderSettings& s = c.settings;
+  if (key == "model") {
+    const fs::path model = folder / text(v, key, at);
+    std::error_code ec;
+    if (!fs::is_regular_file(model, ec)) at.fail("model: " + model.string() + " does not exist");
+    c.character.model = model.string();
+  } else if (key == "scene") {
+    c.character.scene = text(v, key, at);
+  } else if (key == "animation") {
+    c.character.anim =
+        v.is_number_integer() ? std::to_string(integer(v, key, at, 0, 1 << 20)) : text(v, key, at);
+  } else if (key == "time") {
+    c.character.time = number(v, key, at, -1e9, 1e9);
+  } else if (key == "smooth_missing_normals") {
+    c.character.smooth_missing_normals = boolean(v, key, at);
+  } else if (key == "method") {
+    c.method = method_option(text(v, key, at), "method");
+  } else if (key == "view") {
+    const std::string view = text(v, key, at);
+    if (view == "shaded")
+      c.view = CheckCase::View::kShaded;
+    else if (view == "error")
+      c.view = CheckCase::View::kError;
+    else if (view == "compare")
+      c.view = CheckCase::View::kCompare;
+    else
+      at.fail("view: '" + view + "': expected shaded, error or compare");
+  } else if (key == "methods") {
+    if (!v.is_array()) at.fail("methods: expected a list of method names");
+    std::vector<std::string> names;
+    for (const json& m : v) names.push_back(text(m, key, at));
+    c.compared = compared_methods(names);
+  } else if (key == "title") {
+    c.title = text(v, key, at);
+  } else if (key == "size") {
+    try {
+      parse_size(text(v, key, at), s.width, s.height);
+    } catch (const InputError& e) {
+      at.fail(std::string("size: ") + e.what());
+    }
+  } else if (key == "spp") {
+    s.spp = integer(v, key, at, 1, 4096);
+  } else if (key == "azimuth") {
+    s.framing.azimuth_deg = float(number(v, key, at, -1e6, 1e6));
+  } else if (key == "elevation") {
+    s.framing.elevation_deg = float(number(v, key, at, -89.0, 89.0));
+  } else if (key == "fov") {
+    s.framing.vertical_fov_deg = float(number(v, key, at, 1.0, 170.0));
+  } else if (key == "key") {
+    s.lights.key = float(number(v, key, at, 0.0, 1e6));
+  } else if (key == "fill") {
+    s.lights.fill = float(number(v, key, at, 0.0, 1e6));
+  } else if (key == "rim") {
+    s.lights.rim = float(number(v, key, at, 0.0, 1e6));
+  } else if (key == "shadows") {
+    s.shading.shadows = boolean(v, key, at);
+  } else if (key == "ambient") {
+    s.shading.ambient = float(number(v, key, at, 0.0, 10.0));
+  } else if (key == "diffuse") {
+    s.shading.diffuse = float(number(v, key, at, 0.0, 10.0));
+  } else if (key == "specular") {
+    s.shading.specular = float(number(v, key, at, 0.0, 10.0));
+  } else if (key == "shininess") {
+    s.shading.shininess = float(number(v, key, at, 0.0, 10000.0));
+  } else if (key == "background") {
+    if (!v.is_array() || v.size() != 3) at.fail("background: expected [r, g, b] (linear, 0..1)");
+    for (int i = 0; i < 3; ++i) s.shading.background[i] = float(number(v[i], key, at, 0.0, 1e3));
+  } else if (key == "error_max") {
+    s.error_max_deg = float(number(v, key, at, 0.1, 180.0));
+  } else if (key == "fail") {
+    c.thresholds.fail = number(v, key, at, 0.0, kInf);
+  } else if (key == "failpercent") {
+    c.thresholds.failpercent = number(v, key, at, 0.0, 100.0);
+  } else if (key == "hardfail") {
+    c.thresholds.hardfail = number(v, key, at, 0.0, kInf);
+  } else if (key == "meanfail") {
+    c.thresholds.meanfail = number(v, key, at, 0.0, kInf);
+  } else {
+    at.fail("unknown key '" + key + "'");
+  }
+}
+
+void apply_all(CheckCase& c, const json& keys, const fs::path& folder, const Place& at,
+               const std::set<std::string>& reserved) {
+  if (!keys.is_object()) at.fail("expected an object of keys, got " + keys.dump());
+  for (const auto& [key, value] : keys.items()) {
+    if (reserved.count(key)) continue;
+    try {
+      apply(c, key, value, folder, at);
+    } catch (const InputError& e) {  // method_option and compared_methods do not know the case
+      if (std::string_view(e.what()).starts_with(at.prefix)) throw;
+      at.fail(e.what());
+    }
+  }
+}
+
+}  // namespace
+
+CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& model_folder) {
+  const Place top{file.string() + ": "};
+  std::ifstream in(file);
+  if (!in) top.fail("cannot read the SPEC file");
+  std::stringstream content;
+  content << in.rdbuf();
+  json doc;
+  try {
+    doc = json::parse(content.str());
+  } catch (const json::parse_error& e) {
+    top.fail(std::string("not JSON: ") + e.what());
+  }
+  if (!doc.is_object()) top.fail("expected an object with \"cases\"");
+  const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  fs::path expected_folder = folder;
+  fs::path models = folder;
+  for (const auto& [key, value] : doc.items()) {
+    if (key == "expected_folder")
+      expected_folder = folder / text(value, key, top);
+    else if (key == "model_folder")
+      models = folder / text(value, key, top);
+    else if (key != "cases" && key != "defaults")
+      top.fail("unknown key '" + key + "' (expected_folder, model_folder, defaults, cases)");
+  }
+  if (model_folder) models = *model_folder;
+  const fs::path& folder_of_models = models;
+  CheckCase defaults;
+  if (doc.contains("defaults"))
+    apply_all(defaults, doc["defaults"], folder_of_models, Place{file.string() + ": defaults: "},
+              {});
+  if (!doc.contains("cases") || !doc["cases"].is_array() || doc["cases"].empty())
+    top.fail("\"cases\": expected a non-empty list of cases");
+  CheckSpec spec{.file = file, .cases = {}};
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < doc["cases"].size(); ++i) {
+    const json& item = doc["cases"][i];
+    const Place numbered{file.string() + ": case " + std::to_string(i + 1) + ": "};
+    if (!item.is_object() || !item.contains("name") || !item["name"].is_string() ||
+        item["name"].get<std::string>().empty())
+      numbered.fail("expected an object with a \"name\" string");
+    CheckCase c = defaults;
+    c.name = item["name"].get<std::string>();
+    const Place at{file.string() + ": case '" + c.name + "': "};
+    if (!names.insert(c.name).second) at.fail("a second case of this name");
+    if (item.contains("model") && item.contains("scene")) at.fail("give model or scene, not both");
+    if (item.contains("model")) c.character.scene.clear();
+    if (item.contains("scene")) c.character.model.clear();
+    apply_all(c, item, folder_of_models, at, {"name", "expected"});
+    c.expected =
+        expected_folder /
+        (item.contains("expected") ? text(item["expected"], "expected", at) : c.name + ".png");
+    if (c.view == CheckCase::View::kCompare && c.compared.empty())
+      c.compared = compared_methods({});
+    spec.cases.push_back(std::move(c));
+  }
+  return spec;
+}
+
+}  // namespace skinray::cli

@@ -1,0 +1,52 @@
+// The SPEC file of `skinray check`: regression cases for a user's characters, each a render
+// (character, pose, method, view, camera, lights) and the expected image it is compared with
+// (renderer/image_compare.h thresholds). Read and validated whole before anything is rendered.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "renderer/cli/character_options.h"
+#include "renderer/image_compare.h"
+#include "renderer/render_settings.h"
+#include "skinning/normal_methods.h"
+
+namespace skinray::cli {
+
+struct CheckCase {
+  std::string name;
+  CharacterOptions character;  // model: resolved against the SPEC's folder
+  enum class View { kShaded, kError, kCompare } view = View::kShaded;
+  NormalMethod method = NormalMethod::kExact;  // shaded, error (against exact)
+  std::vector<NormalMethod> compared;          // compare: exact against these
+  // compare: the layout's title; {model}, {animation} and {time} are replaced.
+  std::string title = "{model}   animation {animation}   t = {time} s";
+  RenderSettings settings;
+  CompareThresholds thresholds;
+  std::filesystem::path expected;  // the expected image (need not exist: the case then fails)
+};
+
+struct CheckSpec {
+  std::filesystem::path file;
+  std::vector<CheckCase> cases;  // in the file's order
+};
+
+// Reads `file`:
+//   {"expected_folder": "DIR" (relative to the SPEC's folder; default: the SPEC's folder),
+//    "model_folder": "DIR" (where model paths resolve, relative to the SPEC's folder; default:
+//                           the SPEC's folder; `model_folder` given here replaces it),
+//    "defaults": {CASE KEYS},            (optional: every case starts from these)
+//    "cases": [{"name": "...", CASE KEYS}, ...]}
+// CASE KEYS: model (glTF path, relative to the model folder) or scene (built-in), animation,
+// time, smooth_missing_normals, method, view ("shaded", "error", "compare"), methods (compare:
+// more than eq2 and eq3), title, size ("WxH"), spp, azimuth, elevation, fov, key, fill, rim,
+// shadows, ambient, diffuse, specular, shininess, background ([r, g, b]), error_max, fail,
+// failpercent, hardfail, meanfail, expected (file in expected_folder; default NAME.png).
+// Throws InputError naming the file and the case for anything wrong: not JSON, an unknown key,
+// a wrong type or range, a duplicate name, a model file that does not exist.
+CheckSpec read_check_spec(const std::filesystem::path& file,
+                          const std::optional<std::filesystem::path>& model_folder = {});
+
+}  // namespace skinray::cli
