@@ -9,6 +9,7 @@
 #include "renderer/cli/commands.h"
 #include "renderer/cli/junit_report.h"
 #include "renderer/cli/render_options.h"
+#include "renderer/compare_still.h"
 #include "scenes/atomic_file.h"
 #include "skinning/input_error.h"
 #include "skinning/timer.h"
@@ -37,7 +38,9 @@ void run_check_command(const CheckCommand& options) {
   std::error_code ec;
   if (fs::exists(options.out, ec) && !fs::is_directory(options.out, ec))
     throw InputError("--out " + options.out + ": is not a folder");
-  for (const CheckCase& c : spec.cases) check_output_memory(c.settings, 4);
+  for (const CheckCase& c : spec.cases)
+    check_output_memory(c.settings,
+                        c.view == CheckCase::View::kCompare ? compare_panel_count(c.compared) : 1);
   const auto threads = limit_threads(options.threads);
 
   EmbreeDevice device;

@@ -21,7 +21,8 @@ std::optional<int> read_manifest(const std::filesystem::path& folder);
 // belong to another turntable (every shard of one turntable must give the same --frames).
 void check_manifest(const std::filesystem::path& folder, int frame_count);
 
-// Writes the manifest atomically (shards that start at once write the same bytes).
+// Writes the manifest atomically (shards that start at once write the same bytes). A rerun
+// finds it there and does not write it again (a full disk then fails only what needs room).
 void write_manifest(const std::filesystem::path& folder, int frame_count);
 
 struct Assembly {

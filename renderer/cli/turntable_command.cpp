@@ -144,7 +144,7 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   if (!fs::is_directory(folder))
     throw InputError(options.output + ": cannot create the output folder" +
                      (ec ? ": " + ec.message() : std::string()));
-  write_manifest(folder, options.frames);
+  if (!read_manifest(folder)) write_manifest(folder, options.frames);  // (checked equal above)
   const LeftoverTemps leftovers = remove_leftover_temps(folder);
   if (!leftovers.removed.empty())
     std::fprintf(stderr, "removed %zu temporary file(s) of killed runs on this host\n",
