@@ -1,5 +1,6 @@
 #include "renderer/cli/check_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/cli/render_options.h"
+#include "scenes/builtin_characters.h"
 #include "skinning/input_error.h"
 
 namespace skinray::cli {
@@ -65,6 +67,12 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
     c.character.model = model.string();
   } else if (key == "scene") {
     c.character.scene = text(v, key, at);
+    const std::vector<std::string> names = builtin_character_names();
+    if (std::find(names.begin(), names.end(), c.character.scene) == names.end()) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      at.fail("scene: '" + c.character.scene + "' is not a built-in (" + known + ")");
+    }
   } else if (key == "animation") {
     c.character.anim =
         v.is_number_integer() ? std::to_string(integer(v, key, at, 0, 1 << 20)) : text(v, key, at);

@@ -184,6 +184,8 @@ TEST(CheckCli, ABadSpecIsRefusedBeforeAnythingIsRendered) {
   refused(R"({"name": "a", "model": "absent.glb"})",
           "case 'a': model: " + (folder / "absent.glb").string() + " does not exist");
   refused(R"({"name": "a", "method": "eq9"})", "case 'a': ");
+  refused(R"({"name": "a"}, {"name": "b", "scene": "elbow"})",
+          "case 'b': scene: 'elbow' is not a built-in (arm");
   refused(R"({"name": "a", "view": "x"})", "case 'a': view: 'x': expected shaded, error");
   refused(R"({"name": "a"}, {"name": "a"})", "case 'a': a second case of this name");
   refused(R"({"spp": 1})", "case 1: expected an object with a \"name\" string");
