@@ -9,6 +9,8 @@ add_library(skinray_renderer
   error_charts.cpp
   frame_renderer.cpp
   frame_tracer.cpp
+  image_compare.cpp
+  kernel_report.cpp
   image_output.cpp
   panel_size.cpp
   plot.cpp

@@ -36,17 +36,6 @@ struct CompareCommand {
   bool diff = false;  // --diff: the luminance difference panels
 };
 
-// --focus: "auto" and "none" are words; anything else names a joint of the loaded character.
-FocusRequest focus_request(const std::string& focus, const PreparedCharacter& prepared) {
-  if (focus == "none") return {};
-  if (focus == "auto") return {FocusRequest::Kind::kAuto};
-  try {
-    return {FocusRequest::Kind::kJoint, find_focus_joint(prepared, focus)};
-  } catch (const InputError& e) {
-    throw InputError(std::string("--focus: ") + e.what());
-  }
-}
-
 nlohmann::ordered_json focus_to_json(const CompareStill& still) {
   const std::optional<CloseUpFocus>& focus = still.focus;
   if (!focus) return nullptr;
@@ -89,7 +78,7 @@ void run_compare(const CompareCommand& options) {
   const LoadedCharacter loaded = load_character(options.character);
   const double load_seconds = timer.seconds();
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
-  const FocusRequest focus = focus_request(options.focus, prepared);
+  const FocusRequest focus = focus_request(options.focus, prepared, "--focus");
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
   const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);

@@ -193,4 +193,15 @@ std::unique_ptr<tbb::global_control> limit_threads(int threads) {
                                                threads);
 }
 
+FocusRequest focus_request(const std::string& text, const PreparedCharacter& prepared,
+                           const char* option) {
+  if (text == "none") return {};
+  if (text == "auto") return {FocusRequest::Kind::kAuto};
+  try {
+    return {FocusRequest::Kind::kJoint, find_focus_joint(prepared, text)};
+  } catch (const InputError& e) {
+    throw InputError(std::string(option) + ": " + e.what());
+  }
+}
+
 }  // namespace skinray::cli

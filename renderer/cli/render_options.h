@@ -9,6 +9,7 @@
 #include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 
+#include "renderer/close_up_focus.h"
 #include "renderer/render_settings.h"
 #include "skinning/bounds.h"
 #include "skinning/normal_methods.h"
@@ -53,5 +54,10 @@ std::unique_ptr<tbb::global_control> limit_threads(int threads);
 // `added` (--methods: blended, recomputed) that is not there yet. Throws InputError naming an
 // unknown method.
 std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added);
+
+// `text` of `option` (--focus): "auto", "none", or a joint of `prepared` by name. Throws
+// InputError naming the option and listing the joints for an unknown name.
+FocusRequest focus_request(const std::string& text, const PreparedCharacter& prepared,
+                           const char* option);
 
 }  // namespace skinray::cli

@@ -7,7 +7,15 @@ target_compile_definitions(skinray_cli_runner PRIVATE SKINRAY_CLI="$<TARGET_FILE
 skinray_add_test(cli_tests LABEL cli
   SOURCES full_disk_test.cpp output_safety_test.cpp small_disk.cpp turntable_cli_test.cpp
     render_cli_test.cpp turntable_options_test.cpp info_pose_cli_test.cpp stats_cli_test.cpp
-    stats_joints_cli_test.cpp
+    stats_joints_cli_test.cpp check_cli_test.cpp
   LIBS skinray_cli_runner skinray_cli skinray_renderer skinray_scenes skinray_skinning
     PkgConfig::OIIO nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests skinray)
+
+# A one-node Slurm cluster on localhost runs renderer/cli/turntable.sbatch (needs root and the
+# Debian packages slurm-wlm and munge; skipped, saying so, where the daemons cannot start).
+add_test(NAME slurm_turntable
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_turntable_test.sh $<TARGET_FILE:skinray>
+    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_turntable)
+set_tests_properties(slurm_turntable PROPERTIES LABELS farm SKIP_RETURN_CODE 77 TIMEOUT 300
+  RUN_SERIAL TRUE)
