@@ -2,6 +2,7 @@ add_library(skinray_renderer
   colormap.cpp
   compare_layout.cpp
   compare_still.cpp
+  report_page.cpp
   embree_device.cpp
   frame_renderer.cpp
   frame_tracer.cpp

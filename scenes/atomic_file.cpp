@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <stdio.h>  // renameat2
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -30,6 +32,24 @@ int sync_path(const fs::path& path, int flags) {
   const int error = ::fsync(fd) == 0 ? 0 : errno;
   ::close(fd);
   return error;
+}
+
+// ".NAME.tmp@HOST@PID@N.EXT" beside `final_path` (NAME: the stem shortened so that the name stays
+// within NAME_MAX where the final one does; EXT kept so that writers that go by the extension
+// still work).
+fs::path temp_sibling(const fs::path& final_path, const std::string& name, const std::string& ext) {
+  static std::atomic<unsigned> counter{0};
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string.
+  std::string temp(1, '.');
+  temp += name.substr(0, 96);
+  temp += kTempMarker;
+  temp += this_host_name();
+  temp += '@';
+  temp += std::to_string(::getpid());
+  temp += '@';
+  temp += std::to_string(counter++);
+  temp += ext;
+  return folder_of(final_path) / temp;
 }
 
 }  // namespace
@@ -62,19 +82,7 @@ AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_pa
 }
 
 fs::path AtomicOutput::next_temp_path() const {
-  static std::atomic<unsigned> counter{0};
-  // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string. The
-  // stem is shortened so that the temporary name stays within NAME_MAX where the final one does.
-  std::string name(1, '.');
-  name += final_path_.stem().string().substr(0, 96);
-  name += kTempMarker;
-  name += this_host_name();
-  name += '@';
-  name += std::to_string(::getpid());
-  name += '@';
-  name += std::to_string(counter++);
-  name += final_path_.extension().string();
-  return folder_of(final_path_) / name;
+  return temp_sibling(final_path_, final_path_.stem().string(), final_path_.extension().string());
 }
 
 AtomicOutput::~AtomicOutput() {
@@ -140,6 +148,69 @@ void write_file_atomically(const fs::path& path, std::span<const unsigned char> 
   AtomicOutput output(path);
   output.write(bytes);
   output.commit();
+}
+
+AtomicFolder::AtomicFolder(fs::path final_path, bool replaceable)
+    : final_path_(std::move(final_path)) {
+  if (final_path_.filename().empty()) final_path_ = final_path_.parent_path();  // "dir/"
+  const fs::path parent = folder_of(final_path_);
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec))
+    throw InputError(final_path_.string() + ": cannot write: folder '" + parent.string() +
+                     "' does not exist");
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw InputError(final_path_.string() + ": cannot write: folder '" + parent.string() +
+                     "' is not writable");
+  const fs::file_status status = fs::symlink_status(final_path_, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status))
+      throw InputError(final_path_.string() + ": cannot write: it exists and is not a folder");
+    if (!replaceable && !fs::is_empty(final_path_, ec))
+      throw InputError(final_path_.string() +
+                       ": cannot write: the folder exists and holds other files; choose another "
+                       "name or remove it");
+  }
+  temp_path_ = temp_sibling(final_path_, final_path_.filename().string(), "");
+}
+
+AtomicFolder::~AtomicFolder() {
+  if (created_ && !committed_) {
+    std::error_code ec;
+    fs::remove_all(temp_path_, ec);
+  }
+}
+
+const fs::path& AtomicFolder::temp_path() {
+  if (!created_) {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      if (attempt > 0) temp_path_ = temp_sibling(final_path_, final_path_.filename().string(), "");
+      if (::mkdir(temp_path_.c_str(), 0777) == 0) {
+        created_ = true;
+        return temp_path_;
+      }
+      if (errno != EEXIST) break;
+    }
+    throw InputError(write_error(final_path_, errno));
+  }
+  return temp_path_;
+}
+
+void AtomicFolder::commit() {
+  temp_path();  // an output with no files is still a (complete) folder
+  if (const int error = sync_path(temp_path_, O_RDONLY | O_DIRECTORY))
+    throw InputError(write_error(final_path_, error));
+  // rename() replaces a missing or empty folder; a full one is exchanged, then removed.
+  if (::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
+    const int error = errno;
+    if (error != ENOTEMPTY && error != EEXIST) throw InputError(write_error(final_path_, error));
+    if (::renameat2(AT_FDCWD, temp_path_.c_str(), AT_FDCWD, final_path_.c_str(), RENAME_EXCHANGE) !=
+        0)
+      throw InputError(write_error(final_path_, errno));
+    std::error_code ec;
+    fs::remove_all(temp_path_, ec);  // now the old folder
+  }
+  committed_ = true;
+  sync_path(folder_of(final_path_), O_RDONLY | O_DIRECTORY);  // the rename itself; best effort
 }
 
 std::optional<TempFileOwner> parse_temp_name(const std::string& file_name) {

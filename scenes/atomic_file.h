@@ -46,6 +46,33 @@ class AtomicOutput {
   mutable bool handed_out_ = false;  // temp_path() was given to another writer
 };
 
+// An output folder that appears whole or not at all: its files are written into a hidden
+// temporary folder beside it (".NAME.tmp@HOST@PID@N", the same naming as AtomicOutput's), which
+// commit() renames to the final name. A folder already under the final name is replaced only
+// when the caller says it may be (an earlier output of the same kind, or empty): it is then
+// exchanged with the new one in one step (renameat2 RENAME_EXCHANGE) and removed.
+class AtomicFolder {
+ public:
+  // Throws InputError, creating nothing, when the parent folder does not exist or is not
+  // writable, when the final path is a file, or when it is a folder that is neither empty nor
+  // `replaceable`.
+  AtomicFolder(std::filesystem::path final_path, bool replaceable);
+  ~AtomicFolder();  // removes the temporary folder and its contents unless commit() succeeded
+  AtomicFolder(const AtomicFolder&) = delete;
+  AtomicFolder& operator=(const AtomicFolder&) = delete;
+
+  // The temporary folder to write into; created on the first call. Throws InputError.
+  const std::filesystem::path& temp_path();
+  const std::filesystem::path& final_path() const { return final_path_; }
+  // Flushes the temporary folder, puts it under the final name (replacing the old folder, whose
+  // contents are then removed) and flushes the parent. Throws InputError.
+  void commit();
+
+ private:
+  std::filesystem::path final_path_, temp_path_;
+  bool created_ = false, committed_ = false;
+};
+
 // AtomicOutput(path).write(bytes), then commit().
 void write_file_atomically(const std::filesystem::path& path, std::span<const unsigned char> bytes);
 

@@ -12,6 +12,8 @@ add_library(skinray_cli STATIC
   stats_json.cpp
   turntable_command.cpp
   turntable_progress.cpp
+  turntable_setup.cpp
+  report_command.cpp
 )
 target_link_libraries(skinray_cli PUBLIC skinray_renderer skinray_scenes CLI11::CLI11
   nlohmann_json::nlohmann_json)

@@ -12,5 +12,6 @@ void add_pose_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_turntable_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 
 }  // namespace skinray::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   skinray::cli::add_render_command(app);
   skinray::cli::add_compare_command(app);
   skinray::cli::add_turntable_command(app);
+  skinray::cli::add_report_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -15,6 +15,7 @@
 #include "renderer/cli/frame_selection.h"
 #include "renderer/cli/render_options.h"
 #include "renderer/cli/turntable_progress.h"
+#include "renderer/cli/turntable_setup.h"
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
 #include "renderer/turntable.h"
@@ -97,16 +98,8 @@ void run_turntable(const TurntableCommand& options) {
   job.prepared = &prepared;
   job.animation = loaded.animation;
   job.settings = options.settings;
-  job.motion.frame_count = options.frames;
-  job.motion.azimuth0_deg = options.settings.framing.azimuth_deg;
-  job.motion.orbit_deg = options.orbit_deg;
-  if (loaded.animation >= 0 && !options.character.time) {
-    const Animation& animation = loaded.character.animations[loaded.animation];
-    job.motion.start_time = animation.start_time();
-    job.motion.end_time = animation.end_time();
-  } else {
-    job.motion.hold_time = loaded.time;
-  }
+  job.motion = turntable_motion(loaded, options.character.time.has_value(), options.frames,
+                                options.settings.framing.azimuth_deg, options.orbit_deg);
   job.title = loaded.label + ", animation " + loaded.animation_label +
               missing_normals_note(loaded, prepared);
   job.folder = folder;

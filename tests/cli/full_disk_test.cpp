@@ -3,6 +3,7 @@
 // no temporary file left, and a file that existed before left as it was.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -99,6 +100,25 @@ TEST_F(FullDisk, CompareWritesStillAndJsonTogetherOrNeither) {
   for (std::size_t room : {std::size_t{0}, png / 2}) {
     const CliRun run = run_with_room(arguments + (dir() / "c.png").string(), room);
     EXPECT_EQ(run.exit_code, 2) << run.all();
+    EXPECT_NE(run.err.find(": cannot write: " + cause()), std::string::npos) << run.err;
+    EXPECT_EQ(files(), std::vector<std::string>{}) << "room " << room;
+  }
+}
+
+TEST_F(FullDisk, ReportFolderAppearsWholeOrNotAtAll) {
+  const std::string arguments =
+      "report " + kArm + "--size 160x120 --spp 1 --turntable-frames 3 --turntable-size 64x48 -o ";
+  const fs::path reference = fresh_folder("full_disk_report_reference") / "report";
+  ASSERT_EQ(run_skinray(arguments + reference.string()).exit_code, 0);
+  // A disk fills with the whole folder; a file size limit stops at the largest file.
+  std::size_t total = 0, largest = 0;
+  for (const std::string& name : files_in(reference)) {
+    total += fs::file_size(reference / name);
+    largest = std::max(largest, static_cast<std::size_t>(fs::file_size(reference / name)));
+  }
+  for (std::size_t room : failing_rooms(disk_.mounted() ? total : largest)) {
+    const CliRun run = run_with_room(arguments + (dir() / "report").string(), room);
+    EXPECT_EQ(run.exit_code, 2) << "room " << room << ": " << run.all();
     EXPECT_NE(run.err.find(": cannot write: " + cause()), std::string::npos) << run.err;
     EXPECT_EQ(files(), std::vector<std::string>{}) << "room " << room;
   }

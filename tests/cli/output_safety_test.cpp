@@ -65,6 +65,64 @@ TEST(AtomicOutputWrite, AFullDiskThrowsNamingTheFileAndLeavesNothing) {
   EXPECT_EQ(fs::file_size(disk.path() / "big.bin"), bytes.size());
 }
 
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+TEST(AtomicFolderCommit, AppearsUnderItsNameOnlyWhenCommitted) {
+  const fs::path parent = fresh_folder("atomic_folder_new");
+  const fs::path final_path = parent / "report";
+  {
+    AtomicFolder folder(final_path, false);
+    EXPECT_EQ(files_in(parent), std::vector<std::string>{}) << "nothing before temp_path()";
+    const fs::path temp = folder.temp_path();
+    EXPECT_EQ(temp.parent_path(), parent);
+    ASSERT_TRUE(parse_temp_name(temp.filename().string())) << temp;
+    write_text(temp / "index.html", "new");
+    EXPECT_FALSE(fs::exists(final_path));
+    folder.commit();
+  }
+  EXPECT_EQ(files_in(parent), std::vector<std::string>{"report"});
+  EXPECT_EQ(read_file(final_path / "index.html"), "new");
+
+  const fs::path abandoned = parent / "abandoned";
+  {
+    AtomicFolder folder(abandoned, false);
+    write_text(folder.temp_path() / "index.html", "half");
+  }  // not committed: as if the run failed
+  EXPECT_EQ(files_in(parent), std::vector<std::string>{"report"});
+}
+
+TEST(AtomicFolderCommit, ReplacesAReplaceableFolderWhole) {
+  const fs::path parent = fresh_folder("atomic_folder_replace");
+  const fs::path final_path = parent / "report";
+  fs::create_directories(final_path / "frames");
+  write_text(final_path / "old.txt", "old");
+  write_text(final_path / "frames" / "f.png", "old");
+  AtomicFolder folder(final_path, true);
+  write_text(folder.temp_path() / "index.html", "new");
+  folder.commit();
+  EXPECT_EQ(files_in(final_path), std::vector<std::string>{"index.html"});
+  EXPECT_EQ(files_in(parent), std::vector<std::string>{"report"}) << "the old one is removed";
+}
+
+TEST(AtomicFolderCommit, RefusesOtherFoldersAndFilesBeforeMakingAnything) {
+  const fs::path parent = fresh_folder("atomic_folder_refuse");
+  fs::create_directories(parent / "full");
+  write_text(parent / "full" / "keep.txt", "mine");
+  write_text(parent / "file", "a file");
+  fs::create_directories(parent / "empty");
+  EXPECT_THROW(AtomicFolder(parent / "full", false), InputError);
+  EXPECT_THROW(AtomicFolder(parent / "file", true), InputError);
+  EXPECT_THROW(AtomicFolder(parent / "missing" / "report", false), InputError);
+  EXPECT_EQ(files_in(parent), (std::vector<std::string>{"empty", "file", "full"}));
+  EXPECT_EQ(read_file(parent / "full" / "keep.txt"), "mine");
+  AtomicFolder empty(parent / "empty", false);  // an empty folder may be replaced
+  write_text(empty.temp_path() / "a", "a");
+  empty.commit();
+  EXPECT_EQ(files_in(parent / "empty"), std::vector<std::string>{"a"});
+}
+
 TEST(TurntableResume, LeftoverTempsOfDeadProcessesAreRemovedOthersListedNoneCount) {
   const fs::path frames = fresh_folder("leftover_temps");
   const std::string host = this_host_name();

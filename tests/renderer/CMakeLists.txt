@@ -1,6 +1,6 @@
 # Tests of renderer/: the tracer against closed forms, images, layouts, the camera.
 skinray_add_test(renderer_tests LABEL renderer
-  SOURCES frame_renderer_test.cpp image_output_test.cpp compare_layout_test.cpp
+  SOURCES frame_renderer_test.cpp image_output_test.cpp compare_layout_test.cpp report_page_test.cpp
     character_render_test.cpp
   LIBS skinray_renderer skinray_scenes skinray_skinning)
 

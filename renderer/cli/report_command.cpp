@@ -1,0 +1,225 @@
+// skinray report: one folder to share, index.html and its images: what the character is, the
+// comparison still, the errors per joint, over the animation and as distributions, a short
+// turntable, and the statistics as JSON. Written like every other output: the folder appears
+// complete under its name or not at all.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "renderer/cli/character_options.h"
+#include "renderer/cli/commands.h"
+#include "renderer/cli/render_options.h"
+#include "renderer/cli/stats_json.h"
+#include "renderer/cli/turntable_setup.h"
+#include "renderer/compare_still.h"
+#include "renderer/embree_device.h"
+#include "renderer/image_output.h"
+#include "renderer/parallel.h"
+#include "renderer/ray_scene.h"
+#include "renderer/report_page.h"
+#include "renderer/turntable.h"
+#include "renderer/video_output.h"
+#include "scenes/atomic_file.h"
+#include "skinning/angle_error.h"
+#include "skinning/posing.h"
+#include "skinning/timer.h"
+
+namespace skinray::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReportCommand {
+  CharacterOptions character;
+  RenderSettings settings;  // the comparison still
+  int turntable_frames = 24;
+  std::string turntable_size = "320x240";
+  double fps = 12.0;
+  std::string output = "report";
+};
+
+// A folder this command wrote before (its index.html carries the marker), or an empty one: the
+// only folders a report may replace.
+bool is_earlier_report(const fs::path& folder) {
+  std::ifstream in(folder / "index.html", std::ios::binary);
+  std::string head(256, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find(kReportMarker) != std::string::npos;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  write_file_atomically(
+      path, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+}
+
+std::string degrees(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", value);
+  return text;
+}
+
+std::string percent(double share) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f%%", 100.0 * share);
+  return text;
+}
+
+std::size_t joint_count(const Character& character) {
+  std::set<int> joints;
+  for (const Skin& skin : character.skins) joints.insert(skin.joints.begin(), skin.joints.end());
+  return joints.size();
+}
+
+ReportTable whole_character_table(const CharacterErrorStats& stats) {
+  ReportTable table;
+  table.header = {"method",   "vs exact: mean",      "p95", "max",
+                  "> 15 deg", "vs recomputed: mean", "p95", "max",
+                  "> 15 deg"};
+  table.numeric = {false, true, true, true, true, true, true, true, true};
+  for (NormalMethod method : kAllMethods) {
+    const AngleErrorStats& e = stats.vs_exact[method_index(method)];
+    const AngleErrorStats& r = stats.vs_recomputed[method_index(method)];
+    table.rows.push_back({std::string(method_name(method)), degrees(e.mean_deg), degrees(e.p95_deg),
+                          degrees(e.max_deg), percent(e.over15), degrees(r.mean_deg),
+                          degrees(r.p95_deg), degrees(r.max_deg), percent(r.over15)});
+  }
+  return table;
+}
+
+// The short turntable: exact beside eq2 and its error, small, the animation played once while
+// the camera turns. Frames go to a scratch folder inside the report's temporary folder and
+// are removed once the GIF is made.
+ReportImage write_turntable_gif(const EmbreeDevice& device, const ReportCommand& options,
+                                const LoadedCharacter& loaded, const PreparedCharacter& prepared,
+                                const fs::path& folder) {
+  TurntableJob job;
+  job.prepared = &prepared;
+  job.animation = loaded.animation;
+  job.settings = options.settings;
+  parse_size(options.turntable_size, job.settings.width, job.settings.height);
+  job.settings.spp = std::min(job.settings.spp, 4);
+  job.compare = true;
+  job.compared = {NormalMethod::kEq2};
+  job.motion =
+      turntable_motion(loaded, options.character.time.has_value(), options.turntable_frames,
+                       options.settings.framing.azimuth_deg, 360.0f);
+  job.title = loaded.label + ", animation " + loaded.animation_label;
+  job.folder = folder / "frames";
+  for (int k = 0; k < options.turntable_frames; ++k) job.frames.push_back(k);
+  fs::create_directory(job.folder);
+  render_turntable(device, job);
+  std::vector<fs::path> frames;
+  for (int k : job.frames) frames.push_back(frame_path(job.folder, k));
+  write_gif(frames, folder / "turntable.gif", options.fps);
+  fs::remove_all(job.folder);
+  return {"turntable.gif",
+          std::to_string(options.turntable_frames) + " frames: exact, eq2 and its error"};
+}
+
+void run_report(const ReportCommand& options) {
+  const Timer timer;
+  // Everything is checked before any work and before the folder is made.
+  int gif_width = 0, gif_height = 0;
+  parse_size(options.turntable_size, gif_width, gif_height);
+  const std::vector<NormalMethod> compared = default_compared_methods();
+  check_output_memory(options.settings, compare_panel_count(compared));
+  AtomicFolder folder(options.output, is_earlier_report(options.output));
+  const auto threads = limit_threads(options.settings.threads);
+
+  const LoadedCharacter loaded = load_character(options.character);
+  const Character& character = loaded.character;
+  const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
+  const PosedCharacter posed =
+      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+  const fs::path dir = folder.temp_path();
+
+  ReportPage page;
+  page.title = "skinray report: " + loaded.label;
+  ReportSection& about = page.sections.emplace_back();
+  about.heading = "Character";
+  about.facts = {{"model", loaded.label},
+                 {"source", character.source},
+                 {"animation", loaded.animation_label},
+                 {"time shown", degrees(loaded.time) + " s"},
+                 {"vertices", std::to_string(stats.vertices)},
+                 {"parts", std::to_string(character.parts.size())},
+                 {"joints", std::to_string(joint_count(character))}};
+  about.paragraphs = character.notes;
+  const std::string missing_normals = missing_normals_note(loaded, prepared);
+  if (!missing_normals.empty()) about.paragraphs.push_back(missing_normals.substr(3));
+
+  EmbreeDevice device;
+  const RayScene scene(device, prepared, posed);
+  const FrameView view = make_frame_view(posed, options.settings);
+  const std::string title = loaded.label + "   animation " + loaded.animation_label +
+                            "   t = " + degrees(loaded.time) + " s" + missing_normals;
+  const CompareStill still =
+      render_compare_still(scene, posed, view, compared, title, options.settings);
+  write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
+  ReportSection& pictures = page.sections.emplace_back();
+  pictures.heading = "Comparison still";
+  pictures.paragraphs = {
+      "The exact normal (eq. 1 of Merry, Marais and Gain 2006) beside the approximations eq2 "
+      "and eq3, shaded from the same ray hits, and the angle between each approximation and the "
+      "exact normal per pixel."};
+  pictures.images.push_back(
+      {"compare.png", "comparison still", still.layout.image.width, still.layout.image.height});
+
+  ReportSection& numbers = page.sections.emplace_back();
+  numbers.heading = "Whole character";
+  numbers.paragraphs = {
+      "Angle between each method's vertex normals and the exact ones, and "
+      "the posed mesh's own face-averaged normals (recomputed), in degrees."};
+  numbers.tables.push_back(whole_character_table(stats));
+
+  if (options.turntable_frames > 0) {
+    ReportSection& turntable = page.sections.emplace_back();
+    turntable.heading = "Turntable";
+    turntable.images.push_back(write_turntable_gif(device, options, loaded, prepared, dir));
+  }
+
+  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
+  write_text(dir / "stats.json", doc.dump(2) + "\n");
+  ReportSection& data = page.sections.emplace_back();
+  data.heading = "Data";
+  data.links = {{"stats.json", "statistics (JSON, the keys of skinray stats --json)"}};
+
+  write_text(dir / "index.html", report_html(page));
+  folder.commit();
+  std::printf("wrote %s (open %s in a browser) in %.2f s\n", options.output.c_str(),
+              (fs::path(options.output) / "index.html").c_str(), timer.seconds());
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app) {
+  auto options = std::make_shared<ReportCommand>();
+  CLI::App* command = app.add_subcommand(
+      "report",
+      "A report to share: DIR/index.html with the comparison still, per-joint errors, error "
+      "plots, a short turntable GIF and the statistics as JSON. Static HTML, no script, opens "
+      "from disk. DIR appears complete or not at all; an earlier report there is replaced.");
+  add_character_options(*command, options->character);
+  command->add_option("-o,--output", options->output, "report folder")->capture_default_str();
+  command
+      ->add_option("--turntable-frames", options->turntable_frames,
+                   "frames of the turntable GIF (0 leaves it out)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  command
+      ->add_option("--turntable-size", options->turntable_size,
+                   "panel size of the turntable GIF, WxH")
+      ->capture_default_str();
+  add_render_options(*command, options->settings);
+  command->callback([options] { run_report(*options); });
+}
+
+}  // namespace skinray::cli
