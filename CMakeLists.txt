@@ -27,6 +27,7 @@ find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(GIF 5.2 REQUIRED)  # giflib: GIF encoding with its median-cut quantizer
 # OIIO's CMake config names a missing /usr/include/opencv4 on Debian 12: use pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 

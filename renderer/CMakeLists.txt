@@ -12,6 +12,6 @@ add_library(skinray_renderer
   video_output.cpp
 )
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
-  PkgConfig::OIIO)
+  PkgConfig::OIIO GIF::GIF)
 
 add_subdirectory(cli)

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <gif_lib.h>
 
 #include "scenes/atomic_file.h"
 #include "skinning/input_error.h"
@@ -25,60 +25,117 @@ namespace skinray {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// One frame as 8-bit RGB planes, as giflib's quantizer takes them.
+struct RgbPlanes {
+  int width = 0, height = 0;
+  std::vector<GifByteType> r, g, b;
+};
+
+RgbPlanes read_frame(const fs::path& path) {
+  // ImageInput rather than ImageBuf(name): no ImageCache copy of a frame rewritten since.
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path.string());
+  if (!in) throw InputError(path.string() + ": cannot read frame for the GIF: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  const int nchannels = spec.nchannels;
+  const std::size_t count = static_cast<std::size_t>(spec.width) * spec.height;
+  std::vector<unsigned char> pixels(count * nchannels);
+  if (!in->read_image(0, 0, 0, nchannels, OIIO::TypeDesc::UINT8, pixels.data()))
+    throw InputError(path.string() + ": cannot read frame for the GIF: " + in->geterror());
+  // Only RGB: grey is widened, alpha dropped.
+  RgbPlanes planes{spec.width, spec.height, std::vector<GifByteType>(count),
+                   std::vector<GifByteType>(count), std::vector<GifByteType>(count)};
+  const int g = nchannels >= 3 ? 1 : 0, b = nchannels >= 3 ? 2 : 0;
+  for (std::size_t p = 0; p < count; ++p) {
+    planes.r[p] = pixels[p * nchannels];
+    planes.g[p] = pixels[p * nchannels + g];
+    planes.b[p] = pixels[p * nchannels + b];
+  }
+  return planes;
+}
+
+// giflib's output callback: the encoded bytes go to memory, and are written (checked) from there.
+int append_bytes(GifFileType* file, const GifByteType* data, int length) {
+  auto* bytes = static_cast<std::vector<unsigned char>*>(file->UserData);
+  bytes->insert(bytes->end(), data, data + length);
+  return length;
+}
+
+}  // namespace
+
 void write_gif(std::span<const fs::path> frames, const fs::path& gif, double fps) {
   if (frames.empty()) throw InputError(gif.string() + ": no frames for the GIF");
   if (!(fps > 0.0 && fps <= 100.0))
     throw InputError(gif.string() + ": frame rate " + std::to_string(fps) +
                      " is not in (0, 100] (GIF delays are whole hundredths of a second)");
   AtomicOutput output(gif);
-  // Encoded in memory: OpenImageIO's GIF writer reports no error when the disk fills.
+  // giflib rather than OpenImageIO's GIF writer: OIIO's reports no error when the disk fills
+  // and spends about half a second per megapixel choosing palettes; giflib's median-cut
+  // quantizer (GifQuantizeBuffer) makes each frame's palette in milliseconds.
   std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput proxy(bytes);
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(gif.string(), &proxy);
-  if (!out) throw InputError(gif.string() + ": cannot write GIF: " + OIIO::geterror());
-  // GIF stores delays in hundredths of a second: FramesPerSecond as the rational 100/delay.
+  int error = 0;
+  GifFileType* file = EGifOpen(&bytes, append_bytes, &error);
+  if (!file) throw InputError(gif.string() + ": cannot write GIF: " + GifErrorString(error));
+  const auto fail = [&](const std::string& what) {
+    const std::string message = GifErrorString(file->Error);
+    EGifCloseFile(file, &error);
+    throw InputError(gif.string() + ": cannot write GIF " + what + ": " + message);
+  };
+  // GIF stores delays in hundredths of a second.
   const int delay = std::max(1, static_cast<int>(std::lround(100.0 / fps)));
-  const int frames_per_second[2] = {100, delay};
   int width = 0, height = 0;
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    // ImageInput rather than ImageBuf(name): no ImageCache copy of a frame rewritten since.
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(frames[i].string());
-    if (!in)
-      throw InputError(frames[i].string() + ": cannot read frame for the GIF: " + OIIO::geterror());
-    const OIIO::ImageSpec& frame = in->spec();
+    RgbPlanes frame;
+    try {
+      frame = read_frame(frames[i]);
+    } catch (...) {
+      EGifCloseFile(file, &error);
+      throw;
+    }
     if (i == 0) {
       width = frame.width, height = frame.height;
+      EGifSetGifVersion(file, true);  // GIF89a: delays and looping
+      if (EGifPutScreenDesc(file, width, height, 8, 0, nullptr) == GIF_ERROR) fail("header");
+      // The NETSCAPE2.0 application extension: loop forever.
+      const GifByteType loop[3] = {1, 0, 0};
+      if (EGifPutExtensionLeader(file, APPLICATION_EXT_FUNC_CODE) == GIF_ERROR ||
+          EGifPutExtensionBlock(file, 11, "NETSCAPE2.0") == GIF_ERROR ||
+          EGifPutExtensionBlock(file, 3, loop) == GIF_ERROR ||
+          EGifPutExtensionTrailer(file) == GIF_ERROR)
+        fail("header");
     } else if (frame.width != width || frame.height != height) {
+      EGifCloseFile(file, &error);
       throw InputError(frames[i].string() + " is " + std::to_string(frame.width) + "x" +
                        std::to_string(frame.height) + " but " + frames[0].string() + " is " +
                        std::to_string(width) + "x" + std::to_string(height) +
                        ": frames of different renders cannot make one GIF (remove the folder "
                        "and render again)");
     }
-    OIIO::ImageSpec spec(frame.width, frame.height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("FramesPerSecond", OIIO::TypeRational, frames_per_second);
-    spec.attribute("oiio:Movie", 1);
-    spec.attribute("oiio:LoopCount", 0);  // forever
-    const bool opened = i == 0 ? out->open(gif.string(), spec)
-                               : out->open(gif.string(), spec, OIIO::ImageOutput::AppendSubimage);
-    if (!opened)
-      throw InputError(gif.string() + ": cannot write GIF frame " + std::to_string(i) + ": " +
-                       out->geterror());
-    // Only RGB: grey is widened, alpha dropped.
-    const int nchannels = frame.nchannels;
-    std::vector<unsigned char> file_pixels(static_cast<std::size_t>(spec.width) * spec.height *
-                                           nchannels);
-    if (!in->read_image(0, 0, 0, nchannels, OIIO::TypeDesc::UINT8, file_pixels.data()))
-      throw InputError(frames[i].string() + ": cannot read frame for the GIF: " + in->geterror());
-    std::vector<unsigned char> pixels(static_cast<std::size_t>(spec.width) * spec.height * 3);
-    for (std::size_t p = 0; p < pixels.size() / 3; ++p)
-      for (int c = 0; c < 3; ++c)
-        pixels[3 * p + c] = file_pixels[p * nchannels + (nchannels >= 3 ? c : 0)];
-    if (!out->write_image(OIIO::TypeDesc::UINT8, pixels.data()))
-      throw InputError(gif.string() + ": cannot write GIF frame " + std::to_string(i) + ": " +
-                       out->geterror());
+    int colors = 256;
+    std::unique_ptr<ColorMapObject, void (*)(ColorMapObject*)> palette(
+        GifMakeMapObject(256, nullptr), GifFreeMapObject);
+    std::vector<GifByteType> indices(frame.r.size());
+    if (!palette || GifQuantizeBuffer(width, height, &colors, frame.r.data(), frame.g.data(),
+                                      frame.b.data(), indices.data(), palette->Colors) == GIF_ERROR)
+      fail("frame " + std::to_string(i) + " palette");
+    GraphicsControlBlock control{};
+    control.DisposalMode = DISPOSE_DO_NOT;
+    control.DelayTime = delay;
+    control.TransparentColor = NO_TRANSPARENT_COLOR;
+    GifByteType extension[4];
+    const std::size_t extension_length = EGifGCBToExtension(&control, extension);
+    if (EGifPutExtension(file, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(extension_length),
+                         extension) == GIF_ERROR ||
+        EGifPutImageDesc(file, 0, 0, width, height, false, palette.get()) == GIF_ERROR)
+      fail("frame " + std::to_string(i));
+    for (int y = 0; y < height; ++y)
+      if (EGifPutLine(file, indices.data() + static_cast<std::size_t>(y) * width, width) ==
+          GIF_ERROR)
+        fail("frame " + std::to_string(i));
   }
-  if (!out->close()) throw InputError(gif.string() + ": cannot write GIF: " + out->geterror());
+  if (EGifCloseFile(file, &error) == GIF_ERROR)
+    throw InputError(gif.string() + ": cannot write GIF: " + GifErrorString(error));
   output.write(bytes);
   output.commit();
 }

@@ -256,6 +256,48 @@ TEST(WriteGif, HasOneSubimagePerFrameAtTheFrameRate) {
   EXPECT_EQ(subimages, 3);
 }
 
+// Each frame gets its own 256-colour palette (median cut over 5 bits per channel): shading ramps
+// of two hues (fewer than 256 colours, like a render's) keep their colours within the 5-bit
+// step, and the GIF loops forever.
+TEST(WriteGif, AGradientKeepsItsColoursAndTheGifLoops) {
+  const fs::path folder = test_folder();
+  const int width = 96, height = 64;
+  std::vector<unsigned char> pixels(static_cast<std::size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      unsigned char* p = &pixels[(static_cast<std::size_t>(y) * width + x) * 3];
+      const int level = 255 * x / (width - 1);
+      p[0] = static_cast<unsigned char>(level);
+      p[1] = static_cast<unsigned char>(y < height / 2 ? level : level / 2);
+      p[2] = static_cast<unsigned char>(y < height / 2 ? level : 40);
+    }
+  const fs::path frame = folder / "frame_0000.png";
+  {
+    auto out = OIIO::ImageOutput::create(frame.string());
+    ASSERT_TRUE(out);
+    ASSERT_TRUE(
+        out->open(frame.string(), OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8)));
+    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, pixels.data()));
+    out->close();
+  }
+  const fs::path gif = folder / "gradient.gif";
+  write_gif(std::vector<fs::path>{frame}, gif, 10.0);
+  auto in = OIIO::ImageInput::open(gif.string());
+  ASSERT_TRUE(in) << OIIO::geterror();
+  EXPECT_EQ(in->spec().get_int_attribute("gif:LoopCount", -1), 0) << "0: loop forever";
+  std::vector<unsigned char> read(static_cast<std::size_t>(width) * height * 3);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, read.data()));
+  double total = 0.0;
+  int worst = 0;
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    const int difference = std::abs(int(read[i]) - int(pixels[i]));
+    total += difference;
+    worst = std::max(worst, difference);
+  }
+  EXPECT_LT(total / read.size(), 3.0);
+  EXPECT_LE(worst, 8);
+}
+
 TEST(WriteGif, MissingFrameIsAnErrorAndLeavesNoGif) {
   const fs::path folder = test_folder();
   std::vector<fs::path> frames = write_solid_frames(folder, 2, 16, 16);
