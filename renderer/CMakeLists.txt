@@ -2,16 +2,18 @@ add_library(skinray_renderer
   colormap.cpp
   compare_layout.cpp
   compare_still.cpp
-  report_page.cpp
   embree_device.cpp
+  error_charts.cpp
   frame_renderer.cpp
   frame_tracer.cpp
   image_output.cpp
+  plot.cpp
   ray_scene.cpp
+  report_page.cpp
   turntable.cpp
   video_output.cpp
 )
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
-  PkgConfig::OIIO GIF::GIF)
+  PkgConfig::OIIO PkgConfig::CAIRO GIF::GIF)
 
 add_subdirectory(cli)
