@@ -18,14 +18,18 @@
 #include "renderer/cli/turntable_setup.h"
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
+#include "renderer/error_charts.h"
 #include "renderer/image_output.h"
 #include "renderer/parallel.h"
+#include "renderer/plot.h"
 #include "renderer/ray_scene.h"
 #include "renderer/report_page.h"
 #include "renderer/turntable.h"
 #include "renderer/video_output.h"
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
+#include "skinning/error_over_time.h"
+#include "skinning/joint_error_stats.h"
 #include "skinning/posing.h"
 #include "skinning/timer.h"
 
@@ -34,6 +38,10 @@ namespace skinray::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+constexpr std::size_t kJointsShown = 15;
+constexpr int kOverTimeSamples = 32;
+constexpr int kChartWidth = 560, kChartHeight = 400;
 
 struct ReportCommand {
   CharacterOptions character;
@@ -91,6 +99,34 @@ ReportTable whole_character_table(const CharacterErrorStats& stats) {
                           degrees(r.p95_deg), degrees(r.max_deg), percent(r.over15)});
   }
   return table;
+}
+
+// The worst joints first: p95 and max of each approximation against exact, recomputed's p95.
+ReportTable joint_table(const std::vector<JointErrorStats>& joints) {
+  ReportTable table;
+  table.header = {"joint",        "vertices", "eq2 p95",     "eq2 max",
+                  "eq2 > 15 deg", "eq3 p95",  "blended p95", "recomputed p95"};
+  table.numeric = {false, true, true, true, true, true, true, true};
+  for (std::size_t j = 0; j < std::min(kJointsShown, joints.size()); ++j) {
+    const JointErrorStats& joint = joints[j];
+    const auto& e = joint.vs_exact;
+    table.rows.push_back({joint.name, std::to_string(joint.vertices),
+                          degrees(e[method_index(NormalMethod::kEq2)].p95_deg),
+                          degrees(e[method_index(NormalMethod::kEq2)].max_deg),
+                          percent(e[method_index(NormalMethod::kEq2)].over15),
+                          degrees(e[method_index(NormalMethod::kEq3)].p95_deg),
+                          degrees(e[method_index(NormalMethod::kBlended)].p95_deg),
+                          degrees(e[method_index(NormalMethod::kRecomputed)].p95_deg)});
+  }
+  return table;
+}
+
+ReportImage write_chart(const fs::path& folder, const std::string& file, Chart chart,
+                        const std::string& caption) {
+  const std::string svg =
+      encode_charts(std::span(&chart, 1), ChartFormat::kSvg, kChartWidth, kChartHeight);
+  write_text(folder / file, svg);
+  return {file, caption, kChartWidth, kChartHeight};
 }
 
 // The short turntable: exact beside eq2 and its error, small, the animation played once while
@@ -180,17 +216,57 @@ void run_report(const ReportCommand& options) {
       "the posed mesh's own face-averaged normals (recomputed), in degrees."};
   numbers.tables.push_back(whole_character_table(stats));
 
+  const std::vector<JointErrorStats> joints =
+      joint_error_stats(prepared, posed, kAllMethods, NormalMethod::kEq2);
+  ReportSection& per_joint = page.sections.emplace_back();
+  per_joint.heading = "Where: the worst joints";
+  per_joint.paragraphs = {
+      "A joint's region is the vertices whose largest skin weight is on it. The " +
+      std::to_string(std::min(kJointsShown, joints.size())) + " of " +
+      std::to_string(joints.size()) +
+      " joints with the largest 95th percentile of eq2's angle to the exact normal, degrees."};
+  per_joint.tables.push_back(joint_table(joints));
+
+  ReportSection& distributions = page.sections.emplace_back();
+  distributions.heading = "How much: error distributions";
+  distributions.images.push_back(
+      write_chart(dir, "errors_vs_exact.svg",
+                  angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kExact),
+                  "share of vertices under each angle to the exact normal"));
+  distributions.images.push_back(
+      write_chart(dir, "errors_vs_recomputed.svg",
+                  angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kRecomputed),
+                  "share of vertices under each angle to the posed mesh's own normals"));
+
+  std::vector<TimeErrorStats> over_time;
+  if (loaded.animation >= 0) {
+    over_time =
+        error_over_time(prepared, loaded.animation, kOverTimeSamples, kAllMethods, tbb_ranges());
+    // recomputed is left out here: at hard edges it is far from exact at every time, and its
+    // curve would flatten the others.
+    const NormalMethod approximations[] = {NormalMethod::kEq2, NormalMethod::kEq3,
+                                           NormalMethod::kBlended};
+    ReportSection& when = page.sections.emplace_back();
+    when.heading = "When: over the animation";
+    when.images.push_back(write_chart(
+        dir, "errors_over_time.svg", p95_over_time_chart(over_time, approximations),
+        std::to_string(kOverTimeSamples) + " times over animation " + loaded.animation_label));
+  }
+
   if (options.turntable_frames > 0) {
     ReportSection& turntable = page.sections.emplace_back();
     turntable.heading = "Turntable";
     turntable.images.push_back(write_turntable_gif(device, options, loaded, prepared, dir));
   }
 
-  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
-  write_text(dir / "stats.json", doc.dump(2) + "\n");
+  write_text(
+      dir / "stats.json",
+      stats_document(options.character, loaded, prepared, posed, stats, joints, over_time).dump(2) +
+          "\n");
   ReportSection& data = page.sections.emplace_back();
   data.heading = "Data";
-  data.links = {{"stats.json", "statistics (JSON, the keys of skinray stats --json)"}};
+  data.links = {
+      {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32)"}};
 
   write_text(dir / "index.html", report_html(page));
   folder.commit();

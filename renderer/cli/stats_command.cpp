@@ -19,7 +19,6 @@
 #include "renderer/parallel.h"
 #include "renderer/plot.h"
 #include "scenes/atomic_file.h"
-#include "scenes/builtin_characters.h"
 #include "skinning/angle_error.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
@@ -137,24 +136,10 @@ void run_stats(const StatsOptions& options) {
   }
   PrepareTotals totals;
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
-  const bool builtin = options.character.model.empty();
 
   if (options.json) {
-    nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
-    doc["scene"] = loaded.label;
-    if (builtin)
-      doc["resolution"] = options.character.resolution > 0 ? options.character.resolution
-                                                           : kDefaultBuiltinResolution;
-    nlohmann::ordered_json fallbacks = nlohmann::ordered_json::object();
-    for (NormalMethod method : kAllMethods)
-      fallbacks[std::string(method_name(method))] = posed.fallback_vertices[method_index(method)];
-    doc["fallbacks"] = fallbacks;
-    doc["dropped_gradient"] = {{"vertices", totals.sum.capped_vertices},
-                               {"max", totals.sum.dropped_gradient_max},
-                               {"sum", totals.sum.dropped_gradient_sum}};
-    doc["influences_per_vertex"] = totals.sum.influence_count;
-    if (options.by_joint) doc["joints"] = joints_to_json(joints, kAllMethods);
-    if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, kAllMethods);
+    const nlohmann::ordered_json doc =
+        stats_document(options.character, loaded, prepared, posed, stats, joints, over_time);
     std::cout << doc.dump(2) << "\n";
     return;
   }

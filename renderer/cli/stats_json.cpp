@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "scenes/builtin_characters.h"
+
 namespace skinray::cli {
 
 nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& s) {
@@ -63,6 +65,31 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
         {"fallback_vertices", posed.fallback_vertices[i]}};
   }
   doc["methods"] = per_method;
+  return doc;
+}
+
+nlohmann::ordered_json stats_document(const CharacterOptions& options,
+                                      const LoadedCharacter& loaded,
+                                      const PreparedCharacter& prepared,
+                                      const PosedCharacter& posed, const CharacterErrorStats& stats,
+                                      std::span<const JointErrorStats> joints,
+                                      std::span<const TimeErrorStats> over_time) {
+  PrepareTotals totals;
+  for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
+  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
+  doc["scene"] = loaded.label;
+  if (options.model.empty())
+    doc["resolution"] = options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution;
+  nlohmann::ordered_json fallbacks = nlohmann::ordered_json::object();
+  for (NormalMethod method : kAllMethods)
+    fallbacks[std::string(method_name(method))] = posed.fallback_vertices[method_index(method)];
+  doc["fallbacks"] = fallbacks;
+  doc["dropped_gradient"] = {{"vertices", totals.sum.capped_vertices},
+                             {"max", totals.sum.dropped_gradient_max},
+                             {"sum", totals.sum.dropped_gradient_sum}};
+  doc["influences_per_vertex"] = totals.sum.influence_count;
+  if (!joints.empty()) doc["joints"] = joints_to_json(joints, kAllMethods);
+  if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, kAllMethods);
   return doc;
 }
 

@@ -31,6 +31,16 @@ nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& stats);
 nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
                                       std::span<const NormalMethod> methods);
 
+// The whole document of `stats --json` (and of the report's stats.json): stats_to_json for every
+// method, plus "scene", "resolution" (built-ins), "fallbacks", "dropped_gradient",
+// "influences_per_vertex", and "joints" / "over_time" when those are not empty.
+nlohmann::ordered_json stats_document(const CharacterOptions& options,
+                                      const LoadedCharacter& loaded,
+                                      const PreparedCharacter& prepared,
+                                      const PosedCharacter& posed, const CharacterErrorStats& stats,
+                                      std::span<const JointErrorStats> joints,
+                                      std::span<const TimeErrorStats> over_time);
+
 // [{"time" (seconds), "methods": {"<name>": {"vs_exact": S}}}], one entry per sample.
 nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_time,
                                          std::span<const NormalMethod> methods);
