@@ -16,6 +16,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "renderer/report_page.h"
 #include "renderer/video_output.h"
@@ -55,7 +56,9 @@ TEST(ReportCli, WritesThePageAndEveryFileItNames) {
   const std::string html = read_file(folder / "index.html");
   EXPECT_NE(html.find(kReportMarker), std::string::npos);
   const std::vector<std::string> files = referenced_files(html);
-  for (const std::string name : {"compare.png", "turntable.gif", "stats.json"})
+  for (const std::string name :
+       {"compare.png", "turntable.gif", "stats.json", "errors_vs_exact.svg",
+        "errors_vs_recomputed.svg", "errors_over_time.svg"})
     EXPECT_NE(std::find(files.begin(), files.end(), name), files.end()) << name;
   for (const std::string& name : files) {
     EXPECT_TRUE(fs::is_regular_file(folder / name)) << name;
@@ -67,6 +70,15 @@ TEST(ReportCli, WritesThePageAndEveryFileItNames) {
   const std::vector<std::string> present = files_in(folder);
   EXPECT_EQ(std::set<std::string>(present.begin(), present.end()), expected);
   EXPECT_EQ(files_in(folder.parent_path()), std::vector<std::string>{"report"});
+  // stats.json is what `stats --json --by-joint --over-time 32` prints.
+  const nlohmann::json stats = nlohmann::json::parse(read_file(folder / "stats.json"));
+  const CliRun reference =
+      run_skinray("stats --scene arm --resolution 16 --json --by-joint --over-time 32");
+  ASSERT_EQ(reference.exit_code, 0) << reference.all();
+  EXPECT_EQ(stats, nlohmann::json::parse(reference.out));
+  EXPECT_EQ(stats["over_time"].size(), 32u);
+  EXPECT_NE(html.find(stats["joints"][0]["name"].get<std::string>()), std::string::npos)
+      << "the worst joint is in the table";
   // The GIF has one subimage per turntable frame.
   OIIO::ImageBuf gif((folder / "turntable.gif").string());
   ASSERT_TRUE(gif.init_spec(gif.name(), 0, 0)) << gif.geterror();
