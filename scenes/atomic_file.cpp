@@ -34,6 +34,18 @@ int sync_path(const fs::path& path, int flags) {
   return error;
 }
 
+// Throws InputError unless the folder `path` goes into exists and is writable.
+void check_parent_folder(const fs::path& path) {
+  const fs::path folder = folder_of(path);
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw InputError(path.string() + ": cannot write: folder '" + folder.string() +
+                     "' does not exist");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw InputError(path.string() + ": cannot write: folder '" + folder.string() +
+                     "' is not writable");
+}
+
 // ".NAME.tmp@HOST@PID@N.EXT" beside `final_path` (NAME: the stem shortened so that the name stays
 // within NAME_MAX where the final one does; EXT kept so that writers that go by the extension
 // still work).
@@ -68,14 +80,8 @@ std::string this_host_name() {
 }
 
 AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_path)) {
-  const fs::path folder = folder_of(final_path_);
+  check_parent_folder(final_path_);
   std::error_code ec;
-  if (!fs::is_directory(folder, ec))
-    throw InputError(final_path_.string() + ": cannot write: folder '" + folder.string() +
-                     "' does not exist");
-  if (::access(folder.c_str(), W_OK) != 0)
-    throw InputError(final_path_.string() + ": cannot write: folder '" + folder.string() +
-                     "' is not writable");
   if (fs::is_directory(final_path_, ec))
     throw InputError(final_path_.string() + ": cannot write: it is a folder");
   temp_path_ = next_temp_path();
@@ -153,14 +159,8 @@ void write_file_atomically(const fs::path& path, std::span<const unsigned char> 
 AtomicFolder::AtomicFolder(fs::path final_path, bool replaceable)
     : final_path_(std::move(final_path)) {
   if (final_path_.filename().empty()) final_path_ = final_path_.parent_path();  // "dir/"
-  const fs::path parent = folder_of(final_path_);
+  check_parent_folder(final_path_);
   std::error_code ec;
-  if (!fs::is_directory(parent, ec))
-    throw InputError(final_path_.string() + ": cannot write: folder '" + parent.string() +
-                     "' does not exist");
-  if (::access(parent.c_str(), W_OK) != 0)
-    throw InputError(final_path_.string() + ": cannot write: folder '" + parent.string() +
-                     "' is not writable");
   const fs::file_status status = fs::symlink_status(final_path_, ec);
   if (fs::exists(status)) {
     if (!fs::is_directory(status))

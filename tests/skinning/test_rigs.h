@@ -45,6 +45,18 @@ inline RestMesh grid_mesh(int segments, double x0, double x1, double y0, double 
   return mesh;
 }
 
+// The quads between consecutive rings of a tube of `rings` rings of `around` vertices (ring j's
+// vertex i at j * around + i), two triangles each, outward by the winding.
+inline void add_tube_triangles(RestMesh& mesh, int around, int rings) {
+  for (int j = 0; j + 1 < rings; ++j)
+    for (int i = 0; i < around; ++i) {
+      const unsigned a = j * around + i, b = j * around + (i + 1) % around;
+      const unsigned c = a + around, d = b + around;
+      mesh.triangles.push_back({a, b, d});
+      mesh.triangles.push_back({a, d, c});
+    }
+}
+
 // A closed-around cylinder along x from 0 to `length`, radius `radius`, `around` segments
 // around and `along` rings, two bones with a smooth blend across x = length / 2 over
 // `blend` (weights from a smoothstep). Outward normals by the winding.
@@ -63,13 +75,7 @@ inline RestMesh cylinder_mesh(int around, int along, double length, double radiu
       mesh.weights.push_back(static_cast<float>(1.0 - s));
       mesh.weights.push_back(static_cast<float>(s));
     }
-  for (int j = 0; j < along; ++j)
-    for (int i = 0; i < around; ++i) {
-      const unsigned a = j * around + i, b = j * around + (i + 1) % around;
-      const unsigned c = a + around, d = b + around;
-      mesh.triangles.push_back({a, b, d});
-      mesh.triangles.push_back({a, d, c});
-    }
+  add_tube_triangles(mesh, around, along + 1);
   return mesh;
 }
 
@@ -99,13 +105,7 @@ inline RestMesh chain_mesh(int around, int rings, double spacing, double radius,
         mesh.weights.push_back(static_cast<float>(w[b]));
       }
     }
-  for (int j = 0; j + 1 < rings; ++j)
-    for (int i = 0; i < around; ++i) {
-      const unsigned a = j * around + i, b = j * around + (i + 1) % around;
-      const unsigned c = a + around, d = b + around;
-      mesh.triangles.push_back({a, b, d});
-      mesh.triangles.push_back({a, d, c});
-    }
+  add_tube_triangles(mesh, around, rings);
   return mesh;
 }
 
