@@ -15,11 +15,12 @@ add_library(skinray_renderer
   panel_size.cpp
   plot.cpp
   ray_scene.cpp
+  report_page.cpp
   turntable.cpp
   video_output.cpp
   visible_vertices.cpp
 )
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
-  PkgConfig::OIIO PkgConfig::CAIRO)
+  PkgConfig::OIIO PkgConfig::CAIRO GIF::GIF)
 
 add_subdirectory(cli)

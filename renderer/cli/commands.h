@@ -14,6 +14,7 @@ void add_pose_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_turntable_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 
 // Thrown by `check` when cases fail (its results are printed): main exits 1, not 2.

@@ -36,31 +36,6 @@ struct CompareCommand {
   bool diff = false;  // --diff: the luminance difference panels
 };
 
-nlohmann::ordered_json focus_to_json(const CompareStill& still) {
-  const std::optional<CloseUpFocus>& focus = still.focus;
-  if (!focus) return nullptr;
-  const Bounds& r = focus->region;
-  nlohmann::ordered_json doc = {
-      {"joint", focus->joint},
-      {"index", focus->node},
-      {"region", {{"lo", {r.lo.x, r.lo.y, r.lo.z}}, {"hi", {r.hi.x, r.hi.y, r.hi.z}}}},
-      {"visible_vertices", focus->visible_vertices},
-      {"fov_deg", still.close_up->camera.vertical_fov_deg}};  // of the close-up camera
-  // The method that ranks the joints first, then every compared method.
-  if (!focus->methods.empty()) {
-    doc["method"] = std::string(method_name(focus->methods[0].method));
-    doc["p95_deg"] = focus->methods[0].vs_exact.p95_deg;
-    doc["max_deg"] = focus->methods[0].vs_exact.max_deg;
-  }
-  nlohmann::ordered_json methods = nlohmann::ordered_json::object();
-  for (const FocusMethodStats& m : focus->methods)
-    methods[std::string(method_name(m.method))] = {{"mean_deg", m.vs_exact.mean_deg},
-                                                   {"p95_deg", m.vs_exact.p95_deg},
-                                                   {"max_deg", m.vs_exact.max_deg}};
-  doc["methods"] = methods;
-  return doc;
-}
-
 void run_compare(const CompareCommand& options) {
   const Timer timer;
   const std::vector<NormalMethod> compared = compared_methods(options.methods);
@@ -95,32 +70,8 @@ void run_compare(const CompareCommand& options) {
                 missing_normals_note(loaded, prepared).c_str());
   const CompareStill still = render_compare_still(scene, posed, view, compared, title, settings,
                                                   {.diff = options.diff, .focus = focus});
-  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
-  nlohmann::ordered_json panels = nlohmann::ordered_json::array();
-  for (const ErrorPanelStats& e : still.errors)
-    panels.push_back({{"method", std::string(method_name(e.method))},
-                      {"pixel_max_deg", e.max_deg},
-                      {"pixel_mean_deg", e.mean_deg}});
-  doc["render"] = {
-      {"image", image_path.string()},
-      {"panel_width", settings.width},
-      {"panel_height", settings.height},
-      {"size", settings.auto_size ? "auto" : "fixed"},
-      {"spp", settings.spp},
-      {"error_max_deg", still.error_max_deg},
-      {"error_max", settings.auto_error_max ? nlohmann::ordered_json("auto")
-                                            : nlohmann::ordered_json(settings.error_max_deg)},
-      {"error_panels", panels},
-      {"focus", focus_to_json(still)}};
-  if (options.diff) {
-    nlohmann::ordered_json diffs = nlohmann::ordered_json::array();
-    for (const DiffPanelStats& d : still.diffs)
-      diffs.push_back({{"method", std::string(method_name(d.method))},
-                       {"darkest", d.darkest},
-                       {"brightest", d.brightest}});
-    doc["render"]["diff_max"] = still.diff_max;
-    doc["render"]["diff_panels"] = diffs;
-  }
+  const nlohmann::ordered_json doc =
+      compare_document(loaded, posed, stats, still, settings, image_path.string());
   // The still and its statistics appear together or not at all: both are written whole to
   // their temporary names first, then renamed, the JSON last; should that rename fail, the new
   // still is taken away again.

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "scenes/builtin_characters.h"
+
 namespace skinray::cli {
 
 nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& s) {
@@ -63,6 +65,88 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
         {"fallback_vertices", posed.fallback_vertices[i]}};
   }
   doc["methods"] = per_method;
+  return doc;
+}
+
+nlohmann::ordered_json stats_document(const CharacterOptions& options,
+                                      const LoadedCharacter& loaded,
+                                      const PreparedCharacter& prepared,
+                                      const PosedCharacter& posed, const CharacterErrorStats& stats,
+                                      std::span<const JointErrorStats> joints,
+                                      std::span<const TimeErrorStats> over_time) {
+  PrepareTotals totals;
+  for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
+  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
+  doc["scene"] = loaded.label;
+  if (options.model.empty())
+    doc["resolution"] = options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution;
+  nlohmann::ordered_json fallbacks = nlohmann::ordered_json::object();
+  for (NormalMethod method : kAllMethods)
+    fallbacks[std::string(method_name(method))] = posed.fallback_vertices[method_index(method)];
+  doc["fallbacks"] = fallbacks;
+  doc["dropped_gradient"] = {{"vertices", totals.sum.capped_vertices},
+                             {"max", totals.sum.dropped_gradient_max},
+                             {"sum", totals.sum.dropped_gradient_sum}};
+  doc["influences_per_vertex"] = totals.sum.influence_count;
+  if (!joints.empty()) doc["joints"] = joints_to_json(joints, kAllMethods);
+  if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, kAllMethods);
+  return doc;
+}
+
+nlohmann::ordered_json focus_to_json(const CompareStill& still) {
+  const std::optional<CloseUpFocus>& focus = still.focus;
+  if (!focus) return nullptr;
+  const Bounds& r = focus->region;
+  nlohmann::ordered_json doc = {
+      {"joint", focus->joint},
+      {"index", focus->node},
+      {"region", {{"lo", {r.lo.x, r.lo.y, r.lo.z}}, {"hi", {r.hi.x, r.hi.y, r.hi.z}}}},
+      {"visible_vertices", focus->visible_vertices},
+      {"fov_deg", still.close_up->camera.vertical_fov_deg}};  // of the close-up camera
+  // The method that ranks the joints first, then every compared method.
+  if (!focus->methods.empty()) {
+    doc["method"] = std::string(method_name(focus->methods[0].method));
+    doc["p95_deg"] = focus->methods[0].vs_exact.p95_deg;
+    doc["max_deg"] = focus->methods[0].vs_exact.max_deg;
+  }
+  nlohmann::ordered_json methods = nlohmann::ordered_json::object();
+  for (const FocusMethodStats& m : focus->methods)
+    methods[std::string(method_name(m.method))] = {{"mean_deg", m.vs_exact.mean_deg},
+                                                   {"p95_deg", m.vs_exact.p95_deg},
+                                                   {"max_deg", m.vs_exact.max_deg}};
+  doc["methods"] = methods;
+  return doc;
+}
+
+nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
+                                        const CharacterErrorStats& stats, const CompareStill& still,
+                                        const RenderSettings& settings, const std::string& image) {
+  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
+  nlohmann::ordered_json panels = nlohmann::ordered_json::array();
+  for (const ErrorPanelStats& e : still.errors)
+    panels.push_back({{"method", std::string(method_name(e.method))},
+                      {"pixel_max_deg", e.max_deg},
+                      {"pixel_mean_deg", e.mean_deg}});
+  doc["render"] = {
+      {"image", image},
+      {"panel_width", settings.width},
+      {"panel_height", settings.height},
+      {"size", settings.auto_size ? "auto" : "fixed"},
+      {"spp", settings.spp},
+      {"error_max_deg", still.error_max_deg},
+      {"error_max", settings.auto_error_max ? nlohmann::ordered_json("auto")
+                                            : nlohmann::ordered_json(settings.error_max_deg)},
+      {"error_panels", panels},
+      {"focus", focus_to_json(still)}};
+  if (!still.diffs.empty()) {
+    nlohmann::ordered_json diffs = nlohmann::ordered_json::array();
+    for (const DiffPanelStats& d : still.diffs)
+      diffs.push_back({{"method", std::string(method_name(d.method))},
+                       {"darkest", d.darkest},
+                       {"brightest", d.brightest}});
+    doc["render"]["diff_max"] = still.diff_max;
+    doc["render"]["diff_panels"] = diffs;
+  }
   return doc;
 }
 

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/cli/character_options.h"
+#include "renderer/compare_still.h"
+#include "renderer/render_settings.h"
 #include "skinning/angle_error.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
@@ -31,8 +33,32 @@ nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& stats);
 nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
                                       std::span<const NormalMethod> methods);
 
+// The whole document of `stats --json` (and of the report's stats.json): stats_to_json for every
+// method, plus "scene", "resolution" (built-ins), "fallbacks", "dropped_gradient",
+// "influences_per_vertex", and "joints" / "over_time" when those are not empty.
+nlohmann::ordered_json stats_document(const CharacterOptions& options,
+                                      const LoadedCharacter& loaded,
+                                      const PreparedCharacter& prepared,
+                                      const PosedCharacter& posed, const CharacterErrorStats& stats,
+                                      std::span<const JointErrorStats> joints,
+                                      std::span<const TimeErrorStats> over_time);
+
 // [{"time" (seconds), "methods": {"<name>": {"vs_exact": S}}}], one entry per sample.
 nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_time,
                                          std::span<const NormalMethod> methods);
+
+// The close-up row's joint, region and errors: {"joint", "index", "region": {"lo", "hi"},
+// "visible_vertices", "fov_deg", "method", "p95_deg", "max_deg", "methods": {"<name>":
+// {"mean_deg", "p95_deg", "max_deg"}}}, or null without close-ups.
+nlohmann::ordered_json focus_to_json(const CompareStill& still);
+
+// The .json beside a compare still (and the report's compare.json): stats_to_json for every
+// method, plus "render": {"image", "panel_width", "panel_height", "size" ("auto"/"fixed"),
+// "spp", "error_max_deg" (the scale used), "error_max" ("auto" or the number asked for),
+// "error_panels": [{"method", "pixel_max_deg", "pixel_mean_deg"}], "focus" (focus_to_json),
+// and with difference panels "diff_max" and "diff_panels": [{"method", "darkest", "brightest"}]}.
+nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
+                                        const CharacterErrorStats& stats, const CompareStill& still,
+                                        const RenderSettings& settings, const std::string& image);
 
 }  // namespace skinray::cli

@@ -1,0 +1,318 @@
+// skinray report: one folder to share, index.html and its images: what the character is, the
+// comparison still, the errors per joint, over the animation and as distributions, a short
+// turntable, and the statistics as JSON. Written like every other output: the folder appears
+// complete under its name or not at all.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "renderer/cli/character_options.h"
+#include "renderer/cli/commands.h"
+#include "renderer/cli/render_options.h"
+#include "renderer/cli/stats_json.h"
+#include "renderer/cli/turntable_setup.h"
+#include "renderer/compare_still.h"
+#include "renderer/embree_device.h"
+#include "renderer/error_charts.h"
+#include "renderer/image_output.h"
+#include "renderer/parallel.h"
+#include "renderer/plot.h"
+#include "renderer/ray_scene.h"
+#include "renderer/report_page.h"
+#include "renderer/turntable.h"
+#include "renderer/video_output.h"
+#include "scenes/atomic_file.h"
+#include "skinning/angle_error.h"
+#include "skinning/error_over_time.h"
+#include "skinning/joint_error_stats.h"
+#include "skinning/posing.h"
+#include "skinning/timer.h"
+
+namespace skinray::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::size_t kJointsShown = 15;
+constexpr int kOverTimeSamples = 32;
+constexpr int kChartWidth = 560, kChartHeight = 400;
+
+struct ReportCommand {
+  CharacterOptions character;
+  RenderSettings settings;  // the comparison still
+  int turntable_frames = 24;
+  std::string turntable_size = "320x240";
+  double fps = 12.0;
+  std::string output = "report";
+};
+
+// A folder this command wrote before (its index.html carries the marker), or an empty one: the
+// only folders a report may replace.
+bool is_earlier_report(const fs::path& folder) {
+  std::ifstream in(folder / "index.html", std::ios::binary);
+  std::string head(256, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find(kReportMarker) != std::string::npos;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  write_file_atomically(
+      path, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+}
+
+std::string degrees(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", value);
+  return text;
+}
+
+std::string percent(double share) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f%%", 100.0 * share);
+  return text;
+}
+
+std::size_t joint_count(const Character& character) {
+  std::set<int> joints;
+  for (const Skin& skin : character.skins) joints.insert(skin.joints.begin(), skin.joints.end());
+  return joints.size();
+}
+
+ReportTable whole_character_table(const CharacterErrorStats& stats) {
+  ReportTable table;
+  table.header = {"method",   "vs exact: mean",      "p95", "max",
+                  "> 15 deg", "vs recomputed: mean", "p95", "max",
+                  "> 15 deg"};
+  table.numeric = {false, true, true, true, true, true, true, true, true};
+  for (NormalMethod method : kAllMethods) {
+    const AngleErrorStats& e = stats.vs_exact[method_index(method)];
+    const AngleErrorStats& r = stats.vs_recomputed[method_index(method)];
+    table.rows.push_back({std::string(method_name(method)), degrees(e.mean_deg), degrees(e.p95_deg),
+                          degrees(e.max_deg), percent(e.over15), degrees(r.mean_deg),
+                          degrees(r.p95_deg), degrees(r.max_deg), percent(r.over15)});
+  }
+  return table;
+}
+
+// The worst joints first: p95 and max of each approximation against exact, recomputed's p95.
+ReportTable joint_table(const std::vector<JointErrorStats>& joints) {
+  ReportTable table;
+  table.header = {"joint",        "vertices", "eq2 p95",     "eq2 max",
+                  "eq2 > 15 deg", "eq3 p95",  "blended p95", "recomputed p95"};
+  table.numeric = {false, true, true, true, true, true, true, true};
+  for (std::size_t j = 0; j < std::min(kJointsShown, joints.size()); ++j) {
+    const JointErrorStats& joint = joints[j];
+    const auto& e = joint.vs_exact;
+    table.rows.push_back({joint.name, std::to_string(joint.vertices),
+                          degrees(e[method_index(NormalMethod::kEq2)].p95_deg),
+                          degrees(e[method_index(NormalMethod::kEq2)].max_deg),
+                          percent(e[method_index(NormalMethod::kEq2)].over15),
+                          degrees(e[method_index(NormalMethod::kEq3)].p95_deg),
+                          degrees(e[method_index(NormalMethod::kBlended)].p95_deg),
+                          degrees(e[method_index(NormalMethod::kRecomputed)].p95_deg)});
+  }
+  return table;
+}
+
+ReportImage write_chart(const fs::path& folder, const std::string& file, Chart chart,
+                        const std::string& caption) {
+  const std::string svg =
+      encode_charts(std::span(&chart, 1), ChartFormat::kSvg, kChartWidth, kChartHeight);
+  write_text(folder / file, svg);
+  return {file, caption, kChartWidth, kChartHeight};
+}
+
+// The short turntable: exact beside eq2 and its error, small, the animation played once while
+// the camera turns. Frames go to a scratch folder inside the report's temporary folder and
+// are removed once the GIF is made.
+ReportImage write_turntable_gif(const EmbreeDevice& device, const ReportCommand& options,
+                                const LoadedCharacter& loaded, const PreparedCharacter& prepared,
+                                const fs::path& folder) {
+  TurntableJob job;
+  job.prepared = &prepared;
+  job.animation = loaded.animation;
+  job.settings = options.settings;
+  parse_size(options.turntable_size, job.settings.width, job.settings.height);
+  job.settings.auto_size = false;  // --turntable-size: small and fixed
+  job.settings.spp = std::min(job.settings.spp, 4);
+  job.compare = true;
+  job.compared = {NormalMethod::kEq2};
+  job.motion =
+      turntable_motion(loaded, options.character.time.has_value(), options.turntable_frames,
+                       options.settings.framing.azimuth_deg, 360.0f);
+  job.title = loaded.label + ", animation " + loaded.animation_label;
+  job.folder = folder / "frames";
+  for (int k = 0; k < options.turntable_frames; ++k) job.frames.push_back(k);
+  fs::create_directory(job.folder);
+  render_turntable(device, job);
+  std::vector<fs::path> frames;
+  for (int k : job.frames) frames.push_back(frame_path(job.folder, k));
+  write_gif(frames, folder / "turntable.gif", options.fps);
+  fs::remove_all(job.folder);
+  return {"turntable.gif",
+          std::to_string(options.turntable_frames) + " frames: exact, eq2 and its error"};
+}
+
+void run_report(const ReportCommand& options) {
+  const Timer timer;
+  // Everything is checked before any work and before the folder is made.
+  int gif_width = 0, gif_height = 0;
+  parse_size(options.turntable_size, gif_width, gif_height);
+  const std::vector<NormalMethod> compared = default_compared_methods();
+  // The still as `compare` makes it by default: close-ups of the worst visible joint.
+  const int error_panels = int(compared.size());
+  check_output_memory(options.settings,
+                      compare_panel_count(compared, /*diff=*/false, /*close_ups=*/true),
+                      error_panels);
+  AtomicFolder folder(options.output, is_earlier_report(options.output));
+  const auto threads = limit_threads(options.settings.threads);
+
+  const LoadedCharacter loaded = load_character(options.character);
+  const Character& character = loaded.character;
+  const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
+  const PosedCharacter posed =
+      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+  const fs::path dir = folder.temp_path();
+
+  ReportPage page;
+  page.title = "skinray report: " + loaded.label;
+  ReportSection& about = page.sections.emplace_back();
+  about.heading = "Character";
+  about.facts = {{"model", loaded.label},
+                 {"source", character.source},
+                 {"animation", loaded.animation_label},
+                 {"time shown", degrees(loaded.time) + " s"},
+                 {"vertices", std::to_string(stats.vertices)},
+                 {"parts", std::to_string(character.parts.size())},
+                 {"joints", std::to_string(joint_count(character))}};
+  about.paragraphs = character.notes;
+  const std::string missing_normals = missing_normals_note(loaded, prepared);
+  if (!missing_normals.empty()) about.paragraphs.push_back(missing_normals.substr(3));
+
+  EmbreeDevice device;
+  const RayScene scene(device, prepared, posed);
+  const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
+  check_output_memory(settings, compare_panel_count(compared, false, true), error_panels);
+  const FrameView view = make_frame_view(posed, settings);
+  const std::string title = loaded.label + "   animation " + loaded.animation_label +
+                            "   t = " + degrees(loaded.time) + " s" + missing_normals;
+  const CompareStill still = render_compare_still(scene, posed, view, compared, title, settings,
+                                                  {.focus = {FocusRequest::Kind::kAuto}});
+  write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
+  write_text(dir / "compare.json",
+             compare_document(loaded, posed, stats, still, settings, "compare.png").dump(2) + "\n");
+  ReportSection& pictures = page.sections.emplace_back();
+  pictures.heading = "Comparison still";
+  pictures.paragraphs = {
+      "The exact normal (eq. 1 of Merry, Marais and Gain 2006) beside the approximations eq2 "
+      "and eq3, shaded from the same ray hits, and the angle between each approximation and the "
+      "exact normal per pixel, on one colour scale (the 99th percentile of the pixel errors, "
+      "rounded up)."};
+  if (still.focus)
+    pictures.paragraphs.push_back(
+        "The second row renders the same panels again as close-ups of " + still.focus->joint +
+        ", the joint whose vertices seen in the full view have the largest eq2 error, from the "
+        "same eye and with the same lights: the same highlights, larger. The full row marks "
+        "the region.");
+  pictures.images.push_back(
+      {"compare.png", "comparison still", still.layout.image.width, still.layout.image.height});
+
+  ReportSection& numbers = page.sections.emplace_back();
+  numbers.heading = "Whole character";
+  numbers.paragraphs = {
+      "Angle between each method's vertex normals and the exact ones, and "
+      "the posed mesh's own face-averaged normals (recomputed), in degrees."};
+  numbers.tables.push_back(whole_character_table(stats));
+
+  const std::vector<JointErrorStats> joints =
+      joint_error_stats(prepared, posed, kAllMethods, NormalMethod::kEq2);
+  ReportSection& per_joint = page.sections.emplace_back();
+  per_joint.heading = "Where: the worst joints";
+  per_joint.paragraphs = {
+      "A joint's region is the vertices whose largest skin weight is on it. The " +
+      std::to_string(std::min(kJointsShown, joints.size())) + " of " +
+      std::to_string(joints.size()) +
+      " joints with the largest 95th percentile of eq2's angle to the exact normal, degrees."};
+  per_joint.tables.push_back(joint_table(joints));
+
+  ReportSection& distributions = page.sections.emplace_back();
+  distributions.heading = "How much: error distributions";
+  distributions.images.push_back(
+      write_chart(dir, "errors_vs_exact.svg",
+                  angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kExact),
+                  "share of vertices under each angle to the exact normal"));
+  distributions.images.push_back(
+      write_chart(dir, "errors_vs_recomputed.svg",
+                  angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kRecomputed),
+                  "share of vertices under each angle to the posed mesh's own normals"));
+
+  std::vector<TimeErrorStats> over_time;
+  if (loaded.animation >= 0) {
+    over_time =
+        error_over_time(prepared, loaded.animation, kOverTimeSamples, kAllMethods, tbb_ranges());
+    // recomputed is left out here: at hard edges it is far from exact at every time, and its
+    // curve would flatten the others.
+    const NormalMethod approximations[] = {NormalMethod::kEq2, NormalMethod::kEq3,
+                                           NormalMethod::kBlended};
+    ReportSection& when = page.sections.emplace_back();
+    when.heading = "When: over the animation";
+    when.images.push_back(write_chart(
+        dir, "errors_over_time.svg", p95_over_time_chart(over_time, approximations),
+        std::to_string(kOverTimeSamples) + " times over animation " + loaded.animation_label));
+  }
+
+  if (options.turntable_frames > 0) {
+    ReportSection& turntable = page.sections.emplace_back();
+    turntable.heading = "Turntable";
+    turntable.images.push_back(write_turntable_gif(device, options, loaded, prepared, dir));
+  }
+
+  write_text(
+      dir / "stats.json",
+      stats_document(options.character, loaded, prepared, posed, stats, joints, over_time).dump(2) +
+          "\n");
+  ReportSection& data = page.sections.emplace_back();
+  data.heading = "Data";
+  data.links = {
+      {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32)"},
+      {"compare.json", "the comparison still's statistics (JSON, as skinray compare writes)"}};
+
+  write_text(dir / "index.html", report_html(page));
+  folder.commit();
+  std::printf("wrote %s (open %s in a browser) in %.2f s\n", options.output.c_str(),
+              (fs::path(options.output) / "index.html").c_str(), timer.seconds());
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app) {
+  auto options = std::make_shared<ReportCommand>();
+  CLI::App* command = app.add_subcommand(
+      "report",
+      "A report to share: DIR/index.html with the comparison still, per-joint errors, error "
+      "plots, a short turntable GIF and the statistics as JSON. Static HTML, no script, opens "
+      "from disk. DIR appears complete or not at all; an earlier report there is replaced.");
+  add_character_options(*command, options->character);
+  command->add_option("-o,--output", options->output, "report folder")->capture_default_str();
+  command
+      ->add_option("--turntable-frames", options->turntable_frames,
+                   "frames of the turntable GIF (0 leaves it out)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  command
+      ->add_option("--turntable-size", options->turntable_size,
+                   "panel size of the turntable GIF, WxH")
+      ->capture_default_str();
+  add_render_options(*command, options->settings);
+  command->callback([options] { run_report(*options); });
+}
+
+}  // namespace skinray::cli
