@@ -54,7 +54,8 @@ CliRun check(const fs::path& spec, const std::string& options = "") {
 TEST(CheckCli, ACaseRenderedAsTheRenderCommandRendersItPasses) {
   const fs::path folder = test_folder();
   render_expected(folder, "arm_exact");
-  render_expected(folder, "arm_eq2_error", "--method eq2 --view error --bare");
+  // The SPEC's error scale is fixed (60 degrees unless it says otherwise), the command's automatic.
+  render_expected(folder, "arm_eq2_error", "--method eq2 --view error --bare --error-max 60");
   const fs::path spec = write_spec(folder, R"({"name": "arm_exact"},
       {"name": "arm_eq2_error", "method": "eq2", "view": "error", "fail": 0, "failpercent": 0})");
   const CliRun run = check(spec, "--out " + (folder / "out").string());
