@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -211,17 +212,40 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
     CheckCase c = defaults;
     c.name = item["name"].get<std::string>();
     const Place at{file.string() + ": case '" + c.name + "': "};
-    if (!names.insert(c.name).second) at.fail("a second case of this name");
     if (item.contains("model") && item.contains("scene")) at.fail("give model or scene, not both");
     if (item.contains("model")) c.character.scene.clear();
     if (item.contains("scene")) c.character.model.clear();
-    apply_all(c, item, folder_of_models, at, {"name", "expected"});
-    c.expected =
-        expected_folder /
-        (item.contains("expected") ? text(item["expected"], "expected", at) : c.name + ".png");
+    // "times": one case per time, NAME_tT (T as %g), each with its own expected NAME_tT.png.
+    std::vector<double> times;
+    if (item.contains("times")) {
+      if (item.contains("time") || item.contains("expected"))
+        at.fail("times: give times, or time (and expected), not both");
+      const json& list = item["times"];
+      if (!list.is_array() || list.empty()) at.fail("times: expected a list of seconds");
+      for (const json& t : list) times.push_back(number(t, "times", at, -1e9, 1e9));
+    }
+    apply_all(c, item, folder_of_models, at, {"name", "expected", "times"});
     if (c.view == CheckCase::View::kCompare && c.compared.empty())
       c.compared = compared_methods({});
-    spec.cases.push_back(std::move(c));
+    if (times.empty()) {
+      if (!names.insert(c.name).second) at.fail("a second case of this name");
+      c.expected =
+          expected_folder /
+          (item.contains("expected") ? text(item["expected"], "expected", at) : c.name + ".png");
+      spec.cases.push_back(std::move(c));
+      continue;
+    }
+    for (double t : times) {
+      CheckCase at_time = c;
+      char suffix[40];
+      std::snprintf(suffix, sizeof suffix, "_t%g", t);
+      at_time.name = c.name + suffix;
+      at_time.character.time = t;
+      if (!names.insert(at_time.name).second)
+        at.fail("times: a second case named '" + at_time.name + "'");
+      at_time.expected = expected_folder / (at_time.name + ".png");
+      spec.cases.push_back(std::move(at_time));
+    }
   }
   return spec;
 }

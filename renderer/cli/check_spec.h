@@ -47,7 +47,9 @@ struct CheckSpec {
 // more than eq2 and eq3), title, size ("WxH"), spp, azimuth, elevation, fov, key, fill, rim,
 // shadows, ambient, diffuse, specular, shininess, background ([r, g, b]), error_max (degrees or
 // "auto"), focus (compare: "auto", "none" or a joint), diff (compare: true/false), fail,
-// failpercent, hardfail, meanfail, expected (file in expected_folder; default NAME.png).
+// failpercent, hardfail, meanfail, expected (file in expected_folder; default NAME.png); or,
+// instead of time and expected, times ([seconds, ...]): one case per time, named NAME_tT (T
+// printed as %g) and compared with NAME_tT.png, e.g. the frames of an animation.
 // Throws InputError naming the file and the case for anything wrong: not JSON, an unknown key,
 // a wrong type or range, a duplicate name, a model file that does not exist.
 CheckSpec read_check_spec(const std::filesystem::path& file,

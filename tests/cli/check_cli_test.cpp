@@ -97,6 +97,30 @@ TEST(CheckCli, EachThresholdFailsACaseThatTheOthersPass) {
   EXPECT_NE(run.err.find("3 of 4 cases failed"), std::string::npos) << run.err;
 }
 
+// "times" makes one case per time (the frames of an animation), each with its own image.
+TEST(CheckCli, ATimesListIsOneCasePerTimeWithItsOwnImage) {
+  const fs::path folder = test_folder();
+  render_expected(folder, "bend_t0.5", "--time 0.5");
+  render_expected(folder, "bend_t1", "--time 1");
+  const fs::path spec = write_spec(folder, R"({"name": "bend", "times": [0.5, 1]})");
+  const CliRun run = check(spec);
+  EXPECT_EQ(run.exit_code, 0) << run.all();
+  EXPECT_NE(run.out.find("PASS bend_t0.5: 0 of 3072 pixels"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("PASS bend_t1: 0 of 3072 pixels"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("2 cases: 2 passed, 0 failed"), std::string::npos) << run.out;
+  // The other time's image under one name: that case alone fails (the arm bends most at 1 s).
+  fs::copy_file(folder / "expected" / "bend_t0.5.png", folder / "expected" / "bend_t1.png",
+                fs::copy_options::overwrite_existing);
+  const CliRun swapped = check(spec, "--out " + (folder / "out").string());
+  EXPECT_EQ(swapped.exit_code, 1) << swapped.all();
+  EXPECT_NE(swapped.out.find("PASS bend_t0.5"), std::string::npos) << swapped.out;
+  EXPECT_NE(swapped.out.find("FAIL bend_t1"), std::string::npos) << swapped.out;
+  // times and time (or expected) together are ambiguous.
+  const CliRun both = check(write_spec(folder, R"({"name": "bend", "times": [0.5], "time": 1.0})"));
+  EXPECT_EQ(both.exit_code, 2) << both.all();
+  EXPECT_NE(both.err.find("case 'bend': times:"), std::string::npos) << both.err;
+}
+
 TEST(CheckCli, AMissingExpectedImageFailsAndIsNamed) {
   const fs::path folder = test_folder();
   const fs::path spec = write_spec(folder, R"({"name": "absent"})");
