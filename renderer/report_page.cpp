@@ -1,33 +1,8 @@
 #include "renderer/report_page.h"
 
-namespace skinray {
+#include "renderer/markup.h"
 
-std::string html_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+namespace skinray {
 
 namespace {
 
@@ -45,33 +20,33 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; }
 )";
 
 void append_section(std::string& html, const ReportSection& section) {
-  html += "<section>\n<h2>" + html_escape(section.heading) + "</h2>\n";
+  html += "<section>\n<h2>" + markup_escape(section.heading) + "</h2>\n";
   for (const std::string& paragraph : section.paragraphs)
-    html += "<p>" + html_escape(paragraph) + "</p>\n";
+    html += "<p>" + markup_escape(paragraph) + "</p>\n";
   if (!section.facts.empty()) {
     html += "<dl>\n";
     for (const auto& [label, value] : section.facts)
-      html += "<dt>" + html_escape(label) + "</dt><dd>" + html_escape(value) + "</dd>\n";
+      html += "<dt>" + markup_escape(label) + "</dt><dd>" + markup_escape(value) + "</dd>\n";
     html += "</dl>\n";
   }
   for (const ReportImage& image : section.images) {
-    html += "<figure><img src=\"" + html_escape(image.file) + "\" alt=\"" +
-            html_escape(image.caption) + "\"";
+    html += "<figure><img src=\"" + markup_escape(image.file) + "\" alt=\"" +
+            markup_escape(image.caption) + "\"";
     if (image.width > 0 && image.height > 0)
       html += " width=\"" + std::to_string(image.width) + "\" height=\"" +
               std::to_string(image.height) + "\"";
-    html += "><figcaption>" + html_escape(image.caption) + "</figcaption></figure>\n";
+    html += "><figcaption>" + markup_escape(image.caption) + "</figcaption></figure>\n";
   }
   for (const ReportTable& table : section.tables) {
     html += "<table>\n<tr>";
-    for (const std::string& cell : table.header) html += "<th>" + html_escape(cell) + "</th>";
+    for (const std::string& cell : table.header) html += "<th>" + markup_escape(cell) + "</th>";
     html += "</tr>\n";
     for (const std::vector<std::string>& row : table.rows) {
       html += "<tr>";
       for (std::size_t c = 0; c < row.size(); ++c) {
         const bool numeric = c < table.numeric.size() && table.numeric[c];
         html += numeric ? "<td class=\"num\">" : "<td>";
-        html += html_escape(row[c]) + "</td>";
+        html += markup_escape(row[c]) + "</td>";
       }
       html += "</tr>\n";
     }
@@ -80,7 +55,7 @@ void append_section(std::string& html, const ReportSection& section) {
   if (!section.links.empty()) {
     html += "<ul>\n";
     for (const ReportLink& link : section.links)
-      html += "<li><a href=\"" + html_escape(link.file) + "\">" + html_escape(link.text) +
+      html += "<li><a href=\"" + markup_escape(link.file) + "\">" + markup_escape(link.text) +
               "</a></li>\n";
     html += "</ul>\n";
   }
@@ -93,8 +68,8 @@ std::string report_html(const ReportPage& page) {
   std::string html = "<!DOCTYPE html>\n";
   html += kReportMarker;
   html += "\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
-          html_escape(page.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
-  html += "<h1>" + html_escape(page.title) + "</h1>\n";
+          markup_escape(page.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
+  html += "<h1>" + markup_escape(page.title) + "</h1>\n";
   for (const ReportSection& section : page.sections) append_section(html, section);
   html += "</body>\n</html>\n";
   return html;

@@ -1,7 +1,7 @@
 // The HTML page of `skinray report`: static HTML with inline CSS, no script and nothing from the
 // network, so that it opens from disk anywhere and can be mailed or archived as a folder. The
 // page is built from plain data (sections of paragraphs, images, tables and links); every text
-// is HTML-escaped, since names in it come from the user's file.
+// is escaped (renderer/markup.h), since names in it come from the user's file.
 #pragma once
 
 #include <string>
@@ -44,9 +44,6 @@ struct ReportPage {
 // The second line of every page (after the doctype): how a later run knows that a folder is a
 // report it may replace.
 inline constexpr std::string_view kReportMarker = "<!-- skinray report -->";
-
-// &, <, >, " and ' as entities.
-std::string html_escape(std::string_view text);
 
 // The whole page: the doctype, kReportMarker, then the sections in order.
 std::string report_html(const ReportPage& page);

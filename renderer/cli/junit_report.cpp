@@ -2,37 +2,11 @@
 
 #include <cstdio>
 
+#include "renderer/markup.h"
+
 namespace skinray::cli {
 
 namespace {
-
-// Text for an XML attribute value: markup characters as entities, control characters (which
-// XML 1.0 does not allow) as spaces.
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (const char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += (static_cast<unsigned char>(ch) < 0x20 && ch != '\t') ? ' ' : ch;
-    }
-  }
-  return out;
-}
 
 std::string seconds(double s) {
   char text[32];
@@ -46,7 +20,7 @@ std::string junit_xml(const std::string& suite, const std::vector<CaseResult>& r
   int failures = 0;
   double total = 0.0;
   for (const CaseResult& r : results) failures += r.passed ? 0 : 1, total += r.seconds;
-  const std::string name = escaped(suite);
+  const std::string name = markup_escape(suite);
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"" +
                     std::to_string(results.size()) + "\" failures=\"" + std::to_string(failures) +
                     "\" time=\"" + seconds(total) + "\">\n  <testsuite name=\"" + name +
@@ -54,12 +28,12 @@ std::string junit_xml(const std::string& suite, const std::vector<CaseResult>& r
                     std::to_string(failures) + "\" errors=\"0\" skipped=\"0\" time=\"" +
                     seconds(total) + "\">\n";
   for (const CaseResult& r : results) {
-    xml += "    <testcase classname=\"" + name + "\" name=\"" + escaped(r.name) + "\" time=\"" +
-           seconds(r.seconds) + "\"";
+    xml += "    <testcase classname=\"" + name + "\" name=\"" + markup_escape(r.name) +
+           "\" time=\"" + seconds(r.seconds) + "\"";
     if (r.passed)
       xml += "/>\n";
     else
-      xml += ">\n      <failure message=\"" + escaped(r.message) +
+      xml += ">\n      <failure message=\"" + markup_escape(r.message) +
              "\" type=\"image mismatch\"/>\n    </testcase>\n";
   }
   return xml + "  </testsuite>\n</testsuites>\n";

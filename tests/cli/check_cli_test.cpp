@@ -17,11 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path test_folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return fresh_folder(std::string(info->test_suite_name()) + "." + info->name());
-}
-
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path) << text;
 }
@@ -52,7 +47,7 @@ CliRun check(const fs::path& spec, const std::string& options = "") {
 }
 
 TEST(CheckCli, ACaseRenderedAsTheRenderCommandRendersItPasses) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   render_expected(folder, "arm_exact");
   // The SPEC's error scale is fixed (60 degrees unless it says otherwise), the command's automatic.
   render_expected(folder, "arm_eq2_error", "--method eq2 --view error --bare --error-max 60");
@@ -69,7 +64,7 @@ TEST(CheckCli, ACaseRenderedAsTheRenderCommandRendersItPasses) {
 }
 
 TEST(CheckCli, EachThresholdFailsACaseThatTheOthersPass) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   // Expected without the key light: most of the character differs, by up to a lot.
   render_expected(folder, "no_key", "--key 0");
   const std::string relaxed = R"("fail": 1, "failpercent": 100, "meanfail": 1)";
@@ -99,7 +94,7 @@ TEST(CheckCli, EachThresholdFailsACaseThatTheOthersPass) {
 
 // "times" makes one case per time (the frames of an animation), each with its own image.
 TEST(CheckCli, ATimesListIsOneCasePerTimeWithItsOwnImage) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   render_expected(folder, "bend_t0.5", "--time 0.5");
   render_expected(folder, "bend_t1", "--time 1");
   const fs::path spec = write_spec(folder, R"({"name": "bend", "times": [0.5, 1]})");
@@ -122,7 +117,7 @@ TEST(CheckCli, ATimesListIsOneCasePerTimeWithItsOwnImage) {
 }
 
 TEST(CheckCli, AMissingExpectedImageFailsAndIsNamed) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const fs::path spec = write_spec(folder, R"({"name": "absent"})");
   const CliRun run = check(spec, "--out " + (folder / "out").string());
   EXPECT_EQ(run.exit_code, 1) << run.all();
@@ -134,7 +129,7 @@ TEST(CheckCli, AMissingExpectedImageFailsAndIsNamed) {
 }
 
 TEST(CheckCli, UpdateWritesMissingAndDifferingImagesOnlyAndSaysWhich) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   render_expected(folder, "same");
   render_expected(folder, "changed", "--ambient 0.5");
   const fs::path spec =
@@ -159,7 +154,7 @@ TEST(CheckCli, UpdateWritesMissingAndDifferingImagesOnlyAndSaysWhich) {
 }
 
 TEST(CheckCli, TheJUnitReportParsesWithOneTestcasePerCase) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   render_expected(folder, "good");
   render_expected(folder, "bad", "--key 0");
   const fs::path spec = write_spec(folder, R"({"name": "good"}, {"name": "bad <&>"},
@@ -194,7 +189,7 @@ TEST(CheckCli, TheJUnitReportParsesWithOneTestcasePerCase) {
 }
 
 TEST(CheckCli, ABadSpecIsRefusedBeforeAnythingIsRendered) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const fs::path out = folder / "out";
   const auto refused = [&](const std::string& cases, const std::string& message) {
     const fs::path spec = write_spec(folder, cases);
@@ -221,7 +216,7 @@ TEST(CheckCli, ABadSpecIsRefusedBeforeAnythingIsRendered) {
 }
 
 TEST(CheckCli, ModelPathsResolveInTheSpecFolder) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   fs::create_directories(folder / "sub");
   // A tiny glTF is not at hand without a model: a file that exists but is not glTF proves the
   // path was found there (the loader, not the SPEC check, refuses it).

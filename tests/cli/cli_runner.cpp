@@ -1,5 +1,7 @@
 #include "tests/cli/cli_runner.h"
 
+#include <gtest/gtest.h>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -34,6 +36,11 @@ fs::path fresh_folder(const std::string& name) {
   fs::remove_all(folder);
   fs::create_directories(folder);
   return folder;
+}
+
+fs::path fresh_test_folder() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  return fresh_folder(std::string(info->test_suite_name()) + "." + info->name());
 }
 
 std::vector<std::string> files_in(const fs::path& folder) {

@@ -51,6 +51,8 @@ std::vector<std::string> files_in(const std::filesystem::path& folder);
 
 // A new empty folder under the build tree for one test.
 std::filesystem::path fresh_folder(const std::string& name);
+// fresh_folder named after the running test ("Suite.Name"): tests run in parallel.
+std::filesystem::path fresh_test_folder();
 
 std::string read_file(const std::filesystem::path& path);
 

@@ -33,11 +33,6 @@ const std::string kSmallReport =
     "report --scene arm --resolution 16 --size 160x120 --spp 1 --turntable-frames 4 "
     "--turntable-size 96x72 -o ";
 
-fs::path test_folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return fresh_folder(std::string("report.") + info->name());
-}
-
 // Every src= and href= of the page, in order.
 std::vector<std::string> referenced_files(const std::string& html) {
   std::vector<std::string> files;
@@ -49,7 +44,7 @@ std::vector<std::string> referenced_files(const std::string& html) {
 }
 
 TEST(ReportCli, WritesThePageAndEveryFileItNames) {
-  const fs::path folder = test_folder() / "report";
+  const fs::path folder = fresh_test_folder() / "report";
   const CliRun run = run_skinray(kSmallReport + folder.string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
   EXPECT_NE(run.out.find("index.html"), std::string::npos) << run.out;
@@ -86,7 +81,7 @@ TEST(ReportCli, WritesThePageAndEveryFileItNames) {
 }
 
 TEST(ReportCli, NoTurntableWithZeroFrames) {
-  const fs::path folder = test_folder() / "r";
+  const fs::path folder = fresh_test_folder() / "r";
   const CliRun run = run_skinray(
       "report --scene arm --resolution 16 --size 160x120 --spp 1 --turntable-frames 0 -o " +
       folder.string());
@@ -96,7 +91,7 @@ TEST(ReportCli, NoTurntableWithZeroFrames) {
 }
 
 TEST(ReportCli, AnEarlierReportIsReplacedWhole) {
-  const fs::path folder = test_folder() / "report";
+  const fs::path folder = fresh_test_folder() / "report";
   ASSERT_EQ(run_skinray(kSmallReport + folder.string()).exit_code, 0);
   { std::ofstream(folder / "stale.txt") << "from an older version"; }
   const CliRun rerun = run_skinray(
@@ -110,7 +105,7 @@ TEST(ReportCli, AnEarlierReportIsReplacedWhole) {
 }
 
 TEST(ReportCli, AFolderOfOtherFilesIsLeftAloneAndNothingIsWritten) {
-  const fs::path folder = test_folder() / "photos";
+  const fs::path folder = fresh_test_folder() / "photos";
   fs::create_directories(folder);
   { std::ofstream(folder / "holiday.jpg") << "not a report"; }
   const CliRun run = run_skinray(kSmallReport + folder.string());
@@ -122,7 +117,7 @@ TEST(ReportCli, AFolderOfOtherFilesIsLeftAloneAndNothingIsWritten) {
 }
 
 TEST(ReportCli, BadOptionsCreateNothing) {
-  const fs::path parent = test_folder();
+  const fs::path parent = fresh_test_folder();
   for (const std::string bad :
        {"--turntable-size 96by72", "--turntable-frames -1", "--spp 0", "--scene nosuch"}) {
     const CliRun run =
@@ -163,7 +158,7 @@ TEST(ReportBrowser, EveryImageLoadsAndThePageIsNotBlank) {
   if (!browser)
     GTEST_SKIP() << "Chromium is not installed (Debian package chromium; .ci/run installs it): "
                     "the report is not checked in a browser";
-  const fs::path work = test_folder();
+  const fs::path work = fresh_test_folder();
   const fs::path folder = work / "report";
   ASSERT_EQ(run_skinray(kSmallReport + folder.string()).exit_code, 0);
   const std::string html = read_file(folder / "index.html");

@@ -141,8 +141,13 @@ missing=()
 for k in 7 11; do [ -f "$OUT/$(printf frame_%04d.png "$k")" ] || missing+=("$k"); done
 [ ${#missing[@]} -gt 0 ] || fail "task 3 finished before it was cancelled: make its frames slower"
 [ ! -f "$GIF" ] || fail "a GIF was made although task 3 was cancelled"
-scontrol show job "$assembly" 2> /dev/null | grep -q "JobState=\(CANCELLED\|FAILED\)" ||
-  [ -z "$(squeue -h -j "$assembly" 2> /dev/null)" ] ||
+# slurmctld finds the dependency unfulfillable on its next scheduling pass, not at once.
+assembly_ended() {
+  scontrol show job "$assembly" 2> /dev/null | grep -q "JobState=\(CANCELLED\|FAILED\)" ||
+    [ -z "$(squeue -h -j "$assembly" 2> /dev/null)" ]
+}
+for _ in $(seq 600); do assembly_ended && break; sleep 0.2; done
+assembly_ended ||
   fail "the assembly job is still there: $(scontrol show job "$assembly" | head -n 5)"
 before=$(cd "$OUT" && stat -c '%n %i %Y' frame_*.png)
 array=$(sbatch --parsable --wait --array=3 "$script") || fail "the resubmitted task failed"

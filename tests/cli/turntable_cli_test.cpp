@@ -20,12 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh empty folder under the build tree, named after the running test.
-fs::path test_folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return fresh_folder(std::string(info->test_suite_name()) + "." + info->name());
-}
-
 std::vector<int> iota(int first, int last) {
   std::vector<int> v;
   for (int i = first; i <= last; ++i) v.push_back(i);
@@ -72,7 +66,7 @@ std::vector<unsigned char> read_rgb(const fs::path& path, int* width = nullptr,
 }
 
 TEST(TurntableCli, FramesRendersEveryFrameAtTheSize) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const CliRun run = turntable(kSmall + "--frames 6 -o " + folder.string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
   EXPECT_EQ(frame_files(folder), names_of(iota(0, 5)));
@@ -92,7 +86,7 @@ TEST(TurntableCli, FramesRendersEveryFrameAtTheSize) {
 }
 
 TEST(TurntableCli, RangeAndShardRenderTheirFramesOnly) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   CliRun run = turntable(kSmall + "--frames 12 --range 2-4 -o " + (folder / "range").string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
   EXPECT_EQ(frame_files(folder / "range"), names_of({2, 3, 4}));
@@ -105,7 +99,7 @@ TEST(TurntableCli, RangeAndShardRenderTheirFramesOnly) {
 }
 
 TEST(TurntableCli, ShardsTogetherMakeTheSameFramesAsOneRun) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   ASSERT_EQ(turntable(kSmall + "--frames 5 -o " + (folder / "one").string()).exit_code, 0);
   for (const char* shard : {"0/2", "1/2"})
     ASSERT_EQ(
@@ -128,7 +122,7 @@ std::string automatic_line(const CliRun& run) {
 }
 
 TEST(TurntableCli, ShardsAgreeWithOneRunUnderAutomaticSizeAndScale) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const std::string common = "--resolution 16 --spp 1 --frames 4 --compare ";
   const CliRun one = turntable(common + "-o " + (folder / "one").string());
   ASSERT_EQ(one.exit_code, 0) << one.all();
@@ -157,7 +151,7 @@ TEST(TurntableCli, ShardsAgreeWithOneRunUnderAutomaticSizeAndScale) {
 }
 
 TEST(TurntableCli, ARerunRendersNothingNewAndFillsOnlyTheGaps) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   ASSERT_EQ(turntable(kSmall + "--frames 5 -o " + folder.string()).exit_code, 0);
   std::vector<fs::file_time_type> written;
   for (int f = 0; f < 5; ++f) written.push_back(fs::last_write_time(frame_path(folder, f)));
@@ -177,7 +171,7 @@ TEST(TurntableCli, ARerunRendersNothingNewAndFillsOnlyTheGaps) {
 }
 
 TEST(TurntableCli, AKilledRunLeavesOnlyCompleteFrames) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const std::string binary = skinray_binary().string();
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
@@ -208,7 +202,7 @@ TEST(TurntableCli, AKilledRunLeavesOnlyCompleteFrames) {
 }
 
 TEST(TurntableCli, GifHasOneSubimagePerFrame) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const fs::path gif = folder / "turn.gif";
   const CliRun run = turntable(kSmall + "--frames 5 --fps 20 --gif " + gif.string() + " -o " +
                                (folder / "frames").string());
@@ -229,7 +223,7 @@ TEST(TurntableCli, GifHasOneSubimagePerFrame) {
 }
 
 TEST(TurntableCli, GifOfAnIncompleteShardIsAnError) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const fs::path gif = folder / "turn.gif";
   const CliRun run = turntable(kSmall + "--frames 4 --shard 0/2 --gif " + gif.string() + " -o " +
                                (folder / "frames").string());
@@ -240,7 +234,7 @@ TEST(TurntableCli, GifOfAnIncompleteShardIsAnError) {
 }
 
 TEST(TurntableCli, ShardAutoReadsTheArrayIndexAndAssembleBuildsTheGifAlone) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const fs::path frames = folder / "frames", gif = folder / "turn.gif";
   for (const char* index : {"SLURM_ARRAY_TASK_ID=1", "JOB_COMPLETION_INDEX=0"}) {
     const CliRun run =
@@ -264,7 +258,7 @@ TEST(TurntableCli, ShardAutoReadsTheArrayIndexAndAssembleBuildsTheGifAlone) {
 }
 
 TEST(TurntableCli, AssembleListsTheMissingFramesAndRefusesAnotherFrameCount) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const fs::path frames = folder / "frames", gif = folder / "turn.gif";
   CliRun run = turntable(kSmall + "--frames 6 --shard 1/3 -o " + frames.string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
@@ -288,7 +282,7 @@ TEST(TurntableCli, AssembleListsTheMissingFramesAndRefusesAnotherFrameCount) {
 }
 
 TEST(TurntableCli, ShardAutoWithoutAnIndexVariableNamesThem) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const CliRun run = turntable(
       kSmall + "--frames 4 --shard auto --shard-count 2 -o " + (folder / "frames").string(),
       "SLURM_ARRAY_TASK_ID=");
@@ -300,7 +294,7 @@ TEST(TurntableCli, ShardAutoWithoutAnIndexVariableNamesThem) {
 }
 
 TEST(TurntableCli, Mp4WithoutFfmpegSaysSoPlainlyBeforeRendering) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   fs::create_directories(folder / "empty-path");
   const CliRun run = turntable(kSmall + "--frames 3 --mp4 " + (folder / "turn.mp4").string() +
                                    " -o " + (folder / "frames").string(),
@@ -313,7 +307,7 @@ TEST(TurntableCli, Mp4WithoutFfmpegSaysSoPlainlyBeforeRendering) {
 }
 
 TEST(TurntableCli, Mp4RunsFfmpegFromPath) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   fs::create_directories(folder / "bin");
   const fs::path fake = folder / "bin" / "ffmpeg";
   std::ofstream(fake) << "#!/bin/sh\nfor a; do last=$a; done\necho movie > \"$last\"\n";
@@ -327,7 +321,7 @@ TEST(TurntableCli, Mp4RunsFfmpegFromPath) {
 }
 
 TEST(TurntableCli, HeldPoseWithoutOrbitGivesIdenticalFrames) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   CliRun run =
       turntable(kSmall + "--frames 3 --orbit 0 --time 0.5 -o " + (folder / "held").string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
@@ -344,7 +338,7 @@ TEST(TurntableCli, HeldPoseWithoutOrbitGivesIdenticalFrames) {
 }
 
 TEST(TurntableCli, CompareFramesAreTheLayout) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   const CliRun run = turntable(kSmall + "--frames 2 --compare -o " + folder.string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
   int width = 0, height = 0;
@@ -354,7 +348,7 @@ TEST(TurntableCli, CompareFramesAreTheLayout) {
 }
 
 TEST(TurntableCli, BadInputExitsTwoNamingTheProblem) {
-  const fs::path folder = test_folder();
+  const fs::path folder = fresh_test_folder();
   CliRun run = turntable(kSmall + "--frames 8 --range 5-9 -o " + folder.string());
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.all().find("--range 5-9: frame 9 is past the last frame 7"), std::string::npos)

@@ -28,11 +28,6 @@ std::vector<int> iota(int first, int last, int step = 1) {
   return v;
 }
 
-fs::path test_folder() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return test::fresh_folder(std::string(info->test_suite_name()) + "." + info->name());
-}
-
 TEST(SelectFrames, AllFramesByDefault) {
   EXPECT_EQ(select_frames({.frame_count = 24}), iota(0, 23));
   EXPECT_EQ(select_frames({.frame_count = 1}), std::vector<int>{0});
@@ -166,7 +161,7 @@ TEST(TurntableSummary, SecondsPerFrameSplitByStage) {
 }
 
 TEST(TurntableProgress, ShowsFrameElapsedAndTimeLeftOnOneLine) {
-  const fs::path folder = test_folder();
+  const fs::path folder = test::fresh_test_folder();
   const fs::path log = folder / "stderr.txt";
   std::fflush(stderr);
   const int saved = ::dup(2);
