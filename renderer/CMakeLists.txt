@@ -12,6 +12,7 @@ add_library(skinray_renderer
   image_compare.cpp
   kernel_report.cpp
   image_output.cpp
+  panel_pixels.cpp
   panel_size.cpp
   plot.cpp
   ray_scene.cpp
