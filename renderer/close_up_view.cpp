@@ -52,8 +52,12 @@ std::optional<PanelRect> region_on_image(const Camera& camera, const Bounds& reg
     if (q.z <= 0.0f) return std::nullopt;
     lo = glm::min(lo, glm::vec2(q)), hi = glm::max(hi, glm::vec2(q));
   }
-  const int x0 = std::max(0, int(std::floor(lo.x))), y0 = std::max(0, int(std::floor(lo.y)));
-  const int x1 = std::min(width, int(std::ceil(hi.x))), y1 = std::min(height, int(std::ceil(hi.y)));
+  // Clamped while still float: a corner just in front of the eye projects far outside, beyond
+  // what an int holds.
+  const glm::vec2 size{float(width), float(height)};
+  lo = glm::clamp(lo, glm::vec2(0.0f), size), hi = glm::clamp(hi, glm::vec2(0.0f), size);
+  const int x0 = int(std::floor(lo.x)), y0 = int(std::floor(lo.y));
+  const int x1 = int(std::ceil(hi.x)), y1 = int(std::ceil(hi.y));
   if (x1 <= x0 || y1 <= y0) return std::nullopt;
   return PanelRect{x0, y0, x1 - x0, y1 - y0};
 }

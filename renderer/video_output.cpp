@@ -95,6 +95,12 @@ void write_gif(std::span<const fs::path> frames, const fs::path& gif, double fps
     }
     if (i == 0) {
       width = frame.width, height = frame.height;
+      if (width > 65535 || height > 65535) {  // a GIF's sizes are 16-bit
+        EGifCloseFile(file, &error);
+        throw InputError(frames[i].string() + " is " + std::to_string(width) + "x" +
+                         std::to_string(height) +
+                         ": a GIF holds at most 65535 pixels a side (make the frames smaller)");
+      }
       EGifSetGifVersion(file, true);  // GIF89a: delays and looping
       if (EGifPutScreenDesc(file, width, height, 8, 0, nullptr) == GIF_ERROR) fail("header");
       // The NETSCAPE2.0 application extension: loop forever.

@@ -38,9 +38,14 @@ void run_check_command(const CheckCommand& options) {
   std::error_code ec;
   if (fs::exists(options.out, ec) && !fs::is_directory(options.out, ec))
     throw InputError("--out " + options.out + ": is not a folder");
-  for (const CheckCase& c : spec.cases)
+  for (const CheckCase& c : spec.cases) {
+    const bool compare = c.view == CheckCase::View::kCompare;
     check_output_memory(c.settings,
-                        c.view == CheckCase::View::kCompare ? compare_panel_count(c.compared) : 1);
+                        compare ? compare_panel_count(c.compared, c.diff, c.focus != "none") : 1,
+                        compare                             ? int(c.compared.size())
+                        : c.view == CheckCase::View::kError ? 1
+                                                            : 0);
+  }
   const auto threads = limit_threads(options.threads);
 
   EmbreeDevice device;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <tuple>
 
 #include "renderer/cli/render_options.h"
@@ -77,14 +78,20 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
       done[i] = true;
       continue;
     }
-    // Every later shaded or error case with the same settings is shaded from the same trace.
+    // Every later shaded or error case with the same settings is shaded from the same trace; but
+    // an automatic error scale is one case's own (as `render --view error` makes it), so such a
+    // trace takes one error case at most.
     std::vector<std::size_t> members;
     std::vector<PanelSpec> panels;
+    bool has_error = false;
     for (std::size_t j = i; j < indices.size(); ++j) {
       const CheckCase& other = spec.cases[indices[j]];
       if (done[j] || other.view == CheckCase::View::kCompare ||
           !same_render(other.settings, c.settings))
         continue;
+      const bool error = other.view == CheckCase::View::kError;
+      if (error && has_error && other.settings.auto_error_max) continue;
+      has_error = has_error || error;
       members.push_back(j);
       panels.push_back({other.view == CheckCase::View::kError ? PanelSpec::Kind::kError
                                                               : PanelSpec::Kind::kShaded,
@@ -163,6 +170,27 @@ std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& opt
     const auto [it, added] = group_of.emplace(pose_key(spec.cases[i]), groups.size());
     if (added) groups.emplace_back();
     groups[it->second].push_back(i);
+  }
+  // What a case names that only its character can tell (the model's contents, the animation,
+  // the time, a focus joint) is checked for every group before any case renders or writes.
+  for (const std::vector<std::size_t>& group : groups) {
+    const auto in_case = [&](const CheckCase& c, const InputError& e) {
+      return InputError(spec.file.string() + ": case '" + c.name + "': " + e.what(), e.rule());
+    };
+    const CheckCase& first = spec.cases[group.front()];
+    std::optional<LoadedCharacter> loaded;
+    std::optional<PreparedCharacter> prepared;
+    try {
+      loaded.emplace(load_character(first.character));
+      prepared.emplace(prepare_character(loaded->character, loaded->prepare_options));
+    } catch (const InputError& e) {
+      throw in_case(first, e);
+    }
+    for (std::size_t i : group) try {
+        focus_request(spec.cases[i].focus, *prepared, "focus");
+      } catch (const InputError& e) {
+        throw in_case(spec.cases[i], e);
+      }
   }
   std::vector<CaseResult> results(spec.cases.size());
   for (const std::vector<std::size_t>& group : groups) {

@@ -224,7 +224,15 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
       if (!list.is_array() || list.empty()) at.fail("times: expected a list of seconds");
       for (const json& t : list) times.push_back(number(t, "times", at, -1e9, 1e9));
     }
+    // The name becomes file names in --out and the expected folder: one plain file name.
+    if (c.name == "." || c.name == ".." || c.name.front() == '.' ||
+        c.name.find_first_of("/\\") != std::string::npos ||
+        std::any_of(c.name.begin(), c.name.end(),
+                    [](char ch) { return static_cast<unsigned char>(ch) < 0x20; }))
+      at.fail("name: use a plain file name (no '/', no leading '.', no control characters)");
     apply_all(c, item, folder_of_models, at, {"name", "expected", "times"});
+    if (c.view != CheckCase::View::kCompare && (c.focus != "none" || c.diff))
+      at.fail("focus and diff go with \"view\": \"compare\"");
     if (c.view == CheckCase::View::kCompare && c.compared.empty())
       c.compared = compared_methods({});
     if (times.empty()) {

@@ -150,7 +150,9 @@ ReportImage write_turntable_gif(const EmbreeDevice& device, const ReportCommand&
   job.title = loaded.label + ", animation " + loaded.animation_label;
   job.folder = folder / "frames";
   for (int k = 0; k < options.turntable_frames; ++k) job.frames.push_back(k);
-  fs::create_directory(job.folder);
+  std::error_code ec;
+  if (!fs::create_directory(job.folder, ec) || ec)
+    throw InputError(job.folder.string() + ": cannot create the frames folder: " + ec.message());
   render_turntable(device, job);
   std::vector<fs::path> frames;
   for (int k : job.frames) frames.push_back(frame_path(job.folder, k));

@@ -212,8 +212,11 @@ void add_stats_command(CLI::App& app) {
       ->add_option("--over-time", options->over_time,
                    "N >= 2 evenly spaced times over the animation, from its start to its end "
                    "inclusive: the statistics against exact at each, and the time of each "
-                   "method's worst p95 (a model without animation is an error)")
-      ->type_name("N")
+                   "method's worst p95 (a model without animation is an error); N is 32 when "
+                   "left out")
+      ->type_name("[N]")
+      ->expected(0, 1)
+      ->default_str("32")
       ->check(CLI::Range(2, 100000));
   command
       ->add_option("--plot", options->plot,

@@ -63,6 +63,20 @@ TEST(CheckCli, ACaseRenderedAsTheRenderCommandRendersItPasses) {
   EXPECT_FALSE(fs::exists(folder / "out")) << "nothing written when all pass";
 }
 
+// An automatic error scale is each case's own, as `render --view error` makes it, even where
+// cases share a trace.
+TEST(CheckCli, AutomaticallyScaledErrorCasesEachKeepTheirOwnScale) {
+  const fs::path folder = fresh_test_folder();
+  render_expected(folder, "eq2_error", "--method eq2 --view error --bare");
+  render_expected(folder, "eq3_error", "--method eq3 --view error --bare");
+  const fs::path spec = write_spec(folder, R"(
+      {"name": "eq2_error", "method": "eq2", "view": "error", "error_max": "auto", "fail": 0, "failpercent": 0},
+      {"name": "eq3_error", "method": "eq3", "view": "error", "error_max": "auto", "fail": 0, "failpercent": 0})");
+  const CliRun run = check(spec);
+  EXPECT_EQ(run.exit_code, 0) << run.all();
+  EXPECT_NE(run.out.find("2 cases: 2 passed, 0 failed"), std::string::npos) << run.out;
+}
+
 TEST(CheckCli, EachThresholdFailsACaseThatTheOthersPass) {
   const fs::path folder = fresh_test_folder();
   // Expected without the key light: most of the character differs, by up to a lot.
@@ -209,6 +223,12 @@ TEST(CheckCli, ABadSpecIsRefusedBeforeAnythingIsRendered) {
   refused(R"({"name": "a", "view": "x"})", "case 'a': view: 'x': expected shaded, error");
   refused(R"({"name": "a"}, {"name": "a"})", "case 'a': a second case of this name");
   refused(R"({"spp": 1})", "case 1: expected an object with a \"name\" string");
+  refused(R"({"name": "../a"})", "case '../a': name: use a plain file name");
+  refused(R"({"name": "a", "focus": "auto"})", "case 'a': focus and diff go with");
+  // Found only with the character loaded, and still before any case renders or writes.
+  refused(R"({"name": "a"}, {"name": "b", "view": "compare", "focus": "knee"})",
+          "case 'b': focus: ");
+  refused(R"({"name": "a"}, {"name": "b", "animation": "nosuch"})", "case 'b': ");
   write_text(folder / "broken.json", "{\"cases\": [");
   const CliRun run = check(folder / "broken.json");
   EXPECT_EQ(run.exit_code, 2) << run.all();

@@ -107,6 +107,8 @@ TEST(StatsOverTimeCli, EvenlySpacedTimesAndTheWorstTime) {
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("5 times from 0.0000 to 2.0000 s"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find(" deg at 1.0000 s"), std::string::npos) << text.out;  // most bent
+  // Without N: 32 times (the default).
+  EXPECT_EQ(stats_json("--scene arm --resolution 12 --over-time").at("over_time").size(), 32u);
   const test::CliRun one = test::run_skinray("stats --over-time 1");
   EXPECT_EQ(one.exit_code, 2);
   EXPECT_NE(one.err.find("--over-time"), std::string::npos) << one.err;
