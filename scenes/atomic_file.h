@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace skinray {
@@ -72,6 +73,12 @@ class AtomicFolder {
   std::filesystem::path final_path_, temp_path_;
   bool created_ = false, committed_ = false;
 };
+
+// The bytes of a string (JSON, SVG, XML, HTML, a PLY built in memory), for AtomicOutput::write
+// and write_file_atomically.
+inline std::span<const unsigned char> bytes_of(std::string_view text) {
+  return {reinterpret_cast<const unsigned char*>(text.data()), text.size()};
+}
 
 // AtomicOutput(path).write(bytes), then commit().
 void write_file_atomically(const std::filesystem::path& path, std::span<const unsigned char> bytes);

@@ -150,7 +150,7 @@ void write_mesh_file(const std::filesystem::path& path, std::span<const MeshExpo
   else
     write_obj(out, parts, comment);
   const std::string bytes = std::move(out).str();
-  output.write(std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()));
+  output.write(bytes_of(bytes));
   output.commit();
 }
 

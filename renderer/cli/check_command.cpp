@@ -63,8 +63,7 @@ void run_check_command(const CheckCommand& options) {
   }
   if (!options.junit.empty()) {
     const std::string xml = junit_xml(fs::path(options.spec).stem().string(), results);
-    write_file_atomically(
-        options.junit, std::span(reinterpret_cast<const unsigned char*>(xml.data()), xml.size()));
+    write_file_atomically(options.junit, bytes_of(xml));
   }
   std::printf(
       "%zu cases: %zu passed, %d failed%s in %.2f s\n", results.size(), results.size() - failed,

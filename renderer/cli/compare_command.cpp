@@ -77,8 +77,7 @@ void run_compare(const CompareCommand& options) {
   // still is taken away again.
   const std::string json_text = doc.dump(2) + "\n";
   AtomicOutput json_output(json_path);
-  json_output.write(
-      std::span(reinterpret_cast<const unsigned char*>(json_text.data()), json_text.size()));
+  json_output.write(bytes_of(json_text));
   const double before_write = timer.seconds();
   AtomicOutput image_output(image_path);
   image_output.write(encode_image(still.layout.image, image_path));

@@ -62,11 +62,6 @@ bool is_earlier_report(const fs::path& folder) {
   return head.find(kReportMarker) != std::string::npos;
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  write_file_atomically(
-      path, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
-}
-
 std::string degrees(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.2f", value);
@@ -125,7 +120,7 @@ ReportImage write_chart(const fs::path& folder, const std::string& file, Chart c
                         const std::string& caption) {
   const std::string svg =
       encode_charts(std::span(&chart, 1), ChartFormat::kSvg, kChartWidth, kChartHeight);
-  write_text(folder / file, svg);
+  write_file_atomically(folder / file, bytes_of(svg));
   return {file, caption, kChartWidth, kChartHeight};
 }
 
@@ -209,8 +204,10 @@ void run_report(const ReportCommand& options) {
   const CompareStill still = render_compare_still(scene, posed, view, compared, title, settings,
                                                   {.focus = {FocusRequest::Kind::kAuto}});
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
-  write_text(dir / "compare.json",
-             compare_document(loaded, posed, stats, still, settings, "compare.png").dump(2) + "\n");
+  write_file_atomically(
+      dir / "compare.json",
+      bytes_of(compare_document(loaded, posed, stats, still, settings, "compare.png").dump(2) +
+               "\n"));
   ReportSection& pictures = page.sections.emplace_back();
   pictures.heading = "Comparison still";
   pictures.paragraphs = {
@@ -277,17 +274,18 @@ void run_report(const ReportCommand& options) {
     turntable.images.push_back(write_turntable_gif(device, options, loaded, prepared, dir));
   }
 
-  write_text(
+  write_file_atomically(
       dir / "stats.json",
-      stats_document(options.character, loaded, prepared, posed, stats, joints, over_time).dump(2) +
-          "\n");
+      bytes_of(stats_document(options.character, loaded, prepared, posed, stats, joints, over_time)
+                   .dump(2) +
+               "\n"));
   ReportSection& data = page.sections.emplace_back();
   data.heading = "Data";
   data.links = {
       {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32)"},
       {"compare.json", "the comparison still's statistics (JSON, as skinray compare writes)"}};
 
-  write_text(dir / "index.html", report_html(page));
+  write_file_atomically(dir / "index.html", bytes_of(report_html(page)));
   folder.commit();
   std::printf("wrote %s (open %s in a browser) in %.2f s\n", options.output.c_str(),
               (fs::path(options.output) / "index.html").c_str(), timer.seconds());

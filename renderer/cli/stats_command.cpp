@@ -130,9 +130,7 @@ void run_stats(const StatsOptions& options) {
     if (!over_time.empty()) charts.push_back(p95_over_time_chart(over_time, kAllMethods));
     for (Chart& chart : charts) chart.title = loaded.label + ": " + chart.title;
     const std::string bytes = encode_charts(charts, *plot, kChartWidth, kChartHeight);
-    write_file_atomically(
-        options.plot,
-        std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()));
+    write_file_atomically(options.plot, bytes_of(bytes));
   }
   PrepareTotals totals;
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);

@@ -46,9 +46,7 @@ void check_manifest(const fs::path& folder, int frame_count) {
 
 void write_manifest(const fs::path& folder, int frame_count) {
   const std::string text = nlohmann::json{{"frames", frame_count}}.dump() + "\n";
-  write_file_atomically(
-      manifest_path(folder),
-      std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+  write_file_atomically(manifest_path(folder), bytes_of(text));
 }
 
 std::string missing_frames_text(const fs::path& folder, int frame_count) {
