@@ -10,6 +10,7 @@ add_library(skinray_renderer
   frame_renderer.cpp
   frame_tracer.cpp
   image_compare.cpp
+  image_library.cpp
   kernel_report.cpp
   image_output.cpp
   panel_pixels.cpp
@@ -22,6 +23,19 @@ add_library(skinray_renderer
   visible_vertices.cpp
 )
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
-  PkgConfig::OIIO PkgConfig::CAIRO GIF::GIF)
+  PkgConfig::CAIRO GIF::GIF ${CMAKE_DL_LIBS})
+
+# OpenImageIO, in a module of its own that skinray_renderer loads with dlopen when an image is
+# first needed (image_library.h): nothing else links it, so commands without images never load
+# its ~260 libraries. Built next to the skinray command, where the loader looks first; the path
+# given here is where other executables of this build (tests, benchmarks) find it.
+add_library(skinray_images MODULE image_library_oiio.cpp)
+target_include_directories(skinray_images PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(skinray_images PRIVATE PkgConfig::OIIO glm::glm)
+set_target_properties(skinray_images PROPERTIES PREFIX "lib" OUTPUT_NAME skinray_images
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)
+add_dependencies(skinray_renderer skinray_images)
+target_compile_definitions(skinray_renderer PRIVATE
+  SKINRAY_IMAGE_MODULE="$<TARGET_FILE:skinray_images>")
 
 add_subdirectory(cli)

@@ -5,10 +5,8 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "renderer/image.h"
+#include "renderer/image_library.h"
 
 namespace skinray {
 
@@ -32,27 +30,13 @@ Colormap Colormap::diverging() {
 }
 
 void Colormap::sample_ramp(const char* name, std::span<const glm::vec3> srgb_knots) {
-  OIIO::ImageBuf ramp(OIIO::ImageSpec(kSize, 1, 1, OIIO::TypeDesc::FLOAT));
-  for (int i = 0; i < kSize; ++i) {
-    const float t = float(i) / float(kSize - 1);
-    ramp.setpixel(i, 0, &t, 1);
-  }
   // OpenImageIO's named tables hold linear values (viridis at 0 is 0.058, 0.0008, 0.114:
   // matplotlib's #440154 decoded from sRGB); knots given in sRGB are decoded after the lookup.
-  const OIIO::ImageBuf mapped =
-      name ? OIIO::ImageBufAlgo::color_map(ramp, 0, name)
-           : OIIO::ImageBufAlgo::color_map(
-                 ramp, 0, int(srgb_knots.size()), 3,
-                 OIIO::cspan<float>(&srgb_knots.data()->x, srgb_knots.size() * 3));
-  if (mapped.has_error() || mapped.nchannels() < 3)
+  if (!image_library().color_map(name ? name : "", srgb_knots, table_))
     throw std::invalid_argument(std::string("unknown colour map '") + (name ? name : "knots") +
                                 "'");
-  for (int i = 0; i < kSize; ++i) {
-    float rgb[3];
-    mapped.getpixel(i, 0, rgb, 3);
-    const glm::vec3 value(rgb[0], rgb[1], rgb[2]);
-    table_[i] = name ? value : srgb_to_linear(value);
-  }
+  if (!name)
+    for (glm::vec3& value : table_) value = srgb_to_linear(value);
 }
 
 glm::vec3 Colormap::operator()(float t) const {

@@ -8,14 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include "renderer/image_library.h"
 
 namespace skinray {
 
 namespace {
 
-constexpr const char* kFont = "DejaVuSans";
 const glm::vec3 kCanvas(0.012f, 0.012f, 0.014f);  // linear; text is white on it
 
 // Tick step giving 3..6 ticks over `range`: 1, 2, 2.5 or 5 times a power of ten, preferring one
@@ -42,30 +40,25 @@ std::vector<std::string> lines_of(const std::string& text) {
 }
 
 int text_width(const std::string& text, int size) {
-  const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, kFont);
-  return roi.defined() ? roi.width() : int(text.size()) * size / 2;
+  const int width = image_library().text_width(text, size);
+  return width >= 0 ? width : int(text.size()) * size / 2;
 }
 
-// Draws into an Image through an ImageBuf that wraps its pixels (no copies).
+// Draws into an Image (text by the image module, on the pixels themselves: no copies).
 class Canvas {
  public:
-  explicit Canvas(Image& image)
-      : image_(image),
-        buffer_(OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT),
-                image.pixels.data()) {}
+  explicit Canvas(Image& image) : image_(image) {}
 
   void paste(const Image& source, int x0, int y0) {
     for (int y = 0; y < source.height; ++y)
       std::memcpy(&image_.at(x0, y0 + y), &source.at(0, y), sizeof(glm::vec3) * source.width);
   }
   // One line; `top` is the top of the line box, `x` its left, centre or right by `align`.
-  void line(int x, int top, const std::string& text, int size,
-            OIIO::ImageBufAlgo::TextAlignX align) {
+  void line(int x, int top, const std::string& text, int size, TextAlign align) {
     if (text.empty()) return;
-    const float white[3] = {1.0f, 1.0f, 1.0f};
     const int ascent = int(std::lround(size * 0.93));  // DejaVu Sans: ascender 0.93 em
-    OIIO::ImageBufAlgo::render_text(buffer_, x, top + ascent, text, size, kFont, white, align,
-                                    OIIO::ImageBufAlgo::TextAlignY::Baseline);
+    image_library().draw_text(&image_.pixels.data()->x, image_.width, image_.height, x,
+                              top + ascent, text, size, align);
   }
   void fill(int x0, int y0, int x1, int y1, glm::vec3 c) {
     for (int y = std::max(0, y0); y < std::min(image_.height, y1); ++y)
@@ -74,7 +67,6 @@ class Canvas {
 
  private:
   Image& image_;
-  OIIO::ImageBuf buffer_;
 };
 
 }  // namespace
@@ -137,7 +129,7 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
   CompareLayout layout;
   layout.image = Image(width, height, kCanvas);
   Canvas canvas(layout.image);
-  canvas.line(gap, title_font / 2, title, title_font, OIIO::ImageBufAlgo::TextAlignX::Left);
+  canvas.line(gap, title_font / 2, title, title_font, TextAlign::kLeft);
   // Marks: thin enough not to hide the surface next to them, bright against both the shaded
   // panels and viridis.
   const int mark_width = std::max(1, w / 320);
@@ -146,7 +138,7 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
   for (std::size_t r = 0; r < rows.size(); ++r) {
     if (!rows[r].heading.empty()) {
       canvas.line(gap, top + (heading_band - heading_font) / 2, rows[r].heading, heading_font,
-                  OIIO::ImageBufAlgo::TextAlignX::Left);
+                  TextAlign::kLeft);
       top += heading_band;
     }
     for (std::size_t i = 0; i < rows[r].panels.size(); ++i) {
@@ -172,7 +164,7 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
       }
       for (std::size_t k = 0; k < captions[r][i].size(); ++k)
         canvas.line(rect.x + w / 2, rect.y + h + font / 2 + int(k) * line_height, captions[r][i][k],
-                    caption_font, OIIO::ImageBufAlgo::TextAlignX::Center);
+                    caption_font, TextAlign::kCenter);
       layout.panels.push_back(rect);
     }
     top += h + caption_band(r);
@@ -203,17 +195,15 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
       canvas.fill(x, rect.y + rect.height, x + 1, rect.y + rect.height + tick, glm::vec3(1.0f));
       char label[32];
       std::snprintf(label, sizeof label, "%g", value);
-      canvas.line(x, rect.y + rect.height + tick, label, label_font,
-                  OIIO::ImageBufAlgo::TextAlignX::Center);
+      canvas.line(x, rect.y + rect.height + tick, label, label_font, TextAlign::kCenter);
     }
     // The label to the right of the bar when it fits in its share, else under the tick labels.
     const int label_width = text_width(bar.label, label_font);
     if (rect.x + rect.width + gap + label_width + gap <= slot_x + slot_width)
-      canvas.line(rect.x + rect.width + gap, rect.y, bar.label, label_font,
-                  OIIO::ImageBufAlgo::TextAlignX::Left);
+      canvas.line(rect.x + rect.width + gap, rect.y, bar.label, label_font, TextAlign::kLeft);
     else
       canvas.line(slot_x + slot_width / 2, rect.y + rect.height + tick + line_height, bar.label,
-                  label_font, OIIO::ImageBufAlgo::TextAlignX::Center);
+                  label_font, TextAlign::kCenter);
   }
   if (!layout.color_bars.empty()) layout.color_bar = layout.color_bars.front();
   return layout;

@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <memory>
-
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/imageio.h>
+#include <vector>
 
 #include "renderer/image_output.h"
 #include "scenes/atomic_file.h"
@@ -18,24 +16,37 @@ namespace fs = std::filesystem;
 
 namespace {
 
-OIIO::ROI rgb_of(const OIIO::ImageBuf& buffer) {
-  OIIO::ROI rgb = buffer.roi();
-  rgb.chbegin = 0, rgb.chend = 3;
-  return rgb;
+// Stored values (0..1) to 8-bit codes, rounded to nearest as OpenImageIO converts them.
+uint8_t to_code(float value) {
+  return static_cast<uint8_t>(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f));
 }
 
-// Written by OpenImageIO to the temporary name, then renamed: whole or absent.
-void write_buffer(const OIIO::ImageBuf& buffer, const fs::path& path) {
-  AtomicOutput out(path);
-  if (!buffer.write(out.temp_path().string(), OIIO::TypeDesc::UINT8))
-    throw InputError(path.string() + ": cannot write: " + buffer.geterror());
-  out.commit();
+// `width` x `height` RGB codes as an 8-bit PNG, written whole or not at all.
+void write_codes(const std::vector<uint8_t>& codes, int width, int height, const fs::path& path) {
+  write_file_atomically(
+      path, image_library().encode(path.string(), width, height, codes.data(), nullptr));
 }
 
-OIIO::ImageBuf amplified_difference(const OIIO::ImageBuf& render, const OIIO::ImageBuf& expected,
-                                    float scale) {
-  const OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(render, expected, rgb_of(render));
-  return OIIO::ImageBufAlgo::mul(diff, scale);
+// |render - expected| x `scale` of RGB, as codes; `row_width` and `x0` place it in a wider row.
+void put_amplified_difference(const StoredImage& render, const StoredImage& expected, float scale,
+                              std::vector<uint8_t>& codes, int row_width, int x0) {
+  for (int y = 0; y < render.height; ++y)
+    for (int x = 0; x < render.width; ++x) {
+      const std::size_t p = std::size_t(y) * render.width + x;
+      for (int c = 0; c < 3; ++c) {
+        const float d = std::abs(render.values[p * render.channels + c] -
+                                 expected.values[p * expected.channels + c]);
+        codes[(std::size_t(y) * row_width + x0 + x) * 3 + c] = to_code(d * scale);
+      }
+    }
+}
+
+void put_values(const StoredImage& image, std::vector<uint8_t>& codes, int row_width, int x0) {
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        codes[(std::size_t(y) * row_width + x0 + x) * 3 + c] =
+            to_code(image.values[(std::size_t(y) * image.width + x) * image.channels + c]);
 }
 
 }  // namespace
@@ -51,65 +62,57 @@ std::string ImageComparison::summary(const CompareThresholds& t) const {
   return text;
 }
 
-OIIO::ImageBuf srgb8_buffer(const Image& image) {
-  // The codes themselves: OpenImageIO converts them to floats as it converts a file's.
+StoredImage srgb8_values(const Image& image) {
   const std::vector<uint8_t> codes = encode_srgb8(image);
-  OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::UINT8));
-  std::copy(codes.begin(), codes.end(), static_cast<uint8_t*>(buffer.localpixels()));
-  return buffer;
+  StoredImage values{image.width, image.height, 3, false, std::vector<float>(codes.size())};
+  // Times the reciprocal, as OpenImageIO converts 8-bit codes read from a file: the same bits.
+  for (std::size_t i = 0; i < codes.size(); ++i) values.values[i] = codes[i] * (1.0f / 255.0f);
+  return values;
 }
 
-OIIO::ImageBuf read_image_values(const fs::path& path) {
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path.string() + ": cannot read: " + OIIO::geterror());
-  OIIO::ImageSpec spec = in->spec();
-  spec.set_format(OIIO::TypeDesc::FLOAT);
-  OIIO::ImageBuf buffer(spec);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, buffer.localpixels()))
-    throw InputError(path.string() + ": cannot read: " + in->geterror());
-  return buffer;
+StoredImage read_image_values(const fs::path& path) {
+  return image_library().read(path.string());
 }
 
-ImageComparison compare_images(const OIIO::ImageBuf& render, const OIIO::ImageBuf& expected,
+ImageComparison compare_images(const StoredImage& render, const StoredImage& expected,
                                const CompareThresholds& thresholds) {
   ImageComparison result;
-  const OIIO::ImageSpec &sa = render.spec(), &sb = expected.spec();
-  if (sa.width != sb.width || sa.height != sb.height || sa.nchannels < 3 || sb.nchannels < 3) {
-    result.problem = "the render is " + std::to_string(sa.width) + "x" + std::to_string(sa.height) +
-                     "x" + std::to_string(sa.nchannels) + ", the expected image " +
-                     std::to_string(sb.width) + "x" + std::to_string(sb.height) + "x" +
-                     std::to_string(sb.nchannels);
+  if (render.width != expected.width || render.height != expected.height || render.channels < 3 ||
+      expected.channels < 3) {
+    result.problem = "the render is " + std::to_string(render.width) + "x" +
+                     std::to_string(render.height) + "x" + std::to_string(render.channels) +
+                     ", the expected image " + std::to_string(expected.width) + "x" +
+                     std::to_string(expected.height) + "x" + std::to_string(expected.channels);
     return result;
   }
-  const OIIO::ImageBufAlgo::CompareResults compared = OIIO::ImageBufAlgo::compare(
-      render, expected, float(thresholds.fail), float(thresholds.fail), rgb_of(render));
-  // (compared.error is also set when pixels fail, so it says nothing more: sizes are checked.)
-  result.pixels = long(sa.width) * sa.height;
-  result.failing_pixels = long(compared.nfail);
-  result.max_error = compared.maxerror;
-  result.mean_error = compared.meanerror;
-  result.psnr = compared.PSNR;
+  const ImageDifference compared =
+      image_library().compare(render, expected, float(thresholds.fail));
+  result.pixels = long(render.width) * render.height;
+  result.failing_pixels = compared.failing_pixels;
+  result.max_error = compared.max_error;
+  result.mean_error = compared.mean_error;
+  result.psnr = compared.psnr;
   result.passed = result.failing_percent() <= thresholds.failpercent &&
                   result.max_error <= thresholds.hardfail &&
                   result.mean_error <= thresholds.meanfail;
   return result;
 }
 
-void write_amplified_difference(const OIIO::ImageBuf& render, const OIIO::ImageBuf& expected,
-                                float scale, const fs::path& path) {
-  write_buffer(amplified_difference(render, expected, scale), path);
+void write_amplified_difference(const StoredImage& render, const StoredImage& expected, float scale,
+                                const fs::path& path) {
+  std::vector<uint8_t> codes(std::size_t(render.width) * render.height * 3);
+  put_amplified_difference(render, expected, scale, codes, render.width, 0);
+  write_codes(codes, render.width, render.height, path);
 }
 
-void write_side_by_side(const OIIO::ImageBuf& render, const OIIO::ImageBuf& expected, float scale,
+void write_side_by_side(const StoredImage& render, const StoredImage& expected, float scale,
                         const fs::path& path) {
-  const int w = render.spec().width, h = render.spec().height;
-  OIIO::ImageBuf row(OIIO::ImageSpec(3 * w, h, 3, OIIO::TypeDesc::FLOAT));
-  OIIO::ImageBufAlgo::zero(row);
-  const OIIO::ROI rgb = rgb_of(render);
-  OIIO::ImageBufAlgo::paste(row, 0, 0, 0, 0, expected, rgb);
-  OIIO::ImageBufAlgo::paste(row, w, 0, 0, 0, render, rgb);
-  OIIO::ImageBufAlgo::paste(row, 2 * w, 0, 0, 0, amplified_difference(render, expected, scale));
-  write_buffer(row, path);
+  const int w = render.width, h = render.height;
+  std::vector<uint8_t> codes(std::size_t(3 * w) * h * 3);
+  put_values(expected, codes, 3 * w, 0);
+  put_values(render, codes, 3 * w, w);
+  put_amplified_difference(render, expected, scale, codes, 3 * w, 2 * w);
+  write_codes(codes, 3 * w, h, path);
 }
 
 }  // namespace skinray

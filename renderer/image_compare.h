@@ -8,9 +8,8 @@
 #include <limits>
 #include <string>
 
-#include <OpenImageIO/imagebuf.h>
-
 #include "renderer/image.h"
+#include "renderer/image_library.h"
 
 namespace skinray {
 
@@ -40,22 +39,20 @@ struct ImageComparison {
   std::string summary(const CompareThresholds& thresholds) const;
 };
 
-// The image as the 8-bit sRGB PNG it would be written as (an 8-bit buffer of the same codes).
-OIIO::ImageBuf srgb8_buffer(const Image& image);
+// The image as the 8-bit sRGB PNG it would be written as (its codes, as stored values).
+StoredImage srgb8_values(const Image& image);
 
-// An image file's values as stored (8-bit: code/255), read straight from the file (an ImageBuf
-// made from a file name goes through OpenImageIO's shared cache, which keeps serving an old
-// copy of a file rewritten in the same process). Throws InputError naming the file.
-OIIO::ImageBuf read_image_values(const std::filesystem::path& path);
+// An image file's values as stored (8-bit: code/255). Throws InputError naming the file.
+StoredImage read_image_values(const std::filesystem::path& path);
 
-ImageComparison compare_images(const OIIO::ImageBuf& render, const OIIO::ImageBuf& expected,
+ImageComparison compare_images(const StoredImage& render, const StoredImage& expected,
                                const CompareThresholds& thresholds);
 
 // |render - expected| x `scale` (RGB), and [expected | render | that difference] side by side,
 // each written as an 8-bit image whole or not at all. Throws InputError on a failed write.
-void write_amplified_difference(const OIIO::ImageBuf& render, const OIIO::ImageBuf& expected,
-                                float scale, const std::filesystem::path& path);
-void write_side_by_side(const OIIO::ImageBuf& render, const OIIO::ImageBuf& expected, float scale,
+void write_amplified_difference(const StoredImage& render, const StoredImage& expected, float scale,
+                                const std::filesystem::path& path);
+void write_side_by_side(const StoredImage& render, const StoredImage& expected, float scale,
                         const std::filesystem::path& path);
 
 }  // namespace skinray

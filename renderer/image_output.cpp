@@ -9,32 +9,15 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <tbb/parallel_for.h>
 
+#include "renderer/image_library.h"
 #include "scenes/atomic_file.h"
 #include "skinning/input_error.h"
 
 namespace skinray {
 
 namespace fs = std::filesystem;
-
-OIIO::ImageBuf to_image_buf(const Image& image) {
-  OIIO::ImageBuf buffer(OIIO::ImageSpec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT));
-  buffer.set_pixels(OIIO::ROI(0, image.width, 0, image.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
-                    image.pixels.data());
-  return buffer;
-}
-
-Image from_image_buf(const OIIO::ImageBuf& buffer) {
-  const OIIO::ImageSpec& spec = buffer.spec();
-  Image image(spec.width, spec.height);
-  buffer.get_pixels(
-      OIIO::ROI(spec.x, spec.x + spec.width, spec.y, spec.y + spec.height, 0, 1, 0, 3),
-      OIIO::TypeDesc::FLOAT, image.pixels.data());
-  return image;
-}
 
 namespace {
 
@@ -92,29 +75,11 @@ void check_image_path(const fs::path& path) {
 
 std::vector<unsigned char> encode_image(const Image& image, const fs::path& path) {
   check_image_path(path);
-  const std::string ext = lower_extension(path);
-  const bool exr = ext == ".exr";
-  OIIO::ImageSpec spec(image.width, image.height, 3,
-                       exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
-  spec.attribute("oiio:ColorSpace", exr ? "Linear" : "sRGB");
-  spec.attribute("Software", "skinray");
-  // zlib level 1: about a quarter larger than the default 6, several times faster to write.
-  if (ext == ".png") spec.attribute("png:compressionLevel", 1);
-  // Encoded in memory: OpenImageIO's PNG writer, for one, reports no error when the disk fills,
-  // so the bytes are written to the file by AtomicOutput, which checks every write.
-  std::vector<unsigned char> bytes;
-  OIIO::Filesystem::IOVecOutput proxy(bytes);
-  auto out = OIIO::ImageOutput::create(path.string(), &proxy);
-  if (!out) throw InputError(path.string() + ": cannot encode: " + OIIO::geterror());
-  bool ok = out->open(path.string(), spec);
-  if (ok && exr) {
-    ok = out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
-  } else if (ok) {
-    const std::vector<uint8_t> pixels = encode_srgb8(image);
-    ok = out->write_image(OIIO::TypeDesc::UINT8, pixels.data());
-  }
-  if (!ok || !out->close()) throw InputError(path.string() + ": cannot encode: " + out->geterror());
-  return bytes;
+  const bool exr = lower_extension(path) == ".exr";
+  const std::vector<uint8_t> srgb8 = exr ? std::vector<uint8_t>() : encode_srgb8(image);
+  return image_library().encode(path.string(), image.width, image.height,
+                                exr ? nullptr : srgb8.data(),
+                                exr ? &image.pixels.data()->x : nullptr);
 }
 
 std::vector<uint8_t> encode_srgb8(const Image& image) {
@@ -133,21 +98,13 @@ void write_image(const Image& image, const fs::path& path) {
 }
 
 Image read_image(const fs::path& path) {
-  // ImageInput, not ImageBuf: an ImageBuf reads through OpenImageIO's shared cache, which
-  // serves stale pixels for a file that was rewritten in the same process.
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path.string() + ": cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec spec = in->spec();
-  Image image(spec.width, spec.height);
-  const int channels = spec.nchannels;
-  const bool linear = spec.format.is_floating_point();
-  std::vector<float> pixels(std::size_t(image.width) * image.height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
-    throw InputError(path.string() + ": cannot read image: " + in->geterror());
+  const StoredImage stored = image_library().read(path.string());
+  Image image(stored.width, stored.height);
+  const int channels = stored.channels;
   for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-    const float* p = &pixels[i * channels];
-    glm::vec3 c = channels >= 3 ? glm::vec3(p[0], p[1], p[2]) : glm::vec3(p[0]);
-    image.pixels[i] = linear ? c : srgb_to_linear(c);
+    const float* p = &stored.values[i * channels];
+    const glm::vec3 c = channels >= 3 ? glm::vec3(p[0], p[1], p[2]) : glm::vec3(p[0]);
+    image.pixels[i] = stored.floating_point ? c : srgb_to_linear(c);
   }
   return image;
 }

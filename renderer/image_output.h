@@ -1,20 +1,14 @@
-// Writing images by file extension through OpenImageIO, whole or not at all (AtomicOutput).
+// Writing images by file extension through OpenImageIO (the image module, image_library.h),
+// whole or not at all (AtomicOutput).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <vector>
 
-#include <OpenImageIO/imagebuf.h>
-
 #include "renderer/image.h"
 
 namespace skinray {
-
-// An RGB float ImageBuf holding the same linear values.
-OIIO::ImageBuf to_image_buf(const Image& image);
-// Back from an RGB(A) ImageBuf of linear values (alpha dropped).
-Image from_image_buf(const OIIO::ImageBuf& buffer);
 
 // Writes linear RGB `image` to `path`; the format follows the extension: .exr keeps linear
 // half floats; .png, .tif/.tiff, .jpg/.jpeg are 8-bit sRGB. The file is encoded in memory and

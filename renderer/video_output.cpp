@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
 #include <gif_lib.h>
 
+#include "renderer/image_library.h"
 #include "scenes/atomic_file.h"
 #include "skinning/input_error.h"
 
@@ -34,23 +34,25 @@ struct RgbPlanes {
 };
 
 RgbPlanes read_frame(const fs::path& path) {
-  // ImageInput rather than ImageBuf(name): no ImageCache copy of a frame rewritten since.
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path.string() + ": cannot read frame for the GIF: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  const int nchannels = spec.nchannels;
-  const std::size_t count = static_cast<std::size_t>(spec.width) * spec.height;
-  std::vector<unsigned char> pixels(count * nchannels);
-  if (!in->read_image(0, 0, 0, nchannels, OIIO::TypeDesc::UINT8, pixels.data()))
-    throw InputError(path.string() + ": cannot read frame for the GIF: " + in->geterror());
-  // Only RGB: grey is widened, alpha dropped.
-  RgbPlanes planes{spec.width, spec.height, std::vector<GifByteType>(count),
+  StoredImage frame;
+  try {
+    frame = image_library().read(path.string());
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (a frame for the GIF)");
+  }
+  // Only RGB: grey is widened, alpha dropped; values back to the 8-bit codes they were.
+  const int nchannels = frame.channels;
+  const std::size_t count = static_cast<std::size_t>(frame.width) * frame.height;
+  RgbPlanes planes{frame.width, frame.height, std::vector<GifByteType>(count),
                    std::vector<GifByteType>(count), std::vector<GifByteType>(count)};
+  const auto code = [&](std::size_t i) {
+    return GifByteType(std::lround(std::clamp(frame.values[i], 0.0f, 1.0f) * 255.0f));
+  };
   const int g = nchannels >= 3 ? 1 : 0, b = nchannels >= 3 ? 2 : 0;
   for (std::size_t p = 0; p < count; ++p) {
-    planes.r[p] = pixels[p * nchannels];
-    planes.g[p] = pixels[p * nchannels + g];
-    planes.b[p] = pixels[p * nchannels + b];
+    planes.r[p] = code(p * nchannels);
+    planes.g[p] = code(p * nchannels + g);
+    planes.b[p] = code(p * nchannels + b);
   }
   return planes;
 }

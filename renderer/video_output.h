@@ -1,4 +1,4 @@
-// Frames into one animation file: an animated GIF (OpenImageIO, encoded in memory) or an H.264
+// Frames into one animation file: an animated GIF (giflib, encoded in memory) or an H.264
 // MP4 (ffmpeg, when installed). Both are written whole or not at all (AtomicOutput).
 #pragma once
 

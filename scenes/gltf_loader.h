@@ -12,6 +12,10 @@ namespace skinray {
 
 struct GltfLoadOptions {
   bool load_textures = true;
+  // With load_textures: false reads and checks each texture's header (format, size, the
+  // input budget) but decodes no pixels (Texture::pixels stays empty): for `info`, which
+  // reports the textures and draws none.
+  bool decode_texture_pixels = true;
   // Buffer and image URIs may name files outside the model's folder (absolute paths, `..`,
   // links leading out). Other schemes than data: stay refused either way.
   bool allow_outside_uris = false;

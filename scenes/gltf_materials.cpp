@@ -38,11 +38,12 @@ std::vector<int> texture_sources(const tinygltf::Texture& texture) {
 class TextureDecoder {
  public:
   TextureDecoder(const std::vector<ImageSource>& images, const AccessorReader& reader,
-                 InputBudget& budget, Character* character)
+                 InputBudget& budget, Character* character, bool decode_pixels)
       : images_(images),
         reader_(reader),
         budget_(budget),
         character_(*character),
+        decode_pixels_(decode_pixels),
         slots_(images.size()) {}
 
   // The Character texture of image `index`, or -1 with *why set.
@@ -109,6 +110,7 @@ class TextureDecoder {
     out->width = width;
     out->height = height;
     out->channels = 4;
+    if (!decode_pixels_) return "";
     out->pixels.resize(samples);
     // The decoders report the size again: it must be the one charged and allocated.
     auto same_size = [&] { return std::size_t(width) * height * 4 == samples; };
@@ -140,6 +142,7 @@ class TextureDecoder {
   const AccessorReader& reader_;
   InputBudget& budget_;
   Character& character_;
+  bool decode_pixels_;
   std::vector<Slot> slots_;
 };
 
@@ -152,9 +155,9 @@ bool all_finite(const std::vector<double>& values) {
 }  // namespace
 
 void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
-                    bool load_textures, const AccessorReader& reader, InputBudget& budget,
-                    Character* character) {
-  TextureDecoder decoder(images, reader, budget, character);
+                    bool load_textures, bool decode_pixels, const AccessorReader& reader,
+                    InputBudget& budget, Character* character) {
+  TextureDecoder decoder(images, reader, budget, character, decode_pixels);
   for (std::size_t m = 0; m < model.materials.size(); ++m) {
     const tinygltf::Material& in = model.materials[m];
     Material out;

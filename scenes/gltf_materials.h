@@ -17,7 +17,7 @@ namespace skinray::gltf {
 // Fills character->materials, ->textures and adds notes. `load_textures` false: factors only.
 // Decoded pixels are charged to `budget` before decoding.
 void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
-                    bool load_textures, const AccessorReader& reader, InputBudget& budget,
-                    Character* character);
+                    bool load_textures, bool decode_pixels, const AccessorReader& reader,
+                    InputBudget& budget, Character* character);
 
 }  // namespace skinray::gltf

@@ -85,8 +85,9 @@ int resolve_animation(const Character& character, const std::string& anim) {
 LoadedCharacter load_character(const CharacterOptions& options) {
   LoadedCharacter loaded;
   if (!options.model.empty()) {
-    loaded.character = load_gltf(
-        options.model, gltf_load_options(options.allow_outside_uris, options.max_input_mb));
+    GltfLoadOptions load = gltf_load_options(options.allow_outside_uris, options.max_input_mb);
+    load.load_textures = options.textures;
+    loaded.character = load_gltf(options.model, load);
     loaded.label = std::filesystem::path(options.model).filename().string();
   } else {
     const std::string name =

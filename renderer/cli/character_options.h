@@ -23,6 +23,7 @@ struct CharacterOptions {
   bool smooth_missing_normals = false;  // glTF primitives without NORMAL: smooth, not flat
   bool allow_outside_uris = false;      // buffer/image URIs may leave the model's folder
   int max_input_mb = 1024;              // most decoded data a model may produce, in MB (2^20 bytes)
+  bool textures = true;  // decode the textures; false for commands that draw nothing (stats, pose)
 };
 
 // Adds MODEL, --scene, --anim, --time, --resolution, --smooth-missing-normals,

@@ -10,6 +10,7 @@
 #include "renderer/cli/junit_report.h"
 #include "renderer/cli/render_options.h"
 #include "renderer/compare_still.h"
+#include "renderer/image_library.h"
 #include "scenes/atomic_file.h"
 #include "skinning/input_error.h"
 #include "skinning/timer.h"
@@ -30,6 +31,7 @@ struct CheckCommand {
 };
 
 void run_check_command(const CheckCommand& options) {
+  preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer wall;
   const CheckSpec spec = read_check_spec(
       options.spec,

@@ -123,11 +123,11 @@ CaseResult check_case(const CheckCase& c, const Image& image, const CheckOptions
   CaseResult result;
   result.name = c.name;
   const CaseOutputs outputs(options.out, c.name);
-  const OIIO::ImageBuf render = srgb8_buffer(image);
+  const StoredImage render = srgb8_values(image);
   std::error_code ec;
   const bool have_expected = fs::is_regular_file(c.expected, ec);
   if (have_expected) {
-    const OIIO::ImageBuf expected = read_image_values(c.expected);
+    const StoredImage expected = read_image_values(c.expected);
     result.comparison = compare_images(render, expected, c.thresholds);
     result.passed = result.comparison.passed;
     result.message = result.comparison.summary(c.thresholds);

@@ -14,6 +14,7 @@
 #include "renderer/cli/stats_json.h"
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
+#include "renderer/image_library.h"
 #include "renderer/image_output.h"
 #include "renderer/parallel.h"
 #include "renderer/ray_scene.h"
@@ -37,6 +38,7 @@ struct CompareCommand {
 };
 
 void run_compare(const CompareCommand& options) {
+  preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer timer;
   const std::vector<NormalMethod> compared = compared_methods(options.methods);
   const std::filesystem::path image_path = options.output;

@@ -148,10 +148,12 @@ void add_info_command(CLI::App& app) {
   add_model_load_options(*command, options->allow_outside_uris, options->max_input_mb);
   command->callback([options] {
     Character character;
-    if (!options->model.empty())
-      character = load_gltf(options->model,
-                            gltf_load_options(options->allow_outside_uris, options->max_input_mb));
-    else
+    if (!options->model.empty()) {
+      // Textures are checked (format, size, budget), not decoded: info draws nothing.
+      GltfLoadOptions load = gltf_load_options(options->allow_outside_uris, options->max_input_mb);
+      load.decode_texture_pixels = false;
+      character = load_gltf(options->model, load);
+    } else
       character = make_builtin_character(
           options->scene.empty() ? std::string(kDefaultBuiltinCharacter) : options->scene,
           options->resolution > 0 ? options->resolution : kDefaultBuiltinResolution);

@@ -35,7 +35,9 @@ void run_pose(const PoseOptions& options) {
   if (!mesh_format_for(options.out))
     throw InputError(options.out + ": unknown mesh format (use .ply or .obj)");
 
-  const LoadedCharacter loaded = load_character(options.character);
+  CharacterOptions character_options = options.character;
+  character_options.textures = false;  // a mesh file holds no texture: none is decoded
+  const LoadedCharacter loaded = load_character(character_options);
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const std::array<NormalMethod, 1> methods = {method};

@@ -11,6 +11,7 @@
 #include "renderer/compare_layout.h"
 #include "renderer/embree_device.h"
 #include "renderer/frame_renderer.h"
+#include "renderer/image_library.h"
 #include "renderer/image_output.h"
 #include "renderer/parallel.h"
 #include "renderer/ray_scene.h"
@@ -31,6 +32,7 @@ struct RenderCommand {
 };
 
 void run_render(const RenderCommand& options) {
+  preload_image_library();  // OpenImageIO loads while the character loads and renders
   const NormalMethod method = method_option(options.method, "--method");
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after

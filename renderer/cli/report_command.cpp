@@ -19,6 +19,7 @@
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
 #include "renderer/error_charts.h"
+#include "renderer/image_library.h"
 #include "renderer/image_output.h"
 #include "renderer/parallel.h"
 #include "renderer/plot.h"
@@ -158,6 +159,7 @@ ReportImage write_turntable_gif(const EmbreeDevice& device, const ReportCommand&
 }
 
 void run_report(const ReportCommand& options) {
+  preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer timer;
   // Everything is checked before any work and before the folder is made.
   int gif_width = 0, gif_height = 0;

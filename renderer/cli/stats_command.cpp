@@ -109,7 +109,9 @@ void run_stats(const StatsOptions& options) {
     plot = plot_format(options.plot);
     const AtomicOutput probe(options.plot);  // throws InputError for a missing or bad folder
   }
-  const LoadedCharacter loaded = load_character(options.character);
+  CharacterOptions character_options = options.character;
+  character_options.textures = false;  // stats draws nothing: no texture is decoded
+  const LoadedCharacter loaded = load_character(character_options);
   const Character& character = loaded.character;
   if (options.over_time > 0 && loaded.animation < 0)
     throw InputError("--over-time: '" + loaded.label + "' has no animation (rest pose only)");

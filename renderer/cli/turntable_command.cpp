@@ -19,6 +19,7 @@
 #include "renderer/cli/turntable_setup.h"
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
+#include "renderer/image_library.h"
 #include "renderer/kernel_report.h"
 #include "renderer/turntable.h"
 #include "renderer/video_output.h"
@@ -88,6 +89,7 @@ void run_assembly(const TurntableCommand& options, bool frames_given,
 }
 
 void run_turntable(const TurntableCommand& options, bool frames_given) {
+  preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer wall;
   // Checked before any work, so that a missing tool does not cost a whole render.
   std::optional<fs::path> ffmpeg;

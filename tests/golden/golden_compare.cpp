@@ -17,7 +17,7 @@ bool updating_goldens() {
 GoldenResult compare_png(const fs::path& render, const fs::path& golden, const fs::path& diff_path,
                          const CompareThresholds& thresholds) {
   GoldenResult result;
-  OIIO::ImageBuf a, b;
+  StoredImage a, b;
   try {
     a = read_image_values(render);
   } catch (const InputError& e) {

@@ -8,4 +8,4 @@ skinray_add_test(renderer_tests LABEL renderer
 # Turntable frame scheduling, motion, views and assembly (the command: tests/cli/).
 skinray_add_test(turntable_tests LABEL renderer
   SOURCES turntable_test.cpp
-  LIBS skinray_renderer)
+  LIBS skinray_renderer PkgConfig::OIIO)

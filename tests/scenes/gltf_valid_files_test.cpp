@@ -70,6 +70,27 @@ TEST(GltfValidFiles, WebpTextureUsesItsCoreFallbackSource) {
   EXPECT_EQ(c.textures[0].pixels, kBmpPixels);
 }
 
+// `info` reads textures' headers only: the same textures and notes, no pixels.
+TEST(GltfValidFiles, TextureHeadersWithoutPixelsGiveTheSameTexturesAndNotes) {
+  TempDir dir;
+  textured_model({{"source", 1}, {"extensions", {{"EXT_texture_webp", {{"source", 0}}}}}},
+                 {{webp_bytes(), "image/webp"}, {test::tiny_bmp(), "image/bmp"}},
+                 {"EXT_texture_webp"})
+      .write_gltf(dir / "webp.gltf");
+  GltfLoadOptions headers;
+  headers.decode_texture_pixels = false;
+  const Character decoded = load_gltf(dir / "webp.gltf"),
+                  checked = load_gltf(dir / "webp.gltf", headers);
+  ASSERT_EQ(checked.materials[0].base_color_texture, 0);
+  ASSERT_EQ(checked.textures.size(), 1u);
+  EXPECT_EQ(checked.textures[0].width, decoded.textures[0].width);
+  EXPECT_EQ(checked.textures[0].height, decoded.textures[0].height);
+  EXPECT_TRUE(checked.textures[0].pixels.empty());
+  EXPECT_EQ(checked.notes, decoded.notes);
+  textured_model({{"source", 0}}, {{corrupt_png(), "image/png"}}, {}).write_gltf(dir / "bad.gltf");
+  EXPECT_EQ(load_gltf(dir / "bad.gltf", headers).notes, load_gltf(dir / "bad.gltf").notes);
+}
+
 TEST(GltfValidFiles, WebpTextureWithoutFallbackKeepsTheFactorAndSaysSo) {
   TempDir dir;
   textured_model({{"extensions", {{"EXT_texture_webp", {{"source", 0}}}}}},

@@ -1,0 +1,61 @@
+#include "renderer/image_library.h"
+
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <future>
+#include <stdexcept>
+#include <string>
+
+namespace skinray {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kModuleFile = "libskinray_images.so";
+constexpr const char* kFactory = "skinray_image_library";
+
+// Next to the running executable (the skinray command's folder, where the build puts the
+// module), else where this build put it (for tests and benchmarks in other folders).
+fs::path module_path() {
+  std::error_code error;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+  if (!error && fs::exists(exe.parent_path() / kModuleFile, error))
+    return exe.parent_path() / kModuleFile;
+  return SKINRAY_IMAGE_MODULE;
+}
+
+ImageLibrary* load_module() {
+  const fs::path path = module_path();
+  // Never closed: the interface lives until exit, and OpenImageIO's libraries do not all
+  // support unloading.
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle)
+    throw std::runtime_error("cannot load the image module " + path.string() + ": " + dlerror());
+  using Factory = ImageLibrary* (*)();
+  const auto factory = reinterpret_cast<Factory>(dlsym(handle, kFactory));
+  if (!factory)
+    throw std::runtime_error("the image module " + path.string() + " has no " + kFactory);
+  return factory();
+}
+
+// The process's one loading of the module. A function-local static because a loaded shared
+// library is process-wide state anyway; its destructor at exit waits for a load in progress.
+std::shared_future<ImageLibrary*>& loading() {
+  static std::shared_future<ImageLibrary*> future =
+      std::async(std::launch::async, load_module).share();
+  return future;
+}
+
+}  // namespace
+
+void preload_image_library() {
+  (void)loading();
+}
+
+ImageLibrary& image_library() {
+  return *loading().get();
+}
+
+}  // namespace skinray

@@ -1,0 +1,78 @@
+// Everything skinray asks of OpenImageIO, behind a narrow interface of the project's own.
+//
+// Debian's OpenImageIO pulls in about 260 shared libraries (GDAL, OpenCV, GStreamer...) and
+// costs 0.25-0.4 s to load. So it is linked into a module of its own (libskinray_images.so,
+// image_library_oiio.cpp) that is loaded with dlopen the first time an image is needed:
+// commands that read or write no image (info, stats, pose, --help) never load it, and commands
+// that make images call preload_image_library() first, so that loading runs on a background
+// thread while they load, pose and trace. Only project types cross the interface; errors
+// cross it as InputError.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace skinray {
+
+// An image file's values as stored: 8-bit codes as code / 255, floats as they are.
+struct StoredImage {
+  int width = 0, height = 0, channels = 0;
+  bool floating_point = false;  // stored as floats (EXR, float TIFF): linear values
+  std::vector<float> values;    // interleaved, row-major, top row first
+};
+
+// OpenImageIO's ImageBufAlgo::compare of two images' first three channels.
+struct ImageDifference {
+  long failing_pixels = 0;  // pixels with a channel differing by more than the threshold
+  double max_error = 0.0, mean_error = 0.0;
+  double psnr = 0.0;  // dB; infinite for identical images
+};
+
+enum class TextAlign { kLeft, kCenter, kRight };
+
+class ImageLibrary {
+ public:
+  virtual ~ImageLibrary() = default;
+
+  // The bytes of an image file, encoded in memory; the format follows the extension of
+  // `file_name` (.png zlib level 1, .tif/.tiff, .jpg/.jpeg: 8-bit sRGB `srgb8`; .exr: half
+  // floats of `linear`). Exactly one of the two pixel arrays is given (width * height * 3
+  // values). Throws InputError naming `file_name`.
+  virtual std::vector<unsigned char> encode(const std::string& file_name, int width, int height,
+                                            const uint8_t* srgb8, const float* linear) = 0;
+
+  // The first subimage of any format OpenImageIO reads, straight from the file (not through
+  // its image cache, which serves a stale copy of a file rewritten in the same process).
+  // Throws InputError naming the file.
+  virtual StoredImage read(const std::string& path) = 0;
+
+  // Text in DejaVu Sans at `size` pixels: its width (-1 when the font is missing), and drawn
+  // in white on interleaved linear RGB floats with its baseline at `baseline`.
+  virtual int text_width(std::string_view text, int size) = 0;
+  virtual void draw_text(float* rgb, int width, int height, int x, int baseline,
+                         std::string_view text, int size, TextAlign align) = 0;
+
+  // OpenImageIO's colour map of an even ramp 0..1 into `table`: a named map ("viridis",
+  // "inferno", "magma", "plasma", "turbo"; linear values) when `name` is not empty, else
+  // evenly spaced `knots` interpolated. False for an unknown name.
+  virtual bool color_map(std::string_view name, std::span<const glm::vec3> knots,
+                         std::span<glm::vec3> table) = 0;
+
+  // ImageBufAlgo::compare over RGB; `a` and `b` have the same size and at least 3 channels.
+  virtual ImageDifference compare(const StoredImage& a, const StoredImage& b, float threshold) = 0;
+};
+
+// Starts loading the module on a background thread, once per process; later calls return at
+// once. Commands that will write images call it first thing.
+void preload_image_library();
+
+// The module's interface, waiting for (or starting) the load. Throws std::runtime_error naming
+// the module when it cannot be loaded. The module stays loaded until the process exits.
+ImageLibrary& image_library();
+
+}  // namespace skinray

@@ -1,0 +1,126 @@
+// The image module (libskinray_images.so): ImageLibrary through OpenImageIO. The only file that
+// includes OpenImageIO's headers; built as a module of its own, loaded by image_library.cpp.
+#include <algorithm>
+#include <cctype>
+#include <memory>
+#include <string>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include "renderer/image_library.h"
+#include "skinning/input_error.h"
+
+namespace skinray {
+namespace {
+
+constexpr const char* kFont = "DejaVuSans";
+
+std::string lower_extension(const std::string& file_name) {
+  const std::size_t dot = file_name.find_last_of("./");
+  std::string ext =
+      dot == std::string::npos || file_name[dot] != '.' ? std::string() : file_name.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+OIIO::ImageBuf wrap(const StoredImage& image) {
+  // Wraps the caller's values (no copy); the buffer is only read.
+  return OIIO::ImageBuf(
+      OIIO::ImageSpec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT),
+      const_cast<float*>(image.values.data()));
+}
+
+class OiioImageLibrary final : public ImageLibrary {
+ public:
+  std::vector<unsigned char> encode(const std::string& file_name, int width, int height,
+                                    const uint8_t* srgb8, const float* linear) override {
+    const bool exr = lower_extension(file_name) == ".exr";
+    OIIO::ImageSpec spec(width, height, 3, exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", exr ? "Linear" : "sRGB");
+    spec.attribute("Software", "skinray");
+    // zlib level 1: about a quarter larger than the default 6, several times faster to write.
+    if (lower_extension(file_name) == ".png") spec.attribute("png:compressionLevel", 1);
+    // In memory: OpenImageIO's PNG writer, for one, reports no error when the disk fills, so
+    // the caller writes the bytes through AtomicOutput, which checks every write.
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput proxy(bytes);
+    auto out = OIIO::ImageOutput::create(file_name, &proxy);
+    if (!out) throw InputError(file_name + ": cannot encode: " + OIIO::geterror());
+    bool ok = out->open(file_name, spec);
+    if (ok && exr)
+      ok = linear && out->write_image(OIIO::TypeDesc::FLOAT, linear);
+    else if (ok)
+      ok = srgb8 && out->write_image(OIIO::TypeDesc::UINT8, srgb8);
+    if (!ok || !out->close()) throw InputError(file_name + ": cannot encode: " + out->geterror());
+    return bytes;
+  }
+
+  StoredImage read(const std::string& path) override {
+    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
+    if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    StoredImage image;
+    image.width = spec.width, image.height = spec.height, image.channels = spec.nchannels;
+    image.floating_point = spec.format.is_floating_point();
+    image.values.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.values.data()))
+      throw InputError(path + ": cannot read image: " + in->geterror());
+    return image;
+  }
+
+  int text_width(std::string_view text, int size) override {
+    const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, kFont);
+    return roi.defined() ? roi.width() : -1;
+  }
+
+  void draw_text(float* rgb, int width, int height, int x, int baseline, std::string_view text,
+                 int size, TextAlign align) override {
+    OIIO::ImageBuf buffer(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT), rgb);
+    const float white[3] = {1.0f, 1.0f, 1.0f};
+    const auto align_x = align == TextAlign::kLeft     ? OIIO::ImageBufAlgo::TextAlignX::Left
+                         : align == TextAlign::kCenter ? OIIO::ImageBufAlgo::TextAlignX::Center
+                                                       : OIIO::ImageBufAlgo::TextAlignX::Right;
+    OIIO::ImageBufAlgo::render_text(buffer, x, baseline, text, size, kFont, white, align_x,
+                                    OIIO::ImageBufAlgo::TextAlignY::Baseline);
+  }
+
+  bool color_map(std::string_view name, std::span<const glm::vec3> knots,
+                 std::span<glm::vec3> table) override {
+    const int size = int(table.size());
+    OIIO::ImageBuf ramp(OIIO::ImageSpec(size, 1, 1, OIIO::TypeDesc::FLOAT));
+    for (int i = 0; i < size; ++i) {
+      const float t = float(i) / float(size - 1);
+      ramp.setpixel(i, 0, &t, 1);
+    }
+    const OIIO::ImageBuf mapped =
+        !name.empty()
+            ? OIIO::ImageBufAlgo::color_map(ramp, 0, name)
+            : OIIO::ImageBufAlgo::color_map(ramp, 0, int(knots.size()), 3,
+                                            OIIO::cspan<float>(&knots.data()->x, knots.size() * 3));
+    if (mapped.has_error() || mapped.nchannels() < 3) return false;
+    for (int i = 0; i < size; ++i) mapped.getpixel(i, 0, &table[i].x, 3);
+    return true;
+  }
+
+  ImageDifference compare(const StoredImage& a, const StoredImage& b, float threshold) override {
+    const OIIO::ImageBuf buffer_a = wrap(a), buffer_b = wrap(b);
+    OIIO::ROI rgb = buffer_a.roi();
+    rgb.chbegin = 0, rgb.chend = 3;
+    const OIIO::ImageBufAlgo::CompareResults compared =
+        OIIO::ImageBufAlgo::compare(buffer_a, buffer_b, threshold, threshold, rgb);
+    return {long(compared.nfail), compared.maxerror, compared.meanerror, compared.PSNR};
+  }
+};
+
+}  // namespace
+}  // namespace skinray
+
+// The module's one entry point (image_library.cpp looks it up by this name).
+extern "C" __attribute__((visibility("default"))) skinray::ImageLibrary* skinray_image_library() {
+  static skinray::OiioImageLibrary library;
+  return &library;
+}
