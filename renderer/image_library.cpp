@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <tbb/parallel_for.h>
+
 namespace skinray {
 
 namespace fs = std::filesystem;
@@ -51,6 +53,10 @@ std::shared_future<ImageLibrary*>& loading() {
 }  // namespace
 
 void preload_image_library() {
+  // TBB opens optional libraries of its own with dlopen the first time it runs tasks; started
+  // while the module loads, it would wait on the dynamic loader's lock for the whole load. So
+  // its worker threads start first.
+  tbb::parallel_for(0, 2, [](int) {});
   (void)loading();
 }
 
