@@ -22,6 +22,19 @@ add_library(skinray_renderer
   video_output.cpp
   visible_vertices.cpp
 )
+# The colour maps' tables, computed by OpenImageIO at build time (colormap.h).
+add_executable(colormap_tables_tool colormap_tables_tool.cpp)
+target_include_directories(colormap_tables_tool PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(colormap_tables_tool PRIVATE PkgConfig::OIIO glm::glm)
+set(SKINRAY_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(OUTPUT ${SKINRAY_GENERATED}/colormap_tables.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SKINRAY_GENERATED}
+  COMMAND colormap_tables_tool ${SKINRAY_GENERATED}/colormap_tables.h
+  DEPENDS colormap_tables_tool
+  COMMENT "OpenImageIO's colour map tables")
+target_sources(skinray_renderer PRIVATE ${SKINRAY_GENERATED}/colormap_tables.h)
+target_include_directories(skinray_renderer PRIVATE ${SKINRAY_GENERATED})
+
 target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes embree TBB::tbb
   PkgConfig::CAIRO GIF::GIF ${CMAKE_DL_LIBS})
 
@@ -31,7 +44,7 @@ target_link_libraries(skinray_renderer PUBLIC skinray_skinning skinray_scenes em
 # given here is where other executables of this build (tests, benchmarks) find it.
 add_library(skinray_images MODULE image_library_oiio.cpp)
 target_include_directories(skinray_images PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(skinray_images PRIVATE PkgConfig::OIIO glm::glm)
+target_link_libraries(skinray_images PRIVATE PkgConfig::OIIO)
 set_target_properties(skinray_images PROPERTIES PREFIX "lib" OUTPUT_NAME skinray_images
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)
 add_dependencies(skinray_renderer skinray_images)

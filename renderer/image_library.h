@@ -1,4 +1,5 @@
-// Everything skinray asks of OpenImageIO, behind a narrow interface of the project's own.
+// Everything skinray asks of OpenImageIO at run time, behind a narrow interface of the project's
+// own.
 //
 // Debian's OpenImageIO pulls in about 260 shared libraries (GDAL, OpenCV, GStreamer...) and
 // costs 0.25-0.4 s to load. So it is linked into a module of its own (libskinray_images.so,
@@ -10,12 +11,9 @@
 #pragma once
 
 #include <cstdint>
-#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 namespace skinray {
 
@@ -56,12 +54,6 @@ class ImageLibrary {
   virtual int text_width(std::string_view text, int size) = 0;
   virtual void draw_text(float* rgb, int width, int height, int x, int baseline,
                          std::string_view text, int size, TextAlign align) = 0;
-
-  // OpenImageIO's colour map of an even ramp 0..1 into `table`: a named map ("viridis",
-  // "inferno", "magma", "plasma", "turbo"; linear values) when `name` is not empty, else
-  // evenly spaced `knots` interpolated. False for an unknown name.
-  virtual bool color_map(std::string_view name, std::span<const glm::vec3> knots,
-                         std::span<glm::vec3> table) = 0;
 
   // ImageBufAlgo::compare over RGB; `a` and `b` have the same size and at least 3 channels.
   virtual ImageDifference compare(const StoredImage& a, const StoredImage& b, float threshold) = 0;

@@ -88,24 +88,6 @@ class OiioImageLibrary final : public ImageLibrary {
                                     OIIO::ImageBufAlgo::TextAlignY::Baseline);
   }
 
-  bool color_map(std::string_view name, std::span<const glm::vec3> knots,
-                 std::span<glm::vec3> table) override {
-    const int size = int(table.size());
-    OIIO::ImageBuf ramp(OIIO::ImageSpec(size, 1, 1, OIIO::TypeDesc::FLOAT));
-    for (int i = 0; i < size; ++i) {
-      const float t = float(i) / float(size - 1);
-      ramp.setpixel(i, 0, &t, 1);
-    }
-    const OIIO::ImageBuf mapped =
-        !name.empty()
-            ? OIIO::ImageBufAlgo::color_map(ramp, 0, name)
-            : OIIO::ImageBufAlgo::color_map(ramp, 0, int(knots.size()), 3,
-                                            OIIO::cspan<float>(&knots.data()->x, knots.size() * 3));
-    if (mapped.has_error() || mapped.nchannels() < 3) return false;
-    for (int i = 0; i < size; ++i) mapped.getpixel(i, 0, &table[i].x, 3);
-    return true;
-  }
-
   ImageDifference compare(const StoredImage& a, const StoredImage& b, float threshold) override {
     const OIIO::ImageBuf buffer_a = wrap(a), buffer_b = wrap(b);
     OIIO::ROI rgb = buffer_a.roi();
