@@ -8,11 +8,14 @@
 
 #include <glm/glm.hpp>
 
+#include "renderer/huge_page_allocator.h"
+
 namespace skinray {
 
 struct Image {
   int width = 0, height = 0;
-  std::vector<glm::vec3> pixels;  // linear RGB, row-major, top row first
+  // Linear RGB, row-major, top row first.
+  std::vector<glm::vec3, HugePageAllocator<glm::vec3>> pixels;
 
   Image() = default;
   Image(int w, int h, glm::vec3 fill = glm::vec3(0.0f))
