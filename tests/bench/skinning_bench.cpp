@@ -133,12 +133,12 @@ void BM_Skinning(benchmark::State& state, NormalMethod method) {
 
 // 64 bones (a full humanoid: the AVX-512 path's tables in two 32-bone halves), and 24 bones
 // (Fox, CesiumMan: one half) on 1M vertices, one thread; and random joints (most groups of 16
-// vertices use both halves) as the worst case.
+// vertices use both halves) as the worst case, in cache (50k) and from memory (1M).
 void Args(benchmark::internal::Benchmark* b) {
   for (int64_t n : {50'000, 1'000'000})
     for (int64_t t : {1, 0}) b->Args({n, t, 64, 1});
   b->Args({1'000'000, 1, 24, 1});
-  b->Args({1'000'000, 1, 64, 0});
+  for (int64_t n : {50'000, 1'000'000}) b->Args({n, 1, 64, 0});
   b->ArgNames({"vertices", "threads", "bones", "coherent"})
       ->UseRealTime()
       ->Unit(benchmark::kMicrosecond);
