@@ -350,11 +350,17 @@ PreparedMesh prepare_rest_mesh(const RestMesh& input, const PrepareOptions& opti
 
   out.influence_count = slots;
   report.influence_count = slots;
+  // Every list whole: each vertex's gradients sum to zero (those of each face do, over the
+  // joints of its corners, because the corners' weights sum to 1 and its basis vectors to 0;
+  // the projection on the tangent plane is linear), so the last slot's is implied. Isolated
+  // and rigid vertices (g = 0) and short lists (zero slots at the end) hold it too.
+  out.implied_last_gradient = report.capped_vertices == 0;
   const std::size_t total = static_cast<std::size_t>(slots) * n;
+  const std::size_t gradient_total = static_cast<std::size_t>(out.gradient_slots()) * n;
   out.joint.assign(total, 0);
   out.weight.assign(total, 0.0f);
-  out.grad_t1.assign(total, 0.0f);
-  out.grad_t2.assign(total, 0.0f);
+  out.grad_t1.assign(gradient_total, 0.0f);
+  out.grad_t2.assign(gradient_total, 0.0f);
   for (std::size_t v = 0; v < n; ++v) {
     const TangentFrame frame = tangent_frame(glm::vec3(out.nx[v], out.ny[v], out.nz[v]));
     const glm::dvec3 t1(frame.t1), t2(frame.t2);
@@ -363,11 +369,20 @@ PreparedMesh prepare_rest_mesh(const RestMesh& input, const PrepareOptions& opti
       const std::size_t s = k * n + v;
       out.joint[s] = e.joint;
       out.weight[s] = static_cast<float>(e.weight);
+      if (s >= gradient_total) continue;  // the implied slot
       out.grad_t1[s] = static_cast<float>(glm::dot(e.gradient, t1));
       out.grad_t2[s] = static_cast<float>(glm::dot(e.gradient, t2));
     }
   }
   return out;
+}
+
+glm::vec2 slot_gradient(const PreparedMesh& mesh, int k, std::size_t v) {
+  const std::size_t n = mesh.vertex_count;
+  if (k < mesh.gradient_slots()) return {mesh.grad_t1[k * n + v], mesh.grad_t2[k * n + v]};
+  float a = 0.0f, b = 0.0f;
+  for (int i = 0; i < k; ++i) a += mesh.grad_t1[i * n + v], b += mesh.grad_t2[i * n + v];
+  return {-a, -b};
 }
 
 void PrepareTotals::add(const PrepareReport& r) {

@@ -65,12 +65,17 @@ struct PrepareTotals {
 // joint[k * vertex_count + v]. Unused slots have joint 0, weight 0, gradient 0.
 struct PreparedMesh {
   std::size_t vertex_count = 0;
-  std::vector<float> x, y, z;         // rest positions
-  std::vector<float> nx, ny, nz;      // unit rest normals
-  int influence_count = 0;            // K: slots per vertex (all methods use the same slots)
-  std::vector<uint16_t> joint;        // bone palette index
-  std::vector<float> weight;          // normalized, sum 1 per vertex; 0 for gradient-only slots
-  std::vector<float> grad_t1;         // a_k = g_k . t1 (tangent_frame(n))
+  std::vector<float> x, y, z;     // rest positions
+  std::vector<float> nx, ny, nz;  // unit rest normals
+  int influence_count = 0;        // K: slots per vertex (all methods use the same slots)
+  std::vector<uint16_t> joint;    // bone palette index
+  std::vector<float> weight;      // normalized, sum 1 per vertex; 0 for gradient-only slots
+  // The weight gradients of a whole influence list sum to zero, so where no vertex's list was
+  // capped the last slot's is implied (minus the sum of the others) and not stored: the
+  // gradient arrays hold gradient_slots() = K - 1 slots, a quarter less of the exact method's
+  // gradient traffic at K = 4 (skinning/README.md, "The skinning loop"). Else all K.
+  bool implied_last_gradient = false;
+  std::vector<float> grad_t1;         // a_k = g_k . t1 (tangent_frame(n)), gradient_slots() slots
   std::vector<float> grad_t2;         // b_k = g_k . t2
   std::vector<glm::uvec3> triangles;  // as in the input (original vertex indices)
   std::vector<uint32_t> weld_group;   // vertex -> welded surface point, 0..weld_group_count-1
@@ -86,7 +91,13 @@ struct PreparedMesh {
   // only (also when a flat input had one vertex per corner already).
   std::vector<uint32_t> source_vertex;
   PrepareReport report;
+
+  int gradient_slots() const { return influence_count - (implied_last_gradient ? 1 : 0); }
 };
+
+// (a_k, b_k) of slot k of vertex v, the implied last slot included (summed in the skinning
+// loop's order, so that this is the value the loop uses).
+glm::vec2 slot_gradient(const PreparedMesh& mesh, int k, std::size_t v);
 
 // Throws InputError (naming `what`, e.g. the file and primitive) for out-of-range indices,
 // NaN/infinite positions, normals or weights, weights that are all zero or negative.

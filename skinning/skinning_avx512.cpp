@@ -219,7 +219,8 @@ std::size_t skin_avx512(const KernelArgs& args, int k, NormalMethod method, std:
       for (int e = 0; e < kNormalElements; ++e)
         tables.e[kMatrixElements + e][j] = args.bone_normals[kNormalElements * j + e];
   }
-  return kAvx512Kernels[k - 1][method_index(method)](args, tables, begin, end);
+  return kAvx512Kernels[k - 1][variant_index(method, args.implied_last_gradient)](args, tables,
+                                                                                  begin, end);
 }
 
 }  // namespace skinray::kernel

@@ -36,15 +36,19 @@ kernel::NormalSample<double> vertex_normal(const KernelArgs& args, int k_count, 
                                            NormalMethod method) {
   const kernel::ScalarIo<double> io{args};
   return kernel::with_kernel_params(k_count, method, [&]<int K, NormalMethod M>() {
-    if constexpr (M == NormalMethod::kRecomputed) {
-      return kernel::NormalSample<double>{};
-    } else {
-      using Model = kernel::LinearBlend<M>;
+    const auto sample = [&]<class Model>() {
       const kernel::Vec3<double> rest{io.load(args.x, v), io.load(args.y, v), io.load(args.z, v)};
       const kernel::Vec3<double> rest_n{io.load(args.nx, v), io.load(args.ny, v),
                                         io.load(args.nz, v)};
       const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
       return Model::normal(sums, Model::position(sums, rest), rest_n);
+    };
+    if constexpr (M == NormalMethod::kRecomputed) {
+      return kernel::NormalSample<double>{};
+    } else if (M == NormalMethod::kExact && args.implied_last_gradient) {
+      return sample.template operator()<kernel::LinearBlend<M, true>>();
+    } else {
+      return sample.template operator()<kernel::LinearBlend<M>>();
     }
   });
 }
@@ -92,6 +96,7 @@ void SkinningJob::SetRest(const PreparedMesh& mesh) {
   weight = mesh.weight;
   grad_t1 = mesh.grad_t1;
   grad_t2 = mesh.grad_t2;
+  implied_last_gradient = mesh.implied_last_gradient;
 }
 
 // Everything Validate() checks, with the joint indices only of vertices [begin, end), so that
@@ -99,8 +104,8 @@ void SkinningJob::SetRest(const PreparedMesh& mesh) {
 static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t end,
                          std::string* why) {
   const auto& [method, kernel, bones, bone_normals, vertex_count, influence_count, rest_x, rest_y,
-               rest_z, rest_nx, rest_ny, rest_nz, joint, weight, grad_t1, grad_t2, out_x, out_y,
-               out_z, out_nx, out_ny, out_nz] = job;
+               rest_z, rest_nx, rest_ny, rest_nz, joint, weight, grad_t1, grad_t2,
+               implied_last_gradient, out_x, out_y, out_z, out_nx, out_ny, out_nz] = job;
   auto fail = [why](std::string message) {
     if (why) *why = std::move(message);
     return false;
@@ -122,8 +127,13 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
     if (out_nx.size() != n || out_ny.size() != n || out_nz.size() != n)
       return fail("output normals are not vertex_count long");
   }
-  if (method == NormalMethod::kExact && (grad_t1.size() != slots || grad_t2.size() != slots))
-    return fail("gradient spans are not influence_count * vertex_count long");
+  const std::size_t gradient_slots =
+      n * static_cast<std::size_t>(influence_count - (implied_last_gradient ? 1 : 0));
+  if (method == NormalMethod::kExact &&
+      (grad_t1.size() != gradient_slots || grad_t2.size() != gradient_slots))
+    return fail(implied_last_gradient
+                    ? "gradient spans are not (influence_count - 1) * vertex_count long"
+                    : "gradient spans are not influence_count * vertex_count long");
   if (method == NormalMethod::kEq3 && bone_normals.size() != bones.size())
     return fail("eq3 needs one bone normal matrix per bone");
   for (const BoneMatrix& m : bones)
@@ -179,6 +189,7 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
       normals ? out_ny.data() : nullptr,
       normals ? out_nz.data() : nullptr,
       vertex_count,
+      implied_last_gradient,
       vertex_count >= kStreamVertices};
   const SkinningKernel chosen =
       kernel == SkinningKernel::kAuto ? auto_kernel(bones.size()) : kernel;

@@ -58,13 +58,15 @@ struct SkinningJob {
   std::span<const BoneNormalMatrix> bone_normals;  // required for kEq3, else may be empty
 
   // Prepared rest data (rest_preparation.h); all spans vertex_count long, per-influence spans
-  // influence_count * vertex_count long, slot-major.
+  // influence_count * vertex_count long, slot-major; the gradients one slot shorter when the
+  // last slot's is implied (minus the sum of the others; only where they sum to zero).
   std::size_t vertex_count = 0;
   int influence_count = 0;
   std::span<const float> rest_x, rest_y, rest_z;
   std::span<const float> rest_nx, rest_ny, rest_nz;
   std::span<const uint16_t> joint;
   std::span<const float> weight, grad_t1, grad_t2;  // grad_* needed for kExact only
+  bool implied_last_gradient = false;
 
   // Outputs, vertex_count long: posed positions (relative to the frame origin), unit normals.
   std::span<float> out_x, out_y, out_z;

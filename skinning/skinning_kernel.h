@@ -24,7 +24,7 @@ namespace skinray::kernel {
 
 // Raw pointers for the hot loop. Bones: 12 floats each (rows of the 3x4 matrix); bone normal
 // matrices: 9 floats each (column-major 3x3). Per-influence arrays: slot k of vertex v at
-// k * stride + v.
+// k * stride + v; ga, gb one slot shorter when implied_last_gradient.
 struct KernelArgs {
   const float* bones;
   const float* bone_normals;
@@ -34,6 +34,7 @@ struct KernelArgs {
   const float *weight, *ga, *gb;
   float *ox, *oy, *oz, *onx, *ony, *onz;
   std::size_t stride;
+  bool implied_last_gradient;  // the last slot's a, b are minus the sums of the others'
   bool stream;  // streaming (non-temporal) stores: outputs too large to stay in cache
 };
 
@@ -84,13 +85,15 @@ template <class L>
 
 // Linear blend skinning (skinning/README.md) with normal method M. Per influence i with weight w_i
 // and bone M_i = [Mbar_i | t_i]: A = sum w_i Mbar_i, b = sum w_i t_i, position A v' + b; exact also
-// sums a_i p_i, b_i p_i, a_i, b_i (p_i = M_i v'); eq3 sums w_i Mbar_i^{-T}.
-template <NormalMethod M>
+// sums a_i p_i, b_i p_i, a_i, b_i (p_i = M_i v'); eq3 sums w_i Mbar_i^{-T}. ImpliedLastGradient
+// (exact only): the last slot's a_i, b_i are not loaded but minus the sums of the others'.
+template <NormalMethod M, bool ImpliedLastGradient = false>
 struct LinearBlend {
   static constexpr NormalMethod kMethod = M;
   static constexpr bool kNormals = M != NormalMethod::kRecomputed;
   static constexpr bool kGradients = M == NormalMethod::kExact;
   static constexpr bool kBoneNormals = M == NormalMethod::kEq3;
+  static constexpr bool kImpliedLastGradient = kGradients && ImpliedLastGradient;
 
   template <class L>
   struct Sums {
@@ -99,16 +102,22 @@ struct LinearBlend {
     L q[3][3]{};                     // eq3: column c, row r
   };
 
-  // Influence k (slot s) of the lanes' vertices at rest position `v`. Bone rows are fetched one
-  // at a time so that only one row is live (the AVX-512 exact kernel needs ~30 registers).
+  // Influence k (slot s; `last`: the last slot) of the lanes' vertices at rest position `v`.
+  // Bone rows are fetched one at a time so that only one row is live (the AVX-512 exact kernel
+  // needs ~30 registers).
   template <class L, class Io>
-  [[gnu::always_inline]] static void add_influence(Sums<L>& sums, const Io& io, int k,
+  [[gnu::always_inline]] static void add_influence(Sums<L>& sums, const Io& io, int k, bool last,
                                                    std::size_t s, const Vec3<L>& v) {
     const KernelArgs& args = io.args;
     const L w = io.load(args.weight, s);
     L ai{}, bi{};
     if constexpr (kGradients) {
-      ai = io.load(args.ga, s), bi = io.load(args.gb, s);
+      // The implied slot makes sa and sb exactly 0: sum_i a_i (p_i - v) is then
+      // sum_{i<K} a_i (p_i - p_K), with nothing dropped.
+      if (kImpliedLastGradient && last)
+        ai = -sums.sa, bi = -sums.sb;
+      else
+        ai = io.load(args.ga, s), bi = io.load(args.gb, s);
       sums.sa += ai, sums.sb += bi;
     }
 #pragma GCC unroll 3
@@ -203,7 +212,8 @@ template <int K, class Model, class Io, class L = typename Io::Lane>
                                                                               const Vec3<L>& rest) {
   typename Model::template Sums<L> sums;
 #pragma GCC unroll 8
-  for (int k = 0; k < K; ++k) Model::add_influence(sums, io, k, k * io.args.stride + v, rest);
+  for (int k = 0; k < K; ++k)
+    Model::add_influence(sums, io, k, k == K - 1, k * io.args.stride + v, rest);
   return sums;
 }
 
@@ -287,19 +297,29 @@ decltype(auto) with_kernel_params(int k, NormalMethod method, F&& f) {
   (std::make_integer_sequence<int, kMaxInfluences>{});
 }
 
-// A table of one kernel function per influence count K and method M of a model family
-// (LinearBlend), indexed [K - 1][method_index(M)]: &Kernel<K, Model<M>>::run.
-template <template <int, class> class Kernel, template <NormalMethod> class Model>
+// The kernel variants of a model family: one per normal method, then exact with the last
+// slot's gradient implied.
+inline constexpr std::size_t kVariantCount = kMethodCount + 1;
+constexpr std::size_t variant_index(NormalMethod method, bool implied_last_gradient) {
+  return method == NormalMethod::kExact && implied_last_gradient
+             ? static_cast<std::size_t>(kMethodCount)
+             : static_cast<std::size_t>(method_index(method));
+}
+
+// A table of one kernel function per influence count K and variant of a model family
+// (LinearBlend), indexed [K - 1][variant_index()]: &Kernel<K, Model<M, implied>>::run.
+template <template <int, class> class Kernel, template <NormalMethod, bool> class Model>
 constexpr auto kernel_table() {
-  using Fn = decltype(&Kernel<1, Model<NormalMethod::kExact>>::run);
+  using Fn = decltype(&Kernel<1, Model<NormalMethod::kExact, false>>::run);
   constexpr auto row = []<int K>(std::integral_constant<int, K>) {
     return []<std::size_t... J>(std::index_sequence<J...>) {
-      return std::array<Fn, kMethodCount>{&Kernel<K, Model<kAllMethods[J]>>::run...};
+      return std::array<Fn, kVariantCount>{&Kernel<K, Model<kAllMethods[J], false>>::run...,
+                                           &Kernel<K, Model<NormalMethod::kExact, true>>::run};
     }
     (std::make_index_sequence<kMethodCount>{});
   };
   return []<int... I>(std::integer_sequence<int, I...>, auto make_row) {
-    return std::array<std::array<Fn, kMethodCount>, kMaxInfluences>{
+    return std::array<std::array<Fn, kVariantCount>, kMaxInfluences>{
         make_row(std::integral_constant<int, I + 1>{})...};
   }
   (std::make_integer_sequence<int, kMaxInfluences>{}, row);

@@ -35,7 +35,7 @@ std::size_t skin_portable(SkinningKernel kernel, const KernelArgs& args, int k, 
   const auto& table = kernel == SkinningKernel::kPortableAvx512 ? kV4
                       : kernel == SkinningKernel::kAvx2         ? kV3
                                                                 : kBaseline;
-  return table[k - 1][method_index(method)](args, begin, end);
+  return table[k - 1][variant_index(method, args.implied_last_gradient)](args, begin, end);
 }
 
 }  // namespace skinray::kernel

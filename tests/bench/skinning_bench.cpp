@@ -28,7 +28,8 @@ constexpr int kInfluences = 4;
 // A synthetic prepared mesh: random positions and unit normals, joints spatially coherent
 // (neighbouring vertices share bones, as in a real character) or, for the worst case of the
 // AVX-512 path's table lookups, random; weights summing to 1 and tangent-plane gradients
-// summing to 0.
+// summing to 0 (all K slots stored; a job reads the first K - 1, the last implied, as rest
+// preparation stores a whole list, unless it asks for every slot, as for a capped one).
 struct BenchRig {
   PreparedMesh mesh;
   std::vector<BoneMatrix> bones;
@@ -84,8 +85,8 @@ BenchRig& rig_of(std::size_t n, int bones, bool coherent) {
 }
 
 // args: vertex count, threads (0: all hardware threads), bones in the palette, coherent
-// joints (1) or random (0).
-void BM_Skinning(benchmark::State& state, NormalMethod method) {
+// joints (1) or random (0). `every_slot`: exact reads all K gradient slots (a capped list).
+void BM_Skinning(benchmark::State& state, NormalMethod method, bool every_slot = false) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = state.range(1) == 0 ? tbb::this_task_arena::max_concurrency()
                                           : static_cast<int>(state.range(1));
@@ -101,6 +102,11 @@ void BM_Skinning(benchmark::State& state, NormalMethod method) {
   job.bones = rig.bones;
   job.bone_normals = rig.bone_normals;
   job.SetRest(rig.mesh);
+  if (!every_slot) {
+    job.implied_last_gradient = true;
+    job.grad_t1 = job.grad_t1.first((kInfluences - 1) * n);
+    job.grad_t2 = job.grad_t2.first((kInfluences - 1) * n);
+  }
   job.out_x = rig.ox, job.out_y = rig.oy, job.out_z = rig.oz;
   job.out_nx = rig.onx, job.out_ny = rig.ony, job.out_nz = rig.onz;
   std::string why;
@@ -145,6 +151,8 @@ void Args(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK_CAPTURE(BM_Skinning, exact, NormalMethod::kExact)->Apply(Args);
+// Every gradient slot stored, as for a mesh with a capped list.
+BENCHMARK_CAPTURE(BM_Skinning, exact_every_slot, NormalMethod::kExact, true)->Apply(Args);
 BENCHMARK_CAPTURE(BM_Skinning, eq2, NormalMethod::kEq2)->Apply(Args);
 BENCHMARK_CAPTURE(BM_Skinning, eq3, NormalMethod::kEq3)->Apply(Args);
 BENCHMARK_CAPTURE(BM_Skinning, blended, NormalMethod::kBlended)->Apply(Args);

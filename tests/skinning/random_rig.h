@@ -92,6 +92,20 @@ inline RandomRig random_rig(std::size_t n, int k, int bone_count, uint32_t seed,
   return rig;
 }
 
+// The rig's gradients stored as rest preparation stores a whole list: the last slot's implied
+// (minus the sum of the others, as the loop sums them), the gradient arrays one slot shorter.
+// Only for a rig whose gradients sum to zero (not capped).
+inline void imply_last_gradient(RandomRig& rig) {
+  const std::size_t n = rig.n, last = static_cast<std::size_t>(rig.k - 1) * n;
+  rig.mesh.implied_last_gradient = true;
+  for (std::size_t v = 0; v < n; ++v) {
+    const TangentFrame f = tangent_frame(glm::vec3(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]));
+    const glm::vec2 g = slot_gradient(rig.mesh, rig.k - 1, v);
+    rig.g[last + v] = double(g.x) * glm::dvec3(f.t1) + double(g.y) * glm::dvec3(f.t2);
+  }
+  rig.mesh.grad_t1.resize(last), rig.mesh.grad_t2.resize(last);
+}
+
 struct JobOutput {
   std::vector<float> x, y, z, nx, ny, nz;
   SkinningCounters counters;

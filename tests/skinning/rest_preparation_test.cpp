@@ -16,15 +16,15 @@ using testing::grid_mesh;
 
 glm::dvec3 gradient_of(const PreparedMesh& m, std::size_t v, int k) {
   const TangentFrame f = tangent_frame(glm::vec3(m.nx[v], m.ny[v], m.nz[v]));
-  const std::size_t s = k * m.vertex_count + v;
-  return double(m.grad_t1[s]) * glm::dvec3(f.t1) + double(m.grad_t2[s]) * glm::dvec3(f.t2);
+  const glm::vec2 g = slot_gradient(m, k, v);
+  return double(g.x) * glm::dvec3(f.t1) + double(g.y) * glm::dvec3(f.t2);
 }
 
 // Slot of `joint` at vertex v, or -1.
 int slot_of(const PreparedMesh& m, std::size_t v, uint16_t joint) {
   for (int k = 0; k < m.influence_count; ++k) {
     const std::size_t s = k * m.vertex_count + v;
-    if (m.joint[s] == joint && (m.weight[s] > 0 || m.grad_t1[s] != 0 || m.grad_t2[s] != 0))
+    if (m.joint[s] == joint && (m.weight[s] > 0 || slot_gradient(m, k, v) != glm::vec2(0.0f)))
       return k;
   }
   return -1;
@@ -153,6 +153,11 @@ TEST(RestPreparation, ExtendedListAndCapReportDroppedGradients) {
   }
   EXPECT_LT(glm::length(sum), 1e-5);  // sum_i g_i = 0 for a complete list
   EXPECT_EQ(full.report.capped_vertices, 0u);
+  // No list capped: the last slot's gradient is implied, and equals the one computed.
+  EXPECT_TRUE(full.implied_last_gradient);
+  EXPECT_EQ(full.grad_t1.size(), 6 * full.vertex_count);
+  EXPECT_EQ(full.grad_t2.size(), 6 * full.vertex_count);
+  EXPECT_GT(glm::length(gradient_of(full, 0, 6)), 0.1);
 
   PrepareOptions capped_options;
   capped_options.max_influences = 4;
@@ -160,6 +165,8 @@ TEST(RestPreparation, ExtendedListAndCapReportDroppedGradients) {
   std::sort(zero_weight_magnitudes.begin(), zero_weight_magnitudes.end());
   EXPECT_EQ(capped.influence_count, 4);
   EXPECT_EQ(capped.report.capped_vertices, 1u);  // rim vertices have exactly 4 entries
+  EXPECT_FALSE(capped.implied_last_gradient);    // the hub's gradients do not sum to zero
+  EXPECT_EQ(capped.grad_t1.size(), 4 * capped.vertex_count);
   EXPECT_NEAR(capped.report.dropped_gradient_sum,
               zero_weight_magnitudes[0] + zero_weight_magnitudes[1] + zero_weight_magnitudes[2],
               1e-5);
@@ -186,8 +193,10 @@ TEST(RestPreparation, NormalizesWeights) {
   }
   for (std::size_t s = 0; s < a.weight.size(); ++s) {
     EXPECT_NEAR(a.weight[s], b.weight[s], 1e-6f);
-    EXPECT_NEAR(a.grad_t1[s], b.grad_t1[s], 1e-5f);
-    EXPECT_NEAR(a.grad_t2[s], b.grad_t2[s], 1e-5f);
+    const int k = static_cast<int>(s / a.vertex_count);
+    const std::size_t v = s % a.vertex_count;
+    EXPECT_NEAR(slot_gradient(a, k, v).x, slot_gradient(b, k, v).x, 1e-5f);
+    EXPECT_NEAR(slot_gradient(a, k, v).y, slot_gradient(b, k, v).y, 1e-5f);
   }
 }
 
@@ -208,16 +217,12 @@ TEST(RestPreparation, DegenerateTriangleAndIsolatedVertex) {
   EXPECT_EQ(m.report.isolated_vertices, 1u);
   const std::size_t iso = m.vertex_count - 1;
   EXPECT_EQ(m.smooth[iso], 0);
-  for (int k = 0; k < m.influence_count; ++k) {
-    EXPECT_EQ(m.grad_t1[k * m.vertex_count + iso], 0.0f);
-    EXPECT_EQ(m.grad_t2[k * m.vertex_count + iso], 0.0f);
-  }
+  for (int k = 0; k < m.influence_count; ++k) EXPECT_EQ(slot_gradient(m, k, iso), glm::vec2(0.0f));
   EXPECT_EQ(m.nz[iso], 1.0f);                             // no face, no file normal: (0, 0, 1)
   for (std::size_t v = 0; v < clean.vertex_count; ++v) {  // the rest is unchanged
     EXPECT_EQ(m.nz[v], clean.nz[v]);
     for (int k = 0; k < 2; ++k)
-      EXPECT_NEAR(m.grad_t1[k * m.vertex_count + v], clean.grad_t1[k * clean.vertex_count + v],
-                  1e-6f);
+      EXPECT_NEAR(slot_gradient(m, k, v).x, slot_gradient(clean, k, v).x, 1e-6f);
   }
 }
 
@@ -246,8 +251,7 @@ TEST(RestPreparation, RigidMeshHasOneSlot) {
   for (std::size_t v = 0; v < m.vertex_count; ++v) {
     EXPECT_EQ(m.joint[v], 0);
     EXPECT_EQ(m.weight[v], 1.0f);
-    EXPECT_EQ(m.grad_t1[v], 0.0f);
-    EXPECT_EQ(m.grad_t2[v], 0.0f);
+    EXPECT_EQ(slot_gradient(m, 0, v), glm::vec2(0.0f));
   }
 }
 

@@ -64,7 +64,7 @@ TEST(SkinningJob, JacobianMatchesFiniteDifferences) {
   for (std::size_t v = 0; v < analytic.vertex_count; ++v) {
     const TangentFrame f = tangent_frame(glm::vec3(analytic.nx[v], analytic.ny[v], analytic.nz[v]));
     const std::vector<glm::dvec2> g = gradients(analytic.x[v], analytic.y[v]);
-    for (int k = 0; k < analytic.influence_count; ++k) {
+    for (int k = 0; k < analytic.gradient_slots(); ++k) {  // the last one implied
       const std::size_t s = k * analytic.vertex_count + v;
       const glm::dvec3 g3(g[analytic.joint[s]], 0.0);
       analytic.grad_t1[s] = float(glm::dot(g3, glm::dvec3(f.t1)));
@@ -244,6 +244,11 @@ TEST(SkinningJob, ValidateRejectsBadSpans) {
   job.out_nz = short_buf;
   EXPECT_FALSE(job.Validate(&why));
   job.out_nz = buf;
+  job.implied_last_gradient = true;  // the gradient spans must then be one slot shorter
+  EXPECT_FALSE(job.Validate(&why));
+  EXPECT_NE(why.find("(influence_count - 1)"), std::string::npos) << why;
+  job.grad_t1 = job.grad_t1.first(rig.n), job.grad_t2 = job.grad_t2.first(rig.n);
+  EXPECT_TRUE(job.Validate(&why)) << why;
   rig.bones[1].row[2].w = NAN;
   EXPECT_FALSE(job.Validate(&why));
   EXPECT_NE(why.find("not finite"), std::string::npos) << why;

@@ -2,6 +2,7 @@
 // against literal double-precision implementations of the math in skinning/README.md.
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -61,16 +62,19 @@ std::string trace(SkinningKernel kernel, int bones, int k) {
 // Issue test 1, on every kernel: the exact method equals inverse(transpose(J)) n' within 1e-4
 // rad for every influence count and palettes of 11, 40 and 80 bones (the AVX-512 kernel's one-
 // and two-half table lookups for <= 32 and <= 64 bones; it does not take 80); 2003 vertices, so
-// the masked < 16 tail runs too. Full lists (sum_i g_i = 0) and capped ones (sum_i g_i != 0,
-// where the -(sum_i a_i) v term matters: the oracle computes p_i - v independently).
+// the masked < 16 tail runs too. Full lists (sum_i g_i = 0) with every gradient stored and with
+// the last implied, and capped ones (sum_i g_i != 0, where the -(sum_i a_i) v term matters: the
+// oracle computes p_i - v independently).
 TEST(SkinningKernels, ExactMatchesInverseTransposeOracle) {
-  for (bool capped : {false, true})
+  for (const char* layout : {"full", "implied", "capped"})
     for (int bone_count : {11, 40, 80})
       for (int k = 1; k <= kMaxInfluences; ++k) {
-        const RandomRig rig = random_rig(2003, k, bone_count, 100 + k, 5.0, capped);
+        RandomRig rig =
+            random_rig(2003, k, bone_count, 100 + k, 5.0, layout == std::string("capped"));
+        if (layout == std::string("implied")) job_testing::imply_last_gradient(rig);
         const std::vector<glm::dvec3> oracle = exact_oracle(rig);
         for (SkinningKernel kernel : runnable_kernels(rig.bones.size())) {
-          SCOPED_TRACE(trace(kernel, bone_count, k) + (capped ? ", capped" : ""));
+          SCOPED_TRACE(trace(kernel, bone_count, k) + ", " + layout);
           const JobOutput out = run(rig, NormalMethod::kExact, kernel);
           EXPECT_EQ(out.counters.kernel, kernel);
           expect_matches_oracle(oracle, out);
