@@ -166,12 +166,12 @@ struct LinearBlend {
       const L t1x = Ops::splat(1.0f) + sign * rx * rx * fa, t1y = sign * fb, t1z = -sign * rx;
       const L t2x = fb, t2y = sign + ry * ry * fa, t2z = -ry;
       // J t = A t + sum_i a_i (p_i - v).
-      const L j1x = a00 * t1x + a01 * t1y + a02 * t1z + s.s1[0] - s.sa * p.x;
-      const L j1y = a10 * t1x + a11 * t1y + a12 * t1z + s.s1[1] - s.sa * p.y;
-      const L j1z = a20 * t1x + a21 * t1y + a22 * t1z + s.s1[2] - s.sa * p.z;
-      const L j2x = a00 * t2x + a01 * t2y + a02 * t2z + s.s2[0] - s.sb * p.x;
-      const L j2y = a10 * t2x + a11 * t2y + a12 * t2z + s.s2[1] - s.sb * p.y;
-      const L j2z = a20 * t2x + a21 * t2y + a22 * t2z + s.s2[2] - s.sb * p.z;
+      const L j1x = a00 * t1x + a01 * t1y + a02 * t1z + moment(s.s1[0], s.sa, p.x);
+      const L j1y = a10 * t1x + a11 * t1y + a12 * t1z + moment(s.s1[1], s.sa, p.y);
+      const L j1z = a20 * t1x + a21 * t1y + a22 * t1z + moment(s.s1[2], s.sa, p.z);
+      const L j2x = a00 * t2x + a01 * t2y + a02 * t2z + moment(s.s2[0], s.sb, p.x);
+      const L j2y = a10 * t2x + a11 * t2y + a12 * t2z + moment(s.s2[1], s.sb, p.y);
+      const L j2z = a20 * t2x + a21 * t2y + a22 * t2z + moment(s.s2[2], s.sb, p.z);
       return {j1y * j2z - j1z * j2y, j1z * j2x - j1x * j2z, j1x * j2y - j1y * j2x,
               (j1x * j1x + j1y * j1y + j1z * j1z) * (j2x * j2x + j2y * j2y + j2z * j2z)};
     } else if constexpr (M == NormalMethod::kEq2) {
@@ -194,6 +194,16 @@ struct LinearBlend {
       return {a00 * rx + a01 * ry + a02 * rz, a10 * rx + a11 * ry + a12 * rz,
               a20 * rx + a21 * ry + a22 * rz, frobenius2(s.a)};
     }
+  }
+
+  // sum_i a_i (p_i - v) = s1 - sa v, component r; the implied slot makes sa exactly 0, so there
+  // the term is left out (6 multiply-adds a vertex).
+  template <class L>
+  [[gnu::always_inline]] static L moment(L sum, L total, L v_r) {
+    if constexpr (kImpliedLastGradient)
+      return sum;
+    else
+      return sum - total * v_r;
   }
 
   // Sum of squares, row by row.
