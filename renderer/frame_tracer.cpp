@@ -55,6 +55,21 @@ class Packet {
   Packet(const FrameRays& frame, FrameHits& hits) : frame_(frame), hits_(hits) {
     rtcInitIntersectContext(&context_);
     context_.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    // Embree writes only tfar and the hit: what every ray shares is set once per packet.
+    const glm::vec3 origin = frame_.view.camera.position;
+    for (int k = 0; k < 16; ++k) {
+      ray_.ray.org_x[k] = origin.x, ray_.ray.org_y[k] = origin.y, ray_.ray.org_z[k] = origin.z;
+      ray_.ray.tnear[k] = 0.0f;
+      ray_.ray.time[k] = 0.0f;
+      ray_.ray.mask[k] = 0xffffffffu;
+      ray_.ray.id[k] = unsigned(k);
+      ray_.ray.flags[k] = 0;
+      shadow_.tnear[k] = 0.0f;
+      shadow_.time[k] = 0.0f;
+      shadow_.mask[k] = 0xffffffffu;
+      shadow_.id[k] = unsigned(k);
+      shadow_.flags[k] = 0;
+    }
   }
 
   // Traces sample s of the pixels (bx..bx+3, by..by+3) of the frame; returns the shadow rays cast.
@@ -70,23 +85,27 @@ class Packet {
  private:
   void generate(int bx, int by, int s) {
     const PixelRect& region = hits_.region;
-    const glm::vec3 origin = frame_.view.camera.position;
+    // What sample_offset computes per ray but depends on s only, once per packet.
+    const int spp = frame_.spp, grid = frame_.grid;
+    const float cell_x = float(s % grid), cell_y = float(s / grid), cells = float(grid);
+    const uint32_t seed_x = hash_u32(uint32_t(s) ^ hash_u32(0x9e3779b9u));
+    const uint32_t seed_y = hash_u32(uint32_t(s) ^ hash_u32(0x85ebca6bu));
     for (int k = 0; k < 16; ++k) {
       const int x = bx + k % kPacket, y = by + k / kPacket;
       valid_[k] = (x < region.x + region.width && y < region.y + region.height) ? -1 : 0;
-      ray_.ray.org_x[k] = origin.x, ray_.ray.org_y[k] = origin.y, ray_.ray.org_z[k] = origin.z;
-      ray_.ray.tnear[k] = 0.0f;
       ray_.ray.tfar[k] = std::numeric_limits<float>::infinity();
-      ray_.ray.time[k] = 0.0f;
-      ray_.ray.mask[k] = 0xffffffffu;
-      ray_.ray.id[k] = unsigned(k);
-      ray_.ray.flags[k] = 0;
       ray_.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       glm::vec3 d(0.0f, 0.0f, -1.0f);
       if (valid_[k]) {
-        const glm::vec2 o = sample_offset(x, y, s, frame_.spp, frame_.grid);
+        glm::vec2 o(0.5f);
+        if (spp != 1) {  // sample_offset's jitter, with its per-sample hashes from above
+          const uint32_t pixel = uint32_t(y) * 65536u + uint32_t(x);
+          const float jx = float(hash_u32(pixel ^ seed_x) >> 8) * (1.0f / 16777216.0f);
+          const float jy = float(hash_u32(pixel ^ seed_y) >> 8) * (1.0f / 16777216.0f);
+          o = {(cell_x + jx) / cells, (cell_y + jy) / cells};
+        }
         d = frame_.rays.direction(float(x) + o.x, float(y) + o.y);
-        index_[k] = (std::size_t(y - region.y) * hits_.width + (x - region.x)) * frame_.spp + s;
+        index_[k] = (std::size_t(y - region.y) * hits_.width + (x - region.x)) * spp + s;
       }
       ray_.ray.dir_x[k] = d.x, ray_.ray.dir_y[k] = d.y, ray_.ray.dir_z[k] = d.z;
     }
@@ -145,13 +164,8 @@ class Packet {
       const glm::vec3 origin = point_[k] + frame_.shadow_offset * normal_[k];
       shadow_.org_x[k] = origin.x, shadow_.org_y[k] = origin.y, shadow_.org_z[k] = origin.z;
       shadow_.dir_x[k] = to_light.x, shadow_.dir_y[k] = to_light.y, shadow_.dir_z[k] = to_light.z;
-      shadow_.tnear[k] = 0.0f;
       shadow_.tfar[k] = light.kind == Light::Kind::kPoint ? glm::length(light.position - origin)
                                                           : std::numeric_limits<float>::infinity();
-      shadow_.time[k] = 0.0f;
-      shadow_.mask[k] = 0xffffffffu;
-      shadow_.id[k] = unsigned(k);
-      shadow_.flags[k] = 0;
       shadow_valid_[k] = -1;
       ++active;
     }
