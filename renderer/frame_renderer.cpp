@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
+
+#include <sys/mman.h>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -50,6 +53,23 @@ int tile_side(int spp) {
   int side = 16;
   while (side > 4 && std::size_t(side) * side * spp > kTileSamples) side /= 2;
   return side;
+}
+
+// A width x height image of zeros, its storage backed by transparent huge pages where the
+// system allows: on a virtual machine the first touch of each fresh 4 KB page can cost about
+// 15 us, so zeroing a 1920 x 1080 image page by page took longer than shading it.
+Image blank_image(int width, int height) {
+  Image image;
+  image.width = width, image.height = height;
+  const std::size_t count = std::size_t(width) * height;
+  image.pixels.reserve(count);
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
+  const auto begin = reinterpret_cast<std::uintptr_t>(image.pixels.data());
+  const std::uintptr_t first = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t last = (begin + count * sizeof(glm::vec3)) & ~(kHugePage - 1);
+  if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  image.pixels.resize(count);
+  return image;
 }
 
 }  // namespace
@@ -191,7 +211,7 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   bool any_error = false, any_diff = false;
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const PanelSpec& spec = specs[k];
-    result.panels.push_back({.image = Image(settings.width, settings.height)});
+    result.panels.push_back({.image = blank_image(settings.width, settings.height)});
     if (spec.kind == Kind::kShaded) {
       phong[k].emplace(scene, posed, view, spec.method, settings);
     } else if (spec.kind == Kind::kError) {
