@@ -54,7 +54,8 @@ inline glm::vec3 sample_texture(const Texture& texture, glm::vec2 uv, const Srgb
   const float fy = uv.y * float(texture.height) - 0.5f;
   const float x0f = std::floor(fx), y0f = std::floor(fy);
   const float ax = fx - x0f, ay = fy - y0f;
-  auto wrap = [](long i, int n) { return int(((i % n) + n) % n); };
+  // Texel indices are in range but at the edges: no 64-bit divisions for the common case.
+  auto wrap = [](long i, int n) { return i >= 0 && i < n ? int(i) : int(((i % n) + n) % n); };
   const int x0 = wrap(long(x0f), texture.width), x1 = wrap(long(x0f) + 1, texture.width);
   const int y0 = wrap(long(y0f), texture.height), y1 = wrap(long(y0f) + 1, texture.height);
   const int c = texture.channels;
