@@ -13,11 +13,13 @@
 #include <limits>
 #include <memory>
 
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
 #include "renderer/frame_renderer.h"
+#include "renderer/image_output.h"
 #include "renderer/phong.h"
 #include "renderer/ray_scene.h"
 #include "scenes/builtin_characters.h"
@@ -326,6 +328,22 @@ void BM_ShadeError(benchmark::State& state) {
   }
 }
 
+// What write_image costs before the file is written: sRGB conversion and PNG encoding, in
+// memory, of the full render at 640 x 480 and at 1920 x 1080 (one thread: the encoder's
+// deflate is serial, so this is the part of a render that another core cannot take).
+void BM_EncodePng(benchmark::State& state) {
+  Fixture& f = fixture();
+  RenderSettings settings = f.settings;
+  settings.width = int(state.range(0)), settings.height = int(state.range(1));
+  const Image image = render_method(*f.scene, f.posed, make_frame_view(f.posed, settings),
+                                    NormalMethod::kExact, settings);
+  const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "render_bench.png";
+  std::size_t bytes = 0;
+  for (auto _ : state) bytes = encode_image(image, path).size();
+  state.counters["bytes"] = double(bytes);
+}
+
 BENCHMARK(BM_FullRender)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareEmbreeSingleRays)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareEmbreePackets)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -336,6 +354,11 @@ BENCHMARK(BM_ShadeMethod)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShadeError)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CompareStill)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CompareStillWithCloseUps)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EncodePng)
+    ->Args({640, 480})
+    ->Args({1920, 1080})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace skinray
