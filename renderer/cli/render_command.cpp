@@ -16,6 +16,7 @@
 #include "renderer/ray_scene.h"
 #include "skinning/animation.h"
 #include "skinning/posing.h"
+#include "skinning/timer.h"
 
 namespace skinray::cli {
 
@@ -31,6 +32,7 @@ struct RenderCommand {
 };
 
 void run_render(const RenderCommand& options) {
+  const Timer timer;
   const NormalMethod method = method_option(options.method, "--method");
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after
@@ -38,20 +40,24 @@ void run_render(const RenderCommand& options) {
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
+  const double load_seconds = timer.seconds();
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
   std::vector<NormalMethod> methods = {method};
   if (error_view && method != NormalMethod::kExact) methods.push_back(NormalMethod::kExact);
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges());
+  const double pose_seconds = timer.seconds() - load_seconds;
 
   const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
   check_output_memory(settings, 1, error_view ? 1 : 0);
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);
+  const double scene_seconds = timer.seconds() - load_seconds - pose_seconds;
   const FrameView view = make_frame_view(posed, settings);
   const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, method,
                        NormalMethod::kExact};
   RenderedPanels rendered = render_panels(scene, posed, view, settings, std::span(&spec, 1));
+  const double before_layout = timer.seconds();
   PanelImage panel = std::move(rendered.panels[0]);
   Image image;
   if (error_view) {
@@ -77,11 +83,19 @@ void run_render(const RenderCommand& options) {
   } else {
     image = std::move(panel.image);
   }
+  const double before_write = timer.seconds();
   write_image(image, options.output);
+  const double write_seconds = timer.seconds() - before_write;
   std::printf("wrote %s (%dx%d, %d spp, %s, %s at %.3f s)\n", options.output.c_str(), image.width,
               image.height, settings.spp,
               error_view ? ("error of " + options.method).c_str() : options.method.c_str(),
               loaded.label.c_str(), loaded.time);
+  std::fprintf(stderr,
+               "time: load %.3f s, pose %.3f s, scene %.3f s, trace %.3f s, shade %.3f s, "
+               "layout %.3f s, write %.3f s, total %.3f s\n",
+               load_seconds, pose_seconds, scene_seconds, rendered.trace_seconds,
+               rendered.shade_seconds, before_write - before_layout, write_seconds,
+               timer.seconds());
 }
 
 }  // namespace
