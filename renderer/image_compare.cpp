@@ -63,7 +63,7 @@ std::string ImageComparison::summary(const CompareThresholds& t) const {
 }
 
 StoredImage srgb8_values(const Image& image) {
-  const std::vector<uint8_t> codes = encode_srgb8(image);
+  const Srgb8Pixels codes = encode_srgb8(image);
   StoredImage values{image.width, image.height, 3, false, std::vector<float>(codes.size())};
   // Times the reciprocal, as OpenImageIO converts 8-bit codes read from a file: the same bits.
   for (std::size_t i = 0; i < codes.size(); ++i) values.values[i] = codes[i] * (1.0f / 255.0f);

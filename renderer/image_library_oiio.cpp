@@ -42,8 +42,13 @@ class OiioImageLibrary final : public ImageLibrary {
     OIIO::ImageSpec spec(width, height, 3, exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", exr ? "Linear" : "sRGB");
     spec.attribute("Software", "skinray");
-    // zlib level 1: about a quarter larger than the default 6, several times faster to write.
-    if (lower_extension(file_name) == ".png") spec.attribute("png:compressionLevel", 1);
+    // zlib level 1: about a quarter larger than the default 6, several times faster to write;
+    // and the "up" row filter alone (an int: a string is ignored): libpng's default tries all
+    // five filters on every row, which costs three times the deflate for 1% smaller files.
+    if (lower_extension(file_name) == ".png") {
+      spec.attribute("png:compressionLevel", 1);
+      spec.attribute("png:filter", 0x20);  // PNG_FILTER_UP
+    }
     // In memory: OpenImageIO's PNG writer, for one, reports no error when the disk fills, so
     // the caller writes the bytes through AtomicOutput, which checks every write.
     std::vector<unsigned char> bytes;

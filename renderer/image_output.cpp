@@ -76,15 +76,15 @@ void check_image_path(const fs::path& path) {
 std::vector<unsigned char> encode_image(const Image& image, const fs::path& path) {
   check_image_path(path);
   const bool exr = lower_extension(path) == ".exr";
-  const std::vector<uint8_t> srgb8 = exr ? std::vector<uint8_t>() : encode_srgb8(image);
+  const Srgb8Pixels srgb8 = exr ? Srgb8Pixels() : encode_srgb8(image);
   return image_library().encode(path.string(), image.width, image.height,
                                 exr ? nullptr : srgb8.data(),
                                 exr ? &image.pixels.data()->x : nullptr);
 }
 
-std::vector<uint8_t> encode_srgb8(const Image& image) {
+Srgb8Pixels encode_srgb8(const Image& image) {
   static const SrgbEncoder encode;
-  std::vector<uint8_t> pixels(image.pixels.size() * 3);
+  Srgb8Pixels pixels(image.pixels.size() * 3);
   tbb::parallel_for(0, image.height, [&](int y) {
     const std::size_t row = static_cast<std::size_t>(y) * image.width;
     for (std::size_t i = row; i < row + image.width; ++i)

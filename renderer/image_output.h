@@ -20,8 +20,11 @@ void write_image(const Image& image, const std::filesystem::path& path);
 // The bytes of the file write_image writes (format by the extension of `path`).
 std::vector<unsigned char> encode_image(const Image& image, const std::filesystem::path& path);
 
+// Interleaved 8-bit codes, on huge pages as an Image's pixels are.
+using Srgb8Pixels = std::vector<uint8_t, HugePageAllocator<uint8_t>>;
+
 // Linear RGB to interleaved 8-bit sRGB, rounded to nearest as OpenImageIO converts.
-std::vector<uint8_t> encode_srgb8(const Image& image);
+Srgb8Pixels encode_srgb8(const Image& image);
 
 // The checks write_image makes before writing (known extension, existing writable folder), for
 // commands to fail before the work rather than after. Throws InputError naming the path.
