@@ -20,6 +20,7 @@
 
 #include "renderer/embree_device.h"
 #include "renderer/frame_renderer.h"
+#include "renderer/image_library.h"
 #include "renderer/ray_scene.h"
 #include "renderer/turntable.h"
 #include "scenes/builtin_characters.h"
@@ -218,6 +219,9 @@ void BM_TurntableCesiumMan(benchmark::State& state) {
   job.settings = a->settings;
   job.folder = folder;
   for (int k = 0; k < kFrames; ++k) job.frames.push_back(k);
+  // OpenImageIO loaded before the clock starts: the command overlaps its load with its own
+  // start, and this measures the frames.
+  image_library();
   for (auto _ : state) {
     const TurntableResult result = render_turntable(device(), job);
     benchmark::DoNotOptimize(result.rendered);
