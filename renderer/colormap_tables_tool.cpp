@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
   out << "\n}  // namespace skinray::generated\n";
   out.close();
   if (!ok || !out) {
+    std::error_code ignored;
+    std::filesystem::remove(temp, ignored);
     std::fprintf(stderr, "colormap_tables_tool: cannot write %s\n", output.c_str());
     return 1;
   }

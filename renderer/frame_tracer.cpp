@@ -22,19 +22,31 @@ inline uint32_t hash_u32(uint32_t v) {
   const uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
   return (word >> 22u) ^ word;
 }
-inline float hash_unit(uint32_t a, uint32_t b, uint32_t c) {
-  const uint32_t h = hash_u32(a ^ hash_u32(b ^ hash_u32(c)));
-  return float(h >> 8) * (1.0f / 16777216.0f);
-}
+// Where sample s falls inside a pixel: cell s of a grid x grid, jittered by hashes of the pixel
+// and s; the centre for 1 spp. What depends on s only is hashed once (per packet), so that the
+// per-ray part is two hashes.
+class SampleJitter {
+ public:
+  SampleJitter(int s, int spp, int grid)
+      : centre_(spp == 1),
+        cell_x_(float(s % grid)),
+        cell_y_(float(s / grid)),
+        cells_(float(grid)),
+        seed_x_(hash_u32(uint32_t(s) ^ hash_u32(0x9e3779b9u))),
+        seed_y_(hash_u32(uint32_t(s) ^ hash_u32(0x85ebca6bu))) {}
+  glm::vec2 offset(int x, int y) const {
+    if (centre_) return {0.5f, 0.5f};
+    const uint32_t pixel = uint32_t(y) * 65536u + uint32_t(x);
+    return {(cell_x_ + unit(hash_u32(pixel ^ seed_x_))) / cells_,
+            (cell_y_ + unit(hash_u32(pixel ^ seed_y_))) / cells_};
+  }
 
-// Position of sample s inside its pixel: cell s of an n x n grid, jittered; the centre for 1 spp.
-inline glm::vec2 sample_offset(int x, int y, int s, int spp, int grid) {
-  if (spp == 1) return {0.5f, 0.5f};
-  const uint32_t pixel = uint32_t(y) * 65536u + uint32_t(x);
-  const float jx = hash_unit(pixel, uint32_t(s), 0x9e3779b9u);
-  const float jy = hash_unit(pixel, uint32_t(s), 0x85ebca6bu);
-  return {(float(s % grid) + jx) / float(grid), (float(s / grid) + jy) / float(grid)};
-}
+ private:
+  static float unit(uint32_t h) { return float(h >> 8) * (1.0f / 16777216.0f); }
+  bool centre_;
+  float cell_x_, cell_y_, cells_;
+  uint32_t seed_x_, seed_y_;
+};
 
 constexpr int kTile = 16;  // pixels; packets are 4 x 4 pixels of one sample index
 constexpr int kPacket = 4;
@@ -85,11 +97,8 @@ class Packet {
  private:
   void generate(int bx, int by, int s) {
     const PixelRect& region = hits_.region;
-    // What sample_offset computes per ray but depends on s only, once per packet.
-    const int spp = frame_.spp, grid = frame_.grid;
-    const float cell_x = float(s % grid), cell_y = float(s / grid), cells = float(grid);
-    const uint32_t seed_x = hash_u32(uint32_t(s) ^ hash_u32(0x9e3779b9u));
-    const uint32_t seed_y = hash_u32(uint32_t(s) ^ hash_u32(0x85ebca6bu));
+    const SampleJitter jitter(s, frame_.spp, frame_.grid);
+    const int spp = frame_.spp;
     for (int k = 0; k < 16; ++k) {
       const int x = bx + k % kPacket, y = by + k / kPacket;
       valid_[k] = (x < region.x + region.width && y < region.y + region.height) ? -1 : 0;
@@ -97,13 +106,7 @@ class Packet {
       ray_.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       glm::vec3 d(0.0f, 0.0f, -1.0f);
       if (valid_[k]) {
-        glm::vec2 o(0.5f);
-        if (spp != 1) {  // sample_offset's jitter, with its per-sample hashes from above
-          const uint32_t pixel = uint32_t(y) * 65536u + uint32_t(x);
-          const float jx = float(hash_u32(pixel ^ seed_x) >> 8) * (1.0f / 16777216.0f);
-          const float jy = float(hash_u32(pixel ^ seed_y) >> 8) * (1.0f / 16777216.0f);
-          o = {(cell_x + jx) / cells, (cell_y + jy) / cells};
-        }
+        const glm::vec2 o = jitter.offset(x, y);
         d = frame_.rays.direction(float(x) + o.x, float(y) + o.y);
         index_[k] = (std::size_t(y - region.y) * hits_.width + (x - region.x)) * spp + s;
       }
@@ -234,7 +237,7 @@ std::size_t trace_block(const FrameRays& frame, PixelRect block, FrameHits& hits
 
 glm::vec2 pixel_sample_offset(int x, int y, int s, int spp) {
   const int grid = int(std::ceil(std::sqrt(double(spp))));
-  return sample_offset(x, y, s, spp, grid);
+  return SampleJitter(s, spp, grid).offset(x, y);
 }
 
 void trace_region(const RayScene& scene, const FrameView& view, const RenderSettings& settings,

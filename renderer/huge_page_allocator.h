@@ -1,7 +1,7 @@
 // An allocator for the large buffers a still is made of (images of several megapixels): blocks
 // of 2 MiB and more are placed on 2 MiB boundaries and the kernel is asked for transparent huge
-// pages for them (madvise MADV_HUGEPAGE, which Debian's default "madvise" mode honours). Each
-// such buffer is then first touched with one page fault per 2 MiB instead of one per 4 KiB: on
+// pages for them (madvise MADV_HUGEPAGE, which the kernel's "madvise" and "always" modes honour).
+// Each such buffer is then first touched with one page fault per 2 MiB instead of one per 4 KiB: on
 // the virtual machines these tools run on, faults cost about a fifth of a comparison still.
 // Smaller blocks are ordinary allocations.
 #pragma once
@@ -16,6 +16,7 @@ namespace skinray {
 
 template <class T>
 struct HugePageAllocator {
+  static_assert(alignof(T) <= __STDCPP_DEFAULT_NEW_ALIGNMENT__);
   using value_type = T;
   static constexpr std::size_t kHugePage = std::size_t{2} << 20;
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <stdexcept>
 #include <vector>
 
 #include "renderer/image_output.h"
@@ -15,11 +16,6 @@ namespace skinray {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Stored values (0..1) to 8-bit codes, rounded to nearest as OpenImageIO converts them.
-uint8_t to_code(float value) {
-  return static_cast<uint8_t>(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f));
-}
 
 // `width` x `height` RGB codes as an 8-bit PNG, written whole or not at all.
 void write_codes(const std::vector<uint8_t>& codes, int width, int height, const fs::path& path) {
@@ -36,9 +32,16 @@ void put_amplified_difference(const StoredImage& render, const StoredImage& expe
       for (int c = 0; c < 3; ++c) {
         const float d = std::abs(render.values[p * render.channels + c] -
                                  expected.values[p * expected.channels + c]);
-        codes[(std::size_t(y) * row_width + x0 + x) * 3 + c] = to_code(d * scale);
+        codes[(std::size_t(y) * row_width + x0 + x) * 3 + c] = stored_to_code(d * scale);
       }
     }
+}
+
+// The difference images need what compare_images checks: the same size, RGB at least.
+void require_comparable(const StoredImage& render, const StoredImage& expected) {
+  if (render.width != expected.width || render.height != expected.height || render.channels < 3 ||
+      expected.channels < 3)
+    throw std::invalid_argument("difference image: the images differ in size or are not RGB");
 }
 
 void put_values(const StoredImage& image, std::vector<uint8_t>& codes, int row_width, int x0) {
@@ -46,7 +49,7 @@ void put_values(const StoredImage& image, std::vector<uint8_t>& codes, int row_w
     for (int x = 0; x < image.width; ++x)
       for (int c = 0; c < 3; ++c)
         codes[(std::size_t(y) * row_width + x0 + x) * 3 + c] =
-            to_code(image.values[(std::size_t(y) * image.width + x) * image.channels + c]);
+            stored_to_code(image.values[(std::size_t(y) * image.width + x) * image.channels + c]);
 }
 
 }  // namespace
@@ -100,6 +103,7 @@ ImageComparison compare_images(const StoredImage& render, const StoredImage& exp
 
 void write_amplified_difference(const StoredImage& render, const StoredImage& expected, float scale,
                                 const fs::path& path) {
+  require_comparable(render, expected);
   std::vector<uint8_t> codes(std::size_t(render.width) * render.height * 3);
   put_amplified_difference(render, expected, scale, codes, render.width, 0);
   write_codes(codes, render.width, render.height, path);
@@ -107,6 +111,7 @@ void write_amplified_difference(const StoredImage& render, const StoredImage& ex
 
 void write_side_by_side(const StoredImage& render, const StoredImage& expected, float scale,
                         const fs::path& path) {
+  require_comparable(render, expected);
   const int w = render.width, h = render.height;
   std::vector<uint8_t> codes(std::size_t(3 * w) * h * 3);
   put_values(expected, codes, 3 * w, 0);

@@ -49,7 +49,9 @@ ImageComparison compare_images(const StoredImage& render, const StoredImage& exp
                                const CompareThresholds& thresholds);
 
 // |render - expected| x `scale` (RGB), and [expected | render | that difference] side by side,
-// each written as an 8-bit image whole or not at all. Throws InputError on a failed write.
+// each written as an 8-bit image whole or not at all. The images must be comparable (same
+// size, RGB: compare_images gave no problem), else std::invalid_argument. Throws InputError on
+// a failed write.
 void write_amplified_difference(const StoredImage& render, const StoredImage& expected, float scale,
                                 const std::filesystem::path& path);
 void write_side_by_side(const StoredImage& render, const StoredImage& expected, float scale,

@@ -17,6 +17,7 @@ namespace {
 
 constexpr const char* kModuleFile = "libskinray_images.so";
 constexpr const char* kFactory = "skinray_image_library";
+constexpr const char* kVersion = "skinray_image_library_version";
 
 // Next to the running executable (the skinray command's folder, where the build puts the
 // module), else where this build put it (for tests and benchmarks in other folders).
@@ -35,6 +36,11 @@ ImageLibrary* load_module() {
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle)
     throw std::runtime_error("cannot load the image module " + path.string() + ": " + dlerror());
+  using Version = int (*)();
+  const auto version = reinterpret_cast<Version>(dlsym(handle, kVersion));
+  if (!version || version() != kImageLibraryVersion)
+    throw std::runtime_error("the image module " + path.string() +
+                             " is from another version of skinray: rebuild it");
   using Factory = ImageLibrary* (*)();
   const auto factory = reinterpret_cast<Factory>(dlsym(handle, kFactory));
   if (!factory)
@@ -56,6 +62,10 @@ void preload_image_library() {
   // TBB opens optional libraries of its own with dlopen the first time it runs tasks; started
   // while the module loads, it would wait on the dynamic loader's lock for the whole load. So
   // its worker threads start first.
+  std::error_code error;
+  if (const fs::path path = module_path(); !fs::exists(path, error))
+    throw std::runtime_error("cannot find the image module " + path.string() +
+                             " (it belongs next to the skinray executable)");
   tbb::parallel_for(0, 2, [](int) {});
   (void)loading();
 }

@@ -33,6 +33,16 @@ struct ImageDifference {
 
 enum class TextAlign { kLeft, kCenter, kRight };
 
+// Raised whenever ImageLibrary changes: the loader refuses a module built from another version.
+inline constexpr int kImageLibraryVersion = 1;
+
+// Stored values (0..1) back to the 8-bit codes they are, rounded to nearest as OpenImageIO
+// converts; NaN gives 0.
+inline uint8_t stored_to_code(float value) {
+  if (!(value > 0.0f)) return 0;
+  return value >= 1.0f ? 255 : static_cast<uint8_t>(value * 255.0f + 0.5f);
+}
+
 class ImageLibrary {
  public:
   virtual ~ImageLibrary() = default;
@@ -60,7 +70,8 @@ class ImageLibrary {
 };
 
 // Starts loading the module on a background thread, once per process; later calls return at
-// once. Commands that will write images call it first thing.
+// once. Commands that will write images call it first thing; it throws std::runtime_error at
+// once when the module file is missing, rather than after the work.
 void preload_image_library();
 
 // The module's interface, waiting for (or starting) the load. Throws std::runtime_error naming

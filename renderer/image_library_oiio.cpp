@@ -2,13 +2,16 @@
 // includes OpenImageIO's headers; built as a module of its own, loaded by image_library.cpp.
 #include <algorithm>
 #include <cctype>
+#include <initializer_list>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/sysutil.h>
 
 #include "renderer/image_library.h"
 #include "skinning/input_error.h"
@@ -17,6 +20,39 @@ namespace skinray {
 namespace {
 
 constexpr const char* kFont = "DejaVuSans";
+
+// The file OpenImageIO 2.4 takes for a font name: the name, then the name + ".ttf", searched
+// in the current folder and then recursively in its font folders, in its order. OpenImageIO
+// searches on every call (about 1.3 ms; drawing a caption takes 0.15), so the module searches
+// once, the same way, and passes the file. Empty when there is none (text is then skipped).
+std::string resolve_font(const std::string& name) {
+  std::vector<std::string> dirs;
+  const auto add_env = [&](const char* variable, std::initializer_list<const char*> subdirs) {
+    const std::string root = OIIO::Sysutil::getenv(variable);
+    if (!root.empty())
+      for (const char* sub : subdirs) dirs.push_back(root + sub);
+  };
+  add_env("HOME", {"/fonts", "/Fonts", "/Library/Fonts"});
+  add_env("SystemRoot", {"/Fonts"});
+  for (const char* dir : {"/usr/share/fonts", "/Library/Fonts", "C:/Windows/Fonts",
+                          "/usr/local/share/fonts", "/opt/local/share/fonts"}) {
+    dirs.emplace_back(dir);
+    dirs.push_back(std::string(dir) + "/OpenImageIO");
+  }
+  for (const char* variable : {"OpenImageIO_ROOT", "OPENIMAGEIO_ROOT_DIR", "OPENIMAGEIOHOME"})
+    add_env(variable, {"/fonts", "/share/fonts/OpenImageIO"});
+  const std::string program = OIIO::Sysutil::this_program_path();
+  if (!program.empty()) {
+    const std::string root = OIIO::Filesystem::parent_path(OIIO::Filesystem::parent_path(program));
+    dirs.push_back(root + "/fonts");
+    dirs.push_back(root + "/share/fonts/OpenImageIO");
+  }
+  for (const char* extension : {"", ".ttf", ".pfa", ".pfb"}) {
+    std::string file = OIIO::Filesystem::searchpath_find(name + extension, dirs, true, true);
+    if (!file.empty()) return file;
+  }
+  return {};
+}
 
 std::string lower_extension(const std::string& file_name) {
   const std::size_t dot = file_name.find_last_of("./");
@@ -36,6 +72,8 @@ OIIO::ImageBuf wrap(const StoredImage& image) {
 
 class OiioImageLibrary final : public ImageLibrary {
  public:
+  OiioImageLibrary() : font_(resolve_font(kFont)) {}
+
   std::vector<unsigned char> encode(const std::string& file_name, int width, int height,
                                     const uint8_t* srgb8, const float* linear) override {
     const bool exr = lower_extension(file_name) == ".exr";
@@ -55,11 +93,14 @@ class OiioImageLibrary final : public ImageLibrary {
     OIIO::Filesystem::IOVecOutput proxy(bytes);
     auto out = OIIO::ImageOutput::create(file_name, &proxy);
     if (!out) throw InputError(file_name + ": cannot encode: " + OIIO::geterror());
+    if (exr ? !linear : !srgb8)
+      throw InputError(file_name + ": cannot encode: " +
+                       (exr ? "EXR takes linear floats" : "8-bit codes are needed"));
     bool ok = out->open(file_name, spec);
     if (ok && exr)
-      ok = linear && out->write_image(OIIO::TypeDesc::FLOAT, linear);
+      ok = out->write_image(OIIO::TypeDesc::FLOAT, linear);
     else if (ok)
-      ok = srgb8 && out->write_image(OIIO::TypeDesc::UINT8, srgb8);
+      ok = out->write_image(OIIO::TypeDesc::UINT8, srgb8);
     if (!ok || !out->close()) throw InputError(file_name + ": cannot encode: " + out->geterror());
     return bytes;
   }
@@ -78,7 +119,8 @@ class OiioImageLibrary final : public ImageLibrary {
   }
 
   int text_width(std::string_view text, int size) override {
-    const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, kFont);
+    if (font_.empty()) return -1;
+    const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, font_);
     return roi.defined() ? roi.width() : -1;
   }
 
@@ -89,7 +131,8 @@ class OiioImageLibrary final : public ImageLibrary {
     const auto align_x = align == TextAlign::kLeft     ? OIIO::ImageBufAlgo::TextAlignX::Left
                          : align == TextAlign::kCenter ? OIIO::ImageBufAlgo::TextAlignX::Center
                                                        : OIIO::ImageBufAlgo::TextAlignX::Right;
-    OIIO::ImageBufAlgo::render_text(buffer, x, baseline, text, size, kFont, white, align_x,
+    if (font_.empty()) return;
+    OIIO::ImageBufAlgo::render_text(buffer, x, baseline, text, size, font_, white, align_x,
                                     OIIO::ImageBufAlgo::TextAlignY::Baseline);
   }
 
@@ -101,12 +144,18 @@ class OiioImageLibrary final : public ImageLibrary {
         OIIO::ImageBufAlgo::compare(buffer_a, buffer_b, threshold, threshold, rgb);
     return {long(compared.nfail), compared.maxerror, compared.meanerror, compared.PSNR};
   }
+
+ private:
+  std::string font_;  // the font file, resolved once (resolve_font)
 };
 
 }  // namespace
 }  // namespace skinray
 
-// The module's one entry point (image_library.cpp looks it up by this name).
+// The module's entry points (image_library.cpp looks them up by these names).
+extern "C" __attribute__((visibility("default"))) int skinray_image_library_version() {
+  return skinray::kImageLibraryVersion;
+}
 extern "C" __attribute__((visibility("default"))) skinray::ImageLibrary* skinray_image_library() {
   static skinray::OiioImageLibrary library;
   return &library;

@@ -45,9 +45,7 @@ RgbPlanes read_frame(const fs::path& path) {
   const std::size_t count = static_cast<std::size_t>(frame.width) * frame.height;
   RgbPlanes planes{frame.width, frame.height, std::vector<GifByteType>(count),
                    std::vector<GifByteType>(count), std::vector<GifByteType>(count)};
-  const auto code = [&](std::size_t i) {
-    return GifByteType(std::lround(std::clamp(frame.values[i], 0.0f, 1.0f) * 255.0f));
-  };
+  const auto code = [&](std::size_t i) { return GifByteType(stored_to_code(frame.values[i])); };
   const int g = nchannels >= 3 ? 1 : 0, b = nchannels >= 3 ? 2 : 0;
   for (std::size_t p = 0; p < count; ++p) {
     planes.r[p] = code(p * nchannels);

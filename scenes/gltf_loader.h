@@ -14,7 +14,8 @@ struct GltfLoadOptions {
   bool load_textures = true;
   // With load_textures: false reads and checks each texture's header (format, size, the
   // input budget) but decodes no pixels (Texture::pixels stays empty): for `info`, which
-  // reports the textures and draws none.
+  // reports the textures and draws none. A texture whose data is corrupt past a valid header
+  // is then kept, where decoding would have dropped it with a note.
   bool decode_texture_pixels = true;
   // Buffer and image URIs may name files outside the model's folder (absolute paths, `..`,
   // links leading out). Other schemes than data: stay refused either way.

@@ -1,10 +1,12 @@
 // Image files: formats by extension, values round-trip, failures leave nothing behind.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "renderer/colormap.h"
+#include "renderer/image_library.h"
 #include "renderer/image_output.h"
 #include "skinning/character.h"
 
@@ -92,6 +94,24 @@ TEST(Colormap, IsViridisInLinearRgb) {
     EXPECT_GT(luminance, previous);
     previous = luminance;
   }
+}
+
+}  // namespace
+}  // namespace skinray
+
+namespace skinray {
+namespace {
+
+// A file's stored values back to its codes: every code survives code / 255 (as OpenImageIO
+// reads it), halves round up, NaN and out-of-range values clamp.
+TEST(ImageOutput, StoredValuesGoBackToTheirCodes) {
+  for (int code = 0; code <= 255; ++code)
+    EXPECT_EQ(stored_to_code(code * (1.0f / 255.0f)), code) << code;
+  EXPECT_EQ(stored_to_code(10.5f / 255.0f), 11);
+  EXPECT_EQ(stored_to_code(10.49f / 255.0f), 10);
+  EXPECT_EQ(stored_to_code(std::nanf("")), 0);
+  EXPECT_EQ(stored_to_code(-1.0f), 0);
+  EXPECT_EQ(stored_to_code(7.0f), 255);
 }
 
 }  // namespace
