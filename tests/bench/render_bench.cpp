@@ -15,6 +15,7 @@
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
@@ -73,6 +74,23 @@ void BM_FullRender(benchmark::State& state) {
     benchmark::DoNotOptimize(image.pixels.data());
   }
   set_rays(state, hits.primary_rays + hits.shadow_rays);
+}
+
+// render_method at 1920x1080, 4 spp, on 1 and on 2 threads (a TBB arena of that size): how the
+// tracing and shading scale, with nothing else in the process (the command's whole-process time
+// also holds OpenImageIO's load, which overlaps them).
+void BM_FullRender1080(benchmark::State& state) {
+  Fixture& f = fixture();
+  RenderSettings settings = f.settings;
+  settings.width = 1920, settings.height = 1080;
+  const FrameView view = make_frame_view(f.posed, settings);
+  tbb::task_arena arena(int(state.range(0)));
+  for (auto _ : state) {
+    arena.execute([&] {
+      const Image image = render_method(*f.scene, f.posed, view, NormalMethod::kExact, settings);
+      benchmark::DoNotOptimize(image.pixels.data());
+    });
+  }
 }
 
 void BM_TraceOnly(benchmark::State& state) {
@@ -345,6 +363,12 @@ void BM_EncodePng(benchmark::State& state) {
 }
 
 BENCHMARK(BM_FullRender)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FullRender1080)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_BareEmbreeSingleRays)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BareEmbreePackets)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TraceOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
