@@ -61,6 +61,11 @@ struct PrepareTotals {
   void add(const PrepareReport& report);
 };
 
+// Gradient slots per vertex of a K-influence list: K, or K - 1 where the last is implied.
+constexpr int gradient_slot_count(int influence_count, bool implied_last_gradient) {
+  return influence_count - (implied_last_gradient ? 1 : 0);
+}
+
 // Prepared rest data of one primitive. Struct-of-arrays; per-influence arrays are slot-major:
 // joint[k * vertex_count + v]. Unused slots have joint 0, weight 0, gradient 0.
 struct PreparedMesh {
@@ -92,7 +97,7 @@ struct PreparedMesh {
   std::vector<uint32_t> source_vertex;
   PrepareReport report;
 
-  int gradient_slots() const { return influence_count - (implied_last_gradient ? 1 : 0); }
+  int gradient_slots() const { return gradient_slot_count(influence_count, implied_last_gradient); }
 };
 
 // (a_k, b_k) of slot k of vertex v, the implied last slot included (summed in the skinning

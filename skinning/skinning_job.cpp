@@ -45,8 +45,10 @@ kernel::NormalSample<double> vertex_normal(const KernelArgs& args, int k_count, 
     };
     if constexpr (M == NormalMethod::kRecomputed) {
       return kernel::NormalSample<double>{};
-    } else if (M == NormalMethod::kExact && args.implied_last_gradient) {
-      return sample.template operator()<kernel::LinearBlend<M, true>>();
+    } else if constexpr (M == NormalMethod::kExact) {
+      if (args.implied_last_gradient)
+        return sample.template operator()<kernel::LinearBlend<M, true>>();
+      return sample.template operator()<kernel::LinearBlend<M>>();
     } else {
       return sample.template operator()<kernel::LinearBlend<M>>();
     }
@@ -128,7 +130,7 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
       return fail("output normals are not vertex_count long");
   }
   const std::size_t gradient_slots =
-      n * static_cast<std::size_t>(influence_count - (implied_last_gradient ? 1 : 0));
+      n * static_cast<std::size_t>(gradient_slot_count(influence_count, implied_last_gradient));
   if (method == NormalMethod::kExact &&
       (grad_t1.size() != gradient_slots || grad_t2.size() != gradient_slots))
     return fail(implied_last_gradient
