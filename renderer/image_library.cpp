@@ -59,13 +59,13 @@ std::shared_future<ImageLibrary*>& loading() {
 }  // namespace
 
 void preload_image_library() {
-  // TBB opens optional libraries of its own with dlopen the first time it runs tasks; started
-  // while the module loads, it would wait on the dynamic loader's lock for the whole load. So
-  // its worker threads start first.
   std::error_code error;
   if (const fs::path path = module_path(); !fs::exists(path, error))
     throw std::runtime_error("cannot find the image module " + path.string() +
                              " (it belongs next to the skinray executable)");
+  // TBB opens optional libraries of its own with dlopen the first time it runs tasks; started
+  // while the module loads, it would wait on the dynamic loader's lock for the whole load. So
+  // its worker threads start first.
   tbb::parallel_for(0, 2, [](int) {});
   (void)loading();
 }
