@@ -10,7 +10,9 @@
 // cross it as InputError.
 #pragma once
 
+#include <cctype>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +37,14 @@ enum class TextAlign { kLeft, kCenter, kRight };
 
 // Raised whenever ImageLibrary changes: the loader refuses a module built from another version.
 inline constexpr int kImageLibraryVersion = 1;
+
+// A file name's extension in lower case (".png"): what picks the format, on both sides of the
+// interface.
+inline std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
 
 // Stored values (0..1) back to the 8-bit codes they are, rounded to nearest as OpenImageIO
 // converts; NaN gives 0.

@@ -54,15 +54,6 @@ std::string resolve_font(const std::string& name) {
   return {};
 }
 
-std::string lower_extension(const std::string& file_name) {
-  const std::size_t dot = file_name.find_last_of("./");
-  std::string ext =
-      dot == std::string::npos || file_name[dot] != '.' ? std::string() : file_name.substr(dot);
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
-
 OIIO::ImageBuf wrap(const StoredImage& image) {
   // Wraps the caller's values (no copy); the buffer is only read.
   return OIIO::ImageBuf(

@@ -21,13 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lower_extension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return char(std::tolower(c)); });
-  return ext;
-}
-
 // Linear to 8-bit sRGB, rounded to nearest as OpenImageIO converts float to 8 bits, without a
 // pow per channel: thresholds[v] is the smallest linear value that encodes to code v + 1, and
 // a table over 4096 bins gives the code at each bin's lower edge; a bin spans at most two codes.

@@ -56,14 +56,19 @@ bool has_note(const Character& c, const std::string& note) {
   return std::find(c.notes.begin(), c.notes.end(), note) != c.notes.end();
 }
 
+// A WebP base colour texture whose core fallback source is a BMP (kBmpPixels).
+void write_webp_with_bmp_fallback(const std::filesystem::path& path) {
+  textured_model({{"source", 1}, {"extensions", {{"EXT_texture_webp", {{"source", 0}}}}}},
+                 {{webp_bytes(), "image/webp"}, {test::tiny_bmp(), "image/bmp"}},
+                 {"EXT_texture_webp"})
+      .write_gltf(path);
+}
+
 const std::vector<uint8_t> kBmpPixels = {255, 0, 0, 255, 0, 0, 255, 255};
 
 TEST(GltfValidFiles, WebpTextureUsesItsCoreFallbackSource) {
   TempDir dir;
-  textured_model({{"source", 1}, {"extensions", {{"EXT_texture_webp", {{"source", 0}}}}}},
-                 {{webp_bytes(), "image/webp"}, {test::tiny_bmp(), "image/bmp"}},
-                 {"EXT_texture_webp"})
-      .write_gltf(dir / "webp.gltf");
+  write_webp_with_bmp_fallback(dir / "webp.gltf");
   const Character c = load_gltf(dir / "webp.gltf");
   ASSERT_EQ(c.materials[0].base_color_texture, 0);
   ASSERT_EQ(c.textures.size(), 1u);
@@ -73,10 +78,7 @@ TEST(GltfValidFiles, WebpTextureUsesItsCoreFallbackSource) {
 // `info` reads textures' headers only: the same textures and notes, no pixels.
 TEST(GltfValidFiles, TextureHeadersWithoutPixelsGiveTheSameTexturesAndNotes) {
   TempDir dir;
-  textured_model({{"source", 1}, {"extensions", {{"EXT_texture_webp", {{"source", 0}}}}}},
-                 {{webp_bytes(), "image/webp"}, {test::tiny_bmp(), "image/bmp"}},
-                 {"EXT_texture_webp"})
-      .write_gltf(dir / "webp.gltf");
+  write_webp_with_bmp_fallback(dir / "webp.gltf");
   GltfLoadOptions headers;
   headers.decode_texture_pixels = false;
   const Character decoded = load_gltf(dir / "webp.gltf"),
