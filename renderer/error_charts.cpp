@@ -20,6 +20,8 @@ std::array<double, 3> method_colour(NormalMethod method) {
       return {0.12, 0.47, 0.71};
     case NormalMethod::kRecomputed:
       return {0.17, 0.63, 0.17};
+    case NormalMethod::kRotation:
+      return {0.58, 0.40, 0.74};
   }
   return {0.5, 0.5, 0.5};
 }

@@ -1,6 +1,7 @@
 # Pure math on plain data: GLM only, no I/O.
 add_library(skinray_skinning
   angle_error.cpp
+  bone_dual_quaternions.cpp
   joint_error_stats.cpp
   joint_regions.cpp
   animation.cpp

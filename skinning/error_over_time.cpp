@@ -18,7 +18,8 @@ std::vector<double> evenly_spaced_times(const Animation& animation, int samples)
 
 std::vector<TimeErrorStats> error_over_time(const PreparedCharacter& prepared, int animation,
                                             int samples, std::span<const NormalMethod> methods,
-                                            const ParallelRanges& parallel) {
+                                            const ParallelRanges& parallel,
+                                            SkinningModel skinning) {
   const Character& character = *prepared.character;
   if (animation < 0 || static_cast<std::size_t>(animation) >= character.animations.size())
     throw InputError("error over time needs an animation; '" + character.source + "' has " +
@@ -31,7 +32,8 @@ std::vector<TimeErrorStats> error_over_time(const PreparedCharacter& prepared, i
   const VertexGroups everything = one_group(prepared);
   std::vector<TimeErrorStats> result;
   for (double time : evenly_spaced_times(character.animations[animation], samples)) {
-    const PosedCharacter posed = pose_at(prepared, animation, time, posed_methods, parallel);
+    const PosedCharacter posed =
+        pose_at(prepared, animation, time, posed_methods, parallel, skinning);
     TimeErrorStats& at = result.emplace_back();
     at.time = time;
     for (NormalMethod m : methods)

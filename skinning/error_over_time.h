@@ -28,6 +28,7 @@ std::vector<double> evenly_spaced_times(const Animation& animation, int samples)
 // sample costs one pose.
 std::vector<TimeErrorStats> error_over_time(const PreparedCharacter& prepared, int animation,
                                             int samples, std::span<const NormalMethod> methods,
-                                            const ParallelRanges& parallel = {});
+                                            const ParallelRanges& parallel = {},
+                                            SkinningModel skinning = SkinningModel::kLinearBlend);
 
 }  // namespace skinray

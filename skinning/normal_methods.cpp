@@ -14,14 +14,16 @@ std::string_view method_name(NormalMethod method) {
       return "blended";
     case NormalMethod::kRecomputed:
       return "recomputed";
+    case NormalMethod::kRotation:
+      return "rotation";
   }
   return "?";
 }
 
-std::string_view method_description(NormalMethod method) {
+std::string_view method_description(NormalMethod method, SkinningModel skinning) {
   switch (method) {
     case NormalMethod::kExact:
-      return "exact (eq. 1)";
+      return skinning == SkinningModel::kDualQuaternion ? "exact (DQS Jacobian)" : "exact (eq. 1)";
     case NormalMethod::kEq2:
       return "blended inverse-transpose (eq. 2)";
     case NormalMethod::kEq3:
@@ -30,6 +32,8 @@ std::string_view method_description(NormalMethod method) {
       return "blended matrix";
     case NormalMethod::kRecomputed:
       return "recomputed from posed mesh";
+    case NormalMethod::kRotation:
+      return "blended rotation";
   }
   return "?";
 }
@@ -38,6 +42,26 @@ std::optional<NormalMethod> parse_method(std::string_view name) {
   for (NormalMethod m : kAllMethods)
     if (method_name(m) == name) return m;
   return std::nullopt;
+}
+
+std::string_view skinning_name(SkinningModel skinning) {
+  return skinning == SkinningModel::kDualQuaternion ? "dqs" : "lbs";
+}
+
+std::string_view skinning_description(SkinningModel skinning) {
+  return skinning == SkinningModel::kDualQuaternion ? "dual quaternion skinning"
+                                                    : "linear blend skinning";
+}
+
+std::optional<SkinningModel> parse_skinning(std::string_view name) {
+  for (SkinningModel s : {SkinningModel::kLinearBlend, SkinningModel::kDualQuaternion})
+    if (skinning_name(s) == name) return s;
+  return std::nullopt;
+}
+
+NormalMethod engine_method(SkinningModel skinning) {
+  return skinning == SkinningModel::kDualQuaternion ? NormalMethod::kRotation
+                                                    : NormalMethod::kBlended;
 }
 
 }  // namespace skinray

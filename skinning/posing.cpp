@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "skinning/animation.h"
@@ -105,8 +106,10 @@ PreparedCharacter prepare_character(const Character& character, const PrepareOpt
   return out;
 }
 
-FramePose sample_frame_pose(const Character& character, int animation, double time) {
+FramePose sample_frame_pose(const Character& character, int animation, double time,
+                            SkinningModel skinning) {
   FramePose pose;
+  pose.skinning = skinning;
   pose.node_world = world_matrices(character, sample_local_transforms(character, animation, time));
   const std::size_t part_count = character.parts.size();
 
@@ -151,6 +154,13 @@ FramePose sample_frame_pose(const Character& character, int animation, double ti
     pose.part_bone_normals[p].resize(pose.part_bones[p].size());
     compute_bone_normals(pose.part_bones[p], pose.part_bone_normals[p]);
   }
+  if (skinning == SkinningModel::kDualQuaternion) {
+    pose.part_bone_dqs.resize(part_count);
+    for (std::size_t p = 0; p < part_count; ++p) {
+      pose.part_bone_dqs[p].resize(pose.part_bones[p].size());
+      compute_bone_dual_quaternions(pose.part_bones[p], pose.part_bone_dqs[p]);
+    }
+  }
   return pose;
 }
 
@@ -161,7 +171,13 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
   out.parts.resize(prepared.parts.size());
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
   bool want[kMethodCount] = {};
-  for (NormalMethod m : methods) want[method_index(m)] = true;
+  for (NormalMethod m : methods) {
+    if (!skinning_has_method(pose.skinning, m))
+      throw std::invalid_argument(std::string(method_name(m)) + " is not a method of " +
+                                  std::string(skinning_description(pose.skinning)));
+    want[method_index(m)] = true;
+  }
+  const bool dual_quaternion = pose.skinning == SkinningModel::kDualQuaternion;
 
   for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
     const PreparedMesh& mesh = prepared.parts[p];
@@ -174,6 +190,8 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
     job.SetRest(mesh);
     job.bones = pose.part_bones.at(p);
     job.bone_normals = pose.part_bone_normals.at(p);
+    job.skinning = pose.skinning;
+    if (dual_quaternion) job.bone_dqs = pose.part_bone_dqs.at(p);
     job.out_x = relative.x, job.out_y = relative.y, job.out_z = relative.z;
     job.method = NormalMethod::kRecomputed;
     std::string why;
@@ -235,9 +253,10 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
 }
 
 PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
-                       std::span<const NormalMethod> methods, const ParallelRanges& parallel) {
-  return pose_character(prepared, sample_frame_pose(*prepared.character, animation, time), methods,
-                        parallel);
+                       std::span<const NormalMethod> methods, const ParallelRanges& parallel,
+                       SkinningModel skinning) {
+  return pose_character(prepared, sample_frame_pose(*prepared.character, animation, time, skinning),
+                        methods, parallel);
 }
 
 }  // namespace skinray

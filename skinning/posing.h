@@ -45,14 +45,17 @@ void unweld_flat_shaded_parts(Character& character, const PrepareOptions& option
 // made relative to `origin` and rounded to float, so that normals do not lose precision when
 // the character stands far from the world origin.
 struct FramePose {
+  SkinningModel skinning = SkinningModel::kLinearBlend;
   glm::dvec3 origin{0.0};
   std::vector<glm::dmat4> node_world;
   std::vector<std::vector<BoneMatrix>> part_bones;  // per part: its palette (1 bone if rigid)
   std::vector<std::vector<BoneNormalMatrix>> part_bone_normals;
+  std::vector<std::vector<BoneDualQuaternion>> part_bone_dqs;  // dual quaternion skinning only
 };
 
 // animation -1: rest pose. Throws InputError on non-finite matrices.
-FramePose sample_frame_pose(const Character& character, int animation, double time);
+FramePose sample_frame_pose(const Character& character, int animation, double time,
+                            SkinningModel skinning = SkinningModel::kLinearBlend);
 
 struct Vec3Soa {
   std::vector<float> x, y, z;
@@ -72,8 +75,9 @@ struct PosedCharacter {
   Bounds bounds{glm::vec3(0.0f), glm::vec3(0.0f)};  // of all posed positions (none: the origin)
 };
 
-// Poses every part and computes normals for each method in `methods`. In a flat-shaded part
-// every method's normal is the posed face normal.
+// Poses every part by pose.skinning and computes normals for each method in `methods`, which
+// must all be the model's (skinning_has_method; else std::invalid_argument: callers validate
+// user input first). In a flat-shaded part every method's normal is the posed face normal.
 // How posing spreads the skinning of a large part over threads: `parallel(count, body)` must call
 // body(begin, end) for disjoint ranges covering [0, count), on any threads, and return when all
 // are done. Empty: one range on the calling thread. skinning/ starts no threads itself; the
@@ -85,9 +89,10 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
                               std::span<const NormalMethod> methods,
                               const ParallelRanges& parallel = {});
 
-// The prepared character posed at `time` of `animation` (-1: rest pose): sample_frame_pose,
-// then pose_character. What every command and the turntable loop call.
+// The prepared character posed at `time` of `animation` (-1: rest pose) by `skinning`:
+// sample_frame_pose, then pose_character. What every command and the turntable loop call.
 PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
-                       std::span<const NormalMethod> methods, const ParallelRanges& parallel = {});
+                       std::span<const NormalMethod> methods, const ParallelRanges& parallel = {},
+                       SkinningModel skinning = SkinningModel::kLinearBlend);
 
 }  // namespace skinray

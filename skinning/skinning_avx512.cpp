@@ -40,9 +40,11 @@ constexpr int kMatrixElements = 12;  // the 3x4 bone matrix, row-major
 constexpr int kNormalElements = 9;   // eq3: Mbar^{-T}, column-major
 
 struct BoneTables {
-  // Element e of bone j: e[e][j]; elements 12..20 are eq3's normal matrices.
+  // Element e of bone j: e[e][j]. Linear blend: the matrix, then (eq3) the normal matrix from
+  // element 12; dual quaternion: BoneDualQuaternion's 17 elements.
   alignas(64) float e[kMatrixElements + kNormalElements][kTableBones];
 };
+static_assert(kDualQuaternionElements <= kMatrixElements + kNormalElements);
 
 }  // namespace
 
@@ -78,18 +80,17 @@ struct Lane<Floats16> {
 
 namespace {
 
-// Row `r` (elements 4r..4r+3) of the 3x4 bone matrices, or eq3's column `r - 3` (elements
-// 3r + 3..3r + 5) when `Elements` is 3, of the 16 bone indices in `idx`. `table` points to
-// element 0's table row; when !Mixed it is offset to the 32-bone half that holds every index,
-// and vpermt2ps (which uses the low 5 index bits) picks the 16 entries in one uop. Mixed: both
-// halves and a blend by index bit 5 (`high`). A 64-bone palette needs 8 registers per element,
-// so the tables are read from L1, not held in registers.
-template <bool Mixed, int Elements = 4>
-SKINRAY_AVX512 void lookup_row(const float* table, int r, __m512i idx, __mmask16 high,
-                               Floats16 (&m)[Elements]) {
-  const int first = Elements == 4 ? 4 * r : 3 * r + 3;
-#pragma GCC unroll 4
-  for (int c = 0; c < Elements; ++c) {
+// Table elements first..first + N - 1 (rows of the tables, e.g. row r of the 3x4 bone matrices
+// at 4r) of the 16 bone indices in `idx`. `table` points to element 0's table row; when !Mixed
+// it is offset to the 32-bone half that holds every index, and vpermt2ps (which uses the low 5
+// index bits) picks the 16 entries in one uop. Mixed: both halves and a blend by index bit 5
+// (`high`). A 64-bone palette needs 8 registers per element, so the tables are read from L1,
+// not held in registers.
+template <bool Mixed, int N>
+SKINRAY_AVX512 void lookup_elements(const float* table, int first, __m512i idx, __mmask16 high,
+                                    Floats16 (&m)[N]) {
+#pragma GCC unroll 8
+  for (int c = 0; c < N; ++c) {
     const float* row = table + (first + c) * kTableBones;
     m[c] = _mm512_permutex2var_ps(_mm512_load_ps(row), idx, _mm512_load_ps(row + 16));
     if constexpr (Mixed) {
@@ -101,7 +102,7 @@ SKINRAY_AVX512 void lookup_row(const float* table, int r, __m512i idx, __mmask16
 }
 
 // Memory access of one group of 16 vertices, with the slots' bone indices `idx` and table rows
-// `table` (see lookup_row). `Masked`: only the `lanes` of a partial group at either end of a
+// `table` (see lookup_elements). `Masked`: only the `lanes` of a partial group at either end of a
 // range (masked-off lanes are not touched in memory). `stream`: streaming stores, which need
 // 64-byte aligned addresses.
 template <int K, bool Mixed, bool Masked>
@@ -128,10 +129,16 @@ struct GroupIo {
   }
   SKINRAY_AVX512 __mmask16 all_lanes() const { return lanes; }
   SKINRAY_AVX512 void bone_row(int k, std::size_t, int r, Floats16 (&m)[4]) const {
-    lookup_row<Mixed>(table[k], r, idx[k], high[k], m);
+    lookup_elements<Mixed>(table[k], 4 * r, idx[k], high[k], m);
   }
   SKINRAY_AVX512 void normal_column(int k, std::size_t, int c, Floats16 (&q)[3]) const {
-    lookup_row<Mixed, 3>(table[k], 3 + c, idx[k], high[k], q);
+    lookup_elements<Mixed>(table[k], kMatrixElements + 3 * c, idx[k], high[k], q);
+  }
+  // Dual quaternion skinning's tables hold BoneDualQuaternion's elements from row 0.
+  template <int N>
+  SKINRAY_AVX512 void dual_quaternion_elements(int k, std::size_t, int first,
+                                               Floats16 (&q)[N]) const {
+    lookup_elements<Mixed>(table[k], first, idx[k], high[k], q);
   }
 };
 
@@ -204,23 +211,30 @@ struct Avx512Kernel {
   }
 };
 
-constexpr auto kAvx512Kernels = kernel_table<Avx512Kernel, LinearBlend>();
+constexpr auto kLinearBlendKernels = kernel_table<Avx512Kernel, LinearBlend>();
+constexpr auto kDualQuaternionKernels = kernel_table<Avx512Kernel, DualQuaternionBlend>();
 
 #pragma GCC diagnostic pop
 
 }  // namespace
 
-std::size_t skin_avx512(const KernelArgs& args, int k, NormalMethod method, std::size_t begin,
-                        std::size_t end) {
+std::size_t skin_avx512(SkinningModel skinning, const KernelArgs& args, int k, NormalMethod method,
+                        std::size_t begin, std::size_t end) {
   BoneTables tables{};
+  const std::size_t variant = variant_index(method, args.implied_last_gradient);
+  if (skinning == SkinningModel::kDualQuaternion) {
+    for (std::size_t j = 0; j < args.bone_count; ++j)
+      for (int e = 0; e < kDualQuaternionElements; ++e)
+        tables.e[e][j] = args.bone_dqs[kDualQuaternionElements * j + e];
+    return kDualQuaternionKernels[k - 1][variant](args, tables, begin, end);
+  }
   for (std::size_t j = 0; j < args.bone_count; ++j) {
     for (int e = 0; e < kMatrixElements; ++e) tables.e[e][j] = args.bones[kMatrixElements * j + e];
     if (method == NormalMethod::kEq3)
       for (int e = 0; e < kNormalElements; ++e)
         tables.e[kMatrixElements + e][j] = args.bone_normals[kNormalElements * j + e];
   }
-  return kAvx512Kernels[k - 1][variant_index(method, args.implied_last_gradient)](args, tables,
-                                                                                  begin, end);
+  return kLinearBlendKernels[k - 1][variant](args, tables, begin, end);
 }
 
 }  // namespace skinray::kernel
@@ -231,7 +245,8 @@ std::size_t skin_avx512(const KernelArgs& args, int k, NormalMethod method, std:
 
 namespace skinray::kernel {
 // Not built for this compiler or architecture; cpu_supports(kAvx512) is false.
-std::size_t skin_avx512(const KernelArgs&, int, NormalMethod, std::size_t, std::size_t) {
+std::size_t skin_avx512(SkinningModel, const KernelArgs&, int, NormalMethod, std::size_t,
+                        std::size_t) {
   return 0;
 }
 }  // namespace skinray::kernel

@@ -30,10 +30,10 @@ max_joint_index(const uint16_t* __restrict joint, std::size_t count) {
 // to memory-bound at this size).
 constexpr std::size_t kStreamVertices = std::size_t{1} << 18;
 
-// Double-precision normal of one vertex by `method` (no fallback), for the rare vertices whose
-// fast result was degenerate: the kernels' formulas with double lanes.
-kernel::NormalSample<double> vertex_normal(const KernelArgs& args, int k_count, std::size_t v,
-                                           NormalMethod method) {
+// Double-precision normal of one vertex by `method` of `skinning` (no fallback), for the rare
+// vertices whose fast result was degenerate: the kernels' formulas with double lanes.
+kernel::NormalSample<double> vertex_normal(const KernelArgs& args, SkinningModel skinning,
+                                           int k_count, std::size_t v, NormalMethod method) {
   const kernel::ScalarIo<double> io{args};
   return kernel::with_kernel_params(k_count, method, [&]<int K, NormalMethod M>() {
     const auto sample = [&]<class Model>() {
@@ -41,33 +41,42 @@ kernel::NormalSample<double> vertex_normal(const KernelArgs& args, int k_count, 
       const kernel::Vec3<double> rest_n{io.load(args.nx, v), io.load(args.ny, v),
                                         io.load(args.nz, v)};
       const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
-      return Model::normal(sums, Model::position(sums, rest), rest_n);
+      return Model::normal(sums, rest, Model::position(sums, rest), rest_n);
     };
-    if constexpr (M == NormalMethod::kRecomputed) {
-      return kernel::NormalSample<double>{};
-    } else if constexpr (M == NormalMethod::kExact) {
-      if (args.implied_last_gradient)
-        return sample.template operator()<kernel::LinearBlend<M, true>>();
-      return sample.template operator()<kernel::LinearBlend<M>>();
-    } else {
-      return sample.template operator()<kernel::LinearBlend<M>>();
-    }
+    const auto of_model = [&]<template <NormalMethod, bool> class Model>() {
+      if constexpr (M == NormalMethod::kRecomputed ||
+                    !skinning_has_method(Model<M, false>::kSkinning, M)) {
+        return kernel::NormalSample<double>{};
+      } else if constexpr (M == NormalMethod::kExact) {
+        if (args.implied_last_gradient) return sample.template operator()<Model<M, true>>();
+        return sample.template operator()<Model<M, false>>();
+      } else {
+        return sample.template operator()<Model<M, false>>();
+      }
+    };
+    if (skinning == SkinningModel::kDualQuaternion)
+      return of_model.template operator()<kernel::DualQuaternionBlend>();
+    return of_model.template operator()<kernel::LinearBlend>();
   });
 }
 
 // The documented fallback chain for vertices the kernel left at (0, 0, 0).
-void fix_zero_normals(const KernelArgs& args, int k_count, NormalMethod method, std::size_t begin,
-                      std::size_t end) {
+void fix_zero_normals(const KernelArgs& args, SkinningModel skinning, int k_count,
+                      NormalMethod method, std::size_t begin, std::size_t end) {
   for (std::size_t v = begin; v < end; ++v) {
     if (args.onx[v] != 0.0f || args.ony[v] != 0.0f || args.onz[v] != 0.0f) continue;
     NormalMethod chain[3];
     int length = 0;
-    if (method == NormalMethod::kExact || method == NormalMethod::kEq3)
-      chain[length++] = NormalMethod::kEq2;
-    if (method != NormalMethod::kBlended) chain[length++] = NormalMethod::kBlended;
+    if (skinning == SkinningModel::kDualQuaternion) {
+      if (method == NormalMethod::kExact) chain[length++] = NormalMethod::kRotation;
+    } else {
+      if (method == NormalMethod::kExact || method == NormalMethod::kEq3)
+        chain[length++] = NormalMethod::kEq2;
+      if (method != NormalMethod::kBlended) chain[length++] = NormalMethod::kBlended;
+    }
     glm::dvec3 n(args.nx[v], args.ny[v], args.nz[v]);  // last resort: the rest normal
     for (int i = 0; i < length; ++i) {
-      const kernel::NormalSample<double> c = vertex_normal(args, k_count, v, chain[i]);
+      const kernel::NormalSample<double> c = vertex_normal(args, skinning, k_count, v, chain[i]);
       const double len2 = c.n0 * c.n0 + c.n1 * c.n1 + c.n2 * c.n2;
       if (kernel::normal_is_defined(len2, c.scale2) && std::isfinite(len2)) {
         n = glm::dvec3(c.n0, c.n1, c.n2);
@@ -105,14 +114,18 @@ void SkinningJob::SetRest(const PreparedMesh& mesh) {
 // threads running ranges of one job do not each scan the whole mesh.
 static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t end,
                          std::string* why) {
-  const auto& [method, kernel, bones, bone_normals, vertex_count, influence_count, rest_x, rest_y,
-               rest_z, rest_nx, rest_ny, rest_nz, joint, weight, grad_t1, grad_t2,
-               implied_last_gradient, out_x, out_y, out_z, out_nx, out_ny, out_nz] = job;
+  const auto& [skinning, method, kernel, bones, bone_normals, bone_dqs, vertex_count,
+               influence_count, rest_x, rest_y, rest_z, rest_nx, rest_ny, rest_nz, joint, weight,
+               grad_t1, grad_t2, implied_last_gradient, out_x, out_y, out_z, out_nx, out_ny,
+               out_nz] = job;
   auto fail = [why](std::string message) {
     if (why) *why = std::move(message);
     return false;
   };
   const std::size_t n = vertex_count;
+  if (method != NormalMethod::kRecomputed && !skinning_has_method(skinning, method))
+    return fail(std::string(method_name(method)) + " is not a method of " +
+                std::string(skinning_description(skinning)));
   if (influence_count < 1 || influence_count > kMaxInfluences)
     return fail("influence_count " + std::to_string(influence_count) + " is outside 1..8");
   const std::size_t slots = n * static_cast<std::size_t>(influence_count);
@@ -138,12 +151,20 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
                     : "gradient spans are not influence_count * vertex_count long");
   if (method == NormalMethod::kEq3 && bone_normals.size() != bones.size())
     return fail("eq3 needs one bone normal matrix per bone");
+  const bool dual_quaternion = skinning == SkinningModel::kDualQuaternion;
+  if (dual_quaternion && bone_dqs.size() != bones.size())
+    return fail("dual quaternion skinning needs one bone dual quaternion per bone");
   for (const BoneMatrix& m : bones)
     if (!finite_matrix(&m.row[0].x, 12)) return fail("a bone matrix is not finite");
   if (method == NormalMethod::kEq3)
     for (const BoneNormalMatrix& m : bone_normals)
       if (!finite_matrix(&m.inverse_transpose[0].x, 9))
         return fail("a bone normal matrix is not finite");
+  static_assert(sizeof(BoneDualQuaternion) == kernel::kDualQuaternionElements * sizeof(float));
+  if (dual_quaternion)
+    for (const BoneDualQuaternion& q : bone_dqs)
+      if (!finite_matrix(&q.real.x, kernel::kDualQuaternionElements))
+        return fail("a bone dual quaternion is not finite");
   if (!cpu_supports(kernel))
     return fail("kernel " + std::string(kernel_name(kernel)) + " is not supported by this CPU");
   if (kernel == SkinningKernel::kAvx512 && bones.size() > kAvx512MaxBones)
@@ -173,6 +194,7 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
   const KernelArgs args{
       &bones.data()->row[0].x,
       bone_normals.empty() ? nullptr : &bone_normals.data()->inverse_transpose[0].x,
+      bone_dqs.empty() ? nullptr : &bone_dqs.data()->real.x,
       bones.size(),
       rest_x.data(),
       rest_y.data(),
@@ -197,9 +219,9 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
       kernel == SkinningKernel::kAuto ? auto_kernel(bones.size()) : kernel;
   const std::size_t bad =
       chosen == SkinningKernel::kAvx512
-          ? kernel::skin_avx512(args, influence_count, method, begin, end)
-          : kernel::skin_portable(chosen, args, influence_count, method, begin, end);
-  if (bad > 0) fix_zero_normals(args, influence_count, method, begin, end);
+          ? kernel::skin_avx512(skinning, args, influence_count, method, begin, end)
+          : kernel::skin_portable(chosen, skinning, args, influence_count, method, begin, end);
+  if (bad > 0) fix_zero_normals(args, skinning, influence_count, method, begin, end);
   if (counters) {
     counters->fallback_vertices += bad;
     counters->kernel = chosen;

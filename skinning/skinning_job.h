@@ -30,6 +30,15 @@ struct BoneNormalMatrix {
   glm::mat3 inverse_transpose;  // Mbar_i^{-T}; the cofactor direction when singular
 };
 
+// Per frame, per bone, for dual quaternion skinning: the bone matrix split as
+// M_i = [R_i | t_i] [S_i | 0], a rigid part (R_i, t_i) as a unit dual quaternion and the rest
+// S_i = R_i^T Mbar_i (scale and shear; symmetric unless Mbar_i mirrors). Quaternions as
+// (x, y, z, w); `dual` = (1/2) (t_i, 0) * real.
+struct BoneDualQuaternion {
+  glm::vec4 real, dual;
+  glm::mat3 scale_shear;  // S_i, column-major
+};
+
 // Counts of vertices whose normal needed a fallback. Never NaN: a zero-length result falls
 // back in order exact -> eq2 (A^{-T} n') -> blended (A n') -> the rest normal n'; eq3 falls
 // back to eq2 -> blended -> n', eq2 to blended -> n', blended to n'. "Zero-length" means
@@ -48,7 +57,10 @@ struct SkinningCounters {
 };
 
 struct SkinningJob {
-  NormalMethod method = NormalMethod::kExact;  // kRecomputed: positions only (normals untouched)
+  // Linear blend (the positions glTF specifies) or dual quaternion skinning. The method must be
+  // one of the model's (skinning_has_method), or kRecomputed: positions only (normals untouched).
+  SkinningModel skinning = SkinningModel::kLinearBlend;
+  NormalMethod method = NormalMethod::kExact;
   // Which loop runs (cpu_features.h): kAuto picks by CPU and palette size; any other value
   // forces that kernel, and Validate() fails where the CPU or the palette does not allow it.
   SkinningKernel kernel = SkinningKernel::kAuto;
@@ -56,6 +68,7 @@ struct SkinningJob {
   // Per bone (palette of the part's skin), relative to the frame origin.
   std::span<const BoneMatrix> bones;
   std::span<const BoneNormalMatrix> bone_normals;  // required for kEq3, else may be empty
+  std::span<const BoneDualQuaternion> bone_dqs;    // required for kDualQuaternion
 
   // Prepared rest data (rest_preparation.h); all spans vertex_count long, per-influence spans
   // influence_count * vertex_count long, slot-major; the gradients one slot shorter when the
@@ -90,5 +103,11 @@ struct SkinningJob {
 // cofactor matrix instead (det * inverse-transpose in the limit: the right direction, and 0
 // for a bone scaled to zero), so eq3 stays finite.
 void compute_bone_normals(std::span<const BoneMatrix> bones, std::span<BoneNormalMatrix> out);
+
+// The dual quaternion split of each bone matrix, computed in double: R_i is the rotation
+// closest to Mbar_i (the polar factor when det Mbar_i > 0; defined for singular and mirroring
+// matrices too), S_i = R_i^T Mbar_i. Of the two unit quaternions of R_i, the one with w >= 0.
+void compute_bone_dual_quaternions(std::span<const BoneMatrix> bones,
+                                   std::span<BoneDualQuaternion> out);
 
 }  // namespace skinray

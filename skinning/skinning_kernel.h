@@ -18,70 +18,11 @@
 #include <cstdint>
 #include <utility>
 
+#include "skinning/dual_quaternion_kernel.h"
+#include "skinning/kernel_lanes.h"
 #include "skinning/skinning_job.h"
 
 namespace skinray::kernel {
-
-// Raw pointers for the hot loop. Bones: 12 floats each (rows of the 3x4 matrix); bone normal
-// matrices: 9 floats each (column-major 3x3). Per-influence arrays: slot k of vertex v at
-// k * stride + v; ga, gb one slot shorter when implied_last_gradient.
-struct KernelArgs {
-  const float* bones;
-  const float* bone_normals;
-  std::size_t bone_count;
-  const float *x, *y, *z, *nx, *ny, *nz;
-  const uint16_t* joint;
-  const float *weight, *ga, *gb;
-  float *ox, *oy, *oz, *onx, *ony, *onz;
-  std::size_t stride;
-  bool implied_last_gradient;  // the last slot's a, b are minus the sums of the others'
-  bool stream;  // streaming (non-temporal) stores: outputs too large to stay in cache
-};
-
-// The per-lane operations whose spelling differs between lane types; specialized for __m512 in
-// skinning_avx512.cpp.
-template <class L>
-struct Lane;
-
-template <class T>
-struct ScalarLane {
-  using Mask = bool;
-  [[gnu::always_inline]] static T splat(float value) { return T(value); }
-  [[gnu::always_inline]] static Mask greater(T a, T b) { return a > b; }
-  [[gnu::always_inline]] static Mask nonnegative(T a) { return a >= T(0); }
-  // `&`, not `&&`: no branch in the loop.
-  [[gnu::always_inline]] static Mask both(Mask a, Mask b) { return a & b; }
-  [[gnu::always_inline]] static T select(Mask m, T a, T b) { return m ? a : b; }
-  // A select, not a product, so that a NaN value is written as 0 too.
-  [[gnu::always_inline]] static T zero_unless(Mask m, T a) { return m ? a : T(0); }
-  [[gnu::always_inline]] static T max(T a, T b) { return std::max(a, b); }
-  [[gnu::always_inline]] static T reciprocal(T a) { return T(1) / a; }
-  [[gnu::always_inline]] static T reciprocal_sqrt(T a) { return T(1) / std::sqrt(a); }
-};
-template <>
-struct Lane<float> : ScalarLane<float> {};
-template <>
-struct Lane<double> : ScalarLane<double> {};
-
-template <class L>
-struct Vec3 {
-  L x, y, z;
-};
-
-// A normal before normalization and |n|^2 of a well-conditioned result (the fallback test).
-template <class L>
-struct NormalSample {
-  L n0, n1, n2, scale2;
-};
-
-// The fallback test of skinning_job.h: |n|^2 above kZeroNormalLength2 and above
-// kDegenerateSine2 times the well-conditioned |n|^2. False for NaN. The one place for both.
-template <class L>
-[[gnu::always_inline]] inline typename Lane<L>::Mask normal_is_defined(L len2, L scale2) {
-  using Ops = Lane<L>;
-  return Ops::both(Ops::greater(len2, Ops::splat(kZeroNormalLength2)),
-                   Ops::greater(len2, Ops::splat(kDegenerateSine2) * scale2));
-}
 
 // Linear blend skinning (skinning/README.md) with normal method M. Per influence i with weight w_i
 // and bone M_i = [Mbar_i | t_i]: A = sum w_i Mbar_i, b = sum w_i t_i, position A v' + b; exact also
@@ -89,6 +30,7 @@ template <class L>
 // (exact only): the last slot's a_i, b_i are not loaded but minus the sums of the others'.
 template <NormalMethod M, bool ImpliedLastGradient = false>
 struct LinearBlend {
+  static constexpr SkinningModel kSkinning = SkinningModel::kLinearBlend;
   static constexpr NormalMethod kMethod = M;
   static constexpr bool kNormals = M != NormalMethod::kRecomputed;
   static constexpr bool kGradients = M == NormalMethod::kExact;
@@ -149,42 +91,31 @@ struct LinearBlend {
             a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z + s.b[2]};
   }
 
-  // The method's normal formula, at posed position p with rest normal (rx, ry, rz).
+  // The method's normal formula, at posed position p with rest normal (rx, ry, rz) (the rest
+  // position is the interface's; linear blend needs none).
   template <class L>
-  [[gnu::always_inline]] static NormalSample<L> normal(const Sums<L>& s, const Vec3<L>& p,
-                                                       const Vec3<L>& rest_n) {
-    using Ops = Lane<L>;
+  [[gnu::always_inline]] static NormalSample<L> normal(const Sums<L>& s, const Vec3<L>&,
+                                                       const Vec3<L>& p, const Vec3<L>& rest_n) {
     const L rx = rest_n.x, ry = rest_n.y, rz = rest_n.z;
     const L a00 = s.a[0][0], a01 = s.a[0][1], a02 = s.a[0][2];
     const L a10 = s.a[1][0], a11 = s.a[1][1], a12 = s.a[1][2];
     const L a20 = s.a[2][0], a21 = s.a[2][1], a22 = s.a[2][2];
     if constexpr (M == NormalMethod::kExact) {
-      // tangent_frame(n'), inlined so that it vectorizes.
-      const L sign = Ops::select(Ops::nonnegative(rz), Ops::splat(1.0f), Ops::splat(-1.0f));
-      const L fa = -Ops::reciprocal(sign + rz);
-      const L fb = rx * ry * fa;
-      const L t1x = Ops::splat(1.0f) + sign * rx * rx * fa, t1y = sign * fb, t1z = -sign * rx;
-      const L t2x = fb, t2y = sign + ry * ry * fa, t2z = -ry;
+      Vec3<L> t1, t2;
+      rest_tangent_frame(rest_n, t1, t2);
       // J t = A t + sum_i a_i (p_i - v).
-      const L j1x = a00 * t1x + a01 * t1y + a02 * t1z + moment(s.s1[0], s.sa, p.x);
-      const L j1y = a10 * t1x + a11 * t1y + a12 * t1z + moment(s.s1[1], s.sa, p.y);
-      const L j1z = a20 * t1x + a21 * t1y + a22 * t1z + moment(s.s1[2], s.sa, p.z);
-      const L j2x = a00 * t2x + a01 * t2y + a02 * t2z + moment(s.s2[0], s.sb, p.x);
-      const L j2y = a10 * t2x + a11 * t2y + a12 * t2z + moment(s.s2[1], s.sb, p.y);
-      const L j2z = a20 * t2x + a21 * t2y + a22 * t2z + moment(s.s2[2], s.sb, p.z);
-      return {j1y * j2z - j1z * j2y, j1z * j2x - j1x * j2z, j1x * j2y - j1y * j2x,
-              (j1x * j1x + j1y * j1y + j1z * j1z) * (j2x * j2x + j2y * j2y + j2z * j2z)};
+      const Vec3<L> j1{a00 * t1.x + a01 * t1.y + a02 * t1.z + moment(s.s1[0], s.sa, p.x),
+                       a10 * t1.x + a11 * t1.y + a12 * t1.z + moment(s.s1[1], s.sa, p.y),
+                       a20 * t1.x + a21 * t1.y + a22 * t1.z + moment(s.s1[2], s.sa, p.z)};
+      const Vec3<L> j2{a00 * t2.x + a01 * t2.y + a02 * t2.z + moment(s.s2[0], s.sb, p.x),
+                       a10 * t2.x + a11 * t2.y + a12 * t2.z + moment(s.s2[1], s.sb, p.y),
+                       a20 * t2.x + a21 * t2.y + a22 * t2.z + moment(s.s2[2], s.sb, p.z)};
+      const Vec3<L> n = cross(j1, j2);
+      return {n.x, n.y, n.z, dot(j1, j1) * dot(j2, j2)};
     } else if constexpr (M == NormalMethod::kEq2) {
-      // cof(A) n' = n'x (c1 x c2) + n'y (c2 x c0) + n'z (c0 x c1), c_j the columns of A:
-      // equal to (A t1) x (A t2) for t1 x t2 = n', without the frame.
       const L f2 = frobenius2(s.a);
-      return {rx * (a11 * a22 - a21 * a12) + ry * (a12 * a20 - a22 * a10) +
-                  rz * (a10 * a21 - a20 * a11),
-              rx * (a21 * a02 - a01 * a22) + ry * (a22 * a00 - a02 * a20) +
-                  rz * (a20 * a01 - a00 * a21),
-              rx * (a01 * a12 - a11 * a02) + ry * (a02 * a10 - a12 * a00) +
-                  rz * (a00 * a11 - a10 * a01),
-              f2 * f2};
+      const Vec3<L> n = cofactor_times(s.a, rest_n);
+      return {n.x, n.y, n.z, f2 * f2};
     } else if constexpr (M == NormalMethod::kEq3) {
       const auto& q = s.q;
       return {q[0][0] * rx + q[1][0] * ry + q[2][0] * rz,
@@ -204,14 +135,6 @@ struct LinearBlend {
       return sum;
     else
       return sum - total * v_r;
-  }
-
-  // Sum of squares, row by row.
-  template <class L>
-  [[gnu::always_inline]] static L frobenius2(const L (&m)[3][3]) {
-    return m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2] + m[1][0] * m[1][0] +
-           m[1][1] * m[1][1] + m[1][2] * m[1][2] + m[2][0] * m[2][0] + m[2][1] * m[2][1] +
-           m[2][2] * m[2][2];
   }
 };
 
@@ -242,7 +165,7 @@ template <int K, class Model, class Io>
     return io.all_lanes();
   } else {
     const Vec3<L> rest_n{io.load(a.nx, v), io.load(a.ny, v), io.load(a.nz, v)};
-    const NormalSample<L> n = Model::normal(sums, p, rest_n);
+    const NormalSample<L> n = Model::normal(sums, rest, p, rest_n);
     const L len2 = n.n0 * n.n0 + n.n1 * n.n1 + n.n2 * n.n2;
     const auto ok = normal_is_defined(len2, n.scale2);
     const L inv = Ops::reciprocal_sqrt(Ops::max(len2, Ops::splat(kZeroNormalLength2)));
@@ -270,6 +193,13 @@ struct ScalarIo {
   [[gnu::always_inline]] void normal_column(int, std::size_t s, int c, L (&q)[3]) const {
     const int i = 9 * static_cast<int>(args.joint[s]) + 3 * c;
     q[0] = args.bone_normals[i], q[1] = args.bone_normals[i + 1], q[2] = args.bone_normals[i + 2];
+  }
+  template <int N>
+  [[gnu::always_inline]] void dual_quaternion_elements(int, std::size_t s, int first,
+                                                       L (&q)[N]) const {
+    const int i = kDualQuaternionElements * static_cast<int>(args.joint[s]) + first;
+#pragma GCC unroll 8
+    for (int c = 0; c < N; ++c) q[c] = args.bone_dqs[i + c];
   }
 };
 
@@ -317,14 +247,23 @@ constexpr std::size_t variant_index(NormalMethod method, bool implied_last_gradi
 }
 
 // A table of one kernel function per influence count K and variant of a model family
-// (LinearBlend), indexed [K - 1][variant_index()]: &Kernel<K, Model<M, implied>>::run.
+// (LinearBlend, DualQuaternionBlend), indexed [K - 1][variant_index()]:
+// &Kernel<K, Model<M, implied>>::run, or nullptr for a method that is not the model's.
 template <template <int, class> class Kernel, template <NormalMethod, bool> class Model>
 constexpr auto kernel_table() {
   using Fn = decltype(&Kernel<1, Model<NormalMethod::kExact, false>>::run);
-  constexpr auto row = []<int K>(std::integral_constant<int, K>) {
-    return []<std::size_t... J>(std::index_sequence<J...>) {
-      return std::array<Fn, kVariantCount>{&Kernel<K, Model<kAllMethods[J], false>>::run...,
-                                           &Kernel<K, Model<NormalMethod::kExact, true>>::run};
+  constexpr SkinningModel skinning = Model<NormalMethod::kExact, false>::kSkinning;
+  constexpr auto entry = []<int K, NormalMethod M, bool Implied>() -> Fn {
+    if constexpr (skinning_has_method(skinning, M))
+      return &Kernel<K, Model<M, Implied>>::run;
+    else
+      return nullptr;
+  };
+  constexpr auto row = [entry]<int K>(std::integral_constant<int, K>) {
+    return [entry]<std::size_t... J>(std::index_sequence<J...>) {
+      return std::array<Fn, kVariantCount>{
+          entry.template operator()<K, kAllMethods[J], false>()...,
+          entry.template operator()<K, NormalMethod::kExact, true>()};
     }
     (std::make_index_sequence<kMethodCount>{});
   };
@@ -337,10 +276,10 @@ constexpr auto kernel_table() {
 
 // The kernels for a vertex range; return how many normals were left at (0, 0, 0).
 // skinning_portable.cpp: kPortableAvx512, kAvx2 or kBaseline.
-std::size_t skin_portable(SkinningKernel kernel, const KernelArgs& args, int k, NormalMethod method,
-                          std::size_t begin, std::size_t end);
+std::size_t skin_portable(SkinningKernel kernel, SkinningModel skinning, const KernelArgs& args,
+                          int k, NormalMethod method, std::size_t begin, std::size_t end);
 // skinning_avx512.cpp: at most kAvx512MaxBones bones; only where cpu_supports(kAvx512).
-std::size_t skin_avx512(const KernelArgs& args, int k, NormalMethod method, std::size_t begin,
-                        std::size_t end);
+std::size_t skin_avx512(SkinningModel skinning, const KernelArgs& args, int k, NormalMethod method,
+                        std::size_t begin, std::size_t end);
 
 }  // namespace skinray::kernel

@@ -24,18 +24,24 @@ SKINRAY_PORTABLE(PortableV4, SKINRAY_TARGET("arch=x86-64-v4"))
 SKINRAY_PORTABLE(PortableV3, SKINRAY_TARGET("arch=x86-64-v3"))
 SKINRAY_PORTABLE(PortableBaseline, )
 
-constexpr auto kV4 = kernel_table<PortableV4, LinearBlend>();
-constexpr auto kV3 = kernel_table<PortableV3, LinearBlend>();
-constexpr auto kBaseline = kernel_table<PortableBaseline, LinearBlend>();
+// Per model: [kernel][K - 1][variant].
+template <template <NormalMethod, bool> class Model>
+constexpr std::array kTables = {kernel_table<PortableV4, Model>(),
+                                kernel_table<PortableV3, Model>(),
+                                kernel_table<PortableBaseline, Model>()};
 
 }  // namespace
 
-std::size_t skin_portable(SkinningKernel kernel, const KernelArgs& args, int k, NormalMethod method,
-                          std::size_t begin, std::size_t end) {
-  const auto& table = kernel == SkinningKernel::kPortableAvx512 ? kV4
-                      : kernel == SkinningKernel::kAvx2         ? kV3
-                                                                : kBaseline;
-  return table[k - 1][variant_index(method, args.implied_last_gradient)](args, begin, end);
+std::size_t skin_portable(SkinningKernel kernel, SkinningModel skinning, const KernelArgs& args,
+                          int k, NormalMethod method, std::size_t begin, std::size_t end) {
+  const int target = kernel == SkinningKernel::kPortableAvx512 ? 0
+                     : kernel == SkinningKernel::kAvx2         ? 1
+                                                               : 2;
+  const std::size_t variant = variant_index(method, args.implied_last_gradient);
+  const auto run = skinning == SkinningModel::kDualQuaternion
+                       ? kTables<DualQuaternionBlend>[target][k - 1][variant]
+                       : kTables<LinearBlend>[target][k - 1][variant];
+  return run(args, begin, end);
 }
 
 }  // namespace skinray::kernel

@@ -147,7 +147,7 @@ std::string missing_normals_note(const LoadedCharacter& loaded, const PreparedCh
 NormalMethod method_option(const std::string& name, const char* option) {
   if (const std::optional<NormalMethod> method = parse_method(name)) return *method;
   std::string names;
-  for (NormalMethod m : kAllMethods)
+  for (NormalMethod m : kLinearBlendMethods)
     names += (names.empty() ? "" : ", ") + std::string(method_name(m));
   throw InputError(std::string(option) + " " + name + ": unknown method (one of " + names + ")");
 }

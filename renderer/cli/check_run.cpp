@@ -61,7 +61,7 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
   const LoadedCharacter loaded = load_character(first.character);
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
+      pose_at(prepared, loaded.animation, loaded.time, kLinearBlendMethods, tbb_ranges());
   const RayScene scene(device, prepared, posed);
   std::vector<Image> images(indices.size());
   std::vector<bool> done(indices.size(), false);

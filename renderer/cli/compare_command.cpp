@@ -57,8 +57,8 @@ void run_compare(const CompareCommand& options) {
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
   const FocusRequest focus = focus_request(options.focus, prepared, "--focus");
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
-  const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+      pose_at(prepared, loaded.animation, loaded.time, kLinearBlendMethods, tbb_ranges());
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, kLinearBlendMethods);
   const double pose_seconds = timer.seconds() - load_seconds;
 
   const RenderSettings settings = with_panel_size(options.settings, posed.bounds);

@@ -24,7 +24,7 @@ struct PoseOptions {
 
 std::string method_list() {
   std::string names;
-  for (NormalMethod m : kAllMethods)
+  for (NormalMethod m : kLinearBlendMethods)
     names += (names.empty() ? "" : ", ") + std::string(method_name(m));
   return names;
 }

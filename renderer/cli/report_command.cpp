@@ -87,7 +87,7 @@ ReportTable whole_character_table(const CharacterErrorStats& stats) {
                   "> 15 deg", "vs recomputed: mean", "p95", "max",
                   "> 15 deg"};
   table.numeric = {false, true, true, true, true, true, true, true, true};
-  for (NormalMethod method : kAllMethods) {
+  for (NormalMethod method : kLinearBlendMethods) {
     const AngleErrorStats& e = stats.vs_exact[method_index(method)];
     const AngleErrorStats& r = stats.vs_recomputed[method_index(method)];
     table.rows.push_back({std::string(method_name(method)), degrees(e.mean_deg), degrees(e.p95_deg),
@@ -177,8 +177,8 @@ void run_report(const ReportCommand& options) {
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
-  const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+      pose_at(prepared, loaded.animation, loaded.time, kLinearBlendMethods, tbb_ranges());
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, kLinearBlendMethods);
   const fs::path dir = folder.temp_path();
 
   ReportPage page;
@@ -234,7 +234,7 @@ void run_report(const ReportCommand& options) {
   numbers.tables.push_back(whole_character_table(stats));
 
   const std::vector<JointErrorStats> joints =
-      joint_error_stats(prepared, posed, kAllMethods, NormalMethod::kEq2);
+      joint_error_stats(prepared, posed, kLinearBlendMethods, NormalMethod::kEq2);
   ReportSection& per_joint = page.sections.emplace_back();
   per_joint.heading = "Where: the worst joints";
   per_joint.paragraphs = {
@@ -248,17 +248,17 @@ void run_report(const ReportCommand& options) {
   distributions.heading = "How much: error distributions";
   distributions.images.push_back(
       write_chart(dir, "errors_vs_exact.svg",
-                  angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kExact),
+                  angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kExact),
                   "share of vertices under each angle to the exact normal"));
   distributions.images.push_back(
       write_chart(dir, "errors_vs_recomputed.svg",
-                  angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kRecomputed),
+                  angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kRecomputed),
                   "share of vertices under each angle to the posed mesh's own normals"));
 
   std::vector<TimeErrorStats> over_time;
   if (loaded.animation >= 0) {
     over_time =
-        error_over_time(prepared, loaded.animation, kOverTimeSamples, kAllMethods, tbb_ranges());
+        error_over_time(prepared, loaded.animation, kOverTimeSamples, kLinearBlendMethods, tbb_ranges());
     // recomputed is left out here: at hard edges it is far from exact at every time, and its
     // curve would flatten the others.
     const NormalMethod approximations[] = {NormalMethod::kEq2, NormalMethod::kEq3,

@@ -58,13 +58,13 @@ void print_joints(const std::vector<JointErrorStats>& joints, NormalMethod rank_
       std::string(method_name(rank_by)).c_str(), std::min(kJointsShown, joints.size()),
       joints.size());
   std::printf("  %-24s %5s %8s", "joint", "node", "vertices");
-  for (NormalMethod m : kAllMethods)
+  for (NormalMethod m : kLinearBlendMethods)
     if (m != NormalMethod::kExact) std::printf(" %15s", std::string(method_name(m)).c_str());
   std::printf(" %7s\n", ">15");
   for (std::size_t j = 0; j < std::min(kJointsShown, joints.size()); ++j) {
     const JointErrorStats& joint = joints[j];
     std::printf("  %-24s %5d %8zu", joint.name.c_str(), joint.node, joint.vertices);
-    for (NormalMethod m : kAllMethods)
+    for (NormalMethod m : kLinearBlendMethods)
       if (m != NormalMethod::kExact)
         std::printf(" %7.3f/%7.3f", joint.vs_exact[method_index(m)].p95_deg,
                     joint.vs_exact[method_index(m)].max_deg);
@@ -76,7 +76,7 @@ void print_joints(const std::vector<JointErrorStats>& joints, NormalMethod rank_
 void print_over_time(const std::vector<TimeErrorStats>& over_time) {
   std::printf("\nOver time   %zu times from %.4f to %.4f s: worst p95 against exact\n",
               over_time.size(), over_time.front().time, over_time.back().time);
-  for (NormalMethod m : kAllMethods) {
+  for (NormalMethod m : kLinearBlendMethods) {
     if (m == NormalMethod::kExact) continue;
     const int i = method_index(m);
     const auto worst = std::max_element(over_time.begin(), over_time.end(),
@@ -93,7 +93,7 @@ void print_table(const char* title, const std::array<AngleErrorStats, kMethodCou
   std::printf("\n%s\n", title);
   std::printf("  %-11s %9s %9s %9s %9s %7s %7s %7s\n", "method", "mean", "rms", "p95", "max", ">5",
               ">15", ">30");
-  for (NormalMethod method : kAllMethods) {
+  for (NormalMethod method : kLinearBlendMethods) {
     const AngleErrorStats& s = stats[method_index(method)];
     std::printf("  %-11s %9.4f %9.4f %9.4f %9.4f %6.2f%% %6.2f%% %6.2f%%\n",
                 std::string(method_name(method)).c_str(), s.mean_deg, s.rms_deg, s.p95_deg,
@@ -117,19 +117,19 @@ void run_stats(const StatsOptions& options) {
     throw InputError("--over-time: '" + loaded.label + "' has no animation (rest pose only)");
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, kAllMethods, tbb_ranges());
-  const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+      pose_at(prepared, loaded.animation, loaded.time, kLinearBlendMethods, tbb_ranges());
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, kLinearBlendMethods);
   std::vector<JointErrorStats> joints;
-  if (options.by_joint) joints = joint_error_stats(prepared, posed, kAllMethods, rank_by);
+  if (options.by_joint) joints = joint_error_stats(prepared, posed, kLinearBlendMethods, rank_by);
   std::vector<TimeErrorStats> over_time;
   if (options.over_time > 0)
     over_time =
-        error_over_time(prepared, loaded.animation, options.over_time, kAllMethods, tbb_ranges());
+        error_over_time(prepared, loaded.animation, options.over_time, kLinearBlendMethods, tbb_ranges());
   if (plot) {
     std::vector<Chart> charts = {
-        angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kExact),
-        angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kRecomputed)};
-    if (!over_time.empty()) charts.push_back(p95_over_time_chart(over_time, kAllMethods));
+        angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kExact),
+        angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kRecomputed)};
+    if (!over_time.empty()) charts.push_back(p95_over_time_chart(over_time, kLinearBlendMethods));
     for (Chart& chart : charts) chart.title = loaded.label + ": " + chart.title;
     const std::string bytes = encode_charts(charts, *plot, kChartWidth, kChartHeight);
     write_file_atomically(options.plot, bytes_of(bytes));
@@ -164,7 +164,7 @@ void run_stats(const StatsOptions& options) {
       totals.sum.influence_count, totals.sum.capped_vertices, totals.sum.dropped_gradient_max,
       totals.sum.dropped_gradient_sum);
   std::printf("fallbacks  ");
-  for (NormalMethod method : kAllMethods)
+  for (NormalMethod method : kLinearBlendMethods)
     std::printf(" %s %zu", std::string(method_name(method)).c_str(),
                 posed.fallback_vertices[method_index(method)]);
   std::printf("  (vertices with a degenerate normal, replaced by a defined one)\n");

@@ -76,20 +76,20 @@ nlohmann::ordered_json stats_document(const CharacterOptions& options,
                                       std::span<const TimeErrorStats> over_time) {
   PrepareTotals totals;
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
-  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
+  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kLinearBlendMethods);
   doc["scene"] = loaded.label;
   if (options.model.empty())
     doc["resolution"] = options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution;
   nlohmann::ordered_json fallbacks = nlohmann::ordered_json::object();
-  for (NormalMethod method : kAllMethods)
+  for (NormalMethod method : kLinearBlendMethods)
     fallbacks[std::string(method_name(method))] = posed.fallback_vertices[method_index(method)];
   doc["fallbacks"] = fallbacks;
   doc["dropped_gradient"] = {{"vertices", totals.sum.capped_vertices},
                              {"max", totals.sum.dropped_gradient_max},
                              {"sum", totals.sum.dropped_gradient_sum}};
   doc["influences_per_vertex"] = totals.sum.influence_count;
-  if (!joints.empty()) doc["joints"] = joints_to_json(joints, kAllMethods);
-  if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, kAllMethods);
+  if (!joints.empty()) doc["joints"] = joints_to_json(joints, kLinearBlendMethods);
+  if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, kLinearBlendMethods);
   return doc;
 }
 
@@ -121,7 +121,7 @@ nlohmann::ordered_json focus_to_json(const CompareStill& still) {
 nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                         const CharacterErrorStats& stats, const CompareStill& still,
                                         const RenderSettings& settings, const std::string& image) {
-  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kAllMethods);
+  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kLinearBlendMethods);
   nlohmann::ordered_json panels = nlohmann::ordered_json::array();
   for (const ErrorPanelStats& e : still.errors)
     panels.push_back({{"method", std::string(method_name(e.method))},

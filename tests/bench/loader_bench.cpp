@@ -55,7 +55,7 @@ void BM_SampleAndPose(benchmark::State& state, const char* file, bool all_method
   const double time = animation < 0 ? 0.0 : 0.5 * character.animations[0].end_time();
   const std::array<NormalMethod, 1> exact = {NormalMethod::kExact};
   const std::span<const NormalMethod> methods = all_methods
-                                                    ? std::span<const NormalMethod>(kAllMethods)
+                                                    ? std::span<const NormalMethod>(kLinearBlendMethods)
                                                     : std::span<const NormalMethod>(exact);
   std::size_t vertices = 0;
   for (const PreparedMesh& mesh : prepared.parts) vertices += mesh.vertex_count;

@@ -48,7 +48,7 @@ struct Fixture {
     prepared = prepare_character(character);
     const int animation = character.animations.empty() ? -1 : 0;
     const double time = animation < 0 ? 0.0 : most_bent_time(character, animation);
-    posed = pose_character(prepared, sample_frame_pose(character, animation, time), kAllMethods);
+    posed = pose_character(prepared, sample_frame_pose(character, animation, time), kLinearBlendMethods);
     scene = std::make_unique<RayScene>(device, prepared, posed);
     settings.width = 640, settings.height = 480, settings.spp = 4;
     view = make_frame_view(posed, settings);

@@ -26,9 +26,9 @@ void BM_JointErrorStats(benchmark::State& state) {
     return state.SkipWithError(("shared model " + kModel.string() + " is absent").c_str());
   const Character character = load_gltf(kModel);
   const PreparedCharacter prepared = prepare_character(character);
-  const PosedCharacter posed = pose_at(prepared, 0, 0.5, kAllMethods, tbb_ranges());
+  const PosedCharacter posed = pose_at(prepared, 0, 0.5, kLinearBlendMethods, tbb_ranges());
   for (auto _ : state)
-    benchmark::DoNotOptimize(joint_error_stats(prepared, posed, kAllMethods, NormalMethod::kEq2));
+    benchmark::DoNotOptimize(joint_error_stats(prepared, posed, kLinearBlendMethods, NormalMethod::kEq2));
 }
 BENCHMARK(BM_JointErrorStats)->Unit(benchmark::kMillisecond);
 
@@ -38,7 +38,7 @@ void BM_ErrorOverTime32(benchmark::State& state) {
   const Character character = load_gltf(kModel);
   const PreparedCharacter prepared = prepare_character(character);
   for (auto _ : state)
-    benchmark::DoNotOptimize(error_over_time(prepared, 0, 32, kAllMethods, tbb_ranges()));
+    benchmark::DoNotOptimize(error_over_time(prepared, 0, 32, kLinearBlendMethods, tbb_ranges()));
 }
 BENCHMARK(BM_ErrorOverTime32)->Unit(benchmark::kMillisecond);
 
@@ -47,14 +47,14 @@ void BM_PlotCharts(benchmark::State& state, ChartFormat format) {
     return state.SkipWithError(("shared model " + kModel.string() + " is absent").c_str());
   const Character character = load_gltf(kModel);
   const PreparedCharacter prepared = prepare_character(character);
-  const PosedCharacter posed = pose_at(prepared, 0, 0.5, kAllMethods, tbb_ranges());
+  const PosedCharacter posed = pose_at(prepared, 0, 0.5, kLinearBlendMethods, tbb_ranges());
   const std::vector<TimeErrorStats> over_time =
-      error_over_time(prepared, 0, 32, kAllMethods, tbb_ranges());
+      error_over_time(prepared, 0, 32, kLinearBlendMethods, tbb_ranges());
   for (auto _ : state) {
     const std::vector<Chart> charts = {
-        angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kExact),
-        angle_cdf_chart(prepared, posed, kAllMethods, NormalMethod::kRecomputed),
-        p95_over_time_chart(over_time, kAllMethods)};
+        angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kExact),
+        angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kRecomputed),
+        p95_over_time_chart(over_time, kLinearBlendMethods)};
     benchmark::DoNotOptimize(encode_charts(charts, format, 560, 400));
   }
 }

@@ -54,14 +54,14 @@ TEST(StatsCli, JsonHasTheStableKeysAndTheLibrarysNumbers) {
   const Character arm = make_builtin_character("arm", 16);
   const PreparedCharacter prepared = prepare_character(arm);
   const PosedCharacter posed =
-      pose_character(prepared, sample_frame_pose(arm, 0, 1.0), kAllMethods);
-  const CharacterErrorStats stats = character_error_stats(prepared, posed, kAllMethods);
+      pose_character(prepared, sample_frame_pose(arm, 0, 1.0), kLinearBlendMethods);
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, kLinearBlendMethods);
 
   const std::vector<std::string> expected_order = {"exact", "eq2", "eq3", "blended", "recomputed"};
   std::vector<std::string> order;
   for (const auto& [name, value] : doc.at("methods").items()) order.push_back(name);
   EXPECT_EQ(order, expected_order);
-  for (NormalMethod method : kAllMethods) {
+  for (NormalMethod method : kLinearBlendMethods) {
     const std::string name(method_name(method));
     SCOPED_TRACE(name);
     const int i = method_index(method);

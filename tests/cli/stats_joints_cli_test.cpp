@@ -39,9 +39,9 @@ TEST(StatsByJointCli, JsonListsEveryJointWorstFirstWithTheLibrarysNumbers) {
   // Oracle: the library in-process at the same pose.
   const Character arm = make_builtin_character("arm", 16);
   const PreparedCharacter prepared = prepare_character(arm);
-  const PosedCharacter posed = pose_at(prepared, 0, 1.0, kAllMethods);
+  const PosedCharacter posed = pose_at(prepared, 0, 1.0, kLinearBlendMethods);
   const std::vector<JointErrorStats> expected =
-      joint_error_stats(prepared, posed, kAllMethods, NormalMethod::kEq2);
+      joint_error_stats(prepared, posed, kLinearBlendMethods, NormalMethod::kEq2);
   std::size_t total = 0;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const nlohmann::ordered_json& joint = joints[j];
@@ -49,7 +49,7 @@ TEST(StatsByJointCli, JsonListsEveryJointWorstFirstWithTheLibrarysNumbers) {
     EXPECT_EQ(joint.at("index"), expected[j].node);
     EXPECT_EQ(joint.at("vertices"), expected[j].vertices);
     total += joint.at("vertices").get<std::size_t>();
-    for (NormalMethod m : kAllMethods) {
+    for (NormalMethod m : kLinearBlendMethods) {
       SCOPED_TRACE(expected[j].name + " " + std::string(method_name(m)));
       const nlohmann::ordered_json& s = joint.at("methods").at(std::string(method_name(m)));
       expect_stats(s.at("vs_exact"), expected[j].vs_exact[method_index(m)]);

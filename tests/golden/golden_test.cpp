@@ -75,7 +75,7 @@ std::unique_ptr<PosedScene> pose_builtin(const std::string& name, const RenderSe
   s->prepared = std::make_unique<PreparedCharacter>(prepare_character(s->character));
   const FramePose pose =
       sample_frame_pose(s->character, animation, s->character.showcase_time.value_or(0.0));
-  s->posed = pose_character(*s->prepared, pose, kAllMethods);
+  s->posed = pose_character(*s->prepared, pose, kLinearBlendMethods);
   s->scene = std::make_unique<RayScene>(device(), *s->prepared, s->posed);
   s->view = make_frame_view(s->posed, settings);
   return s;

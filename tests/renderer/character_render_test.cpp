@@ -34,7 +34,7 @@ std::unique_ptr<Posed> pose_showcase(Character character) {
                       : p->character.showcase_time ? *p->character.showcase_time
                                                    : most_bent_time(p->character, animation);
   p->posed =
-      pose_character(p->prepared, sample_frame_pose(p->character, animation, time), kAllMethods);
+      pose_character(p->prepared, sample_frame_pose(p->character, animation, time), kLinearBlendMethods);
   return p;
 }
 
@@ -57,7 +57,7 @@ void expect_error_view_within_vertex_angles(const Posed& p, const std::string& w
   settings.width = 160, settings.height = 120, settings.spp = 2;
   const FrameView view = make_frame_view(p.posed, settings);
   const FrameHits hits = trace_frame(scene, view, settings);
-  const CharacterErrorStats stats = character_error_stats(p.prepared, p.posed, kAllMethods);
+  const CharacterErrorStats stats = character_error_stats(p.prepared, p.posed, kLinearBlendMethods);
   for (NormalMethod method : {NormalMethod::kEq2, NormalMethod::kEq3, NormalMethod::kBlended}) {
     const ErrorView error = shade_error(hits, scene, p.posed, method, settings);
     const int m = method_index(method), e = method_index(NormalMethod::kExact);

@@ -28,7 +28,7 @@ struct ArmScene {
   Character character = make_builtin_character("arm");
   PreparedCharacter prepared = prepare_character(character);
   PosedCharacter posed = pose_character(
-      prepared, sample_frame_pose(character, 0, *character.showcase_time), kAllMethods);
+      prepared, sample_frame_pose(character, 0, *character.showcase_time), kLinearBlendMethods);
   EmbreeDevice device;
   RayScene scene{device, prepared, posed};
   RenderSettings settings = [] {

@@ -22,8 +22,8 @@ Level measure_at_showcase(const char* name, int resolution) {
   const Character character = make_builtin_character(name, resolution);
   const PreparedCharacter prepared = prepare_character(character);
   const FramePose pose = sample_frame_pose(character, 0, character.showcase_time.value());
-  const PosedCharacter posed = pose_character(prepared, pose, kAllMethods);
-  return {resolution, character_error_stats(prepared, posed, kAllMethods)};
+  const PosedCharacter posed = pose_character(prepared, pose, kLinearBlendMethods);
+  return {resolution, character_error_stats(prepared, posed, kLinearBlendMethods)};
 }
 
 TEST(Convergence, ExactConvergesToRecomputedWhileApproximationsDoNot) {

@@ -35,8 +35,8 @@ TEST(ErrorOverTime, EachSampleIsTheOneTimeStatisticsAtItsTime) {
   for (std::size_t i = 0; i < over_time.size(); ++i) {
     const double time = 2.0 * static_cast<double>(i) / 4.0;  // the bend runs from 0 to 2 s
     EXPECT_DOUBLE_EQ(over_time[i].time, time);
-    const PosedCharacter posed = pose_at(prepared, 0, time, kAllMethods);
-    const CharacterErrorStats expected = character_error_stats(prepared, posed, kAllMethods);
+    const PosedCharacter posed = pose_at(prepared, 0, time, kLinearBlendMethods);
+    const CharacterErrorStats expected = character_error_stats(prepared, posed, kLinearBlendMethods);
     for (NormalMethod m : methods) {
       const int k = method_index(m);
       SCOPED_TRACE(std::string(method_name(m)) + " at " + std::to_string(time));
@@ -63,8 +63,8 @@ TEST(ErrorOverTime, ACharacterWithoutAnimationIsAnInputError) {
   Character arm = make_builtin_character("arm", 12);
   arm.animations.clear();
   const PreparedCharacter prepared = prepare_character(arm);
-  EXPECT_THROW(error_over_time(prepared, 0, 4, kAllMethods), InputError);
-  EXPECT_THROW(error_over_time(prepared, -1, 4, kAllMethods), InputError);
+  EXPECT_THROW(error_over_time(prepared, 0, 4, kLinearBlendMethods), InputError);
+  EXPECT_THROW(error_over_time(prepared, -1, 4, kLinearBlendMethods), InputError);
 }
 
 }  // namespace

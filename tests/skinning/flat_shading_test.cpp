@@ -80,7 +80,7 @@ TEST(FlatShading, EveryMethodGivesThePosedFaceNormal) {
       EXPECT_LT(glm::length(glm::dvec3(positions[corners[k]]) -
                             glm::dvec3(welded.posed.parts[0].positions[input.triangles[t][k]])),
                 1e-6);
-      for (NormalMethod m : kAllMethods)
+      for (NormalMethod m : kLinearBlendMethods)
         EXPECT_LT(glm::length(testing::normal_at(rig.posed, m, corners[k]) - expected), 1e-5)
             << method_name(m) << " triangle " << t;
     }
@@ -96,14 +96,14 @@ TEST(FlatShading, StatisticsLeaveFlatPartsOutAndSayHowMany) {
   c.parts.push_back(smooth_part);
   const auto rig = pose_all(c);
   EXPECT_FALSE(rig.prepared.parts[1].flat_shaded);
-  const CharacterErrorStats stats = character_error_stats(rig.prepared, rig.posed, kAllMethods);
+  const CharacterErrorStats stats = character_error_stats(rig.prepared, rig.posed, kLinearBlendMethods);
   const std::size_t flat = 3 * c.parts[0].mesh.triangles.size();
   const std::size_t smooth = c.parts[1].mesh.positions.size();
   EXPECT_EQ(stats.vertices, flat + smooth);
   EXPECT_EQ(stats.flat_shaded_vertices, flat);
   EXPECT_EQ(stats.flat_shaded_parts, 1u);
   EXPECT_EQ(stats.excluded_from_recomputed, 0u);
-  for (NormalMethod m : kAllMethods) {
+  for (NormalMethod m : kLinearBlendMethods) {
     EXPECT_EQ(stats.vs_exact[method_index(m)].count, smooth);
     EXPECT_EQ(stats.vs_recomputed[method_index(m)].count, smooth);
   }
@@ -125,7 +125,7 @@ TEST(FlatShading, SmoothMissingNormalsWeldsAsProceduralPartsDo) {
   EXPECT_TRUE(mesh.source_vertex.empty());
   EXPECT_EQ(mesh.vertex_count, file.parts[0].mesh.positions.size());
   EXPECT_EQ(mesh.weld_group_count, b.prepared.parts[0].weld_group_count);
-  for (NormalMethod m : kAllMethods)
+  for (NormalMethod m : kLinearBlendMethods)
     for (std::size_t v = 0; v < mesh.vertex_count; ++v)
       EXPECT_EQ(testing::normal_at(a.posed, m, v), testing::normal_at(b.posed, m, v));
 }
@@ -141,7 +141,7 @@ TEST(FlatShading, UnweldingTheCharacterFirstGivesTheSamePreparedMesh) {
   EXPECT_TRUE(b.prepared.parts[0].flat_shaded);
   EXPECT_TRUE(b.prepared.parts[0].source_vertex.empty());
   ASSERT_EQ(b.prepared.parts[0].vertex_count, a.prepared.parts[0].vertex_count);
-  for (NormalMethod m : kAllMethods)
+  for (NormalMethod m : kLinearBlendMethods)
     for (std::size_t v = 0; v < a.prepared.parts[0].vertex_count; ++v)
       EXPECT_EQ(testing::normal_at(a.posed, m, v), testing::normal_at(b.posed, m, v));
   Character smooth = c;

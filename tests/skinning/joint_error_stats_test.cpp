@@ -40,7 +40,7 @@ TEST(JointErrorStats, TheJointThatBendsMostIsWorstAndRegionsFollowTheWeights) {
   const Character chain = bent_chain();
   const testing::PosedRig rig = testing::pose_all(chain);
   const std::vector<JointErrorStats> joints =
-      joint_error_stats(rig.prepared, rig.posed, kAllMethods, NormalMethod::kEq2);
+      joint_error_stats(rig.prepared, rig.posed, kLinearBlendMethods, NormalMethod::kEq2);
   ASSERT_EQ(joints.size(), 3u);
   std::string ranking;
   for (const JointErrorStats& joint : joints)
@@ -75,7 +75,7 @@ TEST(JointErrorStats, EachRegionHoldsTheAnglesOfItsOwnVertices) {
   const Character chain = bent_chain();
   const testing::PosedRig rig = testing::pose_all(chain);
   const std::vector<JointErrorStats> joints =
-      joint_error_stats(rig.prepared, rig.posed, kAllMethods, NormalMethod::kBlended);
+      joint_error_stats(rig.prepared, rig.posed, kLinearBlendMethods, NormalMethod::kBlended);
   // Oracle: the angles of the rings of each region, computed here vertex by vertex.
   for (const JointErrorStats& joint : joints) {
     const int first_ring = joint.node == 0 ? 0 : joint.node == 1 ? 20 : 100;

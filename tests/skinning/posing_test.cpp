@@ -79,7 +79,7 @@ TEST(Posing, ElbowPoseAndMethodsOrdering) {
   const double a = glm::radians(100.0);
   EXPECT_LT(glm::length(centre - glm::dvec3(1 + std::cos(a), std::sin(a), 0)), 1e-5);
 
-  const CharacterErrorStats stats = character_error_stats(rig.prepared, rig.posed, kAllMethods);
+  const CharacterErrorStats stats = character_error_stats(rig.prepared, rig.posed, kLinearBlendMethods);
   EXPECT_EQ(stats.vertices, c.parts[0].mesh.positions.size());
   EXPECT_EQ(stats.excluded_from_recomputed, 0u);
   const auto& exact = stats.vs_recomputed[method_index(NormalMethod::kExact)];
@@ -103,7 +103,7 @@ TEST(Posing, UnnormalizedWeightsDegenerateTriangleIsolatedVertex) {
   RestMesh heavy = mesh;
   for (float& w : heavy.weights) w *= 1.004f;
   const auto a = pose_all(matrix_rig(mesh, bones)), b = pose_all(matrix_rig(heavy, bones));
-  for (NormalMethod m : kAllMethods)
+  for (NormalMethod m : kLinearBlendMethods)
     for (std::size_t v = 0; v < mesh.positions.size(); ++v)
       EXPECT_LT(angle_degrees(normal_at(a.posed, m, v), normal_at(b.posed, m, v)), 1e-3)
           << method_name(m);
@@ -115,7 +115,7 @@ TEST(Posing, UnnormalizedWeightsDegenerateTriangleIsolatedVertex) {
   const auto c = pose_all(matrix_rig(mesh, bones));
   EXPECT_EQ(c.prepared.parts[0].report.degenerate_triangles, 1u);
   EXPECT_EQ(c.prepared.parts[0].report.isolated_vertices, 1u);
-  for (NormalMethod m : kAllMethods)
+  for (NormalMethod m : kLinearBlendMethods)
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
       const glm::dvec3 n = normal_at(c.posed, m, v);
       ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
@@ -123,7 +123,7 @@ TEST(Posing, UnnormalizedWeightsDegenerateTriangleIsolatedVertex) {
     }
   // The isolated vertex has no posed face: recomputed falls back (counted) to its rest normal.
   EXPECT_EQ(c.posed.fallback_vertices[method_index(NormalMethod::kRecomputed)], 1u);
-  const CharacterErrorStats stats = character_error_stats(c.prepared, c.posed, kAllMethods);
+  const CharacterErrorStats stats = character_error_stats(c.prepared, c.posed, kLinearBlendMethods);
   EXPECT_EQ(stats.excluded_from_recomputed, 1u);
   EXPECT_EQ(stats.vs_recomputed[0].count, mesh.positions.size() - 1);
 }
@@ -145,7 +145,7 @@ TEST(Posing, RigidPartFollowsItsNode) {
     const glm::dvec3 expected =
         glm::dvec3(world * glm::dvec4(glm::dvec3(hat.mesh.positions[v]), 1));
     EXPECT_LT(glm::length(glm::dvec3(rig.posed.parts[1].positions[v]) - expected), 1e-5);
-    for (NormalMethod m : kAllMethods)
+    for (NormalMethod m : kLinearBlendMethods)
       EXPECT_LT(angle_degrees(normal_at(rig.posed, m, v, 1),
                               normal_at(rig.posed, NormalMethod::kExact, v, 1)),
                 1e-3);

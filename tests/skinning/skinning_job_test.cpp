@@ -138,7 +138,7 @@ TEST(SkinningJob, SameMatrixOnEveryBone) {
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
       const PreparedMesh& m = rig.prepared.parts[0];
       const glm::dvec3 expected = r * glm::dvec3(m.nx[v], m.ny[v], m.nz[v]);
-      for (NormalMethod method : kAllMethods)
+      for (NormalMethod method : kLinearBlendMethods)
         EXPECT_LT(angle_rad(normal_at(rig.posed, method, v), expected), 1e-4)
             << method_name(method) << " vertex " << v;
     }
@@ -202,7 +202,7 @@ TEST(SkinningJob, BoneScaledToZeroGivesFiniteCountedNormals) {
   std::size_t on_zero_bone = 0;
   for (std::size_t v = 0; v < m.vertex_count; ++v) on_zero_bone += mesh.weights[2 * v + 1] == 1.0f;
   ASSERT_GT(on_zero_bone, 0u);
-  for (NormalMethod method : kAllMethods) {
+  for (NormalMethod method : kLinearBlendMethods) {
     for (std::size_t v = 0; v < m.vertex_count; ++v) {
       const glm::dvec3 n = normal_at(rig.posed, method, v);
       ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z))

@@ -153,7 +153,7 @@ inline PosedRig pose_all(const Character& character, const PrepareOptions& optio
   PosedRig rig;
   rig.prepared = prepare_character(character, options);
   rig.pose = sample_frame_pose(character, -1, 0.0);
-  rig.posed = pose_character(rig.prepared, rig.pose, kAllMethods);
+  rig.posed = pose_character(rig.prepared, rig.pose, kLinearBlendMethods);
   return rig;
 }
 

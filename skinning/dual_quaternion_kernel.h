@@ -1,0 +1,181 @@
+// Dual quaternion skinning (Kavan, Collins, Zara, O'Sullivan 2008) as a model of the skinning
+// loop (skinning_kernel.h), beside LinearBlend: the same interface (Sums, add_influence(),
+// position(), normal()), over the same lanes. The math, and the derivation of the exact normal,
+// are in skinning/README.md ("Dual quaternion skinning"). Internal to skinning/.
+#pragma once
+
+#include <cstddef>
+
+#include "skinning/kernel_lanes.h"
+
+namespace skinray::kernel {
+
+// Quaternions over lanes as (x, y, z, w).
+template <class L>
+[[gnu::always_inline]] inline L dot4(const L (&a)[4], const L (&b)[4]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+}
+
+// The vector part of X Y*: y_w X - x_w Y - X x Y (vectors of X and Y).
+template <class L>
+[[gnu::always_inline]] inline Vec3<L> vec_times_conjugate(const L (&x)[4], const L (&y)[4]) {
+  const Vec3<L> xv{x[0], x[1], x[2]}, yv{y[0], y[1], y[2]};
+  const Vec3<L> c = cross(xv, yv);
+  return {y[3] * xv.x - x[3] * yv.x - c.x, y[3] * xv.y - x[3] * yv.y - c.y,
+          y[3] * xv.z - x[3] * yv.z - c.z};
+}
+
+// The vector part of D u R* for a pure quaternion u: with P = D u = (d_w u + D x u, -D . u),
+// vec(P R*). For D = R it is R u R* = |R|^2 rot(R) u.
+template <class L>
+[[gnu::always_inline]] inline Vec3<L> vec_sandwich(const L (&d)[4], const Vec3<L>& u,
+                                                   const L (&r)[4]) {
+  const Vec3<L> dv{d[0], d[1], d[2]};
+  const Vec3<L> c = cross(dv, u);
+  const L p[4] = {d[3] * u.x + c.x, d[3] * u.y + c.y, d[3] * u.z + c.z, -dot(dv, u)};
+  return vec_times_conjugate(p, r);
+}
+
+// Per bone, BoneDualQuaternion as floats: real x y z w, dual x y z w, S column-major.
+inline constexpr int kDualQuaternionElements = 17;
+inline constexpr int kScaleShearElement = 8;  // first element of S
+
+// Dual quaternion linear blending with the scale/shear parts blended linearly and applied first:
+// u = S v', S = sum_i w_i S_i; b = (r, e) = sum_i s_i w_i q_i, s_i = +-1 so that slot i's real
+// part is in the hemisphere of slot 0's (rest preparation sorts slot 0 to the largest weight);
+// v = (r u r* + 2 vec(e r*)) / |r|^2, the rigid transform of the normalized b.
+// Normal methods: kExact, from the Jacobian of the whole map (weight gradients through S and
+// through the normalization of b); kRotation, rot(r) cof(S) n'.
+template <NormalMethod M, bool ImpliedLastGradient = false>
+struct DualQuaternionBlend {
+  static constexpr SkinningModel kSkinning = SkinningModel::kDualQuaternion;
+  static constexpr NormalMethod kMethod = M;
+  static constexpr bool kNormals = M != NormalMethod::kRecomputed;
+  static constexpr bool kGradients = M == NormalMethod::kExact;
+  static constexpr bool kImpliedLastGradient = kGradients && ImpliedLastGradient;
+
+  template <class L>
+  struct Sums {
+    L pivot[4]{};          // slot 0's real part
+    L r[4]{}, e[4]{};      // b: real and dual part
+    L s[3][3]{};           // S (row, column)
+    L sa{}, sb{};          // exact: sum a_i, sum b_i (the implied slot)
+    L dr1[4]{}, de1[4]{};  // exact: db along t1, sum_i s_i a_i q_i
+    L dr2[4]{}, de2[4]{};  // exact: db along t2, sum_i s_i b_i q_i
+    L g1[3]{}, g2[3]{};    // exact: dS along t1, t2 applied to v': sum_i a_i S_i v'
+  };
+
+  template <class L, class Io>
+  [[gnu::always_inline]] static void add_influence(Sums<L>& sums, const Io& io, int k, bool last,
+                                                   std::size_t slot, const Vec3<L>& v) {
+    using Ops = Lane<L>;
+    const KernelArgs& args = io.args;
+    const L w = io.load(args.weight, slot);
+    L q[8];
+    io.dual_quaternion_elements(k, slot, 0, q);
+    L sign = Ops::splat(1.0f);
+    if (k == 0) {
+      for (int c = 0; c < 4; ++c) sums.pivot[c] = q[c];
+    } else {
+      const L real[4] = {q[0], q[1], q[2], q[3]};
+      sign = Ops::select(Ops::nonnegative(dot4(real, sums.pivot)), Ops::splat(1.0f),
+                         Ops::splat(-1.0f));
+    }
+    const L ws = w * sign;
+#pragma GCC unroll 4
+    for (int c = 0; c < 4; ++c) sums.r[c] += ws * q[c], sums.e[c] += ws * q[4 + c];
+    L ai{}, bi{};
+    if constexpr (kGradients) {
+      if (kImpliedLastGradient && last)
+        ai = -sums.sa, bi = -sums.sb;
+      else
+        ai = io.load(args.ga, slot), bi = io.load(args.gb, slot);
+      sums.sa += ai, sums.sb += bi;
+      const L as = ai * sign, bs = bi * sign;
+#pragma GCC unroll 4
+      for (int c = 0; c < 4; ++c) {
+        sums.dr1[c] += as * q[c], sums.de1[c] += as * q[4 + c];
+        sums.dr2[c] += bs * q[c], sums.de2[c] += bs * q[4 + c];
+      }
+    }
+    // S_i a column at a time, so that only one column is live.
+    L u[3]{};
+#pragma GCC unroll 3
+    for (int c = 0; c < 3; ++c) {
+      L column[3];
+      io.dual_quaternion_elements(k, slot, kScaleShearElement + 3 * c, column);
+      const L vc = c == 0 ? v.x : c == 1 ? v.y : v.z;
+#pragma GCC unroll 3
+      for (int r = 0; r < 3; ++r) {
+        sums.s[r][c] += w * column[r];
+        if constexpr (kGradients) u[r] += column[r] * vc;
+      }
+    }
+    if constexpr (kGradients) {
+#pragma GCC unroll 3
+      for (int r = 0; r < 3; ++r) sums.g1[r] += ai * u[r], sums.g2[r] += bi * u[r];
+    }
+  }
+
+  template <class L>
+  [[gnu::always_inline]] static Vec3<L> times(const L (&m)[3][3], const Vec3<L>& v) {
+    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+  }
+
+  // |r|^2 v = r u r* + 2 vec(e r*).
+  template <class L>
+  [[gnu::always_inline]] static Vec3<L> scaled_position(const Sums<L>& s, const Vec3<L>& u) {
+    const Vec3<L> rotated = vec_sandwich(s.r, u, s.r);
+    const Vec3<L> moved = vec_times_conjugate(s.e, s.r);
+    return {rotated.x + 2.0f * moved.x, rotated.y + 2.0f * moved.y, rotated.z + 2.0f * moved.z};
+  }
+
+  template <class L>
+  [[gnu::always_inline]] static Vec3<L> position(const Sums<L>& s, const Vec3<L>& v) {
+    const Vec3<L> p = scaled_position(s, times(s.s, v));
+    const L inv = Lane<L>::reciprocal(dot4(s.r, s.r));
+    return {p.x * inv, p.y * inv, p.z * inv};
+  }
+
+  // |r|^2 J t for a rest tangent t: with db = (dr, de) = sum_i s_i (g_i . t) q_i and
+  // du = S t + dS v', r du r* + 2 vec(dr u r*) + 2 vec(de r* + e dr*) - 2 (r . dr) v.
+  template <class L>
+  [[gnu::always_inline]] static Vec3<L> scaled_jacobian(const Sums<L>& s, const Vec3<L>& u,
+                                                        const Vec3<L>& p, const Vec3<L>& t,
+                                                        const L (&g)[3], const L (&dr)[4],
+                                                        const L (&de)[4]) {
+    const Vec3<L> st = times(s.s, t);
+    const Vec3<L> du{st.x + g[0], st.y + g[1], st.z + g[2]};
+    const Vec3<L> a = vec_sandwich(s.r, du, s.r);
+    const Vec3<L> b = vec_sandwich(dr, u, s.r);
+    const Vec3<L> c = vec_times_conjugate(de, s.r);
+    const Vec3<L> d = vec_times_conjugate(s.e, dr);
+    const L f = 2.0f * dot4(s.r, dr);
+    return {a.x + 2.0f * (b.x + c.x + d.x) - f * p.x, a.y + 2.0f * (b.y + c.y + d.y) - f * p.y,
+            a.z + 2.0f * (b.z + c.z + d.z) - f * p.z};
+  }
+
+  // The method's normal at rest position v (posed: p) with rest normal n'.
+  template <class L>
+  [[gnu::always_inline]] static NormalSample<L> normal(const Sums<L>& s, const Vec3<L>& v,
+                                                       const Vec3<L>& p, const Vec3<L>& rest_n) {
+    if constexpr (M == NormalMethod::kExact) {
+      Vec3<L> t1, t2;
+      rest_tangent_frame(rest_n, t1, t2);
+      const Vec3<L> u = times(s.s, v);
+      const Vec3<L> j1 = scaled_jacobian(s, u, p, t1, s.g1, s.dr1, s.de1);
+      const Vec3<L> j2 = scaled_jacobian(s, u, p, t2, s.g2, s.dr2, s.de2);
+      const Vec3<L> n = cross(j1, j2);
+      return {n.x, n.y, n.z, dot(j1, j1) * dot(j2, j2)};
+    } else {  // kRotation
+      const L n2 = dot4(s.r, s.r);
+      const L f2 = frobenius2(s.s);
+      const Vec3<L> n = vec_sandwich(s.r, cofactor_times(s.s, rest_n), s.r);
+      return {n.x, n.y, n.z, (n2 * f2) * (n2 * f2)};
+    }
+  }
+};
+
+}  // namespace skinray::kernel
