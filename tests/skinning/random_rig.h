@@ -2,8 +2,11 @@
 // skinning/README.md to test it against (skinning_job_test.cpp, skinning_kernels_test.cpp).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -172,6 +175,169 @@ inline std::vector<SkinningKernel> runnable_kernels(std::size_t bone_count) {
         (kernel != SkinningKernel::kAvx512 || bone_count <= kAvx512MaxBones))
       kernels.push_back(kernel);
   return kernels;
+}
+
+// Dual quaternion skinning (dual_quaternion_test.cpp). One bone by its parts,
+// M = [R(q) | t] [S | 0], the unit quaternion q (x, y, z, w) with whichever sign it was given,
+// every value representable in float (so that the float inputs the job gets are these).
+struct DqBoneParts {
+  glm::dvec4 q;
+  glm::dvec3 t;
+  glm::dmat3 s;  // column-major
+};
+
+// R(q) of a unit quaternion (x, y, z, w), column-major, written out.
+inline glm::dmat3 rotation_matrix(glm::dvec4 q) {
+  const double x = q.x, y = q.y, z = q.z, w = q.w;
+  glm::dmat3 r;
+  r[0] = glm::dvec3(1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y));
+  r[1] = glm::dvec3(2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x));
+  r[2] = glm::dvec3(2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y));
+  return r;
+}
+
+inline glm::dvec4 rounded_to_float(glm::dvec4 v) {
+  return glm::dvec4(glm::vec4(v));
+}
+
+// The 4x4 matrix [R(q) | t] [S | 0].
+inline glm::dmat4 bone_matrix(const DqBoneParts& b) {
+  glm::dmat4 m(rotation_matrix(b.q) * b.s);
+  m[3] = glm::dvec4(b.t, 1.0);
+  return m;
+}
+
+// A random unit quaternion (x, y, z, w) turning up to 340 degrees either way about a random
+// axis, given with a random sign: w < 0 for half of them, and about half of the pairs more than
+// 180 degrees apart (q_i . q_j < 0), so that the hemisphere choice matters.
+inline glm::dvec4 random_quaternion(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  glm::dvec3 axis;
+  do axis = glm::dvec3(u(rng), u(rng), u(rng));
+  while (glm::length(axis) < 0.2 || glm::length(axis) > 1.0);
+  const double half = 0.5 * glm::radians(340.0 * u(rng));
+  glm::dvec4 q(std::sin(half) * glm::normalize(axis), std::cos(half));
+  if (u(rng) < 0) q = -q;
+  return rounded_to_float(q);
+}
+
+// A random scale/shear: symmetric positive definite (Q diag(l) Q^T, l in [0.6, 1.7]: then R(q)
+// is the polar factor of M and compute_bone_dual_quaternions must find these parts), or, when
+// not `symmetric`, I + a random 0.35 perturbation with det > 0.3 (a shear the polar
+// decomposition would split differently; only for parts given to the job directly).
+inline glm::dmat3 random_scale_shear(std::mt19937& rng, bool symmetric) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), l(0.6, 1.7);
+  glm::dmat3 s;
+  if (symmetric) {
+    const glm::dmat3 q =
+        rotation_matrix(glm::normalize(glm::dvec4(u(rng), u(rng), u(rng), u(rng))));
+    s = q *
+        glm::dmat3(glm::dvec3(l(rng), 0, 0), glm::dvec3(0, l(rng), 0), glm::dvec3(0, 0, l(rng))) *
+        glm::transpose(q);
+    s = 0.5 * (s + glm::transpose(s));
+  } else {
+    do {
+      s = glm::dmat3(1.0);
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) s[c][r] += 0.35 * u(rng);
+    } while (glm::determinant(s) < 0.3);
+  }
+  for (int c = 0; c < 3; ++c) s[c] = glm::dvec3(glm::vec3(s[c]));
+  return s;
+}
+
+struct RandomDqRig {
+  RandomRig rig;  // bones: the matrices of `parts`
+  std::vector<DqBoneParts> parts;
+  std::vector<BoneDualQuaternion> dqs;  // `parts` as given (signs kept), or decomposed
+};
+
+// The parts as the job's input directly: real = q (with its sign), dual = (1/2) (t, 0) q
+// (written out), S.
+inline std::vector<BoneDualQuaternion> given_dual_quaternions(const std::vector<DqBoneParts>& p) {
+  std::vector<BoneDualQuaternion> out;
+  for (const DqBoneParts& b : p) {
+    const glm::dvec3 qv(b.q), t = b.t;
+    BoneDualQuaternion d;
+    d.real = glm::vec4(b.q);
+    d.dual = glm::vec4(glm::dvec4(0.5 * (b.q.w * t + glm::cross(t, qv)), -0.5 * glm::dot(t, qv)));
+    d.scale_shear = glm::mat3(b.s);
+    out.push_back(d);
+  }
+  return out;
+}
+
+// random_rig's vertices and gradients (the same layouts) on bones built from random parts:
+// `k` distinct joints per vertex, weights sorted so that slot 0 has the largest (as rest
+// preparation stores them), and joints re-drawn where a slot's quaternion is within 0.02 of
+// orthogonal to slot 0's (where float and double could choose different hemispheres).
+// `decomposed`: symmetric S and dqs from compute_bone_dual_quaternions(bones); else the given
+// parts (any S) directly.
+inline RandomDqRig random_dq_rig(std::size_t n, int k, int bone_count, uint32_t seed,
+                                 double translation, bool decomposed, bool capped = false) {
+  RandomDqRig dq;
+  dq.rig = random_rig(n, k, std::max(bone_count, k), seed, translation, capped);
+  RandomRig& rig = dq.rig;
+  std::mt19937 rng(seed * 7919u + 13u);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  rig.bones.clear();
+  for (int b = 0; b < std::max(bone_count, k); ++b) {
+    DqBoneParts p;
+    p.q = random_quaternion(rng);
+    p.t = glm::dvec3(glm::vec3(glm::dvec3(u(rng), u(rng), u(rng)) * translation));
+    p.s = random_scale_shear(rng, decomposed);
+    dq.parts.push_back(p);
+    rig.bones.push_back(to_bone(bone_matrix(p)));
+  }
+  PreparedMesh& mesh = rig.mesh;
+  const int bones = static_cast<int>(dq.parts.size());
+  for (std::size_t v = 0; v < n; ++v) {
+    std::vector<int> joints;
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      joints.clear();
+      while (static_cast<int>(joints.size()) < k) {
+        const int j = static_cast<int>(rng() % bones);
+        if (std::find(joints.begin(), joints.end(), j) == joints.end()) joints.push_back(j);
+      }
+      bool clear = true;
+      for (int i = 1; i < k; ++i)
+        clear = clear && std::abs(glm::dot(dq.parts[joints[i]].q, dq.parts[joints[0]].q)) > 0.02;
+      if (clear) break;
+    }
+    std::vector<std::pair<float, int>> slots;  // (weight, slot), largest weight first
+    for (int i = 0; i < k; ++i) slots.push_back({mesh.weight[i * n + v], i});
+    std::sort(slots.begin(), slots.end(), [](auto a, auto b) { return a.first > b.first; });
+    for (int i = 0; i < k; ++i) {
+      mesh.weight[i * n + v] = slots[i].first;
+      mesh.joint[i * n + v] = static_cast<uint16_t>(joints[i]);
+    }
+  }
+  dq.dqs = given_dual_quaternions(dq.parts);
+  if (decomposed) compute_bone_dual_quaternions(rig.bones, dq.dqs);
+  return dq;
+}
+
+// Runs `method` under dual quaternion skinning with `dqs` (the rig's unless given).
+inline JobOutput run_dqs(const RandomDqRig& dq, NormalMethod method,
+                         SkinningKernel kernel = SkinningKernel::kAuto,
+                         const std::vector<BoneDualQuaternion>* dqs = nullptr) {
+  JobOutput o;
+  const RandomRig& rig = dq.rig;
+  const std::size_t n = rig.n;
+  o.x.resize(n), o.y.resize(n), o.z.resize(n), o.nx.resize(n), o.ny.resize(n), o.nz.resize(n);
+  SkinningJob job;
+  job.skinning = SkinningModel::kDualQuaternion;
+  job.method = method;
+  job.kernel = kernel;
+  job.bones = rig.bones;
+  job.bone_dqs = dqs ? *dqs : dq.dqs;
+  job.SetRest(rig.mesh);
+  job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
+  job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
+  std::string why;
+  EXPECT_TRUE(job.Validate(&why)) << why;
+  EXPECT_TRUE(job.Run(&o.counters));
+  return o;
 }
 
 }  // namespace skinray::job_testing
