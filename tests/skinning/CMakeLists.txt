@@ -16,5 +16,6 @@ skinray_add_test(skinning_tests LABEL skinning
     builtin_characters_test.cpp
     convergence_test.cpp
     dual_quaternion_test.cpp
+    dual_quaternion_characters_test.cpp
   LIBS skinray_skinning skinray_scenes)
 target_include_directories(skinning_tests PRIVATE ${PROJECT_SOURCE_DIR})
