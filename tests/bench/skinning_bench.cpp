@@ -1,5 +1,6 @@
-// Skinning throughput (million vertices per second, positions + normals) per normal method,
-// 4 influences, 50k and 1M vertices, one thread and all threads. Run:
+// Skinning throughput (million vertices per second, positions + normals) per normal method
+// (linear blend, and dual quaternion skinning's rotation and exact), 4 influences, 50k and 1M
+// vertices, one thread and all threads. Run:
 //   build/tests/bench/skinning_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 // SKINRAY_KERNEL=avx512|portable-avx512|avx2|baseline|auto forces one kernel (cpu_features.h);
@@ -34,6 +35,7 @@ struct BenchRig {
   PreparedMesh mesh;
   std::vector<BoneMatrix> bones;
   std::vector<BoneNormalMatrix> bone_normals;
+  std::vector<BoneDualQuaternion> bone_dqs;  // dual quaternion skinning
   std::vector<float> ox, oy, oz, onx, ony, onz;
 };
 
@@ -49,6 +51,8 @@ BenchRig make_rig(std::size_t n, int bones, bool coherent) {
   }
   rig.bone_normals.resize(bones);
   compute_bone_normals(rig.bones, rig.bone_normals);
+  rig.bone_dqs.resize(bones);
+  compute_bone_dual_quaternions(rig.bones, rig.bone_dqs);
   PreparedMesh& m = rig.mesh;
   m.vertex_count = n;
   m.influence_count = kInfluences;
@@ -86,7 +90,9 @@ BenchRig& rig_of(std::size_t n, int bones, bool coherent) {
 
 // args: vertex count, threads (0: all hardware threads), bones in the palette, coherent
 // joints (1) or random (0). `every_slot`: exact reads all K gradient slots (a capped list).
-void BM_Skinning(benchmark::State& state, NormalMethod method, bool every_slot = false) {
+// `skinning`: linear blend or dual quaternion skinning (the same rig, its bones split).
+void BM_Skinning(benchmark::State& state, NormalMethod method, bool every_slot = false,
+                 SkinningModel skinning = SkinningModel::kLinearBlend) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = state.range(1) == 0 ? tbb::this_task_arena::max_concurrency()
                                           : static_cast<int>(state.range(1));
@@ -97,10 +103,12 @@ void BM_Skinning(benchmark::State& state, NormalMethod method, bool every_slot =
     return;
   }
   SkinningJob job;
+  job.skinning = skinning;
   job.method = method;
   job.kernel = *forced;
   job.bones = rig.bones;
   job.bone_normals = rig.bone_normals;
+  if (skinning == SkinningModel::kDualQuaternion) job.bone_dqs = rig.bone_dqs;
   job.SetRest(rig.mesh);
   if (!every_slot) {
     job.implied_last_gradient = true;
@@ -158,6 +166,14 @@ BENCHMARK_CAPTURE(BM_Skinning, eq3, NormalMethod::kEq3)->Apply(Args);
 BENCHMARK_CAPTURE(BM_Skinning, blended, NormalMethod::kBlended)->Apply(Args);
 // Positions only (no normals), for scale against the methods' cost.
 BENCHMARK_CAPTURE(BM_Skinning, positions_only, NormalMethod::kRecomputed)->Apply(Args);
+// Dual quaternion skinning (issue 15's targets at 1M vertices, one thread: rotation >= 150,
+// exact >= 100 M vertices/s): the engines' method and the exact normal.
+BENCHMARK_CAPTURE(BM_Skinning, dqs_rotation, NormalMethod::kRotation, false,
+                  SkinningModel::kDualQuaternion)
+    ->Apply(Args);
+BENCHMARK_CAPTURE(BM_Skinning, dqs_exact, NormalMethod::kExact, false,
+                  SkinningModel::kDualQuaternion)
+    ->Apply(Args);
 
 }  // namespace
 }  // namespace skinray
