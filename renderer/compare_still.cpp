@@ -5,20 +5,24 @@
 #include "skinning/timer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace skinray {
 
-std::vector<NormalMethod> default_compared_methods() {
+std::vector<NormalMethod> default_compared_methods(SkinningModel skinning) {
+  if (skinning == SkinningModel::kDualQuaternion) return {NormalMethod::kRotation};
   return {NormalMethod::kEq2, NormalMethod::kEq3};
 }
 
 namespace {
 
-std::string shaded_caption(char letter, NormalMethod method) {
+std::string shaded_caption(char letter, NormalMethod method,
+                           SkinningModel skinning = SkinningModel::kLinearBlend) {
   return std::string("(") + letter + ") " + std::string(method_name(method)) + "\n" +
-         std::string(method_description(method));
+         std::string(method_description(method, skinning));
 }
 
 std::string error_caption(char letter, NormalMethod method, const PanelImage& error) {
@@ -126,7 +130,8 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const PanelImage& panel = rendered.panels[i];
     if (specs[i].kind == PanelSpec::Kind::kShaded) {
-      rows[0].panels.push_back({&panel.image, shaded_caption(letter++, specs[i].method), mark});
+      rows[0].panels.push_back(
+          {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning), mark});
     } else if (specs[i].kind == PanelSpec::Kind::kError) {
       rows[0].panels.push_back(
           {&panel.image, error_caption(letter++, specs[i].method, panel), mark});
@@ -143,7 +148,8 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     for (std::size_t i = 0; i < specs.size(); ++i) {
       const PanelImage& panel = close_ups.panels[i];
       if (specs[i].kind == PanelSpec::Kind::kShaded) {
-        rows[1].panels.push_back({&panel.image, shaded_caption(letter++, specs[i].method)});
+        rows[1].panels.push_back(
+            {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning)});
       } else if (specs[i].kind == PanelSpec::Kind::kError) {
         rows[1].panels.push_back(
             {&panel.image, close_up_error_caption(letter++, still.focus->methods[error_panel++])});
@@ -175,6 +181,62 @@ int compare_panel_count(std::span<const NormalMethod> compared, bool diff, bool 
   int methods = 0;
   for (NormalMethod m : compared) methods += m != NormalMethod::kExact;
   return (1 + (diff ? 3 : 2) * methods) * (close_ups ? 2 : 1);
+}
+
+SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowInput> rows,
+                                                   const FrameView& view, const std::string& title,
+                                                   const RenderSettings& settings) {
+  if (rows.empty()) throw std::invalid_argument("render_skinning_compare_still: no rows");
+  SkinningCompareStill still;
+  std::vector<RenderedPanels> rendered(rows.size());
+  std::vector<std::array<PanelSpec, 3>> specs(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const NormalMethod engine = engine_method(rows[r].skinning);
+    specs[r] = {PanelSpec{PanelSpec::Kind::kShaded, NormalMethod::kExact},
+                PanelSpec{PanelSpec::Kind::kShaded, engine},
+                PanelSpec{PanelSpec::Kind::kError, engine, NormalMethod::kExact}};
+    rendered[r] = render_panels(*rows[r].scene, *rows[r].posed, view, settings, specs[r]);
+    still.error_max_deg = std::max(still.error_max_deg, rendered[r].error_max_deg);
+    still.trace_seconds += rendered[r].trace_seconds;
+    still.shade_seconds += rendered[r].shade_seconds;
+  }
+  // One colour is one error across the rows: a row whose own automatic scale is smaller is
+  // shaded again at the largest.
+  if (settings.auto_error_max) {
+    RenderSettings fixed = settings;
+    fixed.auto_error_max = false;
+    fixed.error_max_deg = float(still.error_max_deg);
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if (rendered[r].error_max_deg == still.error_max_deg) continue;
+      rendered[r] = render_panels(*rows[r].scene, *rows[r].posed, view, fixed, specs[r]);
+      still.trace_seconds += rendered[r].trace_seconds;
+      still.shade_seconds += rendered[r].shade_seconds;
+    }
+  }
+
+  const Timer timer;
+  std::vector<LayoutRow> layout_rows(rows.size());
+  char letter = 'a';
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const SkinningModel skinning = rows[r].skinning;
+    layout_rows[r].heading =
+        std::string(skinning_name(skinning)) + ": " + std::string(skinning_description(skinning));
+    const std::vector<PanelImage>& panels = rendered[r].panels;
+    layout_rows[r].panels.push_back(
+        {&panels[0].image, shaded_caption(letter++, NormalMethod::kExact, skinning)});
+    layout_rows[r].panels.push_back(
+        {&panels[1].image, shaded_caption(letter++, specs[r][1].method, skinning)});
+    layout_rows[r].panels.push_back(
+        {&panels[2].image, error_caption(letter++, specs[r][2].method, panels[2])});
+    still.errors.push_back({specs[r][2].method, panels[2].max_deg, panels[2].mean_deg});
+  }
+  ColorBarSpec bar{.max_value = float(still.error_max_deg),
+                   .label = "angle to the model's exact normal (degrees)"};
+  if (settings.auto_error_max) bar.label += ", automatic scale";
+  still.layout = compose_layout(std::span<const LayoutRow>(layout_rows), title,
+                                std::span<const ColorBarSpec>(&bar, 1));
+  still.layout_seconds = timer.seconds();
+  return still;
 }
 
 }  // namespace skinray

@@ -14,6 +14,7 @@
 #include "renderer/close_up_focus.h"
 #include "renderer/compare_layout.h"
 #include "renderer/frame_renderer.h"
+#include "skinning/normal_methods.h"
 
 namespace skinray {
 
@@ -35,6 +36,8 @@ struct CompareStillOptions {
   // Which joint the close-up row shows (kAuto ranks by the first compared method); none by
   // default; kAuto with nothing visible gives no close-up row.
   FocusRequest focus = {};
+  // The model `posed` was posed by: names exact's description in the captions.
+  SkinningModel skinning = SkinningModel::kLinearBlend;
 };
 
 struct CompareStill {
@@ -50,8 +53,9 @@ struct CompareStill {
   double trace_seconds = 0.0, shade_seconds = 0.0, focus_seconds = 0.0, layout_seconds = 0.0;
 };
 
-// The methods compared against exact by default: eq2, eq3.
-std::vector<NormalMethod> default_compared_methods();
+// The methods compared against exact by default: LBS eq2, eq3 (the paper's); DQS rotation.
+std::vector<NormalMethod> default_compared_methods(
+    SkinningModel skinning = SkinningModel::kLinearBlend);
 
 // `compared`: methods other than exact (exact is dropped if listed), in panel order; `posed` must
 // hold exact's normals and each compared method's. `title`: the line above the panels. The
@@ -67,5 +71,39 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
 // and its error (and with `diff` its difference); twice that with the close-up row.
 int compare_panel_count(std::span<const NormalMethod> compared, bool diff = false,
                         bool close_ups = false);
+
+// --- One row per skinning model (compare --skinning lbs,dqs) ---------------------------------
+
+// One skinning model's pose of the character: `posed` must hold exact's normals and
+// engine_method(skinning)'s; `scene` is its ray scene.
+struct SkinningRowInput {
+  SkinningModel skinning = SkinningModel::kLinearBlend;
+  const RayScene* scene = nullptr;        // not owned
+  const PosedCharacter* posed = nullptr;  // not owned
+};
+
+struct SkinningCompareStill {
+  CompareLayout layout;
+  // Per row (in the order given): the engine method's error panel against that model's exact.
+  std::vector<ErrorPanelStats> errors;
+  double error_max_deg = 0.0;  // one scale for every row (settings', or automatic)
+  double trace_seconds = 0.0, shade_seconds = 0.0, layout_seconds = 0.0;
+};
+
+// A row per model, top to bottom, under the heading "lbs: linear blend skinning": (a) its exact
+// normal shaded, (b) its engine method (engine_method(): LBS blended, DQS rotation) shaded, (c)
+// that method's angle error to the model's exact, all from `view` (the same camera for every
+// row, so that the rows show the shapes' differences: DQS keeps the volume LBS loses). No
+// close-up row. With settings.auto_error_max one automatic scale for all rows: the largest of
+// the rows' automatic scales (a row with a smaller one is shaded again at it). Throws
+// std::invalid_argument without rows.
+SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowInput> rows,
+                                                   const FrameView& view, const std::string& title,
+                                                   const RenderSettings& settings);
+
+// Panels render_skinning_compare_still lays out for `rows` rows (3 each).
+inline int skinning_compare_panel_count(int rows) {
+  return 3 * rows;
+}
 
 }  // namespace skinray

@@ -53,10 +53,11 @@ float TurntableMotion::azimuth_deg(int frame) const {
 }
 
 Bounds animation_bounds(const PreparedCharacter& prepared, int animation,
-                        std::span<const double> times) {
+                        std::span<const double> times, SkinningModel skinning) {
   if (times.empty()) return Bounds{glm::vec3(0.0f), glm::vec3(0.0f)};
   Bounds bounds;
-  for (double t : times) bounds.extend(pose_at(prepared, animation, t, {}, tbb_ranges()).bounds);
+  for (double t : times)
+    bounds.extend(pose_at(prepared, animation, t, {}, tbb_ranges(), skinning).bounds);
   return bounds;
 }
 
@@ -103,7 +104,7 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   std::vector<double> all_times(n);
   for (int k = 0; k < n; ++k) all_times[k] = job.motion.time(k);
   Timer timer;
-  const Bounds box = animation_bounds(prepared, job.animation, all_times);
+  const Bounds box = animation_bounds(prepared, job.animation, all_times, job.skinning);
   RenderSettings settings = job.settings;
   if (settings.auto_size) {
     std::vector<float> azimuths(n);
@@ -127,8 +128,8 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   std::unique_ptr<RayScene> scene;
   auto pose_frame = [&](int frame) {
     timer.lap();
-    PosedCharacter posed =
-        pose_at(prepared, job.animation, job.motion.time(frame), methods, tbb_ranges());
+    PosedCharacter posed = pose_at(prepared, job.animation, job.motion.time(frame), methods,
+                                   tbb_ranges(), job.skinning);
     result.times.posing += timer.lap();
     if (!scene)
       scene = std::make_unique<RayScene>(device, prepared, posed, RaySceneOptions{.dynamic = true});
@@ -174,8 +175,9 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     const FrameView& view = views[frame];
     Image image;
     if (job.compare) {
-      CompareStill still = render_compare_still(*scene, posed, view, job.compared,
-                                                frame_title(job, frame), settings);
+      CompareStill still =
+          render_compare_still(*scene, posed, view, job.compared, frame_title(job, frame), settings,
+                               {.skinning = job.skinning});
       image = std::move(still.layout.image);
     } else {
       image = render_method(*scene, posed, view, job.method, settings);

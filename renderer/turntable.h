@@ -44,10 +44,12 @@ struct TurntableMotion {
   float azimuth_deg(int frame) const;
 };
 
-// The union of the posed bounds at every time in `times` (positions only), so that a camera
-// framed on it keeps the character in the image over the whole animation.
+// The union of the posed bounds (posed by `skinning`) at every time in `times` (positions
+// only), so that a camera framed on it keeps the character in the image over the whole
+// animation.
 Bounds animation_bounds(const PreparedCharacter& prepared, int animation,
-                        std::span<const double> times);
+                        std::span<const double> times,
+                        SkinningModel skinning = SkinningModel::kLinearBlend);
 
 // The view of every frame (index = frame): the camera at motion.azimuth_deg(k), framed on
 // `box`, all at the largest of the per-frame framing distances, so that the character keeps its
@@ -66,12 +68,13 @@ struct FrameTimes {
 
 // One turntable run: the frames to render of one character's animation.
 struct TurntableJob {
-  const PreparedCharacter* prepared = nullptr;  // not owned
-  int animation = -1;                           // -1: rest pose
+  const PreparedCharacter* prepared = nullptr;           // not owned
+  int animation = -1;                                    // -1: rest pose
+  SkinningModel skinning = SkinningModel::kLinearBlend;  // how every frame is posed
   TurntableMotion motion;
   RenderSettings settings;
   // One method's image per frame, or (compare) the comparison layout of exact against
-  // `compared` (compare_still.h).
+  // `compared` (compare_still.h). The methods must be the skinning model's.
   bool compare = false;
   NormalMethod method = NormalMethod::kExact;
   std::vector<NormalMethod> compared = {};
