@@ -12,7 +12,8 @@
 
 namespace skinray::cli {
 
-void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time) {
+void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time,
+                           bool several_skinnings) {
   command.add_option("MODEL", options.model, "glTF 2.0 file (.gltf or .glb); none: built-in")
       ->check(CLI::ExistingFile);
   std::string names;
@@ -32,6 +33,55 @@ void add_character_options(CLI::App& command, CharacterOptions& options, bool wi
                        "seconds into the animation (default: the most bent pose)");
   add_smooth_missing_normals_flag(command, options.smooth_missing_normals);
   add_model_load_options(command, options.allow_outside_uris, options.max_input_mb);
+  command
+      .add_option_function<std::string>(
+          "--skinning",
+          [&options, several_skinnings](const std::string& text) {
+            options.skinnings = parse_skinning_option(text, several_skinnings);
+            options.skinning = options.skinnings.front();
+          },
+          std::string(several_skinnings
+                          ? "skinning model(s), comma-separated for one row each (lbs,dqs): "
+                          : "skinning model: ") +
+              "lbs (linear blend skinning, what glTF specifies; methods " +
+              method_list(SkinningModel::kLinearBlend) +
+              ") or dqs (dual quaternion skinning; methods " +
+              method_list(SkinningModel::kDualQuaternion) + "); default lbs")
+      ->type_name(several_skinnings ? "lbs|dqs[,...]" : "lbs|dqs");
+}
+
+std::string skinning_choices() {
+  return std::string(skinning_name(SkinningModel::kLinearBlend)) + ", " +
+         std::string(skinning_name(SkinningModel::kDualQuaternion));
+}
+
+std::vector<SkinningModel> parse_skinning_option(const std::string& text, bool several) {
+  std::vector<SkinningModel> models;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t end = text.find(',', begin);
+    const std::string name =
+        text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    const std::optional<SkinningModel> model = parse_skinning(name);
+    if (!model)
+      throw InputError("--skinning " + text + ": unknown skinning '" + name + "' (one of " +
+                       skinning_choices() + (several ? ", or a comma-separated list" : "") + ")");
+    if (std::find(models.begin(), models.end(), *model) != models.end())
+      throw InputError("--skinning " + text + ": " + name + " is given twice (choices: " +
+                       skinning_choices() + ")");
+    models.push_back(*model);
+    if (end == std::string::npos) break;
+    begin = end + 1;
+  }
+  if (models.size() > 1 && !several)
+    throw InputError("--skinning " + text + ": this command takes one skinning (one of " +
+                     skinning_choices() + "); only compare takes a list such as lbs,dqs");
+  return models;
+}
+
+std::string skinning_title_note(SkinningModel skinning) {
+  if (skinning == SkinningModel::kLinearBlend) return "";
+  return "   " + std::string(skinning_description(skinning));
 }
 
 void add_smooth_missing_normals_flag(CLI::App& command, bool& smooth_missing_normals) {
@@ -97,6 +147,7 @@ LoadedCharacter load_character(const CharacterOptions& options) {
     loaded.label = name;
   }
   loaded.prepare_options.smooth_missing_normals = options.smooth_missing_normals;
+  loaded.skinning = options.skinning;
   unweld_flat_shaded_parts(loaded.character, loaded.prepare_options);
   const Character& character = loaded.character;
   loaded.animation = resolve_animation(character, options.anim);
@@ -144,12 +195,27 @@ std::string missing_normals_note(const LoadedCharacter& loaded, const PreparedCh
              : "";
 }
 
-NormalMethod method_option(const std::string& name, const char* option) {
-  if (const std::optional<NormalMethod> method = parse_method(name)) return *method;
+std::string method_list(SkinningModel skinning) {
   std::string names;
-  for (NormalMethod m : kLinearBlendMethods)
+  for (NormalMethod m : skinning_methods(skinning))
     names += (names.empty() ? "" : ", ") + std::string(method_name(m));
-  throw InputError(std::string(option) + " " + name + ": unknown method (one of " + names + ")");
+  return names;
+}
+
+NormalMethod method_option(const std::string& name, const char* option, SkinningModel skinning) {
+  const SkinningModel other = skinning == SkinningModel::kLinearBlend
+                                  ? SkinningModel::kDualQuaternion
+                                  : SkinningModel::kLinearBlend;
+  const std::optional<NormalMethod> method = parse_method(name);
+  if (method && skinning_has_method(skinning, *method)) return *method;
+  if (method)  // the other model's method
+    throw InputError(
+        std::string(option) + " " + name + ": a " + std::string(skinning_description(other)) +
+        " method (--skinning " + std::string(skinning_name(other)) + "); under --skinning " +
+        std::string(skinning_name(skinning)) + " the methods are " + method_list(skinning));
+  throw InputError(std::string(option) + " " + name + ": unknown method (one of " +
+                   method_list(skinning) + "; with --skinning " +
+                   std::string(skinning_name(other)) + ": " + method_list(other) + ")");
 }
 
 }  // namespace skinray::cli

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -24,11 +25,28 @@ struct CharacterOptions {
   bool allow_outside_uris = false;      // buffer/image URIs may leave the model's folder
   int max_input_mb = 1024;              // most decoded data a model may produce, in MB (2^20 bytes)
   bool textures = true;  // decode the textures; false for commands that draw nothing (stats, pose)
+  // --skinning: how the rest positions are posed (glTF: linear blend). `skinnings` holds every
+  // model given (compare takes a list, "lbs,dqs"); `skinning` is the first.
+  SkinningModel skinning = SkinningModel::kLinearBlend;
+  std::vector<SkinningModel> skinnings = {SkinningModel::kLinearBlend};
 };
 
 // Adds MODEL, --scene, --anim, --time, --resolution, --smooth-missing-normals,
-// --allow-outside-uris and --max-input-mb to `command`.
-void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time = true);
+// --allow-outside-uris, --max-input-mb and --skinning to `command`. With `several_skinnings`
+// (compare) --skinning takes a comma-separated list of different models.
+void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time = true,
+                           bool several_skinnings = false);
+
+// --skinning TEXT: "lbs", "dqs" or (with `several`) a comma-separated list of different models.
+// Throws InputError naming the option, the value and the choices for anything else.
+std::vector<SkinningModel> parse_skinning_option(const std::string& text, bool several);
+
+// "lbs, dqs": the skinning models' names.
+std::string skinning_choices();
+
+// What a still's title adds for the skinning: "" for linear blend skinning (what glTF says, so
+// that its titles stay as they were), "   dual quaternion skinning" otherwise.
+std::string skinning_title_note(SkinningModel skinning);
 
 // Adds --smooth-missing-normals alone (for commands with their own character options).
 void add_smooth_missing_normals_flag(CLI::App& command, bool& smooth_missing_normals);
@@ -45,6 +63,7 @@ struct LoadedCharacter {
   std::string label;               // "arm", "CesiumMan.glb"
   std::string animation_label;     // "bend", "#0", "(none)"
   PrepareOptions prepare_options;  // for prepare_character (--smooth-missing-normals)
+  SkinningModel skinning = SkinningModel::kLinearBlend;  // options.skinning
 };
 
 // Loads the built-in or the file and resolves --anim and --time. Throws InputError with a clear
@@ -53,9 +72,15 @@ struct LoadedCharacter {
 // that texture coordinates and mesh export index the prepared vertices.
 LoadedCharacter load_character(const CharacterOptions& options);
 
-// The method `name` given to `option` (--method, --methods). Throws InputError naming the
-// option, the value and the methods there are.
-NormalMethod method_option(const std::string& name, const char* option);
+// The method `name` given to `option` (--method, --methods) under `skinning`. Throws InputError
+// naming the option, the value and the model's methods for an unknown name or a method of the
+// other model (eq2, eq3 and blended are linear blend skinning's, rotation is dual quaternion
+// skinning's).
+NormalMethod method_option(const std::string& name, const char* option,
+                           SkinningModel skinning = SkinningModel::kLinearBlend);
+
+// "exact, eq2, eq3, blended, recomputed": the model's methods.
+std::string method_list(SkinningModel skinning);
 
 // What a still's title says about primitives without NORMAL: "" when there are none, else
 // "   3 parts flat-shaded (no NORMAL, glTF 2.0)" or, with --smooth-missing-normals,

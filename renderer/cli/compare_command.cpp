@@ -37,10 +37,104 @@ struct CompareCommand {
   bool diff = false;  // --diff: the luminance difference panels
 };
 
+// compare --skinning lbs,dqs: one row per model (its exact, its engine method, that method's
+// error), from one camera framed on every model's pose, with each model's statistics.
+void run_compare_skinnings(const CompareCommand& options) {
+  preload_image_library();
+  const Timer timer;
+  if (!options.methods.empty())
+    throw InputError(
+        "--methods: with several --skinning models each row shows the model's exact and its "
+        "engine method (lbs blended, dqs rotation); compare one model for other methods");
+  if (options.diff) throw InputError("--diff: with several --skinning models there is no --diff");
+  const std::vector<SkinningModel>& skinnings = options.character.skinnings;
+  const std::filesystem::path image_path = options.output;
+  std::filesystem::path json_path = image_path;
+  json_path.replace_extension(".json");
+  check_image_path(image_path);  // fail before the work, not after
+  { const AtomicOutput probe(json_path); }
+  const int rows = int(skinnings.size());
+  check_output_memory(options.settings, skinning_compare_panel_count(rows), rows);
+  const auto threads = limit_threads(options.settings.threads);
+
+  const LoadedCharacter first = load_character(options.character);
+  const double load_seconds = timer.seconds();
+  const PreparedCharacter prepared = prepare_character(first.character, first.prepare_options);
+  focus_request(options.focus, prepared, "--focus");  // a joint name is still checked
+  std::vector<PosedCharacter> posed;
+  std::vector<CharacterErrorStats> stats;
+  Bounds bounds;
+  for (std::size_t r = 0; r < skinnings.size(); ++r) {
+    posed.push_back(pose_at(prepared, first.animation, first.time, skinning_methods(skinnings[r]),
+                            tbb_ranges(), skinnings[r]));
+    stats.push_back(character_error_stats(prepared, posed.back(), skinning_methods(skinnings[r])));
+    bounds.extend(posed.back().bounds);
+  }
+  const double pose_seconds = timer.seconds() - load_seconds;
+
+  const RenderSettings settings = with_panel_size(options.settings, bounds);
+  check_output_memory(settings, skinning_compare_panel_count(rows), rows);
+  EmbreeDevice device;
+  std::vector<std::unique_ptr<RayScene>> scenes;
+  std::vector<SkinningRowInput> inputs;
+  for (std::size_t r = 0; r < skinnings.size(); ++r) {
+    scenes.push_back(std::make_unique<RayScene>(device, prepared, posed[r]));
+    inputs.push_back({skinnings[r], scenes.back().get(), &posed[r]});
+  }
+  const FrameView view = make_frame_view(bounds, settings);
+  char title[512];
+  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s   one row per skinning",
+                first.label.c_str(), first.animation_label.c_str(), first.time,
+                missing_normals_note(first, prepared).c_str());
+  const SkinningCompareStill still = render_skinning_compare_still(inputs, view, title, settings);
+  std::vector<SkinningStats> per_model;
+  for (std::size_t r = 0; r < skinnings.size(); ++r)
+    per_model.push_back({skinnings[r], &posed[r], &stats[r]});
+  const nlohmann::ordered_json doc =
+      compare_skinnings_document(first, per_model, still, settings, image_path.string());
+  const std::string json_text = doc.dump(2) + "\n";
+  AtomicOutput json_output(json_path);
+  json_output.write(bytes_of(json_text));
+  const double before_write = timer.seconds();
+  AtomicOutput image_output(image_path);
+  image_output.write(encode_image(still.layout.image, image_path));
+  image_output.commit();
+  try {
+    json_output.commit();
+  } catch (const InputError&) {
+    std::error_code ec;
+    std::filesystem::remove(image_path, ec);
+    throw;
+  }
+  const double write_seconds = timer.seconds() - before_write;
+  std::printf("wrote %s (%dx%d, one row per skinning) and %s\n", image_path.string().c_str(),
+              still.layout.image.width, still.layout.image.height, json_path.string().c_str());
+  for (std::size_t r = 0; r < skinnings.size(); ++r) {
+    const ErrorPanelStats& e = still.errors[r];
+    const AngleErrorStats& v = stats[r].vs_exact[method_index(e.method)];
+    std::printf(
+        "  %s %-10s vs %s exact: vertices max %6.2f mean %6.3f deg | pixels max %6.2f mean "
+        "%6.3f deg\n",
+        std::string(skinning_name(skinnings[r])).c_str(),
+        std::string(method_name(e.method)).c_str(),
+        std::string(skinning_name(skinnings[r])).c_str(), v.max_deg, v.mean_deg, e.max_deg,
+        e.mean_deg);
+  }
+  if (options.focus != "auto" && options.focus != "none")
+    std::printf("  (no close-up row with several skinning models: --focus is not drawn)\n");
+  std::fprintf(stderr,
+               "time: load %.3f s, pose+stats %.3f s, trace %.3f s, shade %.3f s, layout %.3f s, "
+               "write %.3f s, total %.3f s\n",
+               load_seconds, pose_seconds, still.trace_seconds, still.shade_seconds,
+               still.layout_seconds, write_seconds, timer.seconds());
+}
+
 void run_compare(const CompareCommand& options) {
+  if (options.character.skinnings.size() > 1) return run_compare_skinnings(options);
   preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer timer;
-  const std::vector<NormalMethod> compared = compared_methods(options.methods);
+  const SkinningModel skinning = options.character.skinning;
+  const std::vector<NormalMethod> compared = compared_methods(options.methods, skinning);
   const std::filesystem::path image_path = options.output;
   std::filesystem::path json_path = image_path;
   json_path.replace_extension(".json");
@@ -56,9 +150,10 @@ void run_compare(const CompareCommand& options) {
   const double load_seconds = timer.seconds();
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
   const FocusRequest focus = focus_request(options.focus, prepared, "--focus");
+  const std::span<const NormalMethod> all_methods = skinning_methods(skinning);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, kLinearBlendMethods, tbb_ranges());
-  const CharacterErrorStats stats = character_error_stats(prepared, posed, kLinearBlendMethods);
+      pose_at(prepared, loaded.animation, loaded.time, all_methods, tbb_ranges(), skinning);
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, all_methods);
   const double pose_seconds = timer.seconds() - load_seconds;
 
   const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
@@ -67,11 +162,13 @@ void run_compare(const CompareCommand& options) {
   const RayScene scene(device, prepared, posed);
   const FrameView view = make_frame_view(posed, settings);
   char title[512];
-  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s", loaded.label.c_str(),
+  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s", loaded.label.c_str(),
                 loaded.animation_label.c_str(), loaded.time,
-                missing_normals_note(loaded, prepared).c_str());
-  const CompareStill still = render_compare_still(scene, posed, view, compared, title, settings,
-                                                  {.diff = options.diff, .focus = focus});
+                missing_normals_note(loaded, prepared).c_str(),
+                skinning_title_note(skinning).c_str());
+  const CompareStill still =
+      render_compare_still(scene, posed, view, compared, title, settings,
+                           {.diff = options.diff, .focus = focus, .skinning = skinning});
   const nlohmann::ordered_json doc =
       compare_document(loaded, posed, stats, still, settings, image_path.string());
   // The still and its statistics appear together or not at all: both are written whole to
@@ -122,12 +219,15 @@ void add_compare_command(CLI::App& app) {
       "compare",
       "Comparison still: (a) exact, (b) eq2, (c) eq3, (d)(e) their angle error to exact, with\n"
       "the statistics as JSON beside the image (same name, .json); under them the same panels\n"
-      "as close-ups of one joint (--focus)");
-  add_character_options(*command, options->character);
+      "as close-ups of one joint (--focus). --skinning dqs: exact against rotation.\n"
+      "--skinning lbs,dqs: one row per skinning (its exact, its engine method: lbs blended,\n"
+      "dqs rotation, and that method's error), no close-ups");
+  add_character_options(*command, options->character, /*with_time=*/true,
+                        /*several_skinnings=*/true);
   command
       ->add_option("--methods", options->methods,
-                   "more methods to compare with exact after eq2 and eq3, comma-separated: "
-                   "blended, recomputed")
+                   "more methods to compare with exact after eq2 and eq3 (lbs) or rotation "
+                   "(dqs), comma-separated: blended, recomputed (lbs); recomputed (dqs)")
       ->delimiter(',');
   command
       ->add_option("--focus", options->focus,

@@ -87,6 +87,11 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
   std::printf("%-12s %zu%s%s%s\n", "skins", character.skins.size(),
               character.skins.empty() ? "" : " (joints: ", joint_counts.c_str(),
               character.skins.empty() ? "" : ")");
+  // glTF specifies linear blend skinning; the other commands pose by --skinning.
+  std::printf(
+      "%-12s lbs (linear blend skinning, what glTF specifies; the default); dqs (dual "
+      "quaternion skinning) with --skinning dqs\n",
+      "skinning");
   std::printf("%-12s %zu\n", "materials", character.materials.size());
   std::printf("%-12s %zu\n", "textures", character.textures.size());
   std::printf("%-12s %zu\n", "animations", character.animations.size());

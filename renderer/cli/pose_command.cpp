@@ -22,16 +22,10 @@ struct PoseOptions {
   std::string out;
 };
 
-std::string method_list() {
-  std::string names;
-  for (NormalMethod m : kLinearBlendMethods)
-    names += (names.empty() ? "" : ", ") + std::string(method_name(m));
-  return names;
-}
-
 void run_pose(const PoseOptions& options) {
   // Check what needs no loading first, so that a typo fails fast.
-  const NormalMethod method = method_option(options.method, "--method");
+  const SkinningModel skinning = options.character.skinning;
+  const NormalMethod method = method_option(options.method, "--method", skinning);
   if (!mesh_format_for(options.out))
     throw InputError(options.out + ": unknown mesh format (use .ply or .obj)");
 
@@ -42,12 +36,13 @@ void run_pose(const PoseOptions& options) {
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const std::array<NormalMethod, 1> methods = {method};
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges());
+      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
   const std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, method);
 
   std::ostringstream comment;
   comment << "skinray pose " << loaded.label << " animation " << loaded.animation_label << " time "
-          << loaded.time << " s, normals: " << method_name(method);
+          << loaded.time << " s, skinning: " << skinning_name(skinning)
+          << ", normals: " << method_name(method);
   write_mesh_file(options.out, parts, comment.str());
 
   std::size_t vertices = 0, triangles = 0;
@@ -57,10 +52,10 @@ void run_pose(const PoseOptions& options) {
   }
   std::printf(
       "%s: %zu parts, %zu vertices, %zu triangles (%s, animation %s at %.4g s, "
-      "%s normals; %zu fallback vertices)\n",
+      "%s skinning, %s normals; %zu fallback vertices)\n",
       options.out.c_str(), parts.size(), vertices, triangles, loaded.label.c_str(),
-      loaded.animation_label.c_str(), loaded.time, std::string(method_name(method)).c_str(),
-      posed.fallback_vertices[method_index(method)]);
+      loaded.animation_label.c_str(), loaded.time, std::string(skinning_name(skinning)).c_str(),
+      std::string(method_name(method)).c_str(), posed.fallback_vertices[method_index(method)]);
 }
 
 }  // namespace
@@ -72,7 +67,11 @@ void add_pose_command(CLI::App& app) {
       "Write the posed mesh in world space with one method's normals: binary PLY (one vertex\n"
       "and face list for the whole scene) or OBJ (one group per primitive).");
   add_character_options(*command, options->character);
-  command->add_option("--method", options->method, "normal method: " + method_list())->required();
+  command
+      ->add_option("--method", options->method,
+                   "normal method: " + method_list(SkinningModel::kLinearBlend) +
+                       "; with --skinning dqs: " + method_list(SkinningModel::kDualQuaternion))
+      ->required();
   command->add_option("--out", options->out, "output file, .ply or .obj")->required();
   command->callback([options] { run_pose(*options); });
 }

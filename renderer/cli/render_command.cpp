@@ -35,7 +35,8 @@ struct RenderCommand {
 void run_render(const RenderCommand& options) {
   const Timer timer;
   preload_image_library();  // OpenImageIO loads while the character loads and renders
-  const NormalMethod method = method_option(options.method, "--method");
+  const SkinningModel skinning = options.character.skinning;
+  const NormalMethod method = method_option(options.method, "--method", skinning);
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after
   check_output_memory(options.settings, 1, error_view ? 1 : 0);
@@ -47,7 +48,7 @@ void run_render(const RenderCommand& options) {
   std::vector<NormalMethod> methods = {method};
   if (error_view && method != NormalMethod::kExact) methods.push_back(NormalMethod::kExact);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges());
+      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
   const double pose_seconds = timer.seconds() - load_seconds;
 
   const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
@@ -71,9 +72,10 @@ void run_render(const RenderCommand& options) {
                     std::string(method_name(method)).c_str(), panel.max_deg, panel.mean_deg);
       const LayoutPanel layout_panel{&panel.image, caption};
       char title[256];
-      std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s", loaded.label.c_str(),
+      std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s", loaded.label.c_str(),
                     loaded.animation_label.c_str(), loaded.time,
-                    missing_normals_note(loaded, prepared).c_str());
+                    missing_normals_note(loaded, prepared).c_str(),
+                    skinning_title_note(skinning).c_str());
       ColorBarSpec bar{.max_value = float(rendered.error_max_deg)};
       if (settings.auto_error_max) bar.label += ", automatic scale";
       image = compose_layout(std::span(&layout_panel, 1), title, bar).image;
@@ -88,10 +90,10 @@ void run_render(const RenderCommand& options) {
   const double before_write = timer.seconds();
   write_image(image, options.output);
   const double write_seconds = timer.seconds() - before_write;
-  std::printf("wrote %s (%dx%d, %d spp, %s, %s at %.3f s)\n", options.output.c_str(), image.width,
-              image.height, settings.spp,
+  std::printf("wrote %s (%dx%d, %d spp, %s, %s at %.3f s, %s)\n", options.output.c_str(),
+              image.width, image.height, settings.spp,
               error_view ? ("error of " + options.method).c_str() : options.method.c_str(),
-              loaded.label.c_str(), loaded.time);
+              loaded.label.c_str(), loaded.time, std::string(skinning_name(skinning)).c_str());
   std::fprintf(stderr,
                "time: load %.3f s, pose %.3f s, scene %.3f s, trace %.3f s, shade %.3f s, "
                "layout %.3f s, write %.3f s, total %.3f s\n",
@@ -107,7 +109,10 @@ void add_render_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "render", "Ray-trace one normal method (Phong, shadows) or its error view to an image");
   add_character_options(*command, options->character);
-  command->add_option("--method", options->method, "exact, eq2, eq3, blended or recomputed")
+  command
+      ->add_option("--method", options->method,
+                   "exact, eq2, eq3, blended or recomputed; with --skinning dqs: exact, rotation "
+                   "or recomputed")
       ->capture_default_str();
   command
       ->add_option(

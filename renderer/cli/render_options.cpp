@@ -176,10 +176,11 @@ RenderSettings with_panel_size(const RenderSettings& settings, const Bounds& bou
   return sized;
 }
 
-std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added) {
-  std::vector<NormalMethod> methods = default_compared_methods();
+std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added,
+                                           SkinningModel skinning) {
+  std::vector<NormalMethod> methods = default_compared_methods(skinning);
   for (const std::string& name : added) {
-    const NormalMethod method = method_option(name, "--methods");
+    const NormalMethod method = method_option(name, "--methods", skinning);
     if (method != NormalMethod::kExact &&
         std::find(methods.begin(), methods.end(), method) == methods.end())
       methods.push_back(method);

@@ -50,10 +50,12 @@ void parse_size(const std::string& text, int& width, int& height);
 // cores (no cap, null).
 std::unique_ptr<tbb::global_control> limit_threads(int threads);
 
-// The methods a comparison shows besides exact: the paper's eq2 and eq3, then each method in
-// `added` (--methods: blended, recomputed) that is not there yet. Throws InputError naming an
-// unknown method.
-std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added);
+// The methods a comparison shows besides exact: default_compared_methods(skinning) (LBS: the
+// paper's eq2 and eq3; DQS: rotation), then each method in `added` (--methods: LBS blended,
+// recomputed; DQS recomputed) that is not there yet. Throws InputError naming an unknown method
+// or one of the other skinning model.
+std::vector<NormalMethod> compared_methods(const std::vector<std::string>& added,
+                                           SkinningModel skinning = SkinningModel::kLinearBlend);
 
 // `text` of `option` (--focus): "auto", "none", or a joint of `prepared` by name. Throws
 // InputError naming the option and listing the joints for an unknown name.

@@ -81,13 +81,14 @@ std::size_t joint_count(const Character& character) {
   return joints.size();
 }
 
-ReportTable whole_character_table(const CharacterErrorStats& stats) {
+ReportTable whole_character_table(const CharacterErrorStats& stats,
+                                  std::span<const NormalMethod> methods) {
   ReportTable table;
   table.header = {"method",   "vs exact: mean",      "p95", "max",
                   "> 15 deg", "vs recomputed: mean", "p95", "max",
                   "> 15 deg"};
   table.numeric = {false, true, true, true, true, true, true, true, true};
-  for (NormalMethod method : kLinearBlendMethods) {
+  for (NormalMethod method : methods) {
     const AngleErrorStats& e = stats.vs_exact[method_index(method)];
     const AngleErrorStats& r = stats.vs_recomputed[method_index(method)];
     table.rows.push_back({std::string(method_name(method)), degrees(e.mean_deg), degrees(e.p95_deg),
@@ -97,22 +98,29 @@ ReportTable whole_character_table(const CharacterErrorStats& stats) {
   return table;
 }
 
-// The worst joints first: p95 and max of each approximation against exact, recomputed's p95.
-ReportTable joint_table(const std::vector<JointErrorStats>& joints) {
+// The worst joints first: p95, max and the share above 15 degrees of `ranked` (the method that
+// ranks them: lbs eq2, dqs rotation) against exact, then the p95 of every other method of the
+// model but exact (lbs: eq3, blended, recomputed; dqs: recomputed).
+ReportTable joint_table(const std::vector<JointErrorStats>& joints, NormalMethod ranked,
+                        std::span<const NormalMethod> methods) {
   ReportTable table;
-  table.header = {"joint",        "vertices", "eq2 p95",     "eq2 max",
-                  "eq2 > 15 deg", "eq3 p95",  "blended p95", "recomputed p95"};
-  table.numeric = {false, true, true, true, true, true, true, true};
+  const std::string name(method_name(ranked));
+  table.header = {"joint", "vertices", name + " p95", name + " max", name + " > 15 deg"};
+  for (NormalMethod m : methods)
+    if (m != NormalMethod::kExact && m != ranked)
+      table.header.push_back(std::string(method_name(m)) + " p95");
+  table.numeric.assign(table.header.size(), true);
+  table.numeric[0] = false;
   for (std::size_t j = 0; j < std::min(kJointsShown, joints.size()); ++j) {
     const JointErrorStats& joint = joints[j];
     const auto& e = joint.vs_exact;
-    table.rows.push_back({joint.name, std::to_string(joint.vertices),
-                          degrees(e[method_index(NormalMethod::kEq2)].p95_deg),
-                          degrees(e[method_index(NormalMethod::kEq2)].max_deg),
-                          percent(e[method_index(NormalMethod::kEq2)].over15),
-                          degrees(e[method_index(NormalMethod::kEq3)].p95_deg),
-                          degrees(e[method_index(NormalMethod::kBlended)].p95_deg),
-                          degrees(e[method_index(NormalMethod::kRecomputed)].p95_deg)});
+    std::vector<std::string> row = {
+        joint.name, std::to_string(joint.vertices), degrees(e[method_index(ranked)].p95_deg),
+        degrees(e[method_index(ranked)].max_deg), percent(e[method_index(ranked)].over15)};
+    for (NormalMethod m : methods)
+      if (m != NormalMethod::kExact && m != ranked)
+        row.push_back(degrees(e[method_index(m)].p95_deg));
+    table.rows.push_back(std::move(row));
   }
   return table;
 }
@@ -134,16 +142,20 @@ ReportImage write_turntable_gif(const EmbreeDevice& device, const ReportCommand&
   TurntableJob job;
   job.prepared = &prepared;
   job.animation = loaded.animation;
+  job.skinning = loaded.skinning;
   job.settings = options.settings;
   parse_size(options.turntable_size, job.settings.width, job.settings.height);
   job.settings.auto_size = false;  // --turntable-size: small and fixed
   job.settings.spp = std::min(job.settings.spp, 4);
   job.compare = true;
-  job.compared = {NormalMethod::kEq2};
+  const NormalMethod approximation = default_compared_methods(loaded.skinning).front();
+  job.compared = {approximation};
   job.motion =
       turntable_motion(loaded, options.character.time.has_value(), options.turntable_frames,
                        options.settings.framing.azimuth_deg, 360.0f);
   job.title = loaded.label + ", animation " + loaded.animation_label;
+  if (loaded.skinning != SkinningModel::kLinearBlend)
+    job.title += ", " + std::string(skinning_description(loaded.skinning));
   job.folder = folder / "frames";
   for (int k = 0; k < options.turntable_frames; ++k) job.frames.push_back(k);
   std::error_code ec;
@@ -154,8 +166,8 @@ ReportImage write_turntable_gif(const EmbreeDevice& device, const ReportCommand&
   for (int k : job.frames) frames.push_back(frame_path(job.folder, k));
   write_gif(frames, folder / "turntable.gif", options.fps);
   fs::remove_all(job.folder);
-  return {"turntable.gif",
-          std::to_string(options.turntable_frames) + " frames: exact, eq2 and its error"};
+  return {"turntable.gif", std::to_string(options.turntable_frames) + " frames: exact, " +
+                               std::string(method_name(approximation)) + " and its error"};
 }
 
 void run_report(const ReportCommand& options) {
@@ -164,7 +176,11 @@ void run_report(const ReportCommand& options) {
   // Everything is checked before any work and before the folder is made.
   int gif_width = 0, gif_height = 0;
   parse_size(options.turntable_size, gif_width, gif_height);
-  const std::vector<NormalMethod> compared = default_compared_methods();
+  const SkinningModel skinning = options.character.skinning;
+  const bool lbs = skinning == SkinningModel::kLinearBlend;
+  const std::span<const NormalMethod> methods = skinning_methods(skinning);
+  const std::vector<NormalMethod> compared = default_compared_methods(skinning);
+  const std::string ranked(method_name(compared.front()));
   // The still as `compare` makes it by default: close-ups of the worst visible joint.
   const int error_panels = int(compared.size());
   check_output_memory(options.settings,
@@ -177,18 +193,21 @@ void run_report(const ReportCommand& options) {
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, kLinearBlendMethods, tbb_ranges());
-  const CharacterErrorStats stats = character_error_stats(prepared, posed, kLinearBlendMethods);
+      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
   const fs::path dir = folder.temp_path();
 
   ReportPage page;
   page.title = "skinray report: " + loaded.label;
+  if (!lbs) page.title += " (" + std::string(skinning_description(skinning)) + ")";
   ReportSection& about = page.sections.emplace_back();
   about.heading = "Character";
   about.facts = {{"model", loaded.label},
                  {"source", character.source},
                  {"animation", loaded.animation_label},
                  {"time shown", degrees(loaded.time) + " s"},
+                 {"skinning", std::string(skinning_name(skinning)) + " (" +
+                                  std::string(skinning_description(skinning)) + ")"},
                  {"vertices", std::to_string(stats.vertices)},
                  {"parts", std::to_string(character.parts.size())},
                  {"joints", std::to_string(joint_count(character))}};
@@ -202,9 +221,11 @@ void run_report(const ReportCommand& options) {
   check_output_memory(settings, compare_panel_count(compared, false, true), error_panels);
   const FrameView view = make_frame_view(posed, settings);
   const std::string title = loaded.label + "   animation " + loaded.animation_label +
-                            "   t = " + degrees(loaded.time) + " s" + missing_normals;
-  const CompareStill still = render_compare_still(scene, posed, view, compared, title, settings,
-                                                  {.focus = {FocusRequest::Kind::kAuto}});
+                            "   t = " + degrees(loaded.time) + " s" + missing_normals +
+                            skinning_title_note(skinning);
+  const CompareStill still =
+      render_compare_still(scene, posed, view, compared, title, settings,
+                           {.focus = {FocusRequest::Kind::kAuto}, .skinning = skinning});
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
   write_file_atomically(
       dir / "compare.json",
@@ -213,16 +234,20 @@ void run_report(const ReportCommand& options) {
   ReportSection& pictures = page.sections.emplace_back();
   pictures.heading = "Comparison still";
   pictures.paragraphs = {
-      "The exact normal (eq. 1 of Merry, Marais and Gain 2006) beside the approximations eq2 "
-      "and eq3, shaded from the same ray hits, and the angle between each approximation and the "
-      "exact normal per pixel, on one colour scale (the 99th percentile of the pixel errors, "
-      "rounded up)."};
+      lbs ? "The exact normal (eq. 1 of Merry, Marais and Gain 2006) beside the approximations "
+            "eq2 and eq3, shaded from the same ray hits, and the angle between each approximation "
+            "and the exact normal per pixel, on one colour scale (the 99th percentile of the pixel "
+            "errors, rounded up)."
+          : "Dual quaternion skinning (Kavan et al. 2008): the exact normal (from the Jacobian of "
+            "the whole DQS map, weight gradients included) beside rotation (the blended rotation, "
+            "what engines do), shaded from the same ray hits, and the angle between them per "
+            "pixel, on one colour scale (the 99th percentile of the pixel errors, rounded up)."};
   if (still.focus)
     pictures.paragraphs.push_back(
         "The second row renders the same panels again as close-ups of " + still.focus->joint +
-        ", the joint whose vertices seen in the full view have the largest eq2 error, from the "
-        "same eye and with the same lights: the same highlights, larger. The full row marks "
-        "the region.");
+        ", the joint whose vertices seen in the full view have the largest " + ranked +
+        " error, from the same eye and with the same lights: the same highlights, larger. The "
+        "full row marks the region.");
   pictures.images.push_back(
       {"compare.png", "comparison still", still.layout.image.width, still.layout.image.height});
 
@@ -231,38 +256,38 @@ void run_report(const ReportCommand& options) {
   numbers.paragraphs = {
       "Angle between each method's vertex normals and the exact ones, and "
       "the posed mesh's own face-averaged normals (recomputed), in degrees."};
-  numbers.tables.push_back(whole_character_table(stats));
+  numbers.tables.push_back(whole_character_table(stats, methods));
 
   const std::vector<JointErrorStats> joints =
-      joint_error_stats(prepared, posed, kLinearBlendMethods, NormalMethod::kEq2);
+      joint_error_stats(prepared, posed, methods, compared.front());
   ReportSection& per_joint = page.sections.emplace_back();
   per_joint.heading = "Where: the worst joints";
   per_joint.paragraphs = {
       "A joint's region is the vertices whose largest skin weight is on it. The " +
       std::to_string(std::min(kJointsShown, joints.size())) + " of " +
-      std::to_string(joints.size()) +
-      " joints with the largest 95th percentile of eq2's angle to the exact normal, degrees."};
-  per_joint.tables.push_back(joint_table(joints));
+      std::to_string(joints.size()) + " joints with the largest 95th percentile of " + ranked +
+      "'s angle to the exact normal, degrees."};
+  per_joint.tables.push_back(joint_table(joints, compared.front(), methods));
 
   ReportSection& distributions = page.sections.emplace_back();
   distributions.heading = "How much: error distributions";
-  distributions.images.push_back(
-      write_chart(dir, "errors_vs_exact.svg",
-                  angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kExact),
-                  "share of vertices under each angle to the exact normal"));
+  distributions.images.push_back(write_chart(
+      dir, "errors_vs_exact.svg", angle_cdf_chart(prepared, posed, methods, NormalMethod::kExact),
+      "share of vertices under each angle to the exact normal"));
   distributions.images.push_back(
       write_chart(dir, "errors_vs_recomputed.svg",
-                  angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kRecomputed),
+                  angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed),
                   "share of vertices under each angle to the posed mesh's own normals"));
 
   std::vector<TimeErrorStats> over_time;
   if (loaded.animation >= 0) {
-    over_time =
-        error_over_time(prepared, loaded.animation, kOverTimeSamples, kLinearBlendMethods, tbb_ranges());
+    over_time = error_over_time(prepared, loaded.animation, kOverTimeSamples, methods, tbb_ranges(),
+                                skinning);
     // recomputed is left out here: at hard edges it is far from exact at every time, and its
-    // curve would flatten the others.
-    const NormalMethod approximations[] = {NormalMethod::kEq2, NormalMethod::kEq3,
-                                           NormalMethod::kBlended};
+    // curve would flatten the others (lbs: eq2, eq3, blended; dqs: rotation).
+    std::vector<NormalMethod> approximations;
+    for (NormalMethod m : methods)
+      if (m != NormalMethod::kExact && m != NormalMethod::kRecomputed) approximations.push_back(m);
     ReportSection& when = page.sections.emplace_back();
     when.heading = "When: over the animation";
     when.images.push_back(write_chart(
@@ -284,7 +309,8 @@ void run_report(const ReportCommand& options) {
   ReportSection& data = page.sections.emplace_back();
   data.heading = "Data";
   data.links = {
-      {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32)"},
+      {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32" +
+                         std::string(lbs ? "" : " --skinning dqs") + ")"},
       {"compare.json", "the comparison still's statistics (JSON, as skinray compare writes)"}};
 
   write_file_atomically(dir / "index.html", bytes_of(report_html(page)));

@@ -15,6 +15,7 @@
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/stats_json.h"
+#include "renderer/compare_still.h"
 #include "renderer/error_charts.h"
 #include "renderer/parallel.h"
 #include "renderer/plot.h"
@@ -32,9 +33,9 @@ struct StatsOptions {
   CharacterOptions character;
   bool json = false;
   bool by_joint = false;
-  std::string rank_by = "eq2";
-  int over_time = 0;  // samples; 0: none
-  std::string plot;   // .svg or .png; empty: none
+  std::string rank_by;  // empty: the model's first compared method (lbs eq2, dqs rotation)
+  int over_time = 0;    // samples; 0: none
+  std::string plot;     // .svg or .png; empty: none
 };
 
 constexpr std::size_t kJointsShown = 10;
@@ -51,20 +52,21 @@ ChartFormat plot_format(const std::string& path) {
 }
 
 // One line per joint, worst first: p95 / max against exact of every method but exact.
-void print_joints(const std::vector<JointErrorStats>& joints, NormalMethod rank_by) {
+void print_joints(const std::vector<JointErrorStats>& joints, NormalMethod rank_by,
+                  std::span<const NormalMethod> methods) {
   std::printf(
       "\nWorst joints by %s p95 against exact (%zu of %zu; a joint's region: the vertices "
       "whose largest weight is on it), p95 / max degrees\n",
       std::string(method_name(rank_by)).c_str(), std::min(kJointsShown, joints.size()),
       joints.size());
   std::printf("  %-24s %5s %8s", "joint", "node", "vertices");
-  for (NormalMethod m : kLinearBlendMethods)
+  for (NormalMethod m : methods)
     if (m != NormalMethod::kExact) std::printf(" %15s", std::string(method_name(m)).c_str());
   std::printf(" %7s\n", ">15");
   for (std::size_t j = 0; j < std::min(kJointsShown, joints.size()); ++j) {
     const JointErrorStats& joint = joints[j];
     std::printf("  %-24s %5d %8zu", joint.name.c_str(), joint.node, joint.vertices);
-    for (NormalMethod m : kLinearBlendMethods)
+    for (NormalMethod m : methods)
       if (m != NormalMethod::kExact)
         std::printf(" %7.3f/%7.3f", joint.vs_exact[method_index(m)].p95_deg,
                     joint.vs_exact[method_index(m)].max_deg);
@@ -73,10 +75,11 @@ void print_joints(const std::vector<JointErrorStats>& joints, NormalMethod rank_
 }
 
 // The time of each method's worst p95 against exact (exact itself is 0 throughout).
-void print_over_time(const std::vector<TimeErrorStats>& over_time) {
+void print_over_time(const std::vector<TimeErrorStats>& over_time,
+                     std::span<const NormalMethod> methods) {
   std::printf("\nOver time   %zu times from %.4f to %.4f s: worst p95 against exact\n",
               over_time.size(), over_time.front().time, over_time.back().time);
-  for (NormalMethod m : kLinearBlendMethods) {
+  for (NormalMethod m : methods) {
     if (m == NormalMethod::kExact) continue;
     const int i = method_index(m);
     const auto worst = std::max_element(over_time.begin(), over_time.end(),
@@ -89,11 +92,12 @@ void print_over_time(const std::vector<TimeErrorStats>& over_time) {
 }
 
 // Rest preparation figures summed over the parts.
-void print_table(const char* title, const std::array<AngleErrorStats, kMethodCount>& stats) {
+void print_table(const char* title, const std::array<AngleErrorStats, kMethodCount>& stats,
+                 std::span<const NormalMethod> methods) {
   std::printf("\n%s\n", title);
   std::printf("  %-11s %9s %9s %9s %9s %7s %7s %7s\n", "method", "mean", "rms", "p95", "max", ">5",
               ">15", ">30");
-  for (NormalMethod method : kLinearBlendMethods) {
+  for (NormalMethod method : methods) {
     const AngleErrorStats& s = stats[method_index(method)];
     std::printf("  %-11s %9.4f %9.4f %9.4f %9.4f %6.2f%% %6.2f%% %6.2f%%\n",
                 std::string(method_name(method)).c_str(), s.mean_deg, s.rms_deg, s.p95_deg,
@@ -103,7 +107,11 @@ void print_table(const char* title, const std::array<AngleErrorStats, kMethodCou
 
 void run_stats(const StatsOptions& options) {
   // Options and the plot's path are checked before any work.
-  const NormalMethod rank_by = method_option(options.rank_by, "--rank-by");
+  const SkinningModel skinning = options.character.skinning;
+  const std::span<const NormalMethod> methods = skinning_methods(skinning);
+  const NormalMethod rank_by = options.rank_by.empty()
+                                   ? default_compared_methods(skinning).front()
+                                   : method_option(options.rank_by, "--rank-by", skinning);
   std::optional<ChartFormat> plot;
   if (!options.plot.empty()) {
     plot = plot_format(options.plot);
@@ -117,20 +125,23 @@ void run_stats(const StatsOptions& options) {
     throw InputError("--over-time: '" + loaded.label + "' has no animation (rest pose only)");
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, kLinearBlendMethods, tbb_ranges());
-  const CharacterErrorStats stats = character_error_stats(prepared, posed, kLinearBlendMethods);
+      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
+  const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
   std::vector<JointErrorStats> joints;
-  if (options.by_joint) joints = joint_error_stats(prepared, posed, kLinearBlendMethods, rank_by);
+  if (options.by_joint) joints = joint_error_stats(prepared, posed, methods, rank_by);
   std::vector<TimeErrorStats> over_time;
   if (options.over_time > 0)
-    over_time =
-        error_over_time(prepared, loaded.animation, options.over_time, kLinearBlendMethods, tbb_ranges());
+    over_time = error_over_time(prepared, loaded.animation, options.over_time, methods,
+                                tbb_ranges(), skinning);
   if (plot) {
     std::vector<Chart> charts = {
-        angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kExact),
-        angle_cdf_chart(prepared, posed, kLinearBlendMethods, NormalMethod::kRecomputed)};
-    if (!over_time.empty()) charts.push_back(p95_over_time_chart(over_time, kLinearBlendMethods));
-    for (Chart& chart : charts) chart.title = loaded.label + ": " + chart.title;
+        angle_cdf_chart(prepared, posed, methods, NormalMethod::kExact),
+        angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed)};
+    if (!over_time.empty()) charts.push_back(p95_over_time_chart(over_time, methods));
+    const std::string model_note = skinning == SkinningModel::kLinearBlend
+                                       ? ""
+                                       : " (" + std::string(skinning_name(skinning)) + ")";
+    for (Chart& chart : charts) chart.title = loaded.label + model_note + ": " + chart.title;
     const std::string bytes = encode_charts(charts, *plot, kChartWidth, kChartHeight);
     write_file_atomically(options.plot, bytes_of(bytes));
   }
@@ -146,6 +157,8 @@ void run_stats(const StatsOptions& options) {
 
   std::printf("scene       %s (%s)\n", loaded.label.c_str(), character.source.c_str());
   std::printf("animation   %s, time %.4f s\n", loaded.animation_label.c_str(), loaded.time);
+  std::printf("skinning    %s (%s)\n", std::string(skinning_name(skinning)).c_str(),
+              std::string(skinning_description(skinning)).c_str());
   std::printf("vertices    %zu in %zu part(s); rest normals computed for %zu part(s)\n",
               stats.vertices, character.parts.size(), totals.computed_normal_parts);
   if (stats.flat_shaded_parts > 0)
@@ -164,7 +177,7 @@ void run_stats(const StatsOptions& options) {
       totals.sum.influence_count, totals.sum.capped_vertices, totals.sum.dropped_gradient_max,
       totals.sum.dropped_gradient_sum);
   std::printf("fallbacks  ");
-  for (NormalMethod method : kLinearBlendMethods)
+  for (NormalMethod method : methods)
     std::printf(" %s %zu", std::string(method_name(method)).c_str(),
                 posed.fallback_vertices[method_index(method)]);
   std::printf("  (vertices with a degenerate normal, replaced by a defined one)\n");
@@ -172,12 +185,15 @@ void run_stats(const StatsOptions& options) {
       "excluded    %zu vertices from vs recomputed (authored normal far from the face "
       "average: hard edges)\n",
       stats.excluded_from_recomputed);
-  print_table("Angle to exact (eq. 1), degrees; share of vertices above 5/15/30 degrees",
-              stats.vs_exact);
+  print_table(skinning == SkinningModel::kLinearBlend
+                  ? "Angle to exact (eq. 1), degrees; share of vertices above 5/15/30 degrees"
+                  : "Angle to exact (the DQS Jacobian), degrees; share of vertices above 5/15/30 "
+                    "degrees",
+              stats.vs_exact, methods);
   print_table("Angle to recomputed (the posed mesh's face-averaged normals), degrees",
-              stats.vs_recomputed);
-  if (options.by_joint) print_joints(joints, rank_by);
-  if (!over_time.empty()) print_over_time(over_time);
+              stats.vs_recomputed, methods);
+  if (options.by_joint) print_joints(joints, rank_by, methods);
+  if (!over_time.empty()) print_over_time(over_time, methods);
   if (plot) std::printf("\nplot        %s\n", options.plot.c_str());
 }
 
@@ -187,12 +203,14 @@ void add_stats_command(CLI::App& app) {
   auto options = std::make_shared<StatsOptions>();
   CLI::App* command = app.add_subcommand(
       "stats",
-      "Angle error of each normal method (exact, eq2, eq3, blended, recomputed) against the\n"
-      "exact normal and against the posed mesh's recomputed normals: mean, RMS, 95th\n"
-      "percentile and max in degrees, and the share of vertices above 5, 15 and 30 degrees.");
+      "Angle error of each normal method (lbs: exact, eq2, eq3, blended, recomputed; dqs:\n"
+      "exact, rotation, recomputed) against the exact normal and against the posed mesh's\n"
+      "recomputed normals: mean, RMS, 95th percentile and max in degrees, and the share of\n"
+      "vertices above 5, 15 and 30 degrees.");
   add_character_options(*command, options->character);
   command->add_flag("--json", options->json,
-                    "print JSON with stable keys: methods.<method>.vs_exact|vs_recomputed."
+                    "print JSON with stable keys: skinning (lbs, dqs), "
+                    "methods.<method>.vs_exact|vs_recomputed (the skinning's methods)."
                     "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
                     "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
                     "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals; with "
@@ -206,7 +224,7 @@ void add_stats_command(CLI::App& app) {
   command
       ->add_option("--rank-by", options->rank_by,
                    "with --by-joint: the method whose p95 against exact ranks the joints "
-                   "(default eq2)")
+                   "(default eq2; with --skinning dqs rotation)")
       ->type_name("METHOD");
   command
       ->add_option("--over-time", options->over_time,

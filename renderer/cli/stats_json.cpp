@@ -50,6 +50,7 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
   doc["source"] = loaded.character.source;
   doc["animation"] = loaded.animation_label;
   doc["time"] = loaded.time;
+  doc["skinning"] = std::string(skinning_name(loaded.skinning));
   doc["vertices"] = stats.vertices;
   doc["excluded_from_recomputed"] = stats.excluded_from_recomputed;
   // Primitives without NORMAL are flat shaded (glTF 2.0) and left out of the statistics.
@@ -76,20 +77,21 @@ nlohmann::ordered_json stats_document(const CharacterOptions& options,
                                       std::span<const TimeErrorStats> over_time) {
   PrepareTotals totals;
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
-  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kLinearBlendMethods);
+  const std::span<const NormalMethod> methods = skinning_methods(loaded.skinning);
+  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, methods);
   doc["scene"] = loaded.label;
   if (options.model.empty())
     doc["resolution"] = options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution;
   nlohmann::ordered_json fallbacks = nlohmann::ordered_json::object();
-  for (NormalMethod method : kLinearBlendMethods)
+  for (NormalMethod method : methods)
     fallbacks[std::string(method_name(method))] = posed.fallback_vertices[method_index(method)];
   doc["fallbacks"] = fallbacks;
   doc["dropped_gradient"] = {{"vertices", totals.sum.capped_vertices},
                              {"max", totals.sum.dropped_gradient_max},
                              {"sum", totals.sum.dropped_gradient_sum}};
   doc["influences_per_vertex"] = totals.sum.influence_count;
-  if (!joints.empty()) doc["joints"] = joints_to_json(joints, kLinearBlendMethods);
-  if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, kLinearBlendMethods);
+  if (!joints.empty()) doc["joints"] = joints_to_json(joints, methods);
+  if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, methods);
   return doc;
 }
 
@@ -121,7 +123,8 @@ nlohmann::ordered_json focus_to_json(const CompareStill& still) {
 nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                         const CharacterErrorStats& stats, const CompareStill& still,
                                         const RenderSettings& settings, const std::string& image) {
-  nlohmann::ordered_json doc = stats_to_json(loaded, posed, stats, kLinearBlendMethods);
+  nlohmann::ordered_json doc =
+      stats_to_json(loaded, posed, stats, skinning_methods(loaded.skinning));
   nlohmann::ordered_json panels = nlohmann::ordered_json::array();
   for (const ErrorPanelStats& e : still.errors)
     panels.push_back({{"method", std::string(method_name(e.method))},
@@ -147,6 +150,50 @@ nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const Pos
     doc["render"]["diff_max"] = still.diff_max;
     doc["render"]["diff_panels"] = diffs;
   }
+  return doc;
+}
+
+nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& first,
+                                                  std::span<const SkinningStats> skinnings,
+                                                  const SkinningCompareStill& still,
+                                                  const RenderSettings& settings,
+                                                  const std::string& image) {
+  nlohmann::ordered_json doc;
+  doc["model"] = first.label;
+  doc["source"] = first.character.source;
+  doc["animation"] = first.animation_label;
+  doc["time"] = first.time;
+  nlohmann::ordered_json names = nlohmann::ordered_json::array();
+  for (const SkinningStats& s : skinnings) names.push_back(std::string(skinning_name(s.skinning)));
+  doc["skinning"] = names;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (std::size_t r = 0; r < skinnings.size(); ++r) {
+    const SkinningStats& s = skinnings[r];
+    nlohmann::ordered_json row =
+        stats_to_json(first, *s.posed, *s.stats, skinning_methods(s.skinning));
+    row["skinning"] = std::string(skinning_name(s.skinning));
+    row["engine_method"] = std::string(method_name(engine_method(s.skinning)));
+    row["bounds"] = {{"lo", {s.posed->bounds.lo.x, s.posed->bounds.lo.y, s.posed->bounds.lo.z}},
+                     {"hi", {s.posed->bounds.hi.x, s.posed->bounds.hi.y, s.posed->bounds.hi.z}}};
+    if (r < still.errors.size())
+      row["error_panel"] = {{"row", r},
+                            {"method", std::string(method_name(still.errors[r].method))},
+                            {"pixel_max_deg", still.errors[r].max_deg},
+                            {"pixel_mean_deg", still.errors[r].mean_deg}};
+    rows.push_back(row);
+  }
+  doc["skinnings"] = rows;
+  doc["render"] = {
+      {"image", image},
+      {"panel_width", settings.width},
+      {"panel_height", settings.height},
+      {"size", settings.auto_size ? "auto" : "fixed"},
+      {"spp", settings.spp},
+      {"rows", skinnings.size()},
+      {"panels_per_row", 3},
+      {"error_max_deg", still.error_max_deg},
+      {"error_max", settings.auto_error_max ? nlohmann::ordered_json("auto")
+                                            : nlohmann::ordered_json(settings.error_max_deg)}};
   return doc;
 }
 

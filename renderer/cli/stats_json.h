@@ -16,11 +16,12 @@
 
 namespace skinray::cli {
 
-// {"model", "source", "animation", "time", "vertices", "excluded_from_recomputed",
+// {"model", "source", "animation", "time", "skinning" ("lbs", "dqs"), "vertices",
+// "excluded_from_recomputed",
 //  "flat_shaded_parts", "flat_shaded_vertices" (left out of every S), "smooth_missing_normals",
 //  "methods": {"<name>": {"vs_exact": S, "vs_recomputed": S, "fallback_vertices": n}}}
 // with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30"},
-// for each method in `methods` (in that order).
+// for each method in `methods` (in that order; callers pass skinning_methods(loaded.skinning)).
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                      const CharacterErrorStats& stats,
                                      std::span<const NormalMethod> methods);
@@ -60,5 +61,24 @@ nlohmann::ordered_json focus_to_json(const CompareStill& still);
 nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                         const CharacterErrorStats& stats, const CompareStill& still,
                                         const RenderSettings& settings, const std::string& image);
+
+// One skinning model's pose and statistics (compare --skinning lbs,dqs); not owned.
+struct SkinningStats {
+  SkinningModel skinning = SkinningModel::kLinearBlend;
+  const PosedCharacter* posed = nullptr;
+  const CharacterErrorStats* stats = nullptr;
+};
+
+// The .json beside a compare still of several skinning models: "model", "source", "animation",
+// "time", "skinning": ["lbs", "dqs"], "skinnings": [stats_to_json of each model with its
+// methods, plus "engine_method", "bounds": {"lo", "hi"} (the posed positions') and
+// "error_panel": {"row", "method", "pixel_max_deg", "pixel_mean_deg"}], and "render": {"image",
+// "panel_width", "panel_height", "size", "spp", "rows", "panels_per_row", "error_max_deg",
+// "error_max"}.
+nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& loaded,
+                                                  std::span<const SkinningStats> skinnings,
+                                                  const SkinningCompareStill& still,
+                                                  const RenderSettings& settings,
+                                                  const std::string& image);
 
 }  // namespace skinray::cli

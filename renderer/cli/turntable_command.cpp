@@ -103,10 +103,11 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   if (options.assemble) return run_assembly(options, frames_given, ffmpeg);
   TurntableJob job;
   job.compare = options.compare;
+  job.skinning = options.character.skinning;
   if (options.compare)
-    job.compared = compared_methods(options.methods);
+    job.compared = compared_methods(options.methods, job.skinning);
   else
-    job.method = method_option(options.method, "--method");
+    job.method = method_option(options.method, "--method", job.skinning);
   job.frames = select_frames({.frame_count = options.frames,
                               .range = options.range,
                               .shard = options.shard,
@@ -132,6 +133,8 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
                                 options.settings.framing.azimuth_deg, options.orbit_deg);
   job.title = loaded.label + ", animation " + loaded.animation_label +
               missing_normals_note(loaded, prepared);
+  if (job.skinning != SkinningModel::kLinearBlend)
+    job.title += ", " + std::string(skinning_description(job.skinning));
   job.folder = folder;
 
   // Everything is checked: only now is the folder made (a failed run leaves nothing behind).
@@ -172,7 +175,7 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
     if (options.compare)
       std::printf(", error scale 0 to %g deg%s", result.error_max_deg,
                   options.settings.auto_error_max ? " (automatic)" : "");
-    std::printf("\n");
+    std::printf(", skinning %s\n", std::string(skinning_name(job.skinning)).c_str());
   }
 
   if (options.gif.empty() && options.mp4.empty()) return;
@@ -207,7 +210,10 @@ void add_turntable_command(CLI::App& app) {
       ->check(finite_number())
       ->capture_default_str();
   CLI::Option* method =
-      command->add_option("--method", options->method, "exact, eq2, eq3, blended or recomputed")
+      command
+          ->add_option("--method", options->method,
+                       "exact, eq2, eq3, blended or recomputed; with --skinning dqs: exact, "
+                       "rotation or recomputed")
           ->capture_default_str();
   CLI::Option* compare = command->add_flag(
       "--compare", options->compare,
@@ -216,7 +222,7 @@ void add_turntable_command(CLI::App& app) {
   command
       ->add_option("--methods", options->methods,
                    "with --compare: more methods after eq2 and eq3, comma-separated: blended, "
-                   "recomputed")
+                   "recomputed (with --skinning dqs: after rotation, recomputed)")
       ->delimiter(',')
       ->needs(compare);
   command->add_option("--range", options->range,
