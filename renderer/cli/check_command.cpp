@@ -28,20 +28,26 @@ struct CheckCommand {
   std::string out = "check_output";
   std::string models;
   int threads = 0;
+  SkinningModel skinning = SkinningModel::kLinearBlend;  // of cases without a "skinning" key
 };
 
 void run_check_command(const CheckCommand& options) {
   preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer wall;
   const CheckSpec spec = read_check_spec(
-      options.spec,
-      options.models.empty() ? std::nullopt : std::optional<fs::path>(options.models));
+      options.spec, options.models.empty() ? std::nullopt : std::optional<fs::path>(options.models),
+      options.skinning);
   if (!options.junit.empty()) const AtomicOutput probe(options.junit);  // fails before the work
   std::error_code ec;
   if (fs::exists(options.out, ec) && !fs::is_directory(options.out, ec))
     throw InputError("--out " + options.out + ": is not a folder");
   for (const CheckCase& c : spec.cases) {
     const bool compare = c.view == CheckCase::View::kCompare;
+    if (c.skinnings.size() > 1) {
+      const int rows = int(c.skinnings.size());
+      check_output_memory(c.settings, skinning_compare_panel_count(rows), rows);
+      continue;
+    }
     check_output_memory(c.settings,
                         compare ? compare_panel_count(c.compared, c.diff, c.focus != "none") : 1,
                         compare                             ? int(c.compared.size())
@@ -55,11 +61,14 @@ void run_check_command(const CheckCommand& options) {
       run_check(spec, {.update = options.update, .out = options.out}, device);
   int failed = 0, updated = 0;
   for (const CaseResult& r : results) {
-    std::printf("%s %s: %s\n",
+    // Linear blend skinning is the default (glTF's); any other model is named.
+    const std::string skinning =
+        r.skinning.empty() || r.skinning == "lbs" ? "" : " [" + r.skinning + "]";
+    std::printf("%s %s%s: %s\n",
                 r.updated  ? "UPDATED"
                 : r.passed ? "PASS"
                            : "FAIL",
-                r.name.c_str(), r.message.c_str());
+                r.name.c_str(), skinning.c_str(), r.message.c_str());
     failed += r.passed ? 0 : 1;
     updated += r.updated ? 1 : 0;
   }
@@ -101,6 +110,15 @@ void add_check_command(CLI::App& app) {
   command->add_option("--threads", options->threads, "worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
+  command
+      ->add_option_function<std::string>(
+          "--skinning",
+          [options](const std::string& text) {
+            options->skinning = parse_skinning_option(text, false).front();
+          },
+          "skinning model of the cases without a \"skinning\" key: lbs (default, what glTF "
+          "specifies) or dqs; results of cases not under lbs name their model")
+      ->type_name("lbs|dqs");
   command->callback([options] { run_check_command(*options); });
 }
 

@@ -22,10 +22,11 @@ namespace fs = std::filesystem;
 namespace {
 
 // Cases with equal keys pose the same character the same way.
-std::tuple<std::string, std::string, std::string, std::optional<double>, int, bool> pose_key(
-    const CheckCase& c) {
+std::tuple<std::string, std::string, std::string, std::optional<double>, int, bool,
+           std::vector<SkinningModel>>
+pose_key(const CheckCase& c) {
   const CharacterOptions& o = c.character;
-  return {o.model, o.scene, o.anim, o.time, o.resolution, o.smooth_missing_normals};
+  return {o.model, o.scene, o.anim, o.time, o.resolution, o.smooth_missing_normals, c.skinnings};
 }
 
 bool same_render(const RenderSettings& a, const RenderSettings& b) {
@@ -51,7 +52,37 @@ std::string compare_title(const CheckCase& c, const LoadedCharacter& loaded) {
   std::snprintf(time, sizeof time, "%.3f", loaded.time);
   std::string title = replace_all(c.title, "{model}", loaded.label);
   title = replace_all(title, "{animation}", loaded.animation_label);
-  return replace_all(title, "{time}", time);
+  title = replace_all(title, "{time}", time);
+  std::string models;
+  for (SkinningModel m : c.skinnings)
+    models += (models.empty() ? "" : ", ") + std::string(skinning_description(m));
+  if (title.find("{skinning}") != std::string::npos)
+    return replace_all(title, "{skinning}", models);
+  // Linear blend skinning alone is what glTF says: its titles stay as they were.
+  if (c.skinnings.size() == 1) return title + skinning_title_note(c.skinnings.front());
+  return title + "   " + models;
+}
+
+// A compare case of several skinning models: each posed, one row each, one camera framed on
+// all of them (as `compare --skinning lbs,dqs`).
+Image render_skinnings_case(const CheckCase& c, const LoadedCharacter& loaded,
+                            const PreparedCharacter& prepared, const EmbreeDevice& device) {
+  std::vector<PosedCharacter> posed;
+  Bounds bounds;
+  for (SkinningModel m : c.skinnings) {
+    posed.push_back(
+        pose_at(prepared, loaded.animation, loaded.time, skinning_methods(m), tbb_ranges(), m));
+    bounds.extend(posed.back().bounds);
+  }
+  std::vector<std::unique_ptr<RayScene>> scenes;
+  std::vector<SkinningRowInput> rows;
+  for (std::size_t r = 0; r < posed.size(); ++r) {
+    scenes.push_back(std::make_unique<RayScene>(device, prepared, posed[r]));
+    rows.push_back({c.skinnings[r], scenes.back().get(), &posed[r]});
+  }
+  const FrameView view = make_frame_view(bounds, c.settings);
+  return std::move(
+      render_skinning_compare_still(rows, view, compare_title(c, loaded), c.settings).layout.image);
 }
 
 // The images of the cases `indices` (all posing alike), in that order.
@@ -60,18 +91,24 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
   const CheckCase& first = spec.cases[indices.front()];
   const LoadedCharacter loaded = load_character(first.character);
   const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
-  const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, kLinearBlendMethods, tbb_ranges());
-  const RayScene scene(device, prepared, posed);
   std::vector<Image> images(indices.size());
+  if (first.skinnings.size() > 1) {  // compare cases only (read_check_spec)
+    for (std::size_t i = 0; i < indices.size(); ++i)
+      images[i] = render_skinnings_case(spec.cases[indices[i]], loaded, prepared, device);
+    return images;
+  }
+  const SkinningModel skinning = first.skinnings.front();
+  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time,
+                                       skinning_methods(skinning), tbb_ranges(), skinning);
+  const RayScene scene(device, prepared, posed);
   std::vector<bool> done(indices.size(), false);
   for (std::size_t i = 0; i < indices.size(); ++i) {
     if (done[i]) continue;
     const CheckCase& c = spec.cases[indices[i]];
     const FrameView view = make_frame_view(posed, c.settings);
     if (c.view == CheckCase::View::kCompare) {
-      const CompareStillOptions options{.diff = c.diff,
-                                        .focus = focus_request(c.focus, prepared, "focus")};
+      const CompareStillOptions options{
+          .diff = c.diff, .focus = focus_request(c.focus, prepared, "focus"), .skinning = skinning};
       images[i] = std::move(render_compare_still(scene, posed, view, c.compared,
                                                  compare_title(c, loaded), c.settings, options)
                                 .layout.image);
@@ -122,6 +159,8 @@ struct CaseOutputs {
 CaseResult check_case(const CheckCase& c, const Image& image, const CheckOptions& options) {
   CaseResult result;
   result.name = c.name;
+  for (SkinningModel m : c.skinnings)
+    result.skinning += (result.skinning.empty() ? "" : ",") + std::string(skinning_name(m));
   const CaseOutputs outputs(options.out, c.name);
   const StoredImage render = srgb8_values(image);
   std::error_code ec;

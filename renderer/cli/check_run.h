@@ -21,6 +21,7 @@ struct CheckOptions {
 
 struct CaseResult {
   std::string name;
+  std::string skinning;  // "lbs", "dqs", "lbs,dqs": the case's skinning model(s)
   bool passed = false;
   bool updated = false;  // --update wrote its expected image (it was missing or failed)
   ImageComparison comparison;

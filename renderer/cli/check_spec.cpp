@@ -81,8 +81,33 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
     c.character.time = number(v, key, at, -1e9, 1e9);
   } else if (key == "smooth_missing_normals") {
     c.character.smooth_missing_normals = boolean(v, key, at);
+  } else if (key == "skinning") {
+    std::vector<std::string> names;
+    if (v.is_array()) {
+      for (const json& m : v) names.push_back(text(m, key, at));
+    } else {
+      const std::string list = text(v, key, at);
+      for (std::size_t begin = 0;;) {
+        const std::size_t end = list.find(',', begin);
+        names.push_back(list.substr(begin, end == std::string::npos ? end : end - begin));
+        if (end == std::string::npos) break;
+        begin = end + 1;
+      }
+    }
+    if (names.empty()) at.fail("skinning: expected lbs, dqs or a list of them");
+    c.skinnings.clear();
+    for (const std::string& name : names) {
+      const std::optional<SkinningModel> model = parse_skinning(name);
+      if (!model)
+        at.fail("skinning: '" + name + "': expected " + skinning_choices() +
+                " (a list of them for view compare)");
+      if (std::find(c.skinnings.begin(), c.skinnings.end(), *model) != c.skinnings.end())
+        at.fail("skinning: " + name + " is given twice");
+      c.skinnings.push_back(*model);
+    }
   } else if (key == "method") {
-    c.method = method_option(text(v, key, at), "method");
+    c.method_key = text(v, key, at);
+    if (!parse_method(c.method_key)) method_option(c.method_key, "method");  // names the choices
   } else if (key == "view") {
     const std::string view = text(v, key, at);
     if (view == "shaded")
@@ -95,9 +120,11 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
       at.fail("view: '" + view + "': expected shaded, error or compare");
   } else if (key == "methods") {
     if (!v.is_array()) at.fail("methods: expected a list of method names");
-    std::vector<std::string> names;
-    for (const json& m : v) names.push_back(text(m, key, at));
-    c.compared = compared_methods(names);
+    c.methods_key.clear();
+    for (const json& m : v) c.methods_key.push_back(text(m, key, at));
+    for (const std::string& name : c.methods_key)
+      if (!parse_method(name)) method_option(name, "methods");  // names the choices
+    c.methods_given = true;
   } else if (key == "title") {
     c.title = text(v, key, at);
   } else if (key == "size") {
@@ -169,7 +196,31 @@ void apply_all(CheckCase& c, const json& keys, const fs::path& folder, const Pla
 
 }  // namespace
 
-CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& model_folder) {
+// The case's methods checked against its skinning, once all its keys are read.
+void resolve_methods(CheckCase& c, const Place& at) {
+  const bool compare = c.view == CheckCase::View::kCompare;
+  if (c.skinnings.size() > 1 && !compare)
+    at.fail("skinning: a list of models goes with \"view\": \"compare\"");
+  try {
+    if (c.skinnings.size() > 1) {
+      if (c.methods_given || c.diff)
+        at.fail(
+            "methods and diff do not go with several skinning models (each row shows the "
+            "model's exact and its engine method)");
+      c.compared.clear();
+      return;
+    }
+    const SkinningModel skinning = c.skinnings.front();
+    c.method = method_option(c.method_key, "method", skinning);
+    if (compare) c.compared = compared_methods(c.methods_key, skinning);
+  } catch (const InputError& e) {
+    if (std::string_view(e.what()).starts_with(at.prefix)) throw;
+    at.fail(e.what());
+  }
+}
+
+CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& model_folder,
+                          SkinningModel skinning) {
   const Place top{file.string() + ": "};
   std::ifstream in(file);
   if (!in) top.fail("cannot read the SPEC file");
@@ -196,6 +247,7 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
   if (model_folder) models = *model_folder;
   const fs::path& folder_of_models = models;
   CheckCase defaults;
+  defaults.skinnings = {skinning};
   if (doc.contains("defaults"))
     apply_all(defaults, doc["defaults"], folder_of_models, Place{file.string() + ": defaults: "},
               {});
@@ -233,8 +285,7 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
     apply_all(c, item, folder_of_models, at, {"name", "expected", "times"});
     if (c.view != CheckCase::View::kCompare && (c.focus != "none" || c.diff))
       at.fail("focus and diff go with \"view\": \"compare\"");
-    if (c.view == CheckCase::View::kCompare && c.compared.empty())
-      c.compared = compared_methods({});
+    resolve_methods(c, at);
     if (times.empty()) {
       if (!names.insert(c.name).second) at.fail("a second case of this name");
       c.expected =

@@ -19,16 +19,25 @@ struct CheckCase {
   std::string name;
   CharacterOptions character;  // model: resolved against the SPEC's folder
   enum class View { kShaded, kError, kCompare } view = View::kShaded;
-  NormalMethod method = NormalMethod::kExact;  // shaded, error (against exact)
+  // How the character is posed: one model; compare may give several (one row per model:
+  // render_skinning_compare_still).
+  std::vector<SkinningModel> skinnings = {SkinningModel::kLinearBlend};
+  NormalMethod method = NormalMethod::kExact;  // shaded, error (against exact); the model's
   std::vector<NormalMethod> compared;          // compare: exact against these
   // compare: the close-up row ("auto", "none" or a joint name) and the difference panels.
   std::string focus = "none";
   bool diff = false;
-  // compare: the layout's title; {model}, {animation} and {time} are replaced.
+  // compare: the layout's title; {model}, {animation}, {time} and {skinning} (the model's
+  // description) are replaced; without {skinning} a model other than lbs is added at the end.
   std::string title = "{model}   animation {animation}   t = {time} s";
   RenderSettings settings;
   CompareThresholds thresholds;
   std::filesystem::path expected;  // the expected image (need not exist: the case then fails)
+  // The "method" and "methods" keys as given: checked against the skinning once the whole case
+  // (defaults, then its own keys) is read.
+  std::string method_key = "exact";
+  std::vector<std::string> methods_key;
+  bool methods_given = false;
 };
 
 struct CheckSpec {
@@ -43,16 +52,19 @@ struct CheckSpec {
 //    "defaults": {CASE KEYS},            (optional: every case starts from these)
 //    "cases": [{"name": "...", CASE KEYS}, ...]}
 // CASE KEYS: model (glTF path, relative to the model folder) or scene (built-in), animation,
-// time, smooth_missing_normals, method, view ("shaded", "error", "compare"), methods (compare:
-// more than eq2 and eq3), title, size ("WxH"), spp, azimuth, elevation, fov, key, fill, rim,
-// shadows, ambient, diffuse, specular, shininess, background ([r, g, b]), error_max (degrees or
-// "auto"), focus (compare: "auto", "none" or a joint), diff (compare: true/false), fail,
-// failpercent, hardfail, meanfail, expected (file in expected_folder; default NAME.png); or,
+// time, smooth_missing_normals, skinning ("lbs" or "dqs"; for view compare also a list, ["lbs",
+// "dqs"] or "lbs,dqs": one row per model; default `skinning`), method (the model's), view
+// ("shaded", "error", "compare"), methods (compare: more than eq2 and eq3, or than rotation
+// under dqs; not with several models), title, size ("WxH"), spp, azimuth, elevation, fov, key,
+// fill, rim, shadows, ambient, diffuse, specular, shininess, background ([r, g, b]), error_max
+// (degrees or "auto"), focus (compare: "auto", "none" or a joint), diff (compare: true/false),
+// fail, failpercent, hardfail, meanfail, expected (file in expected_folder; default NAME.png); or,
 // instead of time and expected, times ([seconds, ...]): one case per time, named NAME_tT (T
 // printed as %g) and compared with NAME_tT.png, e.g. the frames of an animation.
 // Throws InputError naming the file and the case for anything wrong: not JSON, an unknown key,
 // a wrong type or range, a duplicate name, a model file that does not exist.
 CheckSpec read_check_spec(const std::filesystem::path& file,
-                          const std::optional<std::filesystem::path>& model_folder = {});
+                          const std::optional<std::filesystem::path>& model_folder = {},
+                          SkinningModel skinning = SkinningModel::kLinearBlend);
 
 }  // namespace skinray::cli
