@@ -58,9 +58,9 @@ std::string compare_title(const CheckCase& c, const LoadedCharacter& loaded) {
     models += (models.empty() ? "" : ", ") + std::string(skinning_description(m));
   if (title.find("{skinning}") != std::string::npos)
     return replace_all(title, "{skinning}", models);
-  // Linear blend skinning alone is what glTF says: its titles stay as they were.
-  if (c.skinnings.size() == 1) return title + skinning_title_note(c.skinnings.front());
-  return title + "   " + models;
+  // Linear blend skinning alone is what glTF says: its titles stay as they were. Several
+  // models: each row's heading names its own.
+  return c.skinnings.size() == 1 ? title + skinning_title_note(c.skinnings.front()) : title;
 }
 
 // A compare case of several skinning models: each posed, one row each, one camera framed on

@@ -28,7 +28,8 @@ struct CheckCase {
   std::string focus = "none";
   bool diff = false;
   // compare: the layout's title; {model}, {animation}, {time} and {skinning} (the model's
-  // description) are replaced; without {skinning} a model other than lbs is added at the end.
+  // descriptions) are replaced; without {skinning} one model other than lbs is added at the end
+  // (several: each row's heading names its model).
   std::string title = "{model}   animation {animation}   t = {time} s";
   RenderSettings settings;
   CompareThresholds thresholds;
