@@ -308,6 +308,27 @@ TEST(SkinningCli, RenderAndTurntableUnderDqs) {
   EXPECT_TRUE(fs::exists(dir / "frames" / "frame_0001.png"));
 }
 
+TEST(SkinningCli, ReportUnderDqsUsesTheModelsMethods) {
+  const fs::path dir = test::fresh_test_folder();
+  const CliRun run = run_skinray(
+      "report --scene arm --resolution 16 --spp 1 --size 64x48 "
+      "--turntable-frames 0 --skinning dqs -o " +
+      (dir / "report").string());
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  const nlohmann::ordered_json stats = parse_json(test::read_file(dir / "report" / "stats.json"));
+  EXPECT_EQ(stats.at("skinning"), "dqs");
+  EXPECT_EQ(stats.at("methods").size(), 3u);
+  EXPECT_TRUE(stats.at("joints").at(0).at("methods").contains("rotation"));
+  EXPECT_FALSE(stats.at("over_time").at(0).at("methods").contains("eq2"));
+  const nlohmann::ordered_json still = parse_json(test::read_file(dir / "report" / "compare.json"));
+  EXPECT_EQ(still.at("skinning"), "dqs");
+  EXPECT_EQ(still.at("render").at("error_panels").at(0).at("method"), "rotation");
+  const std::string html = test::read_file(dir / "report" / "index.html");
+  EXPECT_NE(html.find("skinray report: arm (dual quaternion skinning)"), std::string::npos);
+  EXPECT_NE(html.find("rotation p95"), std::string::npos);
+  EXPECT_EQ(html.find("eq2 p95"), std::string::npos);
+}
+
 TEST(SkinningCli, CheckSpecTakesASkinningPerCase) {
   const fs::path dir = test::fresh_test_folder();
   {
