@@ -67,8 +67,8 @@ std::vector<SkinningModel> parse_skinning_option(const std::string& text, bool s
       throw InputError("--skinning " + text + ": unknown skinning '" + name + "' (one of " +
                        skinning_choices() + (several ? ", or a comma-separated list" : "") + ")");
     if (std::find(models.begin(), models.end(), *model) != models.end())
-      throw InputError("--skinning " + text + ": " + name + " is given twice (choices: " +
-                       skinning_choices() + ")");
+      throw InputError("--skinning " + text + ": " + name +
+                       " is given twice (choices: " + skinning_choices() + ")");
     models.push_back(*model);
     if (end == std::string::npos) break;
     begin = end + 1;
