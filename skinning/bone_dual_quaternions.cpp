@@ -78,7 +78,10 @@ void compute_bone_dual_quaternions(std::span<const BoneMatrix> bones,
       t[r] = bones[i].row[r][3];
     }
     const glm::dquat q = closest_rotation(m);
-    const glm::dmat3 scale_shear = glm::transpose(glm::mat3_cast(q)) * m;
+    // R^T Mbar = V D Sigma V^T for Mbar = U Sigma V^T, R = U D V^T (D = diag(1, 1, +-1)):
+    // symmetric, up to rounding, which is removed so that the loop can read one triangle.
+    const glm::dmat3 product = glm::transpose(glm::mat3_cast(q)) * m;
+    const glm::dmat3 scale_shear = 0.5 * (product + glm::transpose(product));
     // dual = (1/2) (t, 0) q: vector w t + t x q_vec, scalar -t . q_vec.
     const glm::dvec3 qv(q.x, q.y, q.z);
     const glm::dvec3 dual_v = 0.5 * (q.w * t + glm::cross(t, qv));

@@ -36,7 +36,36 @@ template <class L>
   return vec_times_conjugate(p, r);
 }
 
-// Per bone, BoneDualQuaternion as floats: real x y z w, dual x y z w, S column-major.
+// |q|^2 rot(q) as a matrix (m[row][column]): R v = q v q* for any v at 9 multiply-adds.
+template <class L>
+[[gnu::always_inline]] inline void scaled_rotation(const L (&q)[4], L (&m)[3][3]) {
+  const L x = q[0], y = q[1], z = q[2], w = q[3];
+  const L xx = x * x, yy = y * y, zz = z * z, ww = w * w;
+  const L x2 = x + x, y2 = y + y, z2 = z + z;
+  const L xy = x2 * y, xz = x2 * z, yz = y2 * z, wx = x2 * w, wy = y2 * w, wz = z2 * w;
+  const L d = ww - yy - zz + xx;
+  m[0][0] = d, m[0][1] = xy - wz, m[0][2] = xz + wy;
+  m[1][0] = xy + wz, m[1][1] = ww - xx - zz + yy, m[1][2] = yz - wx;
+  m[2][0] = xz - wy, m[2][1] = yz + wx, m[2][2] = ww - xx - yy + zz;
+}
+
+// A symmetric 3x3 matrix from its lower triangle (00, 10, 20, 11, 21, 22), m[row][column].
+template <class L>
+[[gnu::always_inline]] inline void expand_symmetric(const L (&s)[6], L (&m)[3][3]) {
+  m[0][0] = s[0], m[0][1] = s[1], m[0][2] = s[2];
+  m[1][0] = s[1], m[1][1] = s[3], m[1][2] = s[4];
+  m[2][0] = s[2], m[2][1] = s[4], m[2][2] = s[5];
+}
+
+template <class L>
+[[gnu::always_inline]] inline Vec3<L> times(const L (&m)[3][3], const Vec3<L>& v) {
+  return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+          m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+          m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+}
+
+// Per bone, BoneDualQuaternion as floats: real x y z w, dual x y z w, S column-major (S is
+// symmetric; the loop reads its lower triangle, elements 8, 9, 10, 12, 13 and 16).
 inline constexpr int kDualQuaternionElements = 17;
 inline constexpr int kScaleShearElement = 8;  // first element of S
 
@@ -53,13 +82,18 @@ struct DualQuaternionBlend {
   static constexpr bool kNormals = M != NormalMethod::kRecomputed;
   static constexpr bool kGradients = M == NormalMethod::kExact;
   static constexpr bool kImpliedLastGradient = kGradients && ImpliedLastGradient;
+  // exact sums db in a second pass over the influences, so that fewer sums are live at once.
+  static constexpr bool kSecondPass = kGradients;
 
   template <class L>
   struct Sums {
-    L pivot[4]{};          // slot 0's real part
-    L r[4]{}, e[4]{};      // b: real and dual part
-    L s[3][3]{};           // S (row, column)
-    L sa{}, sb{};          // exact: sum a_i, sum b_i (the implied slot)
+    L pivot[4]{};      // slot 0's real part
+    L r[4]{}, e[4]{};  // b: real and dual part
+    L s[6]{};          // S, lower triangle (expand_symmetric)
+    L sa{}, sb{};      // exact: sum a_i, sum b_i (the implied slot)
+    L sa2{}, sb2{};    // the same in the second pass
+    // Slot k's real part is in slot 0's hemisphere (s_k = +1), for the second pass.
+    typename Lane<L>::Mask same_side[kMaxInfluences]{};
     L dr1[4]{}, de1[4]{};  // exact: db along t1, sum_i s_i a_i q_i
     L dr2[4]{}, de2[4]{};  // exact: db along t2, sum_i s_i b_i q_i
     L g1[3]{}, g2[3]{};    // exact: dS along t1, t2 applied to v': sum_i a_i S_i v'
@@ -78,8 +112,8 @@ struct DualQuaternionBlend {
       for (int c = 0; c < 4; ++c) sums.pivot[c] = q[c];
     } else {
       const L real[4] = {q[0], q[1], q[2], q[3]};
-      sign = Ops::select(Ops::nonnegative(dot4(real, sums.pivot)), Ops::splat(1.0f),
-                         Ops::splat(-1.0f));
+      sums.same_side[k] = Ops::nonnegative(dot4(real, sums.pivot));
+      sign = Ops::select(sums.same_side[k], Ops::splat(1.0f), Ops::splat(-1.0f));
     }
     const L ws = w * sign;
 #pragma GCC unroll 4
@@ -91,50 +125,62 @@ struct DualQuaternionBlend {
       else
         ai = io.load(args.ga, slot), bi = io.load(args.gb, slot);
       sums.sa += ai, sums.sb += bi;
-      const L as = ai * sign, bs = bi * sign;
-#pragma GCC unroll 4
-      for (int c = 0; c < 4; ++c) {
-        sums.dr1[c] += as * q[c], sums.de1[c] += as * q[4 + c];
-        sums.dr2[c] += bs * q[c], sums.de2[c] += bs * q[4 + c];
-      }
     }
-    // S_i a column at a time, so that only one column is live.
-    L u[3]{};
-#pragma GCC unroll 3
-    for (int c = 0; c < 3; ++c) {
-      L column[3];
-      io.dual_quaternion_elements(k, slot, kScaleShearElement + 3 * c, column);
-      const L vc = c == 0 ? v.x : c == 1 ? v.y : v.z;
-#pragma GCC unroll 3
-      for (int r = 0; r < 3; ++r) {
-        sums.s[r][c] += w * column[r];
-        if constexpr (kGradients) u[r] += column[r] * vc;
-      }
-    }
+    // S_i is symmetric: its lower triangle, a column at a time.
+    L c0[3], c1[2], c2[1];
+    io.dual_quaternion_elements(k, slot, kScaleShearElement, c0);
+    io.dual_quaternion_elements(k, slot, kScaleShearElement + 4, c1);
+    io.dual_quaternion_elements(k, slot, kScaleShearElement + 8, c2);
+    const L lower[6] = {c0[0], c0[1], c0[2], c1[0], c1[1], c2[0]};
+#pragma GCC unroll 6
+    for (int c = 0; c < 6; ++c) sums.s[c] += w * lower[c];
     if constexpr (kGradients) {
-#pragma GCC unroll 3
-      for (int r = 0; r < 3; ++r) sums.g1[r] += ai * u[r], sums.g2[r] += bi * u[r];
+      L m[3][3];
+      expand_symmetric(lower, m);
+      const Vec3<L> u = times(m, v);  // S_i v'
+      sums.g1[0] += ai * u.x, sums.g1[1] += ai * u.y, sums.g1[2] += ai * u.z;
+      sums.g2[0] += bi * u.x, sums.g2[1] += bi * u.y, sums.g2[2] += bi * u.z;
     }
   }
 
-  template <class L>
-  [[gnu::always_inline]] static Vec3<L> times(const L (&m)[3][3], const Vec3<L>& v) {
-    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+  // The second pass of exact: db along t1 and t2.
+  template <class L, class Io>
+  [[gnu::always_inline]] static void add_influence_derivative(Sums<L>& sums, const Io& io, int k,
+                                                              bool last, std::size_t slot) {
+    using Ops = Lane<L>;
+    const KernelArgs& args = io.args;
+    L q[8];
+    io.dual_quaternion_elements(k, slot, 0, q);
+    L ai, bi;
+    if (kImpliedLastGradient && last)
+      ai = -sums.sa2, bi = -sums.sb2;
+    else
+      ai = io.load(args.ga, slot), bi = io.load(args.gb, slot);
+    sums.sa2 += ai, sums.sb2 += bi;
+    if (k != 0)
+      ai = Ops::select(sums.same_side[k], ai, -ai), bi = Ops::select(sums.same_side[k], bi, -bi);
+#pragma GCC unroll 4
+    for (int c = 0; c < 4; ++c) {
+      sums.dr1[c] += ai * q[c], sums.de1[c] += ai * q[4 + c];
+      sums.dr2[c] += bi * q[c], sums.de2[c] += bi * q[4 + c];
+    }
   }
 
   // |r|^2 v = r u r* + 2 vec(e r*).
   template <class L>
   [[gnu::always_inline]] static Vec3<L> scaled_position(const Sums<L>& s, const Vec3<L>& u) {
-    const Vec3<L> rotated = vec_sandwich(s.r, u, s.r);
+    L rot[3][3];
+    scaled_rotation(s.r, rot);
+    const Vec3<L> rotated = times(rot, u);
     const Vec3<L> moved = vec_times_conjugate(s.e, s.r);
     return {rotated.x + 2.0f * moved.x, rotated.y + 2.0f * moved.y, rotated.z + 2.0f * moved.z};
   }
 
   template <class L>
   [[gnu::always_inline]] static Vec3<L> position(const Sums<L>& s, const Vec3<L>& v) {
-    const Vec3<L> p = scaled_position(s, times(s.s, v));
+    L m[3][3];
+    expand_symmetric(s.s, m);
+    const Vec3<L> p = scaled_position(s, times(m, v));
     const L inv = Lane<L>::reciprocal(dot4(s.r, s.r));
     return {p.x * inv, p.y * inv, p.z * inv};
   }
@@ -146,9 +192,12 @@ struct DualQuaternionBlend {
                                                         const Vec3<L>& p, const Vec3<L>& t,
                                                         const L (&g)[3], const L (&dr)[4],
                                                         const L (&de)[4]) {
-    const Vec3<L> st = times(s.s, t);
+    L m[3][3], rot[3][3];
+    expand_symmetric(s.s, m);
+    scaled_rotation(s.r, rot);
+    const Vec3<L> st = times(m, t);
     const Vec3<L> du{st.x + g[0], st.y + g[1], st.z + g[2]};
-    const Vec3<L> a = vec_sandwich(s.r, du, s.r);
+    const Vec3<L> a = times(rot, du);
     const Vec3<L> b = vec_sandwich(dr, u, s.r);
     const Vec3<L> c = vec_times_conjugate(de, s.r);
     const Vec3<L> d = vec_times_conjugate(s.e, dr);
@@ -164,15 +213,20 @@ struct DualQuaternionBlend {
     if constexpr (M == NormalMethod::kExact) {
       Vec3<L> t1, t2;
       rest_tangent_frame(rest_n, t1, t2);
-      const Vec3<L> u = times(s.s, v);
+      L m[3][3];
+      expand_symmetric(s.s, m);
+      const Vec3<L> u = times(m, v);
       const Vec3<L> j1 = scaled_jacobian(s, u, p, t1, s.g1, s.dr1, s.de1);
       const Vec3<L> j2 = scaled_jacobian(s, u, p, t2, s.g2, s.dr2, s.de2);
       const Vec3<L> n = cross(j1, j2);
       return {n.x, n.y, n.z, dot(j1, j1) * dot(j2, j2)};
     } else {  // kRotation
       const L n2 = dot4(s.r, s.r);
-      const L f2 = frobenius2(s.s);
-      const Vec3<L> n = vec_sandwich(s.r, cofactor_times(s.s, rest_n), s.r);
+      L m[3][3], rot[3][3];
+      expand_symmetric(s.s, m);
+      scaled_rotation(s.r, rot);
+      const L f2 = frobenius2(m);
+      const Vec3<L> n = times(rot, cofactor_times(m, rest_n));
       return {n.x, n.y, n.z, (n2 * f2) * (n2 * f2)};
     }
   }

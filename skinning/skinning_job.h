@@ -32,7 +32,8 @@ struct BoneNormalMatrix {
 
 // Per frame, per bone, for dual quaternion skinning: the bone matrix split as
 // M_i = [R_i | t_i] [S_i | 0], a rigid part (R_i, t_i) as a unit dual quaternion and the rest
-// S_i = R_i^T Mbar_i (scale and shear; symmetric unless Mbar_i mirrors). Quaternions as
+// S_i = R_i^T Mbar_i (scale and shear; symmetric, with a negative eigenvalue where Mbar_i
+// mirrors). Quaternions as
 // (x, y, z, w); `dual` = (1/2) (t_i, 0) * real.
 struct BoneDualQuaternion {
   glm::vec4 real, dual;

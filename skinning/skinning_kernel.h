@@ -36,6 +36,7 @@ struct LinearBlend {
   static constexpr bool kGradients = M == NormalMethod::kExact;
   static constexpr bool kBoneNormals = M == NormalMethod::kEq3;
   static constexpr bool kImpliedLastGradient = kGradients && ImpliedLastGradient;
+  static constexpr bool kSecondPass = false;  // add_influence() does all
 
   template <class L>
   struct Sums {
@@ -138,7 +139,8 @@ struct LinearBlend {
   }
 };
 
-// The sums of K influences of the lanes' vertices starting at v.
+// The sums of K influences of the lanes' vertices starting at v: add_influence() for each, then,
+// for a model with kSecondPass, add_influence_derivative() for each (fewer sums live at once).
 template <int K, class Model, class Io, class L = typename Io::Lane>
 [[gnu::always_inline]] inline typename Model::template Sums<L> influence_sums(const Io& io,
                                                                               std::size_t v,
@@ -147,6 +149,11 @@ template <int K, class Model, class Io, class L = typename Io::Lane>
 #pragma GCC unroll 8
   for (int k = 0; k < K; ++k)
     Model::add_influence(sums, io, k, k == K - 1, k * io.args.stride + v, rest);
+  if constexpr (Model::kSecondPass) {
+#pragma GCC unroll 8
+    for (int k = 0; k < K; ++k)
+      Model::add_influence_derivative(sums, io, k, k == K - 1, k * io.args.stride + v);
+  }
   return sums;
 }
 
