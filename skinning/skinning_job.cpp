@@ -90,6 +90,18 @@ void fix_zero_normals(const KernelArgs& args, SkinningModel skinning, int k_coun
   }
 }
 
+// The loop reads one triangle of S: the other must agree (to float rounding of a symmetric
+// double matrix).
+bool symmetric(const glm::mat3& s) {
+  float norm = 0.0f;
+  for (int c = 0; c < 3; ++c)
+    norm = std::max(norm, std::abs(s[c][0]) + std::abs(s[c][1]) + std::abs(s[c][2]));
+  for (int c = 0; c < 3; ++c)
+    for (int r = c + 1; r < 3; ++r)
+      if (!(std::abs(s[c][r] - s[r][c]) <= 1e-6f * norm)) return false;
+  return true;
+}
+
 bool finite_matrix(const float* m, int count) {
   for (int i = 0; i < count; ++i)
     if (!std::isfinite(m[i])) return false;
@@ -161,10 +173,13 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
       if (!finite_matrix(&m.inverse_transpose[0].x, 9))
         return fail("a bone normal matrix is not finite");
   static_assert(sizeof(BoneDualQuaternion) == kernel::kDualQuaternionElements * sizeof(float));
-  if (dual_quaternion)
-    for (const BoneDualQuaternion& q : bone_dqs)
+  if (dual_quaternion) {
+    for (const BoneDualQuaternion& q : bone_dqs) {
       if (!finite_matrix(&q.real.x, kernel::kDualQuaternionElements))
         return fail("a bone dual quaternion is not finite");
+      if (!symmetric(q.scale_shear)) return fail("a bone's scale/shear is not symmetric");
+    }
+  }
   if (!cpu_supports(kernel))
     return fail("kernel " + std::string(kernel_name(kernel)) + " is not supported by this CPU");
   if (kernel == SkinningKernel::kAvx512 && bones.size() > kAvx512MaxBones)

@@ -69,7 +69,8 @@ struct SkinningJob {
   // Per bone (palette of the part's skin), relative to the frame origin.
   std::span<const BoneMatrix> bones;
   std::span<const BoneNormalMatrix> bone_normals;  // required for kEq3, else may be empty
-  std::span<const BoneDualQuaternion> bone_dqs;    // required for kDualQuaternion
+  // Required for kDualQuaternion; scale_shear symmetric (as compute_bone_dual_quaternions gives).
+  std::span<const BoneDualQuaternion> bone_dqs;
 
   // Prepared rest data (rest_preparation.h); all spans vertex_count long, per-influence spans
   // influence_count * vertex_count long, slot-major; the gradients one slot shorter when the

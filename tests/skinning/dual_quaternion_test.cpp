@@ -501,6 +501,12 @@ TEST(DualQuaternionSkinning, RefusesLinearBlendMethods) {
   job.bone_dqs = {};
   EXPECT_FALSE(job.Validate(&why));
   EXPECT_EQ(why, "dual quaternion skinning needs one bone dual quaternion per bone");
+  // The loop reads one triangle of S: a non-symmetric one is refused.
+  std::vector<BoneDualQuaternion> sheared = dq.dqs;
+  sheared[2].scale_shear[1][0] += 0.01f;
+  job.bone_dqs = sheared;
+  EXPECT_FALSE(job.Validate(&why));
+  EXPECT_EQ(why, "a bone's scale/shear is not symmetric");
   job.skinning = SkinningModel::kLinearBlend;
   job.method = NormalMethod::kRotation;
   EXPECT_FALSE(job.Validate(&why));

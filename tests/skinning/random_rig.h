@@ -271,8 +271,8 @@ inline std::vector<BoneDualQuaternion> given_dual_quaternions(const std::vector<
 // `k` distinct joints per vertex, weights sorted so that slot 0 has the largest (as rest
 // preparation stores them), and joints re-drawn where a slot's quaternion is within 0.02 of
 // orthogonal to slot 0's (where float and double could choose different hemispheres).
-// `decomposed`: symmetric S and dqs from compute_bone_dual_quaternions(bones); else the given
-// parts (any S) directly.
+// `decomposed`: symmetric positive S and dqs from compute_bone_dual_quaternions(bones); else the
+// given parts (a symmetric S that is no rotation's polar factor, signs as drawn) directly.
 inline RandomDqRig random_dq_rig(std::size_t n, int k, int bone_count, uint32_t seed,
                                  double translation, bool decomposed, bool capped = false) {
   RandomDqRig dq;
@@ -285,7 +285,11 @@ inline RandomDqRig random_dq_rig(std::size_t n, int k, int bone_count, uint32_t 
     DqBoneParts p;
     p.q = random_quaternion(rng);
     p.t = glm::dvec3(glm::vec3(glm::dvec3(u(rng), u(rng), u(rng)) * translation));
-    p.s = random_scale_shear(rng, decomposed);
+    // The job takes a symmetric S (what compute_bone_dual_quaternions gives): the given parts'
+    // is the symmetric part of a general shear (not a polar factor of a rotation's scale).
+    const glm::dmat3 general = random_scale_shear(rng, false);
+    p.s = decomposed ? random_scale_shear(rng, true)
+                     : glm::dmat3(glm::mat3(0.5 * (general + glm::transpose(general))));
     dq.parts.push_back(p);
     rig.bones.push_back(to_bone(bone_matrix(p)));
   }
