@@ -185,6 +185,20 @@ struct DualQuaternionBlend {
     return {p.x * inv, p.y * inv, p.z * inv};
   }
 
+  // dS v' = sum_i a_i S_i v' - (sum_i a_i) S v': the derivative of the weights renormalized to sum
+  // 1, as rest preparation stores them, where a capped list's gradients do not sum to zero (in db
+  // the same correction is a multiple of b, which the degree-0 map ignores). The implied slot
+  // makes the sum exactly 0.
+  template <class L>
+  [[gnu::always_inline]] static void renormalized(const L (&g)[3], L total, const Vec3<L>& u,
+                                                  L (&out)[3]) {
+    if constexpr (kImpliedLastGradient) {
+      out[0] = g[0], out[1] = g[1], out[2] = g[2];
+    } else {
+      out[0] = g[0] - total * u.x, out[1] = g[1] - total * u.y, out[2] = g[2] - total * u.z;
+    }
+  }
+
   // |r|^2 J t for a rest tangent t: with db = (dr, de) = sum_i s_i (g_i . t) q_i and
   // du = S t + dS v', r du r* + 2 vec(dr u r*) + 2 vec(de r* + e dr*) - 2 (r . dr) v.
   template <class L>
@@ -216,8 +230,10 @@ struct DualQuaternionBlend {
       L m[3][3];
       expand_symmetric(s.s, m);
       const Vec3<L> u = times(m, v);
-      const Vec3<L> j1 = scaled_jacobian(s, u, p, t1, s.g1, s.dr1, s.de1);
-      const Vec3<L> j2 = scaled_jacobian(s, u, p, t2, s.g2, s.dr2, s.de2);
+      L g1[3], g2[3];
+      renormalized(s.g1, s.sa, u, g1), renormalized(s.g2, s.sb, u, g2);
+      const Vec3<L> j1 = scaled_jacobian(s, u, p, t1, g1, s.dr1, s.de1);
+      const Vec3<L> j2 = scaled_jacobian(s, u, p, t2, g2, s.dr2, s.de2);
       const Vec3<L> n = cross(j1, j2);
       return {n.x, n.y, n.z, dot(j1, j1) * dot(j2, j2)};
     } else {  // kRotation

@@ -21,8 +21,8 @@ enum class NormalMethod {
   kEq3,         // LBS, blend of inverse-transposes: (sum_i w_i Mbar_i^{-T}) n'
   kBlended,     // LBS, blended matrix, no inverse-transpose: A n'
   kRecomputed,  // face normals of the posed, welded mesh (the reference)
-  kRotation,    // DQS, what engines do: the blended rotation times S^{-T} n', S the blended
-                // scale/shear
+  kRotation,    // DQS, what engines do: the blended rotation times cof(S) n' (S^{-T} n', S the
+                // blended scale/shear; cof follows the winding where S mirrors, as eq2's does)
 };
 
 inline constexpr int kMethodCount = 6;
@@ -57,7 +57,7 @@ constexpr bool skinning_has_method(SkinningModel skinning, NormalMethod method) 
 // glTF-Sample-Viewer), DQS `rotation`.
 NormalMethod engine_method(SkinningModel skinning);
 
-// "exact", "eq2", "eq3", "blended", "recomputed".
+// "exact", "eq2", "eq3", "blended", "recomputed", "rotation".
 std::string_view method_name(NormalMethod method);
 // A short human description, e.g. "blended inverse-transpose (eq. 2)"; exact's names the model.
 std::string_view method_description(NormalMethod method,

@@ -151,8 +151,10 @@ FramePose sample_frame_pose(const Character& character, int animation, double ti
                                 static_cast<float>(m[2][r]), static_cast<float>(m[3][r]));
       pose.part_bones[p].push_back(bone);
     }
-    pose.part_bone_normals[p].resize(pose.part_bones[p].size());
-    compute_bone_normals(pose.part_bones[p], pose.part_bone_normals[p]);
+    if (skinning == SkinningModel::kLinearBlend) {  // eq3's; no DQS method reads them
+      pose.part_bone_normals[p].resize(pose.part_bones[p].size());
+      compute_bone_normals(pose.part_bones[p], pose.part_bone_normals[p]);
+    }
   }
   if (skinning == SkinningModel::kDualQuaternion) {
     pose.part_bone_dqs.resize(part_count);

@@ -49,8 +49,8 @@ struct FramePose {
   glm::dvec3 origin{0.0};
   std::vector<glm::dmat4> node_world;
   std::vector<std::vector<BoneMatrix>> part_bones;  // per part: its palette (1 bone if rigid)
-  std::vector<std::vector<BoneNormalMatrix>> part_bone_normals;
-  std::vector<std::vector<BoneDualQuaternion>> part_bone_dqs;  // dual quaternion skinning only
+  std::vector<std::vector<BoneNormalMatrix>> part_bone_normals;  // linear blend only (eq3)
+  std::vector<std::vector<BoneDualQuaternion>> part_bone_dqs;    // dual quaternion skinning only
 };
 
 // animation -1: rest pose. Throws InputError on non-finite matrices.

@@ -33,8 +33,7 @@ struct BoneNormalMatrix {
 // Per frame, per bone, for dual quaternion skinning: the bone matrix split as
 // M_i = [R_i | t_i] [S_i | 0], a rigid part (R_i, t_i) as a unit dual quaternion and the rest
 // S_i = R_i^T Mbar_i (scale and shear; symmetric, with a negative eigenvalue where Mbar_i
-// mirrors). Quaternions as
-// (x, y, z, w); `dual` = (1/2) (t_i, 0) * real.
+// mirrors). Quaternions as (x, y, z, w); `dual` = (1/2) (t_i, 0) * real.
 struct BoneDualQuaternion {
   glm::vec4 real, dual;
   glm::mat3 scale_shear;  // S_i, column-major
@@ -42,11 +41,13 @@ struct BoneDualQuaternion {
 
 // Counts of vertices whose normal needed a fallback. Never NaN: a zero-length result falls
 // back in order exact -> eq2 (A^{-T} n') -> blended (A n') -> the rest normal n'; eq3 falls
-// back to eq2 -> blended -> n', eq2 to blended -> n', blended to n'. "Zero-length" means
+// back to eq2 -> blended -> n', eq2 to blended -> n', blended to n'. Under dual quaternion
+// skinning exact falls back to rotation -> n', rotation to n'. "Zero-length" means
 // |n|^2 <= kZeroNormalLength2, or |n|^2 <= kDegenerateSine2 times the squared length of a
 // well-conditioned result (|J t1|^2 |J t2|^2 for exact, |A|_F^4 for eq2, |A|_F^2 for blended,
-// |Q|_F^2 for eq3): there the direction is float rounding noise, e.g. a rank-1 J where a bone
-// is scaled to zero. The rest normal at the end of the chain is always defined.
+// |Q|_F^2 for eq3, |r|^4 |S|_F^4 for rotation): there the direction is float rounding noise,
+// e.g. a rank-1 J where a bone is scaled to zero. The rest normal at the end of the chain is
+// always defined.
 inline constexpr float kZeroNormalLength2 = 1e-30f;
 inline constexpr float kDegenerateSine2 = 1e-12f;  // sine of 1e-6
 // What a run did.

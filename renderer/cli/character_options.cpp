@@ -55,24 +55,36 @@ std::string skinning_choices() {
          std::string(skinning_name(SkinningModel::kDualQuaternion));
 }
 
-std::vector<SkinningModel> parse_skinning_option(const std::string& text, bool several) {
-  std::vector<SkinningModel> models;
-  std::size_t begin = 0;
-  while (true) {
+std::vector<std::string> comma_separated(const std::string& text) {
+  std::vector<std::string> items;
+  for (std::size_t begin = 0;;) {
     const std::size_t end = text.find(',', begin);
-    const std::string name =
-        text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
-    const std::optional<SkinningModel> model = parse_skinning(name);
-    if (!model)
-      throw InputError("--skinning " + text + ": unknown skinning '" + name + "' (one of " +
-                       skinning_choices() + (several ? ", or a comma-separated list" : "") + ")");
-    if (std::find(models.begin(), models.end(), *model) != models.end())
-      throw InputError("--skinning " + text + ": " + name +
-                       " is given twice (choices: " + skinning_choices() + ")");
-    models.push_back(*model);
-    if (end == std::string::npos) break;
+    items.push_back(text.substr(begin, end == std::string::npos ? end : end - begin));
+    if (end == std::string::npos) return items;
     begin = end + 1;
   }
+}
+
+std::vector<SkinningModel> skinning_models(const std::vector<std::string>& names,
+                                           const std::string& what, bool several) {
+  std::vector<SkinningModel> models;
+  if (names.empty()) throw InputError(what + ": no skinning (one of " + skinning_choices() + ")");
+  for (const std::string& name : names) {
+    const std::optional<SkinningModel> model = parse_skinning(name);
+    if (!model)
+      throw InputError(what + ": unknown skinning '" + name + "' (one of " + skinning_choices() +
+                       (several ? ", or a list of them" : "") + ")");
+    if (std::find(models.begin(), models.end(), *model) != models.end())
+      throw InputError(what + ": " + name + " is given twice (choices: " + skinning_choices() +
+                       ")");
+    models.push_back(*model);
+  }
+  return models;
+}
+
+std::vector<SkinningModel> parse_skinning_option(const std::string& text, bool several) {
+  const std::vector<SkinningModel> models =
+      skinning_models(comma_separated(text), "--skinning " + text, several);
   if (models.size() > 1 && !several)
     throw InputError("--skinning " + text + ": this command takes one skinning (one of " +
                      skinning_choices() + "); only compare takes a list such as lbs,dqs");

@@ -37,6 +37,12 @@ struct CharacterOptions {
 void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time = true,
                            bool several_skinnings = false);
 
+// "a,b,c" -> {"a", "b", "c"} ("" -> {""}).
+std::vector<std::string> comma_separated(const std::string& text);
+// The models `names` name, each once. Throws InputError starting with `what` (the option or key
+// and its value) and naming the choices (`several`: a list is allowed).
+std::vector<SkinningModel> skinning_models(const std::vector<std::string>& names,
+                                           const std::string& what, bool several);
 // --skinning TEXT: "lbs", "dqs" or (with `several`) a comma-separated list of different models.
 // Throws InputError naming the option, the value and the choices for anything else.
 std::vector<SkinningModel> parse_skinning_option(const std::string& text, bool several);

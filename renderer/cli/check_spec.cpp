@@ -83,27 +83,14 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
     c.character.smooth_missing_normals = boolean(v, key, at);
   } else if (key == "skinning") {
     std::vector<std::string> names;
-    if (v.is_array()) {
+    if (v.is_array())
       for (const json& m : v) names.push_back(text(m, key, at));
-    } else {
-      const std::string list = text(v, key, at);
-      for (std::size_t begin = 0;;) {
-        const std::size_t end = list.find(',', begin);
-        names.push_back(list.substr(begin, end == std::string::npos ? end : end - begin));
-        if (end == std::string::npos) break;
-        begin = end + 1;
-      }
-    }
-    if (names.empty()) at.fail("skinning: expected lbs, dqs or a list of them");
-    c.skinnings.clear();
-    for (const std::string& name : names) {
-      const std::optional<SkinningModel> model = parse_skinning(name);
-      if (!model)
-        at.fail("skinning: '" + name + "': expected " + skinning_choices() +
-                " (a list of them for view compare)");
-      if (std::find(c.skinnings.begin(), c.skinnings.end(), *model) != c.skinnings.end())
-        at.fail("skinning: " + name + " is given twice");
-      c.skinnings.push_back(*model);
+    else
+      names = comma_separated(text(v, key, at));
+    try {
+      c.skinnings = skinning_models(names, "skinning " + v.dump(), /*several=*/true);
+    } catch (const InputError& e) {
+      at.fail(e.what());
     }
   } else if (key == "method") {
     c.method_key = text(v, key, at);
@@ -203,10 +190,10 @@ void resolve_methods(CheckCase& c, const Place& at) {
     at.fail("skinning: a list of models goes with \"view\": \"compare\"");
   try {
     if (c.skinnings.size() > 1) {
-      if (c.methods_given || c.diff)
+      if (c.methods_given || c.diff || (c.focus != "none" && c.focus != "auto"))
         at.fail(
-            "methods and diff do not go with several skinning models (each row shows the "
-            "model's exact and its engine method)");
+            "methods, diff and a focus joint do not go with several skinning models (each row "
+            "shows the model's exact and its engine method, with no close-up row)");
       c.compared.clear();
       return;
     }

@@ -47,6 +47,9 @@ void run_compare_skinnings(const CompareCommand& options) {
         "--methods: with several --skinning models each row shows the model's exact and its "
         "engine method (lbs blended, dqs rotation); compare one model for other methods");
   if (options.diff) throw InputError("--diff: with several --skinning models there is no --diff");
+  if (options.focus != "auto" && options.focus != "none")
+    throw InputError("--focus " + options.focus +
+                     ": with several --skinning models there is no close-up row");
   const std::vector<SkinningModel>& skinnings = options.character.skinnings;
   const std::filesystem::path image_path = options.output;
   std::filesystem::path json_path = image_path;
@@ -60,7 +63,6 @@ void run_compare_skinnings(const CompareCommand& options) {
   const LoadedCharacter first = load_character(options.character);
   const double load_seconds = timer.seconds();
   const PreparedCharacter prepared = prepare_character(first.character, first.prepare_options);
-  focus_request(options.focus, prepared, "--focus");  // a joint name is still checked
   std::vector<PosedCharacter> posed;
   std::vector<CharacterErrorStats> stats;
   Bounds bounds;
@@ -120,8 +122,6 @@ void run_compare_skinnings(const CompareCommand& options) {
         std::string(skinning_name(skinnings[r])).c_str(), v.max_deg, v.mean_deg, e.max_deg,
         e.mean_deg);
   }
-  if (options.focus != "auto" && options.focus != "none")
-    std::printf("  (no close-up row with several skinning models: --focus is not drawn)\n");
   std::fprintf(stderr,
                "time: load %.3f s, pose+stats %.3f s, trace %.3f s, shade %.3f s, layout %.3f s, "
                "write %.3f s, total %.3f s\n",

@@ -17,9 +17,9 @@
 namespace skinray::cli {
 
 // {"model", "source", "animation", "time", "skinning" ("lbs", "dqs"), "vertices",
-// "excluded_from_recomputed",
-//  "flat_shaded_parts", "flat_shaded_vertices" (left out of every S), "smooth_missing_normals",
-//  "methods": {"<name>": {"vs_exact": S, "vs_recomputed": S, "fallback_vertices": n}}}
+//  "excluded_from_recomputed", "flat_shaded_parts", "flat_shaded_vertices" (left out of every S),
+//  "smooth_missing_normals", "methods": {"<name>": {"vs_exact": S, "vs_recomputed": S,
+//  "fallback_vertices": n}}}
 // with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30"},
 // for each method in `methods` (in that order; callers pass skinning_methods(loaded.skinning)).
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,

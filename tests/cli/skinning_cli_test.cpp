@@ -269,6 +269,15 @@ TEST(SkinningCli, OnlyCompareTakesSeveralModels) {
       "recomputed -o " +
       (dir / "b.png").string());
   EXPECT_EQ(methods.exit_code, 2) << methods.all();
+  EXPECT_NE(methods.err.find("--methods: with several --skinning models"), std::string::npos)
+      << methods.err;
+  // No close-up row in that layout: a focus joint is refused, not silently dropped.
+  const CliRun focus = run_skinray("compare --resolution 16 --skinning lbs,dqs --focus elbow -o " +
+                                   (dir / "c.png").string());
+  EXPECT_EQ(focus.exit_code, 2) << focus.all();
+  EXPECT_NE(focus.err.find("--focus elbow: with several --skinning models there is no close-up"),
+            std::string::npos)
+      << focus.err;
   EXPECT_TRUE(test::files_in(dir).empty());
 }
 

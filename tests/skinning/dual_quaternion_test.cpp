@@ -136,8 +136,9 @@ std::string trace(SkinningKernel kernel, int bones, int k, const char* layout) {
 // palettes of 11, 40 and 80 bones (the AVX-512 kernel's one- and two-half tables; not 80),
 // 1003 vertices (a masked tail). Quaternions of either sign (w < 0 for half the bones) and
 // about half of the slots more than 180 degrees from slot 0's, so that the hemisphere choice
-// matters; random translations and scale/shear: "given" feeds the parts (any S, signs as drawn)
-// to the job, "decomposed" feeds compute_bone_dual_quaternions of the matrices (S symmetric).
+// matters; random translations and scale/shear: "given" feeds the parts (a symmetric S, signs as
+// drawn) to the job, "decomposed" feeds compute_bone_dual_quaternions of the matrices (S
+// symmetric).
 TEST(DualQuaternionSkinning, MatchesLiteralOracleOnEveryKernel) {
   for (const char* layout : {"given", "decomposed"})
     for (int bone_count : {11, 40, 80})
@@ -338,11 +339,14 @@ TEST(DualQuaternionSkinning, BoneDecompositionReconstructsTheMatrix) {
     }
 }
 
-// The position map of the oracle at rest point v' + h d with weights w_i + h g_i . d.
+// The position map of the oracle at rest point v' + h d with weights w_i + h g_i . d, renormalized
+// to sum 1 as rest preparation does (a capped list's gradients do not sum to zero).
 glm::dvec3 moved_position(const RandomDqRig& dq, std::size_t v, const std::vector<double>& g_dot_d,
                           glm::dvec3 d, double h) {
   Influences in = influences_of(dq, v);
-  for (std::size_t i = 0; i < in.weight.size(); ++i) in.weight[i] += h * g_dot_d[i];
+  double sum = 0.0;
+  for (std::size_t i = 0; i < in.weight.size(); ++i) sum += in.weight[i] += h * g_dot_d[i];
+  for (double& w : in.weight) w /= sum;
   return oracle_position(blend(dq.parts, in), rest_position(dq, v) + h * d);
 }
 

@@ -36,7 +36,8 @@ TEST(ErrorOverTime, EachSampleIsTheOneTimeStatisticsAtItsTime) {
     const double time = 2.0 * static_cast<double>(i) / 4.0;  // the bend runs from 0 to 2 s
     EXPECT_DOUBLE_EQ(over_time[i].time, time);
     const PosedCharacter posed = pose_at(prepared, 0, time, kLinearBlendMethods);
-    const CharacterErrorStats expected = character_error_stats(prepared, posed, kLinearBlendMethods);
+    const CharacterErrorStats expected =
+        character_error_stats(prepared, posed, kLinearBlendMethods);
     for (NormalMethod m : methods) {
       const int k = method_index(m);
       SCOPED_TRACE(std::string(method_name(m)) + " at " + std::to_string(time));

@@ -87,6 +87,19 @@ TEST(FlatShading, EveryMethodGivesThePosedFaceNormal) {
   }
   EXPECT_EQ(std::count(uses.begin(), uses.end(), 1), std::ptrdiff_t(mesh.vertex_count));
   for (std::size_t f : rig.posed.fallback_vertices) EXPECT_EQ(f, 0u);
+
+  // Under dual quaternion skinning too, every method's normal is the DQS-posed face normal.
+  const PosedCharacter dqs =
+      pose_character(rig.prepared, sample_frame_pose(c, -1, 0.0, SkinningModel::kDualQuaternion),
+                     kDualQuaternionMethods);
+  for (std::size_t t = 0; t < input.triangles.size(); ++t) {
+    const glm::uvec3 corners = mesh.triangles[t];
+    const glm::dvec3 expected = face_normal(dqs.parts[0].positions, corners);
+    for (int k = 0; k < 3; ++k)
+      for (NormalMethod m : kDualQuaternionMethods)
+        EXPECT_LT(glm::length(testing::normal_at(dqs, m, corners[k]) - expected), 1e-5)
+            << method_name(m) << " triangle " << t;
+  }
 }
 
 TEST(FlatShading, StatisticsLeaveFlatPartsOutAndSayHowMany) {
@@ -96,7 +109,8 @@ TEST(FlatShading, StatisticsLeaveFlatPartsOutAndSayHowMany) {
   c.parts.push_back(smooth_part);
   const auto rig = pose_all(c);
   EXPECT_FALSE(rig.prepared.parts[1].flat_shaded);
-  const CharacterErrorStats stats = character_error_stats(rig.prepared, rig.posed, kLinearBlendMethods);
+  const CharacterErrorStats stats =
+      character_error_stats(rig.prepared, rig.posed, kLinearBlendMethods);
   const std::size_t flat = 3 * c.parts[0].mesh.triangles.size();
   const std::size_t smooth = c.parts[1].mesh.positions.size();
   EXPECT_EQ(stats.vertices, flat + smooth);

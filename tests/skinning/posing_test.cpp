@@ -79,7 +79,8 @@ TEST(Posing, ElbowPoseAndMethodsOrdering) {
   const double a = glm::radians(100.0);
   EXPECT_LT(glm::length(centre - glm::dvec3(1 + std::cos(a), std::sin(a), 0)), 1e-5);
 
-  const CharacterErrorStats stats = character_error_stats(rig.prepared, rig.posed, kLinearBlendMethods);
+  const CharacterErrorStats stats =
+      character_error_stats(rig.prepared, rig.posed, kLinearBlendMethods);
   EXPECT_EQ(stats.vertices, c.parts[0].mesh.positions.size());
   EXPECT_EQ(stats.excluded_from_recomputed, 0u);
   const auto& exact = stats.vs_recomputed[method_index(NormalMethod::kExact)];
@@ -149,6 +150,21 @@ TEST(Posing, RigidPartFollowsItsNode) {
       EXPECT_LT(angle_degrees(normal_at(rig.posed, m, v, 1),
                               normal_at(rig.posed, NormalMethod::kExact, v, 1)),
                 1e-3);
+  }
+  // Under dual quaternion skinning a rigid part (one bone, weight 1) is placed the same way,
+  // and every DQS method gives the rigidly moved normal.
+  const PosedCharacter dqs =
+      pose_character(rig.prepared, sample_frame_pose(c, -1, 0.0, SkinningModel::kDualQuaternion),
+                     kDualQuaternionMethods);
+  for (std::size_t v = 0; v < hat.mesh.positions.size(); ++v) {
+    EXPECT_LT(glm::length(glm::dvec3(dqs.parts[1].positions[v]) -
+                          glm::dvec3(rig.posed.parts[1].positions[v])),
+              1e-5);
+    for (NormalMethod m : kDualQuaternionMethods)
+      EXPECT_LT(
+          angle_degrees(normal_at(dqs, m, v, 1), normal_at(rig.posed, NormalMethod::kExact, v, 1)),
+          1e-3)
+          << method_name(m);
   }
 }
 
