@@ -37,6 +37,25 @@ struct CompareCommand {
   bool diff = false;  // --diff: the luminance difference panels
 };
 
+// The still and its statistics appear together or not at all: both are written whole to their
+// temporary names first, then renamed, the JSON last; should that rename fail, the new still is
+// taken away again.
+void write_still_and_json(const Image& image, const std::filesystem::path& image_path,
+                          const std::string& json_text, const std::filesystem::path& json_path) {
+  AtomicOutput json_output(json_path);
+  json_output.write(bytes_of(json_text));
+  AtomicOutput image_output(image_path);
+  image_output.write(encode_image(image, image_path));
+  image_output.commit();
+  try {
+    json_output.commit();
+  } catch (const InputError&) {
+    std::error_code ec;
+    std::filesystem::remove(image_path, ec);
+    throw;
+  }
+}
+
 // compare --skinning lbs,dqs: one row per model (its exact, its engine method, that method's
 // error), from one camera framed on every model's pose, with each model's statistics.
 void run_compare_skinnings(const CompareCommand& options) {
@@ -95,19 +114,8 @@ void run_compare_skinnings(const CompareCommand& options) {
   const nlohmann::ordered_json doc =
       compare_skinnings_document(first, per_model, still, settings, image_path.string());
   const std::string json_text = doc.dump(2) + "\n";
-  AtomicOutput json_output(json_path);
-  json_output.write(bytes_of(json_text));
   const double before_write = timer.seconds();
-  AtomicOutput image_output(image_path);
-  image_output.write(encode_image(still.layout.image, image_path));
-  image_output.commit();
-  try {
-    json_output.commit();
-  } catch (const InputError&) {
-    std::error_code ec;
-    std::filesystem::remove(image_path, ec);
-    throw;
-  }
+  write_still_and_json(still.layout.image, image_path, json_text, json_path);
   const double write_seconds = timer.seconds() - before_write;
   std::printf("wrote %s (%dx%d, one row per skinning) and %s\n", image_path.string().c_str(),
               still.layout.image.width, still.layout.image.height, json_path.string().c_str());
@@ -171,23 +179,9 @@ void run_compare(const CompareCommand& options) {
                            {.diff = options.diff, .focus = focus, .skinning = skinning});
   const nlohmann::ordered_json doc =
       compare_document(loaded, posed, stats, still, settings, image_path.string());
-  // The still and its statistics appear together or not at all: both are written whole to
-  // their temporary names first, then renamed, the JSON last; should that rename fail, the new
-  // still is taken away again.
   const std::string json_text = doc.dump(2) + "\n";
-  AtomicOutput json_output(json_path);
-  json_output.write(bytes_of(json_text));
   const double before_write = timer.seconds();
-  AtomicOutput image_output(image_path);
-  image_output.write(encode_image(still.layout.image, image_path));
-  image_output.commit();
-  try {
-    json_output.commit();
-  } catch (const InputError&) {
-    std::error_code ec;
-    std::filesystem::remove(image_path, ec);
-    throw;
-  }
+  write_still_and_json(still.layout.image, image_path, json_text, json_path);
   const double write_seconds = timer.seconds() - before_write;
 
   const double total = timer.seconds();

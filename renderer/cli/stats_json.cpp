@@ -120,6 +120,27 @@ nlohmann::ordered_json focus_to_json(const CompareStill& still) {
   return doc;
 }
 
+namespace {
+
+// The still's settings, first in a compare JSON's "render" block.
+nlohmann::ordered_json render_header(const RenderSettings& settings, const std::string& image) {
+  return {{"image", image},
+          {"panel_width", settings.width},
+          {"panel_height", settings.height},
+          {"size", settings.auto_size ? "auto" : "fixed"},
+          {"spp", settings.spp}};
+}
+
+// The error panels' scale: the one drawn and how it was chosen.
+void add_error_scale(nlohmann::ordered_json& render, const RenderSettings& settings,
+                     double error_max_deg) {
+  render["error_max_deg"] = error_max_deg;
+  render["error_max"] = settings.auto_error_max ? nlohmann::ordered_json("auto")
+                                                : nlohmann::ordered_json(settings.error_max_deg);
+}
+
+}  // namespace
+
 nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                         const CharacterErrorStats& stats, const CompareStill& still,
                                         const RenderSettings& settings, const std::string& image) {
@@ -130,17 +151,10 @@ nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const Pos
     panels.push_back({{"method", std::string(method_name(e.method))},
                       {"pixel_max_deg", e.max_deg},
                       {"pixel_mean_deg", e.mean_deg}});
-  doc["render"] = {
-      {"image", image},
-      {"panel_width", settings.width},
-      {"panel_height", settings.height},
-      {"size", settings.auto_size ? "auto" : "fixed"},
-      {"spp", settings.spp},
-      {"error_max_deg", still.error_max_deg},
-      {"error_max", settings.auto_error_max ? nlohmann::ordered_json("auto")
-                                            : nlohmann::ordered_json(settings.error_max_deg)},
-      {"error_panels", panels},
-      {"focus", focus_to_json(still)}};
+  nlohmann::ordered_json& render = doc["render"] = render_header(settings, image);
+  add_error_scale(render, settings, still.error_max_deg);
+  render["error_panels"] = panels;
+  render["focus"] = focus_to_json(still);
   if (!still.diffs.empty()) {
     nlohmann::ordered_json diffs = nlohmann::ordered_json::array();
     for (const DiffPanelStats& d : still.diffs)
@@ -183,17 +197,10 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& first,
     rows.push_back(row);
   }
   doc["skinnings"] = rows;
-  doc["render"] = {
-      {"image", image},
-      {"panel_width", settings.width},
-      {"panel_height", settings.height},
-      {"size", settings.auto_size ? "auto" : "fixed"},
-      {"spp", settings.spp},
-      {"rows", skinnings.size()},
-      {"panels_per_row", 3},
-      {"error_max_deg", still.error_max_deg},
-      {"error_max", settings.auto_error_max ? nlohmann::ordered_json("auto")
-                                            : nlohmann::ordered_json(settings.error_max_deg)}};
+  nlohmann::ordered_json& render = doc["render"] = render_header(settings, image);
+  render["rows"] = skinnings.size();
+  render["panels_per_row"] = 3;
+  add_error_scale(render, settings, still.error_max_deg);
   return doc;
 }
 
