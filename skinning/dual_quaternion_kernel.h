@@ -120,11 +120,7 @@ struct DualQuaternionBlend {
     for (int c = 0; c < 4; ++c) sums.r[c] += ws * q[c], sums.e[c] += ws * q[4 + c];
     L ai{}, bi{};
     if constexpr (kGradients) {
-      if (kImpliedLastGradient && last)
-        ai = -sums.sa, bi = -sums.sb;
-      else
-        ai = io.load(args.ga, slot), bi = io.load(args.gb, slot);
-      sums.sa += ai, sums.sb += bi;
+      gradient_scalars<kImpliedLastGradient>(io, slot, last, sums.sa, sums.sb, ai, bi);
     }
     // S_i is symmetric: its lower triangle, a column at a time.
     L c0[3], c1[2], c2[1];
@@ -148,15 +144,10 @@ struct DualQuaternionBlend {
   [[gnu::always_inline]] static void add_influence_derivative(Sums<L>& sums, const Io& io, int k,
                                                               bool last, std::size_t slot) {
     using Ops = Lane<L>;
-    const KernelArgs& args = io.args;
     L q[8];
     io.dual_quaternion_elements(k, slot, 0, q);
     L ai, bi;
-    if (kImpliedLastGradient && last)
-      ai = -sums.sa2, bi = -sums.sb2;
-    else
-      ai = io.load(args.ga, slot), bi = io.load(args.gb, slot);
-    sums.sa2 += ai, sums.sb2 += bi;
+    gradient_scalars<kImpliedLastGradient>(io, slot, last, sums.sa2, sums.sb2, ai, bi);
     if (k != 0)
       ai = Ops::select(sums.same_side[k], ai, -ai), bi = Ops::select(sums.same_side[k], bi, -bi);
 #pragma GCC unroll 4

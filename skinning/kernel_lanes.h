@@ -75,6 +75,18 @@ template <class L>
                    Ops::greater(len2, Ops::splat(kDegenerateSine2) * scale2));
 }
 
+// Slot s's gradient scalars (a, b) = (g . t1, g . t2): loaded, or for the implied last slot
+// (`Implied && last`) minus the sums of the others'; the running sums `sa`, `sb` add them.
+template <bool Implied, class L, class Io>
+[[gnu::always_inline]] inline void gradient_scalars(const Io& io, std::size_t s, bool last, L& sa,
+                                                    L& sb, L& a, L& b) {
+  if (Implied && last)
+    a = -sa, b = -sb;
+  else
+    a = io.load(io.args.ga, s), b = io.load(io.args.gb, s);
+  sa += a, sb += b;
+}
+
 // The right-handed orthonormal frame (t1, t2) of a unit normal n, t1 x t2 = n: rest
 // preparation's tangent_frame(), written over lanes so that it vectorizes (the gradient scalars
 // a_i = g_i . t1, b_i = g_i . t2 are relative to this frame).

@@ -57,11 +57,7 @@ struct LinearBlend {
     if constexpr (kGradients) {
       // The implied slot makes sa and sb exactly 0: sum_i a_i (p_i - v) is then
       // sum_{i<K} a_i (p_i - p_K), with nothing dropped.
-      if (kImpliedLastGradient && last)
-        ai = -sums.sa, bi = -sums.sb;
-      else
-        ai = io.load(args.ga, s), bi = io.load(args.gb, s);
-      sums.sa += ai, sums.sb += bi;
+      gradient_scalars<kImpliedLastGradient>(io, s, last, sums.sa, sums.sb, ai, bi);
     }
 #pragma GCC unroll 3
     for (int r = 0; r < 3; ++r) {
