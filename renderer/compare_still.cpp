@@ -25,11 +25,15 @@ std::string shaded_caption(char letter, NormalMethod method,
          std::string(method_description(method, skinning));
 }
 
-std::string error_caption(char letter, NormalMethod method, const PanelImage& error) {
+// "(d) error of eq2" against exact, "(d) error of eq2 vs limit" against another reference.
+std::string error_caption(char letter, NormalMethod method, NormalMethod reference,
+                          const PanelImage& error, const char* suffix = "") {
   char stats[96];
   std::snprintf(stats, sizeof stats, "max %.1f deg, mean %.2f deg", error.max_deg, error.mean_deg);
-  return std::string("(") + letter + ") error of " + std::string(method_name(method)) + "\n" +
-         stats;
+  const std::string against =
+      reference == NormalMethod::kExact ? "" : " vs " + std::string(method_name(reference));
+  return std::string("(") + letter + ") error of " + std::string(method_name(method)) + against +
+         suffix + "\n" + stats;
 }
 
 // The close-up of an error panel: the focus joint's visible-vertex errors of its method.
@@ -79,11 +83,14 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   for (NormalMethod m : compared)
     if (m != NormalMethod::kExact) methods.push_back(m);
 
-  // Panel order: (a) exact, the compared methods shaded, then their errors against exact.
+  // Panel order: (a) exact, the compared methods shaded, then their errors against the
+  // reference (exact's too when the reference is another).
+  const NormalMethod reference = options.reference;
   std::vector<PanelSpec> specs = {{PanelSpec::Kind::kShaded, NormalMethod::kExact}};
   for (NormalMethod m : methods) specs.push_back({PanelSpec::Kind::kShaded, m});
-  for (NormalMethod m : methods)
-    specs.push_back({PanelSpec::Kind::kError, m, NormalMethod::kExact});
+  if (reference != NormalMethod::kExact)
+    specs.push_back({PanelSpec::Kind::kError, NormalMethod::kExact, reference});
+  for (NormalMethod m : methods) specs.push_back({PanelSpec::Kind::kError, m, reference});
   if (options.diff)
     for (NormalMethod m : methods)
       specs.push_back({PanelSpec::Kind::kDiff, m, NormalMethod::kExact});
@@ -134,8 +141,8 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
           {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning), mark});
     } else if (specs[i].kind == PanelSpec::Kind::kError) {
       rows[0].panels.push_back(
-          {&panel.image, error_caption(letter++, specs[i].method, panel), mark});
-      still.errors.push_back({specs[i].method, panel.max_deg, panel.mean_deg});
+          {&panel.image, error_caption(letter++, specs[i].method, reference, panel), mark});
+      still.errors.push_back({specs[i].method, panel.max_deg, panel.mean_deg, reference});
     } else {
       still.diffs.emplace_back();
       rows[0].panels.push_back(
@@ -150,6 +157,9 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
       if (specs[i].kind == PanelSpec::Kind::kShaded) {
         rows[1].panels.push_back(
             {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning)});
+      } else if (specs[i].kind == PanelSpec::Kind::kError && reference != NormalMethod::kExact) {
+        rows[1].panels.push_back(
+            {&panel.image, error_caption(letter++, specs[i].method, reference, panel, ", close-up")});
       } else if (specs[i].kind == PanelSpec::Kind::kError) {
         rows[1].panels.push_back(
             {&panel.image, close_up_error_caption(letter++, still.focus->methods[error_panel++])});
@@ -162,9 +172,11 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   }
   std::vector<ColorBarSpec> bars;
   const Colormap diverging = Colormap::diverging();
-  if (!methods.empty()) {
+  if (!methods.empty() || reference != NormalMethod::kExact) {
     ColorBarSpec& bar = bars.emplace_back();
     bar.max_value = float(still.error_max_deg);
+    if (reference != NormalMethod::kExact)
+      bar.label = "angle to the " + std::string(method_name(reference)) + " normal (degrees)";
     if (settings.auto_error_max) bar.label += ", automatic scale";
     if (options.diff)
       bars.push_back({.max_value = float(still.diff_max),
@@ -177,10 +189,12 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   return still;
 }
 
-int compare_panel_count(std::span<const NormalMethod> compared, bool diff, bool close_ups) {
+int compare_panel_count(std::span<const NormalMethod> compared, bool diff, bool close_ups,
+                        NormalMethod reference) {
   int methods = 0;
   for (NormalMethod m : compared) methods += m != NormalMethod::kExact;
-  return (1 + (diff ? 3 : 2) * methods) * (close_ups ? 2 : 1);
+  const int exact_error = reference == NormalMethod::kExact ? 0 : 1;
+  return (1 + exact_error + (diff ? 3 : 2) * methods) * (close_ups ? 2 : 1);
 }
 
 SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowInput> rows,
@@ -227,7 +241,7 @@ SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowIn
     layout_rows[r].panels.push_back(
         {&panels[1].image, shaded_caption(letter++, specs[r][1].method, skinning)});
     layout_rows[r].panels.push_back(
-        {&panels[2].image, error_caption(letter++, specs[r][2].method, panels[2])});
+        {&panels[2].image, error_caption(letter++, specs[r][2].method, NormalMethod::kExact, panels[2])});
     still.errors.push_back({specs[r][2].method, panels[2].max_deg, panels[2].mean_deg});
   }
   ColorBarSpec bar{.max_value = float(still.error_max_deg),

@@ -21,6 +21,7 @@ namespace skinray {
 struct ErrorPanelStats {
   NormalMethod method;
   double max_deg = 0.0, mean_deg = 0.0;  // over hit samples
+  NormalMethod reference = NormalMethod::kExact;  // what the angle is measured against
 };
 
 // A signed luminance difference panel: the method's Phong image minus exact's.
@@ -38,11 +39,17 @@ struct CompareStillOptions {
   FocusRequest focus = {};
   // The model `posed` was posed by: names exact's description in the captions.
   SkinningModel skinning = SkinningModel::kLinearBlend;
+  // What the error panels measure against. Another than exact (kRecomputed, kLimit: `posed`
+  // must hold its normals) adds exact's own error panel before the compared methods'; the
+  // difference panels and the focus stay relative to exact.
+  NormalMethod reference = NormalMethod::kExact;
 };
 
 struct CompareStill {
   CompareLayout layout;
-  std::vector<ErrorPanelStats> errors;  // one per compared method, in panel order (full view)
+  // One per error panel, in panel order (full view): exact's first when the reference is not
+  // exact, then each compared method's.
+  std::vector<ErrorPanelStats> errors;
   std::vector<DiffPanelStats> diffs;    // with options.diff: one per compared method
   double error_max_deg = 0.0;           // the error panels' scale used (settings' or automatic)
   double diff_max = 0.0;                // the difference panels' scale used: -diff_max..diff_max
@@ -68,9 +75,10 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
                                   const CompareStillOptions& options = {});
 
 // How many panels render_compare_still lays out for `compared`: exact, then each method shaded
-// and its error (and with `diff` its difference); twice that with the close-up row.
+// and its error (and with `diff` its difference), and exact's error against a `reference` other
+// than exact; twice that with the close-up row.
 int compare_panel_count(std::span<const NormalMethod> compared, bool diff = false,
-                        bool close_ups = false);
+                        bool close_ups = false, NormalMethod reference = NormalMethod::kExact);
 
 // --- One row per skinning model (compare --skinning lbs,dqs) ---------------------------------
 

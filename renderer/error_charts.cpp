@@ -22,6 +22,8 @@ std::array<double, 3> method_colour(NormalMethod method) {
       return {0.17, 0.63, 0.17};
     case NormalMethod::kRotation:
       return {0.58, 0.40, 0.74};
+    case NormalMethod::kLimit:
+      return {0.55, 0.34, 0.29};
   }
   return {0.5, 0.5, 0.5};
 }

@@ -10,11 +10,16 @@ add_library(skinray_scenes
   gltf_materials.cpp
   gltf_primitive.cpp
   lights.cpp
+  limit_surface.cpp
   mesh_export.cpp
 )
 # Debian's tinygltf is a shared library whose header includes stb from here; the loader
 # decodes images with the same libstb that libtinygltf links.
 find_library(STB_LIBRARY NAMES stb REQUIRED)
+# Debian's OpenSubdiv CMake config names static libraries that the package does not ship, so
+# the shared CPU library is found directly (the limit surface needs Far only).
+find_library(OSD_CPU_LIBRARY NAMES osdCPU REQUIRED)
+find_path(OSD_INCLUDE_DIR opensubdiv/far/primvarRefiner.h REQUIRED)
 target_link_libraries(skinray_scenes PUBLIC skinray_skinning
-  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY})
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY} ${OSD_CPU_LIBRARY})
 target_include_directories(skinray_scenes PRIVATE /usr/include/stb)

@@ -63,7 +63,12 @@ std::vector<std::vector<double>> grouped_angles(const PreparedCharacter& prepare
   if (groups.group_of.size() != prepared.parts.size())
     throw std::invalid_argument("grouped_angles: groups are not parallel to the parts");
   std::vector<std::vector<double>> angles(groups.count);
+  // Where the reference is not defined: hard edges for recomputed, creases and the like for
+  // the limit surface (its rest data's `smooth`).
   const bool smooth_only = reference == NormalMethod::kRecomputed;
+  const bool limit_only = reference == NormalMethod::kLimit;
+  if (limit_only && prepared.limit_parts.size() != prepared.parts.size())
+    throw std::invalid_argument("grouped_angles: the prepared character has no limit surface");
   for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
     const PreparedMesh& mesh = prepared.parts[p];
     if (mesh.flat_shaded) continue;
@@ -74,6 +79,7 @@ std::vector<std::vector<double>> grouped_angles(const PreparedCharacter& prepare
       throw std::invalid_argument("grouped_angles: a part's groups do not match its vertices");
     for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
       if (smooth_only && !mesh.smooth[v]) continue;
+      if (limit_only && !prepared.limit_parts[p].smooth[v]) continue;
       angles.at(static_cast<std::size_t>(group_of[v]))
           .push_back(angle_degrees(glm::dvec3(normals[v]), glm::dvec3(reference_normals[v])));
     }
@@ -94,6 +100,11 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
     }
     for (uint8_t s : mesh.smooth) stats.excluded_from_recomputed += s == 0;
   }
+  stats.has_limit = !posed.parts.empty() && prepared.has_limit() &&
+                    std::any_of(posed.parts.begin(), posed.parts.end(), [](const PosedPart& part) {
+                      return !part.normals[method_index(NormalMethod::kLimit)].x.empty();
+                    });
+  if (stats.has_limit) stats.limit = prepared.limit_report;
   const VertexGroups everything = one_group(prepared);
   for (NormalMethod m : methods) {
     const int i = method_index(m);
@@ -101,6 +112,9 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
         summarize_angles(grouped_angles(prepared, posed, m, NormalMethod::kExact, everything)[0]);
     stats.vs_recomputed[i] = summarize_angles(
         grouped_angles(prepared, posed, m, NormalMethod::kRecomputed, everything)[0]);
+    if (stats.has_limit)
+      stats.vs_limit[i] = summarize_angles(
+          grouped_angles(prepared, posed, m, NormalMethod::kLimit, everything)[0]);
   }
   return stats;
 }

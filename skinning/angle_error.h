@@ -38,7 +38,8 @@ VertexGroups one_group(const PreparedCharacter& prepared);
 // The per-vertex angles (degrees) of `method` against `reference`, gathered per group, under the
 // rules of every statistic here: flat-shaded parts are left out (every method gives the face
 // normal there), and against kRecomputed so are vertices that are not smooth (hard edges: the
-// authored normal is no face average). `posed` must hold both methods' normals; throws
+// authored normal is no face average), against kLimit the vertices where the limit normal is
+// not defined (limit_parts' `smooth`). `posed` must hold both methods' normals; throws
 // std::invalid_argument otherwise.
 std::vector<std::vector<double>> grouped_angles(const PreparedCharacter& prepared,
                                                 const PosedCharacter& posed, NormalMethod method,
@@ -51,12 +52,24 @@ struct CharacterErrorStats {
   std::array<AngleErrorStats, kMethodCount> vs_recomputed;
   // Vertices left out of vs_recomputed: authored normal far from the face average (hard edges).
   std::size_t excluded_from_recomputed = 0;
+  // Against the posed limit surface, when `posed` holds kLimit normals (has_limit); vertices
+  // where the limit normal is not defined (LimitSurfaceReport::excluded) are left out.
+  bool has_limit = false;
+  std::array<AngleErrorStats, kMethodCount> vs_limit;
+  LimitSurfaceReport limit;  // prepared.limit_report; limit.excluded() were left out
   // Vertices of flat-shaded parts, left out of both: every method gives the face normal there.
   std::size_t flat_shaded_vertices = 0;
   std::size_t flat_shaded_parts = 0;
+  // vs_exact, vs_recomputed or vs_limit.
+  const std::array<AngleErrorStats, kMethodCount>& against(NormalMethod reference) const {
+    if (reference == NormalMethod::kRecomputed) return vs_recomputed;
+    if (reference == NormalMethod::kLimit) return vs_limit;
+    return vs_exact;
+  }
 };
 
-// `posed` must hold exact and recomputed normals, plus every method in `methods`. `vertices`
+// `posed` must hold exact and recomputed normals, plus every method in `methods` (and kLimit
+// for vs_limit). `vertices`
 // counts every part; the per-vertex statistics leave flat-shaded parts out.
 CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
                                           const PosedCharacter& posed,

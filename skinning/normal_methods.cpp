@@ -16,6 +16,8 @@ std::string_view method_name(NormalMethod method) {
       return "recomputed";
     case NormalMethod::kRotation:
       return "rotation";
+    case NormalMethod::kLimit:
+      return "limit";
   }
   return "?";
 }
@@ -34,6 +36,8 @@ std::string_view method_description(NormalMethod method, SkinningModel skinning)
       return "recomputed from posed mesh";
     case NormalMethod::kRotation:
       return "blended rotation";
+    case NormalMethod::kLimit:
+      return "posed limit surface";
   }
   return "?";
 }

@@ -23,13 +23,17 @@ enum class NormalMethod {
   kRecomputed,  // face normals of the posed, welded mesh (the reference)
   kRotation,    // DQS, what engines do: the blended rotation times cof(S) n' (S^{-T} n', S the
                 // blended scale/shear; cof follows the winding where S mirrors, as eq2's does)
+  kLimit,       // a reference, no model's method: the normal of the posed Loop limit surface of
+                // the rest mesh (PreparedCharacter::limit_parts; skinning/README.md)
 };
 
-inline constexpr int kMethodCount = 6;
-// Every method of every model, in enum order (tables indexed by method_index).
+inline constexpr int kMethodCount = 7;
+// Every method of every model and the references, in enum order (tables indexed by
+// method_index).
 inline constexpr std::array<NormalMethod, kMethodCount> kAllMethods = {
-    NormalMethod::kExact,   NormalMethod::kEq2,        NormalMethod::kEq3,
-    NormalMethod::kBlended, NormalMethod::kRecomputed, NormalMethod::kRotation};
+    NormalMethod::kExact,      NormalMethod::kEq2,      NormalMethod::kEq3,
+    NormalMethod::kBlended,    NormalMethod::kRecomputed, NormalMethod::kRotation,
+    NormalMethod::kLimit};
 
 // The methods of each model, in the order outputs list them (skinning_methods()).
 inline constexpr std::array<NormalMethod, 5> kLinearBlendMethods = {
@@ -57,7 +61,7 @@ constexpr bool skinning_has_method(SkinningModel skinning, NormalMethod method) 
 // glTF-Sample-Viewer), DQS `rotation`.
 NormalMethod engine_method(SkinningModel skinning);
 
-// "exact", "eq2", "eq3", "blended", "recomputed", "rotation".
+// "exact", "eq2", "eq3", "blended", "recomputed", "rotation", "limit".
 std::string_view method_name(NormalMethod method);
 // A short human description, e.g. "blended inverse-transpose (eq. 2)"; exact's names the model.
 std::string_view method_description(NormalMethod method,

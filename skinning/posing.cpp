@@ -10,13 +10,14 @@
 #include "skinning/animation.h"
 
 namespace skinray {
-namespace {
 
 std::string part_label(const Character& character, std::size_t p) {
   const Part& part = character.parts[p];
   return character.source + ": part " + std::to_string(p) +
          (part.name.empty() ? std::string() : " '" + part.name + "'");
 }
+
+namespace {
 
 bool finite(const glm::dmat4& m) {
   for (int c = 0; c < 4; ++c)
@@ -174,7 +175,9 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
   bool want[kMethodCount] = {};
   for (NormalMethod m : methods) {
-    if (!skinning_has_method(pose.skinning, m))
+    if (m == NormalMethod::kLimit && !prepared.has_limit())
+      throw std::invalid_argument("limit normals asked for without a limit surface");
+    if (m != NormalMethod::kLimit && !skinning_has_method(pose.skinning, m))
       throw std::invalid_argument(std::string(method_name(m)) + " is not a method of " +
                                   std::string(skinning_description(pose.skinning)));
     want[method_index(m)] = true;
@@ -201,7 +204,9 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       throw InputError(part_label(*prepared.character, p) + ": cannot be posed: " + why);
     bool positions_done = false;
     for (NormalMethod m : kAllMethods) {
-      if (!want[method_index(m)] || m == NormalMethod::kRecomputed || mesh.flat_shaded) continue;
+      if (!want[method_index(m)] || m == NormalMethod::kRecomputed ||
+          m == NormalMethod::kLimit || mesh.flat_shaded)
+        continue;
       Vec3Soa& normals = posed.normals[method_index(m)];
       normals.resize(n);
       job.method = m;
@@ -215,6 +220,25 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       job.method = NormalMethod::kRecomputed;  // positions only
       SkinningCounters counters;
       run_job(job, parallel, &counters);
+    }
+    const int limit = method_index(NormalMethod::kLimit);
+    if (want[limit] && !mesh.flat_shaded) {
+      // The same bones and model on the limit rest data; its positions (on the limit surface)
+      // are not the mesh's and are dropped.
+      Vec3Soa limit_positions;
+      limit_positions.resize(n);
+      Vec3Soa& normals = posed.normals[limit];
+      normals.resize(n);
+      job.SetRest(prepared.limit_parts.at(p));
+      job.method = NormalMethod::kExact;
+      job.out_x = limit_positions.x, job.out_y = limit_positions.y, job.out_z = limit_positions.z;
+      job.out_nx = normals.x, job.out_ny = normals.y, job.out_nz = normals.z;
+      if (!job.Validate(&why))
+        throw InputError(part_label(*prepared.character, p) + ": its limit surface cannot be posed: " +
+                         why);
+      SkinningCounters counters;
+      run_job(job, parallel, &counters);
+      out.fallback_vertices[limit] += counters.fallback_vertices;
     }
     const int recomputed = method_index(NormalMethod::kRecomputed);
     const bool any_normals =

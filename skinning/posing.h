@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <functional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -18,13 +19,40 @@
 
 namespace skinray {
 
+// What building the limit-surface reference found (scenes/limit_surface.h), for notes and JSON.
+struct LimitSurfaceReport {
+  std::size_t parts = 0;         // parts with a limit surface (flat-shaded parts have none)
+  std::size_t vertices = 0;      // their vertices
+  std::size_t crease_edges = 0;  // welded edges made infinitely sharp (hard edges of the normals)
+  // Vertices where the limit normal is not defined, left out of vs_limit (their reference is
+  // the exact normal of the coarse mesh, so that images stay whole):
+  std::size_t creased = 0;       // on a crease: the surface has a normal on either side
+  std::size_t non_manifold = 0;  // on a non-manifold edge or vertex
+  std::size_t degenerate = 0;    // on a zero-area face, isolated, or with parallel tangents
+  // Vertices whose limit influence list was longer than kMaxInfluences: the smallest weights
+  // (then gradients) dropped, the rest renormalized.
+  std::size_t capped = 0;
+  bool rest_normals_from_limit = false;  // the methods start from the limit's rest normals
+  std::size_t excluded() const { return creased + non_manifold + degenerate; }
+};
+
 struct PreparedCharacter {
   const Character* character = nullptr;  // not owned; must outlive this
   std::vector<PreparedMesh> parts;       // parallel to character->parts
+  // The limit-surface reference as rest data of the skinning loop: per part, per prepared
+  // vertex, the limit position and normal, the limit weights and their surface gradients, so
+  // that the exact method of the loop poses the limit surface's normal (kLimit). `smooth` is 1
+  // where that normal is defined. Empty when not built (scenes/limit_surface.h builds it).
+  std::vector<PreparedMesh> limit_parts;
+  LimitSurfaceReport limit_report;
+  bool has_limit() const { return !limit_parts.empty(); }
   // Parts prepared flat (glTF primitives without NORMAL), and their vertices: for captions.
   std::size_t flat_shaded_parts() const;
   std::size_t flat_shaded_vertices() const;
 };
+
+// "FILE: part P 'NAME'", how errors about a part name it.
+std::string part_label(const Character& character, std::size_t p);
 
 // True for a primitive from a file that has no NORMAL, unless the options ask for smooth
 // normals: glTF 2.0 says such a primitive is flat shaded. Procedural parts (source_mesh -1)
@@ -76,8 +104,10 @@ struct PosedCharacter {
 };
 
 // Poses every part by pose.skinning and computes normals for each method in `methods`, which
-// must all be the model's (skinning_has_method; else std::invalid_argument: callers validate
-// user input first). In a flat-shaded part every method's normal is the posed face normal.
+// must all be the model's (skinning_has_method) or kLimit when prepared.has_limit() (else
+// std::invalid_argument: callers validate user input first). kLimit is the model's exact
+// method run on the limit rest data. In a flat-shaded part every method's normal is the posed
+// face normal.
 // How posing spreads the skinning of a large part over threads: `parallel(count, body)` must call
 // body(begin, end) for disjoint ranges covering [0, count), on any threads, and return when all
 // are done. Empty: one range on the calling thread. skinning/ starts no threads itself; the

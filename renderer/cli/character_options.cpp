@@ -220,7 +220,7 @@ NormalMethod method_option(const std::string& name, const char* option, Skinning
                                   : SkinningModel::kLinearBlend;
   const std::optional<NormalMethod> method = parse_method(name);
   if (method && skinning_has_method(skinning, *method)) return *method;
-  if (method)  // the other model's method
+  if (method && skinning_has_method(other, *method))
     throw InputError(
         std::string(option) + " " + name + ": a " + std::string(skinning_description(other)) +
         " method (--skinning " + std::string(skinning_name(other)) + "); under --skinning " +
@@ -228,6 +228,77 @@ NormalMethod method_option(const std::string& name, const char* option, Skinning
   throw InputError(std::string(option) + " " + name + ": unknown method (one of " +
                    method_list(skinning) + "; with --skinning " +
                    std::string(skinning_name(other)) + ": " + method_list(other) + ")");
+}
+
+void add_reference_options(CLI::App& command, ReferenceOptions& options) {
+  command
+      .add_option("--reference", options.reference,
+                  "what the methods are measured against: exact (the model's exact normal), "
+                  "recomputed (the posed mesh's face normals) or limit (the normal of the posed "
+                  "Loop limit surface of the rest mesh, OpenSubdiv: a smooth truth on coarse "
+                  "meshes; adds vs_limit to the JSON)")
+      ->type_name("exact|recomputed|limit")
+      ->default_str("exact");
+  command
+      .add_option("--rest-normals", options.rest_normals,
+                  "the rest normals the methods start from: authored (the file's) or limit (the "
+                  "limit surface's, so that at the bind pose every method equals the limit "
+                  "reference); default limit with --reference limit, else authored")
+      ->type_name("authored|limit");
+  command.add_flag("--no-limit-creases", options.no_limit_creases,
+                   "the limit surface is smooth over the hard edges of the authored normals too "
+                   "(by default they are infinitely sharp creases, and their vertices are left "
+                   "out of vs_limit): for faceted models whose split normals are a style");
+}
+
+Reference parse_reference(const ReferenceOptions& options) {
+  Reference reference;
+  if (options.reference == "exact")
+    reference.method = NormalMethod::kExact;
+  else if (options.reference == "recomputed")
+    reference.method = NormalMethod::kRecomputed;
+  else if (options.reference == "limit")
+    reference.method = NormalMethod::kLimit;
+  else
+    throw InputError("--reference " + options.reference +
+                     ": unknown reference (one of exact, recomputed, limit)");
+  if (options.rest_normals.empty())
+    reference.rest_normals =
+        reference.method == NormalMethod::kLimit ? RestNormals::kLimit : RestNormals::kAuthored;
+  else if (options.rest_normals == "authored")
+    reference.rest_normals = RestNormals::kAuthored;
+  else if (options.rest_normals == "limit")
+    reference.rest_normals = RestNormals::kLimit;
+  else
+    throw InputError("--rest-normals " + options.rest_normals +
+                     ": unknown choice (authored or limit)");
+  reference.limit.hard_edge_creases = !options.no_limit_creases;
+  return reference;
+}
+
+PreparedCharacter prepare_for_reference(const LoadedCharacter& loaded, const Reference& reference) {
+  if (!reference.needs_limit()) return prepare_character(loaded.character, loaded.prepare_options);
+  return prepare_character_with_limit(loaded.character, loaded.prepare_options,
+                                      reference.rest_normals, reference.limit);
+}
+
+std::vector<NormalMethod> methods_with_reference(std::span<const NormalMethod> methods,
+                                                 const Reference& reference) {
+  std::vector<NormalMethod> out(methods.begin(), methods.end());
+  for (NormalMethod m : {NormalMethod::kExact, reference.method})
+    if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+  return out;
+}
+
+std::string reference_note(const Reference& reference) {
+  std::string note;
+  if (reference.method == NormalMethod::kRecomputed)
+    note = "   errors against the posed mesh's face normals";
+  else if (reference.method == NormalMethod::kLimit)
+    note = "   errors against the posed limit surface";
+  if (reference.rest_normals == RestNormals::kLimit)
+    note += note.empty() ? "   rest normals: limit surface" : " (rest normals: limit)";
+  return note;
 }
 
 }  // namespace skinray::cli

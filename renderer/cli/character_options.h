@@ -3,12 +3,14 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "scenes/gltf_loader.h"
+#include "scenes/limit_surface.h"
 #include "skinning/character.h"
 #include "skinning/posing.h"
 #include "skinning/rest_preparation.h"
@@ -77,6 +79,38 @@ struct LoadedCharacter {
 // parts (glTF primitives without NORMAL) get one vertex per triangle corner in `character`, so
 // that texture coordinates and mesh export index the prepared vertices.
 LoadedCharacter load_character(const CharacterOptions& options);
+
+// --reference and --rest-normals (stats, compare, render, report): what the methods are
+// measured against, and which rest normals they start from.
+struct ReferenceOptions {
+  std::string reference = "exact";  // exact | recomputed | limit
+  std::string rest_normals;         // authored | limit; empty: limit with --reference limit
+  bool no_limit_creases = false;    // --no-limit-creases
+};
+void add_reference_options(CLI::App& command, ReferenceOptions& options);
+
+struct Reference {
+  NormalMethod method = NormalMethod::kExact;  // kExact, kRecomputed or kLimit
+  RestNormals rest_normals = RestNormals::kAuthored;
+  LimitOptions limit;
+  // The limit surface is built for the reference or for the rest normals.
+  bool needs_limit() const {
+    return method == NormalMethod::kLimit || rest_normals == RestNormals::kLimit;
+  }
+};
+// Throws InputError naming the option, the value and the choices.
+Reference parse_reference(const ReferenceOptions& options);
+
+// prepare_character, with the limit surface when `reference` needs it.
+PreparedCharacter prepare_for_reference(const LoadedCharacter& loaded, const Reference& reference);
+
+// The methods to pose: `methods`, plus the reference (and exact) when they are not among them.
+std::vector<NormalMethod> methods_with_reference(std::span<const NormalMethod> methods,
+                                                 const Reference& reference);
+
+// What a still's title or a report says of the reference: "" for exact, else e.g.
+// "   errors against the posed limit surface (rest normals: limit)".
+std::string reference_note(const Reference& reference);
 
 // The method `name` given to `option` (--method, --methods) under `skinning`. Throws InputError
 // naming the option, the value and the model's methods for an unknown name or a method of the

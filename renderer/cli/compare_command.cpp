@@ -30,6 +30,7 @@ namespace {
 
 struct CompareCommand {
   CharacterOptions character;
+  ReferenceOptions reference;
   RenderSettings settings;
   std::vector<std::string> methods;  // added to eq2 and eq3
   std::string focus = "auto";        // auto, none or a joint name
@@ -138,7 +139,14 @@ void run_compare_skinnings(const CompareCommand& options) {
 }
 
 void run_compare(const CompareCommand& options) {
-  if (options.character.skinnings.size() > 1) return run_compare_skinnings(options);
+  const Reference reference = parse_reference(options.reference);
+  if (options.character.skinnings.size() > 1) {
+    if (reference.needs_limit() || reference.method != NormalMethod::kExact)
+      throw InputError(
+          "--reference and --rest-normals take one --skinning model (each row is measured "
+          "against its own exact normal)");
+    return run_compare_skinnings(options);
+  }
   preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer timer;
   const SkinningModel skinning = options.character.skinning;
@@ -149,34 +157,36 @@ void run_compare(const CompareCommand& options) {
   check_image_path(image_path);  // fail before the work, not after
   { const AtomicOutput probe(json_path); }
   const bool close_ups = options.focus != "none";
-  const int methods = int(compared.size());  // error panels (exact is not among them)
-  check_output_memory(options.settings, compare_panel_count(compared, options.diff, close_ups),
-                      methods);
+  // Error panels: the compared methods', and exact's against another reference.
+  const int methods = int(compared.size()) + (reference.method == NormalMethod::kExact ? 0 : 1);
+  const int panels = compare_panel_count(compared, options.diff, close_ups, reference.method);
+  check_output_memory(options.settings, panels, methods);
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const double load_seconds = timer.seconds();
-  const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
+  const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
   const FocusRequest focus = focus_request(options.focus, prepared, "--focus");
   const std::span<const NormalMethod> all_methods = skinning_methods(skinning);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, all_methods, tbb_ranges(), skinning);
+      pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(all_methods, reference),
+              tbb_ranges(), skinning);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, all_methods);
   const double pose_seconds = timer.seconds() - load_seconds;
 
   const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
-  check_output_memory(settings, compare_panel_count(compared, options.diff, close_ups), methods);
+  check_output_memory(settings, panels, methods);
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);
   const FrameView view = make_frame_view(posed, settings);
   char title[512];
-  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s", loaded.label.c_str(),
+  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s%s", loaded.label.c_str(),
                 loaded.animation_label.c_str(), loaded.time,
                 missing_normals_note(loaded, prepared).c_str(),
-                skinning_title_note(skinning).c_str());
-  const CompareStill still =
-      render_compare_still(scene, posed, view, compared, title, settings,
-                           {.diff = options.diff, .focus = focus, .skinning = skinning});
+                skinning_title_note(skinning).c_str(), reference_note(reference).c_str());
+  const CompareStill still = render_compare_still(
+      scene, posed, view, compared, title, settings,
+      {.diff = options.diff, .focus = focus, .skinning = skinning, .reference = reference.method});
   const nlohmann::ordered_json doc =
       compare_document(loaded, posed, stats, still, settings, image_path.string());
   const std::string json_text = doc.dump(2) + "\n";
@@ -188,12 +198,16 @@ void run_compare(const CompareCommand& options) {
   std::printf("wrote %s (%dx%d) and %s\n", image_path.string().c_str(), still.layout.image.width,
               still.layout.image.height, json_path.string().c_str());
   for (const ErrorPanelStats& e : still.errors) {
-    const AngleErrorStats& v = stats.vs_exact[method_index(e.method)];
+    const AngleErrorStats& v = stats.against(e.reference)[method_index(e.method)];
     std::printf(
-        "  %-10s vs exact: vertices max %6.2f mean %6.3f deg | pixels max %6.2f mean "
+        "  %-10s vs %s: vertices max %6.2f mean %6.3f deg | pixels max %6.2f mean "
         "%6.3f deg\n",
-        std::string(method_name(e.method)).c_str(), v.max_deg, v.mean_deg, e.max_deg, e.mean_deg);
+        std::string(method_name(e.method)).c_str(), std::string(method_name(e.reference)).c_str(),
+        v.max_deg, v.mean_deg, e.max_deg, e.mean_deg);
   }
+  if (stats.has_limit && stats.limit.excluded() > 0)
+    std::printf("  limit surface: %zu vertices left out (creases, non-manifold, degenerate)\n",
+                stats.limit.excluded());
   if (still.focus)
     std::printf("  close-up: %s, %zu visible vertices%s\n", still.focus->joint.c_str(),
                 still.focus->visible_vertices,
@@ -218,6 +232,7 @@ void add_compare_command(CLI::App& app) {
       "dqs rotation, and that method's error), no close-ups");
   add_character_options(*command, options->character, /*with_time=*/true,
                         /*several_skinnings=*/true);
+  add_reference_options(*command, options->reference);
   command
       ->add_option("--methods", options->methods,
                    "more methods to compare with exact after eq2 and eq3 (lbs) or rotation "

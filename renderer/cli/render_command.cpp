@@ -1,4 +1,5 @@
-// skinray render: one method's Phong image, or its error view against exact.
+// skinray render: one method's Phong image, or its error view against a reference (exact,
+// recomputed or the posed limit surface).
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -25,6 +26,7 @@ namespace {
 
 struct RenderCommand {
   CharacterOptions character;
+  ReferenceOptions reference;
   RenderSettings settings;
   std::string method = "exact";
   std::string view = "shaded";
@@ -37,6 +39,7 @@ void run_render(const RenderCommand& options) {
   preload_image_library();  // OpenImageIO loads while the character loads and renders
   const SkinningModel skinning = options.character.skinning;
   const NormalMethod method = method_option(options.method, "--method", skinning);
+  const Reference reference = parse_reference(options.reference);
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after
   check_output_memory(options.settings, 1, error_view ? 1 : 0);
@@ -44,9 +47,10 @@ void run_render(const RenderCommand& options) {
 
   const LoadedCharacter loaded = load_character(options.character);
   const double load_seconds = timer.seconds();
-  const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
-  std::vector<NormalMethod> methods = {method};
-  if (error_view && method != NormalMethod::kExact) methods.push_back(NormalMethod::kExact);
+  const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
+  const NormalMethod one[] = {method};
+  const std::vector<NormalMethod> methods =
+      error_view ? methods_with_reference(one, reference) : std::vector<NormalMethod>{method};
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
   const double pose_seconds = timer.seconds() - load_seconds;
@@ -58,7 +62,8 @@ void run_render(const RenderCommand& options) {
   const double scene_seconds = timer.seconds() - load_seconds - pose_seconds;
   const FrameView view = make_frame_view(posed, settings);
   const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, method,
-                       NormalMethod::kExact};
+                       reference.method};
+  const std::string against(method_name(reference.method));
   RenderedPanels rendered = render_panels(scene, posed, view, settings, std::span(&spec, 1));
   const double before_layout = timer.seconds();
   PanelImage panel = std::move(rendered.panels[0]);
@@ -68,21 +73,24 @@ void run_render(const RenderCommand& options) {
       image = std::move(panel.image);
     } else {  // the map is only readable with its scale: caption and labelled colour bar
       char caption[160];
-      std::snprintf(caption, sizeof caption, "error of %s\nmax %.1f deg, mean %.2f deg",
-                    std::string(method_name(method)).c_str(), panel.max_deg, panel.mean_deg);
+      std::snprintf(caption, sizeof caption, "error of %s%s\nmax %.1f deg, mean %.2f deg",
+                    std::string(method_name(method)).c_str(),
+                    reference.method == NormalMethod::kExact ? "" : (" vs " + against).c_str(),
+                    panel.max_deg, panel.mean_deg);
       const LayoutPanel layout_panel{&panel.image, caption};
       char title[256];
-      std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s", loaded.label.c_str(),
-                    loaded.animation_label.c_str(), loaded.time,
+      std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s%s",
+                    loaded.label.c_str(), loaded.animation_label.c_str(), loaded.time,
                     missing_normals_note(loaded, prepared).c_str(),
-                    skinning_title_note(skinning).c_str());
+                    skinning_title_note(skinning).c_str(), reference_note(reference).c_str());
       ColorBarSpec bar{.max_value = float(rendered.error_max_deg)};
+      if (reference.method != NormalMethod::kExact) bar.label = "angle to the " + against + " normal (degrees)";
       if (settings.auto_error_max) bar.label += ", automatic scale";
       image = compose_layout(std::span(&layout_panel, 1), title, bar).image;
     }
     std::printf(
-        "%s vs exact: max %.2f deg, mean %.3f deg over the image; colour scale 0 to %g deg\n",
-        std::string(method_name(method)).c_str(), panel.max_deg, panel.mean_deg,
+        "%s vs %s: max %.2f deg, mean %.3f deg over the image; colour scale 0 to %g deg\n",
+        std::string(method_name(method)).c_str(), against.c_str(), panel.max_deg, panel.mean_deg,
         rendered.error_max_deg);
   } else {
     image = std::move(panel.image);
@@ -109,6 +117,7 @@ void add_render_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "render", "Ray-trace one normal method (Phong, shadows) or its error view to an image");
   add_character_options(*command, options->character);
+  add_reference_options(*command, options->reference);
   command
       ->add_option("--method", options->method,
                    "exact, eq2, eq3, blended or recomputed; with --skinning dqs: exact, rotation "
@@ -117,8 +126,8 @@ void add_render_command(CLI::App& app) {
   command
       ->add_option(
           "--view", options->view,
-          "shaded: Phong image; error: angle to the exact normal, colour-mapped, with a labelled "
-          "colour bar")
+          "shaded: Phong image; error: angle to the reference normal (--reference, default "
+          "exact), colour-mapped, with a labelled colour bar")
       ->check(CLI::IsMember({"shaded", "error"}))
       ->capture_default_str();
   command->add_flag("--bare", options->bare,

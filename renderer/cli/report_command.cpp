@@ -46,6 +46,7 @@ constexpr int kChartWidth = 560, kChartHeight = 400;
 
 struct ReportCommand {
   CharacterOptions character;
+  ReferenceOptions reference;
   RenderSettings settings;  // the comparison still
   int turntable_frames = 24;
   std::string turntable_size = "320x240";
@@ -87,13 +88,19 @@ ReportTable whole_character_table(const CharacterErrorStats& stats,
   table.header = {"method",   "vs exact: mean",      "p95", "max",
                   "> 15 deg", "vs recomputed: mean", "p95", "max",
                   "> 15 deg"};
-  table.numeric = {false, true, true, true, true, true, true, true, true};
+  if (stats.has_limit)
+    table.header.insert(table.header.end(), {"vs limit: mean", "p95", "max", "> 15 deg"});
+  table.numeric.assign(table.header.size(), true);
+  table.numeric[0] = false;
   for (NormalMethod method : methods) {
-    const AngleErrorStats& e = stats.vs_exact[method_index(method)];
-    const AngleErrorStats& r = stats.vs_recomputed[method_index(method)];
-    table.rows.push_back({std::string(method_name(method)), degrees(e.mean_deg), degrees(e.p95_deg),
-                          degrees(e.max_deg), percent(e.over15), degrees(r.mean_deg),
-                          degrees(r.p95_deg), degrees(r.max_deg), percent(r.over15)});
+    std::vector<std::string>& row = table.rows.emplace_back();
+    row.push_back(std::string(method_name(method)));
+    for (const auto* against : {&stats.vs_exact, &stats.vs_recomputed, &stats.vs_limit}) {
+      if (against == &stats.vs_limit && !stats.has_limit) break;
+      const AngleErrorStats& e = (*against)[method_index(method)];
+      row.insert(row.end(), {degrees(e.mean_deg), degrees(e.p95_deg), degrees(e.max_deg),
+                             percent(e.over15)});
+    }
   }
   return table;
 }
@@ -177,23 +184,25 @@ void run_report(const ReportCommand& options) {
   int gif_width = 0, gif_height = 0;
   parse_size(options.turntable_size, gif_width, gif_height);
   const SkinningModel skinning = options.character.skinning;
+  const Reference reference = parse_reference(options.reference);
   const bool lbs = skinning == SkinningModel::kLinearBlend;
   const std::span<const NormalMethod> methods = skinning_methods(skinning);
   const std::vector<NormalMethod> compared = default_compared_methods(skinning);
   const std::string ranked(method_name(compared.front()));
   // The still as `compare` makes it by default: close-ups of the worst visible joint.
-  const int error_panels = int(compared.size());
-  check_output_memory(options.settings,
-                      compare_panel_count(compared, /*diff=*/false, /*close_ups=*/true),
-                      error_panels);
+  const int error_panels = int(compared.size()) + (reference.method == NormalMethod::kExact ? 0 : 1);
+  const int panels =
+      compare_panel_count(compared, /*diff=*/false, /*close_ups=*/true, reference.method);
+  check_output_memory(options.settings, panels, error_panels);
   AtomicFolder folder(options.output, is_earlier_report(options.output));
   const auto threads = limit_threads(options.settings.threads);
 
   const LoadedCharacter loaded = load_character(options.character);
   const Character& character = loaded.character;
-  const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
+  const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
+      pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(methods, reference),
+              tbb_ranges(), skinning);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
   const fs::path dir = folder.temp_path();
 
@@ -210,7 +219,15 @@ void run_report(const ReportCommand& options) {
                                   std::string(skinning_description(skinning)) + ")"},
                  {"vertices", std::to_string(stats.vertices)},
                  {"parts", std::to_string(character.parts.size())},
-                 {"joints", std::to_string(joint_count(character))}};
+                 {"joints", std::to_string(joint_count(character))},
+                 {"error panels against", std::string(method_name(reference.method))},
+                 {"rest normals",
+                  reference.rest_normals == RestNormals::kLimit ? "limit surface" : "authored"}};
+  if (stats.has_limit)
+    about.facts.push_back(
+        {"limit surface", "Loop (OpenSubdiv), " + std::to_string(stats.limit.crease_edges) +
+                              " crease edges, " + std::to_string(stats.limit.excluded()) +
+                              " vertices left out"});
   about.paragraphs = character.notes;
   const std::string missing_normals = missing_normals_note(loaded, prepared);
   if (!missing_normals.empty()) about.paragraphs.push_back(missing_normals.substr(3));
@@ -218,14 +235,15 @@ void run_report(const ReportCommand& options) {
   EmbreeDevice device;
   const RayScene scene(device, prepared, posed);
   const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
-  check_output_memory(settings, compare_panel_count(compared, false, true), error_panels);
+  check_output_memory(settings, panels, error_panels);
   const FrameView view = make_frame_view(posed, settings);
   const std::string title = loaded.label + "   animation " + loaded.animation_label +
                             "   t = " + degrees(loaded.time) + " s" + missing_normals +
-                            skinning_title_note(skinning);
-  const CompareStill still =
-      render_compare_still(scene, posed, view, compared, title, settings,
-                           {.focus = {FocusRequest::Kind::kAuto}, .skinning = skinning});
+                            skinning_title_note(skinning) + reference_note(reference);
+  const CompareStill still = render_compare_still(scene, posed, view, compared, title, settings,
+                                                  {.focus = {FocusRequest::Kind::kAuto},
+                                                   .skinning = skinning,
+                                                   .reference = reference.method});
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
   write_file_atomically(
       dir / "compare.json",
@@ -256,6 +274,11 @@ void run_report(const ReportCommand& options) {
   numbers.paragraphs = {
       "Angle between each method's vertex normals and the exact ones, and "
       "the posed mesh's own face-averaged normals (recomputed), in degrees."};
+  if (stats.has_limit)
+    numbers.paragraphs.push_back(
+        "vs limit: against the normal of the posed Loop limit surface of the rest mesh (the skin "
+        "weights subdivided with it): a smooth truth where the mesh is coarse. Vertices on "
+        "creases, non-manifold or degenerate are left out.");
   numbers.tables.push_back(whole_character_table(stats, methods));
 
   const std::vector<JointErrorStats> joints =
@@ -278,6 +301,11 @@ void run_report(const ReportCommand& options) {
       write_chart(dir, "errors_vs_recomputed.svg",
                   angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed),
                   "share of vertices under each angle to the posed mesh's own normals"));
+  if (stats.has_limit)
+    distributions.images.push_back(
+        write_chart(dir, "errors_vs_limit.svg",
+                    angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit),
+                    "share of vertices under each angle to the posed limit surface's normals"));
 
   std::vector<TimeErrorStats> over_time;
   if (loaded.animation >= 0) {
@@ -310,7 +338,8 @@ void run_report(const ReportCommand& options) {
   data.heading = "Data";
   data.links = {
       {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32" +
-                         std::string(lbs ? "" : " --skinning dqs") + ")"},
+                         std::string(lbs ? "" : " --skinning dqs") +
+                         (stats.has_limit ? " --reference limit" : "") + ")"},
       {"compare.json", "the comparison still's statistics (JSON, as skinray compare writes)"}};
 
   write_file_atomically(dir / "index.html", bytes_of(report_html(page)));
@@ -329,6 +358,7 @@ void add_report_command(CLI::App& app) {
       "plots, a short turntable GIF and the statistics as JSON. Static HTML, no script, opens "
       "from disk. DIR appears complete or not at all; an earlier report there is replaced.");
   add_character_options(*command, options->character);
+  add_reference_options(*command, options->reference);
   command->add_option("-o,--output", options->output, "report folder")->capture_default_str();
   command
       ->add_option("--turntable-frames", options->turntable_frames,

@@ -31,6 +31,7 @@ namespace {
 
 struct StatsOptions {
   CharacterOptions character;
+  ReferenceOptions reference;
   bool json = false;
   bool by_joint = false;
   std::string rank_by;  // empty: the model's first compared method (lbs eq2, dqs rotation)
@@ -109,6 +110,7 @@ void run_stats(const StatsOptions& options) {
   // Options and the plot's path are checked before any work.
   const SkinningModel skinning = options.character.skinning;
   const std::span<const NormalMethod> methods = skinning_methods(skinning);
+  const Reference reference = parse_reference(options.reference);
   const NormalMethod rank_by = options.rank_by.empty()
                                    ? default_compared_methods(skinning).front()
                                    : method_option(options.rank_by, "--rank-by", skinning);
@@ -123,9 +125,10 @@ void run_stats(const StatsOptions& options) {
   const Character& character = loaded.character;
   if (options.over_time > 0 && loaded.animation < 0)
     throw InputError("--over-time: '" + loaded.label + "' has no animation (rest pose only)");
-  const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
+  const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
+      pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(methods, reference),
+              tbb_ranges(), skinning);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
   std::vector<JointErrorStats> joints;
   if (options.by_joint) joints = joint_error_stats(prepared, posed, methods, rank_by);
@@ -137,6 +140,8 @@ void run_stats(const StatsOptions& options) {
     std::vector<Chart> charts = {
         angle_cdf_chart(prepared, posed, methods, NormalMethod::kExact),
         angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed)};
+    if (stats.has_limit)
+      charts.push_back(angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit));
     if (!over_time.empty()) charts.push_back(p95_over_time_chart(over_time, methods));
     const std::string model_note = skinning == SkinningModel::kLinearBlend
                                        ? ""
@@ -192,6 +197,19 @@ void run_stats(const StatsOptions& options) {
               stats.vs_exact, methods);
   print_table("Angle to recomputed (the posed mesh's face-averaged normals), degrees",
               stats.vs_recomputed, methods);
+  if (stats.has_limit) {
+    const LimitSurfaceReport& limit = stats.limit;
+    std::printf(
+        "\nlimit       Loop limit surface of %zu part(s) (OpenSubdiv), %zu crease edges; rest "
+        "normals %s\n",
+        limit.parts, limit.crease_edges, limit.rest_normals_from_limit ? "limit" : "authored");
+    std::printf(
+        "excluded    %zu vertices from vs limit (%zu on creases, %zu non-manifold, %zu "
+        "degenerate); %zu limit influence lists capped at %d\n",
+        limit.excluded(), limit.creased, limit.non_manifold, limit.degenerate, limit.capped,
+        kMaxInfluences);
+    print_table("Angle to the posed limit surface, degrees", stats.vs_limit, methods);
+  }
   if (options.by_joint) print_joints(joints, rank_by, methods);
   if (!over_time.empty()) print_over_time(over_time, methods);
   if (plot) std::printf("\nplot        %s\n", options.plot.c_str());
@@ -208,9 +226,11 @@ void add_stats_command(CLI::App& app) {
       "recomputed normals: mean, RMS, 95th percentile and max in degrees, and the share of\n"
       "vertices above 5, 15 and 30 degrees.");
   add_character_options(*command, options->character);
+  add_reference_options(*command, options->reference);
   command->add_flag("--json", options->json,
                     "print JSON with stable keys: skinning (lbs, dqs), "
-                    "methods.<method>.vs_exact|vs_recomputed (the skinning's methods)."
+                    "methods.<method>.vs_exact|vs_recomputed|vs_limit (the skinning's methods; "
+                    "vs_limit and limit_surface with --reference limit)."
                     "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
                     "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
                     "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals; with "

@@ -12,6 +12,18 @@ nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& s) {
           {"over15", s.over15},   {"over30", s.over30}};
 }
 
+nlohmann::ordered_json limit_surface_to_json(const LimitSurfaceReport& report) {
+  return {{"scheme", "loop"},
+          {"parts", report.parts},
+          {"vertices", report.vertices},
+          {"crease_edges", report.crease_edges},
+          {"excluded", report.excluded()},
+          {"excluded_creased", report.creased},
+          {"excluded_non_manifold", report.non_manifold},
+          {"excluded_degenerate", report.degenerate},
+          {"capped", report.capped}};
+}
+
 nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
                                       std::span<const NormalMethod> methods) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
@@ -57,13 +69,16 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
   doc["flat_shaded_parts"] = stats.flat_shaded_parts;
   doc["flat_shaded_vertices"] = stats.flat_shaded_vertices;
   doc["smooth_missing_normals"] = loaded.prepare_options.smooth_missing_normals;
+  doc["rest_normals"] = stats.limit.rest_normals_from_limit ? "limit" : "authored";
+  if (stats.has_limit) doc["limit_surface"] = limit_surface_to_json(stats.limit);
   nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
   for (NormalMethod m : methods) {
     const int i = method_index(m);
-    per_method[std::string(method_name(m))] = {
-        {"vs_exact", angle_stats_to_json(stats.vs_exact[i])},
-        {"vs_recomputed", angle_stats_to_json(stats.vs_recomputed[i])},
-        {"fallback_vertices", posed.fallback_vertices[i]}};
+    nlohmann::ordered_json entry = {{"vs_exact", angle_stats_to_json(stats.vs_exact[i])},
+                                    {"vs_recomputed", angle_stats_to_json(stats.vs_recomputed[i])}};
+    if (stats.has_limit) entry["vs_limit"] = angle_stats_to_json(stats.vs_limit[i]);
+    entry["fallback_vertices"] = posed.fallback_vertices[i];
+    per_method[std::string(method_name(m))] = entry;
   }
   doc["methods"] = per_method;
   return doc;
@@ -149,6 +164,7 @@ nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const Pos
   nlohmann::ordered_json panels = nlohmann::ordered_json::array();
   for (const ErrorPanelStats& e : still.errors)
     panels.push_back({{"method", std::string(method_name(e.method))},
+                      {"reference", std::string(method_name(e.reference))},
                       {"pixel_max_deg", e.max_deg},
                       {"pixel_mean_deg", e.mean_deg}});
   nlohmann::ordered_json& render = doc["render"] = render_header(settings, image);

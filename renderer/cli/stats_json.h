@@ -18,8 +18,9 @@ namespace skinray::cli {
 
 // {"model", "source", "animation", "time", "skinning" ("lbs", "dqs"), "vertices",
 //  "excluded_from_recomputed", "flat_shaded_parts", "flat_shaded_vertices" (left out of every S),
-//  "smooth_missing_normals", "methods": {"<name>": {"vs_exact": S, "vs_recomputed": S,
-//  "fallback_vertices": n}}}
+//  "smooth_missing_normals", "rest_normals" ("authored", "limit"), "limit_surface" (with the
+//  limit reference: limit_surface_to_json), "methods": {"<name>": {"vs_exact": S,
+//  "vs_recomputed": S, "vs_limit": S (with the limit reference), "fallback_vertices": n}}}
 // with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30"},
 // for each method in `methods` (in that order; callers pass skinning_methods(loaded.skinning)).
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
@@ -27,6 +28,10 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
                                      std::span<const NormalMethod> methods);
 
 nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& stats);
+
+// {"scheme": "loop", "parts", "vertices", "crease_edges", "excluded" (left out of vs_limit: the
+// sum of "excluded_creased", "excluded_non_manifold", "excluded_degenerate"), "capped"}.
+nlohmann::ordered_json limit_surface_to_json(const LimitSurfaceReport& report);
 
 // The joints in the order given (joint_error_stats: worst first):
 // [{"name", "index" (node index, -1: no node), "vertices" (the region's, flat-shaded ones too),
@@ -56,7 +61,8 @@ nlohmann::ordered_json focus_to_json(const CompareStill& still);
 // The .json beside a compare still (and the report's compare.json): stats_to_json for every
 // method, plus "render": {"image", "panel_width", "panel_height", "size" ("auto"/"fixed"),
 // "spp", "error_max_deg" (the scale used), "error_max" ("auto" or the number asked for),
-// "error_panels": [{"method", "pixel_max_deg", "pixel_mean_deg"}], "focus" (focus_to_json),
+// "error_panels": [{"method", "reference" (exact, recomputed, limit), "pixel_max_deg",
+// "pixel_mean_deg"}], "focus" (focus_to_json),
 // and with difference panels "diff_max" and "diff_panels": [{"method", "darkest", "brightest"}]}.
 nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                         const CharacterErrorStats& stats, const CompareStill& still,

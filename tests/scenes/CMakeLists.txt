@@ -12,4 +12,5 @@ skinray_add_test(scenes_tests LABEL scenes
     gltf_budget_test.cpp
     gltf_uri_test.cpp
     gltf_valid_files_test.cpp
-  LIBS skinray_scenes skinray_skinning nlohmann_json::nlohmann_json)
+    limit_surface_test.cpp
+  LIBS skinray_scenes skinray_skinning nlohmann_json::nlohmann_json ${OSD_CPU_LIBRARY})
