@@ -158,8 +158,8 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
         rows[1].panels.push_back(
             {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning)});
       } else if (specs[i].kind == PanelSpec::Kind::kError && reference != NormalMethod::kExact) {
-        rows[1].panels.push_back(
-            {&panel.image, error_caption(letter++, specs[i].method, reference, panel, ", close-up")});
+        rows[1].panels.push_back({&panel.image, error_caption(letter++, specs[i].method, reference,
+                                                              panel, ", close-up")});
       } else if (specs[i].kind == PanelSpec::Kind::kError) {
         rows[1].panels.push_back(
             {&panel.image, close_up_error_caption(letter++, still.focus->methods[error_panel++])});
@@ -241,7 +241,8 @@ SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowIn
     layout_rows[r].panels.push_back(
         {&panels[1].image, shaded_caption(letter++, specs[r][1].method, skinning)});
     layout_rows[r].panels.push_back(
-        {&panels[2].image, error_caption(letter++, specs[r][2].method, NormalMethod::kExact, panels[2])});
+        {&panels[2].image,
+         error_caption(letter++, specs[r][2].method, NormalMethod::kExact, panels[2])});
     still.errors.push_back({specs[r][2].method, panels[2].max_deg, panels[2].mean_deg});
   }
   ColorBarSpec bar{.max_value = float(still.error_max_deg),

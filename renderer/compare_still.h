@@ -20,7 +20,7 @@ namespace skinray {
 
 struct ErrorPanelStats {
   NormalMethod method;
-  double max_deg = 0.0, mean_deg = 0.0;  // over hit samples
+  double max_deg = 0.0, mean_deg = 0.0;           // over hit samples
   NormalMethod reference = NormalMethod::kExact;  // what the angle is measured against
 };
 
@@ -50,9 +50,9 @@ struct CompareStill {
   // One per error panel, in panel order (full view): exact's first when the reference is not
   // exact, then each compared method's.
   std::vector<ErrorPanelStats> errors;
-  std::vector<DiffPanelStats> diffs;    // with options.diff: one per compared method
-  double error_max_deg = 0.0;           // the error panels' scale used (settings' or automatic)
-  double diff_max = 0.0;                // the difference panels' scale used: -diff_max..diff_max
+  std::vector<DiffPanelStats> diffs;  // with options.diff: one per compared method
+  double error_max_deg = 0.0;         // the error panels' scale used (settings' or automatic)
+  double diff_max = 0.0;              // the difference panels' scale used: -diff_max..diff_max
   // The close-up row's joint, region and errors, and its view; none without close-ups.
   std::optional<CloseUpFocus> focus;
   std::optional<FrameView> close_up;

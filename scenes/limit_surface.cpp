@@ -42,13 +42,13 @@ struct LimitInfluence {
 // The welded mesh that OpenSubdiv refines: one vertex per weld group, the triangles whose
 // three groups differ.
 struct WeldedTopology {
-  std::vector<glm::dvec3> position;          // per group
-  std::vector<int> first_vertex;             // a prepared vertex of each group
-  std::vector<int> face_vertices;            // 3 per kept triangle, group indices
-  std::vector<uint8_t> degenerate;           // per group: on a zero-area or collapsed face
-  std::vector<int> crease_pairs;             // group pairs of the hard edges
-  std::vector<uint8_t> creased;              // per group: on a hard edge
-  std::vector<glm::dvec3> face_normal_sum;   // per group: sum of incident face cross products
+  std::vector<glm::dvec3> position;         // per group
+  std::vector<int> first_vertex;            // a prepared vertex of each group
+  std::vector<int> face_vertices;           // 3 per kept triangle, group indices
+  std::vector<uint8_t> degenerate;          // per group: on a zero-area or collapsed face
+  std::vector<int> crease_pairs;            // group pairs of the hard edges
+  std::vector<uint8_t> creased;             // per group: on a hard edge
+  std::vector<glm::dvec3> face_normal_sum;  // per group: sum of incident face cross products
 };
 
 // `hard_edge_degrees` < 0: no creases.
@@ -147,8 +147,8 @@ glm::dvec3 masked_sum(const Mask& mask, const std::vector<glm::dvec3>& values) {
 PreparedMesh limit_rest_mesh(const RestMesh& mesh, bool rigid, const PreparedMesh& prepared,
                              const PrepareOptions& options, const LimitOptions& limit_options,
                              LimitSurfaceReport& report) {
-  const WeldedTopology topology = welded_topology(
-      prepared, limit_options.hard_edge_creases ? options.hard_edge_degrees : -1.0);
+  const WeldedTopology topology =
+      welded_topology(prepared, limit_options.hard_edge_creases ? options.hard_edge_degrees : -1.0);
   const int group_count = static_cast<int>(prepared.weld_group_count);
   const int face_count = static_cast<int>(topology.face_vertices.size() / 3);
   const std::vector<int> three(face_count, 3);
@@ -174,8 +174,7 @@ PreparedMesh limit_rest_mesh(const RestMesh& mesh, bool rigid, const PreparedMes
   std::vector<Mask> position(group_count), tangent_u(group_count), tangent_v(group_count);
   std::vector<uint8_t> non_manifold(group_count, 0);
   if (refiner && face_count > 0) {
-    Far::PrimvarRefinerReal<double>(*refiner).Limit(VertexRefs{}, position, tangent_u,
-                                                     tangent_v);
+    Far::PrimvarRefinerReal<double>(*refiner).Limit(VertexRefs{}, position, tangent_u, tangent_v);
     const Far::TopologyLevel& level = refiner->GetLevel(0);
     for (int g = 0; g < group_count; ++g) non_manifold[g] = level.IsVertexNonManifold(g);
   } else {
@@ -320,8 +319,8 @@ PreparedCharacter prepare_character_with_limit(const Character& character,
         continue;
       }
       const Part& part = character.parts[p];
-      target.limit_parts.push_back(
-          limit_rest_mesh(part.mesh, part.skin < 0, mesh, options, limit_options, target.limit_report));
+      target.limit_parts.push_back(limit_rest_mesh(part.mesh, part.skin < 0, mesh, options,
+                                                   limit_options, target.limit_report));
     }
   };
   build_limit(prepared);

@@ -87,6 +87,13 @@ std::vector<std::vector<double>> grouped_angles(const PreparedCharacter& prepare
   return angles;
 }
 
+bool has_limit_normals(const PreparedCharacter& prepared, const PosedCharacter& posed) {
+  return prepared.has_limit() &&
+         std::any_of(posed.parts.begin(), posed.parts.end(), [](const PosedPart& part) {
+           return !part.normals[method_index(NormalMethod::kLimit)].x.empty();
+         });
+}
+
 CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
                                           const PosedCharacter& posed,
                                           std::span<const NormalMethod> methods) {
@@ -100,11 +107,8 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
     }
     for (uint8_t s : mesh.smooth) stats.excluded_from_recomputed += s == 0;
   }
-  stats.has_limit = !posed.parts.empty() && prepared.has_limit() &&
-                    std::any_of(posed.parts.begin(), posed.parts.end(), [](const PosedPart& part) {
-                      return !part.normals[method_index(NormalMethod::kLimit)].x.empty();
-                    });
-  if (stats.has_limit) stats.limit = prepared.limit_report;
+  stats.has_limit = has_limit_normals(prepared, posed);
+  stats.limit = prepared.limit_report;
   const VertexGroups everything = one_group(prepared);
   for (NormalMethod m : methods) {
     const int i = method_index(m);
@@ -113,8 +117,8 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
     stats.vs_recomputed[i] = summarize_angles(
         grouped_angles(prepared, posed, m, NormalMethod::kRecomputed, everything)[0]);
     if (stats.has_limit)
-      stats.vs_limit[i] = summarize_angles(
-          grouped_angles(prepared, posed, m, NormalMethod::kLimit, everything)[0]);
+      stats.vs_limit[i] =
+          summarize_angles(grouped_angles(prepared, posed, m, NormalMethod::kLimit, everything)[0]);
   }
   return stats;
 }

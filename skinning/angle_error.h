@@ -45,6 +45,9 @@ std::vector<std::vector<double>> grouped_angles(const PreparedCharacter& prepare
                                                 const PosedCharacter& posed, NormalMethod method,
                                                 NormalMethod reference, const VertexGroups& groups);
 
+// True when `prepared` has a limit surface and `posed` holds its kLimit normals.
+bool has_limit_normals(const PreparedCharacter& prepared, const PosedCharacter& posed);
+
 // Per-method statistics over every part of a posed character.
 struct CharacterErrorStats {
   std::size_t vertices = 0;
@@ -56,7 +59,7 @@ struct CharacterErrorStats {
   // where the limit normal is not defined (LimitSurfaceReport::excluded) are left out.
   bool has_limit = false;
   std::array<AngleErrorStats, kMethodCount> vs_limit;
-  LimitSurfaceReport limit;  // prepared.limit_report; limit.excluded() were left out
+  LimitSurfaceReport limit;  // prepared.limit_report (empty without a limit surface)
   // Vertices of flat-shaded parts, left out of both: every method gives the face normal there.
   std::size_t flat_shaded_vertices = 0;
   std::size_t flat_shaded_parts = 0;

@@ -37,6 +37,8 @@ std::vector<JointErrorStats> joint_error_stats(const PreparedCharacter& prepared
       ++joints[static_cast<std::size_t>(group_of[v])].vertices;
     }
   }
+  const bool limit = has_limit_normals(prepared, posed);
+  for (JointErrorStats& joint : joints) joint.has_limit = limit;
   for (NormalMethod m : methods) {
     const int i = method_index(m);
     const std::vector<std::vector<double>> vs_exact =
@@ -47,6 +49,11 @@ std::vector<JointErrorStats> joint_error_stats(const PreparedCharacter& prepared
       joints[g].vs_exact[i] = summarize_angles(vs_exact[g]);
       joints[g].vs_recomputed[i] = summarize_angles(vs_recomputed[g]);
     }
+    if (!limit) continue;
+    const std::vector<std::vector<double>> vs_limit =
+        grouped_angles(prepared, posed, m, NormalMethod::kLimit, groups);
+    for (std::size_t g = 0; g < joints.size(); ++g)
+      joints[g].vs_limit[i] = summarize_angles(vs_limit[g]);
   }
   const int r = method_index(rank_by);
   std::stable_sort(joints.begin(), joints.end(),

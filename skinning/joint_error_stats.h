@@ -22,6 +22,9 @@ struct JointErrorStats {
   // Indexed by method_index; filled for the methods asked for, under the inclusion rules of
   // grouped_angles() (their `count` is the vertices included).
   std::array<AngleErrorStats, kMethodCount> vs_exact, vs_recomputed;
+  // Against the posed limit surface, when `posed` holds it (has_limit_normals()).
+  bool has_limit = false;
+  std::array<AngleErrorStats, kMethodCount> vs_limit;
 };
 
 // One entry per joint that is the dominant joint of at least one vertex, worst first: by the

@@ -31,9 +31,8 @@ inline constexpr int kMethodCount = 7;
 // Every method of every model and the references, in enum order (tables indexed by
 // method_index).
 inline constexpr std::array<NormalMethod, kMethodCount> kAllMethods = {
-    NormalMethod::kExact,      NormalMethod::kEq2,      NormalMethod::kEq3,
-    NormalMethod::kBlended,    NormalMethod::kRecomputed, NormalMethod::kRotation,
-    NormalMethod::kLimit};
+    NormalMethod::kExact,      NormalMethod::kEq2,      NormalMethod::kEq3,  NormalMethod::kBlended,
+    NormalMethod::kRecomputed, NormalMethod::kRotation, NormalMethod::kLimit};
 
 // The methods of each model, in the order outputs list them (skinning_methods()).
 inline constexpr std::array<NormalMethod, 5> kLinearBlendMethods = {

@@ -204,8 +204,8 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       throw InputError(part_label(*prepared.character, p) + ": cannot be posed: " + why);
     bool positions_done = false;
     for (NormalMethod m : kAllMethods) {
-      if (!want[method_index(m)] || m == NormalMethod::kRecomputed ||
-          m == NormalMethod::kLimit || mesh.flat_shaded)
+      if (!want[method_index(m)] || m == NormalMethod::kRecomputed || m == NormalMethod::kLimit ||
+          mesh.flat_shaded)
         continue;
       Vec3Soa& normals = posed.normals[method_index(m)];
       normals.resize(n);
@@ -234,8 +234,8 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       job.out_x = limit_positions.x, job.out_y = limit_positions.y, job.out_z = limit_positions.z;
       job.out_nx = normals.x, job.out_ny = normals.y, job.out_nz = normals.z;
       if (!job.Validate(&why))
-        throw InputError(part_label(*prepared.character, p) + ": its limit surface cannot be posed: " +
-                         why);
+        throw InputError(part_label(*prepared.character, p) +
+                         ": its limit surface cannot be posed: " + why);
       SkinningCounters counters;
       run_job(job, parallel, &counters);
       out.fallback_vertices[limit] += counters.fallback_vertices;

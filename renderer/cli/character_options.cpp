@@ -287,6 +287,10 @@ std::vector<NormalMethod> methods_with_reference(std::span<const NormalMethod> m
   std::vector<NormalMethod> out(methods.begin(), methods.end());
   for (NormalMethod m : {NormalMethod::kExact, reference.method})
     if (std::find(out.begin(), out.end(), m) == out.end()) out.push_back(m);
+  // Built for the rest normals alone, the limit is measured against too.
+  if (reference.needs_limit() &&
+      std::find(out.begin(), out.end(), NormalMethod::kLimit) == out.end())
+    out.push_back(NormalMethod::kLimit);
   return out;
 }
 

@@ -104,7 +104,8 @@ Reference parse_reference(const ReferenceOptions& options);
 // prepare_character, with the limit surface when `reference` needs it.
 PreparedCharacter prepare_for_reference(const LoadedCharacter& loaded, const Reference& reference);
 
-// The methods to pose: `methods`, plus the reference (and exact) when they are not among them.
+// The methods to pose: `methods`, plus exact, the reference, and kLimit whenever the limit is
+// built (then vs_limit is reported with --rest-normals limit alone too).
 std::vector<NormalMethod> methods_with_reference(std::span<const NormalMethod> methods,
                                                  const Reference& reference);
 

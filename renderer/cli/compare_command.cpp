@@ -169,8 +169,8 @@ void run_compare(const CompareCommand& options) {
   const FocusRequest focus = focus_request(options.focus, prepared, "--focus");
   const std::span<const NormalMethod> all_methods = skinning_methods(skinning);
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(all_methods, reference),
-              tbb_ranges(), skinning);
+      pose_at(prepared, loaded.animation, loaded.time,
+              methods_with_reference(all_methods, reference), tbb_ranges(), skinning);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, all_methods);
   const double pose_seconds = timer.seconds() - load_seconds;
 

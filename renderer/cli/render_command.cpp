@@ -84,14 +84,14 @@ void run_render(const RenderCommand& options) {
                     missing_normals_note(loaded, prepared).c_str(),
                     skinning_title_note(skinning).c_str(), reference_note(reference).c_str());
       ColorBarSpec bar{.max_value = float(rendered.error_max_deg)};
-      if (reference.method != NormalMethod::kExact) bar.label = "angle to the " + against + " normal (degrees)";
+      if (reference.method != NormalMethod::kExact)
+        bar.label = "angle to the " + against + " normal (degrees)";
       if (settings.auto_error_max) bar.label += ", automatic scale";
       image = compose_layout(std::span(&layout_panel, 1), title, bar).image;
     }
-    std::printf(
-        "%s vs %s: max %.2f deg, mean %.3f deg over the image; colour scale 0 to %g deg\n",
-        std::string(method_name(method)).c_str(), against.c_str(), panel.max_deg, panel.mean_deg,
-        rendered.error_max_deg);
+    std::printf("%s vs %s: max %.2f deg, mean %.3f deg over the image; colour scale 0 to %g deg\n",
+                std::string(method_name(method)).c_str(), against.c_str(), panel.max_deg,
+                panel.mean_deg, rendered.error_max_deg);
   } else {
     image = std::move(panel.image);
   }

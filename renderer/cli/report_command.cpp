@@ -98,8 +98,8 @@ ReportTable whole_character_table(const CharacterErrorStats& stats,
     for (const auto* against : {&stats.vs_exact, &stats.vs_recomputed, &stats.vs_limit}) {
       if (against == &stats.vs_limit && !stats.has_limit) break;
       const AngleErrorStats& e = (*against)[method_index(method)];
-      row.insert(row.end(), {degrees(e.mean_deg), degrees(e.p95_deg), degrees(e.max_deg),
-                             percent(e.over15)});
+      row.insert(row.end(),
+                 {degrees(e.mean_deg), degrees(e.p95_deg), degrees(e.max_deg), percent(e.over15)});
     }
   }
   return table;
@@ -190,7 +190,8 @@ void run_report(const ReportCommand& options) {
   const std::vector<NormalMethod> compared = default_compared_methods(skinning);
   const std::string ranked(method_name(compared.front()));
   // The still as `compare` makes it by default: close-ups of the worst visible joint.
-  const int error_panels = int(compared.size()) + (reference.method == NormalMethod::kExact ? 0 : 1);
+  const int error_panels =
+      int(compared.size()) + (reference.method == NormalMethod::kExact ? 0 : 1);
   const int panels =
       compare_panel_count(compared, /*diff=*/false, /*close_ups=*/true, reference.method);
   check_output_memory(options.settings, panels, error_panels);
@@ -240,10 +241,9 @@ void run_report(const ReportCommand& options) {
   const std::string title = loaded.label + "   animation " + loaded.animation_label +
                             "   t = " + degrees(loaded.time) + " s" + missing_normals +
                             skinning_title_note(skinning) + reference_note(reference);
-  const CompareStill still = render_compare_still(scene, posed, view, compared, title, settings,
-                                                  {.focus = {FocusRequest::Kind::kAuto},
-                                                   .skinning = skinning,
-                                                   .reference = reference.method});
+  const CompareStill still = render_compare_still(
+      scene, posed, view, compared, title, settings,
+      {.focus = {FocusRequest::Kind::kAuto}, .skinning = skinning, .reference = reference.method});
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
   write_file_atomically(
       dir / "compare.json",
@@ -302,10 +302,9 @@ void run_report(const ReportCommand& options) {
                   angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed),
                   "share of vertices under each angle to the posed mesh's own normals"));
   if (stats.has_limit)
-    distributions.images.push_back(
-        write_chart(dir, "errors_vs_limit.svg",
-                    angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit),
-                    "share of vertices under each angle to the posed limit surface's normals"));
+    distributions.images.push_back(write_chart(
+        dir, "errors_vs_limit.svg", angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit),
+        "share of vertices under each angle to the posed limit surface's normals"));
 
   std::vector<TimeErrorStats> over_time;
   if (loaded.animation >= 0) {

@@ -208,6 +208,12 @@ void run_stats(const StatsOptions& options) {
         "degenerate); %zu limit influence lists capped at %d\n",
         limit.excluded(), limit.creased, limit.non_manifold, limit.degenerate, limit.capped,
         kMaxInfluences);
+    if (limit.vertices > 0 && 2 * limit.creased > limit.vertices)
+      std::printf(
+          "hint        most vertices lie on hard edges of the authored normals (a faceted "
+          "model?): --no-limit-creases makes one smooth surface over them\n");
+    if (limit.parts == 0)
+      std::printf("hint        every part is flat shaded and has no limit surface\n");
     print_table("Angle to the posed limit surface, degrees", stats.vs_limit, methods);
   }
   if (options.by_joint) print_joints(joints, rank_by, methods);
@@ -235,7 +241,7 @@ void add_stats_command(CLI::App& app) {
                     "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
                     "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals; with "
                     "--by-joint joints[] {name, index, vertices, methods.<method>.vs_exact|"
-                    "vs_recomputed}, worst first; with --over-time over_time[] {time, "
+                    "vs_recomputed|vs_limit}, worst first; with --over-time over_time[] {time, "
                     "methods.<method>.vs_exact}");
   command->add_flag("--by-joint", options->by_joint,
                     "per-joint errors: each joint's region is the vertices whose largest weight "

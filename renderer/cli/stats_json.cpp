@@ -29,10 +29,12 @@ nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const JointErrorStats& joint : joints) {
     nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
-    for (NormalMethod m : methods)
-      per_method[std::string(method_name(m))] = {
+    for (NormalMethod m : methods) {
+      nlohmann::ordered_json& entry = per_method[std::string(method_name(m))] = {
           {"vs_exact", angle_stats_to_json(joint.vs_exact[method_index(m)])},
           {"vs_recomputed", angle_stats_to_json(joint.vs_recomputed[method_index(m)])}};
+      if (joint.has_limit) entry["vs_limit"] = angle_stats_to_json(joint.vs_limit[method_index(m)]);
+    }
     list.push_back({{"name", joint.name},
                     {"index", joint.node},
                     {"vertices", joint.vertices},

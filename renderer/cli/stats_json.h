@@ -35,7 +35,8 @@ nlohmann::ordered_json limit_surface_to_json(const LimitSurfaceReport& report);
 
 // The joints in the order given (joint_error_stats: worst first):
 // [{"name", "index" (node index, -1: no node), "vertices" (the region's, flat-shaded ones too),
-//   "methods": {"<name>": {"vs_exact": S, "vs_recomputed": S}}}], S as above.
+//   "methods": {"<name>": {"vs_exact": S, "vs_recomputed": S, "vs_limit": S (with the limit
+//   reference)}}}], S as above.
 nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
                                       std::span<const NormalMethod> methods);
 

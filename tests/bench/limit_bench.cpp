@@ -13,8 +13,7 @@
 namespace skinray {
 namespace {
 
-const std::filesystem::path kModel =
-    std::filesystem::path(SKINRAY_SHARED_MODELS) / "CesiumMan.glb";
+const std::filesystem::path kModel = std::filesystem::path(SKINRAY_SHARED_MODELS) / "CesiumMan.glb";
 
 // Once per character: what --reference limit adds to rest preparation.
 void BM_LimitSurfaceBuild(benchmark::State& state) {

@@ -60,8 +60,7 @@ TEST(ReferenceCli, StatsJsonHasVsLimitWithTheSameKeysAndTheLibrarysNumbers) {
     EXPECT_NEAR(vs_limit.at("mean_deg").get<double>(), stats.vs_limit[method_index(m)].mean_deg,
                 1e-9)
         << name;
-    EXPECT_NEAR(vs_limit.at("p95_deg").get<double>(), stats.vs_limit[method_index(m)].p95_deg,
-                1e-9)
+    EXPECT_NEAR(vs_limit.at("p95_deg").get<double>(), stats.vs_limit[method_index(m)].p95_deg, 1e-9)
         << name;
   }
   // Against the smooth truth, exact is closer than eq2.
@@ -78,6 +77,27 @@ TEST(ReferenceCli, StatsJsonHasVsLimitWithTheSameKeysAndTheLibrarysNumbers) {
               authored_stats.vs_limit[method_index(NormalMethod::kExact)].mean_deg, 1e-9);
   EXPECT_NE(authored["methods"]["exact"]["vs_limit"]["mean_deg"].get<double>(),
             doc["methods"]["exact"]["vs_limit"]["mean_deg"].get<double>());
+}
+
+TEST(ReferenceCli, PerJointStatisticsHaveVsLimitToo) {
+  const nlohmann::ordered_json doc = stats_json("--reference limit --by-joint");
+  std::size_t counted = 0;
+  for (const auto& joint : doc.at("joints")) {
+    const nlohmann::ordered_json& eq2 = joint.at("methods").at("eq2");
+    ASSERT_TRUE(eq2.contains("vs_limit")) << joint.at("name");
+    counted += eq2.at("vs_limit").at("count").get<std::size_t>();
+  }
+  // Every vertex is in one joint's region, none is left out on the smooth arm.
+  EXPECT_EQ(counted, doc.at("vertices").get<std::size_t>());
+  EXPECT_EQ(counted, doc["methods"]["eq2"]["vs_limit"]["count"].get<std::size_t>());
+}
+
+TEST(ReferenceCli, RestNormalsLimitAloneSaysSoAndReportsVsLimit) {
+  const nlohmann::ordered_json doc = stats_json("--rest-normals limit");
+  EXPECT_EQ(doc.at("rest_normals"), "limit");
+  EXPECT_TRUE(doc.at("methods").at("exact").contains("vs_limit"));
+  // With the limit's rest normals exact starts where the reference does, and stays close.
+  EXPECT_LT(doc["methods"]["exact"]["vs_limit"]["mean_deg"].get<double>(), 0.1);
 }
 
 TEST(ReferenceCli, StatsUnderDqsPosesTheLimitByDqs) {
@@ -120,7 +140,8 @@ TEST(ReferenceCli, CompareAddsExactsErrorPanelAgainstTheLimit) {
   for (const auto& panel : panels) EXPECT_EQ(panel.at("reference"), "limit");
   EXPECT_EQ(plain_doc["render"]["error_panels"][0]["reference"], "exact");
   // Exact's pixels are closer to the limit than eq2's.
-  EXPECT_LT(panels[0].at("pixel_mean_deg").get<double>(), panels[1].at("pixel_mean_deg").get<double>());
+  EXPECT_LT(panels[0].at("pixel_mean_deg").get<double>(),
+            panels[1].at("pixel_mean_deg").get<double>());
   EXPECT_GT(panels[0].at("pixel_max_deg").get<double>(), 0.0);
   EXPECT_TRUE(doc.at("methods").at("eq2").contains("vs_limit"));
 
@@ -164,14 +185,15 @@ TEST(ReferenceCli, ReportHasTheLimitTableAndChart) {
   EXPECT_NE(html.find("errors_vs_limit.svg"), std::string::npos);
   const auto stats = nlohmann::ordered_json::parse(test::read_file(dir / "report" / "stats.json"));
   EXPECT_TRUE(stats.at("methods").at("exact").contains("vs_limit"));
-  const auto still = nlohmann::ordered_json::parse(test::read_file(dir / "report" / "compare.json"));
+  const auto still =
+      nlohmann::ordered_json::parse(test::read_file(dir / "report" / "compare.json"));
   EXPECT_EQ(still.at("render").at("error_panels").at(0).at("reference"), "limit");
 }
 
 TEST(ReferenceCli, BadValuesExit2NamingTheChoicesWithNoOutput) {
   const fs::path dir = test::fresh_test_folder();
-  const CliRun bad = run_skinray("compare --scene arm --reference smooth -o " +
-                                 (dir / "x.png").string());
+  const CliRun bad =
+      run_skinray("compare --scene arm --reference smooth -o " + (dir / "x.png").string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--reference smooth: unknown reference (one of exact, recomputed, limit)"),
             std::string::npos)
@@ -181,7 +203,8 @@ TEST(ReferenceCli, BadValuesExit2NamingTheChoicesWithNoOutput) {
   EXPECT_NE(rest.err.find("--rest-normals file"), std::string::npos) << rest.err;
   EXPECT_TRUE(test::files_in(dir).empty());
   // "limit" is a reference, not a method.
-  const CliRun method = run_skinray("render --scene arm --method limit -o " + (dir / "y.png").string());
+  const CliRun method =
+      run_skinray("render --scene arm --method limit -o " + (dir / "y.png").string());
   EXPECT_EQ(method.exit_code, 2);
   EXPECT_NE(method.err.find("unknown method"), std::string::npos) << method.err;
   EXPECT_TRUE(test::files_in(dir).empty());

@@ -12,10 +12,10 @@
 #include <memory>
 #include <vector>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "scenes/builtin_characters.h"
 #include "scenes/gltf_loader.h"
@@ -108,8 +108,8 @@ Refined refine_uniformly(const Part& part, const PreparedMesh& mesh, int levels)
   Buffer level_data = base;
   Far::PrimvarRefinerReal<double> primvars(*refiner);
   for (int level = 1; level <= levels; ++level) {
-    Buffer next{base.dims, std::vector<double>(std::size_t(refiner->GetLevel(level).GetNumVertices()) *
-                                               base.dims)};
+    Buffer next{base.dims, std::vector<double>(
+                               std::size_t(refiner->GetLevel(level).GetNumVertices()) * base.dims)};
     View destination{&next};
     primvars.Interpolate(level, View{&level_data}, destination);
     level_data = std::move(next);
@@ -134,10 +134,9 @@ Refined refine_uniformly(const Part& part, const PreparedMesh& mesh, int levels)
 
 // Quaternions (x, y, z, w) for the literal DQS.
 glm::dvec4 qmul(glm::dvec4 a, glm::dvec4 b) {
-  return {a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w,
-          a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z};
+  return {
+      a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y, a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+      a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w, a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z};
 }
 glm::dvec4 qconj(glm::dvec4 a) {
   return {-a.x, -a.y, -a.z, a.w};
@@ -152,7 +151,8 @@ glm::dvec3 pose_vertex(const FramePose& pose, std::size_t part, const std::vecto
     glm::dvec3 out(0.0);
     for (std::size_t i = 0; i < w.size(); ++i) {
       if (w[i] == 0.0) continue;
-      for (int r = 0; r < 3; ++r) out[r] += w[i] * glm::dot(glm::dvec4(bones[i].row[r]), glm::dvec4(p, 1.0));
+      for (int r = 0; r < 3; ++r)
+        out[r] += w[i] * glm::dot(glm::dvec4(bones[i].row[r]), glm::dvec4(p, 1.0));
     }
     return out;
   }
@@ -225,8 +225,9 @@ std::vector<double> oracle_errors(const CharacterAtTime& c, std::vector<int> lev
       }
     }
     errors.push_back(sum / double(count));
-    std::printf("level %d: mean angle of the refined mesh's normals to the limit reference %.5f deg\n",
-                level, errors.back());
+    std::printf(
+        "level %d: mean angle of the refined mesh's normals to the limit reference %.5f deg\n",
+        level, errors.back());
   }
   return errors;
 }
@@ -270,7 +271,6 @@ TEST(LimitSurface, RefinementConvergesToTheLimitOnASharedCharacter) {
                                  SkinningModel::kLinearBlend, smooth));
 }
 
-
 // Every bone the same affine matrix (rotation, non-uniform scale, translation): the posed
 // surface is that matrix applied to the rest surface, so with the limit's rest normals the
 // methods that transform normals by the inverse-transpose equal the reference, and `blended`
@@ -305,7 +305,7 @@ TEST(LimitSurface, FineArmExactAgreesWithTheLimit) {
   const Character character = make_builtin_character("arm", 128);
   const PreparedCharacter prepared =
       prepare_character_with_limit(character, PrepareOptions{}, RestNormals::kLimit);
-  const NormalMethod methods[] = {NormalMethod::kExact,      NormalMethod::kEq2,
+  const NormalMethod methods[] = {NormalMethod::kExact, NormalMethod::kEq2,
                                   NormalMethod::kRecomputed, NormalMethod::kLimit};
   const PosedCharacter posed = pose_at(prepared, 0, character.showcase_time.value(), methods);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
@@ -336,13 +336,29 @@ struct TableRow {
 TEST(LimitSurface, UniformRefinementReproducesTheIssueTable) {
   SKIP_WITHOUT_MODELS();
   const TableRow rows[] = {
-      {"CesiumMan.glb", "", 1.0, 3, false,
+      {"CesiumMan.glb",
+       "",
+       1.0,
+       3,
+       false,
        {{0.36, 1.5}, {1.61, 7.6}, {1.67, 8.2}, {1.67, 8.2}, {0.88, 3.9}}},
-      {"Fox.glb", "Run", 0.4, 2, true,
+      {"Fox.glb",
+       "Run",
+       0.4,
+       2,
+       true,
        {{2.91, 11.1}, {6.03, 29.0}, {6.06, 27.6}, {6.06, 27.6}, {6.52, 20.1}}},
-      {"RiggedFigure.glb", "", 0.6, 2, false,
+      {"RiggedFigure.glb",
+       "",
+       0.6,
+       2,
+       false,
        {{1.17, 4.8}, {1.70, 8.5}, {1.75, 8.5}, {1.75, 8.5}, {6.80, 17.1}}},
-      {"RiggedSimple.glb", "", 1.0, 2, false,
+      {"RiggedSimple.glb",
+       "",
+       1.0,
+       2,
+       false,
        {{3.12, 9.4}, {4.37, 12.1}, {4.46, 12.1}, {4.46, 12.1}, {6.58, 23.4}}},
   };
   for (const TableRow& row : rows) {
@@ -360,7 +376,8 @@ TEST(LimitSurface, UniformRefinementReproducesTheIssueTable) {
       const PreparedMesh& mesh = coarse.parts[p];
       ASSERT_FALSE(mesh.flat_shaded);
       const Refined refined = refine_uniformly(character.parts[p], mesh, row.level);
-      const std::vector<glm::dvec3> rest = refined_normals(refined, mesh.weld_group_count, nullptr, p);
+      const std::vector<glm::dvec3> rest =
+          refined_normals(refined, mesh.weld_group_count, nullptr, p);
       reference[p] = refined_normals(refined, mesh.weld_group_count, &pose, p);
       RestMesh& rest_mesh = character.parts[p].mesh;
       rest_mesh.normals.resize(mesh.vertex_count);
@@ -391,7 +408,6 @@ TEST(LimitSurface, UniformRefinementReproducesTheIssueTable) {
     }
   }
 }
-
 
 // A rigid one-part character (one node at the origin) with the given triangles; `normals`
 // empty: computed.
@@ -460,10 +476,18 @@ TEST(LimitSurface, HardEdgesAreCreasesAndTheirVerticesAreLeftOut) {
 // A non-manifold edge (three triangles on it) and a zero-area triangle: their vertices are
 // counted and left out, and the rest of the surface still has a reference.
 TEST(LimitSurface, NonManifoldAndDegenerateVerticesAreCountedAndLeftOut) {
-  std::vector<glm::vec3> positions = {{0, 0, 0}, {0, 0, 1}, {1, 0, 0.5}, {-1, 0, 0.5}, {0, 1, 0.5},
+  std::vector<glm::vec3> positions = {{0, 0, 0},
+                                      {0, 0, 1},
+                                      {1, 0, 0.5},
+                                      {-1, 0, 0.5},
+                                      {0, 1, 0.5},
                                       // a separate fan with a zero-area triangle
-                                      {3, 0, 0}, {4, 0, 0}, {4, 1, 0}, {3, 1, 0}, {5, 0, 0}};
-  std::vector<glm::uvec3> triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4},  // three on edge 0-1
+                                      {3, 0, 0},
+                                      {4, 0, 0},
+                                      {4, 1, 0},
+                                      {3, 1, 0},
+                                      {5, 0, 0}};
+  std::vector<glm::uvec3> triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4},   // three on edge 0-1
                                        {5, 6, 7}, {5, 7, 8}, {6, 5, 9}};  // 5, 6, 9 collinear
   const Character character = rigid_character(positions, triangles);
   const PreparedCharacter prepared =
