@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <stdexcept>
 #include <utility>
 
+#include <opensubdiv/far/error.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 
@@ -45,11 +49,30 @@ struct WeldedTopology {
   std::vector<glm::dvec3> position;         // per group
   std::vector<int> first_vertex;            // a prepared vertex of each group
   std::vector<int> face_vertices;           // 3 per kept triangle, group indices
-  std::vector<uint8_t> degenerate;          // per group: on a zero-area or collapsed face
+  std::vector<uint8_t> degenerate;          // per group: on a zero-area or collapsed face, or
+                                            // isolated (on no kept face)
   std::vector<int> crease_pairs;            // group pairs of the hard edges
   std::vector<uint8_t> creased;             // per group: on a hard edge
   std::vector<glm::dvec3> face_normal_sum;  // per group: sum of incident face cross products
+  int max_valence = 0;                      // most kept faces on one group
 };
+
+// OpenSubdiv reports through process-wide callbacks that print to standard output by default;
+// skinray's standard output may be JSON, so its messages go to standard error. The conditions
+// it reports (no faces, valence above its limit) are checked before it runs.
+void route_opensubdiv_messages() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    Far::SetErrorCallback([](Far::ErrorType, const char* message) {
+      std::fprintf(stderr, "skinray: OpenSubdiv: %s\n", message);
+    });
+    Far::SetWarningCallback(
+        [](const char* message) { std::fprintf(stderr, "skinray: OpenSubdiv: %s\n", message); });
+  });
+}
+
+// OpenSubdiv's limit on the faces around one vertex.
+constexpr int kMaxValence = 65535;
 
 // `hard_edge_degrees` < 0: no creases.
 WeldedTopology welded_topology(const PreparedMesh& prepared, double hard_edge_degrees) {
@@ -79,7 +102,7 @@ WeldedTopology welded_topology(const PreparedMesh& prepared, double hard_edge_de
     }
     const glm::dvec3 cross =
         glm::cross(t.position[g[1]] - t.position[g[0]], t.position[g[2]] - t.position[g[0]]);
-    if (!(glm::length(cross) > 0.0))
+    if (degenerate_triangle(t.position[g[0]], t.position[g[1]], t.position[g[2]]))
       for (uint32_t k : g) t.degenerate[k] = 1;
     for (int c = 0; c < 3; ++c) {
       t.face_vertices.push_back(static_cast<int>(g[c]));
@@ -90,6 +113,10 @@ WeldedTopology welded_topology(const PreparedMesh& prepared, double hard_edge_de
           ordered ? EdgeUse{tri[c], tri[d]} : EdgeUse{tri[d], tri[c]});
     }
   }
+  std::vector<int> valence(groups, 0);
+  for (int g : t.face_vertices) t.max_valence = std::max(t.max_valence, ++valence[g]);
+  for (std::size_t g = 0; g < groups; ++g)
+    if (valence[g] == 0) t.degenerate[g] = 1;  // isolated
   // Hard edges: the two faces of an edge use copies of an end vertex whose normals differ.
   const double cos_hard = std::cos(glm::radians(hard_edge_degrees));
   auto normal = [&](uint32_t v) {
@@ -107,32 +134,15 @@ WeldedTopology welded_topology(const PreparedMesh& prepared, double hard_edge_de
   return t;
 }
 
-// The normalized influences of every weld group, from the file's lists (no cap).
-std::vector<std::vector<std::pair<uint16_t, double>>> group_influences(
-    const RestMesh& mesh, bool rigid, const std::vector<int>& first_vertex) {
-  std::vector<std::vector<std::pair<uint16_t, double>>> out(first_vertex.size());
-  const int k_count = rigid ? 0 : mesh.influences_per_vertex;
-  for (std::size_t g = 0; g < out.size(); ++g) {
-    if (k_count == 0 || first_vertex[g] < 0) {
-      out[g] = {{uint16_t{0}, 1.0}};
-      continue;
-    }
-    // A prepared vertex of a smooth part is the input vertex of the same index.
-    const std::size_t v = static_cast<std::size_t>(first_vertex[g]);
-    double sum = 0.0;
-    for (int k = 0; k < k_count; ++k) sum += std::max(0.0f, mesh.weights[v * k_count + k]);
-    for (int k = 0; k < k_count; ++k) {
-      const double w = std::max(0.0f, mesh.weights[v * k_count + k]) / sum;
-      if (!(w > 0.0)) continue;
-      const uint16_t j = mesh.joints[v * k_count + k];
-      auto same = std::find_if(out[g].begin(), out[g].end(),
-                               [j](const auto& entry) { return entry.first == j; });
-      if (same != out[g].end())
-        same->second += w;
-      else
-        out[g].emplace_back(j, w);
-    }
-  }
+// The normalized influences of every weld group, from the file's lists (no cap): those of its
+// first vertex (welding joins vertices with the same influences).
+std::vector<std::vector<Influence>> group_influences(const RestMesh& mesh, bool rigid,
+                                                     const std::vector<int>& first_vertex) {
+  std::vector<std::vector<Influence>> out(first_vertex.size(), {Influence{0, 1.0}});
+  if (rigid || mesh.influences_per_vertex == 0) return out;
+  const std::vector<std::vector<Influence>> per_vertex = normalized_influences(mesh, "limit");
+  for (std::size_t g = 0; g < out.size(); ++g)
+    if (first_vertex[g] >= 0) out[g] = per_vertex[static_cast<std::size_t>(first_vertex[g])];
   return out;
 }
 
@@ -147,39 +157,47 @@ glm::dvec3 masked_sum(const Mask& mask, const std::vector<glm::dvec3>& values) {
 PreparedMesh limit_rest_mesh(const RestMesh& mesh, bool rigid, const PreparedMesh& prepared,
                              const PrepareOptions& options, const LimitOptions& limit_options,
                              LimitSurfaceReport& report) {
+  // A prepared vertex of a smooth part is the input vertex of the same index.
+  if (prepared.flat_shaded || prepared.vertex_count != mesh.positions.size())
+    throw std::invalid_argument("limit_rest_mesh: the part is flat shaded or not the mesh's");
   const WeldedTopology topology =
       welded_topology(prepared, limit_options.hard_edge_creases ? options.hard_edge_degrees : -1.0);
   const int group_count = static_cast<int>(prepared.weld_group_count);
   const int face_count = static_cast<int>(topology.face_vertices.size() / 3);
-  const std::vector<int> three(face_count, 3);
-  const std::vector<float> infinite(topology.crease_pairs.size() / 2,
-                                    Sdc::Crease::SHARPNESS_INFINITE);
+  const std::vector<int> vertices_per_face(face_count, 3);
+  const std::vector<float> crease_sharpness(topology.crease_pairs.size() / 2,
+                                            Sdc::Crease::SHARPNESS_INFINITE);
 
   Far::TopologyDescriptor descriptor;
   descriptor.numVertices = group_count;
   descriptor.numFaces = face_count;
-  descriptor.numVertsPerFace = three.data();
+  descriptor.numVertsPerFace = vertices_per_face.data();
   descriptor.vertIndicesPerFace = topology.face_vertices.data();
-  descriptor.numCreases = static_cast<int>(infinite.size());
+  descriptor.numCreases = static_cast<int>(crease_sharpness.size());
   descriptor.creaseVertexIndexPairs = topology.crease_pairs.data();
-  descriptor.creaseWeights = infinite.data();
+  descriptor.creaseWeights = crease_sharpness.data();
   Sdc::Options sdc;
   sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
   using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  const std::unique_ptr<Far::TopologyRefiner> refiner(
-      Factory::Create(descriptor, Factory::Options(Sdc::SCHEME_LOOP, sdc)));
+  std::unique_ptr<Far::TopologyRefiner> refiner;
+  if (face_count > 0 && topology.max_valence <= kMaxValence) {
+    route_opensubdiv_messages();
+    refiner.reset(Factory::Create(descriptor, Factory::Options(Sdc::SCHEME_LOOP, sdc)));
+  }
 
   // The limit masks at the base level's vertices (no refinement needed: Loop's limit masks at
-  // a vertex read its one-ring).
+  // a vertex read its one-ring). A vertex's mask depends on the rules of the vertex and its
+  // own edges only, so the creases change the limit at their own vertices alone, which are left
+  // out below (two normals meet there); OpenSubdiv is given them for its vertex rules.
   std::vector<Mask> position(group_count), tangent_u(group_count), tangent_v(group_count);
   std::vector<uint8_t> non_manifold(group_count, 0);
-  if (refiner && face_count > 0) {
+  if (refiner) {
     Far::PrimvarRefinerReal<double>(*refiner).Limit(VertexRefs{}, position, tangent_u, tangent_v);
     const Far::TopologyLevel& level = refiner->GetLevel(0);
     for (int g = 0; g < group_count; ++g) non_manifold[g] = level.IsVertexNonManifold(g);
-  } else {
-    std::fill(non_manifold.begin(), non_manifold.end(), 1);
   }
+  // Without a refiner (no face, or a vertex on more faces than OpenSubdiv takes) nothing has a
+  // limit: every vertex is counted as degenerate below.
 
   const auto influences = group_influences(mesh, rigid, topology.first_vertex);
 
@@ -193,30 +211,32 @@ PreparedMesh limit_rest_mesh(const RestMesh& mesh, bool rigid, const PreparedMes
   std::size_t longest = 0;
   for (int g = 0; g < group_count; ++g) {
     GroupLimit& out = limit[g];
-    if (topology.first_vertex[g] < 0) continue;
+    if (!refiner || topology.first_vertex[g] < 0) continue;
     if (topology.creased[g] || non_manifold[g] || topology.degenerate[g]) continue;
     const glm::dvec3 p = masked_sum(position[g], topology.position);
     const glm::dvec3 pu = masked_sum(tangent_u[g], topology.position);
     const glm::dvec3 pv = masked_sum(tangent_v[g], topology.position);
     const glm::dvec3 cross = glm::cross(pu, pv);
     const double length = glm::length(cross);
-    if (!(length > 1e-9 * glm::length(pu) * glm::length(pv)) || !std::isfinite(length)) continue;
+    // Nearly parallel tangents would give gradients of no precision in float rest data.
+    if (!(length > 1e-5 * glm::length(pu) * glm::length(pv)) || !std::isfinite(length)) continue;
     glm::dvec3 n = cross / length;
     if (glm::dot(n, topology.face_normal_sum[g]) < 0.0) n = -n;  // the mesh's winding
     // The weights' limit values and derivatives, by the same masks.
     std::vector<LimitInfluence>& list = out.influences;
-    auto add = [&list](const Mask& mask, const auto& influences_of, double LimitInfluence::*field) {
+    auto add = [&list, &influences](const Mask& mask, double LimitInfluence::*field) {
       for (const auto& [vertex, weight] : mask.entries)
-        for (const auto& [joint, w] : influences_of[vertex]) {
-          auto it = std::find_if(list.begin(), list.end(),
-                                 [j = joint](const LimitInfluence& i) { return i.joint == j; });
-          if (it == list.end()) it = list.insert(list.end(), LimitInfluence{joint});
-          (*it).*field += weight * w;
+        for (const Influence& influence : influences[vertex]) {
+          auto it = std::find_if(list.begin(), list.end(), [&](const LimitInfluence& i) {
+            return i.joint == influence.joint;
+          });
+          if (it == list.end()) it = list.insert(list.end(), LimitInfluence{influence.joint});
+          (*it).*field += weight * influence.weight;
         }
     };
-    add(position[g], influences, &LimitInfluence::w);
-    add(tangent_u[g], influences, &LimitInfluence::du);
-    add(tangent_v[g], influences, &LimitInfluence::dv);
+    add(position[g], &LimitInfluence::w);
+    add(tangent_u[g], &LimitInfluence::du);
+    add(tangent_v[g], &LimitInfluence::dv);
     // The surface gradient g_i (in the tangent plane, g . pu = du, g . pv = dv) in the rest
     // frame of n: with pu = (u1, u2), pv = (v1, v2) in (t1, t2), solve for (a, b).
     const TangentFrame frame = tangent_frame(glm::vec3(n));
@@ -272,6 +292,9 @@ PreparedMesh limit_rest_mesh(const RestMesh& mesh, bool rigid, const PreparedMes
     out.smooth[v] = 1;
     out.x[v] = float(g.p.x), out.y[v] = float(g.p.y), out.z[v] = float(g.p.z);
     out.nx[v] = float(g.n.x), out.ny[v] = float(g.n.y), out.nz[v] = float(g.n.z);
+    // A capped list keeps weights w / K (K the kept weights' sum) with derivatives
+    // (dw - (w / K) dK) / K; the loop subtracts the (w / K) dK part (its capped-list term), so
+    // the stored gradients are dw / K, as rest preparation stores them.
     const int kept = std::min<int>(static_cast<int>(g.influences.size()), kMaxInfluences);
     double kept_weight = 0.0;
     for (int k = 0; k < kept; ++k) kept_weight += g.influences[k].w;
@@ -279,8 +302,8 @@ PreparedMesh limit_rest_mesh(const RestMesh& mesh, bool rigid, const PreparedMes
       const LimitInfluence& i = g.influences[k];
       out.joint[k * n + v] = i.joint;
       out.weight[k * n + v] = static_cast<float>(i.w / kept_weight);
-      out.grad_t1[k * n + v] = static_cast<float>(i.a);
-      out.grad_t2[k * n + v] = static_cast<float>(i.b);
+      out.grad_t1[k * n + v] = static_cast<float>(i.a / kept_weight);
+      out.grad_t2[k * n + v] = static_cast<float>(i.b / kept_weight);
     }
   }
 
@@ -293,7 +316,7 @@ PreparedMesh limit_rest_mesh(const RestMesh& mesh, bool rigid, const PreparedMes
       report.capped += limit[g].influences.size() > static_cast<std::size_t>(kMaxInfluences);
     } else if (topology.creased[g]) {
       ++report.creased;
-    } else if (non_manifold[g]) {
+    } else if (refiner && non_manifold[g] && !topology.degenerate[g]) {
       ++report.non_manifold;
     } else {
       ++report.degenerate;

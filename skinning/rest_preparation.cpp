@@ -32,44 +32,6 @@ bool finite(glm::vec3 v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-std::vector<std::vector<Influence>> normalized_influences(const RestMesh& mesh,
-                                                          const std::string& what,
-                                                          std::size_t* renormalized) {
-  const std::size_t n = mesh.positions.size();
-  const int k_in = mesh.influences_per_vertex;
-  std::vector<std::vector<Influence>> out(n);
-  for (std::size_t v = 0; v < n; ++v) {
-    std::vector<Influence>& list = out[v];
-    if (k_in == 0) {
-      list.push_back({0, 1.0});
-      continue;
-    }
-    double sum = 0.0;
-    for (int k = 0; k < k_in; ++k) {
-      const float w = mesh.weights[v * k_in + k];
-      if (!std::isfinite(w) || w < 0.0f)
-        throw InputError(what + ": vertex " + std::to_string(v) + " has an invalid weight (" +
-                         std::to_string(w) + ")");
-      if (w == 0.0f) continue;
-      const uint16_t j = mesh.joints[v * k_in + k];
-      auto it =
-          std::find_if(list.begin(), list.end(), [j](const Influence& i) { return i.joint == j; });
-      if (it != list.end())
-        it->weight += w;  // the same joint twice: one influence
-      else
-        list.push_back({j, w});
-      sum += w;
-    }
-    if (!(sum > 0.0))
-      throw InputError(what + ": vertex " + std::to_string(v) + " has weights that are all zero");
-    if (std::abs(sum - 1.0) > 1e-6) ++*renormalized;
-    for (Influence& i : list) i.weight /= sum;
-    std::sort(list.begin(), list.end(),
-              [](const Influence& a, const Influence& b) { return a.joint < b.joint; });
-  }
-  return out;
-}
-
 void validate(const RestMesh& mesh, const PrepareOptions& options, const std::string& what) {
   const std::size_t n = mesh.positions.size();
   if (options.max_influences < 1 || options.max_influences > kMaxInfluences)
@@ -158,6 +120,49 @@ GroupGradients group_gradients(const RestMesh& mesh,
 }
 
 }  // namespace
+
+bool degenerate_triangle(const glm::dvec3& x0, const glm::dvec3& x1, const glm::dvec3& x2) {
+  const FaceGeometry f = face_geometry(x0, x1, x2);
+  return degenerate(f.cross, f.max_edge2);
+}
+
+std::vector<std::vector<Influence>> normalized_influences(const RestMesh& mesh,
+                                                          const std::string& what,
+                                                          std::size_t* renormalized) {
+  const std::size_t n = mesh.positions.size();
+  const int k_in = mesh.influences_per_vertex;
+  std::vector<std::vector<Influence>> out(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    std::vector<Influence>& list = out[v];
+    if (k_in == 0) {
+      list.push_back({0, 1.0});
+      continue;
+    }
+    double sum = 0.0;
+    for (int k = 0; k < k_in; ++k) {
+      const float w = mesh.weights[v * k_in + k];
+      if (!std::isfinite(w) || w < 0.0f)
+        throw InputError(what + ": vertex " + std::to_string(v) + " has an invalid weight (" +
+                         std::to_string(w) + ")");
+      if (w == 0.0f) continue;
+      const uint16_t j = mesh.joints[v * k_in + k];
+      auto it =
+          std::find_if(list.begin(), list.end(), [j](const Influence& i) { return i.joint == j; });
+      if (it != list.end())
+        it->weight += w;  // the same joint twice: one influence
+      else
+        list.push_back({j, w});
+      sum += w;
+    }
+    if (!(sum > 0.0))
+      throw InputError(what + ": vertex " + std::to_string(v) + " has weights that are all zero");
+    if (std::abs(sum - 1.0) > 1e-6 && renormalized) ++*renormalized;
+    for (Influence& i : list) i.weight /= sum;
+    std::sort(list.begin(), list.end(),
+              [](const Influence& a, const Influence& b) { return a.joint < b.joint; });
+  }
+  return out;
+}
 
 std::size_t area_weighted_normals(const float* x, const float* y, const float* z,
                                   std::size_t vertex_count,
@@ -342,8 +347,11 @@ PreparedMesh prepare_rest_mesh(const RestMesh& input, const PrepareOptions& opti
         dropped_weight += list[e].weight;
       }
       list.resize(options.max_influences);
+      // The kept weights w / K, K = 1 - dropped: their derivatives are (dw - (w / K) dK) / K;
+      // the loop subtracts the (w / K) dK part (the capped lists' `- sa * p` term), so the
+      // stored gradients are dw / K.
       if (dropped_weight > 0.0)
-        for (Entry& e : list) e.weight /= 1.0 - dropped_weight;
+        for (Entry& e : list) e.weight /= 1.0 - dropped_weight, e.gradient /= 1.0 - dropped_weight;
     }
     slots = std::max(slots, static_cast<int>(list.size()));
   }

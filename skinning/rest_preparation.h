@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "skinning/character.h"
+#include "skinning/welding.h"
 
 namespace skinray {
 
@@ -86,7 +87,8 @@ struct PreparedMesh {
   std::vector<uint32_t> weld_group;   // vertex -> welded surface point, 0..weld_group_count-1
   std::size_t weld_group_count = 0;
   // 1 where the rest normal agrees with the face average; 0 at hard edges and at isolated
-  // vertices (no face average): statistics against `recomputed` leave those out.
+  // vertices (no face average): statistics against `recomputed` leave those out. In the rest
+  // data of the limit surface (PreparedCharacter::limit_parts): 1 where its normal is defined.
   std::vector<uint8_t> smooth;
   // Flat shaded: nothing is welded, every vertex is a corner of one triangle, and after posing
   // every method's normal is the posed face normal (exact for a flat face).
@@ -103,6 +105,18 @@ struct PreparedMesh {
 // (a_k, b_k) of slot k of vertex v, the implied last slot included (summed in the skinning
 // loop's order, so that this is the value the loop uses).
 glm::vec2 slot_gradient(const PreparedMesh& mesh, int k, std::size_t v);
+
+// Each vertex's influences from the file's lists: joints ascending, zero weights dropped, a joint
+// listed twice summed, weights normalized to sum 1 (a rigid mesh, influences_per_vertex 0: joint
+// 0, weight 1). Throws InputError naming `what` for a negative or non-finite weight, or weights
+// that are all zero; counts the lists that did not sum to 1 (within 1e-6) in `renormalized`.
+std::vector<std::vector<Influence>> normalized_influences(const RestMesh& mesh,
+                                                          const std::string& what,
+                                                          std::size_t* renormalized = nullptr);
+
+// Zero area at float resolution relative to the longest edge: such a triangle's normal and
+// weight gradient would be noise, and it contributes nothing.
+bool degenerate_triangle(const glm::dvec3& x0, const glm::dvec3& x1, const glm::dvec3& x2);
 
 // Throws InputError (naming `what`, e.g. the file and primitive) for out-of-range indices,
 // NaN/infinite positions, normals or weights, weights that are all zero or negative.

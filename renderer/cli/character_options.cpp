@@ -273,6 +273,10 @@ Reference parse_reference(const ReferenceOptions& options) {
     throw InputError("--rest-normals " + options.rest_normals +
                      ": unknown choice (authored or limit)");
   reference.limit.hard_edge_creases = !options.no_limit_creases;
+  if (options.no_limit_creases && !reference.needs_limit())
+    throw InputError(
+        "--no-limit-creases: there is no limit surface without --reference limit or "
+        "--rest-normals limit");
   return reference;
 }
 
@@ -292,6 +296,19 @@ std::vector<NormalMethod> methods_with_reference(std::span<const NormalMethod> m
       std::find(out.begin(), out.end(), NormalMethod::kLimit) == out.end())
     out.push_back(NormalMethod::kLimit);
   return out;
+}
+
+std::string reference_flags(const Reference& reference) {
+  std::string flags;
+  if (reference.method != NormalMethod::kExact)
+    flags += " --reference " + std::string(method_name(reference.method));
+  const RestNormals implied =
+      reference.method == NormalMethod::kLimit ? RestNormals::kLimit : RestNormals::kAuthored;
+  if (reference.rest_normals != implied)
+    flags += reference.rest_normals == RestNormals::kLimit ? " --rest-normals limit"
+                                                           : " --rest-normals authored";
+  if (reference.needs_limit() && !reference.limit.hard_edge_creases) flags += " --no-limit-creases";
+  return flags;
 }
 
 std::string reference_note(const Reference& reference) {

@@ -109,6 +109,10 @@ PreparedCharacter prepare_for_reference(const LoadedCharacter& loaded, const Ref
 std::vector<NormalMethod> methods_with_reference(std::span<const NormalMethod> methods,
                                                  const Reference& reference);
 
+// The options that give `reference` (" --reference limit --no-limit-creases"; "" for the
+// defaults), for the commands a report names.
+std::string reference_flags(const Reference& reference);
+
 // What a still's title or a report says of the reference: "" for exact, else e.g.
 // "   errors against the posed limit surface (rest normals: limit)".
 std::string reference_note(const Reference& reference);

@@ -337,8 +337,8 @@ void run_report(const ReportCommand& options) {
   data.heading = "Data";
   data.links = {
       {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32" +
-                         std::string(lbs ? "" : " --skinning dqs") +
-                         (stats.has_limit ? " --reference limit" : "") + ")"},
+                         std::string(lbs ? "" : " --skinning dqs") + reference_flags(reference) +
+                         ")"},
       {"compare.json", "the comparison still's statistics (JSON, as skinray compare writes)"}};
 
   write_file_atomically(dir / "index.html", bytes_of(report_html(page)));

@@ -229,20 +229,23 @@ void add_stats_command(CLI::App& app) {
       "stats",
       "Angle error of each normal method (lbs: exact, eq2, eq3, blended, recomputed; dqs:\n"
       "exact, rotation, recomputed) against the exact normal and against the posed mesh's\n"
-      "recomputed normals: mean, RMS, 95th percentile and max in degrees, and the share of\n"
-      "vertices above 5, 15 and 30 degrees.");
+      "recomputed normals (and with --reference limit against the posed limit surface): mean,\n"
+      "RMS, 95th percentile and max in degrees, and the share of vertices above 5, 15 and 30\n"
+      "degrees.");
   add_character_options(*command, options->character);
   add_reference_options(*command, options->reference);
-  command->add_flag("--json", options->json,
-                    "print JSON with stable keys: skinning (lbs, dqs), "
-                    "methods.<method>.vs_exact|vs_recomputed|vs_limit (the skinning's methods; "
-                    "vs_limit and limit_surface with --reference limit)."
-                    "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
-                    "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
-                    "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals; with "
-                    "--by-joint joints[] {name, index, vertices, methods.<method>.vs_exact|"
-                    "vs_recomputed|vs_limit}, worst first; with --over-time over_time[] {time, "
-                    "methods.<method>.vs_exact}");
+  command->add_flag(
+      "--json", options->json,
+      "print JSON with stable keys: skinning (lbs, dqs), "
+      "methods.<method>.vs_exact|vs_recomputed|vs_limit (the skinning's methods; "
+      "vs_limit and limit_surface when the limit surface is built: --reference limit "
+      "or --rest-normals limit)."
+      "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
+      "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
+      "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals, rest_normals; with "
+      "--by-joint joints[] {name, index, vertices, methods.<method>.vs_exact|"
+      "vs_recomputed|vs_limit}, worst first; with --over-time over_time[] {time, "
+      "methods.<method>.vs_exact}");
   command->add_flag("--by-joint", options->by_joint,
                     "per-joint errors: each joint's region is the vertices whose largest weight "
                     "is on it; prints the 10 worst joints (by p95 against exact of --rank-by); "

@@ -72,7 +72,8 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
   doc["flat_shaded_vertices"] = stats.flat_shaded_vertices;
   doc["smooth_missing_normals"] = loaded.prepare_options.smooth_missing_normals;
   doc["rest_normals"] = stats.limit.rest_normals_from_limit ? "limit" : "authored";
-  if (stats.has_limit) doc["limit_surface"] = limit_surface_to_json(stats.limit);
+  if (stats.limit.parts > 0 || stats.has_limit)
+    doc["limit_surface"] = limit_surface_to_json(stats.limit);
   nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
   for (NormalMethod m : methods) {
     const int i = method_index(m);

@@ -18,9 +18,10 @@ namespace skinray::cli {
 
 // {"model", "source", "animation", "time", "skinning" ("lbs", "dqs"), "vertices",
 //  "excluded_from_recomputed", "flat_shaded_parts", "flat_shaded_vertices" (left out of every S),
-//  "smooth_missing_normals", "rest_normals" ("authored", "limit"), "limit_surface" (with the
-//  limit reference: limit_surface_to_json), "methods": {"<name>": {"vs_exact": S,
-//  "vs_recomputed": S, "vs_limit": S (with the limit reference), "fallback_vertices": n}}}
+//  "smooth_missing_normals", "rest_normals" ("authored", "limit"), "limit_surface" (when the
+//  limit surface is built: limit_surface_to_json), "methods": {"<name>": {"vs_exact": S,
+//  "vs_recomputed": S, "vs_limit": S (when the posed character holds the limit normals),
+//  "fallback_vertices": n}}}
 // with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30"},
 // for each method in `methods` (in that order; callers pass skinning_methods(loaded.skinning)).
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,

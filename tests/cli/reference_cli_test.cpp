@@ -183,6 +183,8 @@ TEST(ReferenceCli, ReportHasTheLimitTableAndChart) {
   const std::string html = test::read_file(dir / "report" / "index.html");
   EXPECT_NE(html.find("vs limit: mean"), std::string::npos);
   EXPECT_NE(html.find("errors_vs_limit.svg"), std::string::npos);
+  EXPECT_NE(html.find("skinray stats --json --by-joint --over-time 32 --reference limit)"),
+            std::string::npos);
   const auto stats = nlohmann::ordered_json::parse(test::read_file(dir / "report" / "stats.json"));
   EXPECT_TRUE(stats.at("methods").at("exact").contains("vs_limit"));
   const auto still =
@@ -202,6 +204,10 @@ TEST(ReferenceCli, BadValuesExit2NamingTheChoicesWithNoOutput) {
   EXPECT_EQ(rest.exit_code, 2);
   EXPECT_NE(rest.err.find("--rest-normals file"), std::string::npos) << rest.err;
   EXPECT_TRUE(test::files_in(dir).empty());
+  const CliRun creases = run_skinray("stats --scene arm --no-limit-creases");
+  EXPECT_EQ(creases.exit_code, 2);
+  EXPECT_NE(creases.err.find("--no-limit-creases: there is no limit surface"), std::string::npos)
+      << creases.err;
   // "limit" is a reference, not a method.
   const CliRun method =
       run_skinray("render --scene arm --method limit -o " + (dir / "y.png").string());

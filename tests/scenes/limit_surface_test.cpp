@@ -232,9 +232,12 @@ std::vector<double> oracle_errors(const CharacterAtTime& c, std::vector<int> lev
   return errors;
 }
 
-void expect_converges(const std::vector<double>& errors) {
+// Each level at least 1.5x closer, and the last within `last_below` degrees: a constant offset
+// between the reference and the surface would stop the fall.
+void expect_converges(const std::vector<double>& errors, double last_below) {
   for (std::size_t i = 1; i < errors.size(); ++i)
     EXPECT_GE(errors[i - 1] / errors[i], 1.5) << "level " << i + 1;
+  EXPECT_LT(errors.back(), last_below);
 }
 
 CharacterAtTime builtin_arm(int resolution) {
@@ -255,11 +258,13 @@ CharacterAtTime shared(const char* file, double time, int animation = 0,
 }
 
 TEST(LimitSurface, RefinementConvergesToTheLimitOnTheArm) {
-  expect_converges(oracle_errors(builtin_arm(16), {1, 2, 3, 4}, SkinningModel::kLinearBlend));
+  expect_converges(oracle_errors(builtin_arm(16), {1, 2, 3, 4}, SkinningModel::kLinearBlend),
+                   0.005);
 }
 
 TEST(LimitSurface, RefinementConvergesToTheLimitUnderDualQuaternions) {
-  expect_converges(oracle_errors(builtin_arm(16), {1, 2, 3, 4}, SkinningModel::kDualQuaternion));
+  expect_converges(oracle_errors(builtin_arm(16), {1, 2, 3, 4}, SkinningModel::kDualQuaternion),
+                   0.005);
 }
 
 TEST(LimitSurface, RefinementConvergesToTheLimitOnASharedCharacter) {
@@ -268,7 +273,8 @@ TEST(LimitSurface, RefinementConvergesToTheLimitOnASharedCharacter) {
   LimitOptions smooth;
   smooth.hard_edge_creases = false;
   expect_converges(oracle_errors(shared("RiggedFigure.glb", 0.6), {1, 2, 3, 4},
-                                 SkinningModel::kLinearBlend, smooth));
+                                 SkinningModel::kLinearBlend, smooth),
+                   0.25);
 }
 
 // Every bone the same affine matrix (rotation, non-uniform scale, translation): the posed
@@ -493,7 +499,7 @@ TEST(LimitSurface, NonManifoldAndDegenerateVerticesAreCountedAndLeftOut) {
   const PreparedCharacter prepared =
       prepare_character_with_limit(character, PrepareOptions{}, RestNormals::kLimit);
   const LimitSurfaceReport& report = prepared.limit_report;
-  EXPECT_GE(report.non_manifold, 2u);  // the edge's two ends
+  EXPECT_EQ(report.non_manifold, 2u);  // the edge's two ends
   EXPECT_EQ(report.degenerate, 3u);    // the zero-area triangle's corners
   EXPECT_LT(report.excluded(), positions.size());
   const NormalMethod methods[] = {NormalMethod::kExact, NormalMethod::kRecomputed,
@@ -506,6 +512,80 @@ TEST(LimitSurface, NonManifoldAndDegenerateVerticesAreCountedAndLeftOut) {
   for (std::size_t v = 0; v < positions.size(); ++v)
     EXPECT_TRUE(std::isfinite(reference.x[v]) && std::isfinite(reference.y[v]) &&
                 std::isfinite(reference.z[v]));
+}
+
+// A skinned fan: a centre vertex (joint 0) and a ring of ten (joint i each), plus an isolated
+// vertex. The centre's limit reads eleven joints: its list is capped at kMaxInfluences.
+Character skinned_fan() {
+  constexpr int kRing = 10;
+  Character c;
+  c.name = "fan";
+  c.source = "fan.gltf";
+  Skin skin;
+  for (int j = 0; j <= kRing; ++j) {
+    c.nodes.push_back(Node{"joint" + std::to_string(j), -1, {}});
+    skin.joints.push_back(j);
+    skin.inverse_bind.push_back(glm::dmat4(1.0));
+  }
+  c.skins.push_back(skin);
+  Part part;
+  part.node = 0;
+  part.skin = 0;
+  RestMesh& mesh = part.mesh;
+  mesh.influences_per_vertex = 1;
+  mesh.positions.push_back({0, 0, 0.3f});
+  mesh.joints.push_back(0);
+  for (int i = 0; i < kRing; ++i) {
+    const double a = 2 * M_PI * i / kRing;
+    mesh.positions.push_back({float(std::cos(a)), float(std::sin(a)), 0.0f});
+    mesh.joints.push_back(uint16_t(i + 1));
+    mesh.triangles.push_back({0u, uint32_t(i + 1), uint32_t((i + 1) % kRing + 1)});
+  }
+  mesh.positions.push_back({5, 5, 5});  // isolated
+  mesh.joints.push_back(0);
+  mesh.weights.assign(mesh.positions.size(), 1.0f);
+  c.parts.push_back(part);
+  return c;
+}
+
+TEST(LimitSurface, LongLimitListsAreCappedAndIsolatedVerticesLeftOut) {
+  const Character fan = skinned_fan();
+  const PreparedCharacter prepared =
+      prepare_character_with_limit(fan, PrepareOptions{}, RestNormals::kLimit);
+  const LimitSurfaceReport& report = prepared.limit_report;
+  EXPECT_EQ(report.capped, 1u);
+  EXPECT_EQ(report.degenerate, 1u);  // the isolated vertex
+  EXPECT_EQ(report.excluded(), 1u);
+  const PreparedMesh& limit = prepared.limit_parts[0];
+  ASSERT_EQ(limit.influence_count, kMaxInfluences);
+  double sum = 0.0;
+  for (int k = 0; k < limit.influence_count; ++k) sum += limit.weight[k * limit.vertex_count];
+  EXPECT_NEAR(sum, 1.0, 1e-6);
+  // The centre keeps its own joint first (the largest weight: DQS's sign pivot).
+  EXPECT_EQ(limit.joint[0], 0);
+  // By symmetry the centre's limit normal is +z, and the bent pose moves it, finitely.
+  EXPECT_LT(angle_degrees(glm::dvec3(limit.nx[0], limit.ny[0], limit.nz[0]), {0, 0, 1}), 1e-4);
+  FramePose pose = sample_frame_pose(fan, -1, 0.0);
+  const uint16_t kept = limit.joint[1 * limit.vertex_count];  // a ring joint the cap kept
+  pose.part_bones[0][kept].row[2].w = 0.5f;                   // lifts its vertex
+  compute_bone_normals(pose.part_bones[0], pose.part_bone_normals[0]);
+  const NormalMethod methods[] = {NormalMethod::kExact, NormalMethod::kLimit};
+  const PosedCharacter posed = pose_character(prepared, pose, methods);
+  const Vec3Soa& reference = posed.parts[0].normals[method_index(NormalMethod::kLimit)];
+  EXPECT_GT(angle_degrees(glm::dvec3(reference[0]), {0, 0, 1}), 0.1);
+  EXPECT_TRUE(std::isfinite(reference.x[0]) && std::isfinite(reference.z[0]));
+}
+
+// A part whose faces all collapse when welded: no limit surface, nothing on standard output
+// (OpenSubdiv would print an error there), every vertex left out as degenerate.
+TEST(LimitSurface, APartWithNoFacesHasNoLimitAndPrintsNothing) {
+  const Character collapsed = rigid_character({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}}, {{0, 1, 2}});
+  testing::internal::CaptureStdout();
+  const PreparedCharacter prepared =
+      prepare_character_with_limit(collapsed, PrepareOptions{}, RestNormals::kLimit);
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(prepared.limit_report.degenerate, 3u);
+  EXPECT_EQ(prepared.limit_report.excluded(), 3u);
 }
 
 }  // namespace
