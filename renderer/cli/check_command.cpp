@@ -48,11 +48,14 @@ void run_check_command(const CheckCommand& options) {
       check_output_memory(c.settings, skinning_compare_panel_count(rows), rows);
       continue;
     }
-    check_output_memory(c.settings,
-                        compare ? compare_panel_count(c.compared, c.diff, c.focus != "none") : 1,
-                        compare                             ? int(c.compared.size())
-                        : c.view == CheckCase::View::kError ? 1
-                                                            : 0);
+    const int exact_error = c.reference.method == NormalMethod::kExact ? 0 : 1;
+    check_output_memory(
+        c.settings,
+        compare ? compare_panel_count(c.compared, c.diff, c.focus != "none", c.reference.method)
+                : 1,
+        compare                             ? int(c.compared.size()) + exact_error
+        : c.view == CheckCase::View::kError ? 1
+                                            : 0);
   }
   const auto threads = limit_threads(options.threads);
 

@@ -23,10 +23,19 @@ namespace {
 
 // Cases with equal keys pose the same character the same way.
 std::tuple<std::string, std::string, std::string, std::optional<double>, int, bool,
-           std::vector<SkinningModel>>
+           std::vector<SkinningModel>, NormalMethod, RestNormals, bool>
 pose_key(const CheckCase& c) {
   const CharacterOptions& o = c.character;
-  return {o.model, o.scene, o.anim, o.time, o.resolution, o.smooth_missing_normals, c.skinnings};
+  return {o.model,
+          o.scene,
+          o.anim,
+          o.time,
+          o.resolution,
+          o.smooth_missing_normals,
+          c.skinnings,
+          c.reference.method,
+          c.reference.rest_normals,
+          c.reference.limit.hard_edge_creases};
 }
 
 bool same_render(const RenderSettings& a, const RenderSettings& b) {
@@ -90,7 +99,7 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
                                 const EmbreeDevice& device) {
   const CheckCase& first = spec.cases[indices.front()];
   const LoadedCharacter loaded = load_character(first.character);
-  const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
+  const PreparedCharacter prepared = prepare_for_reference(loaded, first.reference);
   std::vector<Image> images(indices.size());
   if (first.skinnings.size() > 1) {  // compare cases only (read_check_spec)
     for (std::size_t i = 0; i < indices.size(); ++i)
@@ -98,8 +107,9 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
     return images;
   }
   const SkinningModel skinning = first.skinnings.front();
-  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time,
-                                       skinning_methods(skinning), tbb_ranges(), skinning);
+  const PosedCharacter posed = pose_at(
+      prepared, loaded.animation, loaded.time,
+      methods_with_reference(skinning_methods(skinning), first.reference), tbb_ranges(), skinning);
   const RayScene scene(device, prepared, posed);
   std::vector<bool> done(indices.size(), false);
   for (std::size_t i = 0; i < indices.size(); ++i) {
@@ -107,8 +117,10 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
     const CheckCase& c = spec.cases[indices[i]];
     const FrameView view = make_frame_view(posed, c.settings);
     if (c.view == CheckCase::View::kCompare) {
-      const CompareStillOptions options{
-          .diff = c.diff, .focus = focus_request(c.focus, prepared, "focus"), .skinning = skinning};
+      const CompareStillOptions options{.diff = c.diff,
+                                        .focus = focus_request(c.focus, prepared, "focus"),
+                                        .skinning = skinning,
+                                        .reference = first.reference.method};
       images[i] = std::move(render_compare_still(scene, posed, view, c.compared,
                                                  compare_title(c, loaded), c.settings, options)
                                 .layout.image);
@@ -132,7 +144,7 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
       members.push_back(j);
       panels.push_back({other.view == CheckCase::View::kError ? PanelSpec::Kind::kError
                                                               : PanelSpec::Kind::kShaded,
-                        other.method, NormalMethod::kExact});
+                        other.method, first.reference.method});
     }
     RenderedPanels rendered = render_panels(scene, posed, view, c.settings, panels);
     for (std::size_t k = 0; k < members.size(); ++k) {
@@ -221,7 +233,7 @@ std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& opt
     std::optional<PreparedCharacter> prepared;
     try {
       loaded.emplace(load_character(first.character));
-      prepared.emplace(prepare_character(loaded->character, loaded->prepare_options));
+      prepared.emplace(prepare_for_reference(*loaded, first.reference));
     } catch (const InputError& e) {
       throw in_case(first, e);
     }

@@ -152,6 +152,12 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
     if (!s.auto_error_max) s.error_max_deg = float(number(v, key, at, 0.1, 180.0));
   } else if (key == "focus") {
     c.focus = text(v, key, at);
+  } else if (key == "reference") {
+    c.reference_key.reference = text(v, key, at);
+  } else if (key == "rest_normals") {
+    c.reference_key.rest_normals = text(v, key, at);
+  } else if (key == "limit_creases") {
+    c.reference_key.no_limit_creases = !boolean(v, key, at);
   } else if (key == "diff") {
     c.diff = boolean(v, key, at);
   } else if (key == "fail") {
@@ -194,10 +200,17 @@ void resolve_methods(CheckCase& c, const Place& at) {
         at.fail(
             "methods, diff and a focus joint do not go with several skinning models (each row "
             "shows the model's exact and its engine method, with no close-up row)");
+      const ReferenceOptions defaults;
+      if (c.reference_key.reference != defaults.reference ||
+          !c.reference_key.rest_normals.empty() || c.reference_key.no_limit_creases)
+        at.fail(
+            "reference, rest_normals and limit_creases take one skinning model (each row is "
+            "measured against its own exact normal)");
       c.compared.clear();
       return;
     }
     const SkinningModel skinning = c.skinnings.front();
+    c.reference = parse_reference(c.reference_key);
     c.method = method_option(c.method_key, "method", skinning);
     if (compare) c.compared = compared_methods(c.methods_key, skinning);
   } catch (const InputError& e) {

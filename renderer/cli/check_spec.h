@@ -22,8 +22,12 @@ struct CheckCase {
   // How the character is posed: one model; compare may give several (one row per model:
   // render_skinning_compare_still).
   std::vector<SkinningModel> skinnings = {SkinningModel::kLinearBlend};
-  NormalMethod method = NormalMethod::kExact;  // shaded, error (against exact); the model's
-  std::vector<NormalMethod> compared;          // compare: exact against these
+  NormalMethod method = NormalMethod::kExact;  // shaded, error (against the reference); the model's
+  // What error views measure against, the rest normals and the limit's creases (the options
+  // --reference, --rest-normals, --no-limit-creases; one skinning model only).
+  ReferenceOptions reference_key;
+  Reference reference;
+  std::vector<NormalMethod> compared;  // compare: exact against these
   // compare: the close-up row ("auto", "none" or a joint name) and the difference panels.
   std::string focus = "none";
   bool diff = false;
@@ -59,6 +63,8 @@ struct CheckSpec {
 // under dqs; not with several models), title, size ("WxH"), spp, azimuth, elevation, fov, key,
 // fill, rim, shadows, ambient, diffuse, specular, shininess, background ([r, g, b]), error_max
 // (degrees or "auto"), focus (compare: "auto", "none" or a joint), diff (compare: true/false),
+// reference ("exact", "recomputed", "limit"), rest_normals ("authored", "limit"), limit_creases
+// (true/false: false is --no-limit-creases),
 // fail, failpercent, hardfail, meanfail, expected (file in expected_folder; default NAME.png); or,
 // instead of time and expected, times ([seconds, ...]): one case per time, named NAME_tT (T
 // printed as %g) and compared with NAME_tT.png, e.g. the frames of an animation.

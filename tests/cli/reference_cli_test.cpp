@@ -2,6 +2,7 @@
 // stats' vs_limit block (the library's numbers, in-process), compare's and render's error panels
 // against the reference, the report's limit table and chart, DQS, and the refusals.
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -214,6 +215,35 @@ TEST(ReferenceCli, BadValuesExit2NamingTheChoicesWithNoOutput) {
   EXPECT_EQ(method.exit_code, 2);
   EXPECT_NE(method.err.find("unknown method"), std::string::npos) << method.err;
   EXPECT_TRUE(test::files_in(dir).empty());
+}
+
+TEST(ReferenceCli, CheckSpecTakesTheReferencePerCase) {
+  const fs::path dir = test::fresh_test_folder();
+  const auto write_spec = [&](const std::string& cases) {
+    std::ofstream(dir / "spec.json")
+        << R"({"defaults": {"size": "40x30", "spp": 1, "scene": "arm"},
+              "cases": [)" +
+               cases + "]}";
+  };
+  write_spec(R"({"name": "plain", "method": "eq2", "view": "error"},
+                {"name": "limit", "method": "eq2", "view": "error", "reference": "limit"})");
+  const CliRun update = run_skinray("check " + (dir / "spec.json").string() + " --update --out " +
+                                    (dir / "out").string());
+  ASSERT_EQ(update.exit_code, 0) << update.all();
+  // Against the limit, eq2's error image is not the one against exact.
+  EXPECT_NE(test::read_file(dir / "plain.png"), test::read_file(dir / "limit.png"));
+
+  write_spec(R"({"name": "bad", "reference": "smooth"})");
+  const CliRun bad = run_skinray("check " + (dir / "spec.json").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("case 'bad'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("unknown reference"), std::string::npos) << bad.err;
+
+  write_spec(R"({"name": "rows", "view": "compare", "skinning": ["lbs", "dqs"],
+                 "reference": "limit"})");
+  const CliRun rows = run_skinray("check " + (dir / "spec.json").string());
+  EXPECT_EQ(rows.exit_code, 2);
+  EXPECT_NE(rows.err.find("take one skinning model"), std::string::npos) << rows.err;
 }
 
 }  // namespace
