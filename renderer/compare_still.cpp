@@ -30,10 +30,8 @@ std::string error_caption(char letter, NormalMethod method, NormalMethod referen
                           const PanelImage& error, const char* suffix = "") {
   char stats[96];
   std::snprintf(stats, sizeof stats, "max %.1f deg, mean %.2f deg", error.max_deg, error.mean_deg);
-  const std::string against =
-      reference == NormalMethod::kExact ? "" : " vs " + std::string(method_name(reference));
-  return std::string("(") + letter + ") error of " + std::string(method_name(method)) + against +
-         suffix + "\n" + stats;
+  return std::string("(") + letter + ") error of " + std::string(method_name(method)) +
+         versus_reference(reference) + suffix + "\n" + stats;
 }
 
 // The close-up of an error panel: the focus joint's visible-vertex errors of its method.
@@ -175,8 +173,7 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   if (!methods.empty() || reference != NormalMethod::kExact) {
     ColorBarSpec& bar = bars.emplace_back();
     bar.max_value = float(still.error_max_deg);
-    if (reference != NormalMethod::kExact)
-      bar.label = "angle to the " + std::string(method_name(reference)) + " normal (degrees)";
+    bar.label = error_bar_label(reference);
     if (settings.auto_error_max) bar.label += ", automatic scale";
     if (options.diff)
       bars.push_back({.max_value = float(still.diff_max),
@@ -189,12 +186,26 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   return still;
 }
 
-int compare_panel_count(std::span<const NormalMethod> compared, bool diff, bool close_ups,
-                        NormalMethod reference) {
+int compare_error_panel_count(std::span<const NormalMethod> compared, NormalMethod reference) {
   int methods = 0;
   for (NormalMethod m : compared) methods += m != NormalMethod::kExact;
-  const int exact_error = reference == NormalMethod::kExact ? 0 : 1;
-  return (1 + exact_error + (diff ? 3 : 2) * methods) * (close_ups ? 2 : 1);
+  return methods + (reference == NormalMethod::kExact ? 0 : 1);
+}
+
+int compare_panel_count(std::span<const NormalMethod> compared, bool diff, bool close_ups,
+                        NormalMethod reference) {
+  const int errors = compare_error_panel_count(compared, reference);
+  const int methods = compare_error_panel_count(compared);  // shaded (and difference) panels
+  return (1 + errors + (diff ? 2 : 1) * methods) * (close_ups ? 2 : 1);
+}
+
+std::string versus_reference(NormalMethod reference) {
+  return reference == NormalMethod::kExact ? "" : " vs " + std::string(method_name(reference));
+}
+
+std::string error_bar_label(NormalMethod reference) {
+  if (reference == NormalMethod::kExact) return ColorBarSpec{}.label;
+  return "angle to the " + std::string(method_name(reference)) + " normal (degrees)";
 }
 
 SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowInput> rows,

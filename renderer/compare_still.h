@@ -79,6 +79,15 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
 // than exact; twice that with the close-up row.
 int compare_panel_count(std::span<const NormalMethod> compared, bool diff = false,
                         bool close_ups = false, NormalMethod reference = NormalMethod::kExact);
+// Its error panels in one row: one per compared method, and exact's against another reference.
+int compare_error_panel_count(std::span<const NormalMethod> compared,
+                              NormalMethod reference = NormalMethod::kExact);
+
+// What an error panel's caption adds for its reference: "" against exact, " vs limit" otherwise.
+std::string versus_reference(NormalMethod reference);
+// The error colour bar's label: ColorBarSpec's ("angle to exact normal (degrees)") against
+// exact, "angle to the limit normal (degrees)" otherwise.
+std::string error_bar_label(NormalMethod reference);
 
 // --- One row per skinning model (compare --skinning lbs,dqs) ---------------------------------
 

@@ -330,23 +330,18 @@ PreparedCharacter prepare_character_with_limit(const Character& character,
                                                RestNormals rest_normals,
                                                const LimitOptions& limit_options) {
   PreparedCharacter prepared = prepare_character(character, options);
-  auto build_limit = [&](PreparedCharacter& target) {
-    target.limit_parts.clear();
-    target.limit_report = LimitSurfaceReport{};
-    for (std::size_t p = 0; p < target.parts.size(); ++p) {
-      const PreparedMesh& mesh = target.parts[p];
-      if (mesh.flat_shaded) {
-        PreparedMesh none;
-        none.flat_shaded = true;
-        target.limit_parts.push_back(std::move(none));
-        continue;
-      }
-      const Part& part = character.parts[p];
-      target.limit_parts.push_back(limit_rest_mesh(part.mesh, part.skin < 0, mesh, options,
-                                                   limit_options, target.limit_report));
+  for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+    const PreparedMesh& mesh = prepared.parts[p];
+    if (mesh.flat_shaded) {  // no limit surface: every method gives the face normal there
+      PreparedMesh none;
+      none.flat_shaded = true;
+      prepared.limit_parts.push_back(std::move(none));
+      continue;
     }
-  };
-  build_limit(prepared);
+    const Part& part = character.parts[p];
+    prepared.limit_parts.push_back(limit_rest_mesh(part.mesh, part.skin < 0, mesh, options,
+                                                   limit_options, prepared.limit_report));
+  }
   if (rest_normals == RestNormals::kAuthored) return prepared;
 
   // Again from the limit normals. The limit is a function of positions, weights and creases,

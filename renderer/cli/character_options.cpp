@@ -253,25 +253,17 @@ void add_reference_options(CLI::App& command, ReferenceOptions& options) {
 
 Reference parse_reference(const ReferenceOptions& options) {
   Reference reference;
-  if (options.reference == "exact")
-    reference.method = NormalMethod::kExact;
-  else if (options.reference == "recomputed")
-    reference.method = NormalMethod::kRecomputed;
-  else if (options.reference == "limit")
-    reference.method = NormalMethod::kLimit;
-  else
+  const std::optional<NormalMethod> method = parse_method(options.reference);
+  if (!method || (*method != NormalMethod::kExact && *method != NormalMethod::kRecomputed &&
+                  *method != NormalMethod::kLimit))
     throw InputError("--reference " + options.reference +
                      ": unknown reference (one of exact, recomputed, limit)");
-  if (options.rest_normals.empty())
-    reference.rest_normals =
-        reference.method == NormalMethod::kLimit ? RestNormals::kLimit : RestNormals::kAuthored;
-  else if (options.rest_normals == "authored")
-    reference.rest_normals = RestNormals::kAuthored;
-  else if (options.rest_normals == "limit")
-    reference.rest_normals = RestNormals::kLimit;
-  else
-    throw InputError("--rest-normals " + options.rest_normals +
-                     ": unknown choice (authored or limit)");
+  reference.method = *method;
+  const std::string& rest = options.rest_normals;
+  if (!rest.empty() && rest != "authored" && rest != "limit")
+    throw InputError("--rest-normals " + rest + ": unknown choice (authored or limit)");
+  const bool limit_rest = rest.empty() ? reference.method == NormalMethod::kLimit : rest == "limit";
+  reference.rest_normals = limit_rest ? RestNormals::kLimit : RestNormals::kAuthored;
   reference.limit.hard_edge_creases = !options.no_limit_creases;
   if (options.no_limit_creases && !reference.needs_limit())
     throw InputError(

@@ -48,12 +48,11 @@ void run_check_command(const CheckCommand& options) {
       check_output_memory(c.settings, skinning_compare_panel_count(rows), rows);
       continue;
     }
-    const int exact_error = c.reference.method == NormalMethod::kExact ? 0 : 1;
     check_output_memory(
         c.settings,
         compare ? compare_panel_count(c.compared, c.diff, c.focus != "none", c.reference.method)
                 : 1,
-        compare                             ? int(c.compared.size()) + exact_error
+        compare ? compare_error_panel_count(c.compared, c.reference.method)
         : c.view == CheckCase::View::kError ? 1
                                             : 0);
   }

@@ -158,7 +158,7 @@ void run_compare(const CompareCommand& options) {
   { const AtomicOutput probe(json_path); }
   const bool close_ups = options.focus != "none";
   // Error panels: the compared methods', and exact's against another reference.
-  const int methods = int(compared.size()) + (reference.method == NormalMethod::kExact ? 0 : 1);
+  const int methods = compare_error_panel_count(compared, reference.method);
   const int panels = compare_panel_count(compared, options.diff, close_ups, reference.method);
   check_output_memory(options.settings, panels, methods);
   const auto threads = limit_threads(options.settings.threads);

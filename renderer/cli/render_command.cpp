@@ -10,6 +10,7 @@
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"
 #include "renderer/compare_layout.h"
+#include "renderer/compare_still.h"
 #include "renderer/embree_device.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_library.h"
@@ -75,17 +76,15 @@ void run_render(const RenderCommand& options) {
       char caption[160];
       std::snprintf(caption, sizeof caption, "error of %s%s\nmax %.1f deg, mean %.2f deg",
                     std::string(method_name(method)).c_str(),
-                    reference.method == NormalMethod::kExact ? "" : (" vs " + against).c_str(),
-                    panel.max_deg, panel.mean_deg);
+                    versus_reference(reference.method).c_str(), panel.max_deg, panel.mean_deg);
       const LayoutPanel layout_panel{&panel.image, caption};
       char title[256];
       std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s%s",
                     loaded.label.c_str(), loaded.animation_label.c_str(), loaded.time,
                     missing_normals_note(loaded, prepared).c_str(),
                     skinning_title_note(skinning).c_str(), reference_note(reference).c_str());
-      ColorBarSpec bar{.max_value = float(rendered.error_max_deg)};
-      if (reference.method != NormalMethod::kExact)
-        bar.label = "angle to the " + against + " normal (degrees)";
+      ColorBarSpec bar{.max_value = float(rendered.error_max_deg),
+                       .label = error_bar_label(reference.method)};
       if (settings.auto_error_max) bar.label += ", automatic scale";
       image = compose_layout(std::span(&layout_panel, 1), title, bar).image;
     }

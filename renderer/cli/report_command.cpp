@@ -190,8 +190,7 @@ void run_report(const ReportCommand& options) {
   const std::vector<NormalMethod> compared = default_compared_methods(skinning);
   const std::string ranked(method_name(compared.front()));
   // The still as `compare` makes it by default: close-ups of the worst visible joint.
-  const int error_panels =
-      int(compared.size()) + (reference.method == NormalMethod::kExact ? 0 : 1);
+  const int error_panels = compare_error_panel_count(compared, reference.method);
   const int panels =
       compare_panel_count(compared, /*diff=*/false, /*close_ups=*/true, reference.method);
   check_output_memory(options.settings, panels, error_panels);
