@@ -588,5 +588,26 @@ TEST(LimitSurface, APartWithNoFacesHasNoLimitAndPrintsNothing) {
   EXPECT_EQ(prepared.limit_report.excluded(), 3u);
 }
 
+// A vertex on more faces than OpenSubdiv takes (65535): the part gets no limit surface, every
+// vertex is left out as degenerate, nothing is printed on standard output, and the time stays
+// that of the data.
+TEST(LimitSurface, AVertexOfHugeValenceIsRefusedQuietly) {
+  constexpr uint32_t kFaces = 70000;
+  std::vector<glm::vec3> positions = {{0, 0, 1}};
+  std::vector<glm::uvec3> triangles;
+  for (uint32_t i = 0; i < kFaces; ++i) {
+    const double a = 2 * M_PI * i / kFaces;
+    positions.push_back({float(std::cos(a)), float(std::sin(a)), 0.0f});
+    triangles.push_back({0u, i + 1, (i + 1) % kFaces + 1});
+  }
+  const Character fan = rigid_character(positions, triangles);
+  testing::internal::CaptureStdout();
+  const PreparedCharacter prepared =
+      prepare_character_with_limit(fan, PrepareOptions{}, RestNormals::kLimit);
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(prepared.limit_report.degenerate, positions.size());
+  EXPECT_EQ(prepared.limit_report.excluded(), positions.size());
+}
+
 }  // namespace
 }  // namespace skinray
