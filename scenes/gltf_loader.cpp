@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -235,12 +236,20 @@ class CharacterBuilder {
     }
     // Count each glTF primitive once, however many nodes instance its mesh.
     std::set<std::pair<int, int>> primitives;
-    std::size_t non_indexed = 0, no_normals = 0;
+    std::size_t non_indexed = 0, no_normals = 0, generated = 0, ignored_tangents = 0;
+    TangentGenerationReport generation;
     for (std::size_t i = 0; i < character_.parts.size(); ++i) {
       const Part& part = character_.parts[i];
       if (!primitives.insert({part.source_mesh, part.source_primitive}).second) continue;
       non_indexed += unindexed_parts_.count(i);
       no_normals += part.mesh.normals.empty();
+      const gltf::PrimitiveRead& read = primitive_reads_.at(i);
+      ignored_tangents += read.tangents_ignored;
+      if (part.mesh.tangent_source == RestMesh::TangentSource::kGenerated) {
+        ++generated;
+        generation.split_vertices += read.generated.split_vertices;
+        generation.default_corners += read.generated.default_corners;
+      }
     }
     const std::string of_all = " of " + std::to_string(primitives.size()) + " primitives";
     if (non_indexed)
@@ -251,6 +260,20 @@ class CharacterBuilder {
       note(std::to_string(no_normals) + of_all +
            " have no NORMAL: flat-shaded as glTF 2.0 requires, unless smoothed normals are asked "
            "for");
+    if (ignored_tangents)
+      note(std::to_string(ignored_tangents) + of_all +
+           " have TANGENT but no NORMAL: tangents ignored, as glTF 2.0 says");
+    if (generated) {
+      std::string line = "tangents generated (MikkTSpace) for " + std::to_string(generated) +
+                         of_all + " without TANGENT";
+      if (generation.split_vertices)
+        line += "; " + std::to_string(generation.split_vertices) +
+                " vertices copied where their triangles give them two frames (mirrored UVs)";
+      if (generation.default_corners)
+        line += "; " + std::to_string(generation.default_corners) +
+                " triangle corners without UV area got a default frame";
+      note(line);
+    }
     if (counts_.renormalized_vertices)
       note(std::to_string(counts_.renormalized_vertices) +
            " vertices have weights whose sum is off one by more than 0.01: normalized at "
@@ -281,9 +304,11 @@ class CharacterBuilder {
       if (primitive.material >= static_cast<int>(model_.materials.size()))
         fail(label + ": material " + std::to_string(primitive.material) + " does not exist");
       part.material = primitive.material;
-      const bool indexed = gltf::read_primitive(model_, primitive, node.skin, label, reader_,
-                                                &character_, &counts_, &part);
-      if (!indexed) unindexed_parts_.insert(character_.parts.size());
+      const gltf::PrimitiveRead read =
+          gltf::read_primitive(model_, primitive, node.skin, label, options_.tangents, reader_,
+                               &character_, &counts_, &part);
+      if (!read.indexed) unindexed_parts_.insert(character_.parts.size());
+      primitive_reads_[character_.parts.size()] = read;
       character_.parts.push_back(std::move(part));
     }
     if (has_targets) morph_meshes_.insert(node.mesh);
@@ -298,6 +323,7 @@ class CharacterBuilder {
   Character character_;
   std::set<int> morph_meshes_;
   std::set<std::size_t> unindexed_parts_;
+  std::map<std::size_t, gltf::PrimitiveRead> primitive_reads_;  // by part
   gltf::PrimitiveCounts counts_;
 };
 

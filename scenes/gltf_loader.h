@@ -10,8 +10,16 @@
 
 namespace skinray {
 
+// Which primitives without TANGENT get MikkTSpace tangents (glTF 2.0: clients should generate
+// them for normal maps).
+enum class TangentGeneration {
+  kNormalMapped,  // those whose material has a normal map, over the map's texture coordinates
+  kTextured,      // also those with NORMAL and TEXCOORD_0 (for `pose --tangents`)
+};
+
 struct GltfLoadOptions {
   bool load_textures = true;
+  TangentGeneration tangents = TangentGeneration::kNormalMapped;
   // With load_textures: false reads and checks each texture's header (format, size, the
   // input budget) but decodes no pixels (Texture::pixels stays empty): for `info`, which
   // reports the textures and draws none. A texture whose data is corrupt past a valid header

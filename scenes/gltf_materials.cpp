@@ -165,32 +165,57 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
     const auto& factor = in.pbrMetallicRoughness.baseColorFactor;
     if (factor.size() == 4 && all_finite(factor))
       out.base_color_factor = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
-    const tinygltf::TextureInfo& info = in.pbrMetallicRoughness.baseColorTexture;
     const std::string material = "material " + std::to_string(m);
-    if (info.index >= 0 && load_textures) {
-      const std::vector<int> sources = info.index < static_cast<int>(model.textures.size())
-                                           ? texture_sources(model.textures[info.index])
+    // The Character texture of glTF texture `index` (-1 with a warning when it has no image or
+    // none decodes; `fallback` says what is used instead).
+    auto load_texture = [&](int index, const std::string& what, const std::string& fallback) {
+      const std::vector<int> sources = index < static_cast<int>(model.textures.size())
+                                           ? texture_sources(model.textures[index])
                                            : std::vector<int>{};
-      if (info.texCoord != 0) {
+      if (sources.empty()) {
+        character->notes.push_back("warning: " + material + ": " + what + " " +
+                                   std::to_string(index) + " has no image: ignored");
+        return -1;
+      }
+      std::string reasons;
+      for (int source : sources) {
+        std::string why;
+        const int texture = decoder.texture(source, &why);
+        if (texture >= 0) return texture;
+        reasons += (reasons.empty() ? "" : "; ") + why;
+      }
+      character->notes.push_back("warning: " + material + ": " + what + " " +
+                                 std::to_string(index) + " could not be decoded (" + reasons +
+                                 "): " + fallback);
+      return -1;
+    };
+    const tinygltf::TextureInfo& info = in.pbrMetallicRoughness.baseColorTexture;
+    if (info.index >= 0 && load_textures) {
+      if (info.texCoord != 0)
         character->notes.push_back("warning: " + material + ": base color texture uses TEXCOORD_" +
                                    std::to_string(info.texCoord) +
                                    " (only TEXCOORD_0 is read): texture ignored");
-      } else if (sources.empty()) {
-        character->notes.push_back("warning: " + material + ": base color texture " +
-                                   std::to_string(info.index) + " has no image: ignored");
-      } else {
-        std::string reasons;
-        for (int source : sources) {
-          std::string why;
-          out.base_color_texture = decoder.texture(source, &why);
-          if (out.base_color_texture >= 0) break;
-          reasons += (reasons.empty() ? "" : "; ") + why;
-        }
-        if (out.base_color_texture < 0)
-          character->notes.push_back("warning: " + material + ": base color texture " +
-                                     std::to_string(info.index) + " could not be decoded (" +
-                                     reasons + "): base colour factor used");
-      }
+      else
+        out.base_color_texture =
+            load_texture(info.index, "base color texture", "base colour factor used");
+    }
+    const tinygltf::NormalTextureInfo& normal = in.normalTexture;
+    if (normal.index >= 0) {
+      if (normal.texCoord < 0 || normal.texCoord > kMaxNormalMapTexcoord)
+        throw InputError(character->source + ": " + material + ": normalTexture texCoord " +
+                         std::to_string(normal.texCoord) + " is out of range (0.." +
+                         std::to_string(kMaxNormalMapTexcoord) + ")");
+      if (!std::isfinite(normal.scale))
+        throw InputError(character->source + ": " + material +
+                         ": normalTexture scale is NaN or infinite");
+      out.normal_texcoord = normal.texCoord;
+      out.normal_scale = static_cast<float>(normal.scale);
+      if (normal.extensions.count("KHR_texture_transform"))
+        character->notes.push_back("warning: " + material +
+                                   ": the normal texture's KHR_texture_transform is not "
+                                   "supported: the map is read with untransformed coordinates");
+      if (load_textures)
+        out.normal_texture = load_texture(normal.index, "normal texture", "no normal map");
     }
     character->materials.push_back(std::move(out));
   }

@@ -1,4 +1,5 @@
-// glTF materials (base colour factor and texture) to Character materials and textures.
+// glTF materials (base colour factor and texture, normal texture) to Character materials and
+// textures.
 // Images are decoded here with stb_image; one that cannot be (WebP, KTX2, corrupt) never fails
 // the load: the texture's core fallback `source` is tried, else the material keeps its base
 // colour factor and a one-line warning says so.
@@ -13,6 +14,9 @@
 #include "skinning/character.h"
 
 namespace skinray::gltf {
+
+// Highest TEXCOORD_n a normal map may read (files use 0 or 1).
+inline constexpr int kMaxNormalMapTexcoord = 7;
 
 // Fills character->materials, ->textures and adds notes. `load_textures` false: factors only.
 // Decoded pixels are charged to `budget` before decoding.

@@ -14,9 +14,11 @@ int attribute(const tinygltf::Primitive& primitive, const char* name) {
 
 }  // namespace
 
-bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive, int skin,
-                    const std::string& label, AccessorReader& reader, Character* character,
-                    PrimitiveCounts* counts, Part* part) {
+PrimitiveRead read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                             int skin, const std::string& label, TangentGeneration tangents,
+                             AccessorReader& reader, Character* character, PrimitiveCounts* counts,
+                             Part* part) {
+  PrimitiveRead result;
   auto fail = [&](const std::string& what) { throw InputError(character->source + ": " + what); };
   auto warn = [&](const std::string& what) { character->notes.push_back("warning: " + what); };
   auto note = [&](const std::string& what) { character->notes.push_back(what); };
@@ -41,13 +43,51 @@ bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& pri
     for (std::size_t v = 0; v < vertex_count; ++v)
       mesh.normals[v] = glm::vec3(normals.at(v, 0), normals.at(v, 1), normals.at(v, 2));
   }
-  if (const int a = attribute(primitive, "TEXCOORD_0"); a >= 0) {
-    const auto uvs = reader.read(a, label + " TEXCOORD_0", {TINYGLTF_TYPE_VEC2});
-    check_count(uvs, "TEXCOORD_0");
-    mesh.uvs.resize(vertex_count);
+  auto read_texcoords = [&](int set, std::vector<glm::vec2>* out) {
+    const std::string name = "TEXCOORD_" + std::to_string(set);
+    const int a = attribute(primitive, name.c_str());
+    if (a < 0) return false;
+    const auto uvs = reader.read(a, label + " " + name, {TINYGLTF_TYPE_VEC2});
+    check_count(uvs, name);
+    out->resize(vertex_count);
     for (std::size_t v = 0; v < vertex_count; ++v)
-      mesh.uvs[v] = glm::vec2(uvs.at(v, 0), uvs.at(v, 1));
+      (*out)[v] = glm::vec2(uvs.at(v, 0), uvs.at(v, 1));
+    return true;
+  };
+  read_texcoords(0, &mesh.uvs);
+  const int normal_texcoord =
+      part->material >= 0 ? character->materials[part->material].normal_texcoord : -1;
+  bool has_normal_map_uvs = normal_texcoord == 0 && !mesh.uvs.empty();
+  if (normal_texcoord > 0)
+    has_normal_map_uvs = read_texcoords(normal_texcoord, &mesh.normal_map_uvs);
+  if (normal_texcoord >= 0 && !has_normal_map_uvs)
+    warn(label + ": its material's normal map reads TEXCOORD_" + std::to_string(normal_texcoord) +
+         ", which the primitive lacks: no normal map");
+  if (const int a = attribute(primitive, "TANGENT"); a >= 0) {
+    if (mesh.normals.empty()) {
+      result.tangents_ignored = true;  // glTF: without NORMAL, tangents are ignored
+    } else {
+      const auto data = reader.read(a, label + " TANGENT", {TINYGLTF_TYPE_VEC4});
+      check_count(data, "TANGENT");
+      mesh.tangents.resize(vertex_count);
+      for (std::size_t v = 0; v < vertex_count; ++v) {
+        // w is +1 or -1; a file that writes another value means its sign (0: +1).
+        const float w = data.at(v, 3) < 0.0 ? -1.0f : 1.0f;
+        mesh.tangents[v] = glm::vec4(data.at(v, 0), data.at(v, 1), data.at(v, 2), w);
+      }
+      mesh.tangent_source = RestMesh::TangentSource::kFile;
+    }
   }
+
+  // Last, once every per-vertex attribute is read: generation may copy vertices.
+  auto finish = [&](bool indexed) {
+    result.indexed = indexed;
+    const bool wanted =
+        has_normal_map_uvs || (tangents == TangentGeneration::kTextured && !mesh.uvs.empty());
+    if (mesh.tangents.empty() && !mesh.normals.empty() && wanted)
+      result.generated = generate_tangents(&mesh);
+    return result;
+  };
 
   bool indexed = primitive.indices >= 0;
   std::vector<uint32_t> indices;
@@ -80,12 +120,12 @@ bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& pri
   const int weights0 = attribute(primitive, "WEIGHTS_0");
   if (skin < 0) {
     if (joints0 >= 0) note(label + ": has JOINTS_0 but its node has no skin: placed rigidly");
-    return indexed;
+    return finish(indexed);
   }
   if (joints0 < 0 || weights0 < 0) {
     warn(label + ": its node has skin " + std::to_string(skin) +
          " but no JOINTS_0/WEIGHTS_0: placed rigidly by the node");
-    return indexed;
+    return finish(indexed);
   }
   part->skin = skin;
   const int joints1 = attribute(primitive, "JOINTS_1");
@@ -146,7 +186,7 @@ bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& pri
       if (std::abs(sum_squares - 1.0) < 0.01) ++counts->square_normalized_vertices;
     }
   }
-  return indexed;
+  return finish(indexed);
 }
 
 }  // namespace skinray::gltf

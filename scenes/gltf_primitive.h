@@ -8,7 +8,9 @@
 #include <tiny_gltf.h>
 
 #include "scenes/gltf_accessor.h"
+#include "scenes/gltf_loader.h"
 #include "skinning/character.h"
+#include "skinning/tangent_generation.h"
 
 namespace skinray::gltf {
 
@@ -18,11 +20,19 @@ struct PrimitiveCounts {
   std::size_t square_normalized_vertices = 0;  // of them, squares sum to one
 };
 
+struct PrimitiveRead {
+  bool indexed = false;
+  bool tangents_ignored = false;      // TANGENT without NORMAL (glTF: ignored)
+  TangentGenerationReport generated;  // when tangents were generated
+};
+
 // Fills part->mesh (and part->skin when the primitive is skinned by `skin`, the node's skin or
-// -1); returns whether the primitive was indexed. Notes go to character->notes; errors are
-// InputError naming character->source. `label` names the primitive in messages.
-bool read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive, int skin,
-                    const std::string& label, AccessorReader& reader, Character* character,
-                    PrimitiveCounts* counts, Part* part);
+// -1), with tangents from the file or generated as `tangents` says (part->material must be
+// set). Notes go to character->notes; errors are InputError naming character->source. `label`
+// names the primitive in messages.
+PrimitiveRead read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                             int skin, const std::string& label, TangentGeneration tangents,
+                             AccessorReader& reader, Character* character, PrimitiveCounts* counts,
+                             Part* part);
 
 }  // namespace skinray::gltf

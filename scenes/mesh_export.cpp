@@ -33,10 +33,33 @@ std::vector<MeshExportPart> posed_mesh_parts(const Character& character,
     if (normals.size() != part.positions.size())
       throw std::logic_error("posed_mesh_parts: method '" + std::string(method_name(method)) +
                              "' was not posed");
-    parts.push_back(
-        {character.parts[i].name, &part.positions, &normals, character.parts[i].mesh.triangles});
+    parts.push_back({character.parts[i].name,
+                     &part.positions,
+                     &normals,
+                     character.parts[i].mesh.triangles,
+                     {}});
   }
   return parts;
+}
+
+RestMeshExport::RestMeshExport(const PreparedCharacter& prepared) {
+  const std::size_t count = prepared.parts.size();
+  positions_.resize(count), normals_.resize(count), tangents_.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const PreparedMesh& mesh = prepared.parts[i];
+    const RestMesh& rest = prepared.character->parts[i].mesh;
+    positions_[i] = {mesh.x, mesh.y, mesh.z};
+    normals_[i] = {mesh.nx, mesh.ny, mesh.nz};
+    if (!rest.tangents.empty()) {
+      // Flat parts may have copies of input vertices appended: each takes its source's tangent.
+      tangents_[i].resize(mesh.vertex_count);
+      for (std::size_t v = 0; v < mesh.vertex_count; ++v)
+        tangents_[i][v] = rest.tangents[mesh.source_vertex.empty() ? v : mesh.source_vertex[v]];
+    }
+  }
+  for (std::size_t i = 0; i < count; ++i)
+    parts.push_back({prepared.character->parts[i].name, &positions_[i], &normals_[i],
+                     prepared.parts[i].triangles, tangents_[i]});
 }
 
 namespace {
@@ -48,7 +71,8 @@ std::string one_line(std::string text) {
 }
 
 void check_part(const MeshExportPart& part) {
-  if (!part.positions || !part.normals || part.positions->size() != part.normals->size())
+  if (!part.positions || !part.normals || part.positions->size() != part.normals->size() ||
+      (!part.tangents.empty() && part.tangents.size() != part.positions->size()))
     throw std::logic_error("mesh export: part '" + part.name + "' has mismatched arrays");
 }
 
@@ -66,8 +90,8 @@ void put_f32(std::string& out, float f) {
 
 }  // namespace
 
-void write_ply(std::ostream& out, std::span<const MeshExportPart> parts,
-               const std::string& comment) {
+void write_ply(std::ostream& out, std::span<const MeshExportPart> parts, const std::string& comment,
+               bool tangents) {
   std::size_t vertices = 0, faces = 0;
   for (const MeshExportPart& part : parts) {
     check_part(part);
@@ -76,20 +100,29 @@ void write_ply(std::ostream& out, std::span<const MeshExportPart> parts,
   }
   out << "ply\nformat binary_little_endian 1.0\n";
   if (!comment.empty()) out << "comment " << one_line(comment) << "\n";
+  if (tangents)
+    out << "comment tx ty tz tw: the tangent and its handedness (glTF TANGENT: bitangent = tw "
+           "(n x t)); 0 0 0 0 where the primitive has none\n";
   out << "element vertex " << vertices << "\n"
       << "property float x\nproperty float y\nproperty float z\n"
-      << "property float nx\nproperty float ny\nproperty float nz\n"
-      << "element face " << faces << "\n"
+      << "property float nx\nproperty float ny\nproperty float nz\n";
+  if (tangents)
+    out << "property float tx\nproperty float ty\nproperty float tz\nproperty float tw\n";
+  out << "element face " << faces << "\n"
       << "property list uchar uint vertex_indices\nend_header\n";
   std::string block;
   for (const MeshExportPart& part : parts) {
     const Vec3Soa& p = *part.positions;
     const Vec3Soa& n = *part.normals;
     block.clear();
-    block.reserve(p.size() * 24);
+    block.reserve(p.size() * (tangents ? 40 : 24));
     for (std::size_t v = 0; v < p.size(); ++v) {
       put_f32(block, p.x[v]), put_f32(block, p.y[v]), put_f32(block, p.z[v]);
       put_f32(block, n.x[v]), put_f32(block, n.y[v]), put_f32(block, n.z[v]);
+      if (tangents) {
+        const glm::vec4 t = part.tangents.empty() ? glm::vec4(0.0f) : part.tangents[v];
+        put_f32(block, t.x), put_f32(block, t.y), put_f32(block, t.z), put_f32(block, t.w);
+      }
     }
     out.write(block.data(), static_cast<std::streamsize>(block.size()));
   }
@@ -137,16 +170,18 @@ void write_obj(std::ostream& out, std::span<const MeshExportPart> parts,
 }
 
 void write_mesh_file(const std::filesystem::path& path, std::span<const MeshExportPart> parts,
-                     const std::string& comment) {
+                     const std::string& comment, bool tangents) {
   const std::optional<MeshFormat> format = mesh_format_for(path);
   if (!format)
     throw InputError(path.string() + ": unknown mesh format '" + path.extension().string() +
                      "' (use .ply or .obj)");
+  if (tangents && *format != MeshFormat::kPly)
+    throw InputError(path.string() + ": OBJ has no tangent attribute (write .ply for tangents)");
   AtomicOutput output(path);
   // Made in memory, then written by AtomicOutput, which checks every write and names the cause.
   std::ostringstream out(std::ios::binary);
   if (*format == MeshFormat::kPly)
-    write_ply(out, parts, comment);
+    write_ply(out, parts, comment, tangents);
   else
     write_obj(out, parts, comment);
   const std::string bytes = std::move(out).str();

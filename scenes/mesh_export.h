@@ -20,30 +20,48 @@ enum class MeshFormat { kPly, kObj };
 // By the file extension (.ply, .obj; any case); nullopt for anything else.
 std::optional<MeshFormat> mesh_format_for(const std::filesystem::path& path);
 
-// One primitive to write: world-space positions and unit normals (same length), triangles
-// indexing them.
+// One primitive to write: positions and unit normals (same length), triangles indexing them,
+// and optionally tangents (xyz, w = +-1 handedness; empty: none).
 struct MeshExportPart {
   std::string name;
   const Vec3Soa* positions = nullptr;
   const Vec3Soa* normals = nullptr;
   std::span<const glm::uvec3> triangles;
+  std::span<const glm::vec4> tangents;
 };
 
 // The parts of a posed character with the normals of `method` (which must have been posed).
 std::vector<MeshExportPart> posed_mesh_parts(const Character& character,
                                              const PosedCharacter& posed, NormalMethod method);
 
-// PLY: `x y z nx ny nz` floats per vertex, faces as uchar count + uint indices, parts
-// concatenated in order (indices offset accordingly). `comment` goes into the header.
+// The bind pose: each primitive's prepared rest vertices as the file holds them (mesh space: no
+// node transform, no skinning), its rest normals and its tangents (from the file or
+// generated). Owns the arrays that `parts` points into, so it is neither copied nor moved.
+struct RestMeshExport {
+  explicit RestMeshExport(const PreparedCharacter& prepared);
+  RestMeshExport(const RestMeshExport&) = delete;
+  RestMeshExport& operator=(const RestMeshExport&) = delete;
+
+  std::vector<MeshExportPart> parts;
+
+ private:
+  std::vector<Vec3Soa> positions_, normals_;
+  std::vector<std::vector<glm::vec4>> tangents_;
+};
+
+// PLY: `x y z nx ny nz` floats per vertex (with `tangents`, also `tx ty tz tw`: 0 0 0 0 where a
+// part has none), faces as uchar count + uint indices, parts concatenated in order (indices
+// offset accordingly). `comment` goes into the header.
 void write_ply(std::ostream& out, std::span<const MeshExportPart> parts,
-               const std::string& comment = "");
+               const std::string& comment = "", bool tangents = false);
 // OBJ: per part `o name`, its `v` and `vn` lines, faces `f a//a b//b c//c` (1-based, global).
 void write_obj(std::ostream& out, std::span<const MeshExportPart> parts,
                const std::string& comment = "");
 
 // Writes `parts` to `path` in the format its extension names, whole or not at all
-// (AtomicOutput). Throws InputError for an unknown extension or a folder that cannot be written.
+// (AtomicOutput). Throws InputError for an unknown extension, tangents asked of OBJ (it has no
+// such attribute) or a folder that cannot be written.
 void write_mesh_file(const std::filesystem::path& path, std::span<const MeshExportPart> parts,
-                     const std::string& comment = "");
+                     const std::string& comment = "", bool tangents = false);
 
 }  // namespace skinray

@@ -13,6 +13,7 @@ add_library(skinray_skinning
   skinning_avx512.cpp
   skinning_job.cpp
   skinning_portable.cpp
+  tangent_generation.cpp
   welding.cpp
 )
 target_include_directories(skinray_skinning PUBLIC ${PROJECT_SOURCE_DIR})

@@ -69,22 +69,41 @@ struct Animation {
 struct RestMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;  // empty: computed (area-weighted over the welded surface)
-  std::vector<glm::vec2> uvs;      // empty: untextured
+  std::vector<glm::vec2> uvs;      // TEXCOORD_0; empty: untextured
+  // The normal map's texture coordinates when it reads another set than uvs (TEXCOORD_n, n > 0);
+  // empty otherwise. normal_map_texcoords() picks the right one.
+  std::vector<glm::vec2> normal_map_uvs;
+  // xyz the tangent, w = +-1 its handedness (glTF TANGENT: bitangent = w (normal x tangent));
+  // empty: none. From the file, or generated (MikkTSpace) for a normal-mapped primitive.
+  std::vector<glm::vec4> tangents;
+  enum class TangentSource { kNone, kFile, kGenerated };
+  TangentSource tangent_source = TangentSource::kNone;
   std::vector<glm::uvec3> triangles;
   int influences_per_vertex = 0;  // 0..kMaxInfluences; 0 means rigid (bone 0, weight 1)
   std::vector<uint16_t> joints;   // index into the part's bone palette (skin joint list)
   std::vector<float> weights;     // as stored; preparation normalizes them
+
+  const std::vector<glm::vec2>& normal_map_texcoords() const {
+    return normal_map_uvs.empty() ? uvs : normal_map_uvs;
+  }
 };
 
+// 8-bit samples: sRGB-encoded colour as a base colour texture, linear data as a normal map.
 struct Texture {
-  int width = 0, height = 0, channels = 0;  // 8-bit, sRGB-encoded colour
-  std::vector<uint8_t> pixels;              // row-major, top row first
+  int width = 0, height = 0, channels = 0;
+  std::vector<uint8_t> pixels;  // row-major, top row first
 };
 
 struct Material {
   std::string name;
   glm::vec4 base_color_factor{1.0f};  // linear
   int base_color_texture = -1;        // index into Character::textures
+  // glTF normalTexture: tangent-space normals (linear data). normal_texcoord is the TEXCOORD_n
+  // it reads, -1 when the material has none; it is set even when textures are not loaded, for
+  // tangent generation. normal_texture indexes Character::textures (-1: not loaded).
+  int normal_texcoord = -1;
+  int normal_texture = -1;
+  float normal_scale = 1.0f;  // scales the map's x and y
 };
 
 // One primitive of one mesh instance. Skinned when `skin >= 0` (the node's own transform is

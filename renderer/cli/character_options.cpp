@@ -149,6 +149,7 @@ LoadedCharacter load_character(const CharacterOptions& options) {
   if (!options.model.empty()) {
     GltfLoadOptions load = gltf_load_options(options.allow_outside_uris, options.max_input_mb);
     load.load_textures = options.textures;
+    if (options.all_tangents) load.tangents = TangentGeneration::kTextured;
     loaded.character = load_gltf(options.model, load);
     loaded.label = std::filesystem::path(options.model).filename().string();
   } else {

@@ -27,6 +27,9 @@ struct CharacterOptions {
   bool allow_outside_uris = false;      // buffer/image URIs may leave the model's folder
   int max_input_mb = 1024;              // most decoded data a model may produce, in MB (2^20 bytes)
   bool textures = true;  // decode the textures; false for commands that draw nothing (stats, pose)
+  // Generate MikkTSpace tangents for every primitive with NORMAL and UVs, not only those with
+  // a normal map (pose --tangents).
+  bool all_tangents = false;
   // --skinning: how the rest positions are posed (glTF: linear blend). `skinnings` holds every
   // model given (compare takes a list, "lbs,dqs"); `skinning` is the first.
   SkinningModel skinning = SkinningModel::kLinearBlend;

@@ -1,4 +1,5 @@
 // skinray info: what a character file holds and what loading and preparation did to it.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -36,6 +37,19 @@ const char* normals_source(const Part& part, const PrepareReport& report) {
   if (!report.normals_computed) return "from file";
   if (part.source_mesh < 0) return "computed";  // procedural: smooth by design
   return "no NORMAL: smoothed (--smooth-missing-normals)";
+}
+
+// Where a primitive's tangents come from (glTF TANGENT, or MikkTSpace for normal maps).
+const char* tangents_source(const Part& part) {
+  switch (part.mesh.tangent_source) {
+    case RestMesh::TangentSource::kFile:
+      return "file";
+    case RestMesh::TangentSource::kGenerated:
+      return "generated";
+    case RestMesh::TangentSource::kNone:
+      break;
+  }
+  return "none";
 }
 
 // "1.250 s", or "0.500 .. 3.000 s" when the animation does not start at 0.
@@ -92,7 +106,11 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
       "%-12s lbs (linear blend skinning, what glTF specifies; the default); dqs (dual "
       "quaternion skinning) with --skinning dqs\n",
       "skinning");
-  std::printf("%-12s %zu\n", "materials", character.materials.size());
+  const std::size_t normal_mapped = static_cast<std::size_t>(
+      std::count_if(character.materials.begin(), character.materials.end(),
+                    [](const Material& m) { return m.normal_texcoord >= 0; }));
+  std::printf("%-12s %zu (%zu with a normal map)\n", "materials", character.materials.size(),
+              normal_mapped);
   std::printf("%-12s %zu\n", "textures", character.textures.size());
   std::printf("%-12s %zu\n", "animations", character.animations.size());
   for (std::size_t a = 0; a < character.animations.size(); ++a) {
@@ -103,17 +121,19 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
   }
 
   std::printf("\nprimitives (each once; after preparation):\n");
-  std::printf("  %-28s %-10s %9s %9s %9s %5s %9s %9s %9s %s\n", "name", "source", "vertices",
-              "welded", "triangles", "skin", "infl.file", "infl.used", "renormal.", "normals");
+  std::printf("  %-28s %-10s %9s %9s %9s %5s %9s %9s %9s %-9s %s\n", "name", "source", "vertices",
+              "welded", "triangles", "skin", "infl.file", "infl.used", "renormal.", "tangents",
+              "normals");
   PrepareTotals totals;
   for (const auto& [key, i] : primitives) {
     const Part& part = character.parts[i];
     const PrepareReport& report = prepared.parts[i].report;
     totals.add(report);
-    std::printf("  %-28s %-10s %9zu %9zu %9zu %5d %9d %9d %9zu %s\n", part.name.c_str(),
+    std::printf("  %-28s %-10s %9zu %9zu %9zu %5d %9d %9d %9zu %-9s %s\n", part.name.c_str(),
                 part_source(part, i).c_str(), report.input_vertices, report.welded_groups,
                 part.mesh.triangles.size(), part.skin, part.mesh.influences_per_vertex,
-                report.influence_count, report.renormalized_weights, normals_source(part, report));
+                report.influence_count, report.renormalized_weights, tangents_source(part),
+                normals_source(part, report));
   }
   std::printf(
       "\npreparation: %zu vertices welded into %zu surface points; computed normals in "

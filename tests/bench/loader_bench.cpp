@@ -11,6 +11,7 @@
 
 #include "scenes/gltf_loader.h"
 #include "skinning/posing.h"
+#include "skinning/tangent_generation.h"
 
 namespace skinray {
 namespace {
@@ -29,6 +30,38 @@ void BM_Load(benchmark::State& state, const char* file, bool textures) {
   const auto path = model_path(file);
   if (!have(state, path)) return;
   for (auto _ : state) benchmark::DoNotOptimize(load_gltf(path, GltfLoadOptions{textures}));
+}
+
+// Loading without textures, with MikkTSpace tangents generated for every textured primitive
+// (TangentGeneration::kTextured, what `pose --tangents` asks) or for none: no shared model has
+// a normal map, so the difference is what a normal-mapped character of that size adds.
+void BM_LoadTangents(benchmark::State& state, const char* file, bool tangents) {
+  const auto path = model_path(file);
+  if (!have(state, path)) return;
+  GltfLoadOptions options;
+  options.load_textures = false;
+  if (tangents) options.tangents = TangentGeneration::kTextured;
+  for (auto _ : state) benchmark::DoNotOptimize(load_gltf(path, options));
+}
+
+// The generator alone on each primitive of the model.
+void BM_MikkTSpace(benchmark::State& state, const char* file) {
+  const auto path = model_path(file);
+  if (!have(state, path)) return;
+  const Character character = load_gltf(path, GltfLoadOptions{false});
+  std::size_t corners = 0;
+  for (auto _ : state) {
+    corners = 0;
+    for (const Part& part : character.parts) {
+      const RestMesh& mesh = part.mesh;
+      if (mesh.uvs.empty() || mesh.normals.empty()) continue;
+      const CornerTangents tangents =
+          mikktspace_corner_tangents({mesh.positions, mesh.normals, mesh.uvs, mesh.triangles});
+      corners += tangents.corners.size();
+      benchmark::DoNotOptimize(tangents.corners.data());
+    }
+  }
+  state.counters["corners"] = static_cast<double>(corners);
 }
 
 void BM_LoadAndPrepare(benchmark::State& state, const char* file) {
@@ -54,9 +87,9 @@ void BM_SampleAndPose(benchmark::State& state, const char* file, bool all_method
   const int animation = character.animations.empty() ? -1 : 0;
   const double time = animation < 0 ? 0.0 : 0.5 * character.animations[0].end_time();
   const std::array<NormalMethod, 1> exact = {NormalMethod::kExact};
-  const std::span<const NormalMethod> methods = all_methods
-                                                    ? std::span<const NormalMethod>(kLinearBlendMethods)
-                                                    : std::span<const NormalMethod>(exact);
+  const std::span<const NormalMethod> methods =
+      all_methods ? std::span<const NormalMethod>(kLinearBlendMethods)
+                  : std::span<const NormalMethod>(exact);
   std::size_t vertices = 0;
   for (const PreparedMesh& mesh : prepared.parts) vertices += mesh.vertex_count;
   for (auto _ : state) {
@@ -74,6 +107,15 @@ BENCHMARK_CAPTURE(BM_Load, CesiumMan, "CesiumMan.glb", true)->Unit(benchmark::kM
 // CesiumMan's 1024x1024 JPEG texture dominates its load time.
 BENCHMARK_CAPTURE(BM_Load, CesiumMan_no_textures, "CesiumMan.glb", false)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadTangents, CesiumMan_without, "CesiumMan.glb", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadTangents, CesiumMan_with, "CesiumMan.glb", true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadTangents, RobotExpressive_without, "RobotExpressive.glb", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LoadTangents, RobotExpressive_with, "RobotExpressive.glb", true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_MikkTSpace, CesiumMan, "CesiumMan.glb")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LoadAndPrepare, RobotExpressive, "RobotExpressive.glb")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LoadAndPrepare, CesiumMan, "CesiumMan.glb")->Unit(benchmark::kMillisecond);

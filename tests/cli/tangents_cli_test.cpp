@@ -1,0 +1,169 @@
+// Tangents as a user sees them: `info` says where each primitive's came from, and
+// `pose --rest --tangents` writes the bind pose with them for any other tool to check.
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/cli/cli_runner.h"
+#include "tests/scenes/gltf_model.h"
+#include "tests/scenes/gltf_sheet_model.h"
+
+namespace skinray {
+namespace {
+
+struct Ply {
+  std::string header;
+  std::size_t vertices = 0, faces = 0;
+  std::vector<std::vector<float>> vertex;  // the floats of each vertex
+  std::vector<glm::uvec3> triangles;
+};
+
+// A binary PLY with float vertex properties and a uchar/uint face list, as skinray writes it.
+Ply read_ply(const std::filesystem::path& path) {
+  const std::string bytes = test::read_file(path);
+  Ply ply;
+  const std::size_t end = bytes.find("end_header\n");
+  EXPECT_NE(end, std::string::npos);
+  ply.header = bytes.substr(0, end);
+  std::size_t properties = 0, at = 0;
+  bool in_vertex = false;
+  std::istringstream lines(ply.header);
+  for (std::string text; std::getline(lines, text);) {
+    std::istringstream words(text);
+    std::string word, kind;
+    words >> word >> kind;
+    if (word == "element") {
+      in_vertex = kind == "vertex";
+      (in_vertex ? ply.vertices : ply.faces) = std::stoul(text.substr(text.rfind(' ') + 1));
+    }
+    if (in_vertex && word == "property" && kind == "float") ++properties;
+  }
+  at = end + 11;
+  EXPECT_EQ(bytes.size(), at + ply.vertices * properties * 4 + ply.faces * 13);
+  if (bytes.size() != at + ply.vertices * properties * 4 + ply.faces * 13) return ply;
+  for (std::size_t v = 0; v < ply.vertices; ++v) {
+    std::vector<float> values(properties);
+    std::memcpy(values.data(), bytes.data() + at, 4 * properties);
+    at += 4 * properties;
+    ply.vertex.push_back(values);
+  }
+  for (std::size_t f = 0; f < ply.faces; ++f) {
+    uint32_t index[3];
+    std::memcpy(index, bytes.data() + at + 1, 12);
+    at += 13;
+    ply.triangles.emplace_back(index[0], index[1], index[2]);
+  }
+  return ply;
+}
+
+std::string quoted(const std::filesystem::path& path) {
+  std::string text = "'";
+  text += path.string();
+  text += "'";
+  return text;
+}
+
+TEST(TangentsCli, PoseRestTangentsWritesTheReferenceMikkTSpaceFrames) {
+  const std::filesystem::path dir = test::fresh_test_folder();
+  const test::ReferenceMesh sheet = test::reference_mesh("mirrored_sheet");
+  test::sheet_model(sheet, {}).write_gltf(dir / "sheet.gltf");
+  const test::CliRun pose =
+      test::run_skinray("pose --rest --tangents " + quoted(dir / "sheet.gltf") + " --out " +
+                        quoted(dir / "rest.ply"));
+  ASSERT_EQ(pose.exit_code, 0) << pose.all();
+  EXPECT_NE(pose.out.find("bind pose, tangents in 1 of them"), std::string::npos) << pose.out;
+  const Ply ply = read_ply(dir / "rest.ply");
+  EXPECT_NE(ply.header.find("property float tx\nproperty float ty\nproperty float tz\n"
+                            "property float tw\n"),
+            std::string::npos)
+      << ply.header;
+  EXPECT_NE(ply.header.find("comment tx ty tz tw: the tangent and its handedness"),
+            std::string::npos);
+  ASSERT_EQ(ply.triangles.size(), sheet.positions.size() / 3);
+  ASSERT_EQ(ply.vertices, test::rest_mesh(sheet, true).positions.size() + 5);  // mirror line
+  // Each corner, through the written faces: the file's position, normal and the reference's
+  // tangent.
+  std::vector<glm::vec4> corners;
+  for (std::size_t t = 0; t < ply.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::vector<float>& v = ply.vertex[ply.triangles[t][k]];
+      ASSERT_EQ(v.size(), 10u);
+      const std::size_t c = 3 * t + k;
+      EXPECT_EQ(glm::vec3(v[0], v[1], v[2]), sheet.positions[c]) << c;
+      EXPECT_NEAR(glm::dot(glm::vec3(v[3], v[4], v[5]), glm::normalize(sheet.normals[c])), 1.0f,
+                  1e-6f)
+          << c;
+      corners.emplace_back(v[6], v[7], v[8], v[9]);
+    }
+  test::expect_reference_tangents(sheet, corners, "pose --rest");
+}
+
+TEST(TangentsCli, PoseRestTangentsOfPrimitivesWithoutUvsAreZero) {
+  const std::filesystem::path dir = test::fresh_test_folder();
+  test::make_two_bone_model().write_gltf(dir / "m.gltf");
+  const test::CliRun pose = test::run_skinray("pose --rest --tangents " + quoted(dir / "m.gltf") +
+                                              " --out " + quoted(dir / "rest.ply"));
+  ASSERT_EQ(pose.exit_code, 0) << pose.all();
+  const Ply ply = read_ply(dir / "rest.ply");
+  ASSERT_EQ(ply.vertices, 9u);
+  for (const std::vector<float>& v : ply.vertex) {
+    ASSERT_EQ(v.size(), 10u);
+    EXPECT_EQ(glm::vec4(v[6], v[7], v[8], v[9]), glm::vec4(0.0f));
+  }
+  // The bind pose is the file's data: the quad's first vertex as stored, (1, 0, 0).
+  EXPECT_EQ(glm::vec3(ply.vertex[0][0], ply.vertex[0][1], ply.vertex[0][2]),
+            glm::vec3(1.0f, 0.0f, 0.0f));
+}
+
+TEST(TangentsCli, BadCombinationsExitTwoBeforeWriting) {
+  const std::filesystem::path dir = test::fresh_test_folder();
+  test::sheet_model(test::reference_mesh("mirrored_sheet"), {}).write_gltf(dir / "sheet.gltf");
+  const std::string model = quoted(dir / "sheet.gltf");
+  const struct {
+    std::string arguments, message;
+  } cases[] = {
+      {"--tangents --method exact --out " + quoted(dir / "a.ply"), "--tangents needs --rest"},
+      {"--rest --tangents --out " + quoted(dir / "a.obj"), "OBJ has no tangent attribute"},
+      {"--rest --method exact --out " + quoted(dir / "a.ply"), "--method does not apply"},
+      {"--out " + quoted(dir / "a.ply"), "--method is required (or --rest for the bind pose)"},
+  };
+  for (const auto& c : cases) {
+    const test::CliRun run = test::run_skinray("pose " + model + " " + c.arguments);
+    EXPECT_EQ(run.exit_code, 2) << c.arguments << "\n" << run.all();
+    EXPECT_NE(run.err.find(c.message), std::string::npos) << c.arguments << "\n" << run.err;
+  }
+  EXPECT_EQ(test::files_in(dir), (std::vector<std::string>{"sheet.gltf"}));
+}
+
+TEST(TangentsCli, InfoSaysWhereEachPrimitivesTangentsCameFrom) {
+  const std::filesystem::path dir = test::fresh_test_folder();
+  const test::ReferenceMesh sheet = test::reference_mesh("mirrored_sheet");
+  test::sheet_model(sheet, {}).write_gltf(dir / "generated.gltf");
+  test::SheetSpec with_file_tangents;
+  with_file_tangents.tangents.assign(4 * test::rest_mesh(sheet, true).positions.size(), 1.0f);
+  test::sheet_model(sheet, with_file_tangents).write_gltf(dir / "file.gltf");
+  test::SheetSpec plain;
+  plain.normal_map = false;
+  test::sheet_model(sheet, plain).write_gltf(dir / "plain.gltf");
+  for (const auto& [file, source] : {std::pair<std::string, std::string>{"generated", "generated"},
+                                     {"file", "file"},
+                                     {"plain", "none"}}) {
+    const test::CliRun info = test::run_skinray("info " + quoted(dir / (file + ".gltf")));
+    ASSERT_EQ(info.exit_code, 0) << info.all();
+    EXPECT_NE(info.out.find(" tangents  normals\n"), std::string::npos) << info.out;
+    const std::size_t row = info.out.find("\n  sheet ");
+    ASSERT_NE(row, std::string::npos) << info.out;
+    const std::string line = info.out.substr(row + 1, info.out.find('\n', row + 1) - row - 1);
+    EXPECT_NE(line.find(" " + source + " "), std::string::npos) << file << ": " << line;
+    EXPECT_NE(info.out.find(file == "plain" ? "materials    1 (0 with a normal map)"
+                                            : "materials    1 (1 with a normal map)"),
+              std::string::npos)
+        << info.out;
+  }
+}
+
+}  // namespace
+}  // namespace skinray
