@@ -86,6 +86,22 @@ struct RestMesh {
   const std::vector<glm::vec2>& normal_map_texcoords() const {
     return normal_map_uvs.empty() ? uvs : normal_map_uvs;
   }
+
+  // Appends a copy of vertex v, every per-vertex attribute with it; returns its index.
+  uint32_t append_copy(uint32_t v) {
+    const uint32_t copy = static_cast<uint32_t>(positions.size());
+    positions.push_back(positions[v]);
+    if (!normals.empty()) normals.push_back(normals[v]);
+    if (!uvs.empty()) uvs.push_back(uvs[v]);
+    if (!normal_map_uvs.empty()) normal_map_uvs.push_back(normal_map_uvs[v]);
+    if (!tangents.empty()) tangents.push_back(tangents[v]);
+    const std::size_t k = static_cast<std::size_t>(influences_per_vertex);
+    for (std::size_t i = 0; i < k; ++i) {
+      joints.push_back(joints[v * k + i]);
+      weights.push_back(weights[v * k + i]);
+    }
+    return copy;
+  }
 };
 
 // 8-bit samples: sRGB-encoded colour as a base colour texture, linear data as a normal map.

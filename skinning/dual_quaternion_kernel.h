@@ -211,20 +211,50 @@ struct DualQuaternionBlend {
             a.z + 2.0f * (b.z + c.z + d.z) - f * p.z};
   }
 
+  // exact: |r|^2 J t1 and |r|^2 J t2 for the rest frame (t1, t2) = tangent_frame(n').
+  template <class L>
+  [[gnu::always_inline]] static void jacobian_frame(const Sums<L>& s, const Vec3<L>& v,
+                                                    const Vec3<L>& p, const Vec3<L>& rest_n,
+                                                    Vec3<L>& j1, Vec3<L>& j2) {
+    Vec3<L> t1, t2;
+    rest_tangent_frame(rest_n, t1, t2);
+    L m[3][3];
+    expand_symmetric(s.s, m);
+    const Vec3<L> u = times(m, v);
+    L g1[3], g2[3];
+    renormalized(s.g1, s.sa, u, g1), renormalized(s.g2, s.sb, u, g2);
+    j1 = scaled_jacobian(s, u, p, t1, g1, s.dr1, s.de1);
+    j2 = scaled_jacobian(s, u, p, t2, g2, s.dr2, s.de2);
+  }
+
+  // The method's posed tangent direction (not normalized) for the rest tangent
+  // t = c t1 + d t2: exact J t (= c J t1 + d J t2, J being linear), rotation the blended
+  // rotation of S t (what engines do).
+  template <class L>
+  [[gnu::always_inline]] static Vec3<L> tangent(const Sums<L>& s, const Vec3<L>& v,
+                                                const Vec3<L>& p, const Vec3<L>& rest_n, L c, L d) {
+    if constexpr (M == NormalMethod::kExact) {
+      Vec3<L> j1, j2;
+      jacobian_frame(s, v, p, rest_n, j1, j2);
+      return {c * j1.x + d * j2.x, c * j1.y + d * j2.y, c * j1.z + d * j2.z};
+    } else {
+      Vec3<L> t1, t2;
+      rest_tangent_frame(rest_n, t1, t2);
+      L m[3][3], rot[3][3];
+      expand_symmetric(s.s, m);
+      scaled_rotation(s.r, rot);
+      return times(
+          rot, times(m, Vec3<L>{c * t1.x + d * t2.x, c * t1.y + d * t2.y, c * t1.z + d * t2.z}));
+    }
+  }
+
   // The method's normal at rest position v (posed: p) with rest normal n'.
   template <class L>
   [[gnu::always_inline]] static NormalSample<L> normal(const Sums<L>& s, const Vec3<L>& v,
                                                        const Vec3<L>& p, const Vec3<L>& rest_n) {
     if constexpr (M == NormalMethod::kExact) {
-      Vec3<L> t1, t2;
-      rest_tangent_frame(rest_n, t1, t2);
-      L m[3][3];
-      expand_symmetric(s.s, m);
-      const Vec3<L> u = times(m, v);
-      L g1[3], g2[3];
-      renormalized(s.g1, s.sa, u, g1), renormalized(s.g2, s.sb, u, g2);
-      const Vec3<L> j1 = scaled_jacobian(s, u, p, t1, g1, s.dr1, s.de1);
-      const Vec3<L> j2 = scaled_jacobian(s, u, p, t2, g2, s.dr2, s.de2);
+      Vec3<L> j1, j2;
+      jacobian_frame(s, v, p, rest_n, j1, j2);
       const Vec3<L> n = cross(j1, j2);
       return {n.x, n.y, n.z, dot(j1, j1) * dot(j2, j2)};
     } else {  // kRotation

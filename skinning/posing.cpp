@@ -8,6 +8,7 @@
 #include <string>
 
 #include "skinning/animation.h"
+#include "skinning/tangent_generation.h"
 
 namespace skinray {
 
@@ -36,13 +37,49 @@ void run_job(const SkinningJob& job, const ParallelRanges& parallel, SkinningCou
     job.Run(counters);
     return;
   }
-  std::atomic<std::size_t> fallbacks{0};
+  std::atomic<std::size_t> fallbacks{0}, tangent_fallbacks{0};
   parallel(n, [&](std::size_t begin, std::size_t end) {
     SkinningCounters range;
     job.Run(begin, end, &range);
     fallbacks += range.fallback_vertices;
+    tangent_fallbacks += range.tangent_fallback_vertices;
   });
   counters->fallback_vertices += fallbacks;
+  counters->tangent_fallback_vertices += tangent_fallbacks;
+}
+
+// The recomputed method's tangents: MikkTSpace on the posed mesh (positions relative to the
+// frame origin), its recomputed normals and the rest mesh's normal-map UVs. Each vertex takes
+// the frame of its first corner (tangents generated at load give every vertex one frame, and
+// UVs do not move). Returns how many vertices got tangent_frame(N)'s t1 instead: those in no
+// triangle, or all of them when the mesh has no UVs (its tangents came from the file).
+std::size_t recomputed_tangents(const RestMesh& rest, const Vec3Soa& positions,
+                                const Vec3Soa& normals, Vec3Soa& out) {
+  const std::size_t n = positions.size();
+  out.resize(n);
+  std::vector<bool> set(n, false);
+  const std::vector<glm::vec2>& uvs = rest.normal_map_texcoords();
+  if (uvs.size() == n) {
+    std::vector<glm::vec3> p(n), nn(n);
+    for (std::size_t v = 0; v < n; ++v) p[v] = positions[v], nn[v] = normals[v];
+    const CornerTangents corners = mikktspace_corner_tangents({p, nn, uvs, rest.triangles});
+    for (std::size_t t = 0; t < rest.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t v = rest.triangles[t][k];
+        if (set[v]) continue;
+        set[v] = true;
+        const glm::vec4 c = corners.corners[3 * t + k];
+        out.x[v] = c.x, out.y[v] = c.y, out.z[v] = c.z;
+      }
+  }
+  std::size_t fallbacks = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (set[v]) continue;
+    const glm::vec3 t1 = tangent_frame(normals[v]).t1;
+    out.x[v] = t1.x, out.y[v] = t1.y, out.z[v] = t1.z;
+    ++fallbacks;
+  }
+  return fallbacks;
 }
 
 }  // namespace
@@ -168,8 +205,8 @@ FramePose sample_frame_pose(const Character& character, int animation, double ti
 }
 
 PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose& pose,
-                              std::span<const NormalMethod> methods,
-                              const ParallelRanges& parallel) {
+                              std::span<const NormalMethod> methods, const ParallelRanges& parallel,
+                              bool tangents) {
   PosedCharacter out;
   out.parts.resize(prepared.parts.size());
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
@@ -202,6 +239,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
     std::string why;
     if (!job.Validate(&why))
       throw InputError(part_label(*prepared.character, p) + ": cannot be posed: " + why);
+    const bool part_tangents = tangents && !mesh.tangent_c.empty() && !mesh.flat_shaded;
     bool positions_done = false;
     for (NormalMethod m : kAllMethods) {
       if (!want[method_index(m)] || m == NormalMethod::kRecomputed || m == NormalMethod::kLimit ||
@@ -211,11 +249,18 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       normals.resize(n);
       job.method = m;
       job.out_nx = normals.x, job.out_ny = normals.y, job.out_nz = normals.z;
+      if (part_tangents) {
+        Vec3Soa& t = posed.tangents[method_index(m)];
+        t.resize(n);
+        job.out_tx = t.x, job.out_ty = t.y, job.out_tz = t.z;
+      }
       SkinningCounters counters;
       run_job(job, parallel, &counters);
       out.fallback_vertices[method_index(m)] += counters.fallback_vertices;
+      out.tangent_fallback_vertices[method_index(m)] += counters.tangent_fallback_vertices;
       positions_done = true;
     }
+    job.out_tx = job.out_ty = job.out_tz = {};
     if (!positions_done) {
       job.method = NormalMethod::kRecomputed;  // positions only
       SkinningCounters counters;
@@ -260,6 +305,9 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
         if (i != recomputed) posed.normals[i] = normals;
         out.fallback_vertices[i] += fallbacks;
       }
+      if (part_tangents && want[recomputed])
+        out.tangent_fallback_vertices[recomputed] += recomputed_tangents(
+            prepared.character->parts[p].mesh, relative, normals, posed.tangents[recomputed]);
     }
 
     posed.positions.resize(n);
@@ -280,9 +328,9 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
 
 PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
                        std::span<const NormalMethod> methods, const ParallelRanges& parallel,
-                       SkinningModel skinning) {
+                       SkinningModel skinning, bool tangents) {
   return pose_character(prepared, sample_frame_pose(*prepared.character, animation, time, skinning),
-                        methods, parallel);
+                        methods, parallel, tangents);
 }
 
 }  // namespace skinray

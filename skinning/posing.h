@@ -95,11 +95,16 @@ struct Vec3Soa {
 struct PosedPart {
   Vec3Soa positions;                          // world space
   std::array<Vec3Soa, kMethodCount> normals;  // indexed by method_index; empty if not asked
+  // With tangents asked for, where the part has a rest tangent frame: each method's posed unit
+  // tangent, orthogonal to its normal (SkinningJob's out_t*; recomputed: MikkTSpace on the
+  // posed mesh). The handedness is the rest one, PreparedMesh::tangent_w.
+  std::array<Vec3Soa, kMethodCount> tangents;
 };
 
 struct PosedCharacter {
   std::vector<PosedPart> parts;                               // parallel to character->parts
   std::array<std::size_t, kMethodCount> fallback_vertices{};  // per method
+  std::array<std::size_t, kMethodCount> tangent_fallback_vertices{};  // per method
   Bounds bounds{glm::vec3(0.0f), glm::vec3(0.0f)};  // of all posed positions (none: the origin)
 };
 
@@ -115,14 +120,16 @@ struct PosedCharacter {
 using ParallelRanges = std::function<void(
     std::size_t count, const std::function<void(std::size_t begin, std::size_t end)>& body)>;
 
+// `tangents`: also the posed tangents of every method but kLimit, in the parts that have a rest
+// tangent frame (not flat-shaded ones).
 PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose& pose,
                               std::span<const NormalMethod> methods,
-                              const ParallelRanges& parallel = {});
+                              const ParallelRanges& parallel = {}, bool tangents = false);
 
 // The prepared character posed at `time` of `animation` (-1: rest pose) by `skinning`:
 // sample_frame_pose, then pose_character. What every command and the turntable loop call.
 PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
                        std::span<const NormalMethod> methods, const ParallelRanges& parallel = {},
-                       SkinningModel skinning = SkinningModel::kLinearBlend);
+                       SkinningModel skinning = SkinningModel::kLinearBlend, bool tangents = false);
 
 }  // namespace skinray

@@ -45,6 +45,9 @@ void validate(const RestMesh& mesh, const PrepareOptions& options, const std::st
   if (!mesh.normals.empty() && mesh.normals.size() != n)
     throw InputError(what + ": " + std::to_string(mesh.normals.size()) + " normals for " +
                      std::to_string(n) + " vertices");
+  if (!mesh.tangents.empty() && mesh.tangents.size() != n)
+    throw InputError(what + ": " + std::to_string(mesh.tangents.size()) + " tangents for " +
+                     std::to_string(n) + " vertices");
   const std::size_t slots = n * static_cast<std::size_t>(mesh.influences_per_vertex);
   if (mesh.joints.size() != slots || mesh.weights.size() != slots)
     throw InputError(what + ": joints/weights arrays do not match " + std::to_string(n) +
@@ -199,7 +202,6 @@ std::size_t area_weighted_normals(const float* x, const float* y, const float* z
 }
 
 RestMesh split_shared_vertices(const RestMesh& mesh, std::vector<uint32_t>* source_vertex) {
-  const std::size_t k = static_cast<std::size_t>(mesh.influences_per_vertex);
   RestMesh out = mesh;
   std::vector<uint8_t> used(mesh.positions.size(), 0);
   for (glm::uvec3& t : out.triangles)
@@ -209,15 +211,8 @@ RestMesh split_shared_vertices(const RestMesh& mesh, std::vector<uint32_t>* sour
         used[v] = 1;
         continue;
       }
-      t[c] = static_cast<unsigned>(out.positions.size());
       if (source_vertex) source_vertex->push_back(static_cast<uint32_t>(v));
-      out.positions.push_back(mesh.positions[v]);
-      if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
-      if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs[v]);
-      for (std::size_t i = 0; i < k; ++i) {
-        out.joints.push_back(mesh.joints[v * k + i]);
-        out.weights.push_back(mesh.weights[v * k + i]);
-      }
+      t[c] = out.append_copy(static_cast<uint32_t>(v));
     }
   return out;
 }
@@ -369,6 +364,24 @@ PreparedMesh prepare_rest_mesh(const RestMesh& input, const PrepareOptions& opti
   out.weight.assign(total, 0.0f);
   out.grad_t1.assign(gradient_total, 0.0f);
   out.grad_t2.assign(gradient_total, 0.0f);
+  if (!mesh.tangents.empty()) {
+    out.tangent_c.resize(n), out.tangent_s.resize(n), out.tangent_w.resize(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const glm::dvec3 normal(out.nx[v], out.ny[v], out.nz[v]);
+      const TangentFrame frame = tangent_frame(glm::vec3(normal));
+      const glm::dvec3 t(mesh.tangents[v]);
+      const glm::dvec3 in_plane = t - glm::dot(t, normal) * normal;  // Gram-Schmidt
+      const double length = glm::length(in_plane);
+      if (!(length > 1e-6 * glm::length(t)) || !std::isfinite(length)) {
+        ++report.degenerate_tangents;
+        out.tangent_c[v] = 1.0f, out.tangent_s[v] = 0.0f, out.tangent_w[v] = 1.0f;
+        continue;
+      }
+      out.tangent_c[v] = static_cast<float>(glm::dot(in_plane, glm::dvec3(frame.t1)) / length);
+      out.tangent_s[v] = static_cast<float>(glm::dot(in_plane, glm::dvec3(frame.t2)) / length);
+      out.tangent_w[v] = mesh.tangents[v].w < 0.0f ? -1.0f : 1.0f;
+    }
+  }
   for (std::size_t v = 0; v < n; ++v) {
     const TangentFrame frame = tangent_frame(glm::vec3(out.nx[v], out.ny[v], out.nz[v]));
     const glm::dvec3 t1(frame.t1), t2(frame.t2);
@@ -406,6 +419,7 @@ void PrepareTotals::add(const PrepareReport& r) {
   sum.dropped_gradient_max = std::max(sum.dropped_gradient_max, r.dropped_gradient_max);
   sum.dropped_gradient_sum += r.dropped_gradient_sum;
   sum.hard_edge_vertices += r.hard_edge_vertices;
+  sum.degenerate_tangents += r.degenerate_tangents;
   sum.influence_count = std::max(sum.influence_count, r.influence_count);
 }
 

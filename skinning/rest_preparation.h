@@ -52,6 +52,9 @@ struct PrepareReport {
   double dropped_gradient_sum = 0.0;     // sum of |g| dropped over all vertices
   std::size_t hard_edge_vertices = 0;    // authored normal > hard_edge_degrees from face average
   int influence_count = 0;               // slots per vertex after extension (<= cap)
+  // Of the input's tangents: zero, or along the normal (no tangent-plane part left): those
+  // vertices take tangent_frame(n)'s t1 and w = +1.
+  std::size_t degenerate_tangents = 0;
 };
 
 // Reports of several parts as one: counts added, maxima (dropped_gradient_max,
@@ -81,8 +84,13 @@ struct PreparedMesh {
   // gradient arrays hold gradient_slots() = K - 1 slots, a quarter less of the exact method's
   // gradient traffic at K = 4 (skinning/README.md, "The skinning loop"). Else all K.
   bool implied_last_gradient = false;
-  std::vector<float> grad_t1;         // a_k = g_k . t1 (tangent_frame(n)), gradient_slots() slots
-  std::vector<float> grad_t2;         // b_k = g_k . t2
+  std::vector<float> grad_t1;  // a_k = g_k . t1 (tangent_frame(n)), gradient_slots() slots
+  std::vector<float> grad_t2;  // b_k = g_k . t2
+  // The rest tangent frame where the input has tangents (RestMesh::tangents; empty otherwise):
+  // the tangent Gram-Schmidt orthonormalized against the rest normal, as its coordinates in
+  // tangent_frame(n) (t = tangent_c t1 + tangent_s t2, so that the loop rebuilds it from the
+  // frame it already has), and the handedness w = +-1: bitangent b = w (n x t).
+  std::vector<float> tangent_c, tangent_s, tangent_w;
   std::vector<glm::uvec3> triangles;  // as in the input (original vertex indices)
   std::vector<uint32_t> weld_group;   // vertex -> welded surface point, 0..weld_group_count-1
   std::size_t weld_group_count = 0;

@@ -30,34 +30,44 @@ max_joint_index(const uint16_t* __restrict joint, std::size_t count) {
 // to memory-bound at this size).
 constexpr std::size_t kStreamVertices = std::size_t{1} << 18;
 
-// Double-precision normal of one vertex by `method` of `skinning` (no fallback), for the rare
-// vertices whose fast result was degenerate: the kernels' formulas with double lanes.
-kernel::NormalSample<double> vertex_normal(const KernelArgs& args, SkinningModel skinning,
-                                           int k_count, std::size_t v, NormalMethod method) {
-  const kernel::ScalarIo<double> io{args};
-  return kernel::with_kernel_params(k_count, method, [&]<int K, NormalMethod M>() {
-    const auto sample = [&]<class Model>() {
-      const kernel::Vec3<double> rest{io.load(args.x, v), io.load(args.y, v), io.load(args.z, v)};
-      const kernel::Vec3<double> rest_n{io.load(args.nx, v), io.load(args.ny, v),
-                                        io.load(args.nz, v)};
-      const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
-      return Model::normal(sums, rest, Model::position(sums, rest), rest_n);
-    };
-    const auto of_model = [&]<template <NormalMethod, bool> class Model>() {
+// Calls f.template operator()<K, Model>() with the kernel model of `skinning` for `method`
+// (LinearBlend or DualQuaternionBlend; exact with its last gradient implied when the rest data
+// is so laid out) and a run-time influence count; R{} for kRecomputed and for a method the
+// model does not have. Resolves the loop's template parameters for the per-vertex code here.
+template <class R, class F>
+R with_model(const KernelArgs& args, SkinningModel skinning, int k_count, NormalMethod method,
+             F&& f) {
+  return kernel::with_kernel_params(k_count, method, [&]<int K, NormalMethod M>() -> R {
+    const auto of_model = [&]<template <NormalMethod, bool> class Model>() -> R {
       if constexpr (M == NormalMethod::kRecomputed ||
                     !skinning_has_method(Model<M, false>::kSkinning, M)) {
-        return kernel::NormalSample<double>{};
+        return R{};
       } else if constexpr (M == NormalMethod::kExact) {
-        if (args.implied_last_gradient) return sample.template operator()<Model<M, true>>();
-        return sample.template operator()<Model<M, false>>();
+        if (args.implied_last_gradient) return f.template operator()<K, Model<M, true>>();
+        return f.template operator()<K, Model<M, false>>();
       } else {
-        return sample.template operator()<Model<M, false>>();
+        return f.template operator()<K, Model<M, false>>();
       }
     };
     if (skinning == SkinningModel::kDualQuaternion)
       return of_model.template operator()<kernel::DualQuaternionBlend>();
     return of_model.template operator()<kernel::LinearBlend>();
   });
+}
+
+// Double-precision normal of one vertex by `method` of `skinning` (no fallback), for the rare
+// vertices whose fast result was degenerate: the kernels' formulas with double lanes.
+kernel::NormalSample<double> vertex_normal(const KernelArgs& args, SkinningModel skinning,
+                                           int k_count, std::size_t v, NormalMethod method) {
+  const kernel::ScalarIo<double> io{args};
+  return with_model<kernel::NormalSample<double>>(
+      args, skinning, k_count, method, [&]<int K, class Model>() {
+        const kernel::Vec3<double> rest{io.load(args.x, v), io.load(args.y, v), io.load(args.z, v)};
+        const kernel::Vec3<double> rest_n{io.load(args.nx, v), io.load(args.ny, v),
+                                          io.load(args.nz, v)};
+        const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
+        return Model::normal(sums, rest, Model::position(sums, rest), rest_n);
+      });
 }
 
 // The documented fallback chain for vertices the kernel left at (0, 0, 0).
@@ -90,6 +100,43 @@ void fix_zero_normals(const KernelArgs& args, SkinningModel skinning, int k_coun
   }
 }
 
+struct TangentArgs {
+  const float *c, *d;  // rest tangent t = c t1 + d t2
+  float *x, *y, *z;    // posed unit tangents
+};
+
+// The posed tangents of vertices [begin, end) by `method`, after the loop wrote their positions
+// and unit normals: the model's tangent formula on the same influence sums (one vertex at a
+// time, as the loop's formulas over float lanes), orthonormalized against the posed normal.
+// Returns how many had no part off the normal (given tangent_frame(N)'s t1).
+std::size_t posed_tangents(const KernelArgs& args, const TangentArgs& out, SkinningModel skinning,
+                           int k_count, NormalMethod method, std::size_t begin, std::size_t end) {
+  const kernel::ScalarIo<float> io{args};
+  return with_model<std::size_t>(args, skinning, k_count, method, [&]<int K, class Model>() {
+    std::size_t fallbacks = 0;
+    for (std::size_t v = begin; v < end; ++v) {
+      const kernel::Vec3<float> rest{args.x[v], args.y[v], args.z[v]};
+      const kernel::Vec3<float> rest_n{args.nx[v], args.ny[v], args.nz[v]};
+      const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
+      const kernel::Vec3<float> p{args.ox[v], args.oy[v], args.oz[v]};
+      const kernel::Vec3<float> t = Model::tangent(sums, rest, p, rest_n, out.c[v], out.d[v]);
+      const glm::vec3 n(args.onx[v], args.ony[v], args.onz[v]);
+      glm::vec3 tangent(t.x, t.y, t.z);
+      const float scale2 = glm::dot(tangent, tangent);
+      tangent -= glm::dot(tangent, n) * n;
+      const float len2 = glm::dot(tangent, tangent);
+      if (kernel::normal_is_defined(len2, scale2) && std::isfinite(len2)) {
+        tangent /= std::sqrt(len2);
+      } else {
+        tangent = tangent_frame(n).t1;
+        ++fallbacks;
+      }
+      out.x[v] = tangent.x, out.y[v] = tangent.y, out.z[v] = tangent.z;
+    }
+    return fallbacks;
+  });
+}
+
 // The loop reads one triangle of S: the other must agree (to float rounding of a symmetric
 // double matrix).
 bool symmetric(const glm::mat3& s) {
@@ -120,6 +167,8 @@ void SkinningJob::SetRest(const PreparedMesh& mesh) {
   grad_t1 = mesh.grad_t1;
   grad_t2 = mesh.grad_t2;
   implied_last_gradient = mesh.implied_last_gradient;
+  rest_tc = mesh.tangent_c;
+  rest_td = mesh.tangent_s;
 }
 
 // Everything Validate() checks, with the joint indices only of vertices [begin, end), so that
@@ -128,8 +177,8 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
                          std::string* why) {
   const auto& [skinning, method, kernel, bones, bone_normals, bone_dqs, vertex_count,
                influence_count, rest_x, rest_y, rest_z, rest_nx, rest_ny, rest_nz, joint, weight,
-               grad_t1, grad_t2, implied_last_gradient, out_x, out_y, out_z, out_nx, out_ny,
-               out_nz] = job;
+               grad_t1, grad_t2, implied_last_gradient, out_x, out_y, out_z, out_nx, out_ny, out_nz,
+               rest_tc, rest_td, out_tx, out_ty, out_tz] = job;
   auto fail = [why](std::string message) {
     if (why) *why = std::move(message);
     return false;
@@ -153,6 +202,14 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
       return fail("rest normals are not vertex_count long");
     if (out_nx.size() != n || out_ny.size() != n || out_nz.size() != n)
       return fail("output normals are not vertex_count long");
+  }
+  if (!out_tx.empty() || !out_ty.empty() || !out_tz.empty()) {
+    if (method == NormalMethod::kRecomputed)
+      return fail("recomputed tangents come from the posed mesh, not the loop");
+    if (out_tx.size() != n || out_ty.size() != n || out_tz.size() != n)
+      return fail("output tangents are not vertex_count long");
+    if (rest_tc.size() != n || rest_td.size() != n)
+      return fail("rest tangents are not vertex_count long");
   }
   const std::size_t gradient_slots =
       n * static_cast<std::size_t>(gradient_slot_count(influence_count, implied_last_gradient));
@@ -237,8 +294,16 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
           ? kernel::skin_avx512(skinning, args, influence_count, method, begin, end)
           : kernel::skin_portable(chosen, skinning, args, influence_count, method, begin, end);
   if (bad > 0) fix_zero_normals(args, skinning, influence_count, method, begin, end);
+  std::size_t tangent_fallbacks = 0;
+  if (!out_tx.empty()) {
+    const TangentArgs tangents{rest_tc.data(), rest_td.data(), out_tx.data(), out_ty.data(),
+                               out_tz.data()};
+    tangent_fallbacks =
+        posed_tangents(args, tangents, skinning, influence_count, method, begin, end);
+  }
   if (counters) {
     counters->fallback_vertices += bad;
+    counters->tangent_fallback_vertices += tangent_fallbacks;
     counters->kernel = chosen;
   }
   return true;

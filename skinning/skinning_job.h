@@ -53,6 +53,9 @@ inline constexpr float kDegenerateSine2 = 1e-12f;  // sine of 1e-6
 // What a run did.
 struct SkinningCounters {
   std::size_t fallback_vertices = 0;
+  // Vertices whose posed tangent had no part left off the normal (or was zero): they get
+  // tangent_frame(N)'s t1, a valid if arbitrary direction.
+  std::size_t tangent_fallback_vertices = 0;
   // The kernel the last Run() used (kAuto: no run yet). Not merged by callers that sum
   // counters over threads.
   SkinningKernel kernel = SkinningKernel::kAuto;
@@ -88,6 +91,15 @@ struct SkinningJob {
   std::span<float> out_x, out_y, out_z;
   std::span<float> out_nx, out_ny, out_nz;
 
+  // Optional, for tangent frames: the rest tangent t = c t1 + d t2 in tangent_frame(n')
+  // (PreparedMesh::tangent_c, tangent_s), and the posed unit tangents, vertex_count long each.
+  // The posed tangent is the method's (exact J t; eq2, eq3 and blended A t; rotation the
+  // blended rotation of S t) orthonormalized against the method's posed normal, so that with
+  // the rest handedness w, B = w (N x T) completes the frame. All empty: no tangents, and the
+  // loop runs exactly as without them. Not for kRecomputed (posing.h generates those).
+  std::span<const float> rest_tc, rest_td;
+  std::span<float> out_tx, out_ty, out_tz;
+
   // True when every span has the right length and every joint index is inside `bones`.
   // On false, `why` (if given) says what is wrong.
   bool Validate(std::string* why = nullptr) const;
@@ -97,7 +109,7 @@ struct SkinningJob {
   // influence arrays are slot-major, so a vertex range is not a sub-span).
   bool Run(std::size_t begin, std::size_t end, SkinningCounters* counters = nullptr) const;
 
-  // Fills the rest-data spans from a prepared mesh.
+  // Fills the rest-data spans from a prepared mesh (its tangent frame too, when it has one).
   void SetRest(const PreparedMesh& mesh);
 };
 

@@ -98,15 +98,8 @@ struct LinearBlend {
     const L a10 = s.a[1][0], a11 = s.a[1][1], a12 = s.a[1][2];
     const L a20 = s.a[2][0], a21 = s.a[2][1], a22 = s.a[2][2];
     if constexpr (M == NormalMethod::kExact) {
-      Vec3<L> t1, t2;
-      rest_tangent_frame(rest_n, t1, t2);
-      // J t = A t + sum_i a_i (p_i - v).
-      const Vec3<L> j1{a00 * t1.x + a01 * t1.y + a02 * t1.z + moment(s.s1[0], s.sa, p.x),
-                       a10 * t1.x + a11 * t1.y + a12 * t1.z + moment(s.s1[1], s.sa, p.y),
-                       a20 * t1.x + a21 * t1.y + a22 * t1.z + moment(s.s1[2], s.sa, p.z)};
-      const Vec3<L> j2{a00 * t2.x + a01 * t2.y + a02 * t2.z + moment(s.s2[0], s.sb, p.x),
-                       a10 * t2.x + a11 * t2.y + a12 * t2.z + moment(s.s2[1], s.sb, p.y),
-                       a20 * t2.x + a21 * t2.y + a22 * t2.z + moment(s.s2[2], s.sb, p.z)};
+      Vec3<L> j1, j2;
+      jacobian_frame(s, p, rest_n, j1, j2);
       const Vec3<L> n = cross(j1, j2);
       return {n.x, n.y, n.z, dot(j1, j1) * dot(j2, j2)};
     } else if constexpr (M == NormalMethod::kEq2) {
@@ -121,6 +114,41 @@ struct LinearBlend {
     } else {  // kBlended
       return {a00 * rx + a01 * ry + a02 * rz, a10 * rx + a11 * ry + a12 * rz,
               a20 * rx + a21 * ry + a22 * rz, frobenius2(s.a)};
+    }
+  }
+
+  // exact: J t1 and J t2 for the rest frame (t1, t2) = tangent_frame(n'), at posed position p.
+  template <class L>
+  [[gnu::always_inline]] static void jacobian_frame(const Sums<L>& s, const Vec3<L>& p,
+                                                    const Vec3<L>& rest_n, Vec3<L>& j1,
+                                                    Vec3<L>& j2) {
+    const L a00 = s.a[0][0], a01 = s.a[0][1], a02 = s.a[0][2];
+    const L a10 = s.a[1][0], a11 = s.a[1][1], a12 = s.a[1][2];
+    const L a20 = s.a[2][0], a21 = s.a[2][1], a22 = s.a[2][2];
+    Vec3<L> t1, t2;
+    rest_tangent_frame(rest_n, t1, t2);
+    // J t = A t + sum_i a_i (p_i - v).
+    j1 = {a00 * t1.x + a01 * t1.y + a02 * t1.z + moment(s.s1[0], s.sa, p.x),
+          a10 * t1.x + a11 * t1.y + a12 * t1.z + moment(s.s1[1], s.sa, p.y),
+          a20 * t1.x + a21 * t1.y + a22 * t1.z + moment(s.s1[2], s.sa, p.z)};
+    j2 = {a00 * t2.x + a01 * t2.y + a02 * t2.z + moment(s.s2[0], s.sb, p.x),
+          a10 * t2.x + a11 * t2.y + a12 * t2.z + moment(s.s2[1], s.sb, p.y),
+          a20 * t2.x + a21 * t2.y + a22 * t2.z + moment(s.s2[2], s.sb, p.z)};
+  }
+
+  // The method's posed tangent (not normalized) for the rest tangent t = c t1 + d t2: exact J t
+  // (= c J t1 + d J t2, J being linear), the others A t (what engines do).
+  template <class L>
+  [[gnu::always_inline]] static Vec3<L> tangent(const Sums<L>& s, const Vec3<L>&, const Vec3<L>& p,
+                                                const Vec3<L>& rest_n, L c, L d) {
+    if constexpr (M == NormalMethod::kExact) {
+      Vec3<L> j1, j2;
+      jacobian_frame(s, p, rest_n, j1, j2);
+      return {c * j1.x + d * j2.x, c * j1.y + d * j2.y, c * j1.z + d * j2.z};
+    } else {
+      Vec3<L> t1, t2;
+      rest_tangent_frame(rest_n, t1, t2);
+      return times(s.a, Vec3<L>{c * t1.x + d * t2.x, c * t1.y + d * t2.y, c * t1.z + d * t2.z});
     }
   }
 

@@ -343,19 +343,6 @@ TangentGenerationReport generate_tangents(RestMesh* mesh) {
   std::vector<bool> has_frame(vertex_count, false);
   // Copies made of each vertex so far, to reuse one whose frame matches.
   std::unordered_map<uint32_t, std::vector<uint32_t>> copies;
-  auto copy_vertex = [&](uint32_t v) {
-    const uint32_t copy = static_cast<uint32_t>(mesh->positions.size());
-    mesh->positions.push_back(mesh->positions[v]);
-    mesh->normals.push_back(mesh->normals[v]);
-    if (!mesh->uvs.empty()) mesh->uvs.push_back(mesh->uvs[v]);
-    if (!mesh->normal_map_uvs.empty()) mesh->normal_map_uvs.push_back(mesh->normal_map_uvs[v]);
-    const std::size_t K = static_cast<std::size_t>(mesh->influences_per_vertex);
-    for (std::size_t k = 0; k < K; ++k) {
-      mesh->joints.push_back(mesh->joints[v * K + k]);
-      mesh->weights.push_back(mesh->weights[v * K + k]);
-    }
-    return copy;
-  };
   for (std::size_t t = 0; t < mesh->triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) {
       const uint32_t v = mesh->triangles[t][k];
@@ -374,8 +361,8 @@ TangentGenerationReport generate_tangents(RestMesh* mesh) {
         target = *same;
       } else {
         if (list.empty()) ++report.split_vertices;
-        target = copy_vertex(v);
-        mesh->tangents.push_back(frame);
+        target = mesh->append_copy(v);  // its tangent, copied too, is set below
+        mesh->tangents[target] = frame;
         list.push_back(target);
       }
       mesh->triangles[t][k] = target;

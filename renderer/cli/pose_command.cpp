@@ -64,10 +64,6 @@ void run_pose(const PoseOptions& options) {
     throw InputError("--rest writes the bind pose and its rest normals: --method does not apply");
   if (!options.rest && options.method.empty())
     throw InputError("--method is required (or --rest for the bind pose)");
-  if (options.tangents && !options.rest)
-    throw InputError(
-        "--tangents needs --rest: posed tangent frames are not written yet (the bind pose's "
-        "tangents are)");
   const NormalMethod method =
       options.rest ? NormalMethod::kExact : method_option(options.method, "--method", skinning);
   const std::optional<MeshFormat> format = mesh_format_for(options.out);
@@ -83,15 +79,26 @@ void run_pose(const PoseOptions& options) {
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   if (options.rest) return write_rest_pose(options, loaded, prepared);
   const std::array<NormalMethod, 1> methods = {method};
-  const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
-  const std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, method);
+  const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods,
+                                       tbb_ranges(), skinning, options.tangents);
+  std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, method);
+  // The method's posed tangents with the rest handedness, where the part has a tangent frame.
+  std::vector<std::vector<glm::vec4>> tangents(parts.size());
+  for (std::size_t p = 0; options.tangents && p < parts.size(); ++p) {
+    const Vec3Soa& t = posed.parts[p].tangents[method_index(method)];
+    const std::vector<float>& w = prepared.parts[p].tangent_w;
+    if (t.size() == 0) continue;
+    tangents[p].resize(t.size());
+    for (std::size_t v = 0; v < t.size(); ++v) tangents[p][v] = glm::vec4(t[v], w[v]);
+    parts[p].tangents = tangents[p];
+  }
 
   std::ostringstream comment;
   comment << "skinray pose " << loaded.label << " animation " << loaded.animation_label << " time "
           << loaded.time << " s, skinning: " << skinning_name(skinning)
           << ", normals: " << method_name(method);
-  write_mesh_file(options.out, parts, comment.str());
+  if (options.tangents) comment << ", tangents: " << method_name(method);
+  write_mesh_file(options.out, parts, comment.str(), options.tangents);
 
   std::printf(
       "%s: %zu parts, %zu vertices, %zu triangles (%s, animation %s at %.4g s, "
@@ -120,8 +127,9 @@ void add_pose_command(CLI::App& app) {
                     "write the bind pose instead: each primitive as the file stores it (mesh\n"
                     "space, no node transform, no skinning) with its rest normals");
   command->add_flag("--tangents", options->tangents,
-                    "with --rest, PLY only: add tx ty tz tw per vertex, the file's TANGENT or\n"
-                    "MikkTSpace tangents generated for every primitive with NORMAL and UVs");
+                    "PLY only: add tx ty tz tw per vertex: the method's posed tangent (with\n"
+                    "--rest, the file's TANGENT or MikkTSpace tangents, generated for every\n"
+                    "primitive with NORMAL and UVs) and its handedness");
   command->callback([options] { run_pose(*options); });
 }
 

@@ -6,6 +6,7 @@
 // SKINRAY_KERNEL=avx512|portable-avx512|avx2|baseline|auto forces one kernel (cpu_features.h);
 // each result's label names the kernel that ran.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <random>
@@ -37,6 +38,7 @@ struct BenchRig {
   std::vector<BoneNormalMatrix> bone_normals;
   std::vector<BoneDualQuaternion> bone_dqs;  // dual quaternion skinning
   std::vector<float> ox, oy, oz, onx, ony, onz;
+  std::vector<float> otx, oty, otz;  // posed tangents (the rest frame: random unit (c, d))
 };
 
 BenchRig make_rig(std::size_t n, int bones, bool coherent) {
@@ -75,8 +77,14 @@ BenchRig make_rig(std::size_t n, int bones, bool coherent) {
       sa += m.grad_t1[s], sb += m.grad_t2[s];
     }
   }
+  m.tangent_c.resize(n), m.tangent_s.resize(n), m.tangent_w.assign(n, 1.0f);
+  for (std::size_t v = 0; v < n; ++v) {
+    const float a = 3.14159265f * u(rng);
+    m.tangent_c[v] = std::cos(a), m.tangent_s[v] = std::sin(a);
+  }
   rig.ox.resize(n), rig.oy.resize(n), rig.oz.resize(n);
   rig.onx.resize(n), rig.ony.resize(n), rig.onz.resize(n);
+  rig.otx.resize(n), rig.oty.resize(n), rig.otz.resize(n);
   return rig;
 }
 
@@ -91,8 +99,9 @@ BenchRig& rig_of(std::size_t n, int bones, bool coherent) {
 // args: vertex count, threads (0: all hardware threads), bones in the palette, coherent
 // joints (1) or random (0). `every_slot`: exact reads all K gradient slots (a capped list).
 // `skinning`: linear blend or dual quaternion skinning (the same rig, its bones split).
+// `tangents`: also the posed tangent frames (issue 11: exact with tangents at most 1.6x exact).
 void BM_Skinning(benchmark::State& state, NormalMethod method, bool every_slot = false,
-                 SkinningModel skinning = SkinningModel::kLinearBlend) {
+                 SkinningModel skinning = SkinningModel::kLinearBlend, bool tangents = false) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = state.range(1) == 0 ? tbb::this_task_arena::max_concurrency()
                                           : static_cast<int>(state.range(1));
@@ -117,6 +126,11 @@ void BM_Skinning(benchmark::State& state, NormalMethod method, bool every_slot =
   }
   job.out_x = rig.ox, job.out_y = rig.oy, job.out_z = rig.oz;
   job.out_nx = rig.onx, job.out_ny = rig.ony, job.out_nz = rig.onz;
+  if (tangents) {
+    job.out_tx = rig.otx, job.out_ty = rig.oty, job.out_tz = rig.otz;
+  } else {
+    job.rest_tc = job.rest_td = {};
+  }
   std::string why;
   if (!job.Validate(&why)) {
     state.SkipWithError(why.c_str());
@@ -158,6 +172,14 @@ void Args(benchmark::internal::Benchmark* b) {
       ->Unit(benchmark::kMicrosecond);
 }
 
+// Tangent frames beside their methods without them: 1M and 50k vertices, one thread.
+void TangentArgs(benchmark::internal::Benchmark* b) {
+  for (int64_t n : {50'000, 1'000'000}) b->Args({n, 1, 64, 1});
+  b->ArgNames({"vertices", "threads", "bones", "coherent"})
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
+}
+
 BENCHMARK_CAPTURE(BM_Skinning, exact, NormalMethod::kExact)->Apply(Args);
 // Every gradient slot stored, as for a mesh with a capped list.
 BENCHMARK_CAPTURE(BM_Skinning, exact_every_slot, NormalMethod::kExact, true)->Apply(Args);
@@ -174,6 +196,12 @@ BENCHMARK_CAPTURE(BM_Skinning, dqs_rotation, NormalMethod::kRotation, false,
 BENCHMARK_CAPTURE(BM_Skinning, dqs_exact, NormalMethod::kExact, false,
                   SkinningModel::kDualQuaternion)
     ->Apply(Args);
+BENCHMARK_CAPTURE(BM_Skinning, exact_tangents, NormalMethod::kExact, false,
+                  SkinningModel::kLinearBlend, true)
+    ->Apply(TangentArgs);
+BENCHMARK_CAPTURE(BM_Skinning, eq2_tangents, NormalMethod::kEq2, false, SkinningModel::kLinearBlend,
+                  true)
+    ->Apply(TangentArgs);
 
 }  // namespace
 }  // namespace skinray

@@ -101,6 +101,41 @@ TEST(TangentsCli, PoseRestTangentsWritesTheReferenceMikkTSpaceFrames) {
   test::expect_reference_tangents(sheet, corners, "pose --rest");
 }
 
+// Posed tangents: the sheet is rigid and unmoved, so the posed frame of exact and eq2 is the
+// rest frame, the reference's tangents; recomputed's come from MikkTSpace on the posed mesh
+// with its recomputed normals: unit, orthogonal to those normals, of the same handedness.
+TEST(TangentsCli, PoseTangentsWritesEachMethodsPosedFrame) {
+  const std::filesystem::path dir = test::fresh_test_folder();
+  const test::ReferenceMesh sheet = test::reference_mesh("mirrored_sheet");
+  test::sheet_model(sheet, {}).write_gltf(dir / "sheet.gltf");
+  for (const char* method : {"exact", "eq2", "recomputed"}) {
+    SCOPED_TRACE(method);
+    const test::CliRun pose =
+        test::run_skinray("pose --tangents --method " + std::string(method) + " " +
+                          quoted(dir / "sheet.gltf") + " --out " + quoted(dir / "posed.ply"));
+    ASSERT_EQ(pose.exit_code, 0) << pose.all();
+    const Ply ply = read_ply(dir / "posed.ply");
+    EXPECT_NE(ply.header.find(std::string("tangents: ") + method), std::string::npos);
+    ASSERT_EQ(ply.triangles.size(), sheet.positions.size() / 3);
+    std::vector<glm::vec4> corners;
+    for (std::size_t t = 0; t < ply.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const std::vector<float>& v = ply.vertex[ply.triangles[t][k]];
+        ASSERT_EQ(v.size(), 10u);
+        const glm::vec3 n(v[3], v[4], v[5]), tangent(v[6], v[7], v[8]);
+        EXPECT_NEAR(glm::length(tangent), 1.0f, 1e-5f);
+        EXPECT_NEAR(glm::dot(tangent, n), 0.0f, 1e-5f);
+        corners.emplace_back(tangent, v[9]);
+      }
+    if (std::string(method) != "recomputed") {
+      test::expect_reference_tangents(sheet, corners, method);
+    } else {
+      for (std::size_t c = 0; c < corners.size(); ++c)
+        EXPECT_EQ(corners[c].w, sheet.tangents[c].w) << c;
+    }
+  }
+}
+
 TEST(TangentsCli, PoseRestTangentsOfPrimitivesWithoutUvsAreZero) {
   const std::filesystem::path dir = test::fresh_test_folder();
   test::make_two_bone_model().write_gltf(dir / "m.gltf");
@@ -125,7 +160,7 @@ TEST(TangentsCli, BadCombinationsExitTwoBeforeWriting) {
   const struct {
     std::string arguments, message;
   } cases[] = {
-      {"--tangents --method exact --out " + quoted(dir / "a.ply"), "--tangents needs --rest"},
+      {"--tangents --method exact --out " + quoted(dir / "a.obj"), "OBJ has no tangent attribute"},
       {"--rest --tangents --out " + quoted(dir / "a.obj"), "OBJ has no tangent attribute"},
       {"--rest --method exact --out " + quoted(dir / "a.ply"), "--method does not apply"},
       {"--out " + quoted(dir / "a.ply"), "--method is required (or --rest for the bind pose)"},

@@ -30,7 +30,7 @@ struct TwoParts {
   Vec3Soa n1 = soa({{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.6f, 0.8f, 0}});
   std::vector<glm::uvec3> t1 = {{0, 1, 2}, {2, 1, 3}};
   std::vector<MeshExportPart> parts() const {
-    return {{"arm skin", &p0, &n0, t0}, {"hand", &p1, &n1, t1}};
+    return {{"arm skin", &p0, &n0, t0, {}}, {"hand", &p1, &n1, t1, {}}};
   }
 };
 

@@ -411,6 +411,45 @@ TEST(DualQuaternionSkinning, ExactNormalMatchesFiniteDifferencesOnEveryKernel) {
         }
 }
 
+// Issue 11 under DQS ("Tangent frames" of issue 15): exact's posed tangent is J t, J from
+// finite differences of the oracle (J t = c J t1 + d J t2 for t = c t1 + d t2), orthogonal to
+// the exact normal; rotation's is the blended rotation of S t, orthonormalized against its
+// normal. Random rigs, 1 to 8 influences, every kernel, within 1e-4 rad where J is not folded.
+TEST(DualQuaternionSkinning, ExactTangentMatchesFiniteDifferencesOnEveryKernel) {
+  for (int k = 1; k <= kMaxInfluences; ++k) {
+    RandomDqRig dq = random_dq_rig(211, k, 11, 300 + k, 2.0, true);
+    job_testing::add_rest_tangents(dq.rig, 50 + k);
+    const std::size_t n = dq.rig.n;
+    std::vector<glm::dvec3> fd(n, glm::dvec3(NAN));
+    for (std::size_t v = 0; v < n; ++v) {
+      const glm::dvec3 j1 = finite_jacobian(dq, v, false), j2 = finite_jacobian(dq, v, true);
+      if (glm::length(glm::cross(j1, j2)) > std::sin(0.1) * glm::length(j1) * glm::length(j2))
+        fd[v] = double(dq.rig.mesh.tangent_c[v]) * j1 + double(dq.rig.mesh.tangent_s[v]) * j2;
+    }
+    for (SkinningKernel kernel : runnable_kernels(dq.parts.size())) {
+      SCOPED_TRACE(trace(kernel, 11, k, "full"));
+      const JobOutput exact = run_dqs(dq, NormalMethod::kExact, kernel, nullptr, true);
+      const JobOutput rotation = run_dqs(dq, NormalMethod::kRotation, kernel, nullptr, true);
+      EXPECT_EQ(exact.counters.tangent_fallback_vertices, 0u);
+      std::size_t compared = 0;
+      double worst = 0;
+      for (std::size_t v = 0; v < n; ++v) {
+        const glm::dvec3 t(exact.tx[v], exact.ty[v], exact.tz[v]);
+        const glm::dvec3 r(rotation.tx[v], rotation.ty[v], rotation.tz[v]);
+        ASSERT_NEAR(glm::length(t), 1.0, 1e-5) << v;
+        ASSERT_NEAR(glm::dot(t, normal_of(exact, v)), 0.0, 1e-5) << v;
+        ASSERT_NEAR(glm::length(r), 1.0, 1e-5) << v;
+        ASSERT_NEAR(glm::dot(r, normal_of(rotation, v)), 0.0, 1e-5) << v;
+        if (std::isnan(fd[v].x)) continue;
+        ++compared;
+        worst = std::max(worst, angle_rad(t, fd[v]));
+      }
+      EXPECT_LT(worst, 1e-4);
+      EXPECT_GT(compared, n * 3 / 4);
+    }
+  }
+}
+
 // Issue 15 test 6: the fallback chain exact -> rotation -> rest normal under DQS, on every
 // kernel. Bone 2 is scaled to zero (S = 0): vertices wholly on it have no defined normal by
 // either method and get the rest normal. At a "fold" vertex the exact J t1 is exactly zero

@@ -109,14 +109,36 @@ inline void imply_last_gradient(RandomRig& rig) {
   rig.mesh.grad_t1.resize(last), rig.mesh.grad_t2.resize(last);
 }
 
+// Random unit rest tangents (c, d) in each vertex's tangent_frame(n).
+inline void add_rest_tangents(RandomRig& rig, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> angle(0.0, 6.283185307179586);
+  PreparedMesh& mesh = rig.mesh;
+  mesh.tangent_c.resize(rig.n), mesh.tangent_s.resize(rig.n), mesh.tangent_w.resize(rig.n);
+  for (std::size_t v = 0; v < rig.n; ++v) {
+    const double a = angle(rng);
+    mesh.tangent_c[v] = static_cast<float>(std::cos(a));
+    mesh.tangent_s[v] = static_cast<float>(std::sin(a));
+    mesh.tangent_w[v] = v % 3 ? 1.0f : -1.0f;
+  }
+}
+
 struct JobOutput {
   std::vector<float> x, y, z, nx, ny, nz;
+  std::vector<float> tx, ty, tz;  // posed tangents, when asked for (the mesh's rest frame)
   SkinningCounters counters;
 };
 
-// Runs `method` on the whole rig with `kernel`, checking that the job is valid.
+// The job's tangent outputs into `o`, sized for `n` vertices.
+inline void ask_tangents(SkinningJob& job, JobOutput& o, std::size_t n) {
+  o.tx.resize(n), o.ty.resize(n), o.tz.resize(n);
+  job.out_tx = o.tx, job.out_ty = o.ty, job.out_tz = o.tz;
+}
+
+// Runs `method` on the whole rig with `kernel`, checking that the job is valid; `tangents`: also
+// the posed tangents of the mesh's rest frame.
 inline JobOutput run(const RandomRig& rig, NormalMethod method,
-                     SkinningKernel kernel = SkinningKernel::kAuto) {
+                     SkinningKernel kernel = SkinningKernel::kAuto, bool tangents = false) {
   JobOutput o;
   const std::size_t n = rig.n;
   o.x.resize(n), o.y.resize(n), o.z.resize(n), o.nx.resize(n), o.ny.resize(n), o.nz.resize(n);
@@ -130,6 +152,7 @@ inline JobOutput run(const RandomRig& rig, NormalMethod method,
   job.SetRest(rig.mesh);
   job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
   job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
+  if (tangents) ask_tangents(job, o, n);
   std::string why;
   EXPECT_TRUE(job.Validate(&why)) << why;
   EXPECT_TRUE(job.Run(&o.counters));
@@ -324,7 +347,8 @@ inline RandomDqRig random_dq_rig(std::size_t n, int k, int bone_count, uint32_t 
 // Runs `method` under dual quaternion skinning with `dqs` (the rig's unless given).
 inline JobOutput run_dqs(const RandomDqRig& dq, NormalMethod method,
                          SkinningKernel kernel = SkinningKernel::kAuto,
-                         const std::vector<BoneDualQuaternion>* dqs = nullptr) {
+                         const std::vector<BoneDualQuaternion>* dqs = nullptr,
+                         bool tangents = false) {
   JobOutput o;
   const RandomRig& rig = dq.rig;
   const std::size_t n = rig.n;
@@ -338,6 +362,7 @@ inline JobOutput run_dqs(const RandomDqRig& dq, NormalMethod method,
   job.SetRest(rig.mesh);
   job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
   job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
+  if (tangents) ask_tangents(job, o, n);
   std::string why;
   EXPECT_TRUE(job.Validate(&why)) << why;
   EXPECT_TRUE(job.Run(&o.counters));

@@ -1,0 +1,153 @@
+// Skinned tangent frames: the rest frame from the input's tangents (Gram-Schmidt against the
+// rest normal, degenerate ones counted), and the posed tangent of each linear-blend method
+// against literal double-precision formulas on random rigs, on every kernel.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "skinning/rest_preparation.h"
+#include "skinning/skinning_job.h"
+#include "tests/skinning/random_rig.h"
+
+namespace skinray {
+namespace {
+
+using job_testing::add_rest_tangents;
+using job_testing::angle_rad;
+using job_testing::from_bone;
+using job_testing::random_rig;
+using job_testing::RandomRig;
+using job_testing::runnable_kernels;
+
+glm::dvec3 tangent_of(const job_testing::JobOutput& o, std::size_t v) {
+  return {o.tx[v], o.ty[v], o.tz[v]};
+}
+glm::dvec3 normal_of(const job_testing::JobOutput& o, std::size_t v) {
+  return {o.nx[v], o.ny[v], o.nz[v]};
+}
+
+// The rest tangent t = c t1 + d t2, in double.
+glm::dvec3 rest_tangent(const RandomRig& rig, std::size_t v) {
+  const TangentFrame f = tangent_frame(glm::vec3(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]));
+  return double(rig.mesh.tangent_c[v]) * glm::dvec3(f.t1) +
+         double(rig.mesh.tangent_s[v]) * glm::dvec3(f.t2);
+}
+
+// A = sum_i w_i Mbar_i, in double.
+glm::dmat3 blended_matrix(const RandomRig& rig, std::size_t v) {
+  glm::dmat3 a(0.0);
+  for (int i = 0; i < rig.k; ++i) {
+    const std::size_t s = i * rig.n + v;
+    a += double(rig.mesh.weight[s]) * glm::dmat3(from_bone(rig.bones[rig.mesh.joint[s]]));
+  }
+  return a;
+}
+
+// Issue 11, "Skinning the frame": exact's posed tangent is J t (J = A + sum_i (p_i - v) g_i^T,
+// literal, in double), which is orthogonal to the exact normal (J t1) x (J t2) by itself; eq2,
+// eq3 and blended give A t, orthonormalized against their own normal. On random rigs (every
+// gradient stored, the last implied, capped lists), 1 to 8 influences, every kernel; within
+// 1e-4 rad, every tangent unit and orthogonal to its normal, and the positions and normals the
+// same as a run without tangents.
+TEST(TangentFrames, LinearBlendTangentsMatchLiteralFormulasOnEveryKernel) {
+  for (const char* layout : {"full", "implied", "capped"})
+    for (int k = 1; k <= kMaxInfluences; ++k) {
+      const bool capped = layout == std::string("capped");
+      RandomRig rig = random_rig(301, k, 13, 40 + k, 2.0, capped);
+      if (layout == std::string("implied")) job_testing::imply_last_gradient(rig);
+      add_rest_tangents(rig, 7 + k);
+      for (SkinningKernel kernel : runnable_kernels(rig.bones.size()))
+        for (NormalMethod method : {NormalMethod::kExact, NormalMethod::kEq2, NormalMethod::kEq3,
+                                    NormalMethod::kBlended}) {
+          SCOPED_TRACE(std::string(layout) + " k " + std::to_string(k) + " " +
+                       std::string(kernel_name(kernel)) + " " + std::string(method_name(method)));
+          const job_testing::JobOutput o = job_testing::run(rig, method, kernel, true);
+          const job_testing::JobOutput plain = job_testing::run(rig, method, kernel);
+          EXPECT_EQ(o.x, plain.x);
+          EXPECT_EQ(o.nx, plain.nx);
+          EXPECT_EQ(o.counters.tangent_fallback_vertices, 0u);
+          double worst = 0.0;
+          for (std::size_t v = 0; v < rig.n; ++v) {
+            const glm::dvec3 t = rest_tangent(rig, v), n = normal_of(o, v);
+            glm::dvec3 expected = method == NormalMethod::kExact ? job_testing::jacobian(rig, v) * t
+                                                                 : blended_matrix(rig, v) * t;
+            expected -= glm::dot(expected, n) * n;
+            ASSERT_NEAR(glm::length(tangent_of(o, v)), 1.0, 1e-5) << "vertex " << v;
+            ASSERT_NEAR(glm::dot(tangent_of(o, v), n), 0.0, 1e-5) << "vertex " << v;
+            worst = std::max(worst, angle_rad(tangent_of(o, v), expected));
+          }
+          EXPECT_LT(worst, 1e-4);
+        }
+    }
+}
+
+// The exact tangent needs no orthonormalization: J t is in the plane of J t1 and J t2, whose
+// cross product is the exact normal. Checked on the literal J, not on the job's output.
+TEST(TangentFrames, ExactTangentIsOrthogonalToTheExactNormalBeforeProjection) {
+  RandomRig rig = random_rig(200, 4, 9, 3, 1.0);
+  add_rest_tangents(rig, 5);
+  for (std::size_t v = 0; v < rig.n; ++v) {
+    const TangentFrame f = tangent_frame(glm::vec3(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]));
+    const glm::dmat3 j = job_testing::jacobian(rig, v);
+    const glm::dvec3 normal = glm::cross(j * glm::dvec3(f.t1), j * glm::dvec3(f.t2));
+    const glm::dvec3 t = j * rest_tangent(rig, v);
+    EXPECT_LT(std::abs(glm::dot(glm::normalize(t), glm::normalize(normal))), 1e-12) << v;
+  }
+}
+
+TEST(TangentFrames, ValidateRefusesRecomputedAndWrongLengths) {
+  RandomRig rig = random_rig(10, 2, 3, 1, 1.0);
+  add_rest_tangents(rig, 1);
+  std::vector<float> x(10), y(10), z(10), nx(10), ny(10), nz(10), tx(10), ty(10), tz(10), short3(3);
+  SkinningJob job;
+  job.bones = rig.bones;
+  job.SetRest(rig.mesh);
+  job.out_x = x, job.out_y = y, job.out_z = z;
+  job.out_nx = nx, job.out_ny = ny, job.out_nz = nz;
+  job.out_tx = tx, job.out_ty = ty, job.out_tz = tz;
+  std::string why;
+  EXPECT_TRUE(job.Validate(&why)) << why;
+  job.method = NormalMethod::kRecomputed;
+  EXPECT_FALSE(job.Validate(&why));
+  EXPECT_EQ(why, "recomputed tangents come from the posed mesh, not the loop");
+  job.method = NormalMethod::kExact;
+  job.out_ty = short3;
+  EXPECT_FALSE(job.Validate(&why));
+  EXPECT_EQ(why, "output tangents are not vertex_count long");
+  job.out_ty = ty;
+  job.rest_td = {};
+  EXPECT_FALSE(job.Validate(&why));
+  EXPECT_EQ(why, "rest tangents are not vertex_count long");
+  EXPECT_FALSE(job.Run());
+}
+
+// Rest preparation: the file's tangent Gram-Schmidt orthonormalized against the rest normal,
+// stored as (c, d) in tangent_frame(n) with its sign; zero tangents and tangents along the
+// normal take t1, w = +1, and are counted.
+TEST(TangentFrames, RestFrameIsTheOrthonormalizedTangentAndDegenerateOnesAreCounted) {
+  RestMesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  mesh.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  mesh.triangles = {{0, 1, 2}, {2, 1, 3}};
+  mesh.tangents = {{2, 0, 1, 1}, {0, 0, 3, -1}, {0, 0, 0, 1}, {1, 1, 0.5f, -1}};
+  const PreparedMesh prepared = prepare_rest_mesh(mesh, {}, "quad");
+  ASSERT_EQ(prepared.tangent_c.size(), 4u);
+  EXPECT_EQ(prepared.report.degenerate_tangents, 2u);
+  const TangentFrame f = tangent_frame(glm::vec3(0, 0, 1));
+  auto stored = [&](std::size_t v) {
+    return prepared.tangent_c[v] * f.t1 + prepared.tangent_s[v] * f.t2;
+  };
+  const glm::vec3 expected[] = {{1, 0, 0}, f.t1, f.t1, glm::normalize(glm::vec3(1, 1, 0))};
+  const float signs[] = {1, 1, 1, -1};
+  for (std::size_t v = 0; v < 4; ++v) {
+    EXPECT_NEAR(glm::length(stored(v) - expected[v]), 0.0f, 1e-6f) << v;
+    EXPECT_EQ(prepared.tangent_w[v], signs[v]) << v;
+  }
+  // Without tangents there is no rest frame.
+  mesh.tangents.clear();
+  EXPECT_TRUE(prepare_rest_mesh(mesh, {}, "quad").tangent_c.empty());
+}
+
+}  // namespace
+}  // namespace skinray
