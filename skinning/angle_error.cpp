@@ -120,6 +120,28 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
       stats.vs_limit[i] =
           summarize_angles(grouped_angles(prepared, posed, m, NormalMethod::kLimit, everything)[0]);
   }
+  // Tangents: the parts whose exact tangents were posed (rest frame, not flat).
+  const int exact = method_index(NormalMethod::kExact);
+  for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+    const std::size_t n = posed.parts[p].tangents[exact].size();
+    if (n == 0) continue;
+    stats.has_tangents = true;
+    stats.tangent_vertices += n;
+    ++stats.tangent_parts;
+  }
+  for (NormalMethod m : methods) {
+    if (!stats.has_tangents) break;
+    const int i = method_index(m);
+    std::vector<double> angles;
+    for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+      const Vec3Soa& reference = posed.parts[p].tangents[exact];
+      const Vec3Soa& tangents = posed.parts[p].tangents[i];
+      if (reference.size() == 0 || tangents.size() != reference.size()) continue;
+      for (std::size_t v = 0; v < reference.size(); ++v)
+        angles.push_back(angle_degrees(glm::dvec3(tangents[v]), glm::dvec3(reference[v])));
+    }
+    stats.tangents_vs_exact[i] = summarize_angles(angles);
+  }
   return stats;
 }
 

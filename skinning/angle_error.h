@@ -63,6 +63,12 @@ struct CharacterErrorStats {
   // Vertices of flat-shaded parts, left out of both: every method gives the face normal there.
   std::size_t flat_shaded_vertices = 0;
   std::size_t flat_shaded_parts = 0;
+  // When `posed` holds tangents (pose_character's `tangents`): the angle of each method's posed
+  // tangent to exact's (J t), over the vertices of the parts with a rest tangent frame.
+  bool has_tangents = false;
+  std::size_t tangent_vertices = 0;
+  std::size_t tangent_parts = 0;
+  std::array<AngleErrorStats, kMethodCount> tangents_vs_exact;
   // vs_exact, vs_recomputed or vs_limit.
   const std::array<AngleErrorStats, kMethodCount>& against(NormalMethod reference) const {
     if (reference == NormalMethod::kRecomputed) return vs_recomputed;

@@ -34,9 +34,10 @@ struct StatsOptions {
   ReferenceOptions reference;
   bool json = false;
   bool by_joint = false;
-  std::string rank_by;  // empty: the model's first compared method (lbs eq2, dqs rotation)
-  int over_time = 0;    // samples; 0: none
-  std::string plot;     // .svg or .png; empty: none
+  std::string rank_by;    // empty: the model's first compared method (lbs eq2, dqs rotation)
+  int over_time = 0;      // samples; 0: none
+  std::string plot;       // .svg or .png; empty: none
+  bool tangents = false;  // tangent frames for every textured primitive, not only normal-mapped
 };
 
 constexpr std::size_t kJointsShown = 10;
@@ -121,6 +122,7 @@ void run_stats(const StatsOptions& options) {
   }
   CharacterOptions character_options = options.character;
   character_options.textures = false;  // stats draws nothing: no texture is decoded
+  character_options.all_tangents = options.tangents;
   const LoadedCharacter loaded = load_character(character_options);
   const Character& character = loaded.character;
   if (options.over_time > 0 && loaded.animation < 0)
@@ -128,7 +130,7 @@ void run_stats(const StatsOptions& options) {
   const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(methods, reference),
-              tbb_ranges(), skinning);
+              tbb_ranges(), skinning, /*tangents=*/true);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
   std::vector<JointErrorStats> joints;
   if (options.by_joint) joints = joint_error_stats(prepared, posed, methods, rank_by);
@@ -216,6 +218,21 @@ void run_stats(const StatsOptions& options) {
       std::printf("hint        every part is flat shaded and has no limit surface\n");
     print_table("Angle to the posed limit surface, degrees", stats.vs_limit, methods);
   }
+  if (stats.has_tangents) {
+    std::printf(
+        "\ntangents    %zu vertices in %zu part(s) with a tangent frame (from the file, or "
+        "MikkTSpace%s)\n",
+        stats.tangent_vertices, stats.tangent_parts,
+        options.tangents ? " for every textured primitive" : " for normal maps");
+    print_table("Tangent angle to exact's (J t), degrees", stats.tangents_vs_exact, methods);
+  } else if (!options.tangents &&
+             std::any_of(character.parts.begin(), character.parts.end(), [](const Part& part) {
+               return !part.mesh.uvs.empty() && !part.mesh.normals.empty();
+             })) {
+    std::printf(
+        "\ntangents    no part has a normal map or TANGENT: --tangents generates frames for "
+        "every textured primitive\n");
+  }
   if (options.by_joint) print_joints(joints, rank_by, methods);
   if (!over_time.empty()) print_over_time(over_time, methods);
   if (plot) std::printf("\nplot        %s\n", options.plot.c_str());
@@ -246,6 +263,10 @@ void add_stats_command(CLI::App& app) {
       "--by-joint joints[] {name, index, vertices, methods.<method>.vs_exact|"
       "vs_recomputed|vs_limit}, worst first; with --over-time over_time[] {time, "
       "methods.<method>.vs_exact}");
+  command->add_flag("--tangents", options->tangents,
+                    "also the tangent frames of primitives without a normal map (MikkTSpace\n"
+                    "over TEXCOORD_0; vertices where mirrored UVs meet are copied): the angle\n"
+                    "of each method's posed tangent to exact's");
   command->add_flag("--by-joint", options->by_joint,
                     "per-joint errors: each joint's region is the vertices whose largest weight "
                     "is on it; prints the 10 worst joints (by p95 against exact of --rank-by); "

@@ -84,6 +84,16 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
     per_method[std::string(method_name(m))] = entry;
   }
   doc["methods"] = per_method;
+  if (stats.has_tangents) {
+    // tangents.<m>.vs_exact: the angle of each method's posed tangent to exact's (J t).
+    nlohmann::ordered_json tangents;
+    tangents["vertices"] = stats.tangent_vertices;
+    tangents["parts"] = stats.tangent_parts;
+    for (NormalMethod m : methods)
+      tangents[std::string(method_name(m))] = {
+          {"vs_exact", angle_stats_to_json(stats.tangents_vs_exact[method_index(m)])}};
+    doc["tangents"] = tangents;
+  }
   return doc;
 }
 

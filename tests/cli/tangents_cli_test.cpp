@@ -6,6 +6,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tests/cli/cli_runner.h"
 #include "tests/scenes/gltf_model.h"
@@ -198,6 +199,43 @@ TEST(TangentsCli, InfoSaysWhereEachPrimitivesTangentsCameFrom) {
               std::string::npos)
         << info.out;
   }
+}
+
+// stats: the angle of each method's posed tangent to exact's. The sheet is rigid and unmoved,
+// so every method's frame is exact's (0 degrees); on CesiumMan (shared, when present) the
+// engine methods' A t misses the weight-gradient term and exact's is 0 against itself.
+TEST(TangentsCli, StatsMeasuresEachMethodsTangentAgainstExact) {
+  const std::filesystem::path dir = test::fresh_test_folder();
+  test::sheet_model(test::reference_mesh("mirrored_sheet"), {}).write_gltf(dir / "sheet.gltf");
+  const test::CliRun sheet = test::run_skinray("stats --json " + quoted(dir / "sheet.gltf"));
+  ASSERT_EQ(sheet.exit_code, 0) << sheet.all();
+  const nlohmann::json doc = nlohmann::json::parse(sheet.out);
+  ASSERT_TRUE(doc.contains("tangents")) << sheet.out;
+  EXPECT_EQ(doc["tangents"]["parts"], 1);
+  EXPECT_EQ(doc["tangents"]["vertices"],
+            test::rest_mesh(test::reference_mesh("mirrored_sheet"), true).positions.size() + 5);
+  for (const char* m : {"exact", "eq2", "eq3", "blended"})
+    EXPECT_LT(doc["tangents"][m]["vs_exact"]["max_deg"].get<double>(), 1e-3) << m;
+  const test::CliRun text = test::run_skinray("stats " + quoted(dir / "sheet.gltf"));
+  EXPECT_NE(text.out.find("Tangent angle to exact's (J t), degrees"), std::string::npos)
+      << text.out;
+
+  const std::filesystem::path cesium =
+      std::filesystem::path(SKINRAY_SHARED_MODELS) / "CesiumMan.glb";
+  if (!std::filesystem::exists(cesium))
+    GTEST_SKIP() << "shared model " << cesium << " is absent; the real-character half skipped";
+  const test::CliRun plain = test::run_skinray("stats " + quoted(cesium));
+  EXPECT_NE(plain.out.find("--tangents generates frames"), std::string::npos) << plain.out;
+  const test::CliRun run = test::run_skinray("stats --tangents --json " + quoted(cesium));
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  const nlohmann::json c = nlohmann::json::parse(run.out);
+  EXPECT_EQ(c["tangents"]["vertices"], 3273 + 299);
+  EXPECT_EQ(c["tangents"]["exact"]["vs_exact"]["max_deg"].get<double>(), 0.0);
+  for (const char* m : {"eq2", "eq3", "blended"}) {
+    EXPECT_GT(c["tangents"][m]["vs_exact"]["p95_deg"].get<double>(), 0.5) << m;
+    EXPECT_LT(c["tangents"][m]["vs_exact"]["mean_deg"].get<double>(), 45.0) << m;
+  }
+  EXPECT_TRUE(c["tangents"].contains("recomputed"));
 }
 
 }  // namespace
