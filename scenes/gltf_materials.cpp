@@ -201,21 +201,27 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
     }
     const tinygltf::NormalTextureInfo& normal = in.normalTexture;
     if (normal.index >= 0) {
-      if (normal.texCoord < 0 || normal.texCoord > kMaxNormalMapTexcoord)
-        throw InputError(character->source + ": " + material + ": normalTexture texCoord " +
-                         std::to_string(normal.texCoord) + " is out of range (0.." +
-                         std::to_string(kMaxNormalMapTexcoord) + ")");
-      if (!std::isfinite(normal.scale))
-        throw InputError(character->source + ": " + material +
-                         ": normalTexture scale is NaN or infinite");
-      out.normal_texcoord = normal.texCoord;
-      out.normal_scale = static_cast<float>(normal.scale);
-      if (normal.extensions.count("KHR_texture_transform"))
+      const bool has_image = normal.index < static_cast<int>(model.textures.size()) &&
+                             !texture_sources(model.textures[normal.index]).empty();
+      if (normal.texCoord < 0 || normal.texCoord > kMaxNormalMapTexcoord) {
+        character->notes.push_back("warning: " + material + ": normal texture reads TEXCOORD_" +
+                                   std::to_string(normal.texCoord) + " (at most TEXCOORD_" +
+                                   std::to_string(kMaxNormalMapTexcoord) +
+                                   " is read): no normal map");
+      } else if (!std::isfinite(normal.scale)) {
         character->notes.push_back("warning: " + material +
-                                   ": the normal texture's KHR_texture_transform is not "
-                                   "supported: the map is read with untransformed coordinates");
-      if (load_textures)
-        out.normal_texture = load_texture(normal.index, "normal texture", "no normal map");
+                                   ": normal texture scale is not finite: no normal map");
+      } else if (!has_image) {
+        character->notes.push_back("warning: " + material + ": normal texture " +
+                                   std::to_string(normal.index) + " has no image: no normal map");
+      } else {
+        out.normal_texcoord = normal.texCoord;
+        out.normal_scale = static_cast<float>(normal.scale);
+        if (normal.extensions.count("KHR_texture_transform"))
+          character->notes.push_back("warning: " + material +
+                                     ": the normal texture's KHR_texture_transform is not "
+                                     "supported: the map is read with untransformed coordinates");
+      }
     }
     character->materials.push_back(std::move(out));
   }

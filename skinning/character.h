@@ -115,10 +115,9 @@ struct Material {
   glm::vec4 base_color_factor{1.0f};  // linear
   int base_color_texture = -1;        // index into Character::textures
   // glTF normalTexture: tangent-space normals (linear data). normal_texcoord is the TEXCOORD_n
-  // it reads, -1 when the material has none; it is set even when textures are not loaded, for
-  // tangent generation. normal_texture indexes Character::textures (-1: not loaded).
+  // it reads, -1 when the material has none (or an unusable one, with a warning); tangents are
+  // generated over that set. The map's pixels are not decoded: nothing shades with them yet.
   int normal_texcoord = -1;
-  int normal_texture = -1;
   float normal_scale = 1.0f;  // scales the map's x and y
 };
 

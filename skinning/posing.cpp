@@ -51,8 +51,9 @@ void run_job(const SkinningJob& job, const ParallelRanges& parallel, SkinningCou
 // The recomputed method's tangents: MikkTSpace on the posed mesh (positions relative to the
 // frame origin), its recomputed normals and the rest mesh's normal-map UVs. Each vertex takes
 // the frame of its first corner (tangents generated at load give every vertex one frame, and
-// UVs do not move). Returns how many vertices got tangent_frame(N)'s t1 instead: those in no
-// triangle, or all of them when the mesh has no UVs (its tangents came from the file).
+// UVs do not move), projected on its normal and normalized. Returns how many vertices got
+// tangent_frame(N)'s t1 instead: those in no triangle or whose frame lies along the normal, or
+// all of them when the mesh has no UVs (its tangents came from the file).
 std::size_t recomputed_tangents(const RestMesh& rest, const Vec3Soa& positions,
                                 const Vec3Soa& normals, Vec3Soa& out) {
   const std::size_t n = positions.size();
@@ -74,10 +75,18 @@ std::size_t recomputed_tangents(const RestMesh& rest, const Vec3Soa& positions,
   }
   std::size_t fallbacks = 0;
   for (std::size_t v = 0; v < n; ++v) {
-    if (set[v]) continue;
-    const glm::vec3 t1 = tangent_frame(normals[v]).t1;
-    out.x[v] = t1.x, out.y[v] = t1.y, out.z[v] = t1.z;
-    ++fallbacks;
+    const glm::vec3 normal = normals[v];
+    glm::vec3 t = out[v];
+    const float scale2 = glm::dot(t, t);
+    t -= glm::dot(t, normal) * normal;
+    const float len2 = glm::dot(t, t);
+    if (set[v] && len2 > kDegenerateSine2 * scale2 && len2 > kZeroNormalLength2) {
+      t /= std::sqrt(len2);
+    } else {
+      t = tangent_frame(normal).t1;
+      ++fallbacks;
+    }
+    out.x[v] = t.x, out.y[v] = t.y, out.z[v] = t.z;
   }
   return fallbacks;
 }

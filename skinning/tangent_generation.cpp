@@ -109,8 +109,10 @@ void init_uv_gradients(const TangentMeshView& mesh, TriangleInfo& info) {
 }
 
 // Pairs each edge with one opposite edge of another triangle (same welded ends, other
-// direction), taking candidates in order of (lower end, higher end, triangle) as the reference
-// does, so that non-manifold edges pair the same way.
+// direction), as the reference does: in order of (lower end, higher end, triangle), each
+// unpaired edge takes the first later opposite one that is unpaired. Within one pair of ends
+// that is the same as each edge taking the earliest unpaired opposite edge before it, which
+// two queues do in linear time however many triangles share the edge.
 void find_neighbours(std::vector<TriangleInfo>& triangles) {
   // (lower end << 32 | higher end, corner 3 f + k): sorting the pairs orders by both.
   std::vector<std::pair<uint64_t, uint32_t>> edges;
@@ -121,20 +123,22 @@ void find_neighbours(std::vector<TriangleInfo>& triangles) {
       edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), 3 * f + k);
     }
   std::sort(edges.begin(), edges.end());
+  std::vector<uint32_t> waiting[2];  // unpaired corners of each direction, oldest first
+  std::size_t head[2] = {0, 0};
   for (std::size_t i = 0; i < edges.size(); ++i) {
-    const uint32_t fa = edges[i].second / 3, ka = edges[i].second % 3;
-    TriangleInfo& a = triangles[fa];
-    if (a.neighbour[ka] != kNone) continue;
-    const uint32_t a_from = a.vertex[ka];
-    for (std::size_t j = i + 1; j < edges.size() && edges[j].first == edges[i].first; ++j) {
-      const uint32_t fb = edges[j].second / 3, kb = edges[j].second % 3;
-      TriangleInfo& b = triangles[fb];
-      // Opposite direction: b runs from a's end to a's start.
-      if (b.vertex[(kb + 1) % 3] == a_from && b.vertex[kb] != a_from && b.neighbour[kb] == kNone) {
-        a.neighbour[ka] = fb;
-        b.neighbour[kb] = fa;
-        break;
-      }
+    if (i == 0 || edges[i].first != edges[i - 1].first) {
+      for (int d = 0; d < 2; ++d) waiting[d].clear(), head[d] = 0;
+    }
+    const uint32_t f = edges[i].second / 3, k = edges[i].second % 3;
+    const uint32_t low = static_cast<uint32_t>(edges[i].first >> 32);
+    const int direction = triangles[f].vertex[k] == low ? 0 : 1;  // 0: low -> high
+    const int other = 1 - direction;
+    if (head[other] < waiting[other].size()) {
+      const uint32_t corner = waiting[other][head[other]++];
+      triangles[f].neighbour[k] = corner / 3;
+      triangles[corner / 3].neighbour[corner % 3] = f;
+    } else {
+      waiting[direction].push_back(edges[i].second);
     }
   }
 }
@@ -341,8 +345,23 @@ TangentGenerationReport generate_tangents(RestMesh* mesh) {
   const std::size_t vertex_count = mesh->positions.size();
   mesh->tangents.assign(vertex_count, glm::vec4(0.0f));
   std::vector<bool> has_frame(vertex_count, false);
-  // Copies made of each vertex so far, to reuse one whose frame matches.
-  std::unordered_map<uint32_t, std::vector<uint32_t>> copies;
+  // The copy of each (vertex, frame) made so far, to reuse: hashed, so that a vertex of any
+  // valence costs linear time.
+  using Key = std::array<uint32_t, 5>;
+  struct KeyHash {
+    std::size_t operator()(const Key& key) const {
+      uint64_t h = 1469598103934665603ull;
+      for (uint32_t word : key) h = (h ^ word) * 1099511628211ull;
+      return h;
+    }
+  };
+  auto key_of = [](uint32_t v, glm::vec4 frame) {
+    Key key{v, 0, 0, 0, 0};
+    std::memcpy(&key[1], &frame, sizeof frame);
+    return key;
+  };
+  std::unordered_map<Key, uint32_t, KeyHash> copies;
+  std::vector<bool> split(vertex_count, false);
   for (std::size_t t = 0; t < mesh->triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) {
       const uint32_t v = mesh->triangles[t][k];
@@ -353,19 +372,13 @@ TangentGenerationReport generate_tangents(RestMesh* mesh) {
         continue;
       }
       if (mesh->tangents[v] == frame) continue;
-      std::vector<uint32_t>& list = copies[v];
-      auto same = std::find_if(list.begin(), list.end(),
-                               [&](uint32_t c) { return mesh->tangents[c] == frame; });
-      uint32_t target;
-      if (same != list.end()) {
-        target = *same;
-      } else {
-        if (list.empty()) ++report.split_vertices;
-        target = mesh->append_copy(v);  // its tangent, copied too, is set below
-        mesh->tangents[target] = frame;
-        list.push_back(target);
+      const auto [it, added] = copies.try_emplace(key_of(v, frame), 0u);
+      if (added) {
+        if (!split[v]) split[v] = true, ++report.split_vertices;
+        it->second = mesh->append_copy(v);  // every attribute of v; its frame is this corner's
+        mesh->tangents[it->second] = frame;
       }
-      mesh->triangles[t][k] = target;
+      mesh->triangles[t][k] = it->second;
     }
   // Vertices no triangle uses keep a frame that is valid, if arbitrary.
   for (std::size_t v = 0; v < vertex_count; ++v)

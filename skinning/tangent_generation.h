@@ -39,7 +39,7 @@ struct CornerTangents {
 // handedness are averaged together, where the reference would split off triangles whose
 // projected tangents are exactly opposite (it costs the square of the valence): time is
 // O(n log n) on any input.
-inline constexpr std::size_t kMikkTSpaceExactValence = 256;
+inline constexpr std::size_t kMikkTSpaceExactValence = 32;
 CornerTangents mikktspace_corner_tangents(const TangentMeshView& mesh);
 
 struct TangentGenerationReport {

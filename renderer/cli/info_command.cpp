@@ -141,6 +141,11 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
       "triangles\n",
       totals.sum.input_vertices, totals.sum.welded_groups, totals.computed_normal_parts,
       primitives.size(), totals.sum.renormalized_weights, totals.sum.degenerate_triangles);
+  if (totals.sum.degenerate_tangents > 0)
+    std::printf(
+        "tangents: %zu vertices have a tangent that is zero or along the normal: their frame is "
+        "an arbitrary one in the tangent plane\n",
+        totals.sum.degenerate_tangents);
   if (totals.flat_shaded_parts > 0)
     std::printf(
         "flat shading: %zu primitive(s) without NORMAL are flat shaded, as glTF 2.0 requires "

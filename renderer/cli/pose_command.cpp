@@ -1,4 +1,5 @@
 // skinray pose: the posed mesh, with one method's normals, as a PLY or OBJ file.
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <memory>
@@ -66,6 +67,8 @@ void run_pose(const PoseOptions& options) {
     throw InputError("--method is required (or --rest for the bind pose)");
   const NormalMethod method =
       options.rest ? NormalMethod::kExact : method_option(options.method, "--method", skinning);
+  if (options.tangents && method == NormalMethod::kLimit)
+    throw InputError("--tangents: the limit surface has no tangent frame (use another --method)");
   const std::optional<MeshFormat> format = mesh_format_for(options.out);
   if (!format) throw InputError(options.out + ": unknown mesh format (use .ply or .obj)");
   if (options.tangents && *format != MeshFormat::kPly)
@@ -100,6 +103,14 @@ void run_pose(const PoseOptions& options) {
   if (options.tangents) comment << ", tangents: " << method_name(method);
   write_mesh_file(options.out, parts, comment.str(), options.tangents);
 
+  if (options.tangents)
+    std::printf(
+        "tangents: %zu of %zu parts have a tangent frame; %zu vertices fell back to an "
+        "arbitrary tangent (no part off the normal)\n",
+        static_cast<std::size_t>(
+            std::count_if(tangents.begin(), tangents.end(),
+                          [](const std::vector<glm::vec4>& t) { return !t.empty(); })),
+        parts.size(), posed.tangent_fallback_vertices[method_index(method)]);
   std::printf(
       "%s: %zu parts, %zu vertices, %zu triangles (%s, animation %s at %.4g s, "
       "%s skinning, %s normals; %zu fallback vertices)\n",

@@ -54,12 +54,12 @@ TEST(GltfTangents, NormalMappedPrimitiveGetsTheReferenceMikkTSpaceTangents) {
                         "TANGENT; 5 vertices copied where their triangles give them two frames"),
       std::string::npos)
       << all_notes(c);
-  // The normal texture: decoded, its scale and set kept.
+  // The normal texture: its scale and set kept; its pixels are not decoded (nothing shades
+  // with them yet).
   ASSERT_EQ(c.materials.size(), 1u);
   EXPECT_EQ(c.materials[0].normal_texcoord, 0);
   EXPECT_FLOAT_EQ(c.materials[0].normal_scale, 0.75f);
-  ASSERT_GE(c.materials[0].normal_texture, 0);
-  EXPECT_EQ(c.textures[c.materials[0].normal_texture].width, 2);
+  EXPECT_TRUE(c.textures.empty());
 }
 
 TEST(GltfTangents, TheMapsOwnTexcoordSetIsUsed) {
@@ -87,6 +87,35 @@ TEST(GltfTangents, AMissingTexcoordSetMeansNoNormalMapAndSaysSo) {
                               "reads TEXCOORD_1, which the primitive lacks: no normal map"),
             std::string::npos)
       << all_notes(c);
+}
+
+TEST(GltfTangents, ANormalMapOnAnUnreadTexcoordSetIsAWarningNotAFailure) {
+  TempDir dir;
+  SheetSpec spec;
+  spec.normal_texcoord = 9;
+  spec.write_texcoord = false;
+  const Character c = load(sheet_model(test::reference_mesh("mirrored_sheet"), spec), dir);
+  EXPECT_EQ(c.materials[0].normal_texcoord, -1);
+  EXPECT_TRUE(c.parts[0].mesh.tangents.empty());
+  EXPECT_NE(all_notes(c).find("warning: material 0: normal texture reads TEXCOORD_9 (at most "
+                              "TEXCOORD_7 is read): no normal map"),
+            std::string::npos)
+      << all_notes(c);
+}
+
+TEST(GltfTangents, ATangentAccessorOfTheWrongCountIsRefused) {
+  TempDir dir;
+  SheetSpec spec;
+  spec.tangents.assign(4 * 3, 1.0f);  // 3 elements for 45 vertices
+  GltfFile file = sheet_model(test::reference_mesh("mirrored_sheet"), spec);
+  file.write_gltf(dir / "sheet.gltf");
+  try {
+    load_gltf(dir / "sheet.gltf");
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("TANGENT: 3 elements for 45 vertices"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(GltfTangents, FileTangentsAreReadAsStoredWithTheirSign) {
@@ -142,7 +171,6 @@ TEST(GltfTangents, NormalMapTexcoordSetIsKnownWithoutDecodingTextures) {
   no_textures.load_textures = false;
   const Character c = load(sheet_model(sheet, {}), dir, no_textures);
   EXPECT_EQ(c.materials[0].normal_texcoord, 0);
-  EXPECT_EQ(c.materials[0].normal_texture, -1);
   EXPECT_TRUE(c.textures.empty());
   test::expect_reference_tangents(sheet, corner_tangents(c.parts[0].mesh), "no textures");
 }

@@ -432,10 +432,19 @@ TEST(DualQuaternionSkinning, ExactTangentMatchesFiniteDifferencesOnEveryKernel) 
       const JobOutput rotation = run_dqs(dq, NormalMethod::kRotation, kernel, nullptr, true);
       EXPECT_EQ(exact.counters.tangent_fallback_vertices, 0u);
       std::size_t compared = 0;
-      double worst = 0;
+      double worst = 0, worst_rotation = 0;
       for (std::size_t v = 0; v < n; ++v) {
         const glm::dvec3 t(exact.tx[v], exact.ty[v], exact.tz[v]);
         const glm::dvec3 r(rotation.tx[v], rotation.ty[v], rotation.tz[v]);
+        // rotation: the oracle's blended rotation of S t, orthonormalized against its normal.
+        const TangentFrame f = tangent_frame(glm::vec3(rest_normal(dq, v)));
+        const glm::dvec3 rest_t = double(dq.rig.mesh.tangent_c[v]) * glm::dvec3(f.t1) +
+                                  double(dq.rig.mesh.tangent_s[v]) * glm::dvec3(f.t2);
+        const OracleBlend b = blend(dq.parts, influences_of(dq, v));
+        const glm::dvec3 rn = normal_of(rotation, v);
+        glm::dvec3 expected_r = rotate(b.real, b.s * rest_t);
+        expected_r -= glm::dot(expected_r, rn) * rn;
+        worst_rotation = std::max(worst_rotation, angle_rad(r, expected_r));
         ASSERT_NEAR(glm::length(t), 1.0, 1e-5) << v;
         ASSERT_NEAR(glm::dot(t, normal_of(exact, v)), 0.0, 1e-5) << v;
         ASSERT_NEAR(glm::length(r), 1.0, 1e-5) << v;
@@ -445,6 +454,7 @@ TEST(DualQuaternionSkinning, ExactTangentMatchesFiniteDifferencesOnEveryKernel) 
         worst = std::max(worst, angle_rad(t, fd[v]));
       }
       EXPECT_LT(worst, 1e-4);
+      EXPECT_LT(worst_rotation, 1e-4);
       EXPECT_GT(compared, n * 3 / 4);
     }
   }

@@ -96,6 +96,32 @@ TEST(TangentFrames, ExactTangentIsOrthogonalToTheExactNormalBeforeProjection) {
   }
 }
 
+// Threads run ranges of one job: the tangents of split ranges are those of a whole run.
+TEST(TangentFrames, RangeRunsGiveTheWholeRunsTangents) {
+  RandomRig rig = random_rig(301, 4, 13, 11, 2.0);
+  add_rest_tangents(rig, 3);
+  for (NormalMethod method : {NormalMethod::kExact, NormalMethod::kEq2}) {
+    const job_testing::JobOutput whole = job_testing::run(rig, method, SkinningKernel::kAuto, true);
+    job_testing::JobOutput split;
+    const std::size_t n = rig.n;
+    split.x.resize(n), split.y.resize(n), split.z.resize(n);
+    split.nx.resize(n), split.ny.resize(n), split.nz.resize(n);
+    SkinningJob job;
+    job.method = method;
+    job.bones = rig.bones;
+    job.SetRest(rig.mesh);
+    job.out_x = split.x, job.out_y = split.y, job.out_z = split.z;
+    job.out_nx = split.nx, job.out_ny = split.ny, job.out_nz = split.nz;
+    job_testing::ask_tangents(job, split, n);
+    ASSERT_TRUE(job.Run(0, 37));
+    ASSERT_TRUE(job.Run(37, 200));
+    ASSERT_TRUE(job.Run(200, n));
+    EXPECT_EQ(split.tx, whole.tx);
+    EXPECT_EQ(split.ty, whole.ty);
+    EXPECT_EQ(split.tz, whole.tz);
+  }
+}
+
 TEST(TangentFrames, ValidateRefusesRecomputedAndWrongLengths) {
   RandomRig rig = random_rig(10, 2, 3, 1, 1.0);
   add_rest_tangents(rig, 1);

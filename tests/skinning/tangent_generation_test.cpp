@@ -4,6 +4,7 @@
 #include "skinning/tangent_generation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -125,6 +126,36 @@ TEST(MikkTSpace, AHugeFanTakesLinearTime) {
   ASSERT_EQ(tangents.corners.size(), 3u * n);
   // The fan is planar with u along x: every tangent is +x.
   for (const glm::vec4& t : tangents.corners) ASSERT_NEAR(t.x, 1.0f, 1e-5f);
+}
+
+TEST(MikkTSpace, ManyTrianglesOnOneEdgeTakeLinearTime) {
+  // 100000 triangles on the edge (0, 1), all wound the same way: none has an opposite edge, and
+  // pairing them by scanning (as the reference does) would take 5e9 steps. Alternate ones are
+  // reversed in a second fan so that half of them pair.
+  RestMesh mesh;
+  const int n = 100000;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}};
+  mesh.uvs = {{0, 0}, {1, 0}};
+  for (int i = 0; i < n; ++i) {
+    const float a = 3.0f * static_cast<float>(i) / n;
+    mesh.positions.push_back({0.5f, std::cos(a), std::sin(a)});
+    mesh.uvs.push_back({0.5f, 1.0f + a});
+    const uint32_t apex = static_cast<uint32_t>(i + 2);
+    mesh.triangles.push_back(i % 4 == 3 ? glm::uvec3(1, 0, apex) : glm::uvec3(0, 1, apex));
+  }
+  mesh.normals.assign(mesh.positions.size(), glm::vec3(0, 0, 1));
+  const CornerTangents tangents =
+      mikktspace_corner_tangents({mesh.positions, mesh.normals, mesh.uvs, mesh.triangles});
+  ASSERT_EQ(tangents.corners.size(), 3u * n);
+  // Unit, or zero where (as in the reference) the corner angles in the plane of the given normal
+  // vanish: the triangles standing on edge to it, near the fan's middle.
+  std::size_t zero = 0;
+  for (const glm::vec4& t : tangents.corners) {
+    const float length = glm::length(glm::vec3(t));
+    ASSERT_TRUE(std::abs(length - 1.0f) < 1e-4f || length == 0.0f) << length;
+    zero += length == 0.0f;
+  }
+  EXPECT_LT(zero, 100u);
 }
 
 }  // namespace
