@@ -9,6 +9,7 @@
 
 #include "skinning/animation.h"
 #include "skinning/tangent_generation.h"
+#include "skinning/tangent_projection.h"
 
 namespace skinray {
 
@@ -75,17 +76,8 @@ std::size_t recomputed_tangents(const RestMesh& rest, const Vec3Soa& positions,
   }
   std::size_t fallbacks = 0;
   for (std::size_t v = 0; v < n; ++v) {
-    const glm::vec3 normal = normals[v];
-    glm::vec3 t = out[v];
-    const float scale2 = glm::dot(t, t);
-    t -= glm::dot(t, normal) * normal;
-    const float len2 = glm::dot(t, t);
-    if (set[v] && len2 > kDegenerateSine2 * scale2 && len2 > kZeroNormalLength2) {
-      t /= std::sqrt(len2);
-    } else {
-      t = tangent_frame(normal).t1;
-      ++fallbacks;
-    }
+    glm::vec3 t;
+    if (!project_tangent(out[v], normals[v], &t)) ++fallbacks;  // an unset vertex is (0, 0, 0)
     out.x[v] = t.x, out.y[v] = t.y, out.z[v] = t.z;
   }
   return fallbacks;

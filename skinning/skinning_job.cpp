@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "skinning/skinning_kernel.h"
+#include "skinning/tangent_projection.h"
 
 namespace skinray {
 namespace {
@@ -120,17 +121,9 @@ std::size_t posed_tangents(const KernelArgs& args, const TangentArgs& out, Skinn
       const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
       const kernel::Vec3<float> p{args.ox[v], args.oy[v], args.oz[v]};
       const kernel::Vec3<float> t = Model::tangent(sums, rest, p, rest_n, out.c[v], out.d[v]);
-      const glm::vec3 n(args.onx[v], args.ony[v], args.onz[v]);
-      glm::vec3 tangent(t.x, t.y, t.z);
-      const float scale2 = glm::dot(tangent, tangent);
-      tangent -= glm::dot(tangent, n) * n;
-      const float len2 = glm::dot(tangent, tangent);
-      if (kernel::normal_is_defined(len2, scale2) && std::isfinite(len2)) {
-        tangent /= std::sqrt(len2);
-      } else {
-        tangent = tangent_frame(n).t1;
+      glm::vec3 tangent;
+      if (!project_tangent({t.x, t.y, t.z}, {args.onx[v], args.ony[v], args.onz[v]}, &tangent))
         ++fallbacks;
-      }
       out.x[v] = tangent.x, out.y[v] = tangent.y, out.z[v] = tangent.z;
     }
     return fallbacks;

@@ -35,24 +35,27 @@ glm::vec3 project_normalized(glm::vec3 v, glm::vec3 n) {
   return normalize_safe(v - glm::dot(n, v) * n);
 }
 
+// FNV-1a over the words of a fixed-size key (float bits and indices).
+template <std::size_t N>
+struct WordsHash {
+  std::size_t operator()(const std::array<uint32_t, N>& key) const {
+    uint64_t h = 1469598103934665603ull;
+    for (uint32_t word : key) h = (h ^ word) * 1099511628211ull;
+    return h;
+  }
+};
+
 // Equal position, normal and UV (as floats, -0 = +0): one vertex. The lowest index stands for
 // all of them, so that triangles share corners however the index buffer was written.
 std::vector<uint32_t> weld_equal_vertices(const TangentMeshView& mesh) {
   using Key = std::array<uint32_t, 8>;
-  struct KeyHash {
-    std::size_t operator()(const Key& key) const {
-      uint64_t h = 1469598103934665603ull;
-      for (uint32_t word : key) h = (h ^ word) * 1099511628211ull;
-      return h;
-    }
-  };
   auto bits = [](float x) {
     x += 0.0f;  // -0 -> +0
     uint32_t u;
     std::memcpy(&u, &x, sizeof u);
     return u;
   };
-  std::unordered_map<Key, uint32_t, KeyHash> first;
+  std::unordered_map<Key, uint32_t, WordsHash<8>> first;
   first.reserve(mesh.positions.size());
   std::vector<uint32_t> representative(mesh.positions.size());
   for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
@@ -348,19 +351,12 @@ TangentGenerationReport generate_tangents(RestMesh* mesh) {
   // The copy of each (vertex, frame) made so far, to reuse: hashed, so that a vertex of any
   // valence costs linear time.
   using Key = std::array<uint32_t, 5>;
-  struct KeyHash {
-    std::size_t operator()(const Key& key) const {
-      uint64_t h = 1469598103934665603ull;
-      for (uint32_t word : key) h = (h ^ word) * 1099511628211ull;
-      return h;
-    }
-  };
   auto key_of = [](uint32_t v, glm::vec4 frame) {
     Key key{v, 0, 0, 0, 0};
     std::memcpy(&key[1], &frame, sizeof frame);
     return key;
   };
-  std::unordered_map<Key, uint32_t, KeyHash> copies;
+  std::unordered_map<Key, uint32_t, WordsHash<5>> copies;
   std::vector<bool> split(vertex_count, false);
   for (std::size_t t = 0; t < mesh->triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) {
