@@ -27,8 +27,9 @@ set_source_files_properties(skinning_job.cpp skinning_portable.cpp skinning_avx5
   "-ffp-contract=fast;-fno-trapping-math;-fno-math-errno")
 # The sanitizer build exists for the glTF loader's tests. Instrumenting the kernels' many
 # template instances (and describing them in debug info) took most of its time, and they are
-# tested in the Release build, so they are built uninstrumented there.
+# tested in the Release build, so they are built uninstrumented there: the kernel files, and
+# the job's per-vertex passes over the same templates (fallback normals, tangents).
 if(SKINRAY_SANITIZE)
-  set_property(SOURCE skinning_avx512.cpp skinning_portable.cpp APPEND PROPERTY COMPILE_OPTIONS
-    -fno-sanitize=all -g0)
+  set_property(SOURCE skinning_avx512.cpp skinning_portable.cpp skinning_job.cpp APPEND PROPERTY
+    COMPILE_OPTIONS -fno-sanitize=all -g0)
 endif()
