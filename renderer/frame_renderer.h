@@ -22,6 +22,11 @@ FrameView make_frame_view(const Bounds& bounds, const RenderSettings& settings);
 // The same, framed on the posed character's bounds.
 FrameView make_frame_view(const PosedCharacter& posed, const RenderSettings& settings);
 
+// True when shading (shading.normal_maps) uses a normal map (part_normal_map,
+// skinning/texture_sampling.h) on some part: the character must
+// then be posed with tangents (pose_at's `tangents`).
+bool shades_normal_maps(const PreparedCharacter& prepared, const ShadingSettings& shading);
+
 // One image made from the shared hits: `method`'s Phong image (kShaded); the per-sample angle
 // between `method`'s and `reference`'s interpolated normals, colour-mapped from 0 to the error
 // scale (kError: settings.error_max_deg, or with settings.auto_error_max auto_error_max_deg of
@@ -84,7 +89,7 @@ Image render_method(const RayScene& scene, const PosedCharacter& posed, const Fr
 // --- Shading of stored hits (a whole FrameHits at once; for tests and small frames) ---
 
 // The Phong image of `method`'s normals over hits.region: per sample the method normal
-// interpolated with the barycentrics and normalized, the part's base colour factor times its
+// interpolated with the barycentrics (perturbed by the part's normal map) and normalized, the part's base colour factor times its
 // texture (bilinear, sRGB decoded), averaged over the samples; background where nothing was hit.
 Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
                    const FrameView& view, NormalMethod method, const RenderSettings& settings);

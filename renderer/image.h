@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "renderer/huge_page_allocator.h"
+#include "skinning/texture_sampling.h"
 
 namespace skinray {
 
@@ -26,10 +27,8 @@ struct Image {
   }
 };
 
-// The sRGB transfer curve (IEC 61966-2-1), per channel.
-inline float srgb_to_linear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
+// The sRGB transfer curve (IEC 61966-2-1), per channel (srgb_to_linear(float) is in
+// skinning/texture_sampling.h, which decodes textures).
 inline float linear_to_srgb(float c) {
   c = c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "renderer/frame_renderer.h"
+
 namespace skinray {
 
 std::vector<PartShading> part_shading(const RayScene& scene, const PosedCharacter& posed,
@@ -38,8 +40,34 @@ std::vector<PartShading> part_shading(const RayScene& scene, const PosedCharacte
         }
       }
     }
+    const Texture* normal_map = shading.normal_maps ? part_normal_map(prepared, p) : nullptr;
+    // The limit reference has no tangent frame: it shades unmapped.
+    if (normal_map && method != NormalMethod::kLimit) {
+      const Vec3Soa& tangents = posed.parts[p].tangents[m];
+      if (tangents.size() != mesh.vertex_count)
+        throw std::invalid_argument("shading: the posed character has no '" +
+                                    std::string(method_name(method)) +
+                                    "' tangents for the normal map of part " + std::to_string(p));
+      const Material& material = character.materials[part.material];
+      out.normal_map = normal_map;
+      out.normal_uvs = part.mesh.normal_map_texcoords().data();
+      out.normal_scale = material.normal_scale;
+      out.handedness = mesh.tangent_w.data();
+      out.tx = tangents.x.data(), out.ty = tangents.y.data(), out.tz = tangents.z.data();
+      if (method == NormalMethod::kExact &&
+          shading.normal_map_transform == NormalMapTransform::kExact &&
+          posed.parts[p].has_exact_cofactor())
+        out.cofactor = posed.parts[p].exact_cofactor.data();
+    }
   }
   return parts;
+}
+
+bool shades_normal_maps(const PreparedCharacter& prepared, const ShadingSettings& shading) {
+  if (!shading.normal_maps) return false;
+  for (std::size_t p = 0; p < prepared.parts.size(); ++p)
+    if (part_normal_map(prepared, p)) return true;
+  return false;
 }
 
 }  // namespace skinray

@@ -20,8 +20,10 @@
 #include "renderer/phong.h"
 #include "renderer/ray_scene.h"
 #include "renderer/render_settings.h"
+#include "skinning/normal_map.h"
 #include "skinning/normal_methods.h"
 #include "skinning/posing.h"
+#include "skinning/texture_sampling.h"
 
 namespace skinray {
 
@@ -32,48 +34,34 @@ struct PartShading {
   const glm::vec2* uvs = nullptr;
   const glm::uvec3* triangles = nullptr;
   const float *nx = nullptr, *ny = nullptr, *nz = nullptr;  // the method's normals
+  // With a normal map (part_normal_map, shading.normal_maps): its texels at normal_uvs, x and y
+  // times normal_scale, posed by tbn with the method's tangents (tx, ty, tz) and the rest
+  // handedness, or, when `cofactor` is set (exact, the exact transform), by cof(J): its three
+  // columns (skinning/normal_map.h).
+  const Texture* normal_map = nullptr;
+  const glm::vec2* normal_uvs = nullptr;
+  float normal_scale = 1.0f;
+  const float* handedness = nullptr;
+  const float *tx = nullptr, *ty = nullptr, *tz = nullptr;
+  const Vec3Soa* cofactor = nullptr;
 };
 
 // The shading data of every part for `method`'s normals. Throws std::invalid_argument when
-// `posed` has no normals of that method.
+// `posed` has no normals of that method, or no tangents of it where a normal map needs them
+// (pose with tangents when shades_normal_maps()).
 std::vector<PartShading> part_shading(const RayScene& scene, const PosedCharacter& posed,
                                       NormalMethod method, const ShadingSettings& shading);
 
-struct SrgbTable {
-  std::array<float, 256> value{};
-  SrgbTable() {
-    for (int i = 0; i < 256; ++i) value[i] = srgb_to_linear(float(i) / 255.0f);
-  }
-};
-
-// Bilinear lookup with repeat wrapping (glTF's default sampler), texel centres at +0.5.
-inline glm::vec3 sample_texture(const Texture& texture, glm::vec2 uv, const SrgbTable& srgb) {
-  // Wrapped to [0, 1) first: a huge (finite) uv would overflow the conversion to long below.
-  uv -= glm::floor(uv);
-  const float fx = uv.x * float(texture.width) - 0.5f;
-  const float fy = uv.y * float(texture.height) - 0.5f;
-  const float x0f = std::floor(fx), y0f = std::floor(fy);
-  const float ax = fx - x0f, ay = fy - y0f;
-  // Texel indices are in range but at the edges: no 64-bit divisions for the common case.
-  auto wrap = [](long i, int n) { return i >= 0 && i < n ? int(i) : int(((i % n) + n) % n); };
-  const int x0 = wrap(long(x0f), texture.width), x1 = wrap(long(x0f) + 1, texture.width);
-  const int y0 = wrap(long(y0f), texture.height), y1 = wrap(long(y0f) + 1, texture.height);
-  const int c = texture.channels;
-  auto texel = [&](int x, int y) {
-    const uint8_t* p = &texture.pixels[(std::size_t(y) * texture.width + x) * c];
-    return c >= 3 ? glm::vec3(srgb.value[p[0]], srgb.value[p[1]], srgb.value[p[2]])
-                  : glm::vec3(srgb.value[p[0]]);
-  };
-  return (1 - ay) * ((1 - ax) * texel(x0, y0) + ax * texel(x1, y0)) +
-         ay * ((1 - ax) * texel(x0, y1) + ax * texel(x1, y1));
+// Barycentric interpolation over triangle corners c of per-vertex x, y, z arrays.
+inline glm::vec3 interpolate(const float* x, const float* y, const float* z, glm::uvec3 c, float u,
+                             float v) {
+  const float w = 1.0f - u - v;
+  return {w * x[c.x] + u * x[c.y] + v * x[c.z], w * y[c.x] + u * y[c.y] + v * y[c.z],
+          w * z[c.x] + u * z[c.y] + v * z[c.z]};
 }
 
 inline glm::vec3 interpolate_normal(const PartShading& part, uint32_t triangle, float u, float v) {
-  const glm::uvec3 c = part.triangles[triangle];
-  const float w = 1.0f - u - v;
-  return {w * part.nx[c.x] + u * part.nx[c.y] + v * part.nx[c.z],
-          w * part.ny[c.x] + u * part.ny[c.y] + v * part.ny[c.z],
-          w * part.nz[c.x] + u * part.nz[c.y] + v * part.nz[c.z]};
+  return interpolate(part.nx, part.ny, part.nz, part.triangles[triangle], u, v);
 }
 
 inline glm::vec3 safe_normalize(glm::vec3 n, glm::vec3 fallback) {
@@ -83,6 +71,31 @@ inline glm::vec3 safe_normalize(glm::vec3 n, glm::vec3 fallback) {
 
 inline double angle_deg(glm::vec3 a, glm::vec3 b) {
   return glm::degrees(std::atan2(double(glm::length(glm::cross(a, b))), double(glm::dot(a, b))));
+}
+
+// The shading normal at a point of a triangle of the part, not normalized, on the side of the
+// method's normal: the interpolated skinned normal, or with a normal map its texel there posed
+// by the part's mapping. The handedness is the first corner's (a triangle's corners share it
+// unless a file says otherwise).
+inline glm::vec3 shading_normal(const PartShading& part, uint32_t triangle, float u, float v) {
+  static const ByteToFloat linear(false);
+  const glm::vec3 n = interpolate_normal(part, triangle, u, v);
+  if (!part.normal_map) return n;
+  const glm::uvec3 c = part.triangles[triangle];
+  const glm::vec2 uv =
+      (1.0f - u - v) * part.normal_uvs[c.x] + u * part.normal_uvs[c.y] + v * part.normal_uvs[c.z];
+  const glm::vec3 texel =
+      decode_normal_texel(sample_texture(*part.normal_map, uv, linear), part.normal_scale);
+  const float w = part.handedness[c.x];
+  if (part.cofactor) {
+    const Vec3Soa* m = part.cofactor;
+    const CofactorColumns cof{interpolate(m[0].x.data(), m[0].y.data(), m[0].z.data(), c, u, v),
+                              interpolate(m[1].x.data(), m[1].y.data(), m[1].z.data(), c, u, v),
+                              interpolate(m[2].x.data(), m[2].y.data(), m[2].z.data(), c, u, v)};
+    return cofactor_normal(texel, cof, w);
+  }
+  return tbn_normal(texel, safe_normalize(n, glm::vec3(0.0f)),
+                    interpolate(part.tx, part.ty, part.tz, c, u, v), w);
 }
 
 // A method's Phong colour of one pixel from its stored samples.
@@ -97,7 +110,7 @@ class PhongPixels {
 
   // The mean over the samples of the region's pixel whose first sample is `first`.
   glm::vec3 operator()(const FrameHits& hits, std::size_t first) const {
-    static const SrgbTable srgb;
+    static const ByteToFloat srgb(true);
     glm::vec3 sum(0.0f);
     for (std::size_t i = first; i < first + hits.spp; ++i) {
       const int32_t p = hits.part[i];
@@ -111,8 +124,7 @@ class PhongPixels {
       const glm::vec3 d(hits.dir_x[i], hits.dir_y[i], hits.dir_z[i]);
       const glm::vec3 ng(hits.ng_x[i], hits.ng_y[i], hits.ng_z[i]);
       // Flip before the fallback: ng already faces the viewer.
-      const glm::vec3 n =
-          safe_normalize(float(hits.side[i]) * interpolate_normal(part, tri, u, v), ng);
+      const glm::vec3 n = safe_normalize(float(hits.side[i]) * shading_normal(part, tri, u, v), ng);
       glm::vec3 color = part.color;
       if (part.texture) {
         const glm::uvec3 c = part.triangles[tri];
@@ -152,6 +164,7 @@ class ErrorPixels {
               NormalMethod reference, const RenderSettings& settings)
       : parts_(part_shading(scene, posed, method, settings.shading)),
         reference_(part_shading(scene, posed, reference, settings.shading)),
+        normal_(settings.mapped_errors ? shading_normal : interpolate_normal),
         background_(settings.shading.background) {}
 
   // Writes the angle (degrees) of each sample of the pixel whose first sample is `first` to
@@ -166,8 +179,8 @@ class ErrorPixels {
         continue;
       }
       const uint32_t tri = hits.triangle[i];
-      const glm::vec3 a = interpolate_normal(parts_[p], tri, hits.u[i], hits.v[i]);
-      const glm::vec3 b = interpolate_normal(reference_[p], tri, hits.u[i], hits.v[i]);
+      const glm::vec3 a = normal_(parts_[p], tri, hits.u[i], hits.v[i]);
+      const glm::vec3 b = normal_(reference_[p], tri, hits.u[i], hits.v[i]);
       const double angle = angle_deg(a, b);
       sample_deg[s] = float(angle);
       sum.add({angle, angle, 1});
@@ -188,6 +201,8 @@ class ErrorPixels {
 
  private:
   std::vector<PartShading> parts_, reference_;
+  // The normals compared: interpolated skinned ones, or (mapped_errors) the shading normals.
+  glm::vec3 (*normal_)(const PartShading&, uint32_t, float, float);
   glm::vec3 background_;
 };
 

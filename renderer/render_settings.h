@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 
 #include "scenes/camera.h"
+#include "skinning/normal_map.h"
 
 namespace skinray {
 
@@ -19,6 +20,9 @@ struct ShadingSettings {
   bool shadows = true;                           // hard shadows by occlusion rays
   glm::vec3 background{0.030f, 0.033f, 0.040f};  // linear RGB
   glm::vec3 default_color{0.60f, 0.60f, 0.62f};  // linear; parts without a material
+  // Materials' normal maps perturb the shading normal (skinning/normal_map.h); false: off.
+  bool normal_maps = true;
+  NormalMapTransform normal_map_transform = NormalMapTransform::kExact;
 };
 
 // Strengths of the default key, fill and rim lights (scenes/lights.h), 0 turns one off.
@@ -38,6 +42,9 @@ struct RenderSettings {
   // Error views: the top from the errors themselves (auto_error_max_deg, renderer/auto_scale.h)
   // instead of error_max_deg; render_panels and render_turntable honour it.
   bool auto_error_max = false;
+  // Error views: the angle between the normal-mapped shading normals (with shading.normal_maps)
+  // instead of the interpolated skinned normals.
+  bool mapped_errors = false;
   // Difference views (kDiff): the scale -diff_max..diff_max; 0: from the differences themselves
   // (auto_diff_max, renderer/auto_scale.h).
   float diff_max = 0.0f;

@@ -16,9 +16,9 @@ namespace {
 // which is C2: the weight field, and hence the deformed surface, stays smooth enough for the
 // exact normals to converge to the posed mesh's own normals under refinement.
 struct CapsuleShape {
-  double radius = 0.25;
-  double bone_length = 1.0;
-  double blend = 0.25;  // half-width of the weight transition, comparable to the radius
+  double radius = kCapsuleRadius;
+  double bone_length = kCapsuleBoneLength;
+  double blend = kCapsuleBlend;  // half-width of the weight transition, comparable to the radius
 };
 
 double smootherstep(double x) {
@@ -26,22 +26,23 @@ double smootherstep(double x) {
   if (x >= 1.0) return 1.0;
   return x * x * x * (x * (6.0 * x - 15.0) + 10.0);
 }
+double smootherstep_derivative(double x) {
+  if (x <= 0.0 || x >= 1.0) return 0.0;
+  return 30.0 * x * x * (x - 1.0) * (x - 1.0);
+}
 
 // Segments along each quarter-circle cap: the same angular step as around the circumference.
 int cap_segments(int resolution) {
   return std::max(1, (resolution + 2) / 4);
 }
 
-// Rest mesh in the skeleton's local frame (shoulder at the origin), `resolution` segments
-// around, 2 * resolution rings along the cylinder (resolution per bone).
-RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3 offset) {
-  const int around = resolution;
+// Rings from the bottom cap to the top: (position along the axis, ring radius); the cylinder's
+// rings are 2 * resolution + 1 evenly spaced ones, resolution per bone.
+std::vector<glm::dvec2> capsule_rings(const CapsuleShape& shape, int resolution) {
   const int along = 2 * resolution;
   const int cap = cap_segments(resolution);
   const double length = 2.0 * shape.bone_length;
   const double pi = std::numbers::pi;
-
-  // Rings from the bottom cap to the top: (position along the axis, ring radius).
   std::vector<glm::dvec2> rings;
   for (int j = 1; j < cap; ++j) {
     const double phi = -0.5 * pi + 0.5 * pi * j / cap;
@@ -52,12 +53,23 @@ RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3
     const double phi = 0.5 * pi * j / cap;
     rings.push_back({length + shape.radius * std::sin(phi), shape.radius * std::cos(phi)});
   }
+  return rings;
+}
+
+// Rest mesh in the skeleton's local frame (shoulder at the origin), `resolution` segments
+// around, 2 * resolution rings along the cylinder (resolution per bone).
+RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3 offset) {
+  const int around = resolution;
+  const double length = 2.0 * shape.bone_length;
+  const double pi = std::numbers::pi;
+
+  const std::vector<glm::dvec2> rings = capsule_rings(shape, resolution);
 
   RestMesh mesh;
   mesh.influences_per_vertex = 2;
   auto add_vertex = [&](glm::dvec3 p) {
     mesh.positions.push_back(glm::vec3(p + offset));
-    const double w1 = smootherstep((p.y - (shape.bone_length - shape.blend)) / (2.0 * shape.blend));
+    const double w1 = capsule_elbow_weight(p.y);
     mesh.joints.insert(mesh.joints.end(), {0, 1});
     mesh.weights.insert(mesh.weights.end(), {float(1.0 - w1), float(w1)});
   };
@@ -88,6 +100,79 @@ RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3
   return mesh;
 }
 
+// The --bumps mesh: the same rings, `resolution` + 1 columns (u = 1 repeats the first column's
+// position), one pole vertex per column of the fan at (i + 1/2) / resolution, texture
+// coordinates (capsule_bump_uv) and the analytic tangent d/dtheta with handedness +1.
+RestMesh make_bumpy_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3 offset) {
+  const int around = resolution;
+  const int columns = around + 1;
+  const double length = 2.0 * shape.bone_length;
+  const double pi = std::numbers::pi;
+  const std::vector<glm::dvec2> rings = capsule_rings(shape, resolution);
+
+  RestMesh mesh;
+  mesh.influences_per_vertex = 2;
+  mesh.tangent_source = RestMesh::TangentSource::kFile;
+  auto add_vertex = [&](double theta, double y, double radius) {
+    // The seam column's position is the first column's to the bit (sin 2 pi is not 0), so that
+    // the two weld.
+    const double at = theta >= 2.0 * pi ? 0.0 : theta;
+    const glm::dvec3 p(radius * std::sin(at), y, radius * std::cos(at));
+    mesh.positions.push_back(glm::vec3(p + offset));
+    const double w1 = capsule_elbow_weight(y);
+    mesh.joints.insert(mesh.joints.end(), {0, 1});
+    mesh.weights.insert(mesh.weights.end(), {float(1.0 - w1), float(w1)});
+    mesh.uvs.push_back(glm::vec2(capsule_bump_uv(theta, y)));
+    mesh.tangents.push_back(glm::vec4(float(std::cos(at)), 0.0f, float(-std::sin(at)), 1.0f));
+  };
+  for (int i = 0; i < around; ++i)  // bottom poles
+    add_vertex(2.0 * pi * (i + 0.5) / around, -shape.radius, 0.0);
+  for (const glm::dvec2& ring : rings)
+    for (int i = 0; i < columns; ++i) add_vertex(2.0 * pi * i / around, ring.x, ring.y);
+  for (int i = 0; i < around; ++i)  // top poles
+    add_vertex(2.0 * pi * (i + 0.5) / around, length + shape.radius, 0.0);
+
+  // Counter-clockwise seen from outside, as make_capsule_mesh.
+  const uint32_t ring_count = uint32_t(rings.size());
+  const uint32_t top = uint32_t(around) + ring_count * uint32_t(columns);
+  auto ring_vertex = [&](uint32_t ring, int i) { return uint32_t(around) + ring * columns + i; };
+  for (int i = 0; i < around; ++i)
+    mesh.triangles.push_back({uint32_t(i), ring_vertex(0, i + 1), ring_vertex(0, i)});
+  for (uint32_t r = 0; r + 1 < ring_count; ++r)
+    for (int i = 0; i < around; ++i) {
+      const uint32_t a0 = ring_vertex(r, i), a1 = ring_vertex(r, i + 1);
+      const uint32_t b0 = ring_vertex(r + 1, i), b1 = ring_vertex(r + 1, i + 1);
+      mesh.triangles.push_back({a0, a1, b1});
+      mesh.triangles.push_back({a0, b1, b0});
+    }
+  for (int i = 0; i < around; ++i)
+    mesh.triangles.push_back(
+        {ring_vertex(ring_count - 1, i), ring_vertex(ring_count - 1, i + 1), top + uint32_t(i)});
+  return mesh;
+}
+
+// The bumps' normal map: capsule_bump_texel at each texel's centre, 8 bits per channel as
+// (c + 1) / 2 (glTF's encoding), u across and v down the image. 1024 x 512: 85 texels per ridge.
+Texture bake_bump_texture() {
+  constexpr int kWidth = 1024, kHeight = 512;
+  const double pi = std::numbers::pi;
+  const double top = 2.0 * kCapsuleBoneLength + kCapsuleRadius;
+  const double span = 2.0 * kCapsuleBoneLength + 2.0 * kCapsuleRadius;
+  Texture texture;
+  texture.width = kWidth, texture.height = kHeight, texture.channels = 4;
+  texture.pixels.resize(std::size_t(kWidth) * kHeight * 4);
+  for (int y = 0; y < kHeight; ++y) {
+    const double height = top - span * (y + 0.5) / kHeight;
+    for (int x = 0; x < kWidth; ++x) {
+      const glm::dvec3 n = capsule_bump_texel(2.0 * pi * (x + 0.5) / kWidth, height);
+      uint8_t* p = &texture.pixels[(std::size_t(y) * kWidth + x) * 4];
+      for (int c = 0; c < 3; ++c) p[c] = uint8_t(std::lround((n[c] + 1.0) * 127.5));
+      p[3] = 255;
+    }
+  }
+  return texture;
+}
+
 glm::vec4 quat_xyzw(glm::dvec3 axis, double degrees) {
   const glm::dquat q = glm::angleAxis(glm::radians(degrees), glm::normalize(axis));
   return glm::vec4(float(q.x), float(q.y), float(q.z), float(q.w));
@@ -107,7 +192,7 @@ AnimationChannel there_and_back(int node, AnimatedPath path, glm::vec4 rest, glm
 // Root (centres the capsule on the origin) -> shoulder -> elbow; skin [shoulder, elbow] with
 // inverse bind matrices = inverse rest world matrices, one part, one animation, one material.
 Character make_two_bone_capsule(std::string name, int resolution, const CapsuleShape& shape,
-                                Animation animation, glm::vec4 base_color) {
+                                Animation animation, glm::vec4 base_color, bool bumps) {
   Character character;
   character.name = name;
   character.source = "built-in";
@@ -134,7 +219,17 @@ Character make_two_bone_capsule(std::string name, int resolution, const CapsuleS
   part.node = 0;
   part.skin = 0;
   part.material = 0;
-  part.mesh = make_capsule_mesh(shape, resolution, root_offset);
+  if (bumps) {
+    part.mesh = make_bumpy_capsule_mesh(shape, resolution, root_offset);
+    Material& material = character.materials.back();
+    material.normal_texcoord = 0;
+    material.normal_texture = 0;
+    character.textures.push_back(bake_bump_texture());
+    character.notes.push_back("normal map: procedural bumps (rings and ridges, amplitude " +
+                              std::to_string(kBumpAmplitude).substr(0, 5) + ")");
+  } else {
+    part.mesh = make_capsule_mesh(shape, resolution, root_offset);
+  }
   character.parts.push_back(std::move(part));
 
   character.animations.push_back(std::move(animation));
@@ -145,27 +240,27 @@ Character make_two_bone_capsule(std::string name, int resolution, const CapsuleS
 constexpr int kElbowNode = 2;
 const glm::vec4 kRestRotation(0.0f, 0.0f, 0.0f, 1.0f);
 
-Character make_arm(int resolution) {
+Character make_arm(int resolution, bool bumps) {
   Animation bend;
   bend.name = "bend";
   bend.channels.push_back(there_and_back(kElbowNode, AnimatedPath::kRotation, kRestRotation,
                                          quat_xyzw({0.0, 0.0, 1.0}, 120.0)));
   return make_two_bone_capsule("arm", resolution, {}, std::move(bend),
-                               glm::vec4(0.80f, 0.42f, 0.30f, 1.0f));  // terracotta
+                               glm::vec4(0.80f, 0.42f, 0.30f, 1.0f), bumps);  // terracotta
 }
 
-Character make_twist(int resolution) {
+Character make_twist(int resolution, bool bumps) {
   Animation twist;
   twist.name = "twist";
   twist.channels.push_back(there_and_back(kElbowNode, AnimatedPath::kRotation, kRestRotation,
                                           quat_xyzw({0.0, 1.0, 0.0}, 150.0)));
   return make_two_bone_capsule("twist", resolution, {}, std::move(twist),
-                               glm::vec4(0.16f, 0.50f, 0.56f, 1.0f));  // teal
+                               glm::vec4(0.16f, 0.50f, 0.56f, 1.0f), bumps);  // teal
 }
 
 // The forearm flattens (x wider, z thinner) while it bends a little: non-uniform scale makes
 // the blend of inverse-transposes (eq. 3) differ from the inverse-transpose of the blend (eq. 2).
-Character make_scale(int resolution) {
+Character make_scale(int resolution, bool bumps) {
   Animation squash;
   squash.name = "squash";
   squash.channels.push_back(there_and_back(kElbowNode, AnimatedPath::kRotation, kRestRotation,
@@ -174,7 +269,7 @@ Character make_scale(int resolution) {
                                            glm::vec4(1.0f, 1.0f, 1.0f, 0.0f),
                                            glm::vec4(1.8f, 1.0f, 0.5f, 0.0f)));
   return make_two_bone_capsule("scale", resolution, {}, std::move(squash),
-                               glm::vec4(0.85f, 0.62f, 0.22f, 1.0f));  // ochre
+                               glm::vec4(0.85f, 0.62f, 0.22f, 1.0f), bumps);  // ochre
 }
 
 std::string valid_names() {
@@ -189,14 +284,48 @@ std::vector<std::string> builtin_character_names() {
   return {"arm", "twist", "scale"};
 }
 
-Character make_builtin_character(std::string_view name, int resolution) {
+double capsule_elbow_weight(double y) {
+  return smootherstep((y - (kCapsuleBoneLength - kCapsuleBlend)) / (2.0 * kCapsuleBlend));
+}
+
+CapsuleBump capsule_bump(double theta, double y) {
+  // Rings: 16 along the cylinder; ridges: 12 around; faded out over 0.2 before each cap.
+  constexpr double kRings = 16.0, kRidges = 12.0, kFade = 0.2, kMargin = 0.05;
+  const double length = 2.0 * kCapsuleBoneLength;
+  const double k = 2.0 * std::numbers::pi * kRings / length;
+  const double lo = (y - kMargin) / kFade, hi = (length - kMargin - y) / kFade;
+  const double window = smootherstep(lo) * smootherstep(hi);
+  const double dwindow = (smootherstep_derivative(lo) * smootherstep(hi) -
+                          smootherstep(lo) * smootherstep_derivative(hi)) /
+                         kFade;
+  const double pattern = 0.5 * std::cos(k * y) + 0.5 * std::cos(kRidges * theta);
+  const double a = kBumpAmplitude;
+  return {a * window * pattern, a * window * (-0.5 * kRidges * std::sin(kRidges * theta)),
+          a * (dwindow * pattern + window * (-0.5 * k * std::sin(k * y)))};
+}
+
+glm::dvec3 capsule_bump_texel(double theta, double y) {
+  // Surface (r + h)(sin, 0, cos) + y: d/dtheta = (r + h) t + h_theta n', d/dy = b + h_y n',
+  // their cross product over (r + h) is n' - h_y b - h_theta / (r + h) t.
+  const CapsuleBump bump = capsule_bump(theta, y);
+  return glm::normalize(glm::dvec3(-bump.dh_dtheta / (kCapsuleRadius + bump.h), -bump.dh_dy, 1.0));
+}
+
+glm::dvec2 capsule_bump_uv(double theta, double y) {
+  const double top = 2.0 * kCapsuleBoneLength + kCapsuleRadius;
+  const double span = 2.0 * kCapsuleBoneLength + 2.0 * kCapsuleRadius;
+  return {theta / (2.0 * std::numbers::pi), (top - y) / span};
+}
+
+Character make_builtin_character(std::string_view name, int resolution,
+                                 const BuiltinOptions& options) {
   if (resolution < 3 || resolution > 1024)
     throw InputError("built-in character '" + std::string(name) + "': resolution " +
                      std::to_string(resolution) +
                      " is outside 3..1024 (built-ins: " + valid_names() + ")");
-  if (name == "arm") return make_arm(resolution);
-  if (name == "twist") return make_twist(resolution);
-  if (name == "scale") return make_scale(resolution);
+  if (name == "arm") return make_arm(resolution, options.bumps);
+  if (name == "twist") return make_twist(resolution, options.bumps);
+  if (name == "scale") return make_scale(resolution, options.bumps);
   throw InputError("unknown built-in character '" + std::string(name) +
                    "' (valid: " + valid_names() + ")");
 }

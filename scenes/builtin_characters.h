@@ -16,8 +16,40 @@ inline constexpr int kDefaultBuiltinResolution = 48;
 // "arm", "twist", "scale".
 std::vector<std::string> builtin_character_names();
 
+struct BuiltinOptions {
+  // A normal map of small rings and ridges (capsule_bump), baked analytically in the capsule's
+  // tangent frame (u around, v along from the top; tangent along u, handedness +1), with texture
+  // coordinates and those tangents on the mesh (a seam column and one pole copy per column).
+  bool bumps = false;
+};
+
 // `resolution`: segments around the circumference (16..128 must work; rings along the length
 // scale with it). Throws InputError for an unknown name or a resolution outside 3..1024.
-Character make_builtin_character(std::string_view name, int resolution = kDefaultBuiltinResolution);
+Character make_builtin_character(std::string_view name, int resolution = kDefaultBuiltinResolution,
+                                 const BuiltinOptions& options = {});
+
+// The built-ins' shape, for tests that need the continuous surface: a capsule of radius
+// kCapsuleRadius along +y in the skeleton's frame, the shoulder at y = 0, the elbow at
+// y = kCapsuleBoneLength, the cylinder from 0 to 2 kCapsuleBoneLength (the character's root
+// moves it down by one bone length). The elbow bone's weight is capsule_elbow_weight(y).
+inline constexpr double kCapsuleRadius = 0.25;
+inline constexpr double kCapsuleBoneLength = 1.0;
+inline constexpr double kCapsuleBlend = 0.25;  // half-width of the weight transition
+double capsule_elbow_weight(double y);
+
+// The displacement the bumps' normal map stands for: h along the rest normal of the cylinder at
+// angle theta (position (r sin theta, y, r cos theta)) and height y, and its derivatives; zero
+// on the caps. Rings along y and ridges around, amplitude kBumpAmplitude.
+inline constexpr double kBumpAmplitude = 0.003;
+struct CapsuleBump {
+  double h = 0.0, dh_dtheta = 0.0, dh_dy = 0.0;
+};
+CapsuleBump capsule_bump(double theta, double y);
+// The rest normal of the displaced cylinder in the frame (t, b, n') = (d/dtheta, +y, outward):
+// the normal map's texel, unit.
+glm::dvec3 capsule_bump_texel(double theta, double y);
+// The bumps' texture coordinates of a point of the capsule at angle theta (radians, 0..2 pi)
+// and height y: u = theta / 2 pi, v from 0 at the top pole to 1 at the bottom one.
+glm::dvec2 capsule_bump_uv(double theta, double y);
 
 }  // namespace skinray

@@ -70,8 +70,8 @@ class CharacterBuilder {
     note_extensions();
     read_nodes();
     read_skins();
-    gltf::read_materials(model_, images_, options_.load_textures, options_.decode_texture_pixels,
-                         reader_, budget_, &character_);
+    gltf::read_materials(model_, images_, options_.load_textures, options_.load_base_color_textures,
+                         options_.decode_texture_pixels, reader_, budget_, &character_);
     traverse_scene();
     const std::vector<std::string> morph_animations =
         gltf::read_animations(model_, reader_, file_, &character_);

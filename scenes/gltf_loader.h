@@ -19,6 +19,9 @@ enum class TangentGeneration {
 
 struct GltfLoadOptions {
   bool load_textures = true;
+  // With load_textures: false decodes the normal maps only (for `stats`, which samples them at
+  // the vertices and draws nothing).
+  bool load_base_color_textures = true;
   TangentGeneration tangents = TangentGeneration::kNormalMapped;
   // With load_textures: false reads and checks each texture's header (format, size, the
   // input budget) but decodes no pixels (Texture::pixels stays empty): for `info`, which

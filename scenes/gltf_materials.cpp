@@ -155,8 +155,8 @@ bool all_finite(const std::vector<double>& values) {
 }  // namespace
 
 void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
-                    bool load_textures, bool decode_pixels, const AccessorReader& reader,
-                    InputBudget& budget, Character* character) {
+                    bool load_textures, bool load_base_color, bool decode_pixels,
+                    const AccessorReader& reader, InputBudget& budget, Character* character) {
   TextureDecoder decoder(images, reader, budget, character, decode_pixels);
   for (std::size_t m = 0; m < model.materials.size(); ++m) {
     const tinygltf::Material& in = model.materials[m];
@@ -190,7 +190,7 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
       return -1;
     };
     const tinygltf::TextureInfo& info = in.pbrMetallicRoughness.baseColorTexture;
-    if (info.index >= 0 && load_textures) {
+    if (info.index >= 0 && load_textures && load_base_color) {
       if (info.texCoord != 0)
         character->notes.push_back("warning: " + material + ": base color texture uses TEXCOORD_" +
                                    std::to_string(info.texCoord) +
@@ -217,6 +217,9 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
       } else {
         out.normal_texcoord = normal.texCoord;
         out.normal_scale = static_cast<float>(normal.scale);
+        if (load_textures)
+          out.normal_texture =
+              load_texture(normal.index, "normal texture", "no normal map shading");
         if (normal.extensions.count("KHR_texture_transform"))
           character->notes.push_back("warning: " + material +
                                      ": the normal texture's KHR_texture_transform is not "

@@ -18,10 +18,11 @@ namespace skinray::gltf {
 // Highest TEXCOORD_n a normal map may read (files use 0 or 1).
 inline constexpr int kMaxNormalMapTexcoord = 7;
 
-// Fills character->materials, ->textures and adds notes. `load_textures` false: factors only.
+// Fills character->materials, ->textures and adds notes. `load_textures` false: factors only;
+// `load_base_color` false: the normal maps' textures only.
 // Decoded pixels are charged to `budget` before decoding.
 void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
-                    bool load_textures, bool decode_pixels, const AccessorReader& reader,
-                    InputBudget& budget, Character* character);
+                    bool load_textures, bool load_base_color, bool decode_pixels,
+                    const AccessorReader& reader, InputBudget& budget, Character* character);
 
 }  // namespace skinray::gltf

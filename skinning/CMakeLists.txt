@@ -14,6 +14,7 @@ add_library(skinray_skinning
   skinning_job.cpp
   skinning_portable.cpp
   tangent_generation.cpp
+  texture_sampling.cpp
   welding.cpp
 )
 target_include_directories(skinray_skinning PUBLIC ${PROJECT_SOURCE_DIR})

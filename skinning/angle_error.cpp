@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "skinning/normal_map.h"
+#include "skinning/texture_sampling.h"
+
 namespace skinray {
 
 double angle_degrees(glm::dvec3 a, glm::dvec3 b) {
@@ -141,6 +144,40 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
         angles.push_back(angle_degrees(glm::dvec3(tangents[v]), glm::dvec3(reference[v])));
     }
     stats.tangents_vs_exact[i] = summarize_angles(angles);
+  }
+  // Normal-mapped normals: the parts with a decoded map and posed tangents.
+  std::vector<std::vector<glm::vec3>> texels(prepared.parts.size());
+  for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+    texels[p] = vertex_normal_map_texels(prepared, p);
+    if (texels[p].empty()) continue;
+    if (posed.parts[p].tangents[exact].size() != texels[p].size()) {
+      texels[p].clear();
+      continue;
+    }
+    stats.has_mapped = true;
+    stats.mapped_vertices += texels[p].size();
+    ++stats.mapped_parts;
+  }
+  auto mapped_normal = [&](std::size_t p, int m, std::size_t v) {
+    const PosedPart& part = posed.parts[p];
+    const float w = prepared.parts[p].tangent_w[v];
+    if (m == exact && part.has_exact_cofactor()) {
+      const auto& [ct, cs, cn] = part.exact_cofactor;
+      return cofactor_normal(texels[p][v], {ct[v], cs[v], cn[v]}, w);
+    }
+    return tbn_normal(texels[p][v], part.normals[m][v], part.tangents[m][v], w);
+  };
+  for (NormalMethod m : methods) {
+    if (!stats.has_mapped) break;
+    const int i = method_index(m);
+    std::vector<double> angles;
+    for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+      if (texels[p].empty() || posed.parts[p].tangents[i].size() != texels[p].size()) continue;
+      for (std::size_t v = 0; v < texels[p].size(); ++v)
+        angles.push_back(angle_degrees(glm::dvec3(mapped_normal(p, i, v)),
+                                       glm::dvec3(mapped_normal(p, exact, v))));
+    }
+    stats.mapped_vs_exact[i] = summarize_angles(angles);
   }
   return stats;
 }

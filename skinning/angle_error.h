@@ -69,6 +69,14 @@ struct CharacterErrorStats {
   std::size_t tangent_vertices = 0;
   std::size_t tangent_parts = 0;
   std::array<AngleErrorStats, kMethodCount> tangents_vs_exact;
+  // With tangents and decoded normal maps (part_normal_map): the angle of each method's
+  // normal-mapped normal to exact's, the map sampled at the vertices' texture coordinates.
+  // Each method poses the texel in its own frame (tbn); exact by cof(J) m' where posed
+  // (linear blend), else tbn too.
+  bool has_mapped = false;
+  std::size_t mapped_vertices = 0;
+  std::size_t mapped_parts = 0;
+  std::array<AngleErrorStats, kMethodCount> mapped_vs_exact;
   // vs_exact, vs_recomputed or vs_limit.
   const std::array<AngleErrorStats, kMethodCount>& against(NormalMethod reference) const {
     if (reference == NormalMethod::kRecomputed) return vs_recomputed;

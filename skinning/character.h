@@ -116,8 +116,10 @@ struct Material {
   int base_color_texture = -1;        // index into Character::textures
   // glTF normalTexture: tangent-space normals (linear data). normal_texcoord is the TEXCOORD_n
   // it reads, -1 when the material has none (or an unusable one, with a warning); tangents are
-  // generated over that set. The map's pixels are not decoded: nothing shades with them yet.
+  // generated over that set whether or not its pixels are decoded. normal_texture indexes
+  // Character::textures, -1 when not decoded (textures not loaded, or undecodable: a warning).
   int normal_texcoord = -1;
+  int normal_texture = -1;
   float normal_scale = 1.0f;  // scales the map's x and y
 };
 

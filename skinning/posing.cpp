@@ -255,11 +255,24 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
         t.resize(n);
         job.out_tx = t.x, job.out_ty = t.y, job.out_tz = t.z;
       }
+      const bool cofactor = part_tangents && m == NormalMethod::kExact && !dual_quaternion;
+      if (cofactor) {
+        auto& [ct, cs, cn] = posed.exact_cofactor;
+        ct.resize(n), cs.resize(n), cn.resize(n);
+        job.out_cof_tx = ct.x, job.out_cof_ty = ct.y, job.out_cof_tz = ct.z;
+        job.out_cof_sx = cs.x, job.out_cof_sy = cs.y, job.out_cof_sz = cs.z;
+        job.out_cof_nx = cn.x, job.out_cof_ny = cn.y, job.out_cof_nz = cn.z;
+      }
       SkinningCounters counters;
       run_job(job, parallel, &counters);
       out.fallback_vertices[method_index(m)] += counters.fallback_vertices;
       out.tangent_fallback_vertices[method_index(m)] += counters.tangent_fallback_vertices;
       positions_done = true;
+      if (cofactor) {
+        job.out_cof_tx = job.out_cof_ty = job.out_cof_tz = {};
+        job.out_cof_sx = job.out_cof_sy = job.out_cof_sz = {};
+        job.out_cof_nx = job.out_cof_ny = job.out_cof_nz = {};
+      }
     }
     job.out_tx = job.out_ty = job.out_tz = {};
     if (!positions_done) {

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
+#include "skinning/normal_map.h"
 #include "skinning/skinning_kernel.h"
 #include "skinning/tangent_projection.h"
 
@@ -104,6 +106,7 @@ void fix_zero_normals(const KernelArgs& args, SkinningModel skinning, int k_coun
 struct TangentArgs {
   const float *c, *d;  // rest tangent t = c t1 + d t2
   float *x, *y, *z;    // posed unit tangents
+  float* cofactor[9];  // exact LBS: cof(J) t, cof(J) s, cof(J) n' (xyz each); null: not asked
 };
 
 // The posed tangents of vertices [begin, end) by `method`, after the loop wrote their positions
@@ -121,6 +124,20 @@ std::size_t posed_tangents(const KernelArgs& args, const TangentArgs& out, Skinn
       const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
       const kernel::Vec3<float> p{args.ox[v], args.oy[v], args.oz[v]};
       const kernel::Vec3<float> t = Model::tangent(sums, rest, p, rest_n, out.c[v], out.d[v]);
+      if constexpr (Model::kSkinning == SkinningModel::kLinearBlend &&
+                    Model::kMethod == NormalMethod::kExact) {
+        if (out.cofactor[0]) {
+          // s = n' x t = c t2 - d t1 (t1 x t2 = n'); J n' = A n' (gradients lie in the plane).
+          const kernel::Vec3<float> s = Model::tangent(sums, rest, p, rest_n, -out.d[v], out.c[v]);
+          const auto& a = sums.a;
+          const glm::vec3 jn(a[0][0] * rest_n.x + a[0][1] * rest_n.y + a[0][2] * rest_n.z,
+                             a[1][0] * rest_n.x + a[1][1] * rest_n.y + a[1][2] * rest_n.z,
+                             a[2][0] * rest_n.x + a[2][1] * rest_n.y + a[2][2] * rest_n.z);
+          const CofactorColumns cof = cofactor_columns({t.x, t.y, t.z}, {s.x, s.y, s.z}, jn);
+          const glm::vec3 columns[3] = {cof.t, cof.s, cof.n};
+          for (int c = 0; c < 9; ++c) out.cofactor[c][v] = columns[c / 3][c % 3];
+        }
+      }
       glm::vec3 tangent;
       if (!project_tangent({t.x, t.y, t.z}, {args.onx[v], args.ony[v], args.onz[v]}, &tangent))
         ++fallbacks;
@@ -171,7 +188,8 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
   const auto& [skinning, method, kernel, bones, bone_normals, bone_dqs, vertex_count,
                influence_count, rest_x, rest_y, rest_z, rest_nx, rest_ny, rest_nz, joint, weight,
                grad_t1, grad_t2, implied_last_gradient, out_x, out_y, out_z, out_nx, out_ny, out_nz,
-               rest_tc, rest_td, out_tx, out_ty, out_tz] = job;
+               rest_tc, rest_td, out_tx, out_ty, out_tz, out_cof_tx, out_cof_ty, out_cof_tz,
+               out_cof_sx, out_cof_sy, out_cof_sz, out_cof_nx, out_cof_ny, out_cof_nz] = job;
   auto fail = [why](std::string message) {
     if (why) *why = std::move(message);
     return false;
@@ -203,6 +221,15 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
       return fail("output tangents are not vertex_count long");
     if (rest_tc.size() != n || rest_td.size() != n)
       return fail("rest tangents are not vertex_count long");
+  }
+  const std::span<float> cofactor[9] = {out_cof_tx, out_cof_ty, out_cof_tz, out_cof_sx, out_cof_sy,
+                                        out_cof_sz, out_cof_nx, out_cof_ny, out_cof_nz};
+  if (std::any_of(std::begin(cofactor), std::end(cofactor), [](auto s) { return !s.empty(); })) {
+    if (method != NormalMethod::kExact || skinning != SkinningModel::kLinearBlend)
+      return fail("the normal-map cofactor is computed for exact linear blend skinning only");
+    if (out_tx.empty()) return fail("the normal-map cofactor needs the tangent outputs");
+    for (const std::span<float>& s : cofactor)
+      if (s.size() != n) return fail("normal-map cofactor outputs are not vertex_count long");
   }
   const std::size_t gradient_slots =
       n * static_cast<std::size_t>(gradient_slot_count(influence_count, implied_last_gradient));
@@ -289,8 +316,14 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
   if (bad > 0) fix_zero_normals(args, skinning, influence_count, method, begin, end);
   std::size_t tangent_fallbacks = 0;
   if (!out_tx.empty()) {
-    const TangentArgs tangents{rest_tc.data(), rest_td.data(), out_tx.data(), out_ty.data(),
-                               out_tz.data()};
+    const TangentArgs tangents{rest_tc.data(),
+                               rest_td.data(),
+                               out_tx.data(),
+                               out_ty.data(),
+                               out_tz.data(),
+                               {out_cof_tx.data(), out_cof_ty.data(), out_cof_tz.data(),
+                                out_cof_sx.data(), out_cof_sy.data(), out_cof_sz.data(),
+                                out_cof_nx.data(), out_cof_ny.data(), out_cof_nz.data()}};
     tangent_fallbacks =
         posed_tangents(args, tangents, skinning, influence_count, method, begin, end);
   }

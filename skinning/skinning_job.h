@@ -100,6 +100,13 @@ struct SkinningJob {
   std::span<const float> rest_tc, rest_td;
   std::span<float> out_tx, out_ty, out_tz;
 
+  // Optional, exact linear blend skinning with the tangent inputs above, for the exact mapping
+  // of a normal map (skinning/normal_map.h): cof(J) applied to the rest t, s = n' x t and n',
+  // not normalized, vertex_count long each. All empty: not computed.
+  std::span<float> out_cof_tx, out_cof_ty, out_cof_tz;
+  std::span<float> out_cof_sx, out_cof_sy, out_cof_sz;
+  std::span<float> out_cof_nx, out_cof_ny, out_cof_nz;
+
   // True when every span has the right length and every joint index is inside `bones`.
   // On false, `why` (if given) says what is wrong.
   bool Validate(std::string* why = nullptr) const;

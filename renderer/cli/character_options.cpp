@@ -27,6 +27,11 @@ void add_character_options(CLI::App& command, CharacterOptions& options, bool wi
       .add_option("--resolution", options.resolution,
                   "built-in character: segments around the circumference (16..128)")
       ->check(CLI::Range(3, 1024));
+  command
+      .add_flag("--bumps", options.bumps,
+                "built-in character: with a normal map of small rings and ridges (baked from a "
+                "displacement in its tangent frame)")
+      ->excludes(command.get_option("MODEL"));
   command.add_option("--anim", options.anim, "animation index or name (default: the first)");
   if (with_time)
     command.add_option("--time", options.time,
@@ -149,6 +154,7 @@ LoadedCharacter load_character(const CharacterOptions& options) {
   if (!options.model.empty()) {
     GltfLoadOptions load = gltf_load_options(options.allow_outside_uris, options.max_input_mb);
     load.load_textures = options.textures;
+    load.load_base_color_textures = options.base_color_textures;
     if (options.all_tangents) load.tangents = TangentGeneration::kTextured;
     loaded.character = load_gltf(options.model, load);
     loaded.label = std::filesystem::path(options.model).filename().string();
@@ -156,7 +162,8 @@ LoadedCharacter load_character(const CharacterOptions& options) {
     const std::string name =
         options.scene.empty() ? std::string(kDefaultBuiltinCharacter) : options.scene;
     loaded.character = make_builtin_character(
-        name, options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution);
+        name, options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution,
+        {.bumps = options.bumps});
     loaded.label = name;
   }
   loaded.prepare_options.smooth_missing_normals = options.smooth_missing_normals;

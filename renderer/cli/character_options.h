@@ -23,10 +23,12 @@ struct CharacterOptions {
   std::string anim;                     // index or name; empty: the first animation
   std::optional<double> time;           // seconds; none: the character's showcase (most bent) time
   int resolution = 0;                   // built-in tessellation; 0: the default
+  bool bumps = false;                   // built-in: with its normal map of bumps
   bool smooth_missing_normals = false;  // glTF primitives without NORMAL: smooth, not flat
   bool allow_outside_uris = false;      // buffer/image URIs may leave the model's folder
   int max_input_mb = 1024;              // most decoded data a model may produce, in MB (2^20 bytes)
   bool textures = true;  // decode the textures; false for commands that draw nothing (stats, pose)
+  bool base_color_textures = true;  // with textures: false decodes the normal maps only (stats)
   // Generate MikkTSpace tangents for every primitive with NORMAL and UVs, not only those with
   // a normal map (pose --tangents).
   bool all_tangents = false;
@@ -36,7 +38,7 @@ struct CharacterOptions {
   std::vector<SkinningModel> skinnings = {SkinningModel::kLinearBlend};
 };
 
-// Adds MODEL, --scene, --anim, --time, --resolution, --smooth-missing-normals,
+// Adds MODEL, --scene, --anim, --time, --resolution, --bumps, --smooth-missing-normals,
 // --allow-outside-uris, --max-input-mb and --skinning to `command`. With `several_skinnings`
 // (compare) --skinning takes a comma-separated list of different models.
 void add_character_options(CLI::App& command, CharacterOptions& options, bool with_time = true,

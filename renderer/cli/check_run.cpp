@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Cases with equal keys pose the same character the same way.
-std::tuple<std::string, std::string, std::string, std::optional<double>, int, bool,
+// (Normal maps on or off decide whether tangents are posed.)
+std::tuple<std::string, std::string, std::string, std::optional<double>, int, bool, bool, bool,
            std::vector<SkinningModel>, NormalMethod, RestNormals, bool>
 pose_key(const CheckCase& c) {
   const CharacterOptions& o = c.character;
@@ -31,6 +32,8 @@ pose_key(const CheckCase& c) {
           o.anim,
           o.time,
           o.resolution,
+          o.bumps,
+          c.settings.shading.normal_maps,
           o.smooth_missing_normals,
           c.skinnings,
           c.reference.method,
@@ -45,7 +48,8 @@ bool same_render(const RenderSettings& a, const RenderSettings& b) {
                       s.lights.rim, s.shading.ambient, s.shading.diffuse, s.shading.specular,
                       s.shading.shininess, s.shading.shadows, s.shading.background.x,
                       s.shading.background.y, s.shading.background.z, s.error_max_deg,
-                      s.auto_error_max);
+                      s.auto_error_max, s.shading.normal_maps, s.shading.normal_map_transform,
+                      s.mapped_errors);
   };
   return key(a) == key(b);
 }
@@ -79,8 +83,8 @@ Image render_skinnings_case(const CheckCase& c, const LoadedCharacter& loaded,
   std::vector<PosedCharacter> posed;
   Bounds bounds;
   for (SkinningModel m : c.skinnings) {
-    posed.push_back(
-        pose_at(prepared, loaded.animation, loaded.time, skinning_methods(m), tbb_ranges(), m));
+    posed.push_back(pose_at(prepared, loaded.animation, loaded.time, skinning_methods(m),
+                            tbb_ranges(), m, shades_normal_maps(prepared, c.settings.shading)));
     bounds.extend(posed.back().bounds);
   }
   std::vector<std::unique_ptr<RayScene>> scenes;
@@ -107,9 +111,10 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
     return images;
   }
   const SkinningModel skinning = first.skinnings.front();
-  const PosedCharacter posed = pose_at(
-      prepared, loaded.animation, loaded.time,
-      methods_with_reference(skinning_methods(skinning), first.reference), tbb_ranges(), skinning);
+  const PosedCharacter posed =
+      pose_at(prepared, loaded.animation, loaded.time,
+              methods_with_reference(skinning_methods(skinning), first.reference), tbb_ranges(),
+              skinning, shades_normal_maps(prepared, first.settings.shading));
   const RayScene scene(device, prepared, posed);
   std::vector<bool> done(indices.size(), false);
   for (std::size_t i = 0; i < indices.size(); ++i) {

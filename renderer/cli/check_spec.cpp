@@ -74,6 +74,18 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
       for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
       at.fail("scene: '" + c.character.scene + "' is not a built-in (" + known + ")");
     }
+  } else if (key == "bumps") {
+    c.character.bumps = boolean(v, key, at);
+  } else if (key == "normal_maps") {
+    s.shading.normal_maps = boolean(v, key, at);
+  } else if (key == "normal_map_transform") {
+    const std::string transform = text(v, key, at);
+    if (transform != "exact" && transform != "tbn")
+      at.fail("normal_map_transform: '" + transform + "' is not exact or tbn");
+    s.shading.normal_map_transform =
+        transform == "tbn" ? NormalMapTransform::kTbn : NormalMapTransform::kExact;
+  } else if (key == "mapped") {
+    s.mapped_errors = boolean(v, key, at);
   } else if (key == "animation") {
     c.character.anim =
         v.is_number_integer() ? std::to_string(integer(v, key, at, 0, 1 << 20)) : text(v, key, at);

@@ -56,7 +56,9 @@ struct CheckSpec {
 //                           the SPEC's folder; `model_folder` given here replaces it),
 //    "defaults": {CASE KEYS},            (optional: every case starts from these)
 //    "cases": [{"name": "...", CASE KEYS}, ...]}
-// CASE KEYS: model (glTF path, relative to the model folder) or scene (built-in), animation,
+// CASE KEYS: model (glTF path, relative to the model folder) or scene (built-in), bumps
+// (built-in: its normal map, true/false), normal_maps (false: --no-normal-maps),
+// normal_map_transform ("exact", "tbn"), mapped (error views of the mapped normals), animation,
 // time, smooth_missing_normals, skinning ("lbs" or "dqs"; for view compare also a list, ["lbs",
 // "dqs"] or "lbs,dqs": one row per model; default `skinning`), method (the model's), view
 // ("shaded", "error", "compare"), methods (compare: more than eq2 and eq3, or than rotation

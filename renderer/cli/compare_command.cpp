@@ -88,7 +88,8 @@ void run_compare_skinnings(const CompareCommand& options) {
   Bounds bounds;
   for (std::size_t r = 0; r < skinnings.size(); ++r) {
     posed.push_back(pose_at(prepared, first.animation, first.time, skinning_methods(skinnings[r]),
-                            tbb_ranges(), skinnings[r]));
+                            tbb_ranges(), skinnings[r],
+                            shades_normal_maps(prepared, options.settings.shading)));
     stats.push_back(character_error_stats(prepared, posed.back(), skinning_methods(skinnings[r])));
     bounds.extend(posed.back().bounds);
   }
@@ -168,9 +169,9 @@ void run_compare(const CompareCommand& options) {
   const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
   const FocusRequest focus = focus_request(options.focus, prepared, "--focus");
   const std::span<const NormalMethod> all_methods = skinning_methods(skinning);
-  const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time,
-              methods_with_reference(all_methods, reference), tbb_ranges(), skinning);
+  const PosedCharacter posed = pose_at(
+      prepared, loaded.animation, loaded.time, methods_with_reference(all_methods, reference),
+      tbb_ranges(), skinning, shades_normal_maps(prepared, options.settings.shading));
   const CharacterErrorStats stats = character_error_stats(prepared, posed, all_methods);
   const double pose_seconds = timer.seconds() - load_seconds;
 

@@ -43,7 +43,7 @@ const char* normals_source(const Part& part, const PrepareReport& report) {
 const char* tangents_source(const Part& part) {
   switch (part.mesh.tangent_source) {
     case RestMesh::TangentSource::kFile:
-      return "file";
+      return part.source_mesh < 0 ? "built-in" : "file";
     case RestMesh::TangentSource::kGenerated:
       return "generated";
     case RestMesh::TangentSource::kNone:

@@ -53,7 +53,8 @@ void run_render(const RenderCommand& options) {
   const std::vector<NormalMethod> methods =
       error_view ? methods_with_reference(one, reference) : std::vector<NormalMethod>{method};
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning);
+      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning,
+              shades_normal_maps(prepared, options.settings.shading));
   const double pose_seconds = timer.seconds() - load_seconds;
 
   const RenderSettings settings = with_panel_size(options.settings, posed.bounds);

@@ -97,6 +97,23 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
       ->capture_default_str();
   command.add_flag_callback(
       "--no-shadows", [&settings] { settings.shading.shadows = false; }, "no shadow rays");
+  command.add_flag_callback(
+      "--no-normal-maps", [&settings] { settings.shading.normal_maps = false; },
+      "shade without the materials' normal maps");
+  command
+      .add_option_function<std::string>(
+          "--normal-map-transform",
+          [&settings](const std::string& s) {
+            settings.shading.normal_map_transform =
+                s == "tbn" ? NormalMapTransform::kTbn : NormalMapTransform::kExact;
+          },
+          "how exact poses a normal map's texels: exact (default: cof(J) m', the true transform "
+          "of a surface normal) or tbn (in exact's posed tangent frame, as engines do); the "
+          "other methods always use their own tangent frame")
+      ->check(CLI::IsMember({"exact", "tbn"}));
+  command.add_flag(
+      "--mapped", settings.mapped_errors,
+      "error views: the angle between the normal-mapped shading normals, not the skinned ones");
   command.add_option("--ambient", settings.shading.ambient, "Phong ambient coefficient ka")
       ->check(CLI::Range(0.0f, 10.0f))
       ->check(finite_number())

@@ -17,7 +17,8 @@
 namespace skinray::cli {
 
 // Adds --size WxH, --spp, --azimuth, --elevation, --fov, --key, --fill, --rim, --no-shadows,
-// --ambient, --diffuse, --specular, --shininess, --background R,G,B, --error-max, --threads and
+// --no-normal-maps, --normal-map-transform, --mapped, --ambient, --diffuse, --specular,
+// --shininess, --background R,G,B, --error-max, --threads and
 // --max-memory-mb to `command`, writing into `settings` (which holds the defaults shown in --help).
 // Sets settings.auto_size (until --size) and settings.auto_error_max (until --error-max NUMBER).
 void add_render_options(CLI::App& command, RenderSettings& settings);

@@ -202,7 +202,7 @@ void run_report(const ReportCommand& options) {
   const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(methods, reference),
-              tbb_ranges(), skinning);
+              tbb_ranges(), skinning, shades_normal_maps(prepared, options.settings.shading));
   const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
   const fs::path dir = folder.temp_path();
 

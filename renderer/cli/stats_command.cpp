@@ -121,7 +121,8 @@ void run_stats(const StatsOptions& options) {
     const AtomicOutput probe(options.plot);  // throws InputError for a missing or bad folder
   }
   CharacterOptions character_options = options.character;
-  character_options.textures = false;  // stats draws nothing: no texture is decoded
+  // stats draws nothing: only the normal maps are decoded (mapped.<m>.vs_exact samples them).
+  character_options.base_color_textures = false;
   character_options.all_tangents = options.tangents;
   const LoadedCharacter loaded = load_character(character_options);
   const Character& character = loaded.character;
@@ -225,6 +226,12 @@ void run_stats(const StatsOptions& options) {
         stats.tangent_vertices, stats.tangent_parts,
         options.tangents ? " for every textured primitive" : " for normal maps");
     print_table("Tangent angle to exact's (J t), degrees", stats.tangents_vs_exact, methods);
+    if (stats.has_mapped) {
+      std::printf("\nnormal maps %zu vertices in %zu part(s), the map sampled at each vertex\n",
+                  stats.mapped_vertices, stats.mapped_parts);
+      print_table("Normal-mapped normal angle to exact's (cof(J) m'), degrees",
+                  stats.mapped_vs_exact, methods);
+    }
   } else if (!options.tangents &&
              std::any_of(character.parts.begin(), character.parts.end(), [](const Part& part) {
                return !part.mesh.uvs.empty() && !part.mesh.normals.empty();

@@ -94,6 +94,16 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
           {"vs_exact", angle_stats_to_json(stats.tangents_vs_exact[method_index(m)])}};
     doc["tangents"] = tangents;
   }
+  if (stats.has_mapped) {
+    // mapped.<m>.vs_exact: the angle of each method's normal-mapped normal to exact's.
+    nlohmann::ordered_json mapped;
+    mapped["vertices"] = stats.mapped_vertices;
+    mapped["parts"] = stats.mapped_parts;
+    for (NormalMethod m : methods)
+      mapped[std::string(method_name(m))] = {
+          {"vs_exact", angle_stats_to_json(stats.mapped_vs_exact[method_index(m)])}};
+    doc["mapped"] = mapped;
+  }
   return doc;
 }
 

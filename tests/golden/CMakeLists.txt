@@ -3,5 +3,5 @@
 # Regenerate on purpose: SKINRAY_UPDATE_GOLDENS=1 ctest --test-dir BUILD -L golden
 # (see tests/golden/README.md).
 skinray_add_test(golden_tests LABEL golden
-  SOURCES golden_test.cpp golden_compare.cpp
-  LIBS skinray_cli skinray_renderer PkgConfig::OIIO)
+  SOURCES golden_test.cpp golden_compare.cpp normal_mapped_model.cpp
+  LIBS skinray_cli skinray_renderer PkgConfig::OIIO nlohmann_json::nlohmann_json)

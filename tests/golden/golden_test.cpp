@@ -28,6 +28,7 @@
 #include "skinning/input_error.h"
 #include "skinning/posing.h"
 #include "tests/golden/golden_compare.h"
+#include "tests/golden/normal_mapped_model.h"
 
 namespace skinray::golden {
 namespace {
@@ -136,6 +137,26 @@ INSTANTIATE_TEST_SUITE_P(Models, SharedGolden,
                          ::testing::Values("RiggedSimple", "RiggedFigure", "CesiumMan", "Fox",
                                            "SimpleSkin", "RecursiveSkeletons", "RobotExpressive"),
                          [](const auto& info) { return info.param; });
+
+// --- A normal-mapped shared character (generated from CesiumMan) ---------------------------
+
+// CesiumMan with a generated normal map (normal_mapped_model.h), MikkTSpace tangents by the
+// loader: each method's render, the mapped error views, exact by tbn, and the compare still of
+// the mapped normals (shared_normal_mapped.json).
+TEST(NormalMappedGolden, CesiumManWithAGeneratedNormalMapMatches) {
+  const fs::path models(SKINRAY_SHARED_MODELS);
+  if (!fs::is_regular_file(models / "CesiumMan.glb"))
+    GTEST_SKIP() << models / "CesiumMan.glb"
+                 << " not found (SKINRAY_SHARED_MODELS): normal-mapped goldens skipped";
+  if (!fs::is_directory(kGoldenDir / "shared") && !updating_goldens())
+    GTEST_SKIP() << kGoldenDir / "shared"
+                 << " absent: normal-mapped goldens skipped";
+  const fs::path folder = kOutputDir / "normal_mapped_model";
+  fs::create_directories(folder);
+  write_normal_mapped_model(models / "CesiumMan.glb", folder, "CesiumManBumps");
+  expect_matches_goldens(read_check_spec(kGoldenDir / "shared_normal_mapped.json", folder),
+                         "CesiumManBumps");
+}
 
 // --- The comparison can fail ------------------------------------------------------------
 

@@ -54,12 +54,14 @@ TEST(GltfTangents, NormalMappedPrimitiveGetsTheReferenceMikkTSpaceTangents) {
                         "TANGENT; 5 vertices copied where their triangles give them two frames"),
       std::string::npos)
       << all_notes(c);
-  // The normal texture: its scale and set kept; its pixels are not decoded (nothing shades
-  // with them yet).
+  // The normal texture: its scale and set kept, its pixels decoded for shading.
   ASSERT_EQ(c.materials.size(), 1u);
   EXPECT_EQ(c.materials[0].normal_texcoord, 0);
   EXPECT_FLOAT_EQ(c.materials[0].normal_scale, 0.75f);
-  EXPECT_TRUE(c.textures.empty());
+  ASSERT_EQ(c.textures.size(), 1u);
+  EXPECT_EQ(c.materials[0].normal_texture, 0);
+  EXPECT_EQ(c.textures[0].pixels.size(),
+            std::size_t(c.textures[0].width) * c.textures[0].height * 4);
 }
 
 TEST(GltfTangents, TheMapsOwnTexcoordSetIsUsed) {
