@@ -164,7 +164,9 @@ class ErrorPixels {
               NormalMethod reference, const RenderSettings& settings)
       : parts_(part_shading(scene, posed, method, settings.shading)),
         reference_(part_shading(scene, posed, reference, settings.shading)),
-        normal_(settings.mapped_errors ? shading_normal : interpolate_normal),
+        // The limit reference has no normal map (the commands refuse --mapped with it).
+        normal_(settings.mapped_errors && reference != NormalMethod::kLimit ? shading_normal
+                                                                            : interpolate_normal),
         background_(settings.shading.background) {}
 
   // Writes the angle (degrees) of each sample of the pixel whose first sample is `first` to

@@ -71,8 +71,8 @@ struct CharacterErrorStats {
   std::array<AngleErrorStats, kMethodCount> tangents_vs_exact;
   // With tangents and decoded normal maps (part_normal_map): the angle of each method's
   // normal-mapped normal to exact's, the map sampled at the vertices' texture coordinates.
-  // Each method poses the texel in its own frame (tbn); exact by cof(J) m' where posed
-  // (linear blend), else tbn too.
+  // Each method poses the texel in its own frame (tbn); exact by cof(J) m' (the default
+  // transform; --normal-map-transform does not apply here).
   bool has_mapped = false;
   std::size_t mapped_vertices = 0;
   std::size_t mapped_parts = 0;

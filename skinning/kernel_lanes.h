@@ -28,6 +28,10 @@ struct KernelArgs {
   std::size_t stride;
   bool implied_last_gradient;  // the last slot's a, b are minus the sums of the others'
   bool stream;  // streaming (non-temporal) stores: outputs too large to stay in cache
+  // Tangent kernels (WithTangents): the rest tangent t = tc t1 + td t2 and the posed unit
+  // tangents; null otherwise.
+  const float *tc = nullptr, *td = nullptr;
+  float *otx = nullptr, *oty = nullptr, *otz = nullptr;
 };
 
 // The per-lane operations whose spelling differs between lane types; specialized for __m512 in

@@ -26,8 +26,10 @@ inline glm::vec3 decode_normal_texel(glm::vec3 rgb, float scale) {
 
 // tbn: the texel in the frame (T, B, N) a method gives, with N its unit normal, T its tangent
 // (made orthogonal to N here, as engines' shaders do) and B = w (N x T), w the rest handedness.
-// Not normalized: callers normalize (or compare directions).
+// Not normalized: callers normalize (or compare directions). N = 0 gives 0; a T with nothing
+// off N gives N.
 inline glm::vec3 tbn_normal(glm::vec3 texel, glm::vec3 normal, glm::vec3 tangent, float w) {
+  if (normal == glm::vec3(0.0f)) return normal;  // no normal: callers fall back to the geometry
   const glm::vec3 t = tangent - glm::dot(tangent, normal) * normal;
   const float length = glm::length(t);
   if (!(length > 0.0f)) return normal;  // no frame: the unperturbed normal

@@ -255,7 +255,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
         t.resize(n);
         job.out_tx = t.x, job.out_ty = t.y, job.out_tz = t.z;
       }
-      const bool cofactor = part_tangents && m == NormalMethod::kExact && !dual_quaternion;
+      const bool cofactor = part_tangents && m == NormalMethod::kExact;
       if (cofactor) {
         auto& [ct, cs, cn] = posed.exact_cofactor;
         ct.resize(n), cs.resize(n), cn.resize(n);

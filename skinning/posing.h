@@ -99,9 +99,9 @@ struct PosedPart {
   // tangent, orthogonal to its normal (SkinningJob's out_t*; recomputed: MikkTSpace on the
   // posed mesh). The handedness is the rest one, PreparedMesh::tangent_w.
   std::array<Vec3Soa, kMethodCount> tangents;
-  // With tangents, linear blend skinning and exact asked for, where the part has a rest
-  // tangent frame: cof(J) t, cof(J) (n' x t), cof(J) n' (skinning/normal_map.h), the exact
-  // mapping of a normal map. Empty otherwise.
+  // With tangents and exact asked for (either skinning model), where the part has a rest
+  // tangent frame: cof(J) t, cof(J) (n' x t), cof(J) n' over |cof(J) n'| (SkinningJob::
+  // out_cof_*), the exact mapping of a normal map. Empty otherwise.
   std::array<Vec3Soa, 3> exact_cofactor;
   bool has_exact_cofactor() const { return !exact_cofactor[0].x.empty(); }
 };

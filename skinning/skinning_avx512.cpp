@@ -202,7 +202,9 @@ struct Avx512Kernel {
       v += head;
       stream = aligned64(a.ox + v) && aligned64(a.oy + v) && aligned64(a.oz + v) &&
                (!Model::kNormals ||
-                (aligned64(a.onx + v) && aligned64(a.ony + v) && aligned64(a.onz + v)));
+                (aligned64(a.onx + v) && aligned64(a.ony + v) && aligned64(a.onz + v))) &&
+               (!kKernelTangents<Model> ||
+                (aligned64(a.otx + v) && aligned64(a.oty + v) && aligned64(a.otz + v)));
     }
     for (; v + 16 <= end; v += 16) bad += skin_group<K, Model, false>(a, t, v, 0xffff, stream);
     if (v < end) bad += skin_group<K, Model, true>(a, t, v, first_lanes(end - v), false);
@@ -221,7 +223,8 @@ constexpr auto kDualQuaternionKernels = kernel_table<Avx512Kernel, DualQuaternio
 std::size_t skin_avx512(SkinningModel skinning, const KernelArgs& args, int k, NormalMethod method,
                         std::size_t begin, std::size_t end) {
   BoneTables tables{};
-  const std::size_t variant = variant_index(method, args.implied_last_gradient);
+  const std::size_t variant =
+      variant_index(method, args.implied_last_gradient, args.otx != nullptr);
   if (skinning == SkinningModel::kDualQuaternion) {
     for (std::size_t j = 0; j < args.bone_count; ++j)
       for (int e = 0; e < kDualQuaternionElements; ++e)

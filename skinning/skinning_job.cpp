@@ -109,6 +109,24 @@ struct TangentArgs {
   float* cofactor[9];  // exact LBS: cof(J) t, cof(J) s, cof(J) n' (xyz each); null: not asked
 };
 
+// J n' for the exact method, with the factor the model's tangent() carries (DQS: |r|^2). The
+// weight gradients lie in the tangent plane (g_i . n' = 0), so no weight term: linear blend
+// A n', dual quaternions the blended rotation of S n'.
+template <class Model, class Sums>
+kernel::Vec3<float> jacobian_times_normal(const Sums& sums, const kernel::Vec3<float>& n) {
+  if constexpr (Model::kSkinning == SkinningModel::kLinearBlend) {
+    const auto& a = sums.a;
+    return {a[0][0] * n.x + a[0][1] * n.y + a[0][2] * n.z,
+            a[1][0] * n.x + a[1][1] * n.y + a[1][2] * n.z,
+            a[2][0] * n.x + a[2][1] * n.y + a[2][2] * n.z};
+  } else {
+    float m[3][3], rotation[3][3];
+    kernel::expand_symmetric(sums.s, m);
+    kernel::scaled_rotation(sums.r, rotation);
+    return kernel::times(rotation, kernel::times(m, n));
+  }
+}
+
 // The posed tangents of vertices [begin, end) by `method`, after the loop wrote their positions
 // and unit normals: the model's tangent formula on the same influence sums (one vertex at a
 // time, as the loop's formulas over float lanes), orthonormalized against the posed normal.
@@ -124,17 +142,18 @@ std::size_t posed_tangents(const KernelArgs& args, const TangentArgs& out, Skinn
       const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
       const kernel::Vec3<float> p{args.ox[v], args.oy[v], args.oz[v]};
       const kernel::Vec3<float> t = Model::tangent(sums, rest, p, rest_n, out.c[v], out.d[v]);
-      if constexpr (Model::kSkinning == SkinningModel::kLinearBlend &&
-                    Model::kMethod == NormalMethod::kExact) {
+      if constexpr (Model::kMethod == NormalMethod::kExact) {
         if (out.cofactor[0]) {
-          // s = n' x t = c t2 - d t1 (t1 x t2 = n'); J n' = A n' (gradients lie in the plane).
+          // s = n' x t = c t2 - d t1 (t1 x t2 = n').
           const kernel::Vec3<float> s = Model::tangent(sums, rest, p, rest_n, -out.d[v], out.c[v]);
-          const auto& a = sums.a;
-          const glm::vec3 jn(a[0][0] * rest_n.x + a[0][1] * rest_n.y + a[0][2] * rest_n.z,
-                             a[1][0] * rest_n.x + a[1][1] * rest_n.y + a[1][2] * rest_n.z,
-                             a[2][0] * rest_n.x + a[2][1] * rest_n.y + a[2][2] * rest_n.z);
-          const CofactorColumns cof = cofactor_columns({t.x, t.y, t.z}, {s.x, s.y, s.z}, jn);
-          const glm::vec3 columns[3] = {cof.t, cof.s, cof.n};
+          const kernel::Vec3<float> jn = jacobian_times_normal<Model>(sums, rest_n);
+          const CofactorColumns cof =
+              cofactor_columns({t.x, t.y, t.z}, {s.x, s.y, s.z}, {jn.x, jn.y, jn.z});
+          // Scaled so that cof(J) n' is the unit exact normal: interpolated like the normals,
+          // a flat texel then shades exactly as exact's unmapped normal does.
+          const float length = glm::length(cof.n);
+          const float scale = length > 0.0f && std::isfinite(length) ? 1.0f / length : 0.0f;
+          const glm::vec3 columns[3] = {scale * cof.t, scale * cof.s, scale * cof.n};
           for (int c = 0; c < 9; ++c) out.cofactor[c][v] = columns[c / 3][c % 3];
         }
       }
@@ -225,8 +244,8 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
   const std::span<float> cofactor[9] = {out_cof_tx, out_cof_ty, out_cof_tz, out_cof_sx, out_cof_sy,
                                         out_cof_sz, out_cof_nx, out_cof_ny, out_cof_nz};
   if (std::any_of(std::begin(cofactor), std::end(cofactor), [](auto s) { return !s.empty(); })) {
-    if (method != NormalMethod::kExact || skinning != SkinningModel::kLinearBlend)
-      return fail("the normal-map cofactor is computed for exact linear blend skinning only");
+    if (method != NormalMethod::kExact)
+      return fail("the normal-map cofactor is computed for the exact method only");
     if (out_tx.empty()) return fail("the normal-map cofactor needs the tangent outputs");
     for (const std::span<float>& s : cofactor)
       if (s.size() != n) return fail("normal-map cofactor outputs are not vertex_count long");
@@ -283,6 +302,10 @@ bool SkinningJob::Run(SkinningCounters* counters) const {
 bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* counters) const {
   if (!validate_job(*this, begin, end, nullptr)) return false;
   const bool normals = method != NormalMethod::kRecomputed;
+  // The kernel writes the tangents where it can (exact LBS) unless the scalar pass runs anyway
+  // for the normal-map cofactor; the scalar pass then redoes only those it left at zero.
+  const bool kernel_tangents =
+      !out_tx.empty() && out_cof_tx.empty() && kernel::kernel_has_tangents(skinning, method);
   const KernelArgs args{
       &bones.data()->row[0].x,
       bone_normals.empty() ? nullptr : &bone_normals.data()->inverse_transpose[0].x,
@@ -306,7 +329,12 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
       normals ? out_nz.data() : nullptr,
       vertex_count,
       implied_last_gradient,
-      vertex_count >= kStreamVertices};
+      vertex_count >= kStreamVertices,
+      kernel_tangents ? rest_tc.data() : nullptr,
+      kernel_tangents ? rest_td.data() : nullptr,
+      kernel_tangents ? out_tx.data() : nullptr,
+      kernel_tangents ? out_ty.data() : nullptr,
+      kernel_tangents ? out_tz.data() : nullptr};
   const SkinningKernel chosen =
       kernel == SkinningKernel::kAuto ? auto_kernel(bones.size()) : kernel;
   const std::size_t bad =
@@ -324,8 +352,15 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
                                {out_cof_tx.data(), out_cof_ty.data(), out_cof_tz.data(),
                                 out_cof_sx.data(), out_cof_sy.data(), out_cof_sz.data(),
                                 out_cof_nx.data(), out_cof_ny.data(), out_cof_nz.data()}};
-    tangent_fallbacks =
-        posed_tangents(args, tangents, skinning, influence_count, method, begin, end);
+    if (!kernel_tangents) {
+      tangent_fallbacks =
+          posed_tangents(args, tangents, skinning, influence_count, method, begin, end);
+    } else {
+      for (std::size_t v = begin; v < end; ++v)
+        if (out_tx[v] == 0.0f && out_ty[v] == 0.0f && out_tz[v] == 0.0f)
+          tangent_fallbacks +=
+              posed_tangents(args, tangents, skinning, influence_count, method, v, v + 1);
+    }
   }
   if (counters) {
     counters->fallback_vertices += bad;

@@ -100,9 +100,10 @@ struct SkinningJob {
   std::span<const float> rest_tc, rest_td;
   std::span<float> out_tx, out_ty, out_tz;
 
-  // Optional, exact linear blend skinning with the tangent inputs above, for the exact mapping
+  // Optional, exact (either model) with the tangent inputs above, for the exact mapping
   // of a normal map (skinning/normal_map.h): cof(J) applied to the rest t, s = n' x t and n',
-  // not normalized, vertex_count long each. All empty: not computed.
+  // all three divided by |cof(J) n'| (so the last is the unit exact normal; zero where that is
+  // zero), vertex_count long each. All empty: not computed.
   std::span<float> out_cof_tx, out_cof_ty, out_cof_tz;
   std::span<float> out_cof_sx, out_cof_sy, out_cof_sz;
   std::span<float> out_cof_nx, out_cof_ny, out_cof_nz;

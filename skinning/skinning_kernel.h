@@ -163,6 +163,19 @@ struct LinearBlend {
   }
 };
 
+// A kernel model that also writes the method's posed unit tangent (KernelArgs::otx..):
+// Model::tangent() of the same sums, made orthogonal to the unit normal and normalized, (0, 0, 0)
+// where the normal or the tangent is not defined (the job's scalar pass then sets it, with its
+// fallback). Built for exact linear blend skinning, whose tangent has a speed target.
+template <class Model>
+struct WithTangents : Model {
+  static constexpr bool kTangents = true;
+};
+template <class Model>
+inline constexpr bool kKernelTangents = requires {
+  Model::kTangents;
+};
+
 // The sums of K influences of the lanes' vertices starting at v: add_influence() for each, then,
 // for a model with kSecondPass, add_influence_derivative() for each (fewer sums live at once).
 template <int K, class Model, class Io, class L = typename Io::Lane>
@@ -200,9 +213,23 @@ template <int K, class Model, class Io>
     const L len2 = n.n0 * n.n0 + n.n1 * n.n1 + n.n2 * n.n2;
     const auto ok = normal_is_defined(len2, n.scale2);
     const L inv = Ops::reciprocal_sqrt(Ops::max(len2, Ops::splat(kZeroNormalLength2)));
-    io.store(a.onx, v, Ops::zero_unless(ok, n.n0 * inv));
-    io.store(a.ony, v, Ops::zero_unless(ok, n.n1 * inv));
-    io.store(a.onz, v, Ops::zero_unless(ok, n.n2 * inv));
+    const L ux = n.n0 * inv, uy = n.n1 * inv, uz = n.n2 * inv;
+    io.store(a.onx, v, Ops::zero_unless(ok, ux));
+    io.store(a.ony, v, Ops::zero_unless(ok, uy));
+    io.store(a.onz, v, Ops::zero_unless(ok, uz));
+    if constexpr (kKernelTangents<Model>) {
+      // project_tangent() (tangent_projection.h) over lanes.
+      const Vec3<L> t = Model::tangent(sums, rest, p, rest_n, io.load(a.tc, v), io.load(a.td, v));
+      const L scale2 = t.x * t.x + t.y * t.y + t.z * t.z;
+      const L along = t.x * ux + t.y * uy + t.z * uz;
+      const L tx = t.x - along * ux, ty = t.y - along * uy, tz = t.z - along * uz;
+      const L t2 = tx * tx + ty * ty + tz * tz;
+      const auto tangent_ok = Ops::both(ok, normal_is_defined(t2, scale2));
+      const L tinv = Ops::reciprocal_sqrt(Ops::max(t2, Ops::splat(kZeroNormalLength2)));
+      io.store(a.otx, v, Ops::zero_unless(tangent_ok, tx * tinv));
+      io.store(a.oty, v, Ops::zero_unless(tangent_ok, ty * tinv));
+      io.store(a.otz, v, Ops::zero_unless(tangent_ok, tz * tinv));
+    }
     return ok;
   }
 }
@@ -268,18 +295,26 @@ decltype(auto) with_kernel_params(int k, NormalMethod method, F&& f) {
   (std::make_integer_sequence<int, kMaxInfluences>{});
 }
 
-// The kernel variants of a model family: one per normal method, then exact with the last
-// slot's gradient implied.
-inline constexpr std::size_t kVariantCount = kMethodCount + 1;
-constexpr std::size_t variant_index(NormalMethod method, bool implied_last_gradient) {
+// The kernel variants of a model family: one per normal method, exact with the last slot's
+// gradient implied, then exact with tangents (WithTangents), without and with the implied slot.
+inline constexpr std::size_t kVariantCount = kMethodCount + 3;
+constexpr std::size_t variant_index(NormalMethod method, bool implied_last_gradient,
+                                    bool tangents = false) {
+  if (method == NormalMethod::kExact && tangents)
+    return static_cast<std::size_t>(kMethodCount) + (implied_last_gradient ? 2 : 1);
   return method == NormalMethod::kExact && implied_last_gradient
              ? static_cast<std::size_t>(kMethodCount)
              : static_cast<std::size_t>(method_index(method));
 }
+// True where a tangent kernel exists (the table's entry is not null).
+constexpr bool kernel_has_tangents(SkinningModel skinning, NormalMethod method) {
+  return skinning == SkinningModel::kLinearBlend && method == NormalMethod::kExact;
+}
 
 // A table of one kernel function per influence count K and variant of a model family
 // (LinearBlend, DualQuaternionBlend), indexed [K - 1][variant_index()]:
-// &Kernel<K, Model<M, implied>>::run, or nullptr for a method that is not the model's.
+// &Kernel<K, Model<M, implied>>::run (or WithTangents<...>), nullptr for a method that is not the
+// model's or a tangent kernel that is not built (kernel_has_tangents).
 template <template <int, class> class Kernel, template <NormalMethod, bool> class Model>
 constexpr auto kernel_table() {
   using Fn = decltype(&Kernel<1, Model<NormalMethod::kExact, false>>::run);
@@ -290,11 +325,19 @@ constexpr auto kernel_table() {
     else
       return nullptr;
   };
-  constexpr auto row = [entry]<int K>(std::integral_constant<int, K>) {
-    return [entry]<std::size_t... J>(std::index_sequence<J...>) {
+  constexpr auto tangent_entry = []<int K, bool Implied>() -> Fn {
+    if constexpr (kernel_has_tangents(skinning, NormalMethod::kExact))
+      return &Kernel<K, WithTangents<Model<NormalMethod::kExact, Implied>>>::run;
+    else
+      return nullptr;
+  };
+  constexpr auto row = [entry, tangent_entry]<int K>(std::integral_constant<int, K>) {
+    return [ entry, tangent_entry ]<std::size_t... J>(std::index_sequence<J...>) {
       return std::array<Fn, kVariantCount>{
           entry.template operator()<K, kAllMethods[J], false>()...,
-          entry.template operator()<K, NormalMethod::kExact, true>()};
+          entry.template operator()<K, NormalMethod::kExact, true>(),
+          tangent_entry.template operator()<K, false>(),
+          tangent_entry.template operator()<K, true>()};
     }
     (std::make_index_sequence<kMethodCount>{});
   };

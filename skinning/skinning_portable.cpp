@@ -37,7 +37,8 @@ std::size_t skin_portable(SkinningKernel kernel, SkinningModel skinning, const K
   const int target = kernel == SkinningKernel::kPortableAvx512 ? 0
                      : kernel == SkinningKernel::kAvx2         ? 1
                                                                : 2;
-  const std::size_t variant = variant_index(method, args.implied_last_gradient);
+  const std::size_t variant =
+      variant_index(method, args.implied_last_gradient, args.otx != nullptr);
   const auto run = skinning == SkinningModel::kDualQuaternion
                        ? kTables<DualQuaternionBlend>[target][k - 1][variant]
                        : kTables<LinearBlend>[target][k - 1][variant];

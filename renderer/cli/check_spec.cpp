@@ -223,6 +223,7 @@ void resolve_methods(CheckCase& c, const Place& at) {
     }
     const SkinningModel skinning = c.skinnings.front();
     c.reference = parse_reference(c.reference_key);
+    check_mapped_errors(c.settings, c.reference.method);
     c.method = method_option(c.method_key, "method", skinning);
     if (compare) c.compared = compared_methods(c.methods_key, skinning);
   } catch (const InputError& e) {

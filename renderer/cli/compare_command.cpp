@@ -141,6 +141,7 @@ void run_compare_skinnings(const CompareCommand& options) {
 
 void run_compare(const CompareCommand& options) {
   const Reference reference = parse_reference(options.reference);
+  check_mapped_errors(options.settings, reference.method);
   if (options.character.skinnings.size() > 1) {
     if (reference.needs_limit() || reference.method != NormalMethod::kExact)
       throw InputError(

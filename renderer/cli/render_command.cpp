@@ -41,6 +41,7 @@ void run_render(const RenderCommand& options) {
   const SkinningModel skinning = options.character.skinning;
   const NormalMethod method = method_option(options.method, "--method", skinning);
   const Reference reference = parse_reference(options.reference);
+  check_mapped_errors(options.settings, reference.method);
   const bool error_view = options.view == "error";
   check_image_path(options.output);  // fail before the work, not after
   check_output_memory(options.settings, 1, error_view ? 1 : 0);

@@ -157,6 +157,13 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
       ->check(CLI::Range(1, 1 << 30));
 }
 
+void check_mapped_errors(const RenderSettings& settings, NormalMethod reference) {
+  if (settings.mapped_errors && reference == NormalMethod::kLimit)
+    throw InputError(
+        "--mapped: the limit reference has no tangent frame, so no normal-mapped normal to "
+        "compare with (use --reference exact or recomputed)");
+}
+
 std::size_t output_image_bytes(int width, int height, int panels) {
   // Per pixel of each panel: the float panel (12 bytes), its copy in the layout (12), the 8-bit
   // sRGB copy (3) and the encoded file (at most about 4).

@@ -23,6 +23,10 @@ namespace skinray::cli {
 // Sets settings.auto_size (until --size) and settings.auto_error_max (until --error-max NUMBER).
 void add_render_options(CLI::App& command, RenderSettings& settings);
 
+// Throws InputError for --mapped against the limit reference, which has no tangent frame and so
+// no normal-mapped normal.
+void check_mapped_errors(const RenderSettings& settings, NormalMethod reference);
+
 // --error-max TEXT: "auto" or degrees in [0.1, 180]. Throws InputError for anything else.
 void parse_error_max(const std::string& text, RenderSettings& settings);
 

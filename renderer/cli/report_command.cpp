@@ -185,6 +185,7 @@ void run_report(const ReportCommand& options) {
   parse_size(options.turntable_size, gif_width, gif_height);
   const SkinningModel skinning = options.character.skinning;
   const Reference reference = parse_reference(options.reference);
+  check_mapped_errors(options.settings, reference.method);
   const bool lbs = skinning == SkinningModel::kLinearBlend;
   const std::span<const NormalMethod> methods = skinning_methods(skinning);
   const std::vector<NormalMethod> compared = default_compared_methods(skinning);

@@ -63,6 +63,31 @@ TEST(CheckCli, ACaseRenderedAsTheRenderCommandRendersItPasses) {
   EXPECT_FALSE(fs::exists(folder / "out")) << "nothing written when all pass";
 }
 
+// The normal-map keys are the render command's options: bumps (--bumps), normal_map_transform,
+// normal_maps (false: --no-normal-maps) and mapped (--mapped), each case passing to the bit.
+TEST(CheckCli, NormalMapKeysAreTheRenderOptions) {
+  const fs::path folder = fresh_test_folder();
+  render_expected(folder, "bumps", "--bumps");
+  render_expected(folder, "bumps_tbn", "--bumps --normal-map-transform tbn");
+  render_expected(folder, "bumps_off", "--bumps --no-normal-maps");
+  render_expected(folder, "bumps_eq2_mapped",
+                  "--bumps --method eq2 --view error --bare --error-max 60 --mapped");
+  const fs::path spec = write_spec(folder, R"({"name": "bumps", "bumps": true},
+      {"name": "bumps_tbn", "bumps": true, "normal_map_transform": "tbn"},
+      {"name": "bumps_off", "bumps": true, "normal_maps": false},
+      {"name": "bumps_eq2_mapped", "bumps": true, "method": "eq2", "view": "error", "mapped": true})");
+  const CliRun run = check(spec, "--out " + (folder / "out").string());
+  EXPECT_EQ(run.exit_code, 0) << run.all();
+  for (const char* name : {"bumps", "bumps_tbn", "bumps_off", "bumps_eq2_mapped"})
+    EXPECT_NE(run.out.find("PASS " + std::string(name) + ": 0 of 3072 pixels"), std::string::npos)
+        << name << "\n"
+        << run.out;
+  // Each key changes the image: the cases are not all one render.
+  const CliRun swapped = check(write_spec(folder, R"({"name": "bumps", "bumps": true,
+      "normal_map_transform": "tbn", "fail": 0, "failpercent": 0, "meanfail": 0})"));
+  EXPECT_EQ(swapped.exit_code, 1) << swapped.all();
+}
+
 // An automatic error scale is each case's own, as `render --view error` makes it, even where
 // cases share a trace.
 TEST(CheckCli, AutomaticallyScaledErrorCasesEachKeepTheirOwnScale) {
@@ -225,6 +250,10 @@ TEST(CheckCli, ABadSpecIsRefusedBeforeAnythingIsRendered) {
   refused(R"({"spp": 1})", "case 1: expected an object with a \"name\" string");
   refused(R"({"name": "../a"})", "case '../a': name: use a plain file name");
   refused(R"({"name": "a", "focus": "auto"})", "case 'a': focus and diff go with");
+  refused(R"({"name": "a", "normal_map_transform": "cofactor"})",
+          "case 'a': normal_map_transform: 'cofactor' is not exact or tbn");
+  refused(R"({"name": "a", "view": "error", "mapped": true, "reference": "limit"})",
+          "case 'a': --mapped: the limit reference has no tangent frame");
   // Found only with the character loaded, and still before any case renders or writes.
   refused(R"({"name": "a"}, {"name": "b", "view": "compare", "focus": "knee"})",
           "case 'b': focus: ");

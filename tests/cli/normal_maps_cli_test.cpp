@@ -51,6 +51,7 @@ TEST(NormalMapsCli, BumpsChangeTheShadingAndSwitchOff) {
   EXPECT_LT(mean_difference(plain, off), 0.001);
 }
 
+// --normal-map-transform tbn changes exact's shading where the arm bends, and nothing else.
 TEST(NormalMapsCli, TransformChangesExactOnly) {
   const fs::path folder = test::fresh_test_folder();
   const Image exact = render(folder, "exact", "--bumps --method exact");
@@ -61,6 +62,11 @@ TEST(NormalMapsCli, TransformChangesExactOnly) {
       render(folder, "eq2_tbn", "--bumps --method eq2 --normal-map-transform tbn");
   EXPECT_GT(mean_difference(exact, exact_tbn), 1e-4);
   EXPECT_EQ(mean_difference(eq2, eq2_tbn), 0.0);
+  // In the rest pose J is the identity: the frame alone is right, and both transforms agree.
+  const Image rest = render(folder, "rest", "--bumps --method exact --time 0");
+  const Image rest_tbn =
+      render(folder, "rest_tbn", "--bumps --method exact --time 0 --normal-map-transform tbn");
+  EXPECT_LT(mean_difference(rest, rest_tbn), 1e-5);
 }
 
 TEST(NormalMapsCli, MappedErrorViewsMeasureTheMappedNormals) {

@@ -4,6 +4,7 @@
 // (compute_bone_dual_quaternions); finite differences of the position map against the exact
 // normal; the fallback chain and the methods the model refuses.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -455,6 +456,49 @@ TEST(DualQuaternionSkinning, ExactTangentMatchesFiniteDifferencesOnEveryKernel) 
       }
       EXPECT_LT(worst, 1e-4);
       EXPECT_LT(worst_rotation, 1e-4);
+      EXPECT_GT(compared, n * 3 / 4);
+    }
+  }
+}
+
+// The normal-map cofactor under DQS: cof(J) t, cof(J) s, cof(J) n' over |cof(J) n'|, with J t1,
+// J t2 and J n' (weights fixed: their gradients have no part along n') by finite differences of
+// the oracle; every kernel, where J is not folded.
+TEST(DualQuaternionSkinning, NormalMapCofactorMatchesFiniteDifferences) {
+  for (int k : {1, 3, 8}) {
+    RandomDqRig dq = random_dq_rig(151, k, 11, 700 + k, 2.0, true);
+    job_testing::add_rest_tangents(dq.rig, 80 + k);
+    const std::size_t n = dq.rig.n;
+    std::vector<std::array<glm::dvec3, 3>> expected(n);
+    std::vector<bool> compare(n, false);
+    const std::vector<double> fixed(dq.rig.k, 0.0);
+    for (std::size_t v = 0; v < n; ++v) {
+      const glm::dvec3 j1 = finite_jacobian(dq, v, false), j2 = finite_jacobian(dq, v, true);
+      const glm::dvec3 normal = rest_normal(dq, v);
+      const double h = 1e-4;
+      const glm::dvec3 jn =
+          (moved_position(dq, v, fixed, normal, h) - moved_position(dq, v, fixed, normal, -h)) /
+          (2.0 * h);
+      const double c = dq.rig.mesh.tangent_c[v], d = dq.rig.mesh.tangent_s[v];
+      const glm::dvec3 jt = c * j1 + d * j2, js = -d * j1 + c * j2;
+      const glm::dvec3 cof_n = glm::cross(jt, js);
+      compare[v] = glm::length(cof_n) > std::sin(0.1) * glm::length(jt) * glm::length(js);
+      const double scale = 1.0 / glm::length(cof_n);
+      expected[v] = {scale * glm::cross(js, jn), scale * glm::cross(jn, jt), scale * cof_n};
+    }
+    for (SkinningKernel kernel : runnable_kernels(dq.parts.size())) {
+      SCOPED_TRACE(trace(kernel, 11, k, "full"));
+      const JobOutput exact = run_dqs(dq, NormalMethod::kExact, kernel, nullptr, true, true);
+      std::size_t compared = 0;
+      double worst = 0.0;
+      for (std::size_t v = 0; v < n; ++v) {
+        if (!compare[v]) continue;
+        ++compared;
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, glm::length(exact.cofactor_column(c, v) - expected[v][c]) /
+                                      std::max(1.0, glm::length(expected[v][c])));
+      }
+      EXPECT_LT(worst, 1e-4);
       EXPECT_GT(compared, n * 3 / 4);
     }
   }

@@ -192,7 +192,7 @@ TEST(NormalMapConvergence, ExactMappingConvergesToTheDisplacedSurfaceOnTheBumpyA
   EXPECT_LE(finest.exact, 2.0 * floor);
   EXPECT_LE(5.0 * finest.exact, finest.eq2);
   EXPECT_LE(5.0 * finest.exact, finest.eq3);
-  EXPECT_LT(finest.exact, finest.tbn_exact);
+  EXPECT_LE(5.0 * finest.exact, finest.tbn_exact);
 }
 
 // The baked map is the analytic texel: sampled bilinearly at the bumps' texture coordinates it

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -126,8 +127,21 @@ inline void add_rest_tangents(RandomRig& rig, uint32_t seed) {
 struct JobOutput {
   std::vector<float> x, y, z, nx, ny, nz;
   std::vector<float> tx, ty, tz;  // posed tangents, when asked for (the mesh's rest frame)
+  // The normal-map cofactor columns (SkinningJob::out_cof_*: t xyz, s xyz, n' xyz), when asked.
+  std::array<std::vector<float>, 9> cofactor;
   SkinningCounters counters;
+  glm::dvec3 cofactor_column(int c, std::size_t v) const {
+    return {cofactor[3 * c][v], cofactor[3 * c + 1][v], cofactor[3 * c + 2][v]};
+  }
 };
+
+// The job's normal-map cofactor outputs into `o`, sized for `n` vertices.
+inline void ask_cofactor(SkinningJob& job, JobOutput& o, std::size_t n) {
+  for (std::vector<float>& c : o.cofactor) c.resize(n);
+  job.out_cof_tx = o.cofactor[0], job.out_cof_ty = o.cofactor[1], job.out_cof_tz = o.cofactor[2];
+  job.out_cof_sx = o.cofactor[3], job.out_cof_sy = o.cofactor[4], job.out_cof_sz = o.cofactor[5];
+  job.out_cof_nx = o.cofactor[6], job.out_cof_ny = o.cofactor[7], job.out_cof_nz = o.cofactor[8];
+}
 
 // The job's tangent outputs into `o`, sized for `n` vertices.
 inline void ask_tangents(SkinningJob& job, JobOutput& o, std::size_t n) {
@@ -137,8 +151,10 @@ inline void ask_tangents(SkinningJob& job, JobOutput& o, std::size_t n) {
 
 // Runs `method` on the whole rig with `kernel`, checking that the job is valid; `tangents`: also
 // the posed tangents of the mesh's rest frame.
+// `cofactor` (exact, with tangents): also the normal-map cofactor columns.
 inline JobOutput run(const RandomRig& rig, NormalMethod method,
-                     SkinningKernel kernel = SkinningKernel::kAuto, bool tangents = false) {
+                     SkinningKernel kernel = SkinningKernel::kAuto, bool tangents = false,
+                     bool cofactor = false) {
   JobOutput o;
   const std::size_t n = rig.n;
   o.x.resize(n), o.y.resize(n), o.z.resize(n), o.nx.resize(n), o.ny.resize(n), o.nz.resize(n);
@@ -153,6 +169,7 @@ inline JobOutput run(const RandomRig& rig, NormalMethod method,
   job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
   job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
   if (tangents) ask_tangents(job, o, n);
+  if (cofactor) ask_cofactor(job, o, n);
   std::string why;
   EXPECT_TRUE(job.Validate(&why)) << why;
   EXPECT_TRUE(job.Run(&o.counters));
@@ -348,7 +365,7 @@ inline RandomDqRig random_dq_rig(std::size_t n, int k, int bone_count, uint32_t 
 inline JobOutput run_dqs(const RandomDqRig& dq, NormalMethod method,
                          SkinningKernel kernel = SkinningKernel::kAuto,
                          const std::vector<BoneDualQuaternion>* dqs = nullptr,
-                         bool tangents = false) {
+                         bool tangents = false, bool cofactor = false) {
   JobOutput o;
   const RandomRig& rig = dq.rig;
   const std::size_t n = rig.n;
@@ -363,6 +380,7 @@ inline JobOutput run_dqs(const RandomDqRig& dq, NormalMethod method,
   job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
   job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
   if (tangents) ask_tangents(job, o, n);
+  if (cofactor) ask_cofactor(job, o, n);
   std::string why;
   EXPECT_TRUE(job.Validate(&why)) << why;
   EXPECT_TRUE(job.Run(&o.counters));

@@ -65,7 +65,11 @@ TEST(TangentFrames, LinearBlendTangentsMatchLiteralFormulasOnEveryKernel) {
           const job_testing::JobOutput o = job_testing::run(rig, method, kernel, true);
           const job_testing::JobOutput plain = job_testing::run(rig, method, kernel);
           EXPECT_EQ(o.x, plain.x);
-          EXPECT_EQ(o.nx, plain.nx);
+          // The exact kernels with tangents (skinning_kernel.h, WithTangents) are other
+          // instantiations: the compiler may fuse a multiply-add of the normal differently, so
+          // the normals agree to float rounding, not always to the bit.
+          for (std::size_t v = 0; v < rig.n; ++v)
+            ASSERT_LE(glm::length(normal_of(o, v) - normal_of(plain, v)), 1e-5) << "vertex " << v;
           EXPECT_EQ(o.counters.tangent_fallback_vertices, 0u);
           double worst = 0.0;
           for (std::size_t v = 0; v < rig.n; ++v) {
@@ -96,6 +100,68 @@ TEST(TangentFrames, ExactTangentIsOrthogonalToTheExactNormalBeforeProjection) {
   }
 }
 
+// The normal-map cofactor (SkinningJob::out_cof_*): cof(J) t, cof(J) s, cof(J) n' with the
+// literal J and cof(J) = det(J) J^-T in double, all over |cof(J) n'|, on every kernel and
+// layout; the tangents of that run (the scalar pass) agree with the tangent kernel's.
+TEST(TangentFrames, CofactorColumnsAreTheLiteralCofactorOfJ) {
+  for (const char* layout : {"full", "implied", "capped"})
+    for (int k : {1, 2, 4, 8}) {
+      RandomRig rig = random_rig(150, k, 11, 70 + k, 2.0, layout == std::string("capped"));
+      if (layout == std::string("implied")) job_testing::imply_last_gradient(rig);
+      add_rest_tangents(rig, 3 + k);
+      for (SkinningKernel kernel : runnable_kernels(rig.bones.size())) {
+        SCOPED_TRACE(std::string(layout) + " k " + std::to_string(k) + " " +
+                     std::string(kernel_name(kernel)));
+        const job_testing::JobOutput o =
+            job_testing::run(rig, NormalMethod::kExact, kernel, true, true);
+        const job_testing::JobOutput fast =
+            job_testing::run(rig, NormalMethod::kExact, kernel, true);
+        double worst = 0.0;
+        for (std::size_t v = 0; v < rig.n; ++v) {
+          const glm::dmat3 j = job_testing::jacobian(rig, v);
+          const glm::dmat3 cof = glm::determinant(j) * glm::transpose(glm::inverse(j));
+          const glm::dvec3 n(rig.mesh.nx[v], rig.mesh.ny[v], rig.mesh.nz[v]);
+          const glm::dvec3 t = glm::normalize(rest_tangent(rig, v));
+          const glm::dvec3 axes[3] = {t, glm::cross(n, t), n};
+          const double scale = glm::length(cof * n);
+          for (int c = 0; c < 3; ++c) {
+            const glm::dvec3 expected = cof * axes[c] / scale;
+            worst = std::max(worst, glm::length(o.cofactor_column(c, v) - expected) /
+                                        std::max(1.0, glm::length(expected)));
+          }
+          // The last column is the unit exact normal the job wrote.
+          EXPECT_LT(glm::length(o.cofactor_column(2, v) - normal_of(o, v)), 1e-5) << v;
+          EXPECT_LT(glm::length(tangent_of(o, v) - tangent_of(fast, v)), 1e-5) << v;
+        }
+        EXPECT_LT(worst, 1e-4);
+        EXPECT_EQ(o.counters.tangent_fallback_vertices, fast.counters.tangent_fallback_vertices);
+      }
+    }
+}
+
+// Where the posed frame collapses (every bone zero: J = 0), the tangent kernel leaves the
+// tangents to the scalar pass, which gives every vertex the documented fallback and counts it,
+// as the scalar pass alone does.
+TEST(TangentFrames, TangentKernelFallbacksAreTheScalarPasses) {
+  RandomRig rig = random_rig(40, 4, 6, 9, 1.0);
+  add_rest_tangents(rig, 2);
+  for (BoneMatrix& m : rig.bones)
+    for (glm::vec4& row : m.row) row = glm::vec4(0.0f);
+  for (SkinningKernel kernel : runnable_kernels(rig.bones.size())) {
+    SCOPED_TRACE(kernel_name(kernel));
+    const job_testing::JobOutput fast = job_testing::run(rig, NormalMethod::kExact, kernel, true);
+    const job_testing::JobOutput scalar =
+        job_testing::run(rig, NormalMethod::kExact, kernel, true, true);
+    EXPECT_EQ(fast.counters.tangent_fallback_vertices, rig.n);
+    EXPECT_EQ(scalar.counters.tangent_fallback_vertices, rig.n);
+    EXPECT_EQ(fast.tx, scalar.tx);
+    EXPECT_EQ(fast.ty, scalar.ty);
+    EXPECT_EQ(fast.tz, scalar.tz);
+    for (std::size_t v = 0; v < rig.n; ++v)
+      EXPECT_NEAR(glm::length(tangent_of(fast, v)), 1.0, 1e-6) << v;
+  }
+}
+
 // Threads run ranges of one job: the tangents of split ranges are those of a whole run.
 TEST(TangentFrames, RangeRunsGiveTheWholeRunsTangents) {
   RandomRig rig = random_rig(301, 4, 13, 11, 2.0);
@@ -116,9 +182,13 @@ TEST(TangentFrames, RangeRunsGiveTheWholeRunsTangents) {
     ASSERT_TRUE(job.Run(0, 37));
     ASSERT_TRUE(job.Run(37, 200));
     ASSERT_TRUE(job.Run(200, n));
-    EXPECT_EQ(split.tx, whole.tx);
-    EXPECT_EQ(split.ty, whole.ty);
-    EXPECT_EQ(split.tz, whole.tz);
+    // To float rounding: the AVX-512 tangent kernel's masked and full groups are separate
+    // instantiations (see above).
+    for (std::size_t v = 0; v < n; ++v) {
+      const glm::dvec3 a(split.tx[v], split.ty[v], split.tz[v]);
+      const glm::dvec3 b(whole.tx[v], whole.ty[v], whole.tz[v]);
+      ASSERT_LE(glm::length(a - b), 1e-6) << method_name(method) << " vertex " << v;
+    }
   }
 }
 
