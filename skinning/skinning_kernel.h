@@ -164,9 +164,9 @@ struct LinearBlend {
 };
 
 // A kernel model that also writes the method's posed unit tangent (KernelArgs::otx..):
-// Model::tangent() of the same sums, made orthogonal to the unit normal and normalized, (0, 0, 0)
-// where the normal or the tangent is not defined (the job's scalar pass then sets it, with its
-// fallback). Built for exact linear blend skinning, whose tangent has a speed target.
+// Model::tangent() of the same sums, normalized (exact's lies in the normal's plane already),
+// (0, 0, 0) where the normal or the tangent is not defined (the job's scalar pass then sets it,
+// with its fallback). Built for exact linear blend skinning, whose tangent has a speed target.
 template <class Model>
 struct WithTangents : Model {
   static constexpr bool kTangents = true;
@@ -213,18 +213,18 @@ template <int K, class Model, class Io>
     const L len2 = n.n0 * n.n0 + n.n1 * n.n1 + n.n2 * n.n2;
     const auto ok = normal_is_defined(len2, n.scale2);
     const L inv = Ops::reciprocal_sqrt(Ops::max(len2, Ops::splat(kZeroNormalLength2)));
-    const L ux = n.n0 * inv, uy = n.n1 * inv, uz = n.n2 * inv;
-    io.store(a.onx, v, Ops::zero_unless(ok, ux));
-    io.store(a.ony, v, Ops::zero_unless(ok, uy));
-    io.store(a.onz, v, Ops::zero_unless(ok, uz));
+    io.store(a.onx, v, Ops::zero_unless(ok, n.n0 * inv));
+    io.store(a.ony, v, Ops::zero_unless(ok, n.n1 * inv));
+    io.store(a.onz, v, Ops::zero_unless(ok, n.n2 * inv));
     if constexpr (kKernelTangents<Model>) {
-      // project_tangent() (tangent_projection.h) over lanes.
+      // project_tangent() (tangent_projection.h) over lanes. Exact's J t lies in the plane of
+      // J t1 and J t2 already (skinning/README.md, "Tangent frames"): nothing to project off,
+      // so only the zero test and the normalization remain.
+      static_assert(Model::kMethod == NormalMethod::kExact);
       const Vec3<L> t = Model::tangent(sums, rest, p, rest_n, io.load(a.tc, v), io.load(a.td, v));
-      const L scale2 = t.x * t.x + t.y * t.y + t.z * t.z;
-      const L along = t.x * ux + t.y * uy + t.z * uz;
-      const L tx = t.x - along * ux, ty = t.y - along * uy, tz = t.z - along * uz;
+      const L tx = t.x, ty = t.y, tz = t.z;
       const L t2 = tx * tx + ty * ty + tz * tz;
-      const auto tangent_ok = Ops::both(ok, normal_is_defined(t2, scale2));
+      const auto tangent_ok = Ops::both(ok, normal_is_defined(t2, t2));
       const L tinv = Ops::reciprocal_sqrt(Ops::max(t2, Ops::splat(kZeroNormalLength2)));
       io.store(a.otx, v, Ops::zero_unless(tangent_ok, tx * tinv));
       io.store(a.oty, v, Ops::zero_unless(tangent_ok, ty * tinv));
