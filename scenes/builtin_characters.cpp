@@ -56,6 +56,19 @@ std::vector<glm::dvec2> capsule_rings(const CapsuleShape& shape, int resolution)
   return rings;
 }
 
+// Two counter-clockwise triangles (seen from outside) per quad between consecutive rings;
+// ring_vertex(r, i) is the index of column i of ring r (i up to `around`).
+template <class RingVertex>
+void add_ring_quads(RestMesh& mesh, uint32_t ring_count, int around, RingVertex ring_vertex) {
+  for (uint32_t r = 0; r + 1 < ring_count; ++r)
+    for (int i = 0; i < around; ++i) {
+      const uint32_t a0 = ring_vertex(r, i), a1 = ring_vertex(r, i + 1);
+      const uint32_t b0 = ring_vertex(r + 1, i), b1 = ring_vertex(r + 1, i + 1);
+      mesh.triangles.push_back({a0, a1, b1});
+      mesh.triangles.push_back({a0, b1, b0});
+    }
+}
+
 // Rest mesh in the skeleton's local frame (shoulder at the origin), `resolution` segments
 // around, 2 * resolution rings along the cylinder (resolution per bone).
 RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3 offset) {
@@ -87,13 +100,7 @@ RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3
   auto ring_vertex = [&](uint32_t ring, int i) { return 1 + ring * around + uint32_t(i % around); };
   for (int i = 0; i < around; ++i)
     mesh.triangles.push_back({0u, ring_vertex(0, i + 1), ring_vertex(0, i)});
-  for (uint32_t r = 0; r + 1 < ring_count; ++r)
-    for (int i = 0; i < around; ++i) {
-      const uint32_t a0 = ring_vertex(r, i), a1 = ring_vertex(r, i + 1);
-      const uint32_t b0 = ring_vertex(r + 1, i), b1 = ring_vertex(r + 1, i + 1);
-      mesh.triangles.push_back({a0, a1, b1});
-      mesh.triangles.push_back({a0, b1, b0});
-    }
+  add_ring_quads(mesh, ring_count, around, ring_vertex);
   for (int i = 0; i < around; ++i)
     mesh.triangles.push_back(
         {ring_vertex(ring_count - 1, i), ring_vertex(ring_count - 1, i + 1), top});
@@ -138,13 +145,7 @@ RestMesh make_bumpy_capsule_mesh(const CapsuleShape& shape, int resolution, glm:
   auto ring_vertex = [&](uint32_t ring, int i) { return uint32_t(around) + ring * columns + i; };
   for (int i = 0; i < around; ++i)
     mesh.triangles.push_back({uint32_t(i), ring_vertex(0, i + 1), ring_vertex(0, i)});
-  for (uint32_t r = 0; r + 1 < ring_count; ++r)
-    for (int i = 0; i < around; ++i) {
-      const uint32_t a0 = ring_vertex(r, i), a1 = ring_vertex(r, i + 1);
-      const uint32_t b0 = ring_vertex(r + 1, i), b1 = ring_vertex(r + 1, i + 1);
-      mesh.triangles.push_back({a0, a1, b1});
-      mesh.triangles.push_back({a0, b1, b0});
-    }
+  add_ring_quads(mesh, ring_count, around, ring_vertex);
   for (int i = 0; i < around; ++i)
     mesh.triangles.push_back(
         {ring_vertex(ring_count - 1, i), ring_vertex(ring_count - 1, i + 1), top + uint32_t(i)});

@@ -1,5 +1,6 @@
 #include "renderer/cli/stats_json.h"
 
+#include <array>
 #include <string>
 
 #include "scenes/builtin_characters.h"
@@ -84,26 +85,24 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
     per_method[std::string(method_name(m))] = entry;
   }
   doc["methods"] = per_method;
-  if (stats.has_tangents) {
-    // tangents.<m>.vs_exact: the angle of each method's posed tangent to exact's (J t).
-    nlohmann::ordered_json tangents;
-    tangents["vertices"] = stats.tangent_vertices;
-    tangents["parts"] = stats.tangent_parts;
+  // {vertices, parts, <m>: {vs_exact}} of a per-vertex statistic over some parts.
+  const auto against_exact = [&](std::size_t vertices, std::size_t parts,
+                                 const std::array<AngleErrorStats, kMethodCount>& vs_exact) {
+    nlohmann::ordered_json out;
+    out["vertices"] = vertices;
+    out["parts"] = parts;
     for (NormalMethod m : methods)
-      tangents[std::string(method_name(m))] = {
-          {"vs_exact", angle_stats_to_json(stats.tangents_vs_exact[method_index(m)])}};
-    doc["tangents"] = tangents;
-  }
-  if (stats.has_mapped) {
-    // mapped.<m>.vs_exact: the angle of each method's normal-mapped normal to exact's.
-    nlohmann::ordered_json mapped;
-    mapped["vertices"] = stats.mapped_vertices;
-    mapped["parts"] = stats.mapped_parts;
-    for (NormalMethod m : methods)
-      mapped[std::string(method_name(m))] = {
-          {"vs_exact", angle_stats_to_json(stats.mapped_vs_exact[method_index(m)])}};
-    doc["mapped"] = mapped;
-  }
+      out[std::string(method_name(m))] = {
+          {"vs_exact", angle_stats_to_json(vs_exact[method_index(m)])}};
+    return out;
+  };
+  // tangents.<m>.vs_exact: the angle of each method's posed tangent to exact's (J t).
+  if (stats.has_tangents)
+    doc["tangents"] =
+        against_exact(stats.tangent_vertices, stats.tangent_parts, stats.tangents_vs_exact);
+  // mapped.<m>.vs_exact: the angle of each method's normal-mapped normal to exact's.
+  if (stats.has_mapped)
+    doc["mapped"] = against_exact(stats.mapped_vertices, stats.mapped_parts, stats.mapped_vs_exact);
   return doc;
 }
 
