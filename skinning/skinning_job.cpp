@@ -106,7 +106,7 @@ void fix_zero_normals(const KernelArgs& args, SkinningModel skinning, int k_coun
 struct TangentArgs {
   const float *c, *d;  // rest tangent t = c t1 + d t2
   float *x, *y, *z;    // posed unit tangents
-  float* cofactor[9];  // exact LBS: cof(J) t, cof(J) s, cof(J) n' (xyz each); null: not asked
+  float* cofactor[9];  // exact: cof(J) t, cof(J) s, cof(J) n' (xyz each); null: not asked
 };
 
 // J n' for the exact method, with the factor the model's tangent() carries (DQS: |r|^2). The
