@@ -267,7 +267,10 @@ struct ScalarIo {
 template <int K, class Model>
 [[gnu::always_inline]] inline std::size_t portable_loop(const KernelArgs& args, std::size_t begin,
                                                         std::size_t end) {
-  const ScalarIo<float> io{args};
+  // A local copy: no store can then change a pointer, so they stay in registers (with the tangent
+  // outputs GCC otherwise reloads them each iteration and does not vectorize).
+  const KernelArgs local = args;
+  const ScalarIo<float> io{local};
   std::size_t bad = 0;
   // Outputs never alias inputs.
 #pragma GCC ivdep
