@@ -224,7 +224,8 @@ std::size_t skin_avx512(SkinningModel skinning, const KernelArgs& args, int k, N
                         std::size_t begin, std::size_t end) {
   BoneTables tables{};
   const std::size_t variant =
-      variant_index(method, args.implied_last_gradient, args.otx != nullptr);
+      variant_index(method, args.implied_last_gradient,
+                    args.otx != nullptr && kernel_has_tangents(skinning, method));
   if (skinning == SkinningModel::kDualQuaternion) {
     for (std::size_t j = 0; j < args.bone_count; ++j)
       for (int e = 0; e < kDualQuaternionElements; ++e)

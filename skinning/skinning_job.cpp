@@ -142,25 +142,32 @@ std::size_t posed_tangents(const KernelArgs& args, const TangentArgs& out, Skinn
       const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
       const kernel::Vec3<float> p{args.ox[v], args.oy[v], args.oz[v]};
       const kernel::Vec3<float> t = Model::tangent(sums, rest, p, rest_n, out.c[v], out.d[v]);
+      const glm::vec3 normal(args.onx[v], args.ony[v], args.onz[v]);
+      glm::vec3 tangent;
+      if (!project_tangent({t.x, t.y, t.z}, normal, &tangent)) ++fallbacks;
+      out.x[v] = tangent.x, out.y[v] = tangent.y, out.z[v] = tangent.z;
       if constexpr (Model::kMethod == NormalMethod::kExact) {
         if (out.cofactor[0]) {
           // s = n' x t = c t2 - d t1 (t1 x t2 = n').
           const kernel::Vec3<float> s = Model::tangent(sums, rest, p, rest_n, -out.d[v], out.c[v]);
           const kernel::Vec3<float> jn = jacobian_times_normal<Model>(sums, rest_n);
-          const CofactorColumns cof =
-              cofactor_columns({t.x, t.y, t.z}, {s.x, s.y, s.z}, {jn.x, jn.y, jn.z});
-          // Scaled so that cof(J) n' is the unit exact normal: interpolated like the normals,
-          // a flat texel then shades exactly as exact's unmapped normal does.
-          const float length = glm::length(cof.n);
-          const float scale = length > 0.0f && std::isfinite(length) ? 1.0f / length : 0.0f;
-          const glm::vec3 columns[3] = {scale * cof.t, scale * cof.s, scale * cof.n};
+          const glm::vec3 jt(t.x, t.y, t.z), js(s.x, s.y, s.z);
+          CofactorColumns cof = cofactor_columns(jt, js, {jn.x, jn.y, jn.z});
+          // Scaled so that cof(J) n' is the unit exact normal: interpolated like the normals, a
+          // flat texel then shades as exact's unmapped normal does. Where that normal is not
+          // defined (the normal test of the loop), the frame of the normal the job wrote.
+          const float n2 = glm::dot(cof.n, cof.n);
+          if (kernel::normal_is_defined(n2, glm::dot(jt, jt) * glm::dot(js, js)) &&
+              std::isfinite(n2)) {
+            const float scale = 1.0f / std::sqrt(n2);
+            cof = {scale * cof.t, scale * cof.s, scale * cof.n};
+          } else {
+            cof = {tangent, glm::cross(normal, tangent), normal};
+          }
+          const glm::vec3 columns[3] = {cof.t, cof.s, cof.n};
           for (int c = 0; c < 9; ++c) out.cofactor[c][v] = columns[c / 3][c % 3];
         }
       }
-      glm::vec3 tangent;
-      if (!project_tangent({t.x, t.y, t.z}, {args.onx[v], args.ony[v], args.onz[v]}, &tangent))
-        ++fallbacks;
-      out.x[v] = tangent.x, out.y[v] = tangent.y, out.z[v] = tangent.z;
     }
     return fallbacks;
   });
@@ -342,29 +349,33 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
           ? kernel::skin_avx512(skinning, args, influence_count, method, begin, end)
           : kernel::skin_portable(chosen, skinning, args, influence_count, method, begin, end);
   if (bad > 0) fix_zero_normals(args, skinning, influence_count, method, begin, end);
-  std::size_t tangent_fallbacks = 0;
+  std::size_t tangent_fallbacks = 0, scalar_tangents = 0;
   if (!out_tx.empty()) {
-    const TangentArgs tangents{rest_tc.data(),
-                               rest_td.data(),
-                               out_tx.data(),
-                               out_ty.data(),
-                               out_tz.data(),
-                               {out_cof_tx.data(), out_cof_ty.data(), out_cof_tz.data(),
-                                out_cof_sx.data(), out_cof_sy.data(), out_cof_sz.data(),
-                                out_cof_nx.data(), out_cof_ny.data(), out_cof_nz.data()}};
+    TangentArgs tangents{rest_tc.data(), rest_td.data(), out_tx.data(),
+                         out_ty.data(),  out_tz.data(),  {}};
+    // Validate() made them all vertex_count long or all empty.
+    const std::span<float> cofactor[9] = {out_cof_tx, out_cof_ty, out_cof_tz,
+                                          out_cof_sx, out_cof_sy, out_cof_sz,
+                                          out_cof_nx, out_cof_ny, out_cof_nz};
+    for (int c = 0; c < 9; ++c)
+      tangents.cofactor[c] = cofactor[c].empty() ? nullptr : cofactor[c].data();
     if (!kernel_tangents) {
       tangent_fallbacks =
           posed_tangents(args, tangents, skinning, influence_count, method, begin, end);
+      scalar_tangents = end - begin;
     } else {
       for (std::size_t v = begin; v < end; ++v)
-        if (out_tx[v] == 0.0f && out_ty[v] == 0.0f && out_tz[v] == 0.0f)
+        if (out_tx[v] == 0.0f && out_ty[v] == 0.0f && out_tz[v] == 0.0f) {
           tangent_fallbacks +=
               posed_tangents(args, tangents, skinning, influence_count, method, v, v + 1);
+          ++scalar_tangents;
+        }
     }
   }
   if (counters) {
     counters->fallback_vertices += bad;
     counters->tangent_fallback_vertices += tangent_fallbacks;
+    counters->scalar_tangent_vertices += scalar_tangents;
     counters->kernel = chosen;
   }
   return true;

@@ -56,6 +56,9 @@ struct SkinningCounters {
   // Vertices whose posed tangent had no part left off the normal (or was zero): they get
   // tangent_frame(N)'s t1, a valid if arbitrary direction.
   std::size_t tangent_fallback_vertices = 0;
+  // Vertices whose tangent the scalar pass computed (skinning_job.cpp): all of them where the
+  // kernel writes no tangents, else only those the kernel left at zero.
+  std::size_t scalar_tangent_vertices = 0;
   // The kernel the last Run() used (kAuto: no run yet). Not merged by callers that sum
   // counters over threads.
   SkinningKernel kernel = SkinningKernel::kAuto;

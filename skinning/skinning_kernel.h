@@ -224,6 +224,7 @@ template <int K, class Model, class Io>
       const Vec3<L> t = Model::tangent(sums, rest, p, rest_n, io.load(a.tc, v), io.load(a.td, v));
       const L tx = t.x, ty = t.y, tz = t.z;
       const L t2 = tx * tx + ty * ty + tz * tz;
+      // Not zero and finite (the relative half of the test holds for any finite t2).
       const auto tangent_ok = Ops::both(ok, normal_is_defined(t2, t2));
       const L tinv = Ops::reciprocal_sqrt(Ops::max(t2, Ops::splat(kZeroNormalLength2)));
       io.store(a.otx, v, Ops::zero_unless(tangent_ok, tx * tinv));

@@ -38,7 +38,8 @@ std::size_t skin_portable(SkinningKernel kernel, SkinningModel skinning, const K
                      : kernel == SkinningKernel::kAvx2         ? 1
                                                                : 2;
   const std::size_t variant =
-      variant_index(method, args.implied_last_gradient, args.otx != nullptr);
+      variant_index(method, args.implied_last_gradient,
+                    args.otx != nullptr && kernel_has_tangents(skinning, method));
   const auto run = skinning == SkinningModel::kDualQuaternion
                        ? kTables<DualQuaternionBlend>[target][k - 1][variant]
                        : kTables<LinearBlend>[target][k - 1][variant];

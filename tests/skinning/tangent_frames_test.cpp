@@ -71,6 +71,9 @@ TEST(TangentFrames, LinearBlendTangentsMatchLiteralFormulasOnEveryKernel) {
           for (std::size_t v = 0; v < rig.n; ++v)
             ASSERT_LE(glm::length(normal_of(o, v) - normal_of(plain, v)), 1e-5) << "vertex " << v;
           EXPECT_EQ(o.counters.tangent_fallback_vertices, 0u);
+          // exact's come from the kernel itself, the others' from the scalar pass.
+          EXPECT_EQ(o.counters.scalar_tangent_vertices,
+                    method == NormalMethod::kExact ? 0u : rig.n);
           double worst = 0.0;
           for (std::size_t v = 0; v < rig.n; ++v) {
             const glm::dvec3 t = rest_tangent(rig, v), n = normal_of(o, v);
@@ -154,6 +157,12 @@ TEST(TangentFrames, TangentKernelFallbacksAreTheScalarPasses) {
         job_testing::run(rig, NormalMethod::kExact, kernel, true, true);
     EXPECT_EQ(fast.counters.tangent_fallback_vertices, rig.n);
     EXPECT_EQ(scalar.counters.tangent_fallback_vertices, rig.n);
+    EXPECT_EQ(fast.counters.scalar_tangent_vertices, rig.n);  // every one left to the scalar pass
+    // With the cofactor, the frame of the fallback normal: a flat texel gives that normal.
+    for (std::size_t v = 0; v < rig.n; ++v) {
+      EXPECT_EQ(scalar.cofactor_column(2, v), normal_of(scalar, v)) << v;
+      EXPECT_EQ(scalar.cofactor_column(0, v), tangent_of(scalar, v)) << v;
+    }
     EXPECT_EQ(fast.tx, scalar.tx);
     EXPECT_EQ(fast.ty, scalar.ty);
     EXPECT_EQ(fast.tz, scalar.tz);
