@@ -32,9 +32,7 @@ std::vector<PartShading> part_shading(const RayScene& scene, const PosedCharacte
       if (t >= 0 && t < int(character.textures.size()) &&
           part.mesh.uvs.size() == mesh.vertex_count) {
         const Texture& texture = character.textures[t];
-        if (texture.width > 0 && texture.height > 0 && texture.channels > 0 &&
-            texture.pixels.size() >=
-                std::size_t(texture.width) * texture.height * texture.channels) {
+        if (has_pixels(texture)) {
           out.texture = &texture;
           out.uvs = part.mesh.uvs.data();
         }

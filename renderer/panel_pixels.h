@@ -165,8 +165,7 @@ class ErrorPixels {
       : parts_(part_shading(scene, posed, method, settings.shading)),
         reference_(part_shading(scene, posed, reference, settings.shading)),
         // The limit reference has no normal map (the commands refuse --mapped with it).
-        normal_(settings.mapped_errors && reference != NormalMethod::kLimit ? shading_normal
-                                                                            : interpolate_normal),
+        mapped_(settings.mapped_errors && reference != NormalMethod::kLimit),
         background_(settings.shading.background) {}
 
   // Writes the angle (degrees) of each sample of the pixel whose first sample is `first` to
@@ -181,8 +180,11 @@ class ErrorPixels {
         continue;
       }
       const uint32_t tri = hits.triangle[i];
-      const glm::vec3 a = normal_(parts_[p], tri, hits.u[i], hits.v[i]);
-      const glm::vec3 b = normal_(reference_[p], tri, hits.u[i], hits.v[i]);
+      const float u = hits.u[i], v = hits.v[i];
+      const glm::vec3 a =
+          mapped_ ? shading_normal(parts_[p], tri, u, v) : interpolate_normal(parts_[p], tri, u, v);
+      const glm::vec3 b = mapped_ ? shading_normal(reference_[p], tri, u, v)
+                                  : interpolate_normal(reference_[p], tri, u, v);
       const double angle = angle_deg(a, b);
       sample_deg[s] = float(angle);
       sum.add({angle, angle, 1});
@@ -203,8 +205,8 @@ class ErrorPixels {
 
  private:
   std::vector<PartShading> parts_, reference_;
-  // The normals compared: interpolated skinned ones, or (mapped_errors) the shading normals.
-  glm::vec3 (*normal_)(const PartShading&, uint32_t, float, float);
+  // The normals compared: the shading normals (mapped_errors), else the interpolated skinned ones.
+  bool mapped_;
   glm::vec3 background_;
 };
 

@@ -107,6 +107,10 @@ RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3
   return mesh;
 }
 
+// The bumps' v runs from the top pole (0) to the bottom one (1), over the capsule's height.
+constexpr double kBumpTop = 2.0 * kCapsuleBoneLength + kCapsuleRadius;
+constexpr double kBumpSpan = 2.0 * kCapsuleBoneLength + 2.0 * kCapsuleRadius;
+
 // The --bumps mesh: the same rings, `resolution` + 1 columns (u = 1 repeats the first column's
 // position), one pole vertex per column of the fan at (i + 1/2) / resolution, texture
 // coordinates (capsule_bump_uv) and the analytic tangent d/dtheta with handedness +1.
@@ -157,13 +161,11 @@ RestMesh make_bumpy_capsule_mesh(const CapsuleShape& shape, int resolution, glm:
 Texture bake_bump_texture() {
   constexpr int kWidth = 1024, kHeight = 512;
   const double pi = std::numbers::pi;
-  const double top = 2.0 * kCapsuleBoneLength + kCapsuleRadius;
-  const double span = 2.0 * kCapsuleBoneLength + 2.0 * kCapsuleRadius;
   Texture texture;
   texture.width = kWidth, texture.height = kHeight, texture.channels = 4;
   texture.pixels.resize(std::size_t(kWidth) * kHeight * 4);
   for (int y = 0; y < kHeight; ++y) {
-    const double height = top - span * (y + 0.5) / kHeight;
+    const double height = kBumpTop - kBumpSpan * (y + 0.5) / kHeight;
     for (int x = 0; x < kWidth; ++x) {
       const glm::dvec3 n = capsule_bump_texel(2.0 * pi * (x + 0.5) / kWidth, height);
       uint8_t* p = &texture.pixels[(std::size_t(y) * kWidth + x) * 4];
@@ -313,9 +315,7 @@ glm::dvec3 capsule_bump_texel(double theta, double y) {
 }
 
 glm::dvec2 capsule_bump_uv(double theta, double y) {
-  const double top = 2.0 * kCapsuleBoneLength + kCapsuleRadius;
-  const double span = 2.0 * kCapsuleBoneLength + 2.0 * kCapsuleRadius;
-  return {theta / (2.0 * std::numbers::pi), (top - y) / span};
+  return {theta / (2.0 * std::numbers::pi), (kBumpTop - y) / kBumpSpan};
 }
 
 Character make_builtin_character(std::string_view name, int resolution,

@@ -17,10 +17,7 @@ const Texture* part_normal_map(const PreparedCharacter& prepared, std::size_t p)
       part.mesh.normal_map_texcoords().size() != mesh.vertex_count)
     return nullptr;
   const Texture& texture = character.textures[t];
-  const bool decoded =
-      texture.width > 0 && texture.height > 0 && texture.channels >= 3 &&
-      texture.pixels.size() >= std::size_t(texture.width) * texture.height * texture.channels;
-  return decoded ? &texture : nullptr;
+  return has_pixels(texture) && texture.channels >= 3 ? &texture : nullptr;
 }
 
 std::vector<glm::vec3> vertex_normal_map_texels(const PreparedCharacter& prepared, std::size_t p) {

@@ -30,6 +30,12 @@ struct ByteToFloat {
   }
 };
 
+// True when `texture` holds its pixels (decoded: width * height * channels bytes).
+inline bool has_pixels(const Texture& texture) {
+  return texture.width > 0 && texture.height > 0 && texture.channels > 0 &&
+         texture.pixels.size() >= std::size_t(texture.width) * texture.height * texture.channels;
+}
+
 // Bilinear lookup with repeat wrapping (glTF's default sampler), texel centres at +0.5, the
 // bytes read through `table`. The texture must be decoded (pixels width * height * channels).
 inline glm::vec3 sample_texture(const Texture& texture, glm::vec2 uv, const ByteToFloat& table) {
