@@ -84,6 +84,10 @@ class ImageLibrary {
 // once when the module file is missing, rather than after the work.
 void preload_image_library();
 
+// Whether the load has ended (loaded or failed), starting it if it has not begun. While it runs,
+// creating a thread waits for it: glibc holds its thread-local storage lock through dlopen.
+bool image_library_loaded();
+
 // The module's interface, waiting for (or starting) the load. Throws std::runtime_error naming
 // the module when it cannot be loaded. The module stays loaded until the process exits.
 ImageLibrary& image_library();

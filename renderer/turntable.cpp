@@ -4,15 +4,20 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <exception>
 #include <future>
 #include <limits>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "renderer/auto_scale.h"
 #include "renderer/compare_still.h"
+#include "renderer/image_library.h"
 #include "renderer/image_output.h"
 #include "renderer/panel_size.h"
 #include "renderer/ray_scene.h"
@@ -162,13 +167,41 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   }
   result.error_max_deg = settings.error_max_deg;
 
-  std::future<void> writer;
-  int written_frame = -1;
+  // Frames are written in order on one thread while the next are traced. Until that thread is
+  // free, and until OpenImageIO has loaded, finished frames wait in memory (up to
+  // job.max_unwritten_bytes): the first 0.3 s are spent tracing rather than waiting.
+  struct Batch {
+    std::vector<std::pair<int, Image>> frames;
+    std::vector<int> written;  // by the writer, in order
+    std::size_t bytes = 0;
+  };
+  Batch writing, waiting;
+  std::future<void> writer;  // after the batches: its destructor waits for the thread
   auto finish_write = [&] {
     if (!writer.valid()) return;
-    writer.get();  // rethrows a write error
-    ++result.rendered;
-    if (job.on_frame_written) job.on_frame_written(written_frame);
+    std::exception_ptr error;
+    try {
+      writer.get();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    for (int frame : writing.written) {
+      ++result.rendered;
+      if (job.on_frame_written) job.on_frame_written(frame);
+    }
+    writing = {};
+    if (error) std::rethrow_exception(error);  // a write error, after the frames before it
+  };
+  auto start_write = [&] {
+    writing = std::exchange(waiting, {});
+    writer = std::async(std::launch::async, [&result, &writing, &job] {
+      const Timer write_timer;
+      for (const auto& [frame, image] : writing.frames) {
+        write_image(image, frame_path(job.folder, frame));
+        writing.written.push_back(frame);
+      }
+      result.times.writing += write_timer.seconds();
+    });
   };
   for (int frame : job.frames) {
     const PosedCharacter posed = pose_frame(frame);
@@ -185,17 +218,21 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     }
     result.times.tracing += timer.lap();
 
-    // The PNG is encoded on another thread while the next frame is posed and traced.
+    waiting.bytes += image.pixels.size() * sizeof(glm::vec3);
+    waiting.frames.emplace_back(frame, std::move(image));
+    // No writer thread is started while OpenImageIO loads: it would wait for the load to start.
+    const bool wait = writer.valid()
+                          ? writer.wait_for(std::chrono::seconds(0)) != std::future_status::ready
+                          : !image_library_loaded();
+    if (wait && writing.bytes + waiting.bytes <= job.max_unwritten_bytes) continue;
     finish_write();
-    written_frame = frame;
-    writer = std::async(std::launch::async,
-                        [&result, image = std::move(image), path = frame_path(job.folder, frame)] {
-                          const Timer write_timer;
-                          write_image(image, path);
-                          result.times.writing += write_timer.seconds();
-                        });
+    start_write();
   }
   finish_write();
+  if (!waiting.frames.empty()) {
+    start_write();
+    finish_write();
+  }
   return result;
 }
 

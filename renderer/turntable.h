@@ -4,6 +4,7 @@
 // Assembling the frames into a GIF or an MP4 is in renderer/video_output.h.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -84,6 +85,9 @@ struct TurntableJob {
   // Called with each frame's index once its file is complete under its final name (from the
   // thread that renders, in frame order); may be empty.
   std::function<void(int frame)> on_frame_written = {};
+  // Finished frames not yet written are kept in memory up to this many bytes (one frame more at
+  // most): while the writer is busy, and while OpenImageIO loads.
+  std::size_t max_unwritten_bytes = std::size_t{256} << 20;
 };
 
 struct TurntableResult {

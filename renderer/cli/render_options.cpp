@@ -171,7 +171,7 @@ std::size_t output_image_bytes(int width, int height, int panels) {
   return std::size_t(width) * std::size_t(height) * std::size_t(panels) * kBytesPerPixel;
 }
 
-void check_output_memory(const RenderSettings& settings, int panels, int error_panels) {
+std::size_t check_output_memory(const RenderSettings& settings, int panels, int error_panels) {
   std::size_t limit_mb = std::size_t(settings.max_memory_mb);
   if (limit_mb == 0) {
     const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
@@ -189,6 +189,7 @@ void check_output_memory(const RenderSettings& settings, int panels, int error_p
                      " MB, more than --max-memory-mb " + std::to_string(limit_mb) +
                      (settings.max_memory_mb ? "" : " (half of the physical memory)") +
                      ": use a smaller --size or raise --max-memory-mb");
+  return (limit_mb - need_mb) << 20;
 }
 
 RenderSettings with_panel_size(const RenderSettings& settings, const Bounds& bounds) {

@@ -41,8 +41,9 @@ std::size_t output_image_bytes(int width, int height, int panels);
 // Throws InputError, before any work, when the output images of `panels` panels at
 // settings.width x settings.height (and the renderer's working memory for `error_panels` error
 // views) need more than settings.max_memory_mb (--max-memory-mb; 0: half of the physical
-// memory). An automatic size has about as many pixels as the default 640x480.
-void check_output_memory(const RenderSettings& settings, int panels, int error_panels = 0);
+// memory). An automatic size has about as many pixels as the default 640x480. Returns the bytes
+// left under that limit.
+std::size_t check_output_memory(const RenderSettings& settings, int panels, int error_panels = 0);
 
 // Rejects NaN and infinity, which CLI::Range and CLI::NonNegativeNumber let through (a NaN
 // camera angle makes Embree abort on invalid rays).

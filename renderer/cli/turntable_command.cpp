@@ -2,6 +2,8 @@
 // is held), one PNG per frame, resumable and splittable; optionally a GIF or an MP4.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -117,10 +119,12 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   check_manifest(folder, options.frames);
   check_assembly_path(options.gif, folder);
   check_assembly_path(options.mp4, folder);
-  // Two frames are in memory at once: one traced while the last one is written.
-  check_output_memory(options.settings,
-                      2 * (options.compare ? compare_panel_count(job.compared) : 1),
-                      options.compare ? int(job.compared.size()) : 0);
+  // Two frames are in memory at once, one traced while the last one is written; finished frames
+  // wait for the writer in what is left.
+  const std::size_t spare = check_output_memory(
+      options.settings, 2 * (options.compare ? compare_panel_count(job.compared) : 1),
+      options.compare ? int(job.compared.size()) : 0);
+  job.max_unwritten_bytes = std::min(job.max_unwritten_bytes, spare);
 
   const auto threads = limit_threads(options.settings.threads);
 

@@ -127,8 +127,9 @@ grep -q "^kernels: skinning .*, embree " skinray-turntable-"${array}"_0.log ||
 echo "array of 4: 12 frames byte-identical to a single-process render, GIF of 12 frames"
 
 # --- 2. Task 3 cancelled mid-run; resubmitted alone; assembled ---------------------------
-# Bigger frames, so that a task takes seconds per frame. Task 3 renders frames 3, 7, 11.
-export OUT="$work/jobs/slow" GIF="$work/jobs/slow.gif" OPTIONS="--size 480x360 --spp 24"
+# Bigger frames, so that a task takes about a second per frame: task 3 (frames 3, 7, 11) is
+# still rendering when its first frame appears.
+export OUT="$work/jobs/slow" GIF="$work/jobs/slow.gif" OPTIONS="--size 480x360 --spp 64"
 array=$(sbatch --parsable --array=0-3 "$script")
 assembly=$(sbatch --parsable --dependency="afterok:$array" --kill-on-invalid-dep=yes \
   --output=skinray-assemble-%j.log "$script" assemble)

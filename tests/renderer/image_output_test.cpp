@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <tbb/global_control.h>
+
 #include "renderer/colormap.h"
 #include "renderer/image_library.h"
 #include "renderer/image_output.h"
@@ -27,6 +29,18 @@ Image gradient_image() {
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) image.at(x, y) = glm::vec3(x / 16.0f, y / 8.0f, 0.25f);
   return image;
+}
+
+// preload_image_library() holds TBB to one thread fewer while the module loads (the load is what
+// every image waits for) and gives the thread back when the load ends. (CTest runs each test in
+// a process of its own, so the preload here is the one that starts the load.)
+TEST(ImageLibrary, PreloadGivesTheLoadingThreadItsCoreBackOnceLoaded) {
+  using tbb::global_control;
+  const std::size_t threads = global_control::active_value(global_control::max_allowed_parallelism);
+  preload_image_library();
+  (void)image_library();
+  EXPECT_TRUE(image_library_loaded());
+  EXPECT_EQ(global_control::active_value(global_control::max_allowed_parallelism), threads);
 }
 
 TEST(ImageOutput, PngStoresSrgbAndExrStoresLinear) {

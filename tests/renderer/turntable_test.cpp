@@ -21,6 +21,7 @@
 #include "scenes/atomic_file.h"
 #include "scenes/builtin_characters.h"
 #include "skinning/character.h"
+#include "skinning/input_error.h"
 
 namespace skinray {
 namespace {
@@ -210,6 +211,72 @@ TEST(RenderTurntable, NothingLeavesTheImageAndEveryFrameIsRendered) {
       }
     EXPECT_GT(character_pixels, 64 * 48 / 40) << "frame " << f;  // and the arm is there
   }
+}
+
+TurntableJob small_arm_job(const PreparedCharacter& prepared, const fs::path& folder) {
+  TurntableJob job;
+  job.prepared = &prepared;
+  job.animation = 0;
+  job.motion = {.frame_count = 8,
+                .start_time = prepared.character->animations[0].start_time(),
+                .end_time = prepared.character->animations[0].end_time()};
+  job.settings.width = 64, job.settings.height = 48, job.settings.spp = 1;
+  job.folder = folder;
+  job.frames = {0, 1, 2, 3, 4, 5, 6, 7};
+  return job;
+}
+
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Frames kept waiting for the writer are the same files, written and reported in order, as
+// frames written one by one.
+TEST(RenderTurntable, FramesThatWaitForTheWriterAreWrittenInOrderAndUnchanged) {
+  const Character arm = make_builtin_character("arm", 16);
+  const PreparedCharacter prepared = prepare_character(arm);
+  const EmbreeDevice device;
+  const fs::path folder = test_folder();
+  std::vector<std::string> one_by_one;
+  for (const std::size_t budget : {std::size_t{0}, std::size_t{1} << 30}) {
+    const fs::path out = folder / std::to_string(budget);
+    fs::create_directories(out);
+    TurntableJob job = small_arm_job(prepared, out);
+    job.max_unwritten_bytes = budget;
+    std::vector<int> written;
+    job.on_frame_written = [&](int frame) {
+      EXPECT_TRUE(fs::is_regular_file(frame_path(out, frame))) << "reported before complete";
+      written.push_back(frame);
+    };
+    EXPECT_EQ(render_turntable(device, job).rendered, 8);
+    EXPECT_EQ(written, job.frames) << "budget " << budget;
+    for (int f = 0; f < 8; ++f) {
+      const std::string bytes = file_bytes(frame_path(out, f));
+      ASSERT_FALSE(bytes.empty());
+      if (budget == 0)
+        one_by_one.push_back(bytes);
+      else
+        EXPECT_EQ(bytes, one_by_one[f]) << "frame " << f;
+    }
+  }
+}
+
+// A frame that cannot be written ends the turntable with its error; the frames before it are
+// complete and reported, none after it is written.
+TEST(RenderTurntable, AWriteErrorReportsTheFramesBeforeItAndStops) {
+  const Character arm = make_builtin_character("arm", 16);
+  const PreparedCharacter prepared = prepare_character(arm);
+  const EmbreeDevice device;
+  const fs::path folder = test_folder();
+  fs::create_directory(frame_path(folder, 3));  // a folder where frame 3's file belongs
+  TurntableJob job = small_arm_job(prepared, folder);
+  std::vector<int> written;
+  job.on_frame_written = [&written](int frame) { written.push_back(frame); };
+  EXPECT_THROW(render_turntable(device, job), InputError);
+  EXPECT_EQ(written, (std::vector<int>{0, 1, 2}));
+  for (int f = 0; f < 8; ++f)
+    EXPECT_EQ(fs::is_regular_file(frame_path(folder, f)), f < 3) << "frame " << f;
 }
 
 // Three distinct solid-colour PNG frames.
