@@ -168,19 +168,31 @@ TEST(AnimationBounds, IsTheUnionOfThePosedBoundsAtTheTimes) {
   EXPECT_GT(glm::length(box.hi - box.lo), glm::length(rest.hi - rest.lo) * 1.01f);
 }
 
-TEST(RenderTurntable, NothingLeavesTheImageAndEveryFrameIsRendered) {
-  const Character arm = make_builtin_character("arm", 16);
-  const PreparedCharacter prepared = prepare_character(arm);
-  const fs::path folder = test_folder();
+// Eight frames of the built-in arm's animation, 64x48 at one sample, into `folder`.
+TurntableJob small_arm_job(const PreparedCharacter& prepared, const fs::path& folder) {
   TurntableJob job;
   job.prepared = &prepared;
   job.animation = 0;
   job.motion = {.frame_count = 8,
-                .start_time = arm.animations[0].start_time(),
-                .end_time = arm.animations[0].end_time()};
+                .start_time = prepared.character->animations[0].start_time(),
+                .end_time = prepared.character->animations[0].end_time()};
   job.settings.width = 64, job.settings.height = 48, job.settings.spp = 1;
   job.folder = folder;
   job.frames = {0, 1, 2, 3, 4, 5, 6, 7};
+  return job;
+}
+
+// A whole file's bytes ("" when it is missing).
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(RenderTurntable, NothingLeavesTheImageAndEveryFrameIsRendered) {
+  const Character arm = make_builtin_character("arm", 16);
+  const PreparedCharacter prepared = prepare_character(arm);
+  const fs::path folder = test_folder();
+  TurntableJob job = small_arm_job(prepared, folder);
   const EmbreeDevice device;
   std::vector<int> written;
   job.on_frame_written = [&written](int frame) { written.push_back(frame); };
@@ -211,24 +223,6 @@ TEST(RenderTurntable, NothingLeavesTheImageAndEveryFrameIsRendered) {
       }
     EXPECT_GT(character_pixels, 64 * 48 / 40) << "frame " << f;  // and the arm is there
   }
-}
-
-TurntableJob small_arm_job(const PreparedCharacter& prepared, const fs::path& folder) {
-  TurntableJob job;
-  job.prepared = &prepared;
-  job.animation = 0;
-  job.motion = {.frame_count = 8,
-                .start_time = prepared.character->animations[0].start_time(),
-                .end_time = prepared.character->animations[0].end_time()};
-  job.settings.width = 64, job.settings.height = 48, job.settings.spp = 1;
-  job.folder = folder;
-  job.frames = {0, 1, 2, 3, 4, 5, 6, 7};
-  return job;
-}
-
-std::string file_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // Frames kept waiting for the writer are the same files, written and reported in order, as
