@@ -51,19 +51,6 @@ ImageLibrary* load_module() {
   return factory();
 }
 
-// The process's one loading of the module, started by the first caller. A function-local
-// static because a loaded shared library is process-wide state anyway; its destructor at exit
-// waits for a load in progress. `while_loading` (may be null) is released when the load ends.
-std::shared_future<ImageLibrary*>& loading(
-    std::unique_ptr<tbb::global_control> while_loading = nullptr) {
-  static std::shared_future<ImageLibrary*> future =
-      std::async(std::launch::async, [control = std::move(while_loading)]() mutable {
-        const std::unique_ptr<tbb::global_control> released_on_return = std::move(control);
-        return load_module();
-      }).share();
-  return future;
-}
-
 // TBB's thread limit while the module loads: one thread fewer than it has. The load is a single
 // thread of work that every image waits for (0.3 s of CPU, mostly the dynamic loader); with
 // every core busy besides, it took a third longer, and a comparison still on 2 cores took
@@ -74,6 +61,20 @@ std::unique_ptr<tbb::global_control> leave_a_core_for_the_load() {
   if (threads < 2) return nullptr;
   return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                threads - 1);
+}
+
+// The process's one loading of the module, started by the first caller; `leave_a_core` (the
+// first caller's) holds TBB to one thread fewer until the load ends. A function-local static
+// because a loaded shared library is process-wide state anyway; its destructor at exit waits
+// for a load in progress.
+std::shared_future<ImageLibrary*>& loading(bool leave_a_core = false) {
+  static std::shared_future<ImageLibrary*> future =
+      std::async(std::launch::async, [control = leave_a_core ? leave_a_core_for_the_load()
+                                                             : nullptr]() mutable {
+        const std::unique_ptr<tbb::global_control> released_on_return = std::move(control);
+        return load_module();
+      }).share();
+  return future;
 }
 
 }  // namespace
@@ -87,7 +88,7 @@ void preload_image_library() {
   // while the module loads, it would wait on the dynamic loader's lock for the whole load. So
   // its worker threads start first.
   tbb::parallel_for(0, 2, [](int) {});
-  (void)loading(leave_a_core_for_the_load());
+  (void)loading(/*leave_a_core=*/true);
 }
 
 bool image_library_loaded() {

@@ -84,8 +84,9 @@ class ImageLibrary {
 // once when the module file is missing, rather than after the work.
 void preload_image_library();
 
-// Whether the load has ended (loaded or failed), starting it if it has not begun. While it runs,
-// creating a thread waits for it: glibc holds its thread-local storage lock through dlopen.
+// Whether the load has ended (loaded or failed). While it runs, creating a thread waits for it:
+// glibc holds its thread-local storage lock through dlopen. A load not begun yet is started
+// here, without preload_image_library()'s checks (the CLI always preloads).
 bool image_library_loaded();
 
 // The module's interface, waiting for (or starting) the load. Throws std::runtime_error naming

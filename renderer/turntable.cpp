@@ -176,7 +176,9 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     std::size_t bytes = 0;
   };
   Batch writing, waiting;
-  std::future<void> writer;  // after the batches: its destructor waits for the thread
+  // After the batches: its destructor waits for the thread. (Should tracing throw, the frames
+  // of a batch being written go unreported; their files are complete, and a rerun skips them.)
+  std::future<void> writer;
   auto finish_write = [&] {
     if (!writer.valid()) return;
     std::exception_ptr error;
@@ -220,11 +222,12 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
 
     waiting.bytes += image.pixels.size() * sizeof(glm::vec3);
     waiting.frames.emplace_back(frame, std::move(image));
-    // No writer thread is started while OpenImageIO loads: it would wait for the load to start.
-    const bool wait = writer.valid()
+    // No writer thread is started while OpenImageIO loads: starting one waits for the load to
+    // end.
+    const bool hold = writer.valid()
                           ? writer.wait_for(std::chrono::seconds(0)) != std::future_status::ready
                           : !image_library_loaded();
-    if (wait && writing.bytes + waiting.bytes <= job.max_unwritten_bytes) continue;
+    if (hold && writing.bytes + waiting.bytes <= job.max_unwritten_bytes) continue;
     finish_write();
     start_write();
   }

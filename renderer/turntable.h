@@ -83,7 +83,7 @@ struct TurntableJob {
   std::filesystem::path folder;
   std::vector<int> frames = {};  // to render, ascending (already without complete ones)
   // Called with each frame's index once its file is complete under its final name (from the
-  // thread that renders, in frame order); may be empty.
+  // thread that renders, in frame order, after the writer's whole batch); may be empty.
   std::function<void(int frame)> on_frame_written = {};
   // Finished frames not yet written are kept in memory up to this many bytes (one frame more at
   // most): while the writer is busy, and while OpenImageIO loads.

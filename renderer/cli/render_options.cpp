@@ -153,7 +153,8 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
   command
       .add_option("--max-memory-mb", settings.max_memory_mb,
                   "refuse, before any work, images whose pixels need more memory than this "
-                  "(MB; default: half of the physical memory)")
+                  "(MB; default: half of the physical memory); turntable frames waiting to be "
+                  "written keep within it too")
       ->check(CLI::Range(1, 1 << 30));
 }
 

@@ -119,8 +119,8 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   check_manifest(folder, options.frames);
   check_assembly_path(options.gif, folder);
   check_assembly_path(options.mp4, folder);
-  // Two frames are in memory at once, one traced while the last one is written; finished frames
-  // wait for the writer in what is left.
+  // One frame traced while the last one is written; the finished frames that wait for the
+  // writer (render_turntable) keep within what the limit leaves.
   const std::size_t spare = check_output_memory(
       options.settings, 2 * (options.compare ? compare_panel_count(job.compared) : 1),
       options.compare ? int(job.compared.size()) : 0);

@@ -15,3 +15,7 @@ skinray_add_bench(render_bench render_bench.cpp)
 skinray_add_bench(turntable_bench turntable_bench.cpp)
 skinray_add_bench(stats_bench stats_bench.cpp)
 skinray_add_bench(limit_bench limit_bench.cpp)
+
+# Not a Google Benchmark: a whole process that only loads the image module (tests/bench/summary).
+add_executable(image_module_load image_module_load.cpp)
+target_link_libraries(image_module_load PRIVATE skinray_renderer)

@@ -32,8 +32,9 @@ Image gradient_image() {
 }
 
 // preload_image_library() holds TBB to one thread fewer while the module loads (the load is what
-// every image waits for) and gives the thread back when the load ends. (CTest runs each test in
-// a process of its own, so the preload here is the one that starts the load.)
+// every image waits for): the thread is given back when the load ends. (CTest runs each test in
+// a process of its own, so the preload here is the one that starts the load; on one core there
+// is nothing to hold back.)
 TEST(ImageLibrary, PreloadGivesTheLoadingThreadItsCoreBackOnceLoaded) {
   using tbb::global_control;
   const std::size_t threads = global_control::active_value(global_control::max_allowed_parallelism);

@@ -226,14 +226,15 @@ TEST(RenderTurntable, NothingLeavesTheImageAndEveryFrameIsRendered) {
 }
 
 // Frames kept waiting for the writer are the same files, written and reported in order, as
-// frames written one by one.
+// frames written one by one. The large budget runs first: in a process of its own (CTest), its
+// first frames then wait while the image module loads.
 TEST(RenderTurntable, FramesThatWaitForTheWriterAreWrittenInOrderAndUnchanged) {
   const Character arm = make_builtin_character("arm", 16);
   const PreparedCharacter prepared = prepare_character(arm);
   const EmbreeDevice device;
   const fs::path folder = test_folder();
-  std::vector<std::string> one_by_one;
-  for (const std::size_t budget : {std::size_t{0}, std::size_t{1} << 30}) {
+  std::vector<std::string> batched;
+  for (const std::size_t budget : {std::size_t{1} << 30, std::size_t{0}}) {
     const fs::path out = folder / std::to_string(budget);
     fs::create_directories(out);
     TurntableJob job = small_arm_job(prepared, out);
@@ -248,17 +249,17 @@ TEST(RenderTurntable, FramesThatWaitForTheWriterAreWrittenInOrderAndUnchanged) {
     for (int f = 0; f < 8; ++f) {
       const std::string bytes = file_bytes(frame_path(out, f));
       ASSERT_FALSE(bytes.empty());
-      if (budget == 0)
-        one_by_one.push_back(bytes);
+      if (budget != 0)
+        batched.push_back(bytes);
       else
-        EXPECT_EQ(bytes, one_by_one[f]) << "frame " << f;
+        EXPECT_EQ(bytes, batched[f]) << "frame " << f;
     }
   }
 }
 
 // A frame that cannot be written ends the turntable with its error; the frames before it are
 // complete and reported, none after it is written.
-TEST(RenderTurntable, AWriteErrorReportsTheFramesBeforeItAndStops) {
+TEST(RenderTurntable, AWriteErrorReportsTheFramesBeforeItAndWritesNoneAfter) {
   const Character arm = make_builtin_character("arm", 16);
   const PreparedCharacter prepared = prepare_character(arm);
   const EmbreeDevice device;
