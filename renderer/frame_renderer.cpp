@@ -14,10 +14,25 @@
 #include "renderer/auto_scale.h"
 #include "renderer/colormap.h"
 #include "renderer/panel_pixels.h"
+#include "renderer/parallel.h"
 #include "renderer/phong.h"
 #include "skinning/timer.h"
 
 namespace skinray {
+
+bool shades_normal_maps(const PreparedCharacter& prepared, const ShadingSettings& shading) {
+  if (!shading.normal_maps) return false;
+  for (std::size_t p = 0; p < prepared.parts.size(); ++p)
+    if (part_normal_map(prepared, p)) return true;
+  return false;
+}
+
+PosedCharacter pose_for_shading(const PreparedCharacter& prepared, int animation, double time,
+                                std::span<const NormalMethod> methods, SkinningModel skinning,
+                                const ShadingSettings& shading) {
+  return pose_at(prepared, animation, time, methods, tbb_ranges(), skinning,
+                 shades_normal_maps(prepared, shading));
+}
 
 FrameView make_frame_view(const Bounds& bounds, const RenderSettings& settings) {
   const glm::vec3 lo = bounds.lo, hi = bounds.hi;

@@ -27,6 +27,12 @@ FrameView make_frame_view(const PosedCharacter& posed, const RenderSettings& set
 // then be posed with tangents (pose_at's `tangents`).
 bool shades_normal_maps(const PreparedCharacter& prepared, const ShadingSettings& shading);
 
+// pose_at() for images shaded with `shading`: in parallel (TBB), and with tangents where a
+// normal map shades (shades_normal_maps).
+PosedCharacter pose_for_shading(const PreparedCharacter& prepared, int animation, double time,
+                                std::span<const NormalMethod> methods, SkinningModel skinning,
+                                const ShadingSettings& shading);
+
 // One image made from the shared hits: `method`'s Phong image (kShaded); the per-sample angle
 // between `method`'s and `reference`'s interpolated normals, colour-mapped from 0 to the error
 // scale (kError: settings.error_max_deg, or with settings.auto_error_max auto_error_max_deg of
@@ -89,8 +95,9 @@ Image render_method(const RayScene& scene, const PosedCharacter& posed, const Fr
 // --- Shading of stored hits (a whole FrameHits at once; for tests and small frames) ---
 
 // The Phong image of `method`'s normals over hits.region: per sample the method normal
-// interpolated with the barycentrics (perturbed by the part's normal map) and normalized, the part's base colour factor times its
-// texture (bilinear, sRGB decoded), averaged over the samples; background where nothing was hit.
+// interpolated with the barycentrics (perturbed by the part's normal map) and normalized, the
+// part's base colour factor times its texture (bilinear, sRGB decoded), averaged over the samples;
+// background where nothing was hit.
 Image shade_method(const FrameHits& hits, const RayScene& scene, const PosedCharacter& posed,
                    const FrameView& view, NormalMethod method, const RenderSettings& settings);
 

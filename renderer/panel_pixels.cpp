@@ -3,8 +3,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "renderer/frame_renderer.h"
-
 namespace skinray {
 
 std::vector<PartShading> part_shading(const RayScene& scene, const PosedCharacter& posed,
@@ -59,13 +57,6 @@ std::vector<PartShading> part_shading(const RayScene& scene, const PosedCharacte
     }
   }
   return parts;
-}
-
-bool shades_normal_maps(const PreparedCharacter& prepared, const ShadingSettings& shading) {
-  if (!shading.normal_maps) return false;
-  for (std::size_t p = 0; p < prepared.parts.size(); ++p)
-    if (part_normal_map(prepared, p)) return true;
-  return false;
 }
 
 }  // namespace skinray

@@ -130,12 +130,11 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     methods.push_back(job.method);
   }
 
-  const bool tangents = shades_normal_maps(prepared, settings.shading);
   std::unique_ptr<RayScene> scene;
   auto pose_frame = [&](int frame) {
     timer.lap();
-    PosedCharacter posed = pose_at(prepared, job.animation, job.motion.time(frame), methods,
-                                   tbb_ranges(), job.skinning, tangents);
+    PosedCharacter posed = pose_for_shading(prepared, job.animation, job.motion.time(frame),
+                                            methods, job.skinning, settings.shading);
     result.times.posing += timer.lap();
     if (!scene)
       scene = std::make_unique<RayScene>(device, prepared, posed, RaySceneOptions{.dynamic = true});

@@ -10,7 +10,6 @@
 #include "renderer/compare_still.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/image_output.h"
-#include "renderer/parallel.h"
 #include "renderer/ray_scene.h"
 #include "skinning/posing.h"
 #include "skinning/timer.h"
@@ -83,8 +82,8 @@ Image render_skinnings_case(const CheckCase& c, const LoadedCharacter& loaded,
   std::vector<PosedCharacter> posed;
   Bounds bounds;
   for (SkinningModel m : c.skinnings) {
-    posed.push_back(pose_at(prepared, loaded.animation, loaded.time, skinning_methods(m),
-                            tbb_ranges(), m, shades_normal_maps(prepared, c.settings.shading)));
+    posed.push_back(pose_for_shading(prepared, loaded.animation, loaded.time, skinning_methods(m),
+                                     m, c.settings.shading));
     bounds.extend(posed.back().bounds);
   }
   std::vector<std::unique_ptr<RayScene>> scenes;
@@ -112,9 +111,9 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
   }
   const SkinningModel skinning = first.skinnings.front();
   const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time,
-              methods_with_reference(skinning_methods(skinning), first.reference), tbb_ranges(),
-              skinning, shades_normal_maps(prepared, first.settings.shading));
+      pose_for_shading(prepared, loaded.animation, loaded.time,
+                       methods_with_reference(skinning_methods(skinning), first.reference),
+                       skinning, first.settings.shading);
   const RayScene scene(device, prepared, posed);
   std::vector<bool> done(indices.size(), false);
   for (std::size_t i = 0; i < indices.size(); ++i) {

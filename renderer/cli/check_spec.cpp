@@ -80,10 +80,11 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
     s.shading.normal_maps = boolean(v, key, at);
   } else if (key == "normal_map_transform") {
     const std::string transform = text(v, key, at);
-    if (transform != "exact" && transform != "tbn")
-      at.fail("normal_map_transform: '" + transform + "' is not exact or tbn");
-    s.shading.normal_map_transform =
-        transform == "tbn" ? NormalMapTransform::kTbn : NormalMapTransform::kExact;
+    try {
+      s.shading.normal_map_transform = parse_normal_map_transform(transform);
+    } catch (const InputError& e) {
+      at.fail(std::string("normal_map_transform: ") + e.what());
+    }
   } else if (key == "mapped") {
     s.mapped_errors = boolean(v, key, at);
   } else if (key == "animation") {

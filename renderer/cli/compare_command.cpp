@@ -16,7 +16,6 @@
 #include "renderer/embree_device.h"
 #include "renderer/image_library.h"
 #include "renderer/image_output.h"
-#include "renderer/parallel.h"
 #include "renderer/ray_scene.h"
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
@@ -87,9 +86,9 @@ void run_compare_skinnings(const CompareCommand& options) {
   std::vector<CharacterErrorStats> stats;
   Bounds bounds;
   for (std::size_t r = 0; r < skinnings.size(); ++r) {
-    posed.push_back(pose_at(prepared, first.animation, first.time, skinning_methods(skinnings[r]),
-                            tbb_ranges(), skinnings[r],
-                            shades_normal_maps(prepared, options.settings.shading)));
+    posed.push_back(pose_for_shading(prepared, first.animation, first.time,
+                                     skinning_methods(skinnings[r]), skinnings[r],
+                                     options.settings.shading));
     stats.push_back(character_error_stats(prepared, posed.back(), skinning_methods(skinnings[r])));
     bounds.extend(posed.back().bounds);
   }
@@ -170,9 +169,9 @@ void run_compare(const CompareCommand& options) {
   const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
   const FocusRequest focus = focus_request(options.focus, prepared, "--focus");
   const std::span<const NormalMethod> all_methods = skinning_methods(skinning);
-  const PosedCharacter posed = pose_at(
-      prepared, loaded.animation, loaded.time, methods_with_reference(all_methods, reference),
-      tbb_ranges(), skinning, shades_normal_maps(prepared, options.settings.shading));
+  const PosedCharacter posed = pose_for_shading(prepared, loaded.animation, loaded.time,
+                                                methods_with_reference(all_methods, reference),
+                                                skinning, options.settings.shading);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, all_methods);
   const double pose_seconds = timer.seconds() - load_seconds;
 

@@ -15,7 +15,6 @@
 #include "renderer/frame_renderer.h"
 #include "renderer/image_library.h"
 #include "renderer/image_output.h"
-#include "renderer/parallel.h"
 #include "renderer/ray_scene.h"
 #include "skinning/animation.h"
 #include "skinning/posing.h"
@@ -53,9 +52,8 @@ void run_render(const RenderCommand& options) {
   const NormalMethod one[] = {method};
   const std::vector<NormalMethod> methods =
       error_view ? methods_with_reference(one, reference) : std::vector<NormalMethod>{method};
-  const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods, tbb_ranges(), skinning,
-              shades_normal_maps(prepared, options.settings.shading));
+  const PosedCharacter posed = pose_for_shading(prepared, loaded.animation, loaded.time, methods,
+                                                skinning, options.settings.shading);
   const double pose_seconds = timer.seconds() - load_seconds;
 
   const RenderSettings settings = with_panel_size(options.settings, posed.bounds);

@@ -39,6 +39,12 @@ CLI::Validator finite_number() {
       "");
 }
 
+NormalMapTransform parse_normal_map_transform(const std::string& text) {
+  if (text == "exact") return NormalMapTransform::kExact;
+  if (text == "tbn") return NormalMapTransform::kTbn;
+  throw InputError("'" + text + "' is not exact or tbn");
+}
+
 void parse_error_max(const std::string& text, RenderSettings& settings) {
   if (text == "auto") {
     settings.auto_error_max = true;
@@ -104,8 +110,7 @@ void add_render_options(CLI::App& command, RenderSettings& settings) {
       .add_option_function<std::string>(
           "--normal-map-transform",
           [&settings](const std::string& s) {
-            settings.shading.normal_map_transform =
-                s == "tbn" ? NormalMapTransform::kTbn : NormalMapTransform::kExact;
+            settings.shading.normal_map_transform = parse_normal_map_transform(s);
           },
           "how exact poses a normal map's texels: exact (default: cof(J) m', the true transform "
           "of a surface normal) or tbn (in exact's posed tangent frame, as engines do); the "

@@ -30,6 +30,9 @@ void check_mapped_errors(const RenderSettings& settings, NormalMethod reference)
 // --error-max TEXT: "auto" or degrees in [0.1, 180]. Throws InputError for anything else.
 void parse_error_max(const std::string& text, RenderSettings& settings);
 
+// --normal-map-transform TEXT: "exact" or "tbn". Throws InputError for anything else.
+NormalMapTransform parse_normal_map_transform(const std::string& text);
+
 // `settings` at auto_panel_size of `bounds` seen at its framing when settings.auto_size (no
 // --size), else unchanged.
 RenderSettings with_panel_size(const RenderSettings& settings, const Bounds& bounds);

@@ -201,9 +201,9 @@ void run_report(const ReportCommand& options) {
   const LoadedCharacter loaded = load_character(options.character);
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
-  const PosedCharacter posed =
-      pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(methods, reference),
-              tbb_ranges(), skinning, shades_normal_maps(prepared, options.settings.shading));
+  const PosedCharacter posed = pose_for_shading(prepared, loaded.animation, loaded.time,
+                                                methods_with_reference(methods, reference),
+                                                skinning, options.settings.shading);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
   const fs::path dir = folder.temp_path();
 
