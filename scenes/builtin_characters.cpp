@@ -6,20 +6,17 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "skinning/animation.h"
+#include "skinning/normal_map.h"
 
 namespace skinray {
 
 namespace {
 
-// A capsule along +y: two bones of `bone_length` each, joined at the elbow, hemispherical caps.
-// The skin weights blend across the elbow over [elbow - blend, elbow + blend] with smootherstep,
-// which is C2: the weight field, and hence the deformed surface, stays smooth enough for the
-// exact normals to converge to the posed mesh's own normals under refinement.
-struct CapsuleShape {
-  double radius = kCapsuleRadius;
-  double bone_length = kCapsuleBoneLength;
-  double blend = kCapsuleBlend;  // half-width of the weight transition, comparable to the radius
-};
+// A capsule along +y (builtin_characters.h: kCapsuleRadius, kCapsuleBoneLength): two bones,
+// joined at the elbow, hemispherical caps. The skin weights blend across the elbow over
+// [elbow - kCapsuleBlend, elbow + kCapsuleBlend] with smootherstep (capsule_elbow_weight), which
+// is C2: the weight field, and hence the deformed surface, stays smooth enough for the exact
+// normals to converge to the posed mesh's own normals under refinement.
 
 double smootherstep(double x) {
   if (x <= 0.0) return 0.0;
@@ -38,20 +35,20 @@ int cap_segments(int resolution) {
 
 // Rings from the bottom cap to the top: (position along the axis, ring radius); the cylinder's
 // rings are 2 * resolution + 1 evenly spaced ones, resolution per bone.
-std::vector<glm::dvec2> capsule_rings(const CapsuleShape& shape, int resolution) {
+std::vector<glm::dvec2> capsule_rings(int resolution) {
   const int along = 2 * resolution;
   const int cap = cap_segments(resolution);
-  const double length = 2.0 * shape.bone_length;
+  const double length = 2.0 * kCapsuleBoneLength;
   const double pi = std::numbers::pi;
   std::vector<glm::dvec2> rings;
   for (int j = 1; j < cap; ++j) {
     const double phi = -0.5 * pi + 0.5 * pi * j / cap;
-    rings.push_back({shape.radius * std::sin(phi), shape.radius * std::cos(phi)});
+    rings.push_back({kCapsuleRadius * std::sin(phi), kCapsuleRadius * std::cos(phi)});
   }
-  for (int k = 0; k <= along; ++k) rings.push_back({length * k / along, shape.radius});
+  for (int k = 0; k <= along; ++k) rings.push_back({length * k / along, kCapsuleRadius});
   for (int j = 1; j < cap; ++j) {
     const double phi = 0.5 * pi * j / cap;
-    rings.push_back({length + shape.radius * std::sin(phi), shape.radius * std::cos(phi)});
+    rings.push_back({length + kCapsuleRadius * std::sin(phi), kCapsuleRadius * std::cos(phi)});
   }
   return rings;
 }
@@ -71,12 +68,12 @@ void add_ring_quads(RestMesh& mesh, uint32_t ring_count, int around, RingVertex 
 
 // Rest mesh in the skeleton's local frame (shoulder at the origin), `resolution` segments
 // around, 2 * resolution rings along the cylinder (resolution per bone).
-RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3 offset) {
+RestMesh make_capsule_mesh(int resolution, glm::dvec3 offset) {
   const int around = resolution;
-  const double length = 2.0 * shape.bone_length;
+  const double length = 2.0 * kCapsuleBoneLength;
   const double pi = std::numbers::pi;
 
-  const std::vector<glm::dvec2> rings = capsule_rings(shape, resolution);
+  const std::vector<glm::dvec2> rings = capsule_rings(resolution);
 
   RestMesh mesh;
   mesh.influences_per_vertex = 2;
@@ -86,13 +83,13 @@ RestMesh make_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3
     mesh.joints.insert(mesh.joints.end(), {0, 1});
     mesh.weights.insert(mesh.weights.end(), {float(1.0 - w1), float(w1)});
   };
-  add_vertex({0.0, -shape.radius, 0.0});  // bottom pole
+  add_vertex({0.0, -kCapsuleRadius, 0.0});  // bottom pole
   for (const glm::dvec2& ring : rings)
     for (int i = 0; i < around; ++i) {
       const double theta = 2.0 * pi * i / around;
       add_vertex({ring.y * std::sin(theta), ring.x, ring.y * std::cos(theta)});
     }
-  add_vertex({0.0, length + shape.radius, 0.0});  // top pole
+  add_vertex({0.0, length + kCapsuleRadius, 0.0});  // top pole
 
   // Counter-clockwise seen from outside.
   const uint32_t ring_count = uint32_t(rings.size());
@@ -114,12 +111,12 @@ constexpr double kBumpSpan = 2.0 * kCapsuleBoneLength + 2.0 * kCapsuleRadius;
 // The --bumps mesh: the same rings, `resolution` + 1 columns (u = 1 repeats the first column's
 // position), one pole vertex per column of the fan at (i + 1/2) / resolution, texture
 // coordinates (capsule_bump_uv) and the analytic tangent d/dtheta with handedness +1.
-RestMesh make_bumpy_capsule_mesh(const CapsuleShape& shape, int resolution, glm::dvec3 offset) {
+RestMesh make_bumpy_capsule_mesh(int resolution, glm::dvec3 offset) {
   const int around = resolution;
   const int columns = around + 1;
-  const double length = 2.0 * shape.bone_length;
+  const double length = 2.0 * kCapsuleBoneLength;
   const double pi = std::numbers::pi;
-  const std::vector<glm::dvec2> rings = capsule_rings(shape, resolution);
+  const std::vector<glm::dvec2> rings = capsule_rings(resolution);
 
   RestMesh mesh;
   mesh.influences_per_vertex = 2;
@@ -137,11 +134,11 @@ RestMesh make_bumpy_capsule_mesh(const CapsuleShape& shape, int resolution, glm:
     mesh.tangents.push_back(glm::vec4(float(std::cos(at)), 0.0f, float(-std::sin(at)), 1.0f));
   };
   for (int i = 0; i < around; ++i)  // bottom poles
-    add_vertex(2.0 * pi * (i + 0.5) / around, -shape.radius, 0.0);
+    add_vertex(2.0 * pi * (i + 0.5) / around, -kCapsuleRadius, 0.0);
   for (const glm::dvec2& ring : rings)
     for (int i = 0; i < columns; ++i) add_vertex(2.0 * pi * i / around, ring.x, ring.y);
   for (int i = 0; i < around; ++i)  // top poles
-    add_vertex(2.0 * pi * (i + 0.5) / around, length + shape.radius, 0.0);
+    add_vertex(2.0 * pi * (i + 0.5) / around, length + kCapsuleRadius, 0.0);
 
   // Counter-clockwise seen from outside, as make_capsule_mesh.
   const uint32_t ring_count = uint32_t(rings.size());
@@ -169,7 +166,7 @@ Texture bake_bump_texture() {
     for (int x = 0; x < kWidth; ++x) {
       const glm::dvec3 n = capsule_bump_texel(2.0 * pi * (x + 0.5) / kWidth, height);
       uint8_t* p = &texture.pixels[(std::size_t(y) * kWidth + x) * 4];
-      for (int c = 0; c < 3; ++c) p[c] = uint8_t(std::lround((n[c] + 1.0) * 127.5));
+      for (int c = 0; c < 3; ++c) p[c] = encode_normal_channel(n[c]);
       p[3] = 255;
     }
   }
@@ -194,18 +191,18 @@ AnimationChannel there_and_back(int node, AnimatedPath path, glm::vec4 rest, glm
 
 // Root (centres the capsule on the origin) -> shoulder -> elbow; skin [shoulder, elbow] with
 // inverse bind matrices = inverse rest world matrices, one part, one animation, one material.
-Character make_two_bone_capsule(std::string name, int resolution, const CapsuleShape& shape,
-                                Animation animation, glm::vec4 base_color, bool bumps) {
+Character make_two_bone_capsule(std::string name, int resolution, Animation animation,
+                                glm::vec4 base_color, bool bumps) {
   Character character;
   character.name = name;
   character.source = "built-in";
-  const glm::dvec3 root_offset(0.0, -shape.bone_length, 0.0);
+  const glm::dvec3 root_offset(0.0, -kCapsuleBoneLength, 0.0);
 
   Node root{"root", -1, {}};
   root.rest.translation = root_offset;
   Node shoulder{"shoulder", 0, {}};
   Node elbow{"elbow", 1, {}};
-  elbow.rest.translation = glm::dvec3(0.0, shape.bone_length, 0.0);
+  elbow.rest.translation = glm::dvec3(0.0, kCapsuleBoneLength, 0.0);
   character.nodes = {root, shoulder, elbow};
 
   const std::vector<glm::dmat4> rest_world =
@@ -223,7 +220,7 @@ Character make_two_bone_capsule(std::string name, int resolution, const CapsuleS
   part.skin = 0;
   part.material = 0;
   if (bumps) {
-    part.mesh = make_bumpy_capsule_mesh(shape, resolution, root_offset);
+    part.mesh = make_bumpy_capsule_mesh(resolution, root_offset);
     Material& material = character.materials.back();
     material.normal_texcoord = 0;
     material.normal_texture = 0;
@@ -231,7 +228,7 @@ Character make_two_bone_capsule(std::string name, int resolution, const CapsuleS
     character.notes.push_back("normal map: procedural bumps (rings and ridges, amplitude " +
                               std::to_string(kBumpAmplitude).substr(0, 5) + ")");
   } else {
-    part.mesh = make_capsule_mesh(shape, resolution, root_offset);
+    part.mesh = make_capsule_mesh(resolution, root_offset);
   }
   character.parts.push_back(std::move(part));
 
@@ -248,7 +245,7 @@ Character make_arm(int resolution, bool bumps) {
   bend.name = "bend";
   bend.channels.push_back(there_and_back(kElbowNode, AnimatedPath::kRotation, kRestRotation,
                                          quat_xyzw({0.0, 0.0, 1.0}, 120.0)));
-  return make_two_bone_capsule("arm", resolution, {}, std::move(bend),
+  return make_two_bone_capsule("arm", resolution, std::move(bend),
                                glm::vec4(0.80f, 0.42f, 0.30f, 1.0f), bumps);  // terracotta
 }
 
@@ -257,7 +254,7 @@ Character make_twist(int resolution, bool bumps) {
   twist.name = "twist";
   twist.channels.push_back(there_and_back(kElbowNode, AnimatedPath::kRotation, kRestRotation,
                                           quat_xyzw({0.0, 1.0, 0.0}, 150.0)));
-  return make_two_bone_capsule("twist", resolution, {}, std::move(twist),
+  return make_two_bone_capsule("twist", resolution, std::move(twist),
                                glm::vec4(0.16f, 0.50f, 0.56f, 1.0f), bumps);  // teal
 }
 
@@ -271,7 +268,7 @@ Character make_scale(int resolution, bool bumps) {
   squash.channels.push_back(there_and_back(kElbowNode, AnimatedPath::kScale,
                                            glm::vec4(1.0f, 1.0f, 1.0f, 0.0f),
                                            glm::vec4(1.8f, 1.0f, 0.5f, 0.0f)));
-  return make_two_bone_capsule("scale", resolution, {}, std::move(squash),
+  return make_two_bone_capsule("scale", resolution, std::move(squash),
                                glm::vec4(0.85f, 0.62f, 0.22f, 1.0f), bumps);  // ochre
 }
 

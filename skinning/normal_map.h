@@ -4,6 +4,9 @@
 // the skinning job, the shading, the statistics and the tests.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
+
 #include <glm/glm.hpp>
 
 namespace skinray {
@@ -22,6 +25,12 @@ inline glm::vec3 decode_normal_texel(glm::vec3 rgb, float scale) {
   n.x *= scale, n.y *= scale;
   const float length = glm::length(n);
   return length > 0.0f ? n / length : glm::vec3(0.0f, 0.0f, 1.0f);
+}
+
+// The other way, at scale 1: one coordinate of a unit tangent-space normal to its 8-bit
+// channel, round((c + 1) 127.5) (for making normal maps: the built-ins, the tests).
+inline uint8_t encode_normal_channel(double c) {
+  return static_cast<uint8_t>(std::lround((c + 1.0) * 127.5));
 }
 
 // tbn: the texel in the frame (T, B, N) a method gives, with N its unit normal, T its tangent

@@ -1,8 +1,8 @@
 #include "skinning/skinning_job.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <iterator>
 
 #include "skinning/normal_map.h"
 #include "skinning/skinning_kernel.h"
@@ -115,10 +115,7 @@ struct TangentArgs {
 template <class Model, class Sums>
 kernel::Vec3<float> jacobian_times_normal(const Sums& sums, const kernel::Vec3<float>& n) {
   if constexpr (Model::kSkinning == SkinningModel::kLinearBlend) {
-    const auto& a = sums.a;
-    return {a[0][0] * n.x + a[0][1] * n.y + a[0][2] * n.z,
-            a[1][0] * n.x + a[1][1] * n.y + a[1][2] * n.z,
-            a[2][0] * n.x + a[2][1] * n.y + a[2][2] * n.z};
+    return kernel::times(sums.a, n);
   } else {
     float m[3][3], rotation[3][3];
     kernel::expand_symmetric(sums.s, m);
@@ -209,6 +206,12 @@ void SkinningJob::SetRest(const PreparedMesh& mesh) {
 
 // Everything Validate() checks, with the joint indices only of vertices [begin, end), so that
 // threads running ranges of one job do not each scan the whole mesh.
+// The nine normal-map cofactor outputs, in TangentArgs::cofactor's order.
+static std::array<std::span<float>, 9> cofactor_outputs(const SkinningJob& job) {
+  return {job.out_cof_tx, job.out_cof_ty, job.out_cof_tz, job.out_cof_sx, job.out_cof_sy,
+          job.out_cof_sz, job.out_cof_nx, job.out_cof_ny, job.out_cof_nz};
+}
+
 static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t end,
                          std::string* why) {
   const auto& [skinning, method, kernel, bones, bone_normals, bone_dqs, vertex_count,
@@ -248,9 +251,8 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
     if (rest_tc.size() != n || rest_td.size() != n)
       return fail("rest tangents are not vertex_count long");
   }
-  const std::span<float> cofactor[9] = {out_cof_tx, out_cof_ty, out_cof_tz, out_cof_sx, out_cof_sy,
-                                        out_cof_sz, out_cof_nx, out_cof_ny, out_cof_nz};
-  if (std::any_of(std::begin(cofactor), std::end(cofactor), [](auto s) { return !s.empty(); })) {
+  const std::array<std::span<float>, 9> cofactor = cofactor_outputs(job);
+  if (std::any_of(cofactor.begin(), cofactor.end(), [](auto s) { return !s.empty(); })) {
     if (method != NormalMethod::kExact)
       return fail("the normal-map cofactor is computed for the exact method only");
     if (out_tx.empty()) return fail("the normal-map cofactor needs the tangent outputs");
@@ -354,9 +356,7 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
     TangentArgs tangents{rest_tc.data(), rest_td.data(), out_tx.data(),
                          out_ty.data(),  out_tz.data(),  {}};
     // Validate() made them all vertex_count long or all empty.
-    const std::span<float> cofactor[9] = {out_cof_tx, out_cof_ty, out_cof_tz,
-                                          out_cof_sx, out_cof_sy, out_cof_sz,
-                                          out_cof_nx, out_cof_ny, out_cof_nz};
+    const std::array<std::span<float>, 9> cofactor = cofactor_outputs(*this);
     for (int c = 0; c < 9; ++c)
       tangents.cofactor[c] = cofactor[c].empty() ? nullptr : cofactor[c].data();
     if (!kernel_tangents) {

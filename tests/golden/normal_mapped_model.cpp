@@ -14,6 +14,8 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include "skinning/normal_map.h"
+
 namespace skinray::golden {
 
 namespace {
@@ -44,7 +46,7 @@ void write_bump_map(const std::filesystem::path& path) {
       const double dy = kSlope * std::sin(pi * u) * std::cos(pi * v);
       const glm::dvec3 n = glm::normalize(glm::dvec3(-dx, dy, 1.0));  // +y up the image
       for (int c = 0; c < 3; ++c)
-        pixels[(std::size_t(y) * kSize + x) * 3 + c] = uint8_t(std::lround((n[c] + 1.0) * 127.5));
+        pixels[(std::size_t(y) * kSize + x) * 3 + c] = encode_normal_channel(n[c]);
     }
   const std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path.string());
   const OIIO::ImageSpec spec(kSize, kSize, 3, OIIO::TypeDesc::UINT8);
