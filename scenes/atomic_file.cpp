@@ -11,7 +11,7 @@
 #include <cstring>
 #include <system_error>
 
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray {
 

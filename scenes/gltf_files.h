@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray::gltf {
 

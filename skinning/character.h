@@ -11,7 +11,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray {
 

@@ -10,8 +10,6 @@ std::string_view kernel_name(SkinningKernel kernel) {
       return "auto";
     case SkinningKernel::kAvx512:
       return "avx512";
-    case SkinningKernel::kPortableAvx512:
-      return "portable-avx512";
     case SkinningKernel::kAvx2:
       return "avx2";
     case SkinningKernel::kBaseline:
@@ -34,7 +32,6 @@ bool cpu_supports(SkinningKernel kernel) {
       return true;
     // The explicit kernel also uses AVX-512 BW/DQ/VL/CD, all part of x86-64-v4.
     case SkinningKernel::kAvx512:
-    case SkinningKernel::kPortableAvx512:
       return __builtin_cpu_supports("x86-64-v4");
     case SkinningKernel::kAvx2:
       return __builtin_cpu_supports("x86-64-v3");
@@ -49,9 +46,7 @@ bool cpu_supports(SkinningKernel kernel) {
 SkinningKernel auto_kernel(std::size_t bone_count) {
   if (bone_count <= kAvx512MaxBones && cpu_supports(SkinningKernel::kAvx512))
     return SkinningKernel::kAvx512;
-  for (SkinningKernel kernel : {SkinningKernel::kPortableAvx512, SkinningKernel::kAvx2})
-    if (cpu_supports(kernel)) return kernel;
-  return SkinningKernel::kBaseline;
+  return cpu_supports(SkinningKernel::kAvx2) ? SkinningKernel::kAvx2 : SkinningKernel::kBaseline;
 }
 
 std::optional<SkinningKernel> kernel_from_env() {

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "skinning/animation.h"
+#include "skinning/kernel/tangent_projection.h"
 #include "skinning/tangent_generation.h"
-#include "skinning/tangent_projection.h"
 
 namespace skinray {
 

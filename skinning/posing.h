@@ -11,7 +11,7 @@
 
 #include <glm/glm.hpp>
 
-#include "skinning/bounds.h"
+#include "skinning/base/bounds.h"
 #include "skinning/character.h"
 #include "skinning/normal_methods.h"
 #include "skinning/rest_preparation.h"

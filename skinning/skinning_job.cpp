@@ -4,9 +4,9 @@
 #include <array>
 #include <cmath>
 
+#include "skinning/kernel/skinning_kernel.h"
+#include "skinning/kernel/tangent_projection.h"
 #include "skinning/normal_map.h"
-#include "skinning/skinning_kernel.h"
-#include "skinning/tangent_projection.h"
 
 namespace skinray {
 namespace {

@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "skinning/cpu_features.h"
+#include "skinning/degenerate_normal.h"
 #include "skinning/normal_methods.h"
 #include "skinning/rest_preparation.h"
 
@@ -39,18 +40,9 @@ struct BoneDualQuaternion {
   glm::mat3 scale_shear;  // S_i, column-major
 };
 
-// Counts of vertices whose normal needed a fallback. Never NaN: a zero-length result falls
-// back in order exact -> eq2 (A^{-T} n') -> blended (A n') -> the rest normal n'; eq3 falls
-// back to eq2 -> blended -> n', eq2 to blended -> n', blended to n'. Under dual quaternion
-// skinning exact falls back to rotation -> n', rotation to n'. "Zero-length" means
-// |n|^2 <= kZeroNormalLength2, or |n|^2 <= kDegenerateSine2 times the squared length of a
-// well-conditioned result (|J t1|^2 |J t2|^2 for exact, |A|_F^4 for eq2, |A|_F^2 for blended,
-// |Q|_F^2 for eq3, |r|^4 |S|_F^4 for rotation): there the direction is float rounding noise,
-// e.g. a rank-1 J where a bone is scaled to zero. The rest normal at the end of the chain is
-// always defined.
-inline constexpr float kZeroNormalLength2 = 1e-30f;
-inline constexpr float kDegenerateSine2 = 1e-12f;  // sine of 1e-6
-// What a run did.
+// What a run did. A normal is never NaN: where a method's result is zero-length
+// (degenerate_normal.h) the vertex takes the next method of its fallback chain
+// (method_fallbacks(), normal_methods.h), ending at the rest normal n', which is always defined.
 struct SkinningCounters {
   std::size_t fallback_vertices = 0;
   // Vertices whose posed tangent had no part left off the normal (or was zero): they get

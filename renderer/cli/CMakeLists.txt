@@ -15,7 +15,6 @@ add_library(skinray_cli STATIC
   stats_command.cpp
   stats_json.cpp
   turntable_command.cpp
-  turntable_assembly.cpp
   turntable_progress.cpp
   turntable_setup.cpp
   report_command.cpp

@@ -1,5 +1,5 @@
 // skinray check: regression tests for characters. Every case of a SPEC file is rendered and
-// compared with its expected image as idiff compares (renderer/image_compare.h).
+// compared with its expected image as idiff compares (renderer/images/image_compare.h).
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -9,11 +9,11 @@
 #include "renderer/cli/commands.h"
 #include "renderer/cli/junit_report.h"
 #include "renderer/cli/render_options.h"
-#include "renderer/compare_still.h"
-#include "renderer/image_library.h"
+#include "renderer/figures/compare_still.h"
+#include "renderer/images/image_library.h"
 #include "scenes/atomic_file.h"
-#include "skinning/input_error.h"
-#include "skinning/timer.h"
+#include "skinning/base/input_error.h"
+#include "skinning/base/timer.h"
 
 namespace skinray::cli {
 

@@ -7,12 +7,12 @@
 #include <tuple>
 
 #include "renderer/cli/render_options.h"
-#include "renderer/compare_still.h"
-#include "renderer/frame_renderer.h"
-#include "renderer/image_output.h"
-#include "renderer/ray_scene.h"
+#include "renderer/figures/compare_still.h"
+#include "renderer/images/image_output.h"
+#include "renderer/tracing/frame_renderer.h"
+#include "renderer/tracing/ray_scene.h"
+#include "skinning/base/timer.h"
 #include "skinning/posing.h"
-#include "skinning/timer.h"
 
 namespace skinray::cli {
 

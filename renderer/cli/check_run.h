@@ -1,6 +1,6 @@
 // Running the cases of a `skinray check` SPEC: each rendered through the renderer's calls as
 // `render` (--bare) and `compare` make their images, compared with its expected image
-// (renderer/image_compare.h), or made its expected image (--update).
+// (renderer/images/image_compare.h), or made its expected image (--update).
 #pragma once
 
 #include <filesystem>
@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "renderer/cli/check_spec.h"
-#include "renderer/embree_device.h"
-#include "renderer/image_compare.h"
+#include "renderer/images/image_compare.h"
+#include "renderer/tracing/embree_device.h"
 
 namespace skinray::cli {
 

@@ -12,7 +12,7 @@
 
 #include "renderer/cli/render_options.h"
 #include "scenes/builtin_characters.h"
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray::cli {
 

@@ -1,6 +1,7 @@
 // The SPEC file of `skinray check`: regression cases for a user's characters, each a render
 // (character, pose, method, view, camera, lights) and the expected image it is compared with
-// (renderer/image_compare.h thresholds). Read and validated whole before anything is rendered.
+// (renderer/images/image_compare.h thresholds). Read and validated whole before anything is
+// rendered.
 #pragma once
 
 #include <filesystem>
@@ -9,8 +10,8 @@
 #include <vector>
 
 #include "renderer/cli/character_options.h"
-#include "renderer/image_compare.h"
-#include "renderer/render_settings.h"
+#include "renderer/images/image_compare.h"
+#include "renderer/tracing/render_settings.h"
 #include "skinning/normal_methods.h"
 
 namespace skinray::cli {

@@ -12,16 +12,16 @@
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"
 #include "renderer/cli/stats_json.h"
-#include "renderer/compare_still.h"
-#include "renderer/embree_device.h"
-#include "renderer/image_library.h"
-#include "renderer/image_output.h"
-#include "renderer/ray_scene.h"
+#include "renderer/figures/compare_still.h"
+#include "renderer/images/image_library.h"
+#include "renderer/images/image_output.h"
+#include "renderer/tracing/embree_device.h"
+#include "renderer/tracing/ray_scene.h"
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
+#include "skinning/base/timer.h"
 #include "skinning/posing.h"
-#include "skinning/timer.h"
 
 namespace skinray::cli {
 

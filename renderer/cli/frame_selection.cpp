@@ -5,7 +5,7 @@
 #include <optional>
 #include <string_view>
 
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray::cli {
 

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "renderer/markup.h"
+#include "renderer/figures/markup.h"
 
 namespace skinray::cli {
 

@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "renderer/cli/commands.h"
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{

@@ -12,10 +12,10 @@
 #include <tbb/info.h>
 
 #include "renderer/cli/character_options.h"
-#include "renderer/compare_still.h"
-#include "renderer/frame_renderer.h"
-#include "renderer/panel_size.h"
-#include "skinning/input_error.h"
+#include "renderer/figures/compare_still.h"
+#include "renderer/figures/panel_size.h"
+#include "renderer/tracing/frame_renderer.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray::cli {
 

@@ -9,9 +9,9 @@
 #include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 
-#include "renderer/close_up_focus.h"
-#include "renderer/render_settings.h"
-#include "skinning/bounds.h"
+#include "renderer/figures/close_up_focus.h"
+#include "renderer/tracing/render_settings.h"
+#include "skinning/base/bounds.h"
 #include "skinning/normal_methods.h"
 
 namespace skinray::cli {

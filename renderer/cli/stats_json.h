@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/cli/character_options.h"
-#include "renderer/compare_still.h"
-#include "renderer/render_settings.h"
+#include "renderer/figures/compare_still.h"
+#include "renderer/tracing/render_settings.h"
 #include "skinning/angle_error.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"

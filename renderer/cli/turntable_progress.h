@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "renderer/turntable.h"
-#include "skinning/timer.h"
+#include "renderer/turntable/turntable.h"
+#include "skinning/base/timer.h"
 
 namespace skinray::cli {
 

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "renderer/cli/character_options.h"
-#include "renderer/turntable.h"
+#include "renderer/turntable/turntable.h"
 
 namespace skinray::cli {
 

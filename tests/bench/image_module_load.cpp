@@ -1,10 +1,10 @@
 // The floor of every command that writes an image: a process that only loads the image module
-// (OpenImageIO and its ~260 libraries, renderer/image_library.h) and exits. tests/bench/summary
-// times it as a whole process beside `render` and `compare`.
+// (OpenImageIO and its ~260 libraries, renderer/images/image_library.h) and exits.
+// tests/bench/summary times it as a whole process beside `render` and `compare`.
 #include <cstdio>
 #include <exception>
 
-#include "renderer/image_library.h"
+#include "renderer/images/image_library.h"
 
 int main() {
   try {

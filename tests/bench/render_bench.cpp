@@ -17,12 +17,12 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "renderer/compare_still.h"
-#include "renderer/embree_device.h"
-#include "renderer/frame_renderer.h"
-#include "renderer/image_output.h"
-#include "renderer/phong.h"
-#include "renderer/ray_scene.h"
+#include "renderer/figures/compare_still.h"
+#include "renderer/images/image_output.h"
+#include "renderer/tracing/embree_device.h"
+#include "renderer/tracing/frame_renderer.h"
+#include "renderer/tracing/phong.h"
+#include "renderer/tracing/ray_scene.h"
 #include "scenes/builtin_characters.h"
 #include "scenes/gltf_loader.h"
 #include "skinning/animation.h"
@@ -48,7 +48,8 @@ struct Fixture {
     prepared = prepare_character(character);
     const int animation = character.animations.empty() ? -1 : 0;
     const double time = animation < 0 ? 0.0 : most_bent_time(character, animation);
-    posed = pose_character(prepared, sample_frame_pose(character, animation, time), kLinearBlendMethods);
+    posed = pose_character(prepared, sample_frame_pose(character, animation, time),
+                           kLinearBlendMethods);
     scene = std::make_unique<RayScene>(device, prepared, posed);
     settings.width = 640, settings.height = 480, settings.spp = 4;
     view = make_frame_view(posed, settings);

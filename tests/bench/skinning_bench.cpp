@@ -3,7 +3,7 @@
 // vertices, one thread and all threads. Run:
 //   build/tests/bench/skinning_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
-// SKINRAY_KERNEL=avx512|portable-avx512|avx2|baseline|auto forces one kernel (cpu_features.h);
+// SKINRAY_KERNEL=avx512|avx2|baseline|auto forces one kernel (cpu_features.h);
 // each result's label names the kernel that ran.
 #include <algorithm>
 #include <cmath>

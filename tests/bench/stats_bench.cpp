@@ -8,9 +8,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "renderer/error_charts.h"
+#include "renderer/figures/error_charts.h"
+#include "renderer/figures/plot.h"
 #include "renderer/parallel.h"
-#include "renderer/plot.h"
 #include "scenes/gltf_loader.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
@@ -28,7 +28,8 @@ void BM_JointErrorStats(benchmark::State& state) {
   const PreparedCharacter prepared = prepare_character(character);
   const PosedCharacter posed = pose_at(prepared, 0, 0.5, kLinearBlendMethods, tbb_ranges());
   for (auto _ : state)
-    benchmark::DoNotOptimize(joint_error_stats(prepared, posed, kLinearBlendMethods, NormalMethod::kEq2));
+    benchmark::DoNotOptimize(
+        joint_error_stats(prepared, posed, kLinearBlendMethods, NormalMethod::kEq2));
 }
 BENCHMARK(BM_JointErrorStats)->Unit(benchmark::kMillisecond);
 

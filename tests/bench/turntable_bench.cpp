@@ -18,11 +18,11 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "renderer/embree_device.h"
-#include "renderer/frame_renderer.h"
-#include "renderer/image_library.h"
-#include "renderer/ray_scene.h"
-#include "renderer/turntable.h"
+#include "renderer/images/image_library.h"
+#include "renderer/tracing/embree_device.h"
+#include "renderer/tracing/frame_renderer.h"
+#include "renderer/tracing/ray_scene.h"
+#include "renderer/turntable/turntable.h"
 #include "scenes/builtin_characters.h"
 #include "scenes/gltf_loader.h"
 #include "skinning/posing.h"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/image_output.h"
+#include "renderer/images/image_output.h"
 #include "tests/cli/cli_runner.h"
 #include "tests/cli/small_disk.h"
 

@@ -1,5 +1,5 @@
-// OpenImageIO is loaded (as the image module, renderer/image_library.h) only by commands that
-// read or write images: the dynamic loader's own log (LD_DEBUG=files) says which shared
+// OpenImageIO is loaded (as the image module, renderer/images/image_library.h) only by commands
+// that read or write images: the dynamic loader's own log (LD_DEBUG=files) says which shared
 // libraries each command opened.
 #include <string>
 

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "renderer/image_output.h"
+#include "renderer/images/image_output.h"
 #include "tests/cli/cli_runner.h"
 
 namespace skinray {

@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/image_output.h"
+#include "renderer/images/image_output.h"
 #include "scenes/atomic_file.h"
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 #include "tests/cli/cli_runner.h"
 #include "tests/cli/small_disk.h"
 

@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "renderer/auto_scale.h"
-#include "renderer/image_output.h"
-#include "renderer/panel_size.h"
+#include "renderer/figures/panel_size.h"
+#include "renderer/images/image_output.h"
+#include "renderer/tracing/auto_scale.h"
 #include "scenes/builtin_characters.h"
 #include "skinning/posing.h"
 #include "tests/cli/cli_runner.h"

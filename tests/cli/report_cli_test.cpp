@@ -18,10 +18,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "renderer/report_page.h"
-#include "renderer/video_output.h"
+#include "renderer/figures/report_page.h"
+#include "renderer/images/video_output.h"
 #include "scenes/atomic_file.h"
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 #include "tests/cli/cli_runner.h"
 
 namespace skinray::test {

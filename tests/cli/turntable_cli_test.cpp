@@ -12,7 +12,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
-#include "renderer/turntable.h"
+#include "renderer/turntable/turntable.h"
 #include "tests/cli/cli_runner.h"
 
 namespace skinray::test {

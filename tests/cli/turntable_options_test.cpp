@@ -14,7 +14,7 @@
 
 #include "renderer/cli/frame_selection.h"
 #include "renderer/cli/turntable_progress.h"
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 #include "tests/cli/cli_runner.h"
 
 namespace skinray::cli {

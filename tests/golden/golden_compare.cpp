@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray::golden {
 

@@ -1,4 +1,4 @@
-// The golden tests' use of the renderer's comparison (renderer/image_compare.h, the one
+// The golden tests' use of the renderer's comparison (renderer/images/image_compare.h, the one
 // `skinray check` uses): two PNG files on disk compared, with a message that says how to
 // regenerate goldens on purpose (SKINRAY_UPDATE_GOLDENS=1; see tests/golden/README.md).
 #pragma once
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "renderer/image_compare.h"
+#include "renderer/images/image_compare.h"
 
 namespace skinray::golden {
 

@@ -7,12 +7,12 @@
 #include <limits>
 #include <vector>
 
-#include "renderer/auto_scale.h"
-#include "renderer/colormap.h"
-#include "renderer/embree_device.h"
-#include "renderer/frame_renderer.h"
-#include "renderer/panel_size.h"
-#include "renderer/ray_scene.h"
+#include "renderer/figures/panel_size.h"
+#include "renderer/images/colormap.h"
+#include "renderer/tracing/auto_scale.h"
+#include "renderer/tracing/embree_device.h"
+#include "renderer/tracing/frame_renderer.h"
+#include "renderer/tracing/ray_scene.h"
 #include "test_meshes.h"
 
 namespace skinray {

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "renderer/embree_device.h"
-#include "renderer/frame_renderer.h"
-#include "renderer/ray_scene.h"
+#include "renderer/tracing/embree_device.h"
+#include "renderer/tracing/frame_renderer.h"
+#include "renderer/tracing/ray_scene.h"
 #include "scenes/builtin_characters.h"
 #include "scenes/gltf_loader.h"
 #include "skinning/angle_error.h"
@@ -33,8 +33,8 @@ std::unique_ptr<Posed> pose_showcase(Character character) {
   const double time = animation < 0                ? 0.0
                       : p->character.showcase_time ? *p->character.showcase_time
                                                    : most_bent_time(p->character, animation);
-  p->posed =
-      pose_character(p->prepared, sample_frame_pose(p->character, animation, time), kLinearBlendMethods);
+  p->posed = pose_character(p->prepared, sample_frame_pose(p->character, animation, time),
+                            kLinearBlendMethods);
   return p;
 }
 

@@ -9,15 +9,15 @@
 #include <utility>
 #include <vector>
 
-#include "renderer/close_up_focus.h"
-#include "renderer/close_up_view.h"
-#include "renderer/compare_still.h"
-#include "renderer/embree_device.h"
-#include "renderer/frame_renderer.h"
-#include "renderer/ray_scene.h"
+#include "renderer/figures/close_up_focus.h"
+#include "renderer/figures/close_up_view.h"
+#include "renderer/figures/compare_still.h"
+#include "renderer/tracing/embree_device.h"
+#include "renderer/tracing/frame_renderer.h"
+#include "renderer/tracing/ray_scene.h"
 #include "scenes/builtin_characters.h"
 #include "skinning/angle_error.h"
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 #include "skinning/joint_regions.h"
 #include "skinning/posing.h"
 

@@ -5,8 +5,8 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-#include "renderer/colormap.h"
-#include "renderer/image.h"
+#include "renderer/images/colormap.h"
+#include "renderer/images/image.h"
 
 namespace skinray {
 namespace {

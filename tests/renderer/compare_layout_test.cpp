@@ -3,9 +3,9 @@
 
 #include <algorithm>
 
-#include "renderer/compare_layout.h"
-#include "renderer/compare_still.h"
-#include "renderer/embree_device.h"
+#include "renderer/figures/compare_layout.h"
+#include "renderer/figures/compare_still.h"
+#include "renderer/tracing/embree_device.h"
 #include "test_meshes.h"
 
 namespace skinray {

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstring>
 
-#include "renderer/colormap.h"
-#include "renderer/embree_device.h"
-#include "renderer/frame_renderer.h"
-#include "renderer/phong.h"
-#include "renderer/ray_scene.h"
+#include "renderer/images/colormap.h"
+#include "renderer/tracing/embree_device.h"
+#include "renderer/tracing/frame_renderer.h"
+#include "renderer/tracing/phong.h"
+#include "renderer/tracing/ray_scene.h"
 #include "test_meshes.h"
 
 namespace skinray {
@@ -30,7 +30,8 @@ Camera looking_at(glm::vec3 position, glm::vec3 target, float fov, float aspect)
   return camera;
 }
 
-// The Phong formula of skinning/README.md in double, written out independently of renderer/phong.h.
+// The Phong formula of skinning/README.md in double, written out independently of
+// renderer/tracing/phong.h.
 glm::dvec3 phong_oracle(glm::dvec3 color, glm::dvec3 n, glm::dvec3 v, glm::dvec3 l,
                         glm::dvec3 light_color, const ShadingSettings& s) {
   glm::dvec3 result = double(s.ambient) * color;

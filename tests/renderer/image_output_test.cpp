@@ -7,9 +7,9 @@
 
 #include <tbb/global_control.h>
 
-#include "renderer/colormap.h"
-#include "renderer/image_library.h"
-#include "renderer/image_output.h"
+#include "renderer/images/colormap.h"
+#include "renderer/images/image_library.h"
+#include "renderer/images/image_output.h"
 #include "skinning/character.h"
 
 namespace skinray {

@@ -1,6 +1,6 @@
 // Chart geometry: the axis mapping on known values, ticks, and a known distribution drawn
 // through the pixels its points map to; the SVG and PNG encodings.
-#include "renderer/plot.h"
+#include "renderer/figures/plot.h"
 
 #include <cairo.h>
 
@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "renderer/error_charts.h"
+#include "renderer/figures/error_charts.h"
 
 namespace skinray {
 namespace {

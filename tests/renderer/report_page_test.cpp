@@ -2,8 +2,8 @@
 // images, tables and links come out as written.
 #include <gtest/gtest.h>
 
-#include "renderer/markup.h"
-#include "renderer/report_page.h"
+#include "renderer/figures/markup.h"
+#include "renderer/figures/report_page.h"
 
 namespace skinray {
 namespace {
@@ -12,7 +12,10 @@ TEST(ReportPage, EscapesEveryText) {
   EXPECT_EQ(markup_escape("<b>\"Tom's\" & co</b>"),
             "&lt;b&gt;&quot;Tom&#39;s&quot; &amp; co&lt;/b&gt;");
   EXPECT_EQ(markup_escape("LeftForeArm"), "LeftForeArm");
-  EXPECT_EQ(markup_escape(std::string("a\x01" "b\tc")), "a b\tc") << "no control characters (XML 1.0)";
+  EXPECT_EQ(markup_escape(std::string("a\x01"
+                                      "b\tc")),
+            "a b\tc")
+      << "no control characters (XML 1.0)";
 }
 
 TEST(ReportPage, HasTheMarkerAndTheSectionsInOrder) {

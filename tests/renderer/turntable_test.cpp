@@ -1,6 +1,6 @@
 // Turntable frame scheduling, naming, resuming, interrupted writes, GIF and MP4 assembly.
-#include "renderer/turntable.h"
-#include "renderer/video_output.h"
+#include "renderer/turntable/turntable.h"
+#include "renderer/images/video_output.h"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -16,12 +16,12 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
-#include "renderer/embree_device.h"
-#include "renderer/image_output.h"
+#include "renderer/images/image_output.h"
+#include "renderer/tracing/embree_device.h"
 #include "scenes/atomic_file.h"
 #include "scenes/builtin_characters.h"
+#include "skinning/base/input_error.h"
 #include "skinning/character.h"
-#include "skinning/input_error.h"
 
 namespace skinray {
 namespace {

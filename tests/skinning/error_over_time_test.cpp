@@ -9,7 +9,7 @@
 
 #include "scenes/builtin_characters.h"
 #include "skinning/angle_error.h"
-#include "skinning/input_error.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray {
 namespace {

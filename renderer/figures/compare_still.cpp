@@ -1,0 +1,268 @@
+#include "renderer/figures/compare_still.h"
+
+#include "renderer/figures/close_up_view.h"
+#include "renderer/tracing/visible_vertices.h"
+#include "skinning/base/timer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace skinray {
+
+std::vector<NormalMethod> default_compared_methods(SkinningModel skinning) {
+  if (skinning == SkinningModel::kDualQuaternion) return {NormalMethod::kRotation};
+  return {NormalMethod::kEq2, NormalMethod::kEq3};
+}
+
+namespace {
+
+std::string shaded_caption(char letter, NormalMethod method,
+                           SkinningModel skinning = SkinningModel::kLinearBlend) {
+  return std::string("(") + letter + ") " + std::string(method_name(method)) + "\n" +
+         std::string(method_description(method, skinning));
+}
+
+// "(d) error of eq2" against exact, "(d) error of eq2 vs limit" against another reference.
+std::string error_caption(char letter, NormalMethod method, NormalMethod reference,
+                          const PanelImage& error, const char* suffix = "") {
+  char stats[96];
+  std::snprintf(stats, sizeof stats, "max %.1f deg, mean %.2f deg", error.max_deg, error.mean_deg);
+  return std::string("(") + letter + ") error of " + std::string(method_name(method)) +
+         versus_reference(reference) + suffix + "\n" + stats;
+}
+
+// The close-up of an error panel: the focus joint's visible-vertex errors of its method.
+std::string close_up_error_caption(char letter, const FocusMethodStats& stats) {
+  char line[96];
+  std::snprintf(line, sizeof line, "vertices p95 %.1f, max %.1f deg", stats.vs_exact.p95_deg,
+                stats.vs_exact.max_deg);
+  return std::string("(") + letter + ") error of " + std::string(method_name(stats.method)) +
+         ", close-up\n" + line;
+}
+
+// "close-up: elbow, 812 visible vertices: eq2 p95 12.3 deg, max 20.1 deg; eq3 ...".
+std::string close_up_heading(const CloseUpFocus& focus) {
+  std::string heading = "close-up: " + focus.joint + ", " + std::to_string(focus.visible_vertices) +
+                        " visible vertices";
+  if (focus.visible_vertices == 0) return heading + " (not seen in the full view)";
+  for (std::size_t m = 0; m < focus.methods.size(); ++m) {
+    char stats[128];
+    std::snprintf(stats, sizeof stats, "%s%s p95 %.1f deg, max %.1f deg", m ? "; " : ": ",
+                  std::string(method_name(focus.methods[m].method)).c_str(),
+                  focus.methods[m].vs_exact.p95_deg, focus.methods[m].vs_exact.max_deg);
+    heading += stats;
+  }
+  return heading;
+}
+
+std::string diff_caption(char letter, NormalMethod method, const PanelImage& diff,
+                         DiffPanelStats& stats) {
+  stats.method = method;
+  for (float d : diff.pixel_values)
+    if (!std::isnan(d))
+      stats.darkest = std::min(stats.darkest, double(d)),
+      stats.brightest = std::max(stats.brightest, double(d));
+  char range[96];
+  std::snprintf(range, sizeof range, "luminance %+.3f .. %+.3f", stats.darkest, stats.brightest);
+  return std::string("(") + letter + ") " + std::string(method_name(method)) + " minus exact\n" +
+         range;
+}
+
+}  // namespace
+
+CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& posed,
+                                  const FrameView& view, std::span<const NormalMethod> compared,
+                                  const std::string& title, const RenderSettings& settings,
+                                  const CompareStillOptions& options) {
+  std::vector<NormalMethod> methods;
+  for (NormalMethod m : compared)
+    if (m != NormalMethod::kExact) methods.push_back(m);
+
+  // Panel order: (a) exact, the compared methods shaded, then their errors against the
+  // reference (exact's too when the reference is another).
+  const NormalMethod reference = options.reference;
+  std::vector<PanelSpec> specs = {{PanelSpec::Kind::kShaded, NormalMethod::kExact}};
+  for (NormalMethod m : methods) specs.push_back({PanelSpec::Kind::kShaded, m});
+  if (reference != NormalMethod::kExact)
+    specs.push_back({PanelSpec::Kind::kError, NormalMethod::kExact, reference});
+  for (NormalMethod m : methods) specs.push_back({PanelSpec::Kind::kError, m, reference});
+  if (options.diff)
+    for (NormalMethod m : methods)
+      specs.push_back({PanelSpec::Kind::kDiff, m, NormalMethod::kExact});
+  CompareStill still;
+  // With a focus, the full view's hits also say which vertices it sees.
+  std::optional<VisibleVertices> visible;
+  TileHitsObserver observe;
+  if (options.focus.kind != FocusRequest::Kind::kNone) {
+    visible.emplace(scene.prepared());
+    observe = [&visible](const FrameHits& hits) { visible->add(hits); };
+  }
+  const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
+  still.error_max_deg = rendered.error_max_deg;
+  still.diff_max = rendered.diff_max;
+  still.trace_seconds = rendered.trace_seconds;
+  still.shade_seconds = rendered.shade_seconds;
+
+  // The close-up row: the same panels from the same eye and lights, aimed at the region.
+  RenderedPanels close_ups;
+  if (visible) {
+    const Timer focus_timer;
+    still.focus = choose_focus(scene.prepared(), posed, *visible, options.focus, methods);
+    still.focus_seconds = focus_timer.seconds();
+  }
+  if (still.focus) {
+    still.close_up = close_up_view(view, still.focus->region, settings.framing.margin);
+    // The full row's scales: one colour is one error (or difference) across the still.
+    RenderSettings close_up_settings = settings;
+    close_up_settings.auto_error_max = false;
+    close_up_settings.error_max_deg = float(still.error_max_deg);
+    close_up_settings.diff_max = float(still.diff_max);
+    close_ups = render_panels(scene, posed, *still.close_up, close_up_settings, specs);
+    still.trace_seconds += close_ups.trace_seconds;
+    still.shade_seconds += close_ups.shade_seconds;
+  }
+
+  const Timer timer;
+  std::vector<LayoutRow> rows(still.focus ? 2 : 1);
+  const std::optional<PanelRect> mark =
+      still.focus
+          ? region_on_image(view.camera, still.focus->region, settings.width, settings.height)
+          : std::nullopt;
+  char letter = 'a';
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const PanelImage& panel = rendered.panels[i];
+    if (specs[i].kind == PanelSpec::Kind::kShaded) {
+      rows[0].panels.push_back(
+          {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning), mark});
+    } else if (specs[i].kind == PanelSpec::Kind::kError) {
+      rows[0].panels.push_back(
+          {&panel.image, error_caption(letter++, specs[i].method, reference, panel), mark});
+      still.errors.push_back({specs[i].method, panel.max_deg, panel.mean_deg, reference});
+    } else {
+      still.diffs.emplace_back();
+      rows[0].panels.push_back(
+          {&panel.image, diff_caption(letter++, specs[i].method, panel, still.diffs.back()), mark});
+    }
+  }
+  if (still.focus) {
+    rows[1].heading = close_up_heading(*still.focus);
+    std::size_t error_panel = 0;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const PanelImage& panel = close_ups.panels[i];
+      if (specs[i].kind == PanelSpec::Kind::kShaded) {
+        rows[1].panels.push_back(
+            {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning)});
+      } else if (specs[i].kind == PanelSpec::Kind::kError && reference != NormalMethod::kExact) {
+        rows[1].panels.push_back({&panel.image, error_caption(letter++, specs[i].method, reference,
+                                                              panel, ", close-up")});
+      } else if (specs[i].kind == PanelSpec::Kind::kError) {
+        rows[1].panels.push_back(
+            {&panel.image, close_up_error_caption(letter++, still.focus->methods[error_panel++])});
+      } else {
+        DiffPanelStats close_up_diff;
+        rows[1].panels.push_back(
+            {&panel.image, diff_caption(letter++, specs[i].method, panel, close_up_diff)});
+      }
+    }
+  }
+  std::vector<ColorBarSpec> bars;
+  const Colormap diverging = Colormap::diverging();
+  if (!methods.empty() || reference != NormalMethod::kExact) {
+    ColorBarSpec& bar = bars.emplace_back();
+    bar.max_value = float(still.error_max_deg);
+    bar.label = error_bar_label(reference);
+    if (settings.auto_error_max) bar.label += ", automatic scale";
+    if (options.diff)
+      bars.push_back({.max_value = float(still.diff_max),
+                      .label = "luminance minus exact's (blue darker, red brighter)",
+                      .min_value = -float(still.diff_max),
+                      .colormap = &diverging});
+  }
+  still.layout = compose_layout(std::span<const LayoutRow>(rows), title, bars);
+  still.layout_seconds = timer.seconds();
+  return still;
+}
+
+int compare_error_panel_count(std::span<const NormalMethod> compared, NormalMethod reference) {
+  int methods = 0;
+  for (NormalMethod m : compared) methods += m != NormalMethod::kExact;
+  return methods + (reference == NormalMethod::kExact ? 0 : 1);
+}
+
+int compare_panel_count(std::span<const NormalMethod> compared, bool diff, bool close_ups,
+                        NormalMethod reference) {
+  const int errors = compare_error_panel_count(compared, reference);
+  const int methods = compare_error_panel_count(compared);  // shaded (and difference) panels
+  return (1 + errors + (diff ? 2 : 1) * methods) * (close_ups ? 2 : 1);
+}
+
+std::string versus_reference(NormalMethod reference) {
+  return reference == NormalMethod::kExact ? "" : " vs " + std::string(method_name(reference));
+}
+
+std::string error_bar_label(NormalMethod reference) {
+  if (reference == NormalMethod::kExact) return ColorBarSpec{}.label;
+  return "angle to the " + std::string(method_name(reference)) + " normal (degrees)";
+}
+
+SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowInput> rows,
+                                                   const FrameView& view, const std::string& title,
+                                                   const RenderSettings& settings) {
+  if (rows.empty()) throw std::invalid_argument("render_skinning_compare_still: no rows");
+  SkinningCompareStill still;
+  std::vector<RenderedPanels> rendered(rows.size());
+  std::vector<std::array<PanelSpec, 3>> specs(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const NormalMethod engine = engine_method(rows[r].skinning);
+    specs[r] = {PanelSpec{PanelSpec::Kind::kShaded, NormalMethod::kExact},
+                PanelSpec{PanelSpec::Kind::kShaded, engine},
+                PanelSpec{PanelSpec::Kind::kError, engine, NormalMethod::kExact}};
+    rendered[r] = render_panels(*rows[r].scene, *rows[r].posed, view, settings, specs[r]);
+    still.error_max_deg = std::max(still.error_max_deg, rendered[r].error_max_deg);
+    still.trace_seconds += rendered[r].trace_seconds;
+    still.shade_seconds += rendered[r].shade_seconds;
+  }
+  // One colour is one error across the rows: a row whose own automatic scale is smaller is
+  // shaded again at the largest.
+  if (settings.auto_error_max) {
+    RenderSettings fixed = settings;
+    fixed.auto_error_max = false;
+    fixed.error_max_deg = float(still.error_max_deg);
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      if (rendered[r].error_max_deg == still.error_max_deg) continue;
+      rendered[r] = render_panels(*rows[r].scene, *rows[r].posed, view, fixed, specs[r]);
+      still.trace_seconds += rendered[r].trace_seconds;
+      still.shade_seconds += rendered[r].shade_seconds;
+    }
+  }
+
+  const Timer timer;
+  std::vector<LayoutRow> layout_rows(rows.size());
+  char letter = 'a';
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const SkinningModel skinning = rows[r].skinning;
+    layout_rows[r].heading =
+        std::string(skinning_name(skinning)) + ": " + std::string(skinning_description(skinning));
+    const std::vector<PanelImage>& panels = rendered[r].panels;
+    layout_rows[r].panels.push_back(
+        {&panels[0].image, shaded_caption(letter++, NormalMethod::kExact, skinning)});
+    layout_rows[r].panels.push_back(
+        {&panels[1].image, shaded_caption(letter++, specs[r][1].method, skinning)});
+    layout_rows[r].panels.push_back(
+        {&panels[2].image,
+         error_caption(letter++, specs[r][2].method, NormalMethod::kExact, panels[2])});
+    still.errors.push_back({specs[r][2].method, panels[2].max_deg, panels[2].mean_deg});
+  }
+  ColorBarSpec bar{.max_value = float(still.error_max_deg),
+                   .label = "angle to the model's exact normal (degrees)"};
+  if (settings.auto_error_max) bar.label += ", automatic scale";
+  still.layout = compose_layout(std::span<const LayoutRow>(layout_rows), title,
+                                std::span<const ColorBarSpec>(&bar, 1));
+  still.layout_seconds = timer.seconds();
+  return still;
+}
+
+}  // namespace skinray

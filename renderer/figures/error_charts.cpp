@@ -1,0 +1,88 @@
+#include "renderer/figures/error_charts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "skinning/angle_error.h"
+
+namespace skinray {
+
+std::array<double, 3> method_colour(NormalMethod method) {
+  switch (method) {
+    case NormalMethod::kExact:
+      return {0.0, 0.0, 0.0};
+    case NormalMethod::kEq2:
+      return {0.84, 0.15, 0.16};
+    case NormalMethod::kEq3:
+      return {1.0, 0.50, 0.05};
+    case NormalMethod::kBlended:
+      return {0.12, 0.47, 0.71};
+    case NormalMethod::kRecomputed:
+      return {0.17, 0.63, 0.17};
+    case NormalMethod::kRotation:
+      return {0.58, 0.40, 0.74};
+    case NormalMethod::kLimit:
+      return {0.55, 0.34, 0.29};
+  }
+  return {0.5, 0.5, 0.5};
+}
+
+std::vector<glm::dvec2> angle_cdf_points(std::span<const double> angles_deg, int samples) {
+  std::vector<glm::dvec2> points;
+  if (angles_deg.empty() || samples < 2) return points;
+  std::vector<double> sorted(angles_deg.begin(), angles_deg.end());
+  std::sort(sorted.begin(), sorted.end());
+  const double decades = std::log10(kCdfMaxDeg / kCdfMinDeg);
+  for (int i = 0; i < samples; ++i) {
+    const double x =
+        i + 1 == samples ? kCdfMaxDeg : kCdfMinDeg * std::pow(10.0, decades * i / (samples - 1));
+    const auto at_or_under = std::upper_bound(sorted.begin(), sorted.end(), x) - sorted.begin();
+    points.emplace_back(x, 100.0 * static_cast<double>(at_or_under) / sorted.size());
+  }
+  return points;
+}
+
+Chart angle_cdf_chart(const PreparedCharacter& prepared, const PosedCharacter& posed,
+                      std::span<const NormalMethod> methods, NormalMethod reference) {
+  const std::string against(method_name(reference));
+  Chart chart;
+  chart.title = "Vertices within each angle of " + against;
+  chart.x = {"angle to " + against + " (degrees, log scale)", kCdfMinDeg, kCdfMaxDeg,
+             AxisScale::kLog};
+  chart.y = {"vertices at or under (%)", 0.0, 100.0, AxisScale::kLinear};
+  const VertexGroups everything = one_group(prepared);
+  for (NormalMethod m : methods) {
+    if (m == reference) continue;
+    chart.series.push_back(
+        {std::string(method_name(m)), method_colour(m),
+         angle_cdf_points(grouped_angles(prepared, posed, m, reference, everything)[0])});
+  }
+  return chart;
+}
+
+Chart p95_over_time_chart(std::span<const TimeErrorStats> over_time,
+                          std::span<const NormalMethod> methods) {
+  Chart chart;
+  chart.title = "95th percentile of the angle to exact over time";
+  double highest = 0.0;
+  for (NormalMethod m : methods) {
+    if (m == NormalMethod::kExact) continue;
+    ChartSeries& series = chart.series.emplace_back();
+    series.name = method_name(m);
+    series.rgb = method_colour(m);
+    for (const TimeErrorStats& at : over_time) {
+      series.points.emplace_back(at.time, at.vs_exact[method_index(m)].p95_deg);
+      highest = std::max(highest, at.vs_exact[method_index(m)].p95_deg);
+    }
+  }
+  const double start = over_time.empty() ? 0.0 : over_time.front().time;
+  const double end = over_time.empty() ? 1.0 : over_time.back().time;
+  chart.x = {"time (s)", start, end > start ? end : start + 1.0, AxisScale::kLinear};
+  // Headroom above the worst sample, at least 1 degree; the ticks give round numbers.
+  chart.y = {"p95 angle to exact (degrees)", 0.0, std::max(1.0, 1.08 * highest),
+             AxisScale::kLinear};
+  return chart;
+}
+
+}  // namespace skinray
