@@ -1,4 +1,11 @@
 add_library(skinray_renderer
+  # The entry points the commands call: a still, a report, a check SPEC's cases, their JSON
+  check_run.cpp
+  check_spec.cpp
+  report.cpp
+  study.cpp
+  study_json.cpp
+  study_options.cpp
   # images/: the OpenImageIO module's interface, image files, GIF/MP4, comparison, colour maps
   images/colormap.cpp
   images/image_compare.cpp

@@ -1,6 +1,7 @@
 add_library(skinray_scenes
   atomic_file.cpp
   builtin_characters.cpp
+  character_request.cpp
   camera.cpp
   gltf_accessor.cpp
   gltf_animation.cpp
@@ -12,6 +13,7 @@ add_library(skinray_scenes
   lights.cpp
   limit_surface.cpp
   mesh_export.cpp
+  reference.cpp
 )
 # Debian's tinygltf is a shared library whose header includes stb from here; the loader
 # decodes images with the same libstb that libtinygltf links.

@@ -28,18 +28,28 @@ glm::vec3 project_to_pixels(const Camera& camera, glm::vec3 p, int width, int he
   return {(0.5f + 0.5f * sx) * float(width), (0.5f - 0.5f * sy) * float(height), z};
 }
 
+CameraAxes camera_axes(const CameraFraming& framing) {
+  const float azimuth = glm::radians(framing.azimuth_deg);
+  const float elevation = glm::radians(std::clamp(framing.elevation_deg, -89.0f, 89.0f));
+  // Azimuth 0 puts the camera on +Z looking along -Z; positive azimuth turns it about +Y.
+  CameraAxes axes;
+  axes.to_camera = glm::vec3(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
+                             std::cos(azimuth) * std::cos(elevation));
+  axes.forward = -axes.to_camera;
+  axes.right = glm::normalize(glm::cross(axes.forward, glm::vec3(0.0f, 1.0f, 0.0f)));
+  axes.up = glm::cross(axes.right, axes.forward);
+  return axes;
+}
+
 Camera frame_camera(glm::vec3 lo, glm::vec3 hi, float aspect, const CameraFraming& framing) {
   Camera camera;
   camera.vertical_fov_deg = framing.vertical_fov_deg;
   camera.aspect = aspect > 0.0f ? aspect : 1.0f;
-  const float azimuth = glm::radians(framing.azimuth_deg);
-  const float elevation = glm::radians(std::clamp(framing.elevation_deg, -89.0f, 89.0f));
-  // Azimuth 0 puts the camera on +Z looking along -Z; positive azimuth turns it about +Y.
-  const glm::vec3 to_camera(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
-                            std::cos(azimuth) * std::cos(elevation));
-  camera.forward = -to_camera;
-  camera.right = glm::normalize(glm::cross(camera.forward, glm::vec3(0.0f, 1.0f, 0.0f)));
-  camera.up = glm::cross(camera.right, camera.forward);
+  const CameraAxes axes = camera_axes(framing);
+  const glm::vec3 to_camera = axes.to_camera;
+  camera.forward = axes.forward;
+  camera.right = axes.right;
+  camera.up = axes.up;
 
   // The nearest distance from the box centre at which every corner is inside the view cone
   // shrunk by the margin: |x| / (d + z) <= tan(half fov) / margin for each corner (x, y, z)

@@ -43,7 +43,15 @@ struct CameraFraming {
   float margin = 1.08f;  // > 1 leaves room around the box
 };
 
-// The camera at `framing`'s angles that sees the whole box [lo, hi] at the given aspect.
+// The directions of a camera at `framing`'s angles: what it looks along, its right and up, and
+// the unit vector from what it looks at back to it (-forward).
+struct CameraAxes {
+  glm::vec3 forward, right, up, to_camera;
+};
+CameraAxes camera_axes(const CameraFraming& framing);
+
+// The camera at `framing`'s angles (camera_axes) that sees the whole box [lo, hi] at the given
+// aspect.
 Camera frame_camera(glm::vec3 lo, glm::vec3 hi, float aspect, const CameraFraming& framing = {});
 
 }  // namespace skinray

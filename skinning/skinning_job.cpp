@@ -73,23 +73,14 @@ kernel::NormalSample<double> vertex_normal(const KernelArgs& args, SkinningModel
       });
 }
 
-// The documented fallback chain for vertices the kernel left at (0, 0, 0).
+// The method's fallback chain (normal_methods.h) for vertices the kernel left at (0, 0, 0).
 void fix_zero_normals(const KernelArgs& args, SkinningModel skinning, int k_count,
                       NormalMethod method, std::size_t begin, std::size_t end) {
   for (std::size_t v = begin; v < end; ++v) {
     if (args.onx[v] != 0.0f || args.ony[v] != 0.0f || args.onz[v] != 0.0f) continue;
-    NormalMethod chain[3];
-    int length = 0;
-    if (skinning == SkinningModel::kDualQuaternion) {
-      if (method == NormalMethod::kExact) chain[length++] = NormalMethod::kRotation;
-    } else {
-      if (method == NormalMethod::kExact || method == NormalMethod::kEq3)
-        chain[length++] = NormalMethod::kEq2;
-      if (method != NormalMethod::kBlended) chain[length++] = NormalMethod::kBlended;
-    }
     glm::dvec3 n(args.nx[v], args.ny[v], args.nz[v]);  // last resort: the rest normal
-    for (int i = 0; i < length; ++i) {
-      const kernel::NormalSample<double> c = vertex_normal(args, skinning, k_count, v, chain[i]);
+    for (NormalMethod fallback : method_fallbacks(method, skinning)) {
+      const kernel::NormalSample<double> c = vertex_normal(args, skinning, k_count, v, fallback);
       const double len2 = c.n0 * c.n0 + c.n1 * c.n1 + c.n2 * c.n2;
       if (kernel::normal_is_defined(len2, c.scale2) && std::isfinite(len2)) {
         n = glm::dvec3(c.n0, c.n1, c.n2);

@@ -3,20 +3,17 @@
 add_library(skinray_cli STATIC
   character_options.cpp
   check_command.cpp
-  check_run.cpp
-  check_spec.cpp
   compare_command.cpp
   frame_selection.cpp
   info_command.cpp
   junit_report.cpp
+  method_help.cpp
   pose_command.cpp
   render_command.cpp
   render_options.cpp
   stats_command.cpp
-  stats_json.cpp
   turntable_command.cpp
   turntable_progress.cpp
-  turntable_setup.cpp
   report_command.cpp
 )
 target_link_libraries(skinray_cli PUBLIC skinray_renderer skinray_scenes CLI11::CLI11

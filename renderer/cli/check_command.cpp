@@ -4,13 +4,11 @@
 #include <memory>
 #include <string>
 
-#include "renderer/cli/check_run.h"
-#include "renderer/cli/check_spec.h"
+#include "renderer/check_run.h"
+#include "renderer/check_spec.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/junit_report.h"
 #include "renderer/cli/render_options.h"
-#include "renderer/figures/compare_still.h"
-#include "renderer/images/image_library.h"
 #include "scenes/atomic_file.h"
 #include "skinning/base/input_error.h"
 #include "skinning/base/timer.h"
@@ -27,12 +25,11 @@ struct CheckCommand {
   std::string junit;
   std::string out = "check_output";
   std::string models;
-  int threads = 0;
+  ProcessOptions process;
   SkinningModel skinning = SkinningModel::kLinearBlend;  // of cases without a "skinning" key
 };
 
 void run_check_command(const CheckCommand& options) {
-  preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer wall;
   const CheckSpec spec = read_check_spec(
       options.spec, options.models.empty() ? std::nullopt : std::optional<fs::path>(options.models),
@@ -41,26 +38,11 @@ void run_check_command(const CheckCommand& options) {
   std::error_code ec;
   if (fs::exists(options.out, ec) && !fs::is_directory(options.out, ec))
     throw InputError("--out " + options.out + ": is not a folder");
-  for (const CheckCase& c : spec.cases) {
-    const bool compare = c.view == CheckCase::View::kCompare;
-    if (c.skinnings.size() > 1) {
-      const int rows = int(c.skinnings.size());
-      check_output_memory(c.settings, skinning_compare_panel_count(rows), rows);
-      continue;
-    }
-    check_output_memory(
-        c.settings,
-        compare ? compare_panel_count(c.compared, c.diff, c.focus != "none", c.reference.method)
-                : 1,
-        compare ? compare_error_panel_count(c.compared, c.reference.method)
-        : c.view == CheckCase::View::kError ? 1
-                                            : 0);
-  }
-  const auto threads = limit_threads(options.threads);
-
-  EmbreeDevice device;
+  const auto threads = limit_threads(options.process.threads);
   const std::vector<CaseResult> results =
-      run_check(spec, {.update = options.update, .out = options.out}, device);
+      run_check(spec, {.update = options.update,
+                       .max_memory_bytes = options.process.max_memory_bytes(),
+                       .out = options.out});
   int failed = 0, updated = 0;
   for (const CaseResult& r : results) {
     // Linear blend skinning is the default (glTF's); any other model is named.
@@ -109,14 +91,12 @@ void add_check_command(CLI::App& app) {
   command->add_option("--models", options->models,
                       "resolve the SPEC's model paths in this folder (instead of its "
                       "model_folder)");
-  command->add_option("--threads", options->threads, "worker threads (0: all cores)")
-      ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
+  add_process_options(*command, options->process);
   command
       ->add_option_function<std::string>(
           "--skinning",
           [options](const std::string& text) {
-            options->skinning = parse_skinning_option(text, false).front();
+            options->skinning = parse_skinning_list(text, "--skinning " + text, false).front();
           },
           "skinning model of the cases without a \"skinning\" key: lbs (default, what glTF "
           "specifies) or dqs; results of cases not under lbs name their model")

@@ -23,7 +23,7 @@ struct InfoOptions {
   int resolution = 0;
   bool smooth_missing_normals = false;
   bool allow_outside_uris = false;
-  int max_input_mb = 1024;
+  std::size_t max_input_bytes = std::size_t{1024} << 20;
 };
 
 std::string part_source(const Part& part, std::size_t index) {
@@ -175,12 +175,13 @@ void add_info_command(CLI::App& app) {
                    "built-in character: segments around the circumference")
       ->check(CLI::Range(3, 1024));
   add_smooth_missing_normals_flag(*command, options->smooth_missing_normals);
-  add_model_load_options(*command, options->allow_outside_uris, options->max_input_mb);
+  add_model_load_options(*command, options->allow_outside_uris, options->max_input_bytes);
   command->callback([options] {
     Character character;
     if (!options->model.empty()) {
       // Textures are checked (format, size, budget), not decoded: info draws nothing.
-      GltfLoadOptions load = gltf_load_options(options->allow_outside_uris, options->max_input_mb);
+      GltfLoadOptions load =
+          gltf_load_options(options->allow_outside_uris, options->max_input_bytes);
       load.decode_texture_pixels = false;
       character = load_gltf(options->model, load);
     } else

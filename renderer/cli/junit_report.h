@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/cli/check_run.h"
+#include "renderer/check_run.h"
 
 namespace skinray::cli {
 

@@ -7,15 +7,11 @@
 #include <CLI/CLI.hpp>
 
 #include "renderer/cli/commands.h"
+#include "renderer/cli/method_help.h"
 #include "skinning/base/input_error.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "skinray: ray-traced comparison of skinned-normal methods (Merry, Marais, Gain 2006).\n"
-      "Methods: exact (eq. 1), eq2 (blended inverse-transpose), eq3 (blend of\n"
-      "inverse-transposes), blended (blended matrix), recomputed (from the posed mesh).\n"
-      "--skinning dqs (dual quaternion skinning, Kavan et al. 2008): exact (the DQS\n"
-      "Jacobian), rotation (blended rotation, what engines do), recomputed."};
+  CLI::App app{skinray::cli::app_description()};
   app.require_subcommand(1);
   skinray::cli::add_info_command(app);
   skinray::cli::add_stats_command(app);

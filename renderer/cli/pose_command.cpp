@@ -20,7 +20,7 @@ namespace skinray::cli {
 namespace {
 
 struct PoseOptions {
-  CharacterOptions character;
+  CharacterRequest character;
   std::string method;
   std::string out;
   bool rest = false;
@@ -65,8 +65,9 @@ void run_pose(const PoseOptions& options) {
     throw InputError("--rest writes the bind pose and its rest normals: --method does not apply");
   if (!options.rest && options.method.empty())
     throw InputError("--method is required (or --rest for the bind pose)");
-  const NormalMethod method =
-      options.rest ? NormalMethod::kExact : method_option(options.method, "--method", skinning);
+  const NormalMethod method = options.rest
+                                  ? NormalMethod::kExact
+                                  : method_for_skinning(options.method, "--method", skinning);
   if (options.tangents && method == NormalMethod::kLimit)
     throw InputError("--tangents: the limit surface has no tangent frame (use another --method)");
   const std::optional<MeshFormat> format = mesh_format_for(options.out);
@@ -74,7 +75,7 @@ void run_pose(const PoseOptions& options) {
   if (options.tangents && *format != MeshFormat::kPly)
     throw InputError(options.out + ": OBJ has no tangent attribute (write .ply for --tangents)");
 
-  CharacterOptions character_options = options.character;
+  CharacterRequest character_options = options.character;
   character_options.textures = false;  // a mesh file holds no texture: none is decoded
   character_options.all_tangents = options.tangents;
   const LoadedCharacter loaded = load_character(character_options);
@@ -129,10 +130,8 @@ void add_pose_command(CLI::App& app) {
       "Write the posed mesh in world space with one method's normals: binary PLY (one vertex\n"
       "and face list for the whole scene) or OBJ (one group per primitive).");
   add_character_options(*command, options->character);
-  command->add_option(
-      "--method", options->method,
-      "normal method (required unless --rest): " + method_list(SkinningModel::kLinearBlend) +
-          "; with --skinning dqs: " + method_list(SkinningModel::kDualQuaternion));
+  command->add_option("--method", options->method,
+                      "normal method (required unless --rest): " + method_choices_text());
   command->add_option("--out", options->out, "output file, .ply or .obj")->required();
   command->add_flag("--rest", options->rest,
                     "write the bind pose instead: each primitive as the file stores it (mesh\n"

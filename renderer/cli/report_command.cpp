@@ -1,350 +1,37 @@
-// skinray report: one folder to share, index.html and its images: what the character is, the
-// comparison still, the errors per joint, over the animation and as distributions, a short
-// turntable, and the statistics as JSON. Written like every other output: the folder appears
-// complete under its name or not at all.
+// skinray report: one folder to share (renderer/report.h).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <set>
-#include <span>
 #include <string>
-#include <vector>
 
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/render_options.h"
-#include "renderer/cli/stats_json.h"
-#include "renderer/cli/turntable_setup.h"
-#include "renderer/figures/compare_still.h"
-#include "renderer/figures/error_charts.h"
-#include "renderer/figures/plot.h"
-#include "renderer/figures/report_page.h"
-#include "renderer/images/image_library.h"
-#include "renderer/images/image_output.h"
-#include "renderer/images/video_output.h"
-#include "renderer/parallel.h"
-#include "renderer/tracing/embree_device.h"
-#include "renderer/tracing/ray_scene.h"
-#include "renderer/turntable/turntable.h"
-#include "scenes/atomic_file.h"
-#include "skinning/angle_error.h"
+#include "renderer/report.h"
+#include "renderer/study_options.h"
 #include "skinning/base/timer.h"
-#include "skinning/error_over_time.h"
-#include "skinning/joint_error_stats.h"
-#include "skinning/posing.h"
 
 namespace skinray::cli {
 
 namespace {
 
-namespace fs = std::filesystem;
-
-constexpr std::size_t kJointsShown = 15;
-constexpr int kOverTimeSamples = 32;
-constexpr int kChartWidth = 560, kChartHeight = 400;
-
 struct ReportCommand {
-  CharacterOptions character;
+  ReportRequest request;
   ReferenceOptions reference;
-  RenderSettings settings;  // the comparison still
-  int turntable_frames = 24;
+  ProcessOptions process;
   std::string turntable_size = "320x240";
-  double fps = 12.0;
-  std::string output = "report";
 };
 
-// A folder this command wrote before (its index.html carries the marker), or an empty one: the
-// only folders a report may replace.
-bool is_earlier_report(const fs::path& folder) {
-  std::ifstream in(folder / "index.html", std::ios::binary);
-  std::string head(256, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(in.gcount()));
-  return head.find(kReportMarker) != std::string::npos;
-}
-
-std::string degrees(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f", value);
-  return text;
-}
-
-std::string percent(double share) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.1f%%", 100.0 * share);
-  return text;
-}
-
-std::size_t joint_count(const Character& character) {
-  std::set<int> joints;
-  for (const Skin& skin : character.skins) joints.insert(skin.joints.begin(), skin.joints.end());
-  return joints.size();
-}
-
-ReportTable whole_character_table(const CharacterErrorStats& stats,
-                                  std::span<const NormalMethod> methods) {
-  ReportTable table;
-  table.header = {"method",   "vs exact: mean",      "p95", "max",
-                  "> 15 deg", "vs recomputed: mean", "p95", "max",
-                  "> 15 deg"};
-  if (stats.has_limit)
-    table.header.insert(table.header.end(), {"vs limit: mean", "p95", "max", "> 15 deg"});
-  table.numeric.assign(table.header.size(), true);
-  table.numeric[0] = false;
-  for (NormalMethod method : methods) {
-    std::vector<std::string>& row = table.rows.emplace_back();
-    row.push_back(std::string(method_name(method)));
-    for (const auto* against : {&stats.vs_exact, &stats.vs_recomputed, &stats.vs_limit}) {
-      if (against == &stats.vs_limit && !stats.has_limit) break;
-      const AngleErrorStats& e = (*against)[method_index(method)];
-      row.insert(row.end(),
-                 {degrees(e.mean_deg), degrees(e.p95_deg), degrees(e.max_deg), percent(e.over15)});
-    }
-  }
-  return table;
-}
-
-// The worst joints first: p95, max and the share above 15 degrees of `ranked` (the method that
-// ranks them: lbs eq2, dqs rotation) against exact, then the p95 of every other method of the
-// model but exact (lbs: eq3, blended, recomputed; dqs: recomputed).
-ReportTable joint_table(const std::vector<JointErrorStats>& joints, NormalMethod ranked,
-                        std::span<const NormalMethod> methods) {
-  ReportTable table;
-  const std::string name(method_name(ranked));
-  table.header = {"joint", "vertices", name + " p95", name + " max", name + " > 15 deg"};
-  for (NormalMethod m : methods)
-    if (m != NormalMethod::kExact && m != ranked)
-      table.header.push_back(std::string(method_name(m)) + " p95");
-  table.numeric.assign(table.header.size(), true);
-  table.numeric[0] = false;
-  for (std::size_t j = 0; j < std::min(kJointsShown, joints.size()); ++j) {
-    const JointErrorStats& joint = joints[j];
-    const auto& e = joint.vs_exact;
-    std::vector<std::string> row = {
-        joint.name, std::to_string(joint.vertices), degrees(e[method_index(ranked)].p95_deg),
-        degrees(e[method_index(ranked)].max_deg), percent(e[method_index(ranked)].over15)};
-    for (NormalMethod m : methods)
-      if (m != NormalMethod::kExact && m != ranked)
-        row.push_back(degrees(e[method_index(m)].p95_deg));
-    table.rows.push_back(std::move(row));
-  }
-  return table;
-}
-
-ReportImage write_chart(const fs::path& folder, const std::string& file, Chart chart,
-                        const std::string& caption) {
-  const std::string svg =
-      encode_charts(std::span(&chart, 1), ChartFormat::kSvg, kChartWidth, kChartHeight);
-  write_file_atomically(folder / file, bytes_of(svg));
-  return {file, caption, kChartWidth, kChartHeight};
-}
-
-// The short turntable: exact beside eq2 and its error, small, the animation played once while
-// the camera turns. Frames go to a scratch folder inside the report's temporary folder and
-// are removed once the GIF is made.
-ReportImage write_turntable_gif(const EmbreeDevice& device, const ReportCommand& options,
-                                const LoadedCharacter& loaded, const PreparedCharacter& prepared,
-                                const fs::path& folder) {
-  TurntableJob job;
-  job.prepared = &prepared;
-  job.animation = loaded.animation;
-  job.skinning = loaded.skinning;
-  job.settings = options.settings;
-  parse_size(options.turntable_size, job.settings.width, job.settings.height);
-  job.settings.auto_size = false;  // --turntable-size: small and fixed
-  job.settings.spp = std::min(job.settings.spp, 4);
-  job.compare = true;
-  const NormalMethod approximation = default_compared_methods(loaded.skinning).front();
-  job.compared = {approximation};
-  job.motion =
-      turntable_motion(loaded, options.character.time.has_value(), options.turntable_frames,
-                       options.settings.framing.azimuth_deg, 360.0f);
-  job.title = loaded.label + ", animation " + loaded.animation_label;
-  if (loaded.skinning != SkinningModel::kLinearBlend)
-    job.title += ", " + std::string(skinning_description(loaded.skinning));
-  job.folder = folder / "frames";
-  for (int k = 0; k < options.turntable_frames; ++k) job.frames.push_back(k);
-  std::error_code ec;
-  if (!fs::create_directory(job.folder, ec) || ec)
-    throw InputError(job.folder.string() + ": cannot create the frames folder: " + ec.message());
-  render_turntable(device, job);
-  std::vector<fs::path> frames;
-  for (int k : job.frames) frames.push_back(frame_path(job.folder, k));
-  write_gif(frames, folder / "turntable.gif", options.fps);
-  fs::remove_all(job.folder);
-  return {"turntable.gif", std::to_string(options.turntable_frames) + " frames: exact, " +
-                               std::string(method_name(approximation)) + " and its error"};
-}
-
-void run_report(const ReportCommand& options) {
-  preload_image_library();  // OpenImageIO loads while the character loads and renders
+void run_report(ReportCommand options) {
   const Timer timer;
-  // Everything is checked before any work and before the folder is made.
-  int gif_width = 0, gif_height = 0;
-  parse_size(options.turntable_size, gif_width, gif_height);
-  const SkinningModel skinning = options.character.skinning;
-  const Reference reference = parse_reference(options.reference);
-  check_mapped_errors(options.settings, reference.method);
-  const bool lbs = skinning == SkinningModel::kLinearBlend;
-  const std::span<const NormalMethod> methods = skinning_methods(skinning);
-  const std::vector<NormalMethod> compared = default_compared_methods(skinning);
-  const std::string ranked(method_name(compared.front()));
-  // The still as `compare` makes it by default: close-ups of the worst visible joint.
-  const int error_panels = compare_error_panel_count(compared, reference.method);
-  const int panels =
-      compare_panel_count(compared, /*diff=*/false, /*close_ups=*/true, reference.method);
-  check_output_memory(options.settings, panels, error_panels);
-  AtomicFolder folder(options.output, is_earlier_report(options.output));
-  const auto threads = limit_threads(options.settings.threads);
-
-  const LoadedCharacter loaded = load_character(options.character);
-  const Character& character = loaded.character;
-  const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
-  const PosedCharacter posed = pose_for_shading(prepared, loaded.animation, loaded.time,
-                                                methods_with_reference(methods, reference),
-                                                skinning, options.settings.shading);
-  const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
-  const fs::path dir = folder.temp_path();
-
-  ReportPage page;
-  page.title = "skinray report: " + loaded.label;
-  if (!lbs) page.title += " (" + std::string(skinning_description(skinning)) + ")";
-  ReportSection& about = page.sections.emplace_back();
-  about.heading = "Character";
-  about.facts = {{"model", loaded.label},
-                 {"source", character.source},
-                 {"animation", loaded.animation_label},
-                 {"time shown", degrees(loaded.time) + " s"},
-                 {"skinning", std::string(skinning_name(skinning)) + " (" +
-                                  std::string(skinning_description(skinning)) + ")"},
-                 {"vertices", std::to_string(stats.vertices)},
-                 {"parts", std::to_string(character.parts.size())},
-                 {"joints", std::to_string(joint_count(character))},
-                 {"error panels against", std::string(method_name(reference.method))},
-                 {"rest normals",
-                  reference.rest_normals == RestNormals::kLimit ? "limit surface" : "authored"}};
-  if (stats.has_limit)
-    about.facts.push_back(
-        {"limit surface", "Loop (OpenSubdiv), " + std::to_string(stats.limit.crease_edges) +
-                              " crease edges, " + std::to_string(stats.limit.excluded()) +
-                              " vertices left out"});
-  about.paragraphs = character.notes;
-  const std::string missing_normals = missing_normals_note(loaded, prepared);
-  if (!missing_normals.empty()) about.paragraphs.push_back(missing_normals.substr(3));
-
-  EmbreeDevice device;
-  const RayScene scene(device, prepared, posed);
-  const RenderSettings settings = with_panel_size(options.settings, posed.bounds);
-  check_output_memory(settings, panels, error_panels);
-  const FrameView view = make_frame_view(posed, settings);
-  const std::string title = loaded.label + "   animation " + loaded.animation_label +
-                            "   t = " + degrees(loaded.time) + " s" + missing_normals +
-                            skinning_title_note(skinning) + reference_note(reference);
-  const CompareStill still = render_compare_still(
-      scene, posed, view, compared, title, settings,
-      {.focus = {FocusRequest::Kind::kAuto}, .skinning = skinning, .reference = reference.method});
-  write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
-  write_file_atomically(
-      dir / "compare.json",
-      bytes_of(compare_document(loaded, posed, stats, still, settings, "compare.png").dump(2) +
-               "\n"));
-  ReportSection& pictures = page.sections.emplace_back();
-  pictures.heading = "Comparison still";
-  pictures.paragraphs = {
-      lbs ? "The exact normal (eq. 1 of Merry, Marais and Gain 2006) beside the approximations "
-            "eq2 and eq3, shaded from the same ray hits, and the angle between each approximation "
-            "and the exact normal per pixel, on one colour scale (the 99th percentile of the pixel "
-            "errors, rounded up)."
-          : "Dual quaternion skinning (Kavan et al. 2008): the exact normal (from the Jacobian of "
-            "the whole DQS map, weight gradients included) beside rotation (the blended rotation, "
-            "what engines do), shaded from the same ray hits, and the angle between them per "
-            "pixel, on one colour scale (the 99th percentile of the pixel errors, rounded up)."};
-  if (still.focus)
-    pictures.paragraphs.push_back(
-        "The second row renders the same panels again as close-ups of " + still.focus->joint +
-        ", the joint whose vertices seen in the full view have the largest " + ranked +
-        " error, from the same eye and with the same lights: the same highlights, larger. The "
-        "full row marks the region.");
-  pictures.images.push_back(
-      {"compare.png", "comparison still", still.layout.image.width, still.layout.image.height});
-
-  ReportSection& numbers = page.sections.emplace_back();
-  numbers.heading = "Whole character";
-  numbers.paragraphs = {
-      "Angle between each method's vertex normals and the exact ones, and "
-      "the posed mesh's own face-averaged normals (recomputed), in degrees."};
-  if (stats.has_limit)
-    numbers.paragraphs.push_back(
-        "vs limit: against the normal of the posed Loop limit surface of the rest mesh (the skin "
-        "weights subdivided with it): a smooth truth where the mesh is coarse. Vertices on "
-        "creases, non-manifold or degenerate are left out.");
-  numbers.tables.push_back(whole_character_table(stats, methods));
-
-  const std::vector<JointErrorStats> joints =
-      joint_error_stats(prepared, posed, methods, compared.front());
-  ReportSection& per_joint = page.sections.emplace_back();
-  per_joint.heading = "Where: the worst joints";
-  per_joint.paragraphs = {
-      "A joint's region is the vertices whose largest skin weight is on it. The " +
-      std::to_string(std::min(kJointsShown, joints.size())) + " of " +
-      std::to_string(joints.size()) + " joints with the largest 95th percentile of " + ranked +
-      "'s angle to the exact normal, degrees."};
-  per_joint.tables.push_back(joint_table(joints, compared.front(), methods));
-
-  ReportSection& distributions = page.sections.emplace_back();
-  distributions.heading = "How much: error distributions";
-  distributions.images.push_back(write_chart(
-      dir, "errors_vs_exact.svg", angle_cdf_chart(prepared, posed, methods, NormalMethod::kExact),
-      "share of vertices under each angle to the exact normal"));
-  distributions.images.push_back(
-      write_chart(dir, "errors_vs_recomputed.svg",
-                  angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed),
-                  "share of vertices under each angle to the posed mesh's own normals"));
-  if (stats.has_limit)
-    distributions.images.push_back(write_chart(
-        dir, "errors_vs_limit.svg", angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit),
-        "share of vertices under each angle to the posed limit surface's normals"));
-
-  std::vector<TimeErrorStats> over_time;
-  if (loaded.animation >= 0) {
-    over_time = error_over_time(prepared, loaded.animation, kOverTimeSamples, methods, tbb_ranges(),
-                                skinning);
-    // recomputed is left out here: at hard edges it is far from exact at every time, and its
-    // curve would flatten the others (lbs: eq2, eq3, blended; dqs: rotation).
-    std::vector<NormalMethod> approximations;
-    for (NormalMethod m : methods)
-      if (m != NormalMethod::kExact && m != NormalMethod::kRecomputed) approximations.push_back(m);
-    ReportSection& when = page.sections.emplace_back();
-    when.heading = "When: over the animation";
-    when.images.push_back(write_chart(
-        dir, "errors_over_time.svg", p95_over_time_chart(over_time, approximations),
-        std::to_string(kOverTimeSamples) + " times over animation " + loaded.animation_label));
-  }
-
-  if (options.turntable_frames > 0) {
-    ReportSection& turntable = page.sections.emplace_back();
-    turntable.heading = "Turntable";
-    turntable.images.push_back(write_turntable_gif(device, options, loaded, prepared, dir));
-  }
-
-  write_file_atomically(
-      dir / "stats.json",
-      bytes_of(stats_document(options.character, loaded, prepared, posed, stats, joints, over_time)
-                   .dump(2) +
-               "\n"));
-  ReportSection& data = page.sections.emplace_back();
-  data.heading = "Data";
-  data.links = {
-      {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32" +
-                         std::string(lbs ? "" : " --skinning dqs") + reference_flags(reference) +
-                         ")"},
-      {"compare.json", "the comparison still's statistics (JSON, as skinray compare writes)"}};
-
-  write_file_atomically(dir / "index.html", bytes_of(report_html(page)));
-  folder.commit();
-  std::printf("wrote %s (open %s in a browser) in %.2f s\n", options.output.c_str(),
-              (fs::path(options.output) / "index.html").c_str(), timer.seconds());
+  ReportRequest& request = options.request;
+  parse_size(options.turntable_size, request.turntable_width, request.turntable_height);
+  request.reference = parse_reference(options.reference);
+  request.max_memory_bytes = options.process.max_memory_bytes();
+  const auto threads = limit_threads(options.process.threads);
+  write_report(request);
+  std::printf("wrote %s (open %s in a browser) in %.2f s\n", request.output.c_str(),
+              (std::filesystem::path(request.output) / "index.html").c_str(), timer.seconds());
 }
 
 }  // namespace
@@ -356,11 +43,12 @@ void add_report_command(CLI::App& app) {
       "A report to share: DIR/index.html with the comparison still, per-joint errors, error "
       "plots, a short turntable GIF and the statistics as JSON. Static HTML, no script, opens "
       "from disk. DIR appears complete or not at all; an earlier report there is replaced.");
-  add_character_options(*command, options->character);
+  add_character_options(*command, options->request.character);
   add_reference_options(*command, options->reference);
-  command->add_option("-o,--output", options->output, "report folder")->capture_default_str();
+  command->add_option("-o,--output", options->request.output, "report folder")
+      ->capture_default_str();
   command
-      ->add_option("--turntable-frames", options->turntable_frames,
+      ->add_option("--turntable-frames", options->request.turntable_frames,
                    "frames of the turntable GIF (0 leaves it out)")
       ->check(CLI::Range(0, 10000))
       ->capture_default_str();
@@ -368,7 +56,7 @@ void add_report_command(CLI::App& app) {
       ->add_option("--turntable-size", options->turntable_size,
                    "panel size of the turntable GIF, WxH")
       ->capture_default_str();
-  add_render_options(*command, options->settings);
+  add_render_options(*command, options->request.settings, options->process);
   command->callback([options] { run_report(*options); });
 }
 

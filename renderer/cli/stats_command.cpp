@@ -14,11 +14,12 @@
 
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
-#include "renderer/cli/stats_json.h"
+#include "renderer/cli/method_help.h"
 #include "renderer/figures/compare_still.h"
 #include "renderer/figures/error_charts.h"
 #include "renderer/figures/plot.h"
 #include "renderer/parallel.h"
+#include "renderer/study_json.h"
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
 #include "skinning/error_over_time.h"
@@ -30,7 +31,7 @@ namespace skinray::cli {
 namespace {
 
 struct StatsOptions {
-  CharacterOptions character;
+  CharacterRequest character;
   ReferenceOptions reference;
   bool json = false;
   bool by_joint = false;
@@ -114,13 +115,13 @@ void run_stats(const StatsOptions& options) {
   const Reference reference = parse_reference(options.reference);
   const NormalMethod rank_by = options.rank_by.empty()
                                    ? default_compared_methods(skinning).front()
-                                   : method_option(options.rank_by, "--rank-by", skinning);
+                                   : method_for_skinning(options.rank_by, "--rank-by", skinning);
   std::optional<ChartFormat> plot;
   if (!options.plot.empty()) {
     plot = plot_format(options.plot);
     const AtomicOutput probe(options.plot);  // throws InputError for a missing or bad folder
   }
-  CharacterOptions character_options = options.character;
+  CharacterRequest character_options = options.character;
   // stats draws nothing: only the normal maps are decoded (mapped.<m>.vs_exact samples them).
   character_options.base_color_textures = false;
   character_options.all_tangents = options.tangents;
@@ -251,11 +252,10 @@ void add_stats_command(CLI::App& app) {
   auto options = std::make_shared<StatsOptions>();
   CLI::App* command = app.add_subcommand(
       "stats",
-      "Angle error of each normal method (lbs: exact, eq2, eq3, blended, recomputed; dqs:\n"
-      "exact, rotation, recomputed) against the exact normal and against the posed mesh's\n"
-      "recomputed normals (and with --reference limit against the posed limit surface): mean,\n"
-      "RMS, 95th percentile and max in degrees, and the share of vertices above 5, 15 and 30\n"
-      "degrees.");
+      "Angle error of each normal method (" + all_methods_text() +
+          ")\nagainst the exact normal and against the posed mesh's recomputed normals (and with\n"
+          "--reference limit against the posed limit surface): mean, RMS, 95th percentile and\n"
+          "max in degrees, and the share of vertices above 5, 15 and 30 degrees.");
   add_character_options(*command, options->character);
   add_reference_options(*command, options->reference);
   command->add_flag(
@@ -281,7 +281,8 @@ void add_stats_command(CLI::App& app) {
   command
       ->add_option("--rank-by", options->rank_by,
                    "with --by-joint: the method whose p95 against exact ranks the joints "
-                   "(default eq2; with --skinning dqs rotation)")
+                   "(default " +
+                       first_compared_text() + ")")
       ->type_name("METHOD");
   command
       ->add_option("--over-time", options->over_time,

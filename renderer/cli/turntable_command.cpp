@@ -15,13 +15,13 @@
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/frame_selection.h"
+#include "renderer/cli/method_help.h"
 #include "renderer/cli/render_options.h"
 #include "renderer/cli/turntable_progress.h"
-#include "renderer/cli/turntable_setup.h"
 #include "renderer/figures/compare_still.h"
-#include "renderer/images/image_library.h"
 #include "renderer/images/video_output.h"
-#include "renderer/tracing/embree_device.h"
+#include "renderer/study.h"
+#include "renderer/study_options.h"
 #include "renderer/tracing/kernel_report.h"
 #include "renderer/turntable/turntable.h"
 #include "renderer/turntable/turntable_assembly.h"
@@ -36,8 +36,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct TurntableCommand {
-  CharacterOptions character;
+  CharacterRequest character;
   RenderSettings settings;
+  ProcessOptions process;
   int frames = 24;
   float orbit_deg = 360.0f;
   std::string method = "exact";
@@ -91,7 +92,6 @@ void run_assembly(const TurntableCommand& options, bool frames_given,
 }
 
 void run_turntable(const TurntableCommand& options, bool frames_given) {
-  preload_image_library();  // OpenImageIO loads while the character loads and renders
   const Timer wall;
   // Checked before any work, so that a missing tool does not cost a whole render.
   std::optional<fs::path> ffmpeg;
@@ -109,7 +109,7 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   if (options.compare)
     job.compared = compared_methods(options.methods, job.skinning);
   else
-    job.method = method_option(options.method, "--method", job.skinning);
+    job.method = method_for_skinning(options.method, "--method", job.skinning);
   job.frames = select_frames({.frame_count = options.frames,
                               .range = options.range,
                               .shard = options.shard,
@@ -119,24 +119,24 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   check_manifest(folder, options.frames);
   check_assembly_path(options.gif, folder);
   check_assembly_path(options.mp4, folder);
+  const auto threads = limit_threads(options.process.threads);
   // One frame traced while the last one is written; the finished frames that wait for the
   // writer (render_turntable) keep within what the limit leaves.
-  const std::size_t spare = check_output_memory(
-      options.settings, 2 * (options.compare ? compare_panel_count(job.compared) : 1),
-      options.compare ? int(job.compared.size()) : 0);
-  job.max_unwritten_bytes = std::min(job.max_unwritten_bytes, spare);
-
-  const auto threads = limit_threads(options.settings.threads);
-
-  const LoadedCharacter loaded = load_character(options.character);
-  const PreparedCharacter prepared = prepare_character(loaded.character, loaded.prepare_options);
-  job.prepared = &prepared;
+  const int panels = options.compare ? compare_panel_count(job.compared) : 1;
+  const Study study({.character = options.character,
+                     .settings = options.settings,
+                     .panels = 2 * panels,
+                     .error_panels = options.compare ? int(job.compared.size()) : 0,
+                     .max_memory_bytes = options.process.max_memory_bytes(),
+                     .still = false});
+  job.max_unwritten_bytes = std::min(job.max_unwritten_bytes, study.spare_memory_bytes());
+  const LoadedCharacter& loaded = study.loaded();
+  job.prepared = &study.prepared();
   job.animation = loaded.animation;
   job.settings = options.settings;
   job.motion = turntable_motion(loaded, options.character.time.has_value(), options.frames,
                                 options.settings.framing.azimuth_deg, options.orbit_deg);
-  job.title = loaded.label + ", animation " + loaded.animation_label +
-              missing_normals_note(loaded, prepared);
+  job.title = loaded.label + ", animation " + loaded.animation_label + study.missing_normals_note();
   if (job.skinning != SkinningModel::kLinearBlend)
     job.title += ", " + std::string(skinning_description(job.skinning));
   job.folder = folder;
@@ -160,16 +160,15 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   job.frames = frames_to_render(folder, job.frames);
   const int skipped = selected - static_cast<int>(job.frames.size());
 
-  EmbreeDevice device;
   std::vector<std::size_t> palette_sizes;
   for (const auto& bones :
        sample_frame_pose(loaded.character, loaded.animation, job.motion.time(0)).part_bones)
     palette_sizes.push_back(bones.size());
-  std::printf("%s\n", kernel_report(device, palette_sizes).c_str());
+  std::printf("%s\n", kernel_report(study.device(), palette_sizes).c_str());
   std::fflush(stdout);  // a job's log shows it before the frames' progress
   TurntableProgress progress(static_cast<int>(job.frames.size()), ::isatty(2) == 1);
   job.on_frame_written = [&progress](int) { progress.frame_done(); };
-  const TurntableResult result = render_turntable(device, job);
+  const TurntableResult result = render_turntable(study.device(), job);
   progress.finish();
   std::printf("%s\n",
               turntable_summary(result.rendered, skipped, result.times, wall.seconds()).c_str());
@@ -213,20 +212,16 @@ void add_turntable_command(CLI::App& app) {
                    "degrees the camera turns over the frames (from --azimuth)")
       ->check(finite_number())
       ->capture_default_str();
-  CLI::Option* method =
-      command
-          ->add_option("--method", options->method,
-                       "exact, eq2, eq3, blended or recomputed; with --skinning dqs: exact, "
-                       "rotation or recomputed")
-          ->capture_default_str();
+  CLI::Option* method = command->add_option("--method", options->method, method_choices_text())
+                            ->capture_default_str();
   CLI::Option* compare = command->add_flag(
       "--compare", options->compare,
       "each frame is the comparison layout (exact, the --methods, their error views)");
   compare->excludes(method);
   command
       ->add_option("--methods", options->methods,
-                   "with --compare: more methods after eq2 and eq3, comma-separated: blended, "
-                   "recomputed (with --skinning dqs: after rotation, recomputed)")
+                   "with --compare: more methods after " + compared_list() +
+                       ", comma-separated: " + addable_list())
       ->delimiter(',')
       ->needs(compare);
   command->add_option("--range", options->range,
@@ -251,7 +246,7 @@ void add_turntable_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("-o,--output", options->output, "folder for the frames (created if needed)")
       ->required();
-  add_render_options(*command, options->settings);
+  add_render_options(*command, options->settings, options->process);
   command->callback(
       [options, command] { run_turntable(*options, command->count("--frames") > 0); });
 }

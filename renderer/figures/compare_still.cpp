@@ -12,11 +12,6 @@
 
 namespace skinray {
 
-std::vector<NormalMethod> default_compared_methods(SkinningModel skinning) {
-  if (skinning == SkinningModel::kDualQuaternion) return {NormalMethod::kRotation};
-  return {NormalMethod::kEq2, NormalMethod::kEq3};
-}
-
 namespace {
 
 std::string shaded_caption(char letter, NormalMethod method,
@@ -206,6 +201,19 @@ std::string versus_reference(NormalMethod reference) {
 std::string error_bar_label(NormalMethod reference) {
   if (reference == NormalMethod::kExact) return ColorBarSpec{}.label;
   return "angle to the " + std::string(method_name(reference)) + " normal (degrees)";
+}
+
+CompareLayout error_view_layout(const PanelImage& panel, NormalMethod method,
+                                NormalMethod reference, const std::string& title,
+                                double error_max_deg, bool automatic_scale) {
+  char caption[160];
+  std::snprintf(caption, sizeof caption, "error of %s%s\nmax %.1f deg, mean %.2f deg",
+                std::string(method_name(method)).c_str(), versus_reference(reference).c_str(),
+                panel.max_deg, panel.mean_deg);
+  const LayoutPanel layout_panel{&panel.image, caption};
+  ColorBarSpec bar{.max_value = float(error_max_deg), .label = error_bar_label(reference)};
+  if (automatic_scale) bar.label += ", automatic scale";
+  return compose_layout(std::span(&layout_panel, 1), title, bar);
 }
 
 SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowInput> rows,

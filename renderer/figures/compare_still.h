@@ -60,10 +60,6 @@ struct CompareStill {
   double trace_seconds = 0.0, shade_seconds = 0.0, focus_seconds = 0.0, layout_seconds = 0.0;
 };
 
-// The methods compared against exact by default: LBS eq2, eq3 (the paper's); DQS rotation.
-std::vector<NormalMethod> default_compared_methods(
-    SkinningModel skinning = SkinningModel::kLinearBlend);
-
 // `compared`: methods other than exact (exact is dropped if listed), in panel order; `posed` must
 // hold exact's normals and each compared method's. `title`: the line above the panels. The
 // error scale is settings.error_max_deg, or with settings.auto_error_max one automatic scale
@@ -88,6 +84,14 @@ std::string versus_reference(NormalMethod reference);
 // The error colour bar's label: ColorBarSpec's ("angle to exact normal (degrees)") against
 // exact, "angle to the limit normal (degrees)" otherwise.
 std::string error_bar_label(NormalMethod reference);
+
+// `render --view error`'s image: the error panel of `method` against `reference` under `title`,
+// captioned "error of eq2" and its max and mean, with a colour bar of 0..error_max_deg below
+// (labelled "automatic scale" when it was chosen from the errors): the map is only readable
+// with its scale.
+CompareLayout error_view_layout(const PanelImage& panel, NormalMethod method,
+                                NormalMethod reference, const std::string& title,
+                                double error_max_deg, bool automatic_scale);
 
 // --- One row per skinning model (compare --skinning lbs,dqs) ---------------------------------
 

@@ -9,23 +9,7 @@
 namespace skinray {
 
 std::array<double, 3> method_colour(NormalMethod method) {
-  switch (method) {
-    case NormalMethod::kExact:
-      return {0.0, 0.0, 0.0};
-    case NormalMethod::kEq2:
-      return {0.84, 0.15, 0.16};
-    case NormalMethod::kEq3:
-      return {1.0, 0.50, 0.05};
-    case NormalMethod::kBlended:
-      return {0.12, 0.47, 0.71};
-    case NormalMethod::kRecomputed:
-      return {0.17, 0.63, 0.17};
-    case NormalMethod::kRotation:
-      return {0.58, 0.40, 0.74};
-    case NormalMethod::kLimit:
-      return {0.55, 0.34, 0.29};
-  }
-  return {0.5, 0.5, 0.5};
+  return method_facts(method).chart_colour;
 }
 
 std::vector<glm::dvec2> angle_cdf_points(std::span<const double> angles_deg, int samples) {

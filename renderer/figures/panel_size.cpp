@@ -14,8 +14,7 @@ double projected_aspect(const Bounds& bounds, const CameraFraming& framing,
   for (float azimuth : azimuths_deg) {
     CameraFraming direction = framing;
     direction.azimuth_deg = azimuth;
-    // Only the camera's axes are used: they do not depend on the distance or the aspect.
-    const Camera camera = frame_camera(bounds.lo, bounds.hi, 1.0f, direction);
+    const CameraAxes camera = camera_axes(direction);
     double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
     for (int corner = 0; corner < 8; ++corner) {
       const glm::vec3 p(corner & 1 ? bounds.hi.x : bounds.lo.x,
@@ -38,6 +37,24 @@ PanelSize auto_panel_size(const Bounds& bounds, const CameraFraming& framing,
   const double height = std::sqrt(double(std::max(pixels, 4)) / aspect);
   auto even = [](double side) { return std::max(2, 2 * int(std::lround(side / 2.0))); };
   return {even(height * aspect), even(height)};
+}
+
+std::size_t max_auto_panel_pixels() {
+  // Sides a = r b and b = sqrt(P / r) round up by at most 1 each: (a + 1)(b + 1) = P + a + b + 1,
+  // and a + b = sqrt(P) (sqrt(r) + 1 / sqrt(r)) is largest at the widest or tallest shape.
+  const double s = std::sqrt(kMaxPanelAspect);
+  const double sides = std::sqrt(double(kAutoPanelPixels)) * (s + 1.0 / s);
+  return std::size_t(kAutoPanelPixels) + std::size_t(std::ceil(sides)) + 1;
+}
+
+RenderSettings sized_settings(const RenderSettings& settings, const Bounds& bounds,
+                              std::span<const float> azimuths_deg) {
+  RenderSettings sized = settings;
+  if (settings.auto_size) {
+    const PanelSize size = auto_panel_size(bounds, settings.framing, azimuths_deg);
+    sized.width = size.width, sized.height = size.height;
+  }
+  return sized;
 }
 
 }  // namespace skinray

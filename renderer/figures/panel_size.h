@@ -2,8 +2,10 @@
 // camera sees them, at a fixed pixel count. Used when the command line has no --size.
 #pragma once
 
+#include <cstddef>
 #include <span>
 
+#include "renderer/tracing/render_settings.h"
 #include "scenes/camera.h"
 #include "skinning/base/bounds.h"
 
@@ -30,5 +32,15 @@ double projected_aspect(const Bounds& bounds, const CameraFraming& framing,
 // it) and at least 2.
 PanelSize auto_panel_size(const Bounds& bounds, const CameraFraming& framing,
                           std::span<const float> azimuths_deg = {}, int pixels = kAutoPanelPixels);
+
+// The most pixels auto_panel_size gives for kAutoPanelPixels at any aspect (the rounding of each
+// side to an even number adds at most one pixel to it): what the output's memory is checked
+// for before the figure's shape is known.
+std::size_t max_auto_panel_pixels();
+
+// `settings` at auto_panel_size(bounds, settings.framing, azimuths_deg) when settings.auto_size,
+// else unchanged: the size of every automatic panel (a still, a turntable).
+RenderSettings sized_settings(const RenderSettings& settings, const Bounds& bounds,
+                              std::span<const float> azimuths_deg = {});
 
 }  // namespace skinray

@@ -102,4 +102,20 @@ Image read_image(const fs::path& path) {
   return image;
 }
 
+void write_image_and_text(const Image& image, const std::filesystem::path& image_path,
+                          std::string_view text, const std::filesystem::path& text_path) {
+  AtomicOutput text_output(text_path);
+  text_output.write(bytes_of(text));
+  AtomicOutput image_output(image_path);
+  image_output.write(encode_image(image, image_path));
+  image_output.commit();
+  try {
+    text_output.commit();
+  } catch (const InputError&) {
+    std::error_code ec;
+    std::filesystem::remove(image_path, ec);
+    throw;
+  }
+}
+
 }  // namespace skinray

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 #include "renderer/images/image.h"
@@ -16,6 +17,12 @@ namespace skinray {
 // leaves nothing new under `path`. Throws InputError naming the path for an unknown extension,
 // a missing or unwritable folder, or a failed write (with the cause, e.g. a full disk).
 void write_image(const Image& image, const std::filesystem::path& path);
+
+// An image and the text that goes with it (a still's JSON) appear together or not at all: both
+// are written whole to their temporary names first, then renamed, the text last; should that
+// rename fail, the new image is taken away again. Throws InputError as write_image does.
+void write_image_and_text(const Image& image, const std::filesystem::path& image_path,
+                          std::string_view text, const std::filesystem::path& text_path);
 
 // The bytes of the file write_image writes (format by the extension of `path`).
 std::vector<unsigned char> encode_image(const Image& image, const std::filesystem::path& path);

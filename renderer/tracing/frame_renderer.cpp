@@ -124,22 +124,21 @@ namespace {
 // is known. Above kMaxDeferredBytes (many samples per pixel) render_panels finds the scale by
 // a pass of the error panels alone instead, tracing twice but bounded in memory.
 constexpr std::size_t kMaxDeferredBytes = std::size_t{256} << 20;
-std::size_t deferred_angle_bytes(const RenderSettings& settings, int error_panels) {
-  return std::size_t(std::max(error_panels, 0)) * settings.width * settings.height * settings.spp *
-         sizeof(float);
+std::size_t deferred_angle_bytes(std::size_t pixels, int spp, int error_panels) {
+  return std::size_t(std::max(error_panels, 0)) * pixels * spp * sizeof(float);
 }
 
 }  // namespace
 
-std::size_t render_working_bytes(const RenderSettings& settings, int threads, int error_panels) {
+std::size_t render_working_bytes(const RenderSettings& settings, std::size_t pixels, int threads,
+                                 int error_panels) {
   const int side = tile_side(settings.spp);
   const std::size_t tiles =
       std::size_t(std::max(threads, 1)) * side * side * settings.spp * FrameHits::kBytesPerSample;
-  const std::size_t angles = deferred_angle_bytes(settings, error_panels);
+  const std::size_t angles = deferred_angle_bytes(pixels, settings.spp, error_panels);
   const std::size_t deferred = settings.auto_error_max && angles <= kMaxDeferredBytes ? angles : 0;
   // Per pixel of each kError panel: its mean angle.
-  const std::size_t values =
-      std::size_t(std::max(error_panels, 0)) * settings.width * settings.height * sizeof(float);
+  const std::size_t values = std::size_t(std::max(error_panels, 0)) * pixels * sizeof(float);
   return tiles + deferred + values;
 }
 
@@ -175,8 +174,10 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
     if (spec.kind == Kind::kError) error_specs.push_back(spec);
   // The colours of the error panels wait for an automatic scale, unless that takes too much
   // memory: then a first pass of the error panels alone finds the scale.
-  const bool defer = settings.auto_error_max &&
-                     deferred_angle_bytes(settings, int(error_specs.size())) <= kMaxDeferredBytes;
+  const bool defer =
+      settings.auto_error_max &&
+      deferred_angle_bytes(std::size_t(settings.width) * settings.height, settings.spp,
+                           int(error_specs.size())) <= kMaxDeferredBytes;
   if (settings.auto_error_max && !defer) {
     RenderSettings fixed = settings;
     fixed.auto_error_max = false;

@@ -81,12 +81,14 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
                              std::span<const PanelSpec> specs,
                              const TileHitsObserver& observe_hits = {});
 
-// Bytes of working memory render_panels needs beyond its output images: one tile's hits per
-// worker thread, each of `error_panels` kError panels' per-pixel angles, and with
-// settings.auto_error_max every sample's angle of those panels while their colours wait for
-// the scale (up to 256 MB; beyond, render_panels finds the scale by a first pass of the error
-// panels alone: the same images, traced twice, in bounded memory).
-std::size_t render_working_bytes(const RenderSettings& settings, int threads, int error_panels = 0);
+// Bytes of working memory render_panels needs beyond its output images of `pixels` pixels each
+// (settings' spp and scale): one tile's hits per worker thread, each of `error_panels` kError
+// panels' per-pixel angles, and with settings.auto_error_max every sample's angle of those
+// panels while their colours wait for the scale (up to 256 MB; beyond, render_panels finds the
+// scale by a first pass of the error panels alone: the same images, traced twice, in bounded
+// memory).
+std::size_t render_working_bytes(const RenderSettings& settings, std::size_t pixels, int threads,
+                                 int error_panels = 0);
 
 // One method's Phong image: render_panels with one kShaded spec.
 Image render_method(const RayScene& scene, const PosedCharacter& posed, const FrameView& view,

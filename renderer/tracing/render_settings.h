@@ -1,5 +1,6 @@
 // Everything that controls a render besides the character and the pose: image size, samples,
-// camera framing, light strengths, Phong coefficients, background, error scale, threads.
+// camera framing, light strengths, Phong coefficients, background, error scale. (How many
+// threads a process uses and how much memory it may take are the command's, not an image's.)
 // The command-line options for it are in renderer/cli/render_options.h.
 #pragma once
 
@@ -53,12 +54,6 @@ struct RenderSettings {
   // honoured by render_turntable and the skinray command (no --size); other calls use width x
   // height.
   bool auto_size = false;
-  // Worker threads (0: all cores). The skinray command caps TBB at this for the whole process
-  // (renderer/parallel.h); library functions do not read it.
-  int threads = 0;
-  // The budget for the output images, checked before any work (the CLI's --max-memory-mb);
-  // 0: half of the physical memory.
-  int max_memory_mb = 0;
 };
 
 }  // namespace skinray

@@ -48,6 +48,22 @@ std::vector<int> frames_to_render(const fs::path& folder, std::span<const int> f
   return missing;
 }
 
+TurntableMotion turntable_motion(const LoadedCharacter& loaded, bool hold_time, int frame_count,
+                                 float azimuth0_deg, float orbit_deg) {
+  TurntableMotion motion;
+  motion.frame_count = frame_count;
+  motion.azimuth0_deg = azimuth0_deg;
+  motion.orbit_deg = orbit_deg;
+  if (loaded.animation >= 0 && !hold_time) {
+    const Animation& animation = loaded.character.animations[loaded.animation];
+    motion.start_time = animation.start_time();
+    motion.end_time = animation.end_time();
+  } else {
+    motion.hold_time = loaded.time;
+  }
+  return motion;
+}
+
 double TurntableMotion::time(int frame) const {
   if (hold_time) return *hold_time;
   return start_time + (end_time - start_time) * frame / frame_count;
@@ -110,13 +126,9 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   for (int k = 0; k < n; ++k) all_times[k] = job.motion.time(k);
   Timer timer;
   const Bounds box = animation_bounds(prepared, job.animation, all_times, job.skinning);
-  RenderSettings settings = job.settings;
-  if (settings.auto_size) {
-    std::vector<float> azimuths(n);
-    for (int k = 0; k < n; ++k) azimuths[k] = job.motion.azimuth_deg(k);
-    const PanelSize size = auto_panel_size(box, settings.framing, azimuths);
-    settings.width = size.width, settings.height = size.height;
-  }
+  std::vector<float> azimuths(n);
+  for (int k = 0; k < n; ++k) azimuths[k] = job.motion.azimuth_deg(k);
+  RenderSettings settings = sized_settings(job.settings, box, azimuths);
   const std::vector<FrameView> views = turntable_views(box, job.motion, settings);
   result.times.posing += timer.lap();
   result.width = settings.width, result.height = settings.height;

@@ -18,6 +18,7 @@
 #include "renderer/tracing/embree_device.h"
 #include "renderer/tracing/frame_renderer.h"
 #include "renderer/tracing/render_settings.h"
+#include "scenes/character_request.h"
 #include "skinning/normal_methods.h"
 #include "skinning/posing.h"
 
@@ -44,6 +45,11 @@ struct TurntableMotion {
   double time(int frame) const;
   float azimuth_deg(int frame) const;
 };
+
+// The motion of `frame_count` frames from `azimuth0_deg`, turning `orbit_deg`: over the whole
+// animation, or holding loaded.time when `hold_time` (the user gave --time) or there is none.
+TurntableMotion turntable_motion(const LoadedCharacter& loaded, bool hold_time, int frame_count,
+                                 float azimuth0_deg, float orbit_deg);
 
 // The union of the posed bounds (posed by `skinning`) at every time in `times` (positions
 // only), so that a camera framed on it keeps the character in the image over the whole

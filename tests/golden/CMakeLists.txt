@@ -4,4 +4,4 @@
 # (see tests/golden/README.md).
 skinray_add_test(golden_tests LABEL golden
   SOURCES golden_test.cpp golden_compare.cpp normal_mapped_model.cpp
-  LIBS skinray_cli skinray_renderer PkgConfig::OIIO nlohmann_json::nlohmann_json)
+  LIBS skinray_renderer PkgConfig::OIIO nlohmann_json::nlohmann_json)

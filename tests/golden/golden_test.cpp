@@ -17,8 +17,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include "renderer/cli/check_run.h"
-#include "renderer/cli/check_spec.h"
+#include "renderer/check_run.h"
+#include "renderer/check_spec.h"
 #include "renderer/figures/compare_still.h"
 #include "renderer/images/image_output.h"
 #include "renderer/tracing/embree_device.h"
@@ -32,12 +32,6 @@
 
 namespace skinray::golden {
 namespace {
-
-using cli::CaseResult;
-using cli::CheckCase;
-using cli::CheckSpec;
-using cli::read_check_spec;
-using cli::run_check;
 
 namespace fs = std::filesystem;
 
@@ -83,7 +77,7 @@ std::unique_ptr<PosedScene> pose_builtin(const std::string& name, const RenderSe
 }
 
 // The cases of `spec_file` (tests/golden/*.json, which `skinray check` runs too) whose names
-// start with `prefix`_, run as `skinray check` runs them (renderer/cli/check_run.h): rendered,
+// start with `prefix`_, run as `skinray check` runs them (renderer/check_run.h): rendered,
 // compared with the goldens, or rewritten where they differ when updating_goldens().
 void expect_matches_goldens(const CheckSpec& spec, const std::string& prefix) {
   CheckSpec mine{.file = spec.file, .cases = {}};
@@ -93,7 +87,7 @@ void expect_matches_goldens(const CheckSpec& spec, const std::string& prefix) {
   // with close-ups (focus) and with difference panels (diff).
   ASSERT_GE(mine.cases.size(), 10u) << spec.file << ": the cases of " << prefix;
   const std::vector<CaseResult> results =
-      run_check(mine, {.update = updating_goldens(), .out = kOutputDir / prefix}, device());
+      run_check(mine, {.update = updating_goldens(), .out = kOutputDir / prefix});
   for (const CaseResult& r : results) {
     EXPECT_TRUE(r.passed) << r.name << ": " << r.message
                           << "; if the change is intended, regenerate (tests/golden/README.md)";

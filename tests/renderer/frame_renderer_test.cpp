@@ -389,8 +389,9 @@ TEST(RenderPanels, WorkingMemoryIsATilePerThreadWhateverTheImage) {
   for (int spp : {1, 4, 64, 256, 1024}) {
     settings.spp = spp;
     // At most 2^14 samples of 46 bytes per worker: 736 KiB, so 1024 threads stay under 1 GB.
-    EXPECT_LE(render_working_bytes(settings, 1), (std::size_t{1} << 14) * 46) << spp;
-    EXPECT_LT(render_working_bytes(settings, 1024), std::size_t{1} << 30) << spp;
+    const std::size_t pixels = std::size_t(settings.width) * settings.height;
+    EXPECT_LE(render_working_bytes(settings, pixels, 1), (std::size_t{1} << 14) * 46) << spp;
+    EXPECT_LT(render_working_bytes(settings, pixels, 1024), std::size_t{1} << 30) << spp;
   }
 }
 

@@ -1,4 +1,4 @@
-#include "renderer/cli/check_spec.h"
+#include "renderer/check_spec.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "renderer/cli/render_options.h"
+#include "renderer/study_options.h"
 #include "scenes/builtin_characters.h"
 #include "skinning/base/input_error.h"
 
-namespace skinray::cli {
+namespace skinray {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -95,19 +95,21 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
   } else if (key == "smooth_missing_normals") {
     c.character.smooth_missing_normals = boolean(v, key, at);
   } else if (key == "skinning") {
-    std::vector<std::string> names;
-    if (v.is_array())
-      for (const json& m : v) names.push_back(text(m, key, at));
-    else
-      names = comma_separated(text(v, key, at));
     try {
-      c.skinnings = skinning_models(names, "skinning " + v.dump(), /*several=*/true);
+      if (v.is_array()) {
+        std::vector<std::string> names;
+        for (const json& m : v) names.push_back(text(m, key, at));
+        c.skinnings = skinning_models(names, "skinning " + v.dump(), /*several=*/true);
+      } else {
+        c.skinnings = parse_skinning_list(text(v, key, at), "skinning " + v.dump(), true);
+      }
     } catch (const InputError& e) {
       at.fail(e.what());
     }
   } else if (key == "method") {
     c.method_key = text(v, key, at);
-    if (!parse_method(c.method_key)) method_option(c.method_key, "method");  // names the choices
+    if (!parse_method(c.method_key))
+      method_for_skinning(c.method_key, "method");  // names the choices
   } else if (key == "view") {
     const std::string view = text(v, key, at);
     if (view == "shaded")
@@ -123,7 +125,7 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
     c.methods_key.clear();
     for (const json& m : v) c.methods_key.push_back(text(m, key, at));
     for (const std::string& name : c.methods_key)
-      if (!parse_method(name)) method_option(name, "methods");  // names the choices
+      if (!parse_method(name)) method_for_skinning(name, "methods");  // names the choices
     c.methods_given = true;
   } else if (key == "title") {
     c.title = text(v, key, at);
@@ -193,7 +195,8 @@ void apply_all(CheckCase& c, const json& keys, const fs::path& folder, const Pla
     if (reserved.count(key)) continue;
     try {
       apply(c, key, value, folder, at);
-    } catch (const InputError& e) {  // method_option and compared_methods do not know the case
+    } catch (
+        const InputError& e) {  // method_for_skinning and compared_methods do not know the case
       if (std::string_view(e.what()).starts_with(at.prefix)) throw;
       at.fail(e.what());
     }
@@ -225,7 +228,7 @@ void resolve_methods(CheckCase& c, const Place& at) {
     const SkinningModel skinning = c.skinnings.front();
     c.reference = parse_reference(c.reference_key);
     check_mapped_errors(c.settings, c.reference.method);
-    c.method = method_option(c.method_key, "method", skinning);
+    c.method = method_for_skinning(c.method_key, "method", skinning);
     if (compare) c.compared = compared_methods(c.methods_key, skinning);
   } catch (const InputError& e) {
     if (std::string_view(e.what()).starts_with(at.prefix)) throw;
@@ -323,4 +326,4 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
   return spec;
 }
 
-}  // namespace skinray::cli
+}  // namespace skinray

@@ -6,15 +6,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "renderer/cli/character_options.h"
 #include "renderer/figures/compare_still.h"
 #include "renderer/tracing/render_settings.h"
+#include "scenes/character_request.h"
 #include "skinning/angle_error.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
 #include "skinning/posing.h"
 
-namespace skinray::cli {
+namespace skinray {
 
 // {"model", "source", "animation", "time", "skinning" ("lbs", "dqs"), "vertices",
 //  "excluded_from_recomputed", "flat_shaded_parts", "flat_shaded_vertices" (left out of every S),
@@ -44,7 +44,7 @@ nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
 // The whole document of `stats --json` (and of the report's stats.json): stats_to_json for every
 // method, plus "scene", "resolution" (built-ins), "fallbacks", "dropped_gradient",
 // "influences_per_vertex", and "joints" / "over_time" when those are not empty.
-nlohmann::ordered_json stats_document(const CharacterOptions& options,
+nlohmann::ordered_json stats_document(const CharacterRequest& options,
                                       const LoadedCharacter& loaded,
                                       const PreparedCharacter& prepared,
                                       const PosedCharacter& posed, const CharacterErrorStats& stats,
@@ -89,4 +89,4 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& loaded,
                                                   const RenderSettings& settings,
                                                   const std::string& image);
 
-}  // namespace skinray::cli
+}  // namespace skinray

@@ -1,4 +1,4 @@
-#include "renderer/cli/check_run.h"
+#include "renderer/check_run.h"
 
 #include <cstdio>
 #include <map>
@@ -6,15 +6,17 @@
 #include <optional>
 #include <tuple>
 
-#include "renderer/cli/render_options.h"
 #include "renderer/figures/compare_still.h"
+#include "renderer/images/image_library.h"
 #include "renderer/images/image_output.h"
+#include "renderer/study.h"
+#include "renderer/study_options.h"
 #include "renderer/tracing/frame_renderer.h"
 #include "renderer/tracing/ray_scene.h"
 #include "skinning/base/timer.h"
 #include "skinning/posing.h"
 
-namespace skinray::cli {
+namespace skinray {
 
 namespace fs = std::filesystem;
 
@@ -25,7 +27,7 @@ namespace {
 std::tuple<std::string, std::string, std::string, std::optional<double>, int, bool, bool, bool,
            std::vector<SkinningModel>, NormalMethod, RestNormals, bool>
 pose_key(const CheckCase& c) {
-  const CharacterOptions& o = c.character;
+  const CharacterRequest& o = c.character;
   return {o.model,
           o.scene,
           o.anim,
@@ -75,46 +77,48 @@ std::string compare_title(const CheckCase& c, const LoadedCharacter& loaded) {
   return c.skinnings.size() == 1 ? title + skinning_title_note(c.skinnings.front()) : title;
 }
 
-// A compare case of several skinning models: each posed, one row each, one camera framed on
-// all of them (as `compare --skinning lbs,dqs`).
-Image render_skinnings_case(const CheckCase& c, const LoadedCharacter& loaded,
-                            const PreparedCharacter& prepared, const EmbreeDevice& device) {
-  std::vector<PosedCharacter> posed;
-  Bounds bounds;
-  for (SkinningModel m : c.skinnings) {
-    posed.push_back(pose_for_shading(prepared, loaded.animation, loaded.time, skinning_methods(m),
-                                     m, c.settings.shading));
-    bounds.extend(posed.back().bounds);
-  }
-  std::vector<std::unique_ptr<RayScene>> scenes;
+// The study of the cases that pose alike (pose_key): their character, reference and poses, one
+// per skinning model of the first case. The output's memory is checked per case, before any
+// case renders (run_check).
+StudyRequest group_request(const CheckCase& first) {
+  StudyRequest request;
+  request.character = first.character;
+  request.character.skinnings = first.skinnings;
+  request.character.skinning = first.skinnings.front();
+  request.reference = first.reference;
+  request.settings = first.settings;  // the shading the poses are made for (normal maps)
+  request.panels = 0;
+  return request;
+}
+
+// A compare case of several skinning models: one row per model, one camera framed on every pose
+// (as `compare --skinning lbs,dqs`).
+Image render_skinnings_case(const CheckCase& c, const Study& study) {
   std::vector<SkinningRowInput> rows;
-  for (std::size_t r = 0; r < posed.size(); ++r) {
-    scenes.push_back(std::make_unique<RayScene>(device, prepared, posed[r]));
-    rows.push_back({c.skinnings[r], scenes.back().get(), &posed[r]});
+  Bounds bounds;
+  for (const StudyPose& pose : study.poses()) {
+    rows.push_back({pose.skinning, pose.scene.get(), &pose.posed});
+    bounds.extend(pose.posed.bounds);
   }
   const FrameView view = make_frame_view(bounds, c.settings);
   return std::move(
-      render_skinning_compare_still(rows, view, compare_title(c, loaded), c.settings).layout.image);
+      render_skinning_compare_still(rows, view, compare_title(c, study.loaded()), c.settings)
+          .layout.image);
 }
 
 // The images of the cases `indices` (all posing alike), in that order.
-std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::size_t>& indices,
-                                const EmbreeDevice& device) {
+std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::size_t>& indices) {
   const CheckCase& first = spec.cases[indices.front()];
-  const LoadedCharacter loaded = load_character(first.character);
-  const PreparedCharacter prepared = prepare_for_reference(loaded, first.reference);
+  const Study study(group_request(first));
   std::vector<Image> images(indices.size());
   if (first.skinnings.size() > 1) {  // compare cases only (read_check_spec)
     for (std::size_t i = 0; i < indices.size(); ++i)
-      images[i] = render_skinnings_case(spec.cases[indices[i]], loaded, prepared, device);
+      images[i] = render_skinnings_case(spec.cases[indices[i]], study);
     return images;
   }
   const SkinningModel skinning = first.skinnings.front();
-  const PosedCharacter posed =
-      pose_for_shading(prepared, loaded.animation, loaded.time,
-                       methods_with_reference(skinning_methods(skinning), first.reference),
-                       skinning, first.settings.shading);
-  const RayScene scene(device, prepared, posed);
+  const PosedCharacter& posed = study.pose().posed;
+  const RayScene& scene = *study.pose().scene;
   std::vector<bool> done(indices.size(), false);
   for (std::size_t i = 0; i < indices.size(); ++i) {
     if (done[i]) continue;
@@ -122,12 +126,13 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
     const FrameView view = make_frame_view(posed, c.settings);
     if (c.view == CheckCase::View::kCompare) {
       const CompareStillOptions options{.diff = c.diff,
-                                        .focus = focus_request(c.focus, prepared, "focus"),
+                                        .focus = focus_request(c.focus, study.prepared(), "focus"),
                                         .skinning = skinning,
                                         .reference = first.reference.method};
-      images[i] = std::move(render_compare_still(scene, posed, view, c.compared,
-                                                 compare_title(c, loaded), c.settings, options)
-                                .layout.image);
+      images[i] =
+          std::move(render_compare_still(scene, posed, view, c.compared,
+                                         compare_title(c, study.loaded()), c.settings, options)
+                        .layout.image);
       done[i] = true;
       continue;
     }
@@ -216,8 +221,26 @@ CaseResult check_case(const CheckCase& c, const Image& image, const CheckOptions
 
 }  // namespace
 
-std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& options,
-                                  const EmbreeDevice& device) {
+std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& options) {
+  preload_image_library();  // OpenImageIO loads while the characters load and render
+  // Each case's images fit in memory, before anything is loaded.
+  for (const CheckCase& c : spec.cases) {
+    const bool compare = c.view == CheckCase::View::kCompare;
+    if (c.skinnings.size() > 1) {
+      const int rows = int(c.skinnings.size());
+      check_output_memory(c.settings, skinning_compare_panel_count(rows), rows,
+                          options.max_memory_bytes);
+      continue;
+    }
+    check_output_memory(
+        c.settings,
+        compare ? compare_panel_count(c.compared, c.diff, c.focus != "none", c.reference.method)
+                : 1,
+        compare ? compare_error_panel_count(c.compared, c.reference.method)
+        : c.view == CheckCase::View::kError ? 1
+                                            : 0,
+        options.max_memory_bytes);
+  }
   // Groups in the order of their first case, so that a character is loaded once.
   std::vector<std::vector<std::size_t>> groups;
   std::map<decltype(pose_key(spec.cases[0])), std::size_t> group_of;
@@ -250,7 +273,7 @@ std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& opt
   std::vector<CaseResult> results(spec.cases.size());
   for (const std::vector<std::size_t>& group : groups) {
     const Timer timer;
-    const std::vector<Image> images = render_group(spec, group, device);
+    const std::vector<Image> images = render_group(spec, group);
     const double render_share = timer.seconds() / double(group.size());
     for (std::size_t k = 0; k < group.size(); ++k) {
       const Timer compare_timer;
@@ -261,4 +284,4 @@ std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& opt
   return results;
 }
 
-}  // namespace skinray::cli
+}  // namespace skinray

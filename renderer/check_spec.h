@@ -9,16 +9,17 @@
 #include <string>
 #include <vector>
 
-#include "renderer/cli/character_options.h"
 #include "renderer/images/image_compare.h"
 #include "renderer/tracing/render_settings.h"
+#include "scenes/character_request.h"
+#include "scenes/reference.h"
 #include "skinning/normal_methods.h"
 
-namespace skinray::cli {
+namespace skinray {
 
 struct CheckCase {
   std::string name;
-  CharacterOptions character;  // model: resolved against the SPEC's folder
+  CharacterRequest character;  // model: resolved against the SPEC's folder
   enum class View { kShaded, kError, kCompare } view = View::kShaded;
   // How the character is posed: one model; compare may give several (one row per model:
   // render_skinning_compare_still).
@@ -77,4 +78,4 @@ CheckSpec read_check_spec(const std::filesystem::path& file,
                           const std::optional<std::filesystem::path>& model_folder = {},
                           SkinningModel skinning = SkinningModel::kLinearBlend);
 
-}  // namespace skinray::cli
+}  // namespace skinray

@@ -1,11 +1,11 @@
-#include "renderer/cli/stats_json.h"
+#include "renderer/study_json.h"
 
 #include <array>
 #include <string>
 
 #include "scenes/builtin_characters.h"
 
-namespace skinray::cli {
+namespace skinray {
 
 nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& s) {
   return {{"count", s.count},     {"mean_deg", s.mean_deg}, {"rms_deg", s.rms_deg},
@@ -106,7 +106,7 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
   return doc;
 }
 
-nlohmann::ordered_json stats_document(const CharacterOptions& options,
+nlohmann::ordered_json stats_document(const CharacterRequest& options,
                                       const LoadedCharacter& loaded,
                                       const PreparedCharacter& prepared,
                                       const PosedCharacter& posed, const CharacterErrorStats& stats,
@@ -242,4 +242,4 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& first,
   return doc;
 }
 
-}  // namespace skinray::cli
+}  // namespace skinray

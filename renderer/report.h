@@ -1,0 +1,33 @@
+// `skinray report`: one folder to share. index.html (static HTML, no script, nothing from the
+// network) with the character's facts and loading notes, the comparison still as `compare`
+// makes it by default (close-ups of the worst visible joint), the whole-character and per-joint
+// error tables, the error distributions and (with an animation) the p95 over time as SVG charts,
+// a short turntable GIF and the statistics as JSON (stats.json, compare.json).
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include "renderer/tracing/render_settings.h"
+#include "scenes/character_request.h"
+#include "scenes/reference.h"
+
+namespace skinray {
+
+struct ReportRequest {
+  CharacterRequest character;
+  Reference reference;
+  RenderSettings settings;                            // the comparison still's
+  int turntable_frames = 24;                          // 0 leaves the GIF out
+  int turntable_width = 320, turntable_height = 240;  // each panel of the GIF
+  double fps = 12.0;
+  std::string output = "report";     // the folder
+  std::size_t max_memory_bytes = 0;  // the still's images (Study); 0: half of the physical memory
+};
+
+// Writes the report's folder: complete under `output` or not at all (AtomicFolder); an earlier
+// report under that name is replaced in one step, and any other non-empty folder is refused.
+// Throws InputError (before any work for a bad folder or an output too large for memory).
+void write_report(const ReportRequest& request);
+
+}  // namespace skinray

@@ -1,0 +1,101 @@
+#include "scenes/character_request.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "scenes/builtin_characters.h"
+#include "skinning/animation.h"
+#include "skinning/base/input_error.h"
+#include "skinning/posing.h"
+
+namespace skinray {
+
+GltfLoadOptions gltf_load_options(bool allow_outside_uris, std::size_t max_input_bytes) {
+  GltfLoadOptions options;
+  options.allow_outside_uris = allow_outside_uris;
+  options.max_input_bytes = max_input_bytes;
+  return options;
+}
+
+namespace {
+
+int resolve_animation(const Character& character, const std::string& anim) {
+  if (character.animations.empty()) {
+    if (!anim.empty())
+      throw InputError(character.source + ": --anim " + anim + ": the file has no animations");
+    return -1;
+  }
+  if (anim.empty()) return 0;
+  for (std::size_t i = 0; i < character.animations.size(); ++i)
+    if (character.animations[i].name == anim) return static_cast<int>(i);
+  char* end = nullptr;
+  const long index = std::strtol(anim.c_str(), &end, 10);
+  if (end != anim.c_str() && *end == '\0' && index >= 0 &&
+      index < static_cast<long>(character.animations.size()))
+    return static_cast<int>(index);
+  std::ostringstream message;
+  message << character.source << ": no animation '" << anim << "'; it has";
+  for (std::size_t i = 0; i < character.animations.size(); ++i)
+    message << (i ? ", " : " ") << i << " '" << character.animations[i].name << "'";
+  throw InputError(message.str());
+}
+
+}  // namespace
+
+LoadedCharacter load_character(const CharacterRequest& request) {
+  LoadedCharacter loaded;
+  if (!request.model.empty()) {
+    GltfLoadOptions load = gltf_load_options(request.allow_outside_uris, request.max_input_bytes);
+    load.load_textures = request.textures;
+    load.load_base_color_textures = request.base_color_textures;
+    if (request.all_tangents) load.tangents = TangentGeneration::kTextured;
+    loaded.character = load_gltf(request.model, load);
+    loaded.label = std::filesystem::path(request.model).filename().string();
+  } else {
+    const std::string name =
+        request.scene.empty() ? std::string(kDefaultBuiltinCharacter) : request.scene;
+    loaded.character = make_builtin_character(
+        name, request.resolution > 0 ? request.resolution : kDefaultBuiltinResolution,
+        {.bumps = request.bumps});
+    loaded.label = name;
+  }
+  loaded.prepare_options.smooth_missing_normals = request.smooth_missing_normals;
+  loaded.skinning = request.skinning;
+  unweld_flat_shaded_parts(loaded.character, loaded.prepare_options);
+  const Character& character = loaded.character;
+  loaded.animation = resolve_animation(character, request.anim);
+  if (loaded.animation < 0) {
+    loaded.animation_label = "(none)";
+    if (request.time && *request.time != 0.0)
+      throw InputError(character.source + ": --time given but there is no animation");
+    return loaded;
+  }
+  const Animation& animation = character.animations[loaded.animation];
+  loaded.animation_label =
+      animation.name.empty() ? "#" + std::to_string(loaded.animation) : animation.name;
+  if (request.time) {
+    if (!std::isfinite(*request.time))
+      throw InputError("--time must be a finite number of seconds");
+    // Key times are floats: allow their rounding at the ends.
+    const double slack = 1e-6 * std::max(1.0, std::abs(animation.end_time()));
+    if (*request.time < animation.start_time() - slack ||
+        *request.time > animation.end_time() + slack) {
+      std::ostringstream message;
+      message << character.source << ": --time " << *request.time << " is outside animation '"
+              << loaded.animation_label << "' (" << animation.start_time() << " to "
+              << animation.end_time() << " s)";
+      throw InputError(message.str());
+    }
+    loaded.time = *request.time;
+  } else if (character.showcase_time && (request.anim.empty() || loaded.animation == 0)) {
+    loaded.time = *character.showcase_time;
+  } else {
+    loaded.time = most_bent_time(character, loaded.animation);
+  }
+  return loaded;
+}
+
+}  // namespace skinray

@@ -1,0 +1,59 @@
+// Which character a command works on ([MODEL | --scene NAME]), which animation and time, how it
+// is skinned; and loading it. Filled by the command line (renderer/cli/character_options.h) or
+// by a `check` SPEC case; no option parsing here.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scenes/gltf_loader.h"
+#include "skinning/character.h"
+#include "skinning/normal_methods.h"
+#include "skinning/rest_preparation.h"
+
+namespace skinray {
+
+struct CharacterRequest {
+  std::string model;                    // glTF path; empty: built-in
+  std::string scene;                    // built-in name; empty with no model: the default built-in
+  std::string anim;                     // index or name; empty: the first animation
+  std::optional<double> time;           // seconds; none: the character's showcase (most bent) time
+  int resolution = 0;                   // built-in tessellation; 0: the default
+  bool bumps = false;                   // built-in: with its normal map of bumps
+  bool smooth_missing_normals = false;  // glTF primitives without NORMAL: smooth, not flat
+  bool allow_outside_uris = false;      // buffer/image URIs may leave the model's folder
+  std::size_t max_input_bytes = std::size_t{1024} << 20;  // most decoded data a model may produce
+  bool textures = true;  // decode the textures; false for commands that draw nothing (stats, pose)
+  bool base_color_textures = true;  // with textures: false decodes the normal maps only (stats)
+  // Generate MikkTSpace tangents for every primitive with NORMAL and UVs, not only those with
+  // a normal map (pose --tangents).
+  bool all_tangents = false;
+  // How the rest positions are posed (glTF: linear blend). `skinnings` holds every model asked
+  // for (compare takes a list, "lbs,dqs"); `skinning` is the first.
+  SkinningModel skinning = SkinningModel::kLinearBlend;
+  std::vector<SkinningModel> skinnings = {SkinningModel::kLinearBlend};
+};
+
+// The loader's options for a request's file: its URI rule and input budget.
+GltfLoadOptions gltf_load_options(bool allow_outside_uris, std::size_t max_input_bytes);
+
+struct LoadedCharacter {
+  Character character;
+  int animation = -1;              // -1: the character has no animation (rest pose)
+  double time = 0.0;               // resolved time in seconds
+  std::string label;               // "arm", "CesiumMan.glb"
+  std::string animation_label;     // "bend", "#0", "(none)"
+  PrepareOptions prepare_options;  // for prepare_character (--smooth-missing-normals)
+  SkinningModel skinning = SkinningModel::kLinearBlend;  // request.skinning
+};
+
+// Loads the built-in or the file and resolves the animation and the time. Throws InputError with
+// a clear message (unknown scene, unknown animation, time outside the animation, bad file).
+// Flat-shaded parts (glTF primitives without NORMAL) get one vertex per triangle corner in
+// `character`, so that texture coordinates and mesh export index the prepared vertices.
+LoadedCharacter load_character(const CharacterRequest& request);
+
+}  // namespace skinray
