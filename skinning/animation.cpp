@@ -4,32 +4,37 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <utility>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 namespace skinray {
 
-double Animation::start_time() const {
+namespace {
+
+// The first and the last key time over all channels ({0, 0} when none).
+std::pair<double, double> key_range(const Animation& animation) {
   bool any = false;
-  double first = 0.0;
-  for (const AnimationChannel& channel : channels) {
+  double first = 0.0, last = 0.0;
+  for (const AnimationChannel& channel : animation.channels) {
     if (channel.times.empty()) continue;
-    first = any ? std::min(first, double(channel.times.front())) : double(channel.times.front());
+    const double front = channel.times.front(), back = channel.times.back();
+    first = any ? std::min(first, front) : front;
+    last = any ? std::max(last, back) : back;
     any = true;
   }
-  return first;
+  return {first, last};
+}
+
+}  // namespace
+
+double Animation::start_time() const {
+  return key_range(*this).first;
 }
 
 double Animation::end_time() const {
-  bool any = false;
-  double last = 0.0;
-  for (const AnimationChannel& channel : channels) {
-    if (channel.times.empty()) continue;
-    last = any ? std::max(last, double(channel.times.back())) : double(channel.times.back());
-    any = true;
-  }
-  return last;
+  return key_range(*this).second;
 }
 
 namespace {

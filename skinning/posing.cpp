@@ -235,20 +235,23 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
     job.bone_normals = pose.part_bone_normals.at(p);
     job.skinning = pose.skinning;
     if (dual_quaternion) job.bone_dqs = pose.part_bone_dqs.at(p);
+    // The positions are skinned once, by the frame's first job: with exact's normals when it is
+    // asked for (exact writes the positions it skins), else with the first method's; each later
+    // job writes its method's normals only.
     job.out_x = relative.x, job.out_y = relative.y, job.out_z = relative.z;
-    job.method = NormalMethod::kRecomputed;
     std::string why;
     if (!job.Validate(&why))
       throw InputError(part_label(*prepared.character, p) + ": cannot be posed: " + why);
     const bool part_tangents = tangents && !mesh.tangent_c.empty() && !mesh.flat_shaded;
     bool positions_done = false;
     for (NormalMethod m : kAllMethods) {
-      if (!want[method_index(m)] || m == NormalMethod::kRecomputed || m == NormalMethod::kLimit ||
+      if (!want[method_index(m)] || method_facts(m).source != NormalSource::kSkinningLoop ||
           mesh.flat_shaded)
         continue;
       Vec3Soa& normals = posed.normals[method_index(m)];
       normals.resize(n);
       job.method = m;
+      if (positions_done) job.out_x = job.out_y = job.out_z = {};
       job.out_nx = normals.x, job.out_ny = normals.y, job.out_nz = normals.z;
       if (part_tangents) {
         Vec3Soa& t = posed.tangents[method_index(m)];
@@ -275,8 +278,8 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       }
     }
     job.out_tx = job.out_ty = job.out_tz = {};
-    if (!positions_done) {
-      job.method = NormalMethod::kRecomputed;  // positions only
+    job.out_nx = job.out_ny = job.out_nz = {};
+    if (!positions_done) {  // no per-vertex method: positions only
       SkinningCounters counters;
       run_job(job, parallel, &counters);
     }
@@ -289,7 +292,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       Vec3Soa& normals = posed.normals[limit];
       normals.resize(n);
       job.SetRest(prepared.limit_parts.at(p));
-      job.method = NormalMethod::kExact;
+      job.method = NormalMethod::kExact;  // writes the positions it skins
       job.out_x = limit_positions.x, job.out_y = limit_positions.y, job.out_z = limit_positions.z;
       job.out_nx = normals.x, job.out_ny = normals.y, job.out_nz = normals.z;
       if (!job.Validate(&why))

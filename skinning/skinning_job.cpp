@@ -128,7 +128,10 @@ std::size_t posed_tangents(const KernelArgs& args, const TangentArgs& out, Skinn
       const kernel::Vec3<float> rest{args.x[v], args.y[v], args.z[v]};
       const kernel::Vec3<float> rest_n{args.nx[v], args.ny[v], args.nz[v]};
       const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
-      const kernel::Vec3<float> p{args.ox[v], args.oy[v], args.oz[v]};
+      // The posed position (only exact's tangent reads it; exact jobs always write it).
+      const kernel::Vec3<float> p = args.ox
+                                        ? kernel::Vec3<float>{args.ox[v], args.oy[v], args.oz[v]}
+                                        : Model::position(sums, rest);
       const kernel::Vec3<float> t = Model::tangent(sums, rest, p, rest_n, out.c[v], out.d[v]);
       const glm::vec3 normal(args.onx[v], args.ony[v], args.onz[v]);
       glm::vec3 tangent;
@@ -215,28 +218,36 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
     return false;
   };
   const std::size_t n = vertex_count;
-  if (method != NormalMethod::kRecomputed && !skinning_has_method(skinning, method))
+  const bool positions = !out_x.empty() || !out_y.empty() || !out_z.empty();
+  const bool normals = !out_nx.empty() || !out_ny.empty() || !out_nz.empty();
+  if (!positions && !normals) return fail("no outputs: give positions, normals or both");
+  if (normals && !skinning_has_method(skinning, method))
     return fail(std::string(method_name(method)) + " is not a method of " +
                 std::string(skinning_description(skinning)));
+  if (normals && method_facts(method).source != NormalSource::kSkinningLoop)
+    return fail(std::string(method_name(method)) +
+                " normals and tangents come from the posed mesh, not the loop");
+  if (normals && !positions && !kernel::kernel_has_normals_only(method))
+    return fail(std::string(method_name(method)) +
+                " writes the positions it skins: give out_x, out_y, out_z");
   if (influence_count < 1 || influence_count > kMaxInfluences)
     return fail("influence_count " + std::to_string(influence_count) + " is outside 1..8");
   const std::size_t slots = n * static_cast<std::size_t>(influence_count);
   if (bones.empty()) return fail("no bones");
   if (rest_x.size() != n || rest_y.size() != n || rest_z.size() != n)
     return fail("rest positions are not vertex_count long");
-  if (out_x.size() != n || out_y.size() != n || out_z.size() != n)
+  if (positions && (out_x.size() != n || out_y.size() != n || out_z.size() != n))
     return fail("output positions are not vertex_count long");
   if (joint.size() != slots || weight.size() != slots)
     return fail("joint/weight spans are not influence_count * vertex_count long");
-  if (method != NormalMethod::kRecomputed) {
+  if (normals) {
     if (rest_nx.size() != n || rest_ny.size() != n || rest_nz.size() != n)
       return fail("rest normals are not vertex_count long");
     if (out_nx.size() != n || out_ny.size() != n || out_nz.size() != n)
       return fail("output normals are not vertex_count long");
   }
   if (!out_tx.empty() || !out_ty.empty() || !out_tz.empty()) {
-    if (method == NormalMethod::kRecomputed)
-      return fail("recomputed tangents come from the posed mesh, not the loop");
+    if (!normals) return fail("tangents need the normal outputs");
     if (out_tx.size() != n || out_ty.size() != n || out_tz.size() != n)
       return fail("output tangents are not vertex_count long");
     if (rest_tc.size() != n || rest_td.size() != n)
@@ -252,19 +263,19 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
   }
   const std::size_t gradient_slots =
       n * static_cast<std::size_t>(gradient_slot_count(influence_count, implied_last_gradient));
-  if (method == NormalMethod::kExact &&
+  if (normals && method == NormalMethod::kExact &&
       (grad_t1.size() != gradient_slots || grad_t2.size() != gradient_slots))
     return fail(implied_last_gradient
                     ? "gradient spans are not (influence_count - 1) * vertex_count long"
                     : "gradient spans are not influence_count * vertex_count long");
-  if (method == NormalMethod::kEq3 && bone_normals.size() != bones.size())
+  if (normals && method == NormalMethod::kEq3 && bone_normals.size() != bones.size())
     return fail("eq3 needs one bone normal matrix per bone");
   const bool dual_quaternion = skinning == SkinningModel::kDualQuaternion;
   if (dual_quaternion && bone_dqs.size() != bones.size())
     return fail("dual quaternion skinning needs one bone dual quaternion per bone");
   for (const BoneMatrix& m : bones)
     if (!finite_matrix(&m.row[0].x, 12)) return fail("a bone matrix is not finite");
-  if (method == NormalMethod::kEq3)
+  if (normals && method == NormalMethod::kEq3)
     for (const BoneNormalMatrix& m : bone_normals)
       if (!finite_matrix(&m.inverse_transpose[0].x, 9))
         return fail("a bone normal matrix is not finite");
@@ -301,7 +312,7 @@ bool SkinningJob::Run(SkinningCounters* counters) const {
 
 bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* counters) const {
   if (!validate_job(*this, begin, end, nullptr)) return false;
-  const bool normals = method != NormalMethod::kRecomputed;
+  const bool positions = !out_x.empty(), normals = !out_nx.empty();
   // The kernel writes the tangents where it can (exact LBS) unless the scalar pass runs anyway
   // for the normal-map cofactor; the scalar pass then redoes only those it left at zero.
   const bool kernel_tangents =
@@ -319,11 +330,11 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
       normals ? rest_nz.data() : nullptr,
       joint.data(),
       weight.data(),
-      method == NormalMethod::kExact ? grad_t1.data() : nullptr,
-      method == NormalMethod::kExact ? grad_t2.data() : nullptr,
-      out_x.data(),
-      out_y.data(),
-      out_z.data(),
+      normals && method == NormalMethod::kExact ? grad_t1.data() : nullptr,
+      normals && method == NormalMethod::kExact ? grad_t2.data() : nullptr,
+      positions ? out_x.data() : nullptr,
+      positions ? out_y.data() : nullptr,
+      positions ? out_z.data() : nullptr,
       normals ? out_nx.data() : nullptr,
       normals ? out_ny.data() : nullptr,
       normals ? out_nz.data() : nullptr,

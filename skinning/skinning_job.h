@@ -57,9 +57,11 @@ struct SkinningCounters {
 };
 
 struct SkinningJob {
-  // Linear blend (the positions glTF specifies) or dual quaternion skinning. The method must be
-  // one of the model's (skinning_has_method), or kRecomputed: positions only (normals untouched).
+  // Linear blend (the positions glTF specifies) or dual quaternion skinning.
   SkinningModel skinning = SkinningModel::kLinearBlend;
+  // The method of the normal outputs: one of the model's that the loop computes per vertex
+  // (NormalSource::kSkinningLoop: exact, eq2, eq3, blended; exact, rotation). Not read when the
+  // job has no normal outputs.
   NormalMethod method = NormalMethod::kExact;
   // Which loop runs (cpu_features.h): kAuto picks by CPU and palette size; any other value
   // forces that kernel, and Validate() fails where the CPU or the palette does not allow it.
@@ -82,7 +84,12 @@ struct SkinningJob {
   std::span<const float> weight, grad_t1, grad_t2;  // grad_* needed for kExact only
   bool implied_last_gradient = false;
 
-  // Outputs, vertex_count long: posed positions (relative to the frame origin), unit normals.
+  // Outputs, each vertex_count long or empty: posed positions (relative to the frame origin)
+  // and unit normals, at least one of the two. Without normals the job skins positions only
+  // (what recomputed and the limit reference start from: their normals come from elsewhere,
+  // posing.h). Without positions it writes normals only: for the methods a frame poses after
+  // the first, on the positions an earlier job wrote (every method but exact, which writes the
+  // positions it skins).
   std::span<float> out_x, out_y, out_z;
   std::span<float> out_nx, out_ny, out_nz;
 
@@ -91,7 +98,8 @@ struct SkinningJob {
   // The posed tangent is the method's (exact J t; eq2, eq3 and blended A t; rotation the
   // blended rotation of S t) orthonormalized against the method's posed normal, so that with
   // the rest handedness w, B = w (N x T) completes the frame. All empty: no tangents, and the
-  // loop runs exactly as without them. Not for kRecomputed (posing.h generates those).
+  // loop runs exactly as without them. They need the normal outputs (recomputed's come from
+  // posing.h).
   std::span<const float> rest_tc, rest_td;
   std::span<float> out_tx, out_ty, out_tz;
 

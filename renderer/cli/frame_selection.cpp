@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <optional>
 #include <string_view>
+#include <utility>
 
 #include "skinning/base/input_error.h"
 
@@ -18,6 +19,16 @@ std::optional<int> parse_count(std::string_view text) {
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (text.empty() || ec != std::errc() || ptr != end || value < 0) return std::nullopt;
   return value;
+}
+
+// "A<sep>B" (e.g. "0-11" with '-', "1/4" with '/'): two whole non-negative numbers, or nullopt.
+std::optional<std::pair<int, int>> parse_pair(std::string_view text, char separator) {
+  const std::size_t at = text.find(separator);
+  if (at == std::string_view::npos) return std::nullopt;
+  const std::optional<int> a = parse_count(text.substr(0, at));
+  const std::optional<int> b = parse_count(text.substr(at + 1));
+  if (!a || !b) return std::nullopt;
+  return std::pair(*a, *b);
 }
 
 std::string variable_list() {
@@ -72,40 +83,30 @@ std::vector<int> select_frames(const FrameSelection& selection) {
   int first = 0, last = n - 1;
   if (!selection.range.empty()) {
     const std::string& text = selection.range;
-    const std::size_t dash = text.find('-');
-    const std::optional<int> a = dash == std::string::npos
-                                     ? std::nullopt
-                                     : parse_count(std::string_view(text).substr(0, dash));
-    const std::optional<int> b = dash == std::string::npos
-                                     ? std::nullopt
-                                     : parse_count(std::string_view(text).substr(dash + 1));
-    if (!a || !b)
+    const auto range = parse_pair(text, '-');
+    if (!range)
       throw InputError("--range '" + text + "': expected A-B, two frame numbers such as 0-11");
-    if (*a > *b) throw InputError("--range " + text + ": the first frame is after the last");
-    if (*b >= n)
-      throw InputError("--range " + text + ": frame " + std::to_string(*b) +
+    const auto [a, b] = *range;
+    if (a > b) throw InputError("--range " + text + ": the first frame is after the last");
+    if (b >= n)
+      throw InputError("--range " + text + ": frame " + std::to_string(b) +
                        " is past the last frame " + std::to_string(n - 1) + " (--frames " +
                        std::to_string(n) + ")");
-    first = *a, last = *b;
+    first = a, last = b;
   }
   int shard_index = 0, shard_count = 1;
   const std::string shard = shard_text(selection);
   if (!shard.empty()) {
     const std::string& text = shard;
-    const std::size_t slash = text.find('/');
-    const std::optional<int> k = slash == std::string::npos
-                                     ? std::nullopt
-                                     : parse_count(std::string_view(text).substr(0, slash));
-    const std::optional<int> count = slash == std::string::npos
-                                         ? std::nullopt
-                                         : parse_count(std::string_view(text).substr(slash + 1));
-    if (!k || !count || *count < 1)
+    const auto pair = parse_pair(text, '/');
+    if (!pair || pair->second < 1)
       throw InputError("--shard '" + text + "': expected K/N with N >= 1, such as 0/4");
-    if (*k >= *count)
+    const auto [k, count] = *pair;
+    if (k >= count)
       throw InputError("--shard " + text + ": K must be below N (shards 0/" +
-                       std::to_string(*count) + " .. " + std::to_string(*count - 1) + "/" +
-                       std::to_string(*count) + ")");
-    shard_index = *k, shard_count = *count;
+                       std::to_string(count) + " .. " + std::to_string(count - 1) + "/" +
+                       std::to_string(count) + ")");
+    shard_index = k, shard_count = count;
   }
   std::vector<int> frames;
   for (int f = first; f <= last; ++f)

@@ -206,11 +206,13 @@ struct Avx512Kernel {
     if (a.stream && v < end) {
       // A partial group up to the first 64-byte aligned output vertex; outputs allocated
       // alike share that offset, else the stores stay plain.
+      const float* first_output = kKernelPositions<Model> ? a.ox : a.onx;
       const std::size_t head = std::min(
-          end - v, ((0 - reinterpret_cast<std::uintptr_t>(a.ox + v)) & 63) / sizeof(float));
+          end - v, ((0 - reinterpret_cast<std::uintptr_t>(first_output + v)) & 63) / sizeof(float));
       if (head > 0) bad += skin_group<K, Model, true>(a, t, v, first_lanes(head), false);
       v += head;
-      stream = aligned64(a.ox + v) && aligned64(a.oy + v) && aligned64(a.oz + v) &&
+      stream = (!kKernelPositions<Model> ||
+                (aligned64(a.ox + v) && aligned64(a.oy + v) && aligned64(a.oz + v))) &&
                (!Model::kNormals ||
                 (aligned64(a.onx + v) && aligned64(a.ony + v) && aligned64(a.onz + v))) &&
                (!kKernelTangents<Model> ||
@@ -251,7 +253,8 @@ std::size_t skin_avx512_model<kSkinning>(const KernelArgs& args, int k, std::siz
     for (std::size_t j = 0; j < args.bone_count; ++j) {
       for (int e = 0; e < kMatrixElements; ++e)
         tables.e[e][j] = args.bones[kMatrixElements * j + e];
-      if (variant == variant_index(NormalMethod::kEq3, false))
+      if (variant == variant_index(NormalMethod::kEq3, false) ||
+          variant == variant_index(NormalMethod::kEq3, false, false, KernelOutputs::kNormalsOnly))
         for (int e = 0; e < kNormalElements; ++e)
           tables.e[kMatrixElements + e][j] = args.bone_normals[kNormalElements * j + e];
     }

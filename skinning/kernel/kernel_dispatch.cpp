@@ -7,8 +7,11 @@ namespace skinray::kernel {
 namespace {
 
 std::size_t variant_of(SkinningModel skinning, const KernelArgs& args, NormalMethod method) {
+  const KernelOutputs outputs = args.onx == nullptr  ? KernelOutputs::kPositionsOnly
+                                : args.ox == nullptr ? KernelOutputs::kNormalsOnly
+                                                     : KernelOutputs::kPositionsAndNormals;
   return variant_index(method, args.implied_last_gradient,
-                       args.otx != nullptr && kernel_has_tangents(skinning, method));
+                       args.otx != nullptr && kernel_has_tangents(skinning, method), outputs);
 }
 
 template <PortableTarget Target, SkinningModel Skinning>

@@ -12,11 +12,32 @@
 
 namespace skinray::kernel {
 
-// The kernel variants of a model family: one per normal method, exact with the last slot's
-// gradient implied, then exact with tangents (WithTangents), without and with the implied slot.
-inline constexpr std::size_t kVariantCount = kMethodCount + 3;
+// What a kernel run writes: positions and the method's normals; positions only (the skinning
+// job with no normal outputs); or normals only (a frame's methods after the first, whose
+// positions an earlier run wrote).
+enum class KernelOutputs { kPositionsAndNormals, kPositionsOnly, kNormalsOnly };
+
+// The methods with a normals-only kernel: those a frame poses after another. Exact, the first
+// when asked for (posing.h), writes the positions it skins.
+constexpr bool kernel_has_normals_only(NormalMethod method) {
+  return method == NormalMethod::kEq2 || method == NormalMethod::kEq3 ||
+         method == NormalMethod::kBlended || method == NormalMethod::kRotation;
+}
+
+// The kernel variants of a model family, in table order: one per normal method (the slot of
+// kRecomputed, whose normals come from the posed mesh, is the positions-only kernel), exact with
+// the last slot's gradient implied, exact with tangents (WithTangents) without and with the
+// implied slot, then each method's normals-only kernel (NormalsOnly; kernel_has_normals_only).
+inline constexpr std::size_t kWithPositionsVariants = kMethodCount + 3;
+inline constexpr std::size_t kVariantCount = kWithPositionsVariants + kMethodCount;
+inline constexpr NormalMethod kPositionsOnlySlot = NormalMethod::kRecomputed;
 constexpr std::size_t variant_index(NormalMethod method, bool implied_last_gradient,
-                                    bool tangents = false) {
+                                    bool tangents = false,
+                                    KernelOutputs outputs = KernelOutputs::kPositionsAndNormals) {
+  if (outputs == KernelOutputs::kPositionsOnly)
+    return static_cast<std::size_t>(method_index(kPositionsOnlySlot));
+  if (outputs == KernelOutputs::kNormalsOnly)
+    return kWithPositionsVariants + static_cast<std::size_t>(method_index(method));
   if (method == NormalMethod::kExact && tangents)
     return static_cast<std::size_t>(kMethodCount) + (implied_last_gradient ? 2 : 1);
   return method == NormalMethod::kExact && implied_last_gradient

@@ -177,6 +177,17 @@ inline constexpr bool kKernelTangents = requires {
   Model::kTangents;
 };
 
+// A kernel model that writes the method's normals but not the positions (KernelOutputs::
+// kNormalsOnly): an earlier run of the frame wrote them. KernelArgs::ox.. are then null.
+template <class Model>
+struct NormalsOnly : Model {
+  static constexpr bool kNoPositions = true;
+};
+template <class Model>
+inline constexpr bool kKernelPositions = !requires {
+  Model::kNoPositions;
+};
+
 // The sums of K influences of the lanes' vertices starting at v: add_influence() for each, then,
 // for a model with kSecondPass, add_influence_derivative() for each (fewer sums live at once).
 template <int K, class Model, class Io, class L = typename Io::Lane>
@@ -195,8 +206,9 @@ template <int K, class Model, class Io, class L = typename Io::Lane>
   return sums;
 }
 
-// Skins the lanes' vertices starting at v: writes positions and (unless the model has none)
-// unit normals, a zero-length one as (0, 0, 0). Returns the lanes whose normal is defined.
+// Skins the lanes' vertices starting at v: writes positions (unless NormalsOnly) and (unless the
+// model has none) unit normals, a zero-length one as (0, 0, 0). Returns the lanes whose normal
+// is defined.
 template <int K, class Model, class Io>
 [[gnu::always_inline]] inline auto skin_lanes(const Io& io, std::size_t v) {
   using L = typename Io::Lane;
@@ -205,7 +217,8 @@ template <int K, class Model, class Io>
   const Vec3<L> rest{io.load(a.x, v), io.load(a.y, v), io.load(a.z, v)};
   const auto sums = influence_sums<K, Model>(io, v, rest);
   const Vec3<L> p = Model::position(sums, rest);
-  io.store(a.ox, v, p.x), io.store(a.oy, v, p.y), io.store(a.oz, v, p.z);
+  if constexpr (kKernelPositions<Model>)
+    io.store(a.ox, v, p.x), io.store(a.oy, v, p.y), io.store(a.oz, v, p.z);
   if constexpr (!Model::kNormals) {
     return io.all_lanes();
   } else {
@@ -302,9 +315,10 @@ decltype(auto) with_kernel_params(int k, NormalMethod method, F&& f) {
 
 // A table of one kernel function per influence count K and variant of a model family
 // (LinearBlend, DualQuaternionBlend), indexed [K - 1][variant_index()]:
-// &Kernel<K, Model<M, implied>>::run (or WithTangents<...>), nullptr for a method that is not the
-// model's, a tangent kernel that is not built (kernel_has_tangents) or an influence count
-// outside [FirstK, LastK] (that of another translation unit, kernels.h).
+// &Kernel<K, Model<M, implied>>::run (or WithTangents<...>, NormalsOnly<...>), nullptr for a
+// method that is not the model's, a tangent or normals-only kernel that is not built
+// (kernel_has_tangents, kernel_has_normals_only) or an influence count outside [FirstK, LastK]
+// (that of another translation unit, kernels.h).
 template <template <int, class> class Kernel, template <NormalMethod, bool> class Model,
           int FirstK = 1, int LastK = kMaxInfluences>
 constexpr auto kernel_table() {
@@ -322,13 +336,22 @@ constexpr auto kernel_table() {
     else
       return nullptr;
   };
-  constexpr auto row = [entry, tangent_entry]<int K>(std::integral_constant<int, K>) {
-    return [ entry, tangent_entry ]<std::size_t... J>(std::index_sequence<J...>) {
+  constexpr auto normals_entry = []<int K, NormalMethod M>() -> Fn {
+    if constexpr (K >= FirstK && K <= LastK && skinning_has_method(skinning, M) &&
+                  kernel_has_normals_only(M))
+      return &Kernel<K, NormalsOnly<Model<M, false>>>::run;
+    else
+      return nullptr;
+  };
+  constexpr auto row = [entry, tangent_entry,
+                        normals_entry]<int K>(std::integral_constant<int, K>) {
+    return [ entry, tangent_entry, normals_entry ]<std::size_t... J>(std::index_sequence<J...>) {
       return std::array<Fn, kVariantCount>{
           entry.template operator()<K, kAllMethods[J], false>()...,
           entry.template operator()<K, NormalMethod::kExact, true>(),
           tangent_entry.template operator()<K, false>(),
-          tangent_entry.template operator()<K, true>()};
+          tangent_entry.template operator()<K, true>(),
+          normals_entry.template operator()<K, kAllMethods[J]>()...};
     }
     (std::make_index_sequence<kMethodCount>{});
   };

@@ -580,11 +580,13 @@ TEST(DualQuaternionSkinning, RefusesLinearBlendMethods) {
   job.out_x = buffer, job.out_y = buffer, job.out_z = buffer;
   job.out_nx = buffer, job.out_ny = buffer, job.out_nz = buffer;
   std::string why;
-  for (NormalMethod method :
-       {NormalMethod::kExact, NormalMethod::kRotation, NormalMethod::kRecomputed}) {
+  for (NormalMethod method : {NormalMethod::kExact, NormalMethod::kRotation}) {
     job.method = method;
     EXPECT_TRUE(job.Validate(&why)) << why;
   }
+  job.out_nx = job.out_ny = job.out_nz = {};  // positions only
+  EXPECT_TRUE(job.Validate(&why)) << why;
+  job.out_nx = buffer, job.out_ny = buffer, job.out_nz = buffer;
   for (NormalMethod method : {NormalMethod::kEq2, NormalMethod::kEq3, NormalMethod::kBlended}) {
     job.method = method;
     why.clear();

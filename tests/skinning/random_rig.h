@@ -167,7 +167,8 @@ inline JobOutput run(const RandomRig& rig, NormalMethod method,
   job.bone_normals = bone_normals;
   job.SetRest(rig.mesh);
   job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
-  job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
+  // recomputed: the loop's positions alone (its normals come from the posed mesh).
+  if (method != NormalMethod::kRecomputed) job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
   if (tangents) ask_tangents(job, o, n);
   if (cofactor) ask_cofactor(job, o, n);
   std::string why;
@@ -378,7 +379,8 @@ inline JobOutput run_dqs(const RandomDqRig& dq, NormalMethod method,
   job.bone_dqs = dqs ? *dqs : dq.dqs;
   job.SetRest(rig.mesh);
   job.out_x = o.x, job.out_y = o.y, job.out_z = o.z;
-  job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
+  // recomputed: the loop's positions alone (its normals come from the posed mesh).
+  if (method != NormalMethod::kRecomputed) job.out_nx = o.nx, job.out_ny = o.ny, job.out_nz = o.nz;
   if (tangents) ask_tangents(job, o, n);
   if (cofactor) ask_cofactor(job, o, n);
   std::string why;

@@ -311,3 +311,78 @@ TEST(SkinningJob, CappedListStaysTranslationInvariant) {
 
 }  // namespace
 }  // namespace skinray
+
+namespace skinray {
+namespace {
+
+using namespace job_testing;
+
+// A frame skins its positions once (posing.h): the methods after the first run normals-only
+// jobs. Those write exactly the normals (and counts) of a job that writes positions too, touch
+// no position, and exist for every method but exact, which writes the positions it skins.
+TEST(SkinningJob, NormalsOnlyJobsWriteTheSameNormalsAndNoPositions) {
+  for (const bool dual_quaternion : {false, true}) {
+    const RandomDqRig dq = random_dq_rig(2003, 4, 50, 17, 3.0, true);
+    std::vector<BoneNormalMatrix> bone_normals(dq.rig.bones.size());
+    compute_bone_normals(dq.rig.bones, bone_normals);
+    const SkinningModel skinning =
+        dual_quaternion ? SkinningModel::kDualQuaternion : SkinningModel::kLinearBlend;
+    for (SkinningKernel kernel : runnable_kernels(dq.rig.bones.size()))
+      for (NormalMethod method : skinning_methods(skinning)) {
+        if (method_facts(method).source != NormalSource::kSkinningLoop) continue;
+        SCOPED_TRACE(std::string(kernel_name(kernel)) + " " + std::string(method_name(method)));
+        const std::size_t n = dq.rig.n;
+        std::vector<float> x(n), y(n), z(n), nx(n), ny(n), nz(n), mx(n, -7.0f), my(n, -7.0f),
+            mz(n, -7.0f);
+        SkinningJob job;
+        job.skinning = skinning;
+        job.method = method;
+        job.kernel = kernel;
+        job.bones = dq.rig.bones;
+        job.bone_normals = bone_normals;
+        if (dual_quaternion) job.bone_dqs = dq.dqs;
+        job.SetRest(dq.rig.mesh);
+        job.out_x = x, job.out_y = y, job.out_z = z;
+        job.out_nx = nx, job.out_ny = ny, job.out_nz = nz;
+        SkinningCounters both, alone;
+        ASSERT_TRUE(job.Run(&both));
+        job.out_x = job.out_y = job.out_z = {};
+        job.out_nx = mx, job.out_ny = my, job.out_nz = mz;
+        std::string why;
+        if (method == NormalMethod::kExact) {
+          EXPECT_FALSE(job.Validate(&why));
+          EXPECT_EQ(why, "exact writes the positions it skins: give out_x, out_y, out_z");
+          continue;
+        }
+        ASSERT_TRUE(job.Validate(&why)) << why;
+        ASSERT_TRUE(job.Run(&alone));
+        EXPECT_EQ(alone.fallback_vertices, both.fallback_vertices);
+        EXPECT_EQ(mx, nx);
+        EXPECT_EQ(my, ny);
+        EXPECT_EQ(mz, nz);
+      }
+  }
+}
+
+// A job writes what it is given spans for, and needs one of positions and normals.
+TEST(SkinningJob, OutputsAreWhatTheSpansAsk) {
+  const RandomRig rig = random_rig(40, 3, 5, 2, 1.0);
+  std::vector<float> x(40), y(40), z(40), nx(40, -7.0f);
+  SkinningJob job;
+  job.bones = rig.bones;
+  job.SetRest(rig.mesh);
+  std::string why;
+  EXPECT_FALSE(job.Validate(&why));
+  EXPECT_EQ(why, "no outputs: give positions, normals or both");
+  job.out_x = x, job.out_y = y, job.out_z = z;  // positions only
+  job.method = NormalMethod::kRecomputed;       // not read without normal outputs
+  EXPECT_TRUE(job.Validate(&why)) << why;
+  ASSERT_TRUE(job.Run());
+  const JobOutput with_normals = run(rig, NormalMethod::kBlended);
+  EXPECT_EQ(x, with_normals.x);
+  EXPECT_EQ(y, with_normals.y);
+  EXPECT_EQ(z, with_normals.z);
+}
+
+}  // namespace
+}  // namespace skinray

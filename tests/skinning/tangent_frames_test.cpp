@@ -215,7 +215,7 @@ TEST(TangentFrames, ValidateRefusesRecomputedAndWrongLengths) {
   EXPECT_TRUE(job.Validate(&why)) << why;
   job.method = NormalMethod::kRecomputed;
   EXPECT_FALSE(job.Validate(&why));
-  EXPECT_EQ(why, "recomputed tangents come from the posed mesh, not the loop");
+  EXPECT_EQ(why, "recomputed normals and tangents come from the posed mesh, not the loop");
   job.method = NormalMethod::kExact;
   job.out_ty = short3;
   EXPECT_FALSE(job.Validate(&why));
