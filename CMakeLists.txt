@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(skinray VERSION 0.1.0 LANGUAGES CXX)
+project(skinray VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Ray-traced comparison of skinned-normal methods for glTF characters")
 
 # Release by default: the renders and the benchmarks are meaningless in Debug.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -40,3 +41,19 @@ if(SKINRAY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# A Debian package from the install rules: cpack -G DEB --config BUILD/CPackConfig.cmake. Its
+# library dependencies come from dpkg-shlibdeps (package dpkg-dev); the fonts of the stills'
+# text and ffmpeg (--mp4) are named here.
+set(CPACK_PACKAGE_NAME skinray)
+set(CPACK_PACKAGE_VENDOR "skinray")
+set(CPACK_PACKAGE_CONTACT "skinray developers <skinray@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "ffmpeg")
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_GENERATOR DEB)
+include(CPack)

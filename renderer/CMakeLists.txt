@@ -60,6 +60,7 @@ target_link_libraries(skinray_images PRIVATE PkgConfig::OIIO)
 set_target_properties(skinray_images PROPERTIES PREFIX "lib" OUTPUT_NAME skinray_images
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli)
 add_dependencies(skinray_renderer skinray_images)
+install(TARGETS skinray_images LIBRARY DESTINATION lib/skinray)
 target_compile_definitions(skinray_renderer PRIVATE
   SKINRAY_IMAGE_MODULE="$<TARGET_FILE:skinray_images>")
 

@@ -15,9 +15,26 @@ add_library(skinray_cli STATIC
   turntable_command.cpp
   turntable_progress.cpp
   report_command.cpp
+  version.cpp
 )
+# skinray --version's header, checked on every build (version.cmake rewrites it only when the
+# commit or the versions change).
+set(SKINRAY_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/skinray_version.h)
+add_custom_target(skinray_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SKINRAY_VERSION_HEADER}
+    -DVERSION=${PROJECT_VERSION} -DOIIO_VERSION=${OIIO_VERSION}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${SKINRAY_VERSION_HEADER}
+  COMMENT "skinray --version")
+add_dependencies(skinray_cli skinray_version_header)
+target_include_directories(skinray_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(skinray_cli PUBLIC skinray_renderer skinray_scenes CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
 add_executable(skinray main.cpp)
 target_link_libraries(skinray PRIVATE skinray_cli)
+
+# `cmake --install BUILD --prefix DIR` (and cpack -G DEB): DIR/bin/skinray, its image module in
+# DIR/lib/skinray/, where the command looks for it beside its own folder
+# (renderer/images/image_library.cpp).
+install(TARGETS skinray RUNTIME DESTINATION bin)

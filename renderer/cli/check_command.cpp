@@ -23,7 +23,7 @@ struct CheckCommand {
   std::string spec;
   bool update = false;
   std::string junit;
-  std::string out = "check_output";
+  std::string out;  // empty: check_output beside the SPEC
   std::string models;
   ProcessOptions process;
   SkinningModel skinning = SkinningModel::kLinearBlend;  // of cases without a "skinning" key
@@ -35,14 +35,16 @@ void run_check_command(const CheckCommand& options) {
       options.spec, options.models.empty() ? std::nullopt : std::optional<fs::path>(options.models),
       options.skinning);
   if (!options.junit.empty()) const AtomicOutput probe(options.junit);  // fails before the work
+  const fs::path spec_folder = fs::path(options.spec).parent_path();
+  const fs::path out = options.out.empty() ? spec_folder / "check_output" : fs::path(options.out);
   std::error_code ec;
-  if (fs::exists(options.out, ec) && !fs::is_directory(options.out, ec))
-    throw InputError("--out " + options.out + ": is not a folder");
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    throw InputError("--out " + out.string() + ": is not a folder");
   const auto threads = limit_threads(options.process.threads);
   const std::vector<CaseResult> results =
       run_check(spec, {.update = options.update,
                        .max_memory_bytes = options.process.max_memory_bytes(),
-                       .out = options.out});
+                       .out = out});
   int failed = 0, updated = 0;
   for (const CaseResult& r : results) {
     // Linear blend skinning is the default (glTF's); any other model is named.
@@ -84,10 +86,9 @@ void add_check_command(CLI::App& app) {
                     "write the render as the expected image of every case that is missing or "
                     "fails, and say which");
   command->add_option("--junit", options->junit, "also write a JUnit XML report to this file");
-  command
-      ->add_option("--out", options->out,
-                   "folder for a failed case's render, amplified difference and side-by-side")
-      ->capture_default_str();
+  command->add_option("--out", options->out,
+                      "folder for a failed case's render, amplified difference and side-by-side "
+                      "(default: check_output in the SPEC's folder)");
   command->add_option("--models", options->models,
                       "resolve the SPEC's model paths in this folder (instead of its "
                       "model_folder)");

@@ -8,10 +8,13 @@
 
 #include "renderer/cli/commands.h"
 #include "renderer/cli/method_help.h"
+#include "renderer/cli/version.h"
 #include "skinning/base/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{skinray::cli::app_description()};
+  app.set_version_flag("--version", skinray::cli::version_text,
+                       "version, git commit, Embree and OpenImageIO versions, kernels");
   app.require_subcommand(1);
   skinray::cli::add_info_command(app);
   skinray::cli::add_stats_command(app);
@@ -23,9 +26,7 @@ int main(int argc, char** argv) {
   skinray::cli::add_check_command(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

@@ -23,12 +23,15 @@ constexpr const char* kFactory = "skinray_image_library";
 constexpr const char* kVersion = "skinray_image_library_version";
 
 // Next to the running executable (the skinray command's folder, where the build puts the
-// module), else where this build put it (for tests and benchmarks in other folders).
+// module), or in ../lib/skinray from it (where cmake --install and the .deb put it), else where
+// this build put it (for tests and benchmarks in other folders).
 fs::path module_path() {
   std::error_code error;
   const fs::path exe = fs::read_symlink("/proc/self/exe", error);
-  if (!error && fs::exists(exe.parent_path() / kModuleFile, error))
-    return exe.parent_path() / kModuleFile;
+  if (!error)
+    for (const fs::path& folder :
+         {exe.parent_path(), exe.parent_path().parent_path() / "lib" / "skinray"})
+      if (fs::exists(folder / kModuleFile, error)) return folder / kModuleFile;
   return SKINRAY_IMAGE_MODULE;
 }
 

@@ -21,3 +21,10 @@ add_test(NAME slurm_turntable
     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_turntable)
 set_tests_properties(slurm_turntable PROPERTIES LABELS farm SKIP_RETURN_CODE 77 TIMEOUT 300
   RUN_SERIAL TRUE)
+
+# cmake --install and cpack -G DEB: the installed skinray runs from anywhere with its module
+# (needs dpkg-dev for the .deb's dependencies; .ci/run installs it).
+add_test(NAME install_and_deb
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+set_tests_properties(install_and_deb PROPERTIES LABELS cli TIMEOUT 600)

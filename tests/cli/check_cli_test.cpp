@@ -167,6 +167,19 @@ TEST(CheckCli, AMissingExpectedImageFailsAndIsNamed) {
   EXPECT_TRUE(fs::is_regular_file(folder / "out" / "absent.png"));
 }
 
+// Without --out a failed case's images go to check_output beside the SPEC, wherever check runs
+// from (not into the current folder, where they were once committed by accident).
+TEST(CheckCli, WithoutOutAFailedCaseLeavesItsImagesBesideTheSpec) {
+  const fs::path folder = fresh_test_folder();
+  fs::create_directories(folder / "elsewhere");
+  const fs::path spec = write_spec(folder, R"({"name": "absent"})");
+  const CliRun run =
+      run_skinray("check " + spec.string(), {.working_directory = folder / "elsewhere"});
+  EXPECT_EQ(run.exit_code, 1) << run.all();
+  EXPECT_TRUE(fs::is_regular_file(folder / "check_output" / "absent.png")) << run.out;
+  EXPECT_TRUE(files_in(folder / "elsewhere").empty());
+}
+
 TEST(CheckCli, UpdateWritesMissingAndDifferingImagesOnlyAndSaysWhich) {
   const fs::path folder = fresh_test_folder();
   render_expected(folder, "same");

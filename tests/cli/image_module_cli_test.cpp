@@ -27,8 +27,8 @@ TEST(ImageModule, CommandsWithoutImagesNeverLoadOpenImageIO) {
   const std::string folder = test::fresh_test_folder().string();
   const std::string arm = " --scene arm --resolution 16";
   for (const std::string& command :
-       {std::string("--help"), "info" + arm, "stats" + arm, "stats --json" + arm,
-        "pose" + arm + " --method exact --out " + folder + "/posed.ply"}) {
+       {std::string("--help"), std::string("--version"), "info" + arm, "stats" + arm,
+        "stats --json" + arm, "pose" + arm + " --method exact --out " + folder + "/posed.ply"}) {
     const Loaded loaded = libraries_of(command);
     EXPECT_EQ(loaded.exit_code, 0) << command;
     EXPECT_FALSE(loaded.openimageio) << command << " loaded OpenImageIO";
@@ -46,6 +46,17 @@ TEST(ImageModule, CommandsWithImagesLoadItAsTheModule) {
     EXPECT_TRUE(loaded.module) << command;
     EXPECT_TRUE(loaded.openimageio) << command;
   }
+}
+
+// --version names the build and what it runs with, without loading the image module: the
+// OpenImageIO it was built with, Embree's version and the kernels this CPU takes.
+TEST(ImageModule, VersionNamesTheBuildAndItsLibraries) {
+  const test::CliRun run = test::run_skinray("--version");
+  EXPECT_EQ(run.exit_code, 0) << run.all();
+  EXPECT_EQ(run.out.rfind("skinray 0.1.0 (git ", 0), 0u) << run.out;
+  EXPECT_NE(run.out.find("built with OpenImageIO 2.4"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("(Embree 3.13"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("kernels: skinning "), std::string::npos) << run.out;
 }
 
 }  // namespace
