@@ -14,6 +14,7 @@ function(skinray_add_test name)
     SKINRAY_SHARED_MODELS="${SKINRAY_SHARED_MODELS}"
     SKINRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SKINRAY_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -30,6 +30,9 @@ add_dependencies(skinray_cli skinray_version_header)
 target_include_directories(skinray_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(skinray_cli PUBLIC skinray_renderer skinray_scenes CLI11::CLI11
   nlohmann_json::nlohmann_json)
+# CLI11 is header-only, and compiling its inline code took about half of each command file's
+# time: the files are compiled in a few batches instead, so that it is compiled a few times.
+set_target_properties(skinray_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
 
 add_executable(skinray main.cpp)
 target_link_libraries(skinray PRIVATE skinray_cli)

@@ -17,11 +17,11 @@ namespace skinray::kernel {
 // positions an earlier run wrote).
 enum class KernelOutputs { kPositionsAndNormals, kPositionsOnly, kNormalsOnly };
 
-// The methods with a normals-only kernel: those a frame poses after another. Exact, the first
-// when asked for (posing.h), writes the positions it skins.
+// The methods with a normals-only kernel: every method of the loop a frame may pose after
+// another. Exact, the first when asked for (posing.h), writes the positions it skins.
 constexpr bool kernel_has_normals_only(NormalMethod method) {
-  return method == NormalMethod::kEq2 || method == NormalMethod::kEq3 ||
-         method == NormalMethod::kBlended || method == NormalMethod::kRotation;
+  return method != NormalMethod::kExact &&
+         method_facts(method).source == NormalSource::kSkinningLoop;
 }
 
 // The kernel variants of a model family, in table order: one per normal method (the slot of

@@ -22,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kArm = "--scene arm --resolution 16 ";
+const std::string kSmallArm = "--scene arm --resolution 16 ";
 
 // The pid of a process that has exited (and been reaped): no process has it for now.
 pid_t dead_pid() {
@@ -133,7 +133,7 @@ TEST(TurntableResume, LeftoverTempsOfDeadProcessesAreRemovedOthersListedNoneCoun
   for (const std::string& name : {dead, other_host, running})
     std::ofstream(frames / name) << "partial frame";
   const CliRun run =
-      run_skinray("turntable " + kArm + "--frames 4 --size 64x48 --spp 1 -o " + frames.string());
+      run_skinray("turntable " + kSmallArm + "--frames 4 --size 64x48 --spp 1 -o " + frames.string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
   EXPECT_NE(run.out.find("rendered 4 frames (0 already complete"), std::string::npos) << run.out;
   EXPECT_NE(run.err.find("removed 1 temporary file(s) of killed runs"), std::string::npos)
@@ -153,11 +153,11 @@ TEST(ValidateFirst, AFailedTurntableCreatesNoFolder) {
   for (const std::string& bad : std::vector<std::string>{
            "--time 99", "--anim nope", "--max-memory-mb 1 --size 4096x4096",
            "--gif " + (parent / "missing" / "t.gif").string(), "--range 3-9 --frames 4"}) {
-    const CliRun run = run_skinray("turntable " + kArm + bad + " -o " + frames.string());
+    const CliRun run = run_skinray("turntable " + kSmallArm + bad + " -o " + frames.string());
     EXPECT_EQ(run.exit_code, 2) << bad << ": " << run.all();
     EXPECT_FALSE(fs::exists(frames)) << bad;
   }
-  const CliRun size = run_skinray("turntable " + kArm + "--size 0x0 -o " + frames.string());
+  const CliRun size = run_skinray("turntable " + kSmallArm + "--size 0x0 -o " + frames.string());
   EXPECT_EQ(size.exit_code, 2);
   EXPECT_FALSE(fs::exists(frames));
 }
@@ -166,7 +166,7 @@ TEST(ValidateFirst, CompareWhoseJsonIsAFolderWritesNothing) {
   const fs::path folder = fresh_folder("json_folder");
   fs::create_directories(folder / "c.json");
   const CliRun run =
-      run_skinray("compare " + kArm + "--size 64x48 --spp 1 -o " + (folder / "c.png").string());
+      run_skinray("compare " + kSmallArm + "--size 64x48 --spp 1 -o " + (folder / "c.png").string());
   EXPECT_EQ(run.exit_code, 2) << run.all();
   EXPECT_NE(run.err.find((folder / "c.json").string() + ": cannot write: it is a folder"),
             std::string::npos)
@@ -176,7 +176,7 @@ TEST(ValidateFirst, CompareWhoseJsonIsAFolderWritesNothing) {
 
 TEST(RenderMemory, OutputImagesAreCheckedBeforeAnyWork) {
   const fs::path folder = fresh_folder("memory_check");
-  const CliRun render = run_skinray("render " + kArm + "--size 4096x4096 --max-memory-mb 100 -o " +
+  const CliRun render = run_skinray("render " + kSmallArm + "--size 4096x4096 --max-memory-mb 100 -o " +
                                     (folder / "x.png").string());
   EXPECT_EQ(render.exit_code, 2) << render.all();
   // 4096^2 pixels x 31 bytes (float panel, layout, 8-bit copy, file): about 496 MB.
@@ -188,7 +188,7 @@ TEST(RenderMemory, OutputImagesAreCheckedBeforeAnyWork) {
   // more (4 bytes a pixel each; the samples' angles that an automatic scale keeps at fewer
   // samples would be 2 TB here, so the scale comes from a first pass instead); with the
   // close-up row (the default) ten panels.
-  const CliRun compare = run_skinray("compare " + kArm +
+  const CliRun compare = run_skinray("compare " + kSmallArm +
                                      "--size 16384x16384 --spp 1024 --max-memory-mb 30000 "
                                      "--focus none -o " +
                                      (folder / "c.png").string());
@@ -196,7 +196,7 @@ TEST(RenderMemory, OutputImagesAreCheckedBeforeAnyWork) {
   EXPECT_NE(compare.err.find("with 5 panel image(s) needs about 417"), std::string::npos)
       << compare.err;
   const CliRun close_ups =
-      run_skinray("compare " + kArm + "--size 16384x16384 --spp 1024 --max-memory-mb 30000 -o " +
+      run_skinray("compare " + kSmallArm + "--size 16384x16384 --spp 1024 --max-memory-mb 30000 -o " +
                   (folder / "c.png").string());
   EXPECT_EQ(close_ups.exit_code, 2) << close_ups.all();
   EXPECT_NE(close_ups.err.find("with 10 panel image(s) needs about 814"), std::string::npos)
@@ -208,7 +208,7 @@ TEST(RenderMemory, DoesNotGrowWithSamples) {
   // 512 x 512 pixels x 64 samples: 16.8 M samples, 46 bytes each when a whole frame's hits
   // were stored (770 MB); traced tile by tile it is a few MB.
   const fs::path folder = fresh_folder("memory_bound");
-  const CliRun run = run_skinray("render " + kArm + "--size 512x512 --spp 64 --threads 2 -o " +
+  const CliRun run = run_skinray("render " + kSmallArm + "--size 512x512 --spp 64 --threads 2 -o " +
                                  (folder / "x.png").string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
   EXPECT_LT(run.peak_rss_kb, 300 * 1024) << "peak " << run.peak_rss_kb / 1024 << " MB";

@@ -24,19 +24,19 @@
 namespace skinray {
 namespace {
 
-struct CommandResult {
+struct StatsResult {
   int exit_code = -1;
   std::string out;
 };
 
 // Runs skinray with `arguments`; `out` is stdout (with stderr appended when `with_stderr`).
-CommandResult run_skinray(const std::string& arguments, bool with_stderr = false) {
+StatsResult run_skinray(const std::string& arguments, bool with_stderr = false) {
   const test::CliRun run = test::run_skinray(arguments);
   return {run.exit_code, with_stderr ? run.all() : run.out};
 }
 
 nlohmann::ordered_json stats_json(const std::string& arguments) {
-  const CommandResult run = run_skinray("stats " + arguments + " --json");
+  const StatsResult run = run_skinray("stats " + arguments + " --json");
   EXPECT_EQ(run.exit_code, 0) << arguments;
   return nlohmann::ordered_json::parse(run.out);
 }
@@ -97,7 +97,7 @@ TEST(StatsCli, ScaleSeparatesEq2FromEq3) {
 }
 
 TEST(StatsCli, TableListsEveryMethodForBothReferences) {
-  const CommandResult run = run_skinray("stats --resolution 16 --time 0.5");
+  const StatsResult run = run_skinray("stats --resolution 16 --time 0.5");
   ASSERT_EQ(run.exit_code, 0);
   EXPECT_NE(run.out.find("Angle to exact"), std::string::npos);
   EXPECT_NE(run.out.find("Angle to recomputed"), std::string::npos);
@@ -107,7 +107,7 @@ TEST(StatsCli, TableListsEveryMethodForBothReferences) {
 }
 
 TEST(StatsCli, HelpDescribesEveryOption) {
-  const CommandResult run = run_skinray("stats --help");
+  const StatsResult run = run_skinray("stats --help");
   ASSERT_EQ(run.exit_code, 0);
   for (const char* option : {"MODEL", "--scene", "--anim", "--time", "--resolution", "--json"})
     EXPECT_NE(run.out.find(option), std::string::npos) << option;
@@ -125,7 +125,7 @@ TEST(StatsCli, BadOptionsExitWithCode2AndAClearMessage) {
       {"--bogus", "--bogus"},
       {"/nonexistent/model.glb", "/nonexistent/model.glb"}};
   for (const auto& [arguments, message] : cases) {
-    const CommandResult run = run_skinray(std::string("stats ") + arguments, true);
+    const StatsResult run = run_skinray(std::string("stats ") + arguments, true);
     EXPECT_EQ(run.exit_code, 2) << arguments;
     EXPECT_NE(run.out.find(message), std::string::npos) << arguments << ": " << run.out;
     EXPECT_EQ(run.out.find("Angle to"), std::string::npos) << arguments << ": no table";
@@ -175,7 +175,7 @@ std::filesystem::path write_flat_triangle_gltf() {
 
 TEST(InfoCli, AnimationNotStartingAtZeroPrintsStartAndEnd) {
   const std::filesystem::path file = write_flat_triangle_gltf();
-  const CommandResult run = run_skinray("info " + file.string());
+  const StatsResult run = run_skinray("info " + file.string());
   ASSERT_EQ(run.exit_code, 0) << run.out;
   EXPECT_NE(run.out.find("lift" + std::string(21, ' ') + "0.500 .. 2.000 s  (1 channels)"),
             std::string::npos)
@@ -185,17 +185,17 @@ TEST(InfoCli, AnimationNotStartingAtZeroPrintsStartAndEnd) {
 
 TEST(InfoCli, PrimitiveWithoutNormalIsFlatShadedUnlessAskedToSmooth) {
   const std::filesystem::path file = write_flat_triangle_gltf();
-  const CommandResult flat = run_skinray("info " + file.string());
+  const StatsResult flat = run_skinray("info " + file.string());
   ASSERT_EQ(flat.exit_code, 0) << flat.out;
   EXPECT_NE(flat.out.find("no NORMAL: flat shaded (glTF 2.0)"), std::string::npos) << flat.out;
   EXPECT_NE(flat.out.find("flat shading: 1 primitive(s) without NORMAL"), std::string::npos);
-  const CommandResult smooth = run_skinray("info --smooth-missing-normals " + file.string());
+  const StatsResult smooth = run_skinray("info --smooth-missing-normals " + file.string());
   ASSERT_EQ(smooth.exit_code, 0) << smooth.out;
   EXPECT_NE(smooth.out.find("no NORMAL: smoothed (--smooth-missing-normals)"), std::string::npos)
       << smooth.out;
   EXPECT_EQ(smooth.out.find("flat shaded"), std::string::npos);
   // A built-in (procedural, no normals by design) is neither.
-  const CommandResult builtin = run_skinray("info --scene arm --resolution 16");
+  const StatsResult builtin = run_skinray("info --scene arm --resolution 16");
   EXPECT_EQ(builtin.out.find("no NORMAL"), std::string::npos);
   std::filesystem::remove(file);
 }
@@ -215,7 +215,7 @@ TEST(StatsCli, FlatShadedVerticesAreLeftOutAndCounted) {
   EXPECT_EQ(smooth.at("smooth_missing_normals"), true);
   for (const auto& [name, method] : smooth.at("methods").items())
     EXPECT_EQ(method.at("vs_exact").at("count"), 3) << name;
-  const CommandResult table = run_skinray("stats " + file.string());
+  const StatsResult table = run_skinray("stats " + file.string());
   EXPECT_NE(table.out.find("1 part(s) without NORMAL flat shaded (glTF 2.0): their 3 vertices"),
             std::string::npos)
       << table.out;

@@ -17,12 +17,12 @@
 namespace skinray {
 namespace {
 
-struct Level {
+struct DqsLevel {
   int resolution;
   CharacterErrorStats stats;
 };
 
-Level dqs_at_showcase(const char* name, int resolution) {
+DqsLevel dqs_at_showcase(const char* name, int resolution) {
   const Character character = make_builtin_character(name, resolution);
   const PreparedCharacter prepared = prepare_character(character);
   const PosedCharacter posed = pose_at(prepared, 0, character.showcase_time.value(),
@@ -32,8 +32,8 @@ Level dqs_at_showcase(const char* name, int resolution) {
   return {resolution, character_error_stats(prepared, posed, kDualQuaternionMethods)};
 }
 
-std::vector<Level> levels_of(const char* name) {
-  std::vector<Level> levels;
+std::vector<DqsLevel> levels_of(const char* name) {
+  std::vector<DqsLevel> levels;
   for (int resolution : {16, 32, 64, 128}) levels.push_back(dqs_at_showcase(name, resolution));
   return levels;
 }
@@ -42,7 +42,7 @@ const int kExact = method_index(NormalMethod::kExact);
 const int kRotation = method_index(NormalMethod::kRotation);
 
 // The mean of `method` against recomputed falls at least 1.8x per doubling of the resolution.
-void expect_converges(const char* name, const std::vector<Level>& levels, int method) {
+void expect_converges(const char* name, const std::vector<DqsLevel>& levels, int method) {
   for (std::size_t i = 0; i + 1 < levels.size(); ++i) {
     const double coarse = levels[i].stats.vs_recomputed[method].mean_deg;
     const double fine = levels[i + 1].stats.vs_recomputed[method].mean_deg;
@@ -59,9 +59,9 @@ void expect_converges(const char* name, const std::vector<Level>& levels, int me
 // weight-gradient term and keeps a floor (measured ~6 degrees mean) that refinement does not
 // remove.
 TEST(DualQuaternionConvergence, ArmExactConvergesRotationKeepsAFloor) {
-  const std::vector<Level> levels = levels_of("arm");
+  const std::vector<DqsLevel> levels = levels_of("arm");
   expect_converges("arm", levels, kExact);
-  for (const Level& level : levels) {
+  for (const DqsLevel& level : levels) {
     const AngleErrorStats& r = level.stats.vs_recomputed[kRotation];
     std::printf(
         "arm %3d: rotation vs recomputed mean %.3f max %.2f deg, vs exact mean %.3f max %.2f; "
@@ -80,10 +80,10 @@ TEST(DualQuaternionConvergence, ArmExactConvergesRotationKeepsAFloor) {
 // about the axis, so the capsule maps onto itself and the rotation normal is the surface's own:
 // rotation equals exact, and both converge to recomputed.
 TEST(DualQuaternionConvergence, TwistExactAndRotationAgreeAndConverge) {
-  const std::vector<Level> levels = levels_of("twist");
+  const std::vector<DqsLevel> levels = levels_of("twist");
   expect_converges("twist", levels, kExact);
   expect_converges("twist", levels, kRotation);
-  for (const Level& level : levels) {
+  for (const DqsLevel& level : levels) {
     const AngleErrorStats& r = level.stats.vs_exact[kRotation];
     std::printf("twist %3d: rotation vs exact mean %.2e max %.2e deg\n", level.resolution,
                 r.mean_deg, r.max_deg);
