@@ -84,7 +84,6 @@ StudyRequest group_request(const CheckCase& first) {
   StudyRequest request;
   request.character = first.character;
   request.character.skinnings = first.skinnings;
-  request.character.skinning = first.skinnings.front();
   request.reference = first.reference;
   request.settings = first.settings;  // the shading the poses are made for (normal maps)
   request.panels = 0;

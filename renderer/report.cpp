@@ -166,7 +166,7 @@ ReportImage write_turntable_gif(const EmbreeDevice& device, const ReportRequest&
 
 void write_report(const ReportRequest& options) {
   // Everything is checked before any work and before the folder is made.
-  const SkinningModel skinning = options.character.skinning;
+  const SkinningModel skinning = options.character.skinning();
   const Reference& reference = options.reference;
   check_mapped_errors(options.settings, reference.method);
   const bool lbs = skinning == SkinningModel::kLinearBlend;
@@ -184,7 +184,8 @@ void write_report(const ReportRequest& options) {
                      .panels = panels,
                      .error_panels = error_panels,
                      .max_memory_bytes = options.max_memory_bytes,
-                     .stats = true});
+                     .stats = true,
+                     .focus = "auto"});
   const LoadedCharacter& loaded = study.loaded();
   const Character& character = loaded.character;
   const PreparedCharacter& prepared = study.prepared();
@@ -219,12 +220,13 @@ void write_report(const ReportRequest& options) {
   if (!missing_normals.empty()) about.paragraphs.push_back(missing_normals.substr(3));
 
   const RenderSettings& settings = study.settings();
+  // The report's still has always given the time to 2 decimals (Study::title() to 3).
   const std::string title = loaded.label + "   animation " + loaded.animation_label +
                             "   t = " + degrees(loaded.time) + " s" + missing_normals +
                             skinning_title_note(skinning) + reference_note(reference);
   const CompareStill still = render_compare_still(
       *study.pose().scene, posed, study.view(), compared, title, settings,
-      {.focus = {FocusRequest::Kind::kAuto}, .skinning = skinning, .reference = reference.method});
+      {.focus = study.focus(), .skinning = skinning, .reference = reference.method});
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
   write_file_atomically(
       dir / "compare.json",

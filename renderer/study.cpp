@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 
 #include <tbb/info.h>
 #include <unistd.h>
 
 #include "renderer/figures/panel_size.h"
 #include "renderer/images/image_library.h"
+#include "renderer/study_options.h"
 #include "skinning/base/input_error.h"
 #include "skinning/base/timer.h"
 
@@ -63,6 +65,7 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
   loaded_ = load_character(request.character);
   times_.load = timer.seconds();
   prepared_ = prepare_for_reference(loaded_, reference_);
+  focus_ = focus_request(request.focus, prepared_, "--focus");
   if (!request.still) {
     device_ = std::make_unique<EmbreeDevice>();
     return;
@@ -72,9 +75,9 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
     StudyPose& pose = poses_.emplace_back();
     pose.skinning = skinning;
     const std::span<const NormalMethod> model_methods = skinning_methods(skinning);
-    const std::vector<NormalMethod> methods = methods_with_reference(
-        request.methods.empty() ? model_methods : std::span<const NormalMethod>(request.methods),
-        reference_);
+    const std::vector<NormalMethod> methods =
+        request.methods.empty() ? methods_with_reference(model_methods, reference_)
+                                : request.methods;
     pose.posed = pose_for_shading(prepared_, loaded_.animation, loaded_.time, methods, skinning,
                                   request.settings.shading);
     if (request.stats) pose.stats = character_error_stats(prepared_, pose.posed, model_methods);
@@ -87,6 +90,11 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
     pose.scene = std::make_unique<RayScene>(*device_, prepared_, pose.posed);
   times_.scene = timer.seconds() - times_.load - times_.pose;
   view_ = make_frame_view(bounds, settings_);
+}
+
+const StudyPose& Study::pose() const {
+  if (poses_.empty()) throw std::logic_error("Study::pose: a study made without a still");
+  return poses_.front();
 }
 
 std::string Study::missing_normals_note() const {
@@ -103,10 +111,14 @@ std::string Study::missing_normals_note() const {
 }
 
 std::string Study::title() const {
+  // Several models: each row's heading names its own, and each is measured against its exact.
+  const std::string notes =
+      poses_.size() > 1 ? "   one row per skinning"
+                        : skinning_title_note(loaded_.skinning) + reference_note(reference_);
   char title[512];
-  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s%s", loaded_.label.c_str(),
+  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s", loaded_.label.c_str(),
                 loaded_.animation_label.c_str(), loaded_.time, missing_normals_note().c_str(),
-                skinning_title_note(loaded_.skinning).c_str(), reference_note(reference_).c_str());
+                notes.c_str());
   return title;
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/figures/close_up_focus.h"
 #include "renderer/tracing/embree_device.h"
 #include "renderer/tracing/frame_renderer.h"
 #include "renderer/tracing/ray_scene.h"
@@ -27,8 +28,8 @@ namespace skinray {
 struct StudyRequest {
   CharacterRequest character;
   Reference reference;
-  // The methods each pose computes besides exact and the reference (methods_with_reference);
-  // empty: every method of the pose's skinning model.
+  // The methods each pose computes; empty: every method of the pose's skinning model with exact
+  // and the reference (methods_with_reference).
   std::vector<NormalMethod> methods;
   RenderSettings settings;  // with settings.auto_size the panel takes the posed bounds' shape
   // The output: images of `panels` panels, `error_panels` of them error views (the renderer's
@@ -40,6 +41,9 @@ struct StudyRequest {
   bool still = true;
   // Each pose's statistics against exact, recomputed and the limit (character_error_stats).
   bool stats = false;
+  // The close-up's joint (--focus): auto, none or a joint's name, checked against the character
+  // as soon as it is prepared, before it is posed.
+  std::string focus = "none";
 };
 
 // One skinning model's pose of the study's character at its time.
@@ -76,12 +80,14 @@ class Study {
   // the settings sized (auto_panel_size of every pose's bounds with settings.auto_size); the
   // view framed on every pose's bounds.
   const std::vector<StudyPose>& poses() const { return poses_; }
-  const StudyPose& pose() const { return poses_.front(); }
+  const StudyPose& pose() const;  // the first; only with StudyRequest::still
   const RenderSettings& settings() const { return settings_; }
   const FrameView& view() const { return view_; }
+  const FocusRequest& focus() const { return focus_; }  // StudyRequest::focus
 
   // What a still's title line says of the study: "CesiumMan.glb   animation #0   t = 1.000 s"
-  // and its notes (flat-shaded parts, the skinning model, the reference).
+  // and its notes (flat-shaded parts, the skinning model and the reference, or with several
+  // models "one row per skinning").
   std::string title() const;
   // The flat-shading note of the title: "" when every part has normals, else
   // "   3 parts flat-shaded (no NORMAL, glTF 2.0)" or, with --smooth-missing-normals,
@@ -97,6 +103,7 @@ class Study {
   std::vector<StudyPose> poses_;
   RenderSettings settings_;
   FrameView view_;
+  FocusRequest focus_;
   StudyTimes times_;
 };
 

@@ -63,7 +63,7 @@ LoadedCharacter load_character(const CharacterRequest& request) {
     loaded.label = name;
   }
   loaded.prepare_options.smooth_missing_normals = request.smooth_missing_normals;
-  loaded.skinning = request.skinning;
+  loaded.skinning = request.skinning();
   unweld_flat_shaded_parts(loaded.character, loaded.prepare_options);
   const Character& character = loaded.character;
   loaded.animation = resolve_animation(character, request.anim);

@@ -31,10 +31,11 @@ struct CharacterRequest {
   // Generate MikkTSpace tangents for every primitive with NORMAL and UVs, not only those with
   // a normal map (pose --tangents).
   bool all_tangents = false;
-  // How the rest positions are posed (glTF: linear blend). `skinnings` holds every model asked
-  // for (compare takes a list, "lbs,dqs"); `skinning` is the first.
-  SkinningModel skinning = SkinningModel::kLinearBlend;
+  // How the rest positions are posed (glTF: linear blend): every model asked for (compare takes a
+  // list, "lbs,dqs", one row each), at least one.
   std::vector<SkinningModel> skinnings = {SkinningModel::kLinearBlend};
+  // The first model: the one of a command that takes one.
+  SkinningModel skinning() const { return skinnings.front(); }
 };
 
 // The loader's options for a request's file: its URI rule and input budget.
@@ -47,7 +48,7 @@ struct LoadedCharacter {
   std::string label;               // "arm", "CesiumMan.glb"
   std::string animation_label;     // "bend", "#0", "(none)"
   PrepareOptions prepare_options;  // for prepare_character (--smooth-missing-normals)
-  SkinningModel skinning = SkinningModel::kLinearBlend;  // request.skinning
+  SkinningModel skinning = SkinningModel::kLinearBlend;  // request.skinning()
 };
 
 // Loads the built-in or the file and resolves the animation and the time. Throws InputError with

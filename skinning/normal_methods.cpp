@@ -89,14 +89,18 @@ std::optional<NormalMethod> parse_method(std::string_view name) {
   return std::nullopt;
 }
 
-std::string method_list(SkinningModel skinning, std::string_view separator, std::string_view last) {
-  const std::span<const NormalMethod> methods = skinning_methods(skinning);
+std::string join_method_names(std::span<const NormalMethod> methods, std::string_view separator,
+                              std::string_view last) {
   std::string names;
   for (std::size_t i = 0; i < methods.size(); ++i) {
     if (i > 0) names += i + 1 == methods.size() ? last : separator;
     names += method_name(methods[i]);
   }
   return names;
+}
+
+std::string method_list(SkinningModel skinning, std::string_view separator, std::string_view last) {
+  return join_method_names(skinning_methods(skinning), separator, last);
 }
 
 std::string method_table_text(SkinningModel skinning) {

@@ -221,8 +221,12 @@ std::string_view method_description(NormalMethod method,
                                     SkinningModel skinning = SkinningModel::kLinearBlend);
 std::optional<NormalMethod> parse_method(std::string_view name);
 
-// "exact, eq2, eq3, blended, recomputed": the methods of `skinning`, joined by `separator`, with
-// `last` before the last one ("exact, rotation or recomputed" with last " or ").
+// The names of `methods` joined by `separator`, with `last` before the last one ("eq2 and eq3"
+// with last " and ").
+std::string join_method_names(std::span<const NormalMethod> methods,
+                              std::string_view separator = ", ", std::string_view last = ", ");
+// "exact, eq2, eq3, blended, recomputed": the methods of `skinning`, joined as above
+// ("exact, rotation or recomputed" with last " or ").
 std::string method_list(SkinningModel skinning, std::string_view separator = ", ",
                         std::string_view last = ", ");
 // The methods of `skinning` and their descriptions, one per line ("  eq2         blended

@@ -39,7 +39,6 @@ void add_character_options(CLI::App& command, CharacterRequest& options, bool wi
           "--skinning",
           [&options, several_skinnings](const std::string& text) {
             options.skinnings = parse_skinning_list(text, "--skinning " + text, several_skinnings);
-            options.skinning = options.skinnings.front();
           },
           std::string(several_skinnings
                           ? "skinning model(s), comma-separated for one row each (lbs,dqs): "

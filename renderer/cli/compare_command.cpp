@@ -74,12 +74,8 @@ void run_compare_skinnings(const CompareCommand& options) {
     per_model.push_back({pose.skinning, &pose.posed, &*pose.stats});
   }
   const LoadedCharacter& loaded = study.loaded();
-  char title[512];
-  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s   one row per skinning",
-                loaded.label.c_str(), loaded.animation_label.c_str(), loaded.time,
-                study.missing_normals_note().c_str());
   const SkinningCompareStill still =
-      render_skinning_compare_still(inputs, study.view(), title, study.settings());
+      render_skinning_compare_still(inputs, study.view(), study.title(), study.settings());
   const std::string json_text =
       compare_skinnings_document(loaded, per_model, still, study.settings(), image_path.string())
           .dump(2) +
@@ -118,7 +114,7 @@ void run_compare(const CompareCommand& options) {
     return run_compare_skinnings(options);
   }
   const Timer timer;
-  const SkinningModel skinning = options.character.skinning;
+  const SkinningModel skinning = options.character.skinning();
   const std::vector<NormalMethod> compared = compared_methods(options.methods, skinning);
   const std::filesystem::path image_path = options.output;
   const std::filesystem::path json_path = checked_json_path(image_path);
@@ -131,8 +127,9 @@ void run_compare(const CompareCommand& options) {
        .panels = compare_panel_count(compared, options.diff, close_ups, reference.method),
        .error_panels = compare_error_panel_count(compared, reference.method),
        .max_memory_bytes = options.process.max_memory_bytes(),
-       .stats = true});
-  const FocusRequest focus = focus_request(options.focus, study.prepared(), "--focus");
+       .stats = true,
+       .focus = options.focus});
+  const FocusRequest& focus = study.focus();
   const StudyPose& pose = study.pose();
   const CharacterErrorStats& stats = *pose.stats;
   const CompareStill still = render_compare_still(

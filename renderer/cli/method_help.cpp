@@ -9,15 +9,6 @@ namespace skinray::cli {
 
 namespace {
 
-std::string joined(const std::vector<NormalMethod>& methods, const char* last) {
-  std::string text;
-  for (std::size_t i = 0; i < methods.size(); ++i) {
-    if (i > 0) text += i + 1 == methods.size() ? last : ", ";
-    text += method_name(methods[i]);
-  }
-  return text;
-}
-
 // The model's methods a comparison may add: neither exact nor already compared.
 std::vector<NormalMethod> addable(SkinningModel skinning) {
   const std::vector<NormalMethod> compared = default_compared_methods(skinning);
@@ -48,16 +39,17 @@ std::string app_description() {
 std::string compared_list() {
   std::string text;
   for (SkinningModel skinning : kAllSkinnings)
-    text += (text.empty() ? "" : " or ") + joined(default_compared_methods(skinning), " and ") +
-            " (" + name(skinning) + ")";
+    text += (text.empty() ? "" : " or ") +
+            join_method_names(default_compared_methods(skinning), ", ", " and ") + " (" +
+            name(skinning) + ")";
   return text;
 }
 
 std::string addable_list() {
   std::string text;
   for (SkinningModel skinning : kAllSkinnings)
-    text +=
-        (text.empty() ? "" : "; ") + joined(addable(skinning), ", ") + " (" + name(skinning) + ")";
+    text += (text.empty() ? "" : "; ") + join_method_names(addable(skinning)) + " (" +
+            name(skinning) + ")";
   return text;
 }
 
@@ -96,7 +88,8 @@ std::string compare_command_help() {
          " their angle error to exact, with\nthe statistics as JSON beside the image (same name, "
          ".json); under them the same panels\nas close-ups of one joint (--focus). --skinning "
          "dqs: exact against " +
-         joined(default_compared_methods(SkinningModel::kDualQuaternion), " and ") +
+         join_method_names(default_compared_methods(SkinningModel::kDualQuaternion), ", ",
+                           " and ") +
          ".\n--skinning lbs,dqs: one row per skinning (its exact, its engine method:\n" +
          engine_methods_text() + ", and that method's error), no close-ups";
 }

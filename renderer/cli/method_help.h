@@ -15,7 +15,7 @@ std::string compared_list();
 std::string addable_list();
 // "lbs blended, dqs rotation": the method engines use under each model.
 std::string engine_methods_text();
-// "exact, eq2, eq3, blended, recomputed; dqs: exact, rotation, recomputed": every model's
+// "lbs: exact, eq2, eq3, blended, recomputed; dqs: exact, rotation, recomputed": every model's
 // methods, for texts that list them all.
 std::string all_methods_text();
 // "eq2; with --skinning dqs rotation": the first compared method of each model (what ranks

@@ -60,7 +60,7 @@ void write_rest_pose(const PoseOptions& options, const LoadedCharacter& loaded,
 
 void run_pose(const PoseOptions& options) {
   // Check what needs no loading first, so that a typo fails fast.
-  const SkinningModel skinning = options.character.skinning;
+  const SkinningModel skinning = options.character.skinning();
   if (options.rest && !options.method.empty())
     throw InputError("--rest writes the bind pose and its rest normals: --method does not apply");
   if (!options.rest && options.method.empty())

@@ -32,7 +32,7 @@ struct RenderCommand {
 
 void run_render(const RenderCommand& options) {
   const Timer timer;
-  const SkinningModel skinning = options.character.skinning;
+  const SkinningModel skinning = options.character.skinning();
   const NormalMethod method = method_for_skinning(options.method, "--method", skinning);
   const Reference reference = parse_reference(options.reference);
   check_mapped_errors(options.settings, reference.method);

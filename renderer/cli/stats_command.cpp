@@ -110,7 +110,7 @@ void print_table(const char* title, const std::array<AngleErrorStats, kMethodCou
 
 void run_stats(const StatsOptions& options) {
   // Options and the plot's path are checked before any work.
-  const SkinningModel skinning = options.character.skinning;
+  const SkinningModel skinning = options.character.skinning();
   const std::span<const NormalMethod> methods = skinning_methods(skinning);
   const Reference reference = parse_reference(options.reference);
   const NormalMethod rank_by = options.rank_by.empty()

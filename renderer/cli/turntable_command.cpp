@@ -105,7 +105,7 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   if (options.assemble) return run_assembly(options, frames_given, ffmpeg);
   TurntableJob job;
   job.compare = options.compare;
-  job.skinning = options.character.skinning;
+  job.skinning = options.character.skinning();
   if (options.compare)
     job.compared = compared_methods(options.methods, job.skinning);
   else

@@ -50,9 +50,9 @@ struct RenderSettings {
   // Difference views (kDiff): the scale -diff_max..diff_max; 0: from the differences themselves
   // (auto_diff_max, renderer/tracing/auto_scale.h).
   float diff_max = 0.0f;
-  // width x height from auto_panel_size (renderer/figures/panel_size.h) of the framed bounds:
-  // honoured by render_turntable and the skinray command (no --size); other calls use width x
-  // height.
+  // width x height from auto_panel_size of the framed bounds, applied by sized_settings
+  // (renderer/figures/panel_size.h) in a Study and in render_turntable (the command line without
+  // --size); other calls use width x height.
   bool auto_size = false;
 };
 

@@ -241,9 +241,12 @@ constexpr auto kTable = model_table<kSkinning>();
 
 }  // namespace
 
-template <>
-std::size_t skin_avx512_model<kSkinning>(const KernelArgs& args, int k, std::size_t variant,
-                                         std::size_t begin, std::size_t end) {
+// Defined here for this unit's model alone, and instantiated for it; the dispatcher
+// (kernel_dispatch.cpp) calls the instantiation of each unit.
+template <SkinningModel Skinning>
+std::size_t skin_avx512_model(const KernelArgs& args, int k, std::size_t variant, std::size_t begin,
+                              std::size_t end) {
+  static_assert(Skinning == kSkinning);
   BoneTables tables{};
   if constexpr (kSkinning == SkinningModel::kDualQuaternion) {
     for (std::size_t j = 0; j < args.bone_count; ++j)
@@ -261,6 +264,8 @@ std::size_t skin_avx512_model<kSkinning>(const KernelArgs& args, int k, std::siz
   }
   return kTable[k - 1][variant](args, tables, begin, end);
 }
+template std::size_t skin_avx512_model<kSkinning>(const KernelArgs&, int, std::size_t, std::size_t,
+                                                  std::size_t);
 
 }  // namespace skinray::kernel
 
@@ -270,12 +275,14 @@ std::size_t skin_avx512_model<kSkinning>(const KernelArgs& args, int k, std::siz
 
 namespace skinray::kernel {
 // Not built for this compiler or architecture; cpu_supports(kAvx512) is false.
-template <>
-std::size_t skin_avx512_model<SkinningModel::SKINRAY_KERNEL_MODEL>(const KernelArgs&, int,
-                                                                   std::size_t, std::size_t,
-                                                                   std::size_t) {
+template <SkinningModel Skinning>
+std::size_t skin_avx512_model(const KernelArgs&, int, std::size_t, std::size_t, std::size_t) {
   return 0;
 }
+template std::size_t skin_avx512_model<SkinningModel::SKINRAY_KERNEL_MODEL>(const KernelArgs&, int,
+                                                                            std::size_t,
+                                                                            std::size_t,
+                                                                            std::size_t);
 }  // namespace skinray::kernel
 
 #endif

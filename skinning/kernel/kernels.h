@@ -59,7 +59,7 @@ inline constexpr int kSplitK = 6;
 // One translation unit each: the portable loop of `Target` for skinning model `Skinning` and
 // the influence counts on one side of kSplitK (`UpperK`), and the AVX-512 kernel for
 // `Skinning`, with k influences and variant variant_index(). Return how many normals were left
-// at (0, 0, 0).
+// at (0, 0, 0). Each is defined and explicitly instantiated in its own unit only.
 template <PortableTarget Target, SkinningModel Skinning, bool UpperK>
 std::size_t skin_portable_target(const KernelArgs& args, int k, std::size_t variant,
                                  std::size_t begin, std::size_t end);

@@ -49,11 +49,16 @@ constexpr auto kTable = model_table<kSkinning>();
 
 }  // namespace
 
-template <>
-std::size_t skin_portable_target<kTarget, kSkinning, kUpperK>(const KernelArgs& args, int k,
-                                                              std::size_t variant,
-                                                              std::size_t begin, std::size_t end) {
+// Defined here for this unit's target, model and K range alone, and instantiated for them; the
+// dispatcher (kernel_dispatch.cpp) calls the instantiation of each unit.
+template <PortableTarget Target, SkinningModel Skinning, bool UpperK>
+std::size_t skin_portable_target(const KernelArgs& args, int k, std::size_t variant,
+                                 std::size_t begin, std::size_t end) {
+  static_assert(Target == kTarget && Skinning == kSkinning && UpperK == kUpperK);
   return kTable[k - 1][variant](args, begin, end);
 }
+template std::size_t skin_portable_target<kTarget, kSkinning, kUpperK>(const KernelArgs&, int,
+                                                                       std::size_t, std::size_t,
+                                                                       std::size_t);
 
 }  // namespace skinray::kernel

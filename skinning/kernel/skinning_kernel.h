@@ -21,7 +21,6 @@
 #include "skinning/kernel/dual_quaternion_kernel.h"
 #include "skinning/kernel/kernel_lanes.h"
 #include "skinning/kernel/kernels.h"
-#include "skinning/skinning_job.h"
 
 namespace skinray::kernel {
 

@@ -126,6 +126,8 @@ void BM_Skinning(benchmark::State& state, NormalMethod method, bool every_slot =
   }
   job.out_x = rig.ox, job.out_y = rig.oy, job.out_z = rig.oz;
   job.out_nx = rig.onx, job.out_ny = rig.ony, job.out_nz = rig.onz;
+  // positions_only: the job with no normal outputs (recomputed's normals come from the mesh).
+  if (method == NormalMethod::kRecomputed) job.out_nx = job.out_ny = job.out_nz = {};
   if (tangents) {
     job.out_tx = rig.otx, job.out_ty = rig.oty, job.out_tz = rig.otz;
   } else {

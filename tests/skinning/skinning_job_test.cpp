@@ -364,6 +364,32 @@ TEST(SkinningJob, NormalsOnlyJobsWriteTheSameNormalsAndNoPositions) {
   }
 }
 
+// A frame's positions come from its first job (posing.h): every method of a model, on every
+// kernel, with the last gradient stored or implied, skins the same positions to the bit, so
+// whichever method comes first, the images and statistics are the same.
+TEST(SkinningJob, EveryMethodSkinsTheSamePositions) {
+  for (const bool implied : {false, true})
+    for (const bool dual_quaternion : {false, true}) {
+      RandomDqRig dq = random_dq_rig(2003, 4, 50, 23, 3.0, true);
+      if (implied) imply_last_gradient(dq.rig);
+      const SkinningModel skinning =
+          dual_quaternion ? SkinningModel::kDualQuaternion : SkinningModel::kLinearBlend;
+      for (SkinningKernel kernel : runnable_kernels(dq.rig.bones.size())) {
+        SCOPED_TRACE(std::string(kernel_name(kernel)) + (dual_quaternion ? " dqs" : " lbs") +
+                     (implied ? " implied" : " every slot"));
+        std::vector<JobOutput> outputs;
+        for (NormalMethod method : skinning_methods(skinning))
+          outputs.push_back(dual_quaternion ? run_dqs(dq, method, kernel)
+                                            : run(dq.rig, method, kernel));
+        for (const JobOutput& out : outputs) {
+          EXPECT_EQ(out.x, outputs.front().x);
+          EXPECT_EQ(out.y, outputs.front().y);
+          EXPECT_EQ(out.z, outputs.front().z);
+        }
+      }
+    }
+}
+
 // A job writes what it is given spans for, and needs one of positions and normals.
 TEST(SkinningJob, OutputsAreWhatTheSpansAsk) {
   const RandomRig rig = random_rig(40, 3, 5, 2, 1.0);
