@@ -155,6 +155,7 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
                         other.method, first.reference.method});
     }
     RenderedPanels rendered = render_panels(scene, posed, view, c.settings, panels);
+    check_not_blank(rendered, scene.prepared().character->source);
     for (std::size_t k = 0; k < members.size(); ++k) {
       images[members[k]] = std::move(rendered.panels[k].image);
       done[members[k]] = true;
@@ -176,11 +177,19 @@ struct CaseOutputs {
   }
 };
 
-CaseResult check_case(const CheckCase& c, const Image& image, const CheckOptions& options) {
+// A case's result with its name and skinning models, not yet passed.
+CaseResult named_result(const CheckCase& c) {
   CaseResult result;
   result.name = c.name;
-  for (SkinningModel m : c.skinnings)
-    result.skinning += (result.skinning.empty() ? "" : ",") + std::string(skinning_name(m));
+  for (SkinningModel m : c.skinnings) {
+    if (!result.skinning.empty()) result.skinning += ',';
+    result.skinning += skinning_name(m);
+  }
+  return result;
+}
+
+CaseResult check_case(const CheckCase& c, const Image& image, const CheckOptions& options) {
+  CaseResult result = named_result(c);
   const CaseOutputs outputs(options.out, c.name);
   const StoredImage render = srgb8_values(image);
   std::error_code ec;
@@ -259,6 +268,7 @@ std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& opt
     std::optional<PreparedCharacter> prepared;
     try {
       loaded.emplace(load_character(first.character));
+      if (options.on_loaded) options.on_loaded(*loaded);
       prepared.emplace(prepare_for_reference(*loaded, first.reference));
     } catch (const InputError& e) {
       throw in_case(first, e);
@@ -272,12 +282,26 @@ std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& opt
   std::vector<CaseResult> results(spec.cases.size());
   for (const std::vector<std::size_t>& group : groups) {
     const Timer timer;
-    const std::vector<Image> images = render_group(spec, group);
+    std::vector<Image> images;
+    std::string failure;
+    try {
+      images = render_group(spec, group);
+    } catch (const InputError& e) {
+      failure = e.what();  // this character's cases fail; the others still run
+    }
     const double render_share = timer.seconds() / double(group.size());
     for (std::size_t k = 0; k < group.size(); ++k) {
+      const CheckCase& c = spec.cases[group[k]];
+      CaseResult& result = results[group[k]];
       const Timer compare_timer;
-      results[group[k]] = check_case(spec.cases[group[k]], images[k], options);
-      results[group[k]].seconds = render_share + compare_timer.seconds();
+      if (failure.empty()) {
+        result = check_case(c, images[k], options);
+      } else {
+        result = named_result(c);
+        result.message = "cannot render: " + failure;
+      }
+      result.seconds = render_share + compare_timer.seconds();
+      if (options.on_case) options.on_case(result);
     }
   }
   return results;

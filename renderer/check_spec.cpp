@@ -48,8 +48,13 @@ bool boolean(const json& value, const std::string& key, const Place& at) {
 
 int integer(const json& value, const std::string& key, const Place& at, int lo, int hi) {
   if (!value.is_number_integer()) at.fail(key + ": expected a whole number, got " + value.dump());
-  const long long x = value.get<long long>();
-  if (x < lo || x > hi)
+  // Compared in the JSON number's own type: 2^64 - 1 must not read as -1.
+  const bool in_range = value.is_number_unsigned()
+                            ? value.get<uint64_t>() <= uint64_t(std::max(hi, 0)) &&
+                                  int64_t(value.get<uint64_t>()) >= lo
+                            : value.get<int64_t>() >= lo && value.get<int64_t>() <= hi;
+  const long long x = in_range ? value.get<long long>() : 0;
+  if (!in_range)
     at.fail(key + ": " + value.dump() + " is outside " + std::to_string(lo) + " .. " +
             std::to_string(hi));
   return int(x);

@@ -185,7 +185,8 @@ void write_report(const ReportRequest& options) {
                      .error_panels = error_panels,
                      .max_memory_bytes = options.max_memory_bytes,
                      .stats = true,
-                     .focus = "auto"});
+                     .focus = "auto",
+                     .on_loaded = options.on_loaded});
   const LoadedCharacter& loaded = study.loaded();
   const Character& character = loaded.character;
   const PreparedCharacter& prepared = study.prepared();

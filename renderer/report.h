@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 
 #include "renderer/tracing/render_settings.h"
@@ -23,6 +24,8 @@ struct ReportRequest {
   double fps = 12.0;
   std::string output = "report";     // the folder
   std::size_t max_memory_bytes = 0;  // the still's images (Study); 0: half of the physical memory
+  // StudyRequest::on_loaded: the command prints the load warnings (the page lists them too).
+  std::function<void(const LoadedCharacter&)> on_loaded = {};
 };
 
 // Writes the report's folder: complete under `output` or not at all (AtomicFolder); an earlier

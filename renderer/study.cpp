@@ -63,8 +63,10 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
                                               request.error_panels, request.max_memory_bytes);
   preload_image_library();  // OpenImageIO loads while the character loads, poses and traces
   loaded_ = load_character(request.character);
+  if (request.on_loaded) request.on_loaded(loaded_);
   times_.load = timer.seconds();
   prepared_ = prepare_for_reference(loaded_, reference_);
+  prepared_.check_has_triangles();
   focus_ = focus_request(request.focus, prepared_, "--focus");
   if (!request.still) {
     device_ = std::make_unique<EmbreeDevice>();
@@ -84,6 +86,8 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
     bounds.extend(pose.posed.bounds);
   }
   times_.pose = timer.seconds() - times_.load;
+  // Before the bounds size anything: every pose has the same origin (the same bones).
+  check_traceable(bounds, loaded_.character.source, "the posed character");
   settings_ = sized_settings(request.settings, bounds);
   device_ = std::make_unique<EmbreeDevice>();
   for (StudyPose& pose : poses_)

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -26,12 +27,12 @@
 namespace skinray {
 
 struct StudyRequest {
-  CharacterRequest character;
-  Reference reference;
+  CharacterRequest character = {};
+  Reference reference = {};
   // The methods each pose computes; empty: every method of the pose's skinning model with exact
   // and the reference (methods_with_reference).
-  std::vector<NormalMethod> methods;
-  RenderSettings settings;  // with settings.auto_size the panel takes the posed bounds' shape
+  std::vector<NormalMethod> methods = {};
+  RenderSettings settings = {};  // with settings.auto_size the panel takes the posed bounds' shape
   // The output: images of `panels` panels, `error_panels` of them error views (the renderer's
   // working memory for them), checked against `max_memory_bytes` before anything is loaded;
   // 0 panels: not checked.
@@ -44,6 +45,9 @@ struct StudyRequest {
   // The close-up's joint (--focus): auto, none or a joint's name, checked against the character
   // as soon as it is prepared, before it is posed.
   std::string focus = "none";
+  // Called once the character is loaded, before anything else may fail: the command prints the
+  // load warnings (print_load_warnings) where the user looks, whatever happens next.
+  std::function<void(const LoadedCharacter&)> on_loaded = {};
 };
 
 // One skinning model's pose of the study's character at its time.

@@ -65,6 +65,7 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
   doc["source"] = loaded.character.source;
   doc["animation"] = loaded.animation_label;
   doc["time"] = loaded.time;
+  doc["warnings"] = load_warnings(loaded.character);
   doc["skinning"] = std::string(skinning_name(loaded.skinning));
   doc["vertices"] = stats.vertices;
   doc["excluded_from_recomputed"] = stats.excluded_from_recomputed;
@@ -215,6 +216,7 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& first,
   doc["source"] = first.character.source;
   doc["animation"] = first.animation_label;
   doc["time"] = first.time;
+  doc["warnings"] = load_warnings(first.character);
   nlohmann::ordered_json names = nlohmann::ordered_json::array();
   for (const SkinningStats& s : skinnings) names.push_back(std::string(skinning_name(s.skinning)));
   doc["skinning"] = names;
@@ -223,10 +225,12 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& first,
     const SkinningStats& s = skinnings[r];
     nlohmann::ordered_json row =
         stats_to_json(first, *s.posed, *s.stats, skinning_methods(s.skinning));
+    row.erase("warnings");  // the document's
     row["skinning"] = std::string(skinning_name(s.skinning));
     row["engine_method"] = std::string(method_name(engine_method(s.skinning)));
-    row["bounds"] = {{"lo", {s.posed->bounds.lo.x, s.posed->bounds.lo.y, s.posed->bounds.lo.z}},
-                     {"hi", {s.posed->bounds.hi.x, s.posed->bounds.hi.y, s.posed->bounds.hi.z}}};
+    const Bounds world = s.posed->world_bounds();
+    row["bounds"] = {{"lo", {world.lo.x, world.lo.y, world.lo.z}},
+                     {"hi", {world.hi.x, world.hi.y, world.hi.z}}};
     if (r < still.errors.size())
       row["error_panel"] = {{"row", r},
                             {"method", std::string(method_name(still.errors[r].method))},

@@ -16,10 +16,10 @@
 
 namespace skinray {
 
-// {"model", "source", "animation", "time", "skinning" ("lbs", "dqs"), "vertices",
-//  "excluded_from_recomputed", "flat_shaded_parts", "flat_shaded_vertices" (left out of every S),
-//  "smooth_missing_normals", "rest_normals" ("authored", "limit"), "limit_surface" (when the
-//  limit surface is built: limit_surface_to_json), "methods": {"<name>": {"vs_exact": S,
+// {"model", "source", "animation", "time", "warnings" (load_warnings), "skinning" ("lbs", "dqs"),
+//  "vertices", "excluded_from_recomputed", "flat_shaded_parts", "flat_shaded_vertices" (left out of
+//  every S), "smooth_missing_normals", "rest_normals" ("authored", "limit"), "limit_surface" (when
+//  the limit surface is built: limit_surface_to_json), "methods": {"<name>": {"vs_exact": S,
 //  "vs_recomputed": S, "vs_limit": S (when the posed character holds the limit normals),
 //  "fallback_vertices": n}}}
 // with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30"},
@@ -78,8 +78,8 @@ struct SkinningStats {
 };
 
 // The .json beside a compare still of several skinning models: "model", "source", "animation",
-// "time", "skinning": ["lbs", "dqs"], "skinnings": [stats_to_json of each model with its
-// methods, plus "engine_method", "bounds": {"lo", "hi"} (the posed positions') and
+// "time", "warnings", "skinning": ["lbs", "dqs"], "skinnings": [stats_to_json of each model with
+// its methods, plus "engine_method", "bounds": {"lo", "hi"} (the posed positions') and
 // "error_panel": {"row", "method", "pixel_max_deg", "pixel_mean_deg"}], and "render": {"image",
 // "panel_width", "panel_height", "size", "spp", "rows", "panels_per_row", "error_max_deg",
 // "error_max"}.

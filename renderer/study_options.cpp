@@ -4,18 +4,24 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
+#include <string_view>
 
 #include "skinning/base/input_error.h"
+#include "skinning/base/parse_integer.h"
 
 namespace skinray {
 
 void parse_size(const std::string& text, int& width, int& height) {
-  int w = 0, h = 0;
-  char x = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
-      w < 1 || h < 1 || w > 16384 || h > 16384)
+  const std::size_t x = text.find_first_of("xX");
+  const std::string_view all = text;
+  const std::optional<int64_t> w =
+      x == text.npos ? std::nullopt : parse_integer(all.substr(0, x), 1, 16384);
+  const std::optional<int64_t> h =
+      x == text.npos ? std::nullopt : parse_integer(all.substr(x + 1), 1, 16384);
+  if (!w || !h)
     throw InputError("--size " + text + ": expected WIDTHxHEIGHT, e.g. 640x480 (1..16384)");
-  width = w, height = h;
+  width = int(*w), height = int(*h);
 }
 
 NormalMapTransform parse_normal_map_transform(const std::string& text) {

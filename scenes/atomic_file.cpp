@@ -159,6 +159,12 @@ void write_file_atomically(const fs::path& path, std::span<const unsigned char> 
 AtomicFolder::AtomicFolder(fs::path final_path, bool replaceable)
     : final_path_(std::move(final_path)) {
   if (final_path_.filename().empty()) final_path_ = final_path_.parent_path();  // "dir/"
+  // "." and ".." cannot be renamed (EBUSY) or exchanged: refused before any work.
+  const std::string name = final_path_.filename().string();
+  if (name == "." || name == ".." || final_path_.empty() || final_path_ == final_path_.root_path())
+    throw InputError((final_path_.empty() ? std::string(".") : final_path_.string()) +
+                     ": cannot write a folder over '.', '..' or '/': name the new folder, e.g. "
+                     "-o report");
   check_parent_folder(final_path_);
   std::error_code ec;
   const fs::file_status status = fs::symlink_status(final_path_, ec);

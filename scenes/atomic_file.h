@@ -55,8 +55,8 @@ class AtomicOutput {
 class AtomicFolder {
  public:
   // Throws InputError, creating nothing, when the parent folder does not exist or is not
-  // writable, when the final path is a file, or when it is a folder that is neither empty nor
-  // `replaceable`.
+  // writable, when the final path is a file, '.', '..' or '/', or when it is a folder that is
+  // neither empty nor `replaceable`.
   AtomicFolder(std::filesystem::path final_path, bool replaceable);
   ~AtomicFolder();  // removes the temporary folder and its contents unless commit() succeeded
   AtomicFolder(const AtomicFolder&) = delete;

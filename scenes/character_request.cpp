@@ -9,6 +9,7 @@
 #include "scenes/builtin_characters.h"
 #include "skinning/animation.h"
 #include "skinning/base/input_error.h"
+#include "skinning/base/parse_integer.h"
 #include "skinning/posing.h"
 
 namespace skinray {
@@ -31,15 +32,16 @@ int resolve_animation(const Character& character, const std::string& anim) {
   if (anim.empty()) return 0;
   for (std::size_t i = 0; i < character.animations.size(); ++i)
     if (character.animations[i].name == anim) return static_cast<int>(i);
-  char* end = nullptr;
-  const long index = std::strtol(anim.c_str(), &end, 10);
-  if (end != anim.c_str() && *end == '\0' && index >= 0 &&
-      index < static_cast<long>(character.animations.size()))
-    return static_cast<int>(index);
+  if (const std::optional<int64_t> index =
+          parse_integer(anim, 0, int64_t(character.animations.size()) - 1))
+    return static_cast<int>(*index);
   std::ostringstream message;
-  message << character.source << ": no animation '" << anim << "'; it has";
-  for (std::size_t i = 0; i < character.animations.size(); ++i)
-    message << (i ? ", " : " ") << i << " '" << character.animations[i].name << "'";
+  message << character.source << ": no animation '" << anim << "'; the file has "
+          << character.animations.size() << ":";
+  for (std::size_t i = 0; i < character.animations.size(); ++i) {
+    const std::string& name = character.animations[i].name;
+    message << (i ? ", " : " ") << i << (name.empty() ? " (unnamed)" : " '" + name + "'");
+  }
   throw InputError(message.str());
 }
 

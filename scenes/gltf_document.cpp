@@ -1,12 +1,15 @@
 #include "scenes/gltf_document.h"
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
 #include "scenes/gltf_accessor.h"
+#include "skinning/base/printable.h"
 #include "skinning/character.h"
 
 namespace skinray::gltf {
@@ -53,9 +56,14 @@ GlbChunks split_glb(const std::string& file, const std::vector<uint8_t>& bytes) 
   const uint64_t bin_header = 20 + json_length;
   if (bin_header + 8 <= length) {
     const uint64_t bin_length = read_u32_le(bytes.data() + bin_header);
-    if (bin_header + 8 + bin_length > length)
+    if (bin_header + 8 + bin_length > length) {
+      // A JSON chunk length that is too short puts the next chunk's header inside the JSON text.
+      if (!json::accept(chunks.json))
+        throw InputError(file + ": .glb: the JSON chunk's length (" + std::to_string(json_length) +
+                         " bytes) ends inside its JSON text: the chunk header is wrong");
       throw InputError(file + ": truncated .glb: the BIN chunk (" + std::to_string(bin_length) +
                        " bytes) runs past the end of the file");
+    }
     if (read_u32_le(bytes.data() + bin_header + 4) == 0x004E4942u) {
       chunks.bin = bytes.data() + bin_header + 8;
       chunks.bin_length = bin_length;
@@ -89,7 +97,8 @@ void check_nesting(const std::string& file, std::string_view text) {
   }
 }
 
-json parse_json(const std::string& file, std::string_view text) {
+// `what` names the text in messages: "" (the file) or a GLB's JSON chunk.
+json parse_json(const std::string& file, std::string_view text, const std::string& what = "") {
   check_nesting(file, text);
   try {
     return json::parse(text.begin(), text.end());
@@ -98,7 +107,58 @@ json parse_json(const std::string& file, std::string_view text) {
     std::string why = e.what();
     if (const std::size_t end = why.find("] "); why.starts_with("[json.") && end != why.npos)
       why = why.substr(end + 2);
-    throw InputError(file + ": not a valid glTF 2.0 file: invalid JSON: " + why);
+    throw InputError(file + ": not a valid glTF 2.0 file: invalid JSON" + what + ": " +
+                     printable(why));
+  }
+}
+
+// The glTF properties tinygltf reads into an int by a plain cast (2^32 + 3 would read as 3, a
+// scene root of 2^32 as node 0); so are the values of a primitive's "attributes" and of each of
+// its morph "targets". The byte offsets, lengths, strides and counts it reads as size_t.
+bool read_as_int(std::string_view key) {
+  static constexpr std::string_view kKeys[] = {
+      "buffer",   "bufferView", "camera",   "children", "componentType",
+      "height",   "index",      "indices",  "input",    "inverseBindMatrices",
+      "joints",   "magFilter",  "material", "mesh",     "minFilter",
+      "mode",     "node",       "nodes",    "output",   "sampler",
+      "scene",    "skeleton",   "skin",     "source",   "target",
+      "texCoord", "width",      "wrapR",    "wrapS",    "wrapT"};
+  return std::find(std::begin(kKeys), std::end(kKeys), key) != std::end(kKeys);
+}
+
+// `path`, or with index >= 0 its element `index`, names the value in the message.
+void check_int(const std::string& file, const json& value, const std::string& path,
+               long long index = -1) {
+  const bool fits = value.is_number_unsigned()
+                        ? value.get<uint64_t>() <= uint64_t(std::numeric_limits<int>::max())
+                        : value.get<int64_t>() >= std::numeric_limits<int>::min() &&
+                              value.get<int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits)
+    throw InputError(file + ": " + path + (index >= 0 ? "[" + std::to_string(index) + "]" : "") +
+                     ": " + value.dump() +
+                     " is outside the 32-bit range of a glTF index or enum (at most " +
+                     std::to_string(std::numeric_limits<int>::max()) + ")");
+}
+
+// Refuses, before tinygltf narrows them, integers that an int cannot hold in the properties it
+// reads as int (read_as_int), everywhere but inside "extras" (the file's own data). `ints`: the
+// object's members are all such properties (attributes, morph targets).
+void check_narrowed_integers(const std::string& file, const json& object, const std::string& path,
+                             bool ints) {
+  for (const auto& [key, value] : object.items()) {
+    if (key == "extras") continue;
+    const std::string at = path.empty() ? key : path + "." + key;
+    const bool narrowed = ints || read_as_int(key);
+    if (value.is_number_integer() && narrowed) check_int(file, value, at);
+    if (value.is_object()) check_narrowed_integers(file, value, at, key == "attributes");
+    if (!value.is_array()) continue;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      const json& element = value[i];
+      if (element.is_number_integer() && narrowed) check_int(file, element, at, (long long)i);
+      if (element.is_object())
+        check_narrowed_integers(file, element, at + "[" + std::to_string(i) + "]",
+                                key == "targets");
+    }
   }
 }
 
@@ -287,11 +347,14 @@ Document read_document(const std::vector<uint8_t>& bytes, const UriResolver& fil
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   GlbChunks glb;
   if (binary) glb = split_glb(file, bytes);
-  json doc = parse_json(
-      file, binary ? glb.json
-                   : std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  json doc = binary ? parse_json(file, glb.json,
+                                 " in the JSON chunk (" + std::to_string(glb.json.size()) +
+                                     " bytes by its header)")
+                    : parse_json(file, std::string_view(reinterpret_cast<const char*>(bytes.data()),
+                                                        bytes.size()));
   if (!doc.is_object())
     throw InputError(file + ": not a valid glTF 2.0 file: the JSON is not an object");
+  check_narrowed_integers(file, doc, "", false);
 
   Document out;
   out.backing_bytes = bytes.size();

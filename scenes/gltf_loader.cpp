@@ -16,6 +16,7 @@
 #include "scenes/gltf_files.h"
 #include "scenes/gltf_materials.h"
 #include "scenes/gltf_primitive.h"
+#include "skinning/base/printable.h"
 
 namespace skinray {
 
@@ -350,6 +351,18 @@ bool no_image_decoding(tinygltf::Image*, const int, std::string*, std::string*, 
   return true;
 }
 
+// Names reach terminals, titles and text files: their control characters become visible
+// escapes (printable) once, here, for every use.
+void make_names_printable(tinygltf::Model& model) {
+  auto clean = [](auto& items) {
+    for (auto& item : items) item.name = printable(item.name);
+  };
+  clean(model.nodes), clean(model.meshes), clean(model.skins), clean(model.animations);
+  clean(model.materials), clean(model.textures), clean(model.images), clean(model.scenes);
+  clean(model.accessors), clean(model.bufferViews), clean(model.buffers), clean(model.samplers);
+  clean(model.cameras);
+}
+
 }  // namespace
 
 Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& options) {
@@ -372,13 +385,15 @@ Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& op
     for (char& c : why)
       if (c == '\n') c = ';';
     throw InputError(file + ": not a valid glTF 2.0 file: " +
-                     (why.empty() ? std::string("tinygltf failed to parse it") : why));
+                     (why.empty() ? std::string("tinygltf failed to parse it") : printable(why)));
   }
   gltf::restore(document, &model);
+  make_names_printable(model);
   gltf::InputBudget budget(file, options.max_input_bytes, document.backing_bytes);
   CharacterBuilder builder(model, path, options, document.images, budget);
   Character character = builder.build();
-  for (const std::string& line : split_lines(warn)) character.notes.push_back("warning: " + line);
+  for (const std::string& line : split_lines(warn))
+    character.notes.push_back("warning: " + printable(line));
   return character;
 }
 

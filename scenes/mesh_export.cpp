@@ -37,7 +37,8 @@ std::vector<MeshExportPart> posed_mesh_parts(const Character& character,
                      &part.positions,
                      &normals,
                      character.parts[i].mesh.triangles,
-                     {}});
+                     {},
+                     posed.origin});
   }
   return parts;
 }
@@ -63,6 +64,11 @@ RestMeshExport::RestMeshExport(const PreparedCharacter& prepared) {
 }
 
 namespace {
+
+// What the files hold: the world position, rounded to float once.
+glm::vec3 world_position(const MeshExportPart& part, std::size_t v) {
+  return glm::vec3(glm::dvec3((*part.positions)[v]) + part.origin);
+}
 
 std::string one_line(std::string text) {
   std::replace(text.begin(), text.end(), '\n', ' ');
@@ -117,7 +123,8 @@ void write_ply(std::ostream& out, std::span<const MeshExportPart> parts, const s
     block.clear();
     block.reserve(p.size() * (tangents ? 40 : 24));
     for (std::size_t v = 0; v < p.size(); ++v) {
-      put_f32(block, p.x[v]), put_f32(block, p.y[v]), put_f32(block, p.z[v]);
+      const glm::vec3 position = world_position(part, v);
+      put_f32(block, position.x), put_f32(block, position.y), put_f32(block, position.z);
       put_f32(block, n.x[v]), put_f32(block, n.y[v]), put_f32(block, n.z[v]);
       if (tangents) {
         const glm::vec4 t = part.tangents.empty() ? glm::vec4(0.0f) : part.tangents[v];
@@ -153,7 +160,8 @@ void write_obj(std::ostream& out, std::span<const MeshExportPart> parts,
     const Vec3Soa& p = *part.positions;
     const Vec3Soa& n = *part.normals;
     for (std::size_t v = 0; v < p.size(); ++v) {
-      std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", p.x[v], p.y[v], p.z[v]);
+      const glm::vec3 position = world_position(part, v);
+      std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", position.x, position.y, position.z);
       out << line;
     }
     for (std::size_t v = 0; v < n.size(); ++v) {

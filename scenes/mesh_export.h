@@ -20,14 +20,15 @@ enum class MeshFormat { kPly, kObj };
 // By the file extension (.ply, .obj; any case); nullopt for anything else.
 std::optional<MeshFormat> mesh_format_for(const std::filesystem::path& path);
 
-// One primitive to write: positions and unit normals (same length), triangles indexing them,
-// and optionally tangents (xyz, w = +-1 handedness; empty: none).
+// One primitive to write: positions (relative to `origin`) and unit normals (same length),
+// triangles indexing them, and optionally tangents (xyz, w = +-1 handedness; empty: none).
 struct MeshExportPart {
   std::string name;
   const Vec3Soa* positions = nullptr;
   const Vec3Soa* normals = nullptr;
   std::span<const glm::uvec3> triangles;
   std::span<const glm::vec4> tangents;
+  glm::dvec3 origin{0.0};  // the files hold origin + position, in world space
 };
 
 // The parts of a posed character with the normals of `method` (which must have been posed).

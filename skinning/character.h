@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -147,8 +148,20 @@ struct Character {
   std::vector<Texture> textures;
   // Time that best shows the methods' differences (built-ins: the most bent pose).
   std::optional<double> showcase_time;
-  // What loading did that a user should know: welded, computed, ignored (one line each).
+  // What loading did that a user should know: welded, computed, ignored (one line each); those
+  // that start with kWarningPrefix are warnings (load_warnings).
   std::vector<std::string> notes;
 };
+
+inline constexpr std::string_view kWarningPrefix = "warning: ";
+
+// The notes that are warnings (what was dropped or could not be read: morph targets, primitive
+// modes, textures), without the prefix: what every command prints and every JSON lists.
+inline std::vector<std::string> load_warnings(const Character& character) {
+  std::vector<std::string> warnings;
+  for (const std::string& note : character.notes)
+    if (note.starts_with(kWarningPrefix)) warnings.push_back(note.substr(kWarningPrefix.size()));
+  return warnings;
+}
 
 }  // namespace skinray

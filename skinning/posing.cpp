@@ -85,6 +85,29 @@ std::size_t recomputed_tangents(const RestMesh& rest, const Vec3Soa& positions,
 
 }  // namespace
 
+Vec3Soa PosedCharacter::world_positions(std::size_t part) const {
+  Vec3Soa world;
+  world.resize(parts[part].positions.size());
+  for (std::size_t v = 0; v < world.size(); ++v) {
+    const glm::vec3 p(world_position(part, v));
+    world.x[v] = p.x, world.y[v] = p.y, world.z[v] = p.z;
+  }
+  return world;
+}
+
+std::size_t PreparedCharacter::triangle_count() const {
+  std::size_t triangles = 0;
+  for (const PreparedMesh& mesh : parts) triangles += mesh.triangles.size();
+  return triangles;
+}
+
+void PreparedCharacter::check_has_triangles() const {
+  if (triangle_count() == 0)
+    throw InputError(character->source +
+                     ": no triangles: nothing to render or measure (points, lines and other "
+                     "primitive modes are ignored; see the warnings)");
+}
+
 std::size_t PreparedCharacter::flat_shaded_parts() const {
   return std::count_if(parts.begin(), parts.end(),
                        [](const PreparedMesh& p) { return p.flat_shaded; });
@@ -146,7 +169,7 @@ PreparedCharacter prepare_character(const Character& character, const PrepareOpt
 }
 
 FramePose sample_frame_pose(const Character& character, int animation, double time,
-                            SkinningModel skinning) {
+                            SkinningModel skinning, std::optional<glm::dvec3> origin) {
   FramePose pose;
   pose.skinning = skinning;
   pose.node_world = world_matrices(character, sample_local_transforms(character, animation, time));
@@ -177,7 +200,10 @@ FramePose sample_frame_pose(const Character& character, int animation, double ti
     }
   }
   // The mean bone translation: near the character, so float positions keep their precision.
-  if (translation_count > 0) pose.origin = translation_sum / static_cast<double>(translation_count);
+  if (origin)
+    pose.origin = *origin;
+  else if (translation_count > 0)
+    pose.origin = translation_sum / static_cast<double>(translation_count);
 
   pose.part_bones.resize(part_count);
   pose.part_bone_normals.resize(part_count);
@@ -185,9 +211,15 @@ FramePose sample_frame_pose(const Character& character, int animation, double ti
     for (glm::dmat4 m : world_bones[p]) {
       m[3] = glm::dvec4(glm::dvec3(m[3]) - pose.origin, 1.0);
       BoneMatrix bone;
-      for (int r = 0; r < 3; ++r)
+      for (int r = 0; r < 3; ++r) {
         bone.row[r] = glm::vec4(static_cast<float>(m[0][r]), static_cast<float>(m[1][r]),
                                 static_cast<float>(m[2][r]), static_cast<float>(m[3][r]));
+        const glm::vec4& row = bone.row[r];
+        if (!std::isfinite(row.x) || !std::isfinite(row.y) || !std::isfinite(row.z) ||
+            !std::isfinite(row.w))
+          throw InputError(part_label(character, p) + ": a bone matrix overflows float at time " +
+                           std::to_string(time));
+      }
       pose.part_bones[p].push_back(bone);
     }
     if (skinning == SkinningModel::kLinearBlend) {  // eq3's; no DQS method reads them
@@ -210,7 +242,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
                               bool tangents) {
   PosedCharacter out;
   out.parts.resize(prepared.parts.size());
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  out.origin = pose.origin;
   bool want[kMethodCount] = {};
   for (NormalMethod m : methods) {
     if (m == NormalMethod::kLimit && !prepared.has_limit())
@@ -226,7 +258,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
     const PreparedMesh& mesh = prepared.parts[p];
     PosedPart& posed = out.parts[p];
     const std::size_t n = mesh.vertex_count;
-    Vec3Soa relative;  // positions relative to pose.origin
+    Vec3Soa& relative = posed.positions;  // relative to pose.origin
     relative.resize(n);
 
     SkinningJob job;
@@ -326,27 +358,27 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
         out.tangent_fallback_vertices[recomputed] += recomputed_tangents(
             prepared.character->parts[p].mesh, relative, normals, posed.tangents[recomputed]);
     }
-
-    posed.positions.resize(n);
-    for (std::size_t v = 0; v < n; ++v) {
-      const glm::dvec3 world = glm::dvec3(relative[v]) + pose.origin;
-      posed.positions.x[v] = static_cast<float>(world.x);
-      posed.positions.y[v] = static_cast<float>(world.y);
-      posed.positions.z[v] = static_cast<float>(world.z);
-      lo = glm::min(lo, world);
-      hi = glm::max(hi, world);
+  }
+  Bounds bounds;
+  for (std::size_t p = 0; p < out.parts.size(); ++p) {
+    const Vec3Soa& positions = out.parts[p].positions;
+    for (std::size_t v = 0; v < positions.size(); ++v) {
+      const glm::vec3 q = positions[v];
+      if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+        throw InputError(part_label(*prepared.character, p) + ": vertex " + std::to_string(v) +
+                         " posed is not finite (the pose's coordinates overflow float)");
+      bounds.extend(q);
     }
   }
-  if (lo.x <= hi.x) {
-    out.bounds = Bounds{glm::vec3(lo), glm::vec3(hi)};
-  }
+  if (!bounds.empty()) out.bounds = bounds;
   return out;
 }
 
 PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
                        std::span<const NormalMethod> methods, const ParallelRanges& parallel,
-                       SkinningModel skinning, bool tangents) {
-  return pose_character(prepared, sample_frame_pose(*prepared.character, animation, time, skinning),
+                       SkinningModel skinning, bool tangents, std::optional<glm::dvec3> origin) {
+  return pose_character(prepared,
+                        sample_frame_pose(*prepared.character, animation, time, skinning, origin),
                         methods, parallel, tangents);
 }
 

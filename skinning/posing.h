@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -49,6 +50,10 @@ struct PreparedCharacter {
   // Parts prepared flat (glTF primitives without NORMAL), and their vertices: for captions.
   std::size_t flat_shaded_parts() const;
   std::size_t flat_shaded_vertices() const;
+  std::size_t triangle_count() const;
+  // Throws InputError naming the character's source when it has no triangle: nothing to render
+  // or measure (a file of POINTS or LINES only, or of primitives that are all empty).
+  void check_has_triangles() const;
 };
 
 // "FILE: part P 'NAME'", how errors about a part name it.
@@ -70,8 +75,8 @@ PreparedCharacter prepare_character(const Character& character, const PrepareOpt
 void unweld_flat_shaded_parts(Character& character, const PrepareOptions& options);
 
 // Bone matrices of every part at one time. Computed in double from the node hierarchy, then
-// made relative to `origin` and rounded to float, so that normals do not lose precision when
-// the character stands far from the world origin.
+// made relative to `origin` and rounded to float, so that positions and normals do not lose
+// precision when the character stands far from the world origin.
 struct FramePose {
   SkinningModel skinning = SkinningModel::kLinearBlend;
   glm::dvec3 origin{0.0};
@@ -81,9 +86,12 @@ struct FramePose {
   std::vector<std::vector<BoneDualQuaternion>> part_bone_dqs;    // dual quaternion skinning only
 };
 
-// animation -1: rest pose. Throws InputError on non-finite matrices.
+// animation -1: rest pose. `origin`: the world point the bones are made relative to; none: the
+// mean bone translation of this frame (near the character). Throws InputError on non-finite
+// matrices.
 FramePose sample_frame_pose(const Character& character, int animation, double time,
-                            SkinningModel skinning = SkinningModel::kLinearBlend);
+                            SkinningModel skinning = SkinningModel::kLinearBlend,
+                            std::optional<glm::dvec3> origin = std::nullopt);
 
 struct Vec3Soa {
   std::vector<float> x, y, z;
@@ -93,7 +101,7 @@ struct Vec3Soa {
 };
 
 struct PosedPart {
-  Vec3Soa positions;                          // world space
+  Vec3Soa positions;                          // relative to PosedCharacter::origin
   std::array<Vec3Soa, kMethodCount> normals;  // indexed by method_index; empty if not asked
   // With tangents asked for, where the part has a rest tangent frame: each method's posed unit
   // tangent, orthogonal to its normal (SkinningJob's out_t*; recomputed: MikkTSpace on the
@@ -110,7 +118,21 @@ struct PosedCharacter {
   std::vector<PosedPart> parts;                               // parallel to character->parts
   std::array<std::size_t, kMethodCount> fallback_vertices{};  // per method
   std::array<std::size_t, kMethodCount> tangent_fallback_vertices{};  // per method
+  // The world point the positions and bounds are relative to (FramePose::origin): what the ray
+  // tracer and the camera see, so that an image does not depend on where the character stands.
+  glm::dvec3 origin{0.0};
   Bounds bounds{glm::vec3(0.0f), glm::vec3(0.0f)};  // of all posed positions (none: the origin)
+
+  // Vertex v of `part` and the bounds in world space.
+  glm::dvec3 world_position(std::size_t part, std::size_t v) const {
+    return glm::dvec3(parts[part].positions[v]) + origin;
+  }
+  Bounds world_bounds() const {
+    return Bounds{glm::vec3(glm::dvec3(bounds.lo) + origin),
+                  glm::vec3(glm::dvec3(bounds.hi) + origin)};
+  }
+  // Every vertex of `part` in world space, rounded to float (for comparisons and exports).
+  Vec3Soa world_positions(std::size_t part) const;
 };
 
 // Poses every part by pose.skinning and computes normals for each method in `methods`, which
@@ -132,9 +154,11 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
                               const ParallelRanges& parallel = {}, bool tangents = false);
 
 // The prepared character posed at `time` of `animation` (-1: rest pose) by `skinning`:
-// sample_frame_pose, then pose_character. What every command and the turntable loop call.
+// sample_frame_pose (with `origin`), then pose_character. What every command and the turntable
+// loop call.
 PosedCharacter pose_at(const PreparedCharacter& prepared, int animation, double time,
                        std::span<const NormalMethod> methods, const ParallelRanges& parallel = {},
-                       SkinningModel skinning = SkinningModel::kLinearBlend, bool tangents = false);
+                       SkinningModel skinning = SkinningModel::kLinearBlend, bool tangents = false,
+                       std::optional<glm::dvec3> origin = std::nullopt);
 
 }  // namespace skinray

@@ -1,9 +1,13 @@
 #include "renderer/cli/character_options.h"
 
+#include <cstdio>
+
 #include <limits>
 #include <string>
 
 #include "scenes/builtin_characters.h"
+#include "skinning/base/printable.h"
+#include "skinning/character.h"
 #include "skinning/normal_methods.h"
 
 namespace skinray::cli {
@@ -30,8 +34,10 @@ void add_character_options(CLI::App& command, CharacterRequest& options, bool wi
       ->excludes(command.get_option("MODEL"));
   command.add_option("--anim", options.anim, "animation index or name (default: the first)");
   if (with_time)
-    command.add_option("--time", options.time,
-                       "seconds into the animation (default: the most bent pose)");
+    command
+        .add_option("--time", options.time,
+                    "seconds into the animation (default: the most bent pose)")
+        ->check(CLI::Range(-1e9, 1e9));
   add_smooth_missing_normals_flag(command, options.smooth_missing_normals);
   add_model_load_options(command, options.allow_outside_uris, options.max_input_bytes);
   command
@@ -89,6 +95,19 @@ void add_reference_options(CLI::App& command, ReferenceOptions& options) {
                    "the limit surface is smooth over the hard edges of the authored normals too "
                    "(by default they are infinitely sharp creases, and their vertices are left "
                    "out of vs_limit): for faceted models whose split normals are a style");
+}
+
+void add_quiet_flag(CLI::App& command, bool& quiet) {
+  command.add_flag("--quiet", quiet,
+                   "no load warnings on stderr (what the file holds that skinray ignores or cannot "
+                   "read; its JSON still lists them)");
+}
+
+void print_load_warnings(const LoadedCharacter& loaded, bool quiet) {
+  if (quiet) return;
+  for (const std::string& warning : load_warnings(loaded.character))
+    std::fprintf(stderr, "skinray: warning: %s: %s\n", printable(loaded.character.source).c_str(),
+                 printable(warning).c_str());
 }
 
 }  // namespace skinray::cli

@@ -24,6 +24,14 @@ void add_smooth_missing_normals_flag(CLI::App& command, bool& smooth_missing_nor
 void add_model_load_options(CLI::App& command, bool& allow_outside_uris,
                             std::size_t& max_input_bytes);
 
+// Adds --quiet: no load warnings on stderr (print_load_warnings).
+void add_quiet_flag(CLI::App& command, bool& quiet);
+
+// The loader's warnings (load_warnings: what was dropped or could not be read), one line each on
+// stderr as "skinray: warning: FILE: ...", unless `quiet`. Every command that loads a character
+// prints them once, as soon as it is loaded; its JSON lists them too.
+void print_load_warnings(const LoadedCharacter& loaded, bool quiet);
+
 // Adds --reference, --rest-normals and --no-limit-creases.
 void add_reference_options(CLI::App& command, ReferenceOptions& options);
 

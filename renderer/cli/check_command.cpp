@@ -6,11 +6,13 @@
 
 #include "renderer/check_run.h"
 #include "renderer/check_spec.h"
+#include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/junit_report.h"
 #include "renderer/cli/render_options.h"
 #include "scenes/atomic_file.h"
 #include "skinning/base/input_error.h"
+#include "skinning/base/printable.h"
 #include "skinning/base/timer.h"
 
 namespace skinray::cli {
@@ -27,6 +29,7 @@ struct CheckCommand {
   std::string models;
   ProcessOptions process;
   SkinningModel skinning = SkinningModel::kLinearBlend;  // of cases without a "skinning" key
+  bool quiet = false;
 };
 
 void run_check_command(const CheckCommand& options) {
@@ -41,12 +44,9 @@ void run_check_command(const CheckCommand& options) {
   if (fs::exists(out, ec) && !fs::is_directory(out, ec))
     throw InputError("--out " + out.string() + ": is not a folder");
   const auto threads = limit_threads(options.process.threads);
-  const std::vector<CaseResult> results =
-      run_check(spec, {.update = options.update,
-                       .max_memory_bytes = options.process.max_memory_bytes(),
-                       .out = out});
   int failed = 0, updated = 0;
-  for (const CaseResult& r : results) {
+  // Each case's line as soon as it is known, flushed: a killed run keeps what it printed.
+  const auto print_case = [&](const CaseResult& r) {
     // Linear blend skinning is the default (glTF's); any other model is named.
     const std::string skinning =
         r.skinning.empty() || r.skinning == "lbs" ? "" : " [" + r.skinning + "]";
@@ -54,10 +54,19 @@ void run_check_command(const CheckCommand& options) {
                 r.updated  ? "UPDATED"
                 : r.passed ? "PASS"
                            : "FAIL",
-                r.name.c_str(), skinning.c_str(), r.message.c_str());
+                r.name.c_str(), skinning.c_str(), printable(r.message).c_str());
+    std::fflush(stdout);
     failed += r.passed ? 0 : 1;
     updated += r.updated ? 1 : 0;
-  }
+  };
+  const std::vector<CaseResult> results =
+      run_check(spec, {.update = options.update,
+                       .max_memory_bytes = options.process.max_memory_bytes(),
+                       .out = out,
+                       .on_case = print_case,
+                       .on_loaded = [&](const LoadedCharacter& loaded) {
+                         print_load_warnings(loaded, options.quiet);
+                       }});
   if (!options.junit.empty()) {
     const std::string xml = junit_xml(fs::path(options.spec).stem().string(), results);
     write_file_atomically(options.junit, bytes_of(xml));
@@ -93,6 +102,7 @@ void add_check_command(CLI::App& app) {
                       "resolve the SPEC's model paths in this folder (instead of its "
                       "model_folder)");
   add_process_options(*command, options->process);
+  add_quiet_flag(*command, options->quiet);
   command
       ->add_option_function<std::string>(
           "--skinning",

@@ -33,6 +33,7 @@ struct CompareCommand {
   std::string focus = "auto";        // auto, none or a joint name
   std::string output = "compare.png";
   bool diff = false;  // --diff: the luminance difference panels
+  bool quiet = false;
 };
 
 // The still's JSON beside it: same name, .json. Both paths are checked before any work.
@@ -61,12 +62,14 @@ void run_compare_skinnings(const CompareCommand& options) {
   const std::filesystem::path json_path = checked_json_path(image_path);
   const auto threads = limit_threads(options.process.threads);
   const int rows = int(options.character.skinnings.size());
-  const Study study({.character = options.character,
-                     .settings = options.settings,
-                     .panels = skinning_compare_panel_count(rows),
-                     .error_panels = rows,
-                     .max_memory_bytes = options.process.max_memory_bytes(),
-                     .stats = true});
+  const Study study(
+      {.character = options.character,
+       .settings = options.settings,
+       .panels = skinning_compare_panel_count(rows),
+       .error_panels = rows,
+       .max_memory_bytes = options.process.max_memory_bytes(),
+       .stats = true,
+       .on_loaded = [&](const LoadedCharacter& l) { print_load_warnings(l, options.quiet); }});
   std::vector<SkinningRowInput> inputs;
   std::vector<SkinningStats> per_model;
   for (const StudyPose& pose : study.poses()) {
@@ -128,7 +131,8 @@ void run_compare(const CompareCommand& options) {
        .error_panels = compare_error_panel_count(compared, reference.method),
        .max_memory_bytes = options.process.max_memory_bytes(),
        .stats = true,
-       .focus = options.focus});
+       .focus = options.focus,
+       .on_loaded = [&](const LoadedCharacter& l) { print_load_warnings(l, options.quiet); }});
   const FocusRequest& focus = study.focus();
   const StudyPose& pose = study.pose();
   const CharacterErrorStats& stats = *pose.stats;
@@ -175,6 +179,7 @@ void add_compare_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("compare", compare_command_help());
   add_character_options(*command, options->character, /*with_time=*/true,
                         /*several_skinnings=*/true);
+  add_quiet_flag(*command, options->quiet);
   add_reference_options(*command, options->reference);
   command
       ->add_option("--methods", options->methods,

@@ -1,12 +1,13 @@
 #include "renderer/cli/frame_selection.h"
 
-#include <charconv>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <utility>
 
 #include "skinning/base/input_error.h"
+#include "skinning/base/parse_integer.h"
 
 namespace skinray::cli {
 
@@ -14,11 +15,9 @@ namespace {
 
 // A whole non-negative decimal integer, or nullopt.
 std::optional<int> parse_count(std::string_view text) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end || value < 0) return std::nullopt;
-  return value;
+  const std::optional<int64_t> value = parse_integer(text, 0, std::numeric_limits<int>::max());
+  if (!value) return std::nullopt;
+  return int(*value);
 }
 
 // "A<sep>B" (e.g. "0-11" with '-', "1/4" with '/'): two whole non-negative numbers, or nullopt.

@@ -10,6 +10,7 @@
 #include "renderer/cli/method_help.h"
 #include "renderer/cli/version.h"
 #include "skinning/base/input_error.h"
+#include "skinning/base/printable.h"
 
 int main(int argc, char** argv) {
   CLI::App app{skinray::cli::app_description()};
@@ -38,13 +39,13 @@ int main(int argc, char** argv) {
       option = " (--allow-outside-uris permits it)";
     else if (e.rule() == skinray::InputError::Rule::kInputBudget)
       option = " (--max-input-mb)";
-    std::fprintf(stderr, "skinray: error: %s%s\n", e.what(), option);
+    std::fprintf(stderr, "skinray: error: %s%s\n", skinray::printable(e.what()).c_str(), option);
     return 2;
   } catch (const skinray::cli::ChecksFailed& e) {
-    std::fprintf(stderr, "skinray: %s\n", e.what());
+    std::fprintf(stderr, "skinray: %s\n", skinray::printable(e.what()).c_str());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "skinray: internal error: %s\n", e.what());
+    std::fprintf(stderr, "skinray: internal error: %s\n", skinray::printable(e.what()).c_str());
     return 1;
   }
   // Printed results (stats --json > file) are output too: a full disk must not pass silently.

@@ -25,6 +25,7 @@ struct PoseOptions {
   std::string out;
   bool rest = false;
   bool tangents = false;
+  bool quiet = false;
 };
 
 std::size_t vertex_count(std::span<const MeshExportPart> parts) {
@@ -79,6 +80,7 @@ void run_pose(const PoseOptions& options) {
   character_options.textures = false;  // a mesh file holds no texture: none is decoded
   character_options.all_tangents = options.tangents;
   const LoadedCharacter loaded = load_character(character_options);
+  print_load_warnings(loaded, options.quiet);
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   if (options.rest) return write_rest_pose(options, loaded, prepared);
@@ -130,6 +132,7 @@ void add_pose_command(CLI::App& app) {
       "Write the posed mesh in world space with one method's normals: binary PLY (one vertex\n"
       "and face list for the whole scene) or OBJ (one group per primitive).");
   add_character_options(*command, options->character);
+  add_quiet_flag(*command, options->quiet);
   command->add_option("--method", options->method,
                       "normal method (required unless --rest): " + method_choices_text());
   command->add_option("--out", options->out, "output file, .ply or .obj")->required();

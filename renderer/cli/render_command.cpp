@@ -28,6 +28,7 @@ struct RenderCommand {
   std::string view = "shaded";
   std::string output;
   bool bare = false;  // error view without caption and colour bar
+  bool quiet = false;
 };
 
 void run_render(const RenderCommand& options) {
@@ -41,19 +42,22 @@ void run_render(const RenderCommand& options) {
   const auto threads = limit_threads(options.process.threads);
 
   const NormalMethod one[] = {method};
-  const Study study({.character = options.character,
-                     .reference = reference,
-                     .methods = error_view ? methods_with_reference(one, reference)
-                                           : std::vector<NormalMethod>{method},
-                     .settings = options.settings,
-                     .panels = 1,
-                     .error_panels = error_view ? 1 : 0,
-                     .max_memory_bytes = options.process.max_memory_bytes()});
+  const Study study(
+      {.character = options.character,
+       .reference = reference,
+       .methods =
+           error_view ? methods_with_reference(one, reference) : std::vector<NormalMethod>{method},
+       .settings = options.settings,
+       .panels = 1,
+       .error_panels = error_view ? 1 : 0,
+       .max_memory_bytes = options.process.max_memory_bytes(),
+       .on_loaded = [&](const LoadedCharacter& l) { print_load_warnings(l, options.quiet); }});
   const RenderSettings& settings = study.settings();
   const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, method,
                        reference.method};
   RenderedPanels rendered = render_panels(*study.pose().scene, study.pose().posed, study.view(),
                                           settings, std::span(&spec, 1));
+  check_not_blank(rendered, study.loaded().character.source);
   const double before_layout = timer.seconds();
   PanelImage panel = std::move(rendered.panels[0]);
   Image image;
@@ -92,6 +96,7 @@ void add_render_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "render", "Ray-trace one normal method (Phong, shadows) or its error view to an image");
   add_character_options(*command, options->character);
+  add_quiet_flag(*command, options->quiet);
   add_reference_options(*command, options->reference);
   command->add_option("--method", options->method, method_choices_text())->capture_default_str();
   command

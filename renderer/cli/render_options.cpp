@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include "renderer/figures/panel_size.h"
@@ -15,8 +16,11 @@ CLI::Validator finite_number() {
       [](std::string& text) {
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
-        return end != text.c_str() && std::isfinite(value) ? std::string()
-                                                           : "must be a finite number: " + text;
+        // Options are stored as floats: 1e39 is a finite double but an infinite float.
+        return end != text.c_str() && std::isfinite(value) &&
+                       std::abs(value) <= double(std::numeric_limits<float>::max())
+                   ? std::string()
+                   : "must be a finite number within float range: " + text;
       },
       "");
 }
@@ -41,6 +45,7 @@ void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOpti
       .add_option("--azimuth", settings.framing.azimuth_deg,
                   "camera angle around +Y in degrees (0 looks along -Z)")
       ->check(finite_number())
+      ->check(CLI::Range(-1e6, 1e6))
       ->capture_default_str();
   command
       .add_option("--elevation", settings.framing.elevation_deg,
@@ -62,8 +67,8 @@ void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOpti
                 {"--rim", &settings.lights.rim, "rim light strength (behind; 0: off)"}};
   for (const auto& light : lights)
     command.add_option(light.name, *light.value, light.help)
-        ->check(CLI::NonNegativeNumber)
         ->check(finite_number())
+        ->check(CLI::Range(0.0, 1e6))
         ->capture_default_str();
   command.add_flag_callback(
       "--no-shadows", [&settings] { settings.shading.shadows = false; }, "no shadow rays");
@@ -105,8 +110,9 @@ void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOpti
             if (c.size() != 3) throw InputError("--background: expected R,G,B (linear, 0..1)");
             settings.shading.background = glm::vec3(c[0], c[1], c[2]);
           },
-          "background colour R,G,B (linear, 0..1)")
+          "background colour R,G,B (linear, 0..1; up to 1000 for HDR output)")
       ->check(finite_number())
+      ->check(CLI::Range(0.0, 1e3))
       ->delimiter(',')
       ->expected(3);
   command.add_option_function<std::string>(

@@ -20,6 +20,7 @@ struct ReportCommand {
   ReferenceOptions reference;
   ProcessOptions process;
   std::string turntable_size = "320x240";
+  bool quiet = false;
 };
 
 void run_report(ReportCommand options) {
@@ -29,6 +30,9 @@ void run_report(ReportCommand options) {
   request.reference = parse_reference(options.reference);
   request.max_memory_bytes = options.process.max_memory_bytes();
   const auto threads = limit_threads(options.process.threads);
+  request.on_loaded = [quiet = options.quiet](const LoadedCharacter& loaded) {
+    print_load_warnings(loaded, quiet);
+  };
   write_report(request);
   std::printf("wrote %s (open %s in a browser) in %.2f s\n", request.output.c_str(),
               (std::filesystem::path(request.output) / "index.html").c_str(), timer.seconds());
@@ -44,6 +48,7 @@ void add_report_command(CLI::App& app) {
       "plots, a short turntable GIF and the statistics as JSON. Static HTML, no script, opens "
       "from disk. DIR appears complete or not at all; an earlier report there is replaced.");
   add_character_options(*command, options->request.character);
+  add_quiet_flag(*command, options->quiet);
   add_reference_options(*command, options->reference);
   command->add_option("-o,--output", options->request.output, "report folder")
       ->capture_default_str();

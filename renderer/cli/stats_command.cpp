@@ -39,6 +39,7 @@ struct StatsOptions {
   int over_time = 0;      // samples; 0: none
   std::string plot;       // .svg or .png; empty: none
   bool tangents = false;  // tangent frames for every textured primitive, not only normal-mapped
+  bool quiet = false;
 };
 
 constexpr std::size_t kJointsShown = 10;
@@ -126,10 +127,12 @@ void run_stats(const StatsOptions& options) {
   character_options.base_color_textures = false;
   character_options.all_tangents = options.tangents;
   const LoadedCharacter loaded = load_character(character_options);
+  print_load_warnings(loaded, options.quiet);
   const Character& character = loaded.character;
   if (options.over_time > 0 && loaded.animation < 0)
     throw InputError("--over-time: '" + loaded.label + "' has no animation (rest pose only)");
   const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
+  prepared.check_has_triangles();  // no 0.0000-degree statistics of nothing
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(methods, reference),
               tbb_ranges(), skinning, /*tangents=*/true);
@@ -257,6 +260,7 @@ void add_stats_command(CLI::App& app) {
           "--reference limit against the posed limit surface): mean, RMS, 95th percentile and\n"
           "max in degrees, and the share of vertices above 5, 15 and 30 degrees.");
   add_character_options(*command, options->character);
+  add_quiet_flag(*command, options->quiet);
   add_reference_options(*command, options->reference);
   command->add_flag(
       "--json", options->json,

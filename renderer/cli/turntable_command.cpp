@@ -50,6 +50,7 @@ struct TurntableCommand {
   std::string gif, mp4;
   double fps = 12.0;
   std::string output;
+  bool quiet = false;
 };
 
 // A GIF or MP4 path must be writable before any frame is rendered: its folder exists (or is
@@ -123,12 +124,14 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   // One frame traced while the last one is written; the finished frames that wait for the
   // writer (render_turntable) keep within what the limit leaves.
   const int panels = options.compare ? compare_panel_count(job.compared) : 1;
-  const Study study({.character = options.character,
-                     .settings = options.settings,
-                     .panels = 2 * panels,
-                     .error_panels = options.compare ? int(job.compared.size()) : 0,
-                     .max_memory_bytes = options.process.max_memory_bytes(),
-                     .still = false});
+  const Study study(
+      {.character = options.character,
+       .settings = options.settings,
+       .panels = 2 * panels,
+       .error_panels = options.compare ? int(job.compared.size()) : 0,
+       .max_memory_bytes = options.process.max_memory_bytes(),
+       .still = false,
+       .on_loaded = [&](const LoadedCharacter& l) { print_load_warnings(l, options.quiet); }});
   job.max_unwritten_bytes = std::min(job.max_unwritten_bytes, study.spare_memory_bytes());
   const LoadedCharacter& loaded = study.loaded();
   job.prepared = &study.prepared();
@@ -140,6 +143,7 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   if (job.skinning != SkinningModel::kLinearBlend)
     job.title += ", " + std::string(skinning_description(job.skinning));
   job.folder = folder;
+  job.framing = turntable_framing(job);  // refuses a character that cannot be traced, here
 
   // Everything is checked: only now is the folder made (a failed run leaves nothing behind).
   std::error_code ec;
@@ -147,7 +151,8 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   if (!fs::is_directory(folder))
     throw InputError(options.output + ": cannot create the output folder" +
                      (ec ? ": " + ec.message() : std::string()));
-  if (!read_manifest(folder)) write_manifest(folder, options.frames);  // (checked equal above)
+  if (!read_manifest(folder))  // (checked equal above)
+    write_manifest(folder, options.frames, load_warnings(loaded.character));
   const LeftoverTemps leftovers = remove_leftover_temps(folder);
   if (!leftovers.removed.empty())
     std::fprintf(stderr, "removed %zu temporary file(s) of killed runs on this host\n",
@@ -201,6 +206,7 @@ void add_turntable_command(CLI::App& app) {
       "already complete (remove DIR to re-render with other settings); --range and --shard "
       "split the work between jobs.");
   add_character_options(*command, options->character);
+  add_quiet_flag(*command, options->quiet);
   command->get_option("--time")->description(
       "hold this pose (seconds into the animation) while the camera turns; default: the "
       "animation plays once over the frames");
@@ -211,6 +217,7 @@ void add_turntable_command(CLI::App& app) {
       ->add_option("--orbit", options->orbit_deg,
                    "degrees the camera turns over the frames (from --azimuth)")
       ->check(finite_number())
+      ->check(CLI::Range(-1e6, 1e6))
       ->capture_default_str();
   CLI::Option* method = command->add_option("--method", options->method, method_choices_text())
                             ->capture_default_str();

@@ -96,6 +96,7 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     observe = [&visible](const FrameHits& hits) { visible->add(hits); };
   }
   const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
+  check_not_blank(rendered, scene.prepared().character->source);
   still.error_max_deg = rendered.error_max_deg;
   still.diff_max = rendered.diff_max;
   still.trace_seconds = rendered.trace_seconds;
@@ -229,6 +230,7 @@ SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowIn
                 PanelSpec{PanelSpec::Kind::kShaded, engine},
                 PanelSpec{PanelSpec::Kind::kError, engine, NormalMethod::kExact}};
     rendered[r] = render_panels(*rows[r].scene, *rows[r].posed, view, settings, specs[r]);
+    check_not_blank(rendered[r], rows[r].scene->prepared().character->source);
     still.error_max_deg = std::max(still.error_max_deg, rendered[r].error_max_deg);
     still.trace_seconds += rendered[r].trace_seconds;
     still.shade_seconds += rendered[r].shade_seconds;

@@ -16,6 +16,7 @@
 #include "renderer/tracing/auto_scale.h"
 #include "renderer/tracing/panel_pixels.h"
 #include "renderer/tracing/phong.h"
+#include "skinning/base/input_error.h"
 #include "skinning/base/timer.h"
 
 namespace skinray {
@@ -29,9 +30,9 @@ bool shades_normal_maps(const PreparedCharacter& prepared, const ShadingSettings
 
 PosedCharacter pose_for_shading(const PreparedCharacter& prepared, int animation, double time,
                                 std::span<const NormalMethod> methods, SkinningModel skinning,
-                                const ShadingSettings& shading) {
+                                const ShadingSettings& shading, std::optional<glm::dvec3> origin) {
   return pose_at(prepared, animation, time, methods, tbb_ranges(), skinning,
-                 shades_normal_maps(prepared, shading));
+                 shades_normal_maps(prepared, shading), origin);
 }
 
 FrameView make_frame_view(const Bounds& bounds, const RenderSettings& settings) {
@@ -235,6 +236,7 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   // Per tile and error panel, summed in tile order afterwards: the same for any thread count.
   std::vector<AngleSum> tile_angles(std::size_t(tiles) * specs.size());
   std::vector<double> trace_time(tiles), shade_time(tiles);
+  std::vector<std::size_t> tile_hits(tiles);
   tbb::enumerable_thread_specific<FrameHits> worker_hits;
   const std::vector<float> no_samples(static_cast<std::size_t>(spp));
   tbb::enumerable_thread_specific<std::vector<float>> worker_samples(no_samples);
@@ -247,6 +249,8 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
     Timer timer;
     trace_region(scene, view, settings, region, hits);
     trace_time[tile] = timer.lap();
+    tile_hits[tile] = std::size_t(
+        std::count_if(hits.part.begin(), hits.part.end(), [](int32_t part) { return part >= 0; }));
     if (observe_hits) observe_hits(hits);
     // kDiff last: it reads the kShaded panels' pixels of this tile.
     for (const bool diff_pass : {false, true})
@@ -323,10 +327,18 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   double trace_sum = 0.0, shade_sum = 0.0;
   for (int tile = 0; tile < tiles; ++tile)
     trace_sum += trace_time[tile], shade_sum += shade_time[tile];
+  for (std::size_t hits : tile_hits) result.hit_samples += hits;
   const double busy = trace_sum + shade_sum, seconds = wall.seconds() - colouring_seconds;
   result.trace_seconds = busy > 0.0 ? seconds * trace_sum / busy : 0.0;
   result.shade_seconds = (busy > 0.0 ? seconds * shade_sum / busy : 0.0) + colouring_seconds;
   return result;
+}
+
+void check_not_blank(const RenderedPanels& rendered, const std::string& source) {
+  if (rendered.hit_samples == 0)
+    throw InputError(source +
+                     ": the image would be blank: no ray hit the character (nothing to see from "
+                     "this camera, or only degenerate triangles)");
 }
 
 Image render_method(const RayScene& scene, const PosedCharacter& posed, const FrameView& view,

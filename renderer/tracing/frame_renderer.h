@@ -6,7 +6,9 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "renderer/images/image.h"
@@ -31,7 +33,8 @@ bool shades_normal_maps(const PreparedCharacter& prepared, const ShadingSettings
 // normal map shades (shades_normal_maps).
 PosedCharacter pose_for_shading(const PreparedCharacter& prepared, int animation, double time,
                                 std::span<const NormalMethod> methods, SkinningModel skinning,
-                                const ShadingSettings& shading);
+                                const ShadingSettings& shading,
+                                std::optional<glm::dvec3> origin = std::nullopt);
 
 // One image made from the shared hits: `method`'s Phong image (kShaded); the per-sample angle
 // between `method`'s and `reference`'s interpolated normals, colour-mapped from 0 to the error
@@ -61,7 +64,12 @@ struct RenderedPanels {
   double diff_max = 0.0;           // the kDiff panels' scale, -diff_max..diff_max (0: none)
   // Seconds spent tracing and shading, as shares of the wall time of the whole call.
   double trace_seconds = 0.0, shade_seconds = 0.0;
+  std::size_t hit_samples = 0;  // primary samples that hit the character (0: a blank image)
 };
+
+// Throws InputError naming `source` when no sample of `rendered` hit anything: a still of the
+// background alone is refused, not written.
+void check_not_blank(const RenderedPanels& rendered, const std::string& source);
 
 // Rec. 709 luminance Y of a linear RGB colour.
 inline float rec709_luminance(glm::vec3 c) {

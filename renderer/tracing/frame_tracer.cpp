@@ -11,8 +11,33 @@
 #include <tbb/parallel_for.h>
 
 #include "renderer/tracing/phong.h"
+#include "skinning/base/input_error.h"
 
 namespace skinray {
+
+namespace {
+
+bool finite(glm::vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+}  // namespace
+
+void check_traceable(const FrameView& view, const std::string& source) {
+  const Camera& camera = view.camera;
+  Bounds eye;
+  eye.extend(camera.position);
+  check_traceable(eye, source, "the camera");
+  const bool axes = finite(camera.forward) && finite(camera.right) && finite(camera.up) &&
+                    std::isfinite(camera.vertical_fov_deg) && std::isfinite(camera.aspect);
+  if (!axes) throw InputError(source + ": the camera's directions are not finite");
+  for (const Light& light : view.lights) {
+    Bounds where;
+    where.extend(light.position);
+    check_traceable(where, source, "a light");
+    if (!finite(light.direction)) throw InputError(source + ": a light's direction is not finite");
+  }
+}
 
 namespace {
 
@@ -121,7 +146,8 @@ class Packet {
       const glm::vec3 d(ray_.ray.dir_x[k], ray_.ray.dir_y[k], ray_.ray.dir_z[k]);
       hits_.dir_x[i] = d.x, hits_.dir_y[i] = d.y, hits_.dir_z[i] = d.z;
       hits_.visible[i] = 0;
-      if (ray_.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
+      // (A hit at an infinite distance, from float overflow in the triangle test, is none.)
+      if (ray_.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID || !std::isfinite(ray_.ray.tfar[k])) {
         hits_.part[i] = -1;
         valid_[k] = 0;
         continue;
@@ -138,6 +164,9 @@ class Packet {
       const glm::vec3 p1(p[3 * c.y], p[3 * c.y + 1], p[3 * c.y + 2]);
       const glm::vec3 p2(p[3 * c.z], p[3 * c.z + 1], p[3 * c.z + 2]);
       glm::vec3 n = glm::cross(p1 - p0, p2 - p0);
+      // Scaled to its largest component first: |n|^2 of a large triangle overflows float.
+      const float largest = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
+      if (largest > 0.0f) n /= largest;
       const float length = glm::length(n);
       n = length > 0.0f ? n / length : -d;
       const bool back = glm::dot(n, d) > 0.0f;
@@ -196,6 +225,7 @@ FrameRays frame_rays(const RayScene& scene, const FrameView& view, const RenderS
     throw std::invalid_argument("trace_frame: size and samples must be positive");
   if (view.lights.size() > kMaxLights)
     throw std::invalid_argument("trace_frame: at most " + std::to_string(kMaxLights) + " lights");
+  check_traceable(view, scene.prepared().character->source);
   const glm::vec3 extent = scene.bounds().extent();
   return FrameRays{scene,
                    view,

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "renderer/tracing/ray_scene.h"
@@ -22,6 +23,11 @@ struct FrameView {
   Camera camera;
   std::vector<Light> lights;
 };
+
+// Throws InputError naming `source` unless the camera and the lights are finite and within
+// kMaxTraceCoordinate (ray_scene.h): no ray that Embree would refuse is ever cast. Every trace
+// checks its view so.
+void check_traceable(const FrameView& view, const std::string& source);
 
 // A rectangle of pixels of a frame; (x, y) its top-left pixel.
 struct PixelRect {

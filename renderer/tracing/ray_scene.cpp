@@ -1,10 +1,30 @@
 #include "renderer/tracing/ray_scene.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
+#include "skinning/base/input_error.h"
+
 namespace skinray {
+
+void check_traceable(const Bounds& bounds, const std::string& source, const std::string& what) {
+  float reach = 0.0f;
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(bounds.lo[k]) || !std::isfinite(bounds.hi[k]))
+      throw InputError(source + ": " + what + " is not finite");
+    reach = std::max({reach, std::abs(bounds.lo[k]), std::abs(bounds.hi[k])});
+  }
+  if (reach > kMaxTraceCoordinate) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3g", double(reach));
+    throw InputError(
+        source + ": " + what + " reaches " + text + " units from its centre, more " +
+        "than the ray tracer holds (1e12): check the file's node scales and positions");
+  }
+}
 
 RayScene::RayScene(const EmbreeDevice& device, const PreparedCharacter& prepared,
                    const PosedCharacter& posed, const RaySceneOptions& options)
@@ -19,6 +39,8 @@ RayScene::~RayScene() {
 }
 
 void RayScene::build(const PosedCharacter& posed) {
+  check_traceable(posed.bounds, prepared_->character->source, "the posed character");
+  origin_ = posed.origin;
   if (posed.parts.size() != prepared_->parts.size())
     throw std::invalid_argument("RayScene: posed character has " +
                                 std::to_string(posed.parts.size()) + " parts, prepared " +
@@ -88,6 +110,9 @@ void RayScene::update(const PosedCharacter& posed, Update how) {
   }
   if (posed.parts.size() != prepared_->parts.size())
     throw std::invalid_argument("RayScene::update: part count changed");
+  if (posed.origin != origin_)
+    throw std::invalid_argument("RayScene::update: the pose has another origin");
+  check_traceable(posed.bounds, prepared_->character->source, "the posed character");
   copy_positions(posed);
   for (RTCGeometry geometry : geometries_) {
     if (!geometry) continue;

@@ -73,12 +73,20 @@ float TurntableMotion::azimuth_deg(int frame) const {
   return azimuth0_deg + orbit_deg * static_cast<float>(frame) / static_cast<float>(frame_count);
 }
 
+glm::dvec3 turntable_origin(const PreparedCharacter& prepared, int animation, double time,
+                            SkinningModel skinning) {
+  return sample_frame_pose(*prepared.character, animation, time, skinning).origin;
+}
+
 Bounds animation_bounds(const PreparedCharacter& prepared, int animation,
-                        std::span<const double> times, SkinningModel skinning) {
+                        std::span<const double> times, SkinningModel skinning,
+                        std::optional<glm::dvec3> origin) {
   if (times.empty()) return Bounds{glm::vec3(0.0f), glm::vec3(0.0f)};
+  if (!origin) origin = turntable_origin(prepared, animation, times.front(), skinning);
   Bounds bounds;
   for (double t : times)
-    bounds.extend(pose_at(prepared, animation, t, {}, tbb_ranges(), skinning).bounds);
+    bounds.extend(
+        pose_at(prepared, animation, t, {}, tbb_ranges(), skinning, false, origin).bounds);
   return bounds;
 }
 
@@ -116,16 +124,27 @@ std::string frame_title(const TurntableJob& job, int frame) {
 
 }  // namespace
 
+TurntableFraming turntable_framing(const TurntableJob& job) {
+  const PreparedCharacter& prepared = *job.prepared;
+  std::vector<double> all_times(job.motion.frame_count);
+  for (int k = 0; k < job.motion.frame_count; ++k) all_times[k] = job.motion.time(k);
+  TurntableFraming framing;
+  framing.origin = turntable_origin(prepared, job.animation, job.motion.time(0), job.skinning);
+  framing.box = animation_bounds(prepared, job.animation, all_times, job.skinning, framing.origin);
+  check_traceable(framing.box, prepared.character->source, "the character over the turntable");
+  return framing;
+}
+
 TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob& job) {
   TurntableResult result;
   if (job.frames.empty()) return result;
   const PreparedCharacter& prepared = *job.prepared;
   const int n = job.motion.frame_count;
 
-  std::vector<double> all_times(n);
-  for (int k = 0; k < n; ++k) all_times[k] = job.motion.time(k);
   Timer timer;
-  const Bounds box = animation_bounds(prepared, job.animation, all_times, job.skinning);
+  const TurntableFraming framing = job.framing ? *job.framing : turntable_framing(job);
+  const glm::dvec3 origin = framing.origin;
+  const Bounds& box = framing.box;
   std::vector<float> azimuths(n);
   for (int k = 0; k < n; ++k) azimuths[k] = job.motion.azimuth_deg(k);
   RenderSettings settings = sized_settings(job.settings, box, azimuths);
@@ -146,7 +165,7 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
   auto pose_frame = [&](int frame) {
     timer.lap();
     PosedCharacter posed = pose_for_shading(prepared, job.animation, job.motion.time(frame),
-                                            methods, job.skinning, settings.shading);
+                                            methods, job.skinning, settings.shading, origin);
     result.times.posing += timer.lap();
     if (!scene)
       scene = std::make_unique<RayScene>(device, prepared, posed, RaySceneOptions{.dynamic = true});

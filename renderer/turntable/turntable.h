@@ -53,10 +53,18 @@ TurntableMotion turntable_motion(const LoadedCharacter& loaded, bool hold_time, 
 
 // The union of the posed bounds (posed by `skinning`) at every time in `times` (positions
 // only), so that a camera framed on it keeps the character in the image over the whole
-// animation.
+// animation. Every time is posed relative to one origin (PosedCharacter::origin): `origin`, by
+// default the frame origin at times[0] (turntable_origin).
 Bounds animation_bounds(const PreparedCharacter& prepared, int animation,
                         std::span<const double> times,
-                        SkinningModel skinning = SkinningModel::kLinearBlend);
+                        SkinningModel skinning = SkinningModel::kLinearBlend,
+                        std::optional<glm::dvec3> origin = std::nullopt);
+
+// The world point every frame of a turntable is posed relative to: the frame origin at
+// `time` (the motion's first frame, whichever frames a shard renders), so that the frames share
+// one ray scene and camera frame.
+glm::dvec3 turntable_origin(const PreparedCharacter& prepared, int animation, double time,
+                            SkinningModel skinning);
 
 // The view of every frame (index = frame): the camera at motion.azimuth_deg(k), framed on
 // `box`, all at the largest of the per-frame framing distances, so that the character keeps its
@@ -74,6 +82,13 @@ struct FrameTimes {
 };
 
 // One turntable run: the frames to render of one character's animation.
+// Where every frame of a turntable is posed and framed: the origin they are all posed relative
+// to (turntable_origin) and the union of their bounds (animation_bounds over every frame time).
+struct TurntableFraming {
+  glm::dvec3 origin{0.0};
+  Bounds box;
+};
+
 struct TurntableJob {
   const PreparedCharacter* prepared = nullptr;           // not owned
   int animation = -1;                                    // -1: rest pose
@@ -94,7 +109,14 @@ struct TurntableJob {
   // Finished frames not yet written are kept in memory up to this many bytes (one frame more at
   // most): while the writer is busy, and while OpenImageIO loads.
   std::size_t max_unwritten_bytes = std::size_t{256} << 20;
+  // turntable_framing(*this), when the caller has it already (the command computes it before it
+  // makes the folder); none: render_turntable computes it.
+  std::optional<TurntableFraming> framing = {};
 };
+
+// The framing of every frame of `job` (its whole motion, whichever frames it renders). Throws
+// InputError when the character cannot be traced over it (check_traceable).
+TurntableFraming turntable_framing(const TurntableJob& job);
 
 struct TurntableResult {
   int rendered = 0;

@@ -44,8 +44,12 @@ void check_manifest(const fs::path& folder, int frame_count) {
                      ": give the same --frames to every part, or use another folder");
 }
 
-void write_manifest(const fs::path& folder, int frame_count) {
-  const std::string text = nlohmann::json{{"frames", frame_count}}.dump() + "\n";
+void write_manifest(const fs::path& folder, int frame_count,
+                    std::span<const std::string> warnings) {
+  nlohmann::ordered_json doc;
+  doc["frames"] = frame_count;
+  doc["warnings"] = std::vector<std::string>(warnings.begin(), warnings.end());
+  const std::string text = doc.dump() + "\n";
   write_file_atomically(manifest_path(folder), bytes_of(text));
 }
 

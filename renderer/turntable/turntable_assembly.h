@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace skinray {
@@ -23,7 +24,9 @@ void check_manifest(const std::filesystem::path& folder, int frame_count);
 
 // Writes the manifest atomically (shards that start at once write the same bytes). A rerun
 // finds it there and does not write it again (a full disk then fails only what needs room).
-void write_manifest(const std::filesystem::path& folder, int frame_count);
+// `warnings`: the character's load warnings (load_warnings), listed as "warnings".
+void write_manifest(const std::filesystem::path& folder, int frame_count,
+                    std::span<const std::string> warnings = {});
 
 struct Assembly {
   std::filesystem::path folder;

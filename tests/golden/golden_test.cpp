@@ -86,8 +86,16 @@ void expect_matches_goldens(const CheckSpec& spec, const std::string& prefix) {
   // Every method, every error view and the compare still; some characters also have the still
   // with close-ups (focus) and with difference panels (diff).
   ASSERT_GE(mine.cases.size(), 10u) << spec.file << ": the cases of " << prefix;
+  // Each case is reported as soon as it is known (check prints and flushes it then).
+  std::vector<std::string> reported;
   const std::vector<CaseResult> results =
-      run_check(mine, {.update = updating_goldens(), .out = kOutputDir / prefix});
+      run_check(mine, {.update = updating_goldens(),
+                       .out = kOutputDir / prefix,
+                       .on_case = [&](const CaseResult& r) { reported.push_back(r.name); }});
+  std::vector<std::string> names;
+  for (const CaseResult& r : results) names.push_back(r.name);
+  std::sort(reported.begin(), reported.end()), std::sort(names.begin(), names.end());
+  EXPECT_EQ(reported, names);
   for (const CaseResult& r : results) {
     EXPECT_TRUE(r.passed) << r.name << ": " << r.message
                           << "; if the change is intended, regenerate (tests/golden/README.md)";

@@ -151,8 +151,13 @@ TEST(AnimationBounds, IsTheUnionOfThePosedBoundsAtTheTimes) {
   const std::vector<double> times = {0.0, 0.3, 0.7, 1.1};
   const Bounds box = animation_bounds(prepared, 0, times);
   glm::vec3 lo(1e30f), hi(-1e30f);
+  // Every time relative to the first time's frame origin.
+  const glm::dvec3 origin = sample_frame_pose(arm, 0, times[0]).origin;
+  EXPECT_EQ(turntable_origin(prepared, 0, times[0], SkinningModel::kLinearBlend), origin);
   for (double t : times) {
-    const PosedCharacter posed = pose_character(prepared, sample_frame_pose(arm, 0, t), {});
+    const PosedCharacter posed = pose_character(
+        prepared, sample_frame_pose(arm, 0, t, SkinningModel::kLinearBlend, origin), {});
+    EXPECT_EQ(posed.origin, origin);
     for (const PosedPart& part : posed.parts)
       for (std::size_t i = 0; i < part.positions.size(); ++i) {
         lo = glm::min(lo, part.positions[i]);

@@ -155,14 +155,14 @@ TEST(GltfPose, TwoLevelHierarchyMatchesHandComputedVertices) {
   const std::array<NormalMethod, 2> methods = {NormalMethod::kExact, NormalMethod::kRecomputed};
   const PosedCharacter posed = pose_character(prepared, pose, methods);
   ASSERT_EQ(posed.parts.size(), 2u);
-  expect_posed(posed.parts[0].positions, test::kQuadPosedByHand);
-  expect_posed(posed.parts[1].positions, test::kTrianglePosedByHand);
+  expect_posed(posed.world_positions(0), test::kQuadPosedByHand);
+  expect_posed(posed.world_positions(1), test::kTrianglePosedByHand);
   // The rigid triangle's normal (0,0,1) stays (0,0,1) under a rotation about z.
   const Vec3Soa& n = posed.parts[1].normals[method_index(NormalMethod::kExact)];
   ASSERT_EQ(n.size(), 3u);
   EXPECT_NEAR(n[0].z, 1.0f, 1e-6);
-  EXPECT_NEAR(posed.bounds.lo.x, -2.0f, 1e-5);
-  EXPECT_NEAR(posed.bounds.hi.z, 2.0f, 1e-5);
+  EXPECT_NEAR(posed.world_bounds().lo.x, -2.0f, 1e-5);
+  EXPECT_NEAR(posed.world_bounds().hi.z, 2.0f, 1e-5);
 }
 
 // With the animation at t = 3: upper joint rotated 90 degrees about z (its rest rotation is
@@ -178,7 +178,7 @@ TEST(GltfPose, AnimatedHierarchyMatchesHandComputedVertex) {
   // Vertex 3 (1,2,0), bone 1 only: T(-1,-1,0) -> (0,1,0); S(4,5,6) -> (0,5,0);
   // T(2,4,-2) -> (2,9,-2); R90z -> (-9,2,-2); T(1,0,0) -> (-8,2,-2).
   // (upper's rotation at t=3 is the last key, 23170/32767 ~ 90 degrees after normalizing.)
-  const Vec3Soa& p = posed.parts[0].positions;
+  const Vec3Soa p = posed.world_positions(0);
   EXPECT_NEAR(p[3].x, -8.0f, 1e-4);
   EXPECT_NEAR(p[3].y, 2.0f, 1e-4);
   EXPECT_NEAR(p[3].z, -2.0f, 1e-4);

@@ -150,8 +150,8 @@ TEST_P(SharedModel, PosedBoundsAreFiniteAndChangeWithTime) {
         ASSERT_NEAR(glm::length(n), 1.0f, 1e-3f) << row.file << " vertex " << v;
       }
   }
-  const float change = glm::length(posed[0].bounds.lo - posed[1].bounds.lo) +
-                       glm::length(posed[0].bounds.hi - posed[1].bounds.hi);
+  const Bounds b0 = posed[0].world_bounds(), b1 = posed[1].world_bounds();
+  const float change = glm::length(b0.lo - b1.lo) + glm::length(b0.hi - b1.hi);
   EXPECT_GT(change, 1e-4f) << row.file << ": bounds at t=" << times[0] << " and t=" << times[1];
 }
 
@@ -212,7 +212,7 @@ TEST(SharedModels, SimpleSkinPosedVerticesMatchHandValues) {
     const PosedCharacter posed = pose_character(prepared, sample_frame_pose(c, 0, time), methods);
     ASSERT_EQ(posed.parts.size(), 1u);
     for (const Expected& e : expected) {
-      const glm::vec3 p = posed.parts[0].positions[e.vertex];
+      const glm::vec3 p(posed.world_position(0, e.vertex));
       for (int k = 0; k < 3; ++k)
         EXPECT_NEAR(p[k], e.position[k], 2e-5f) << "t=" << time << " vertex " << e.vertex;
     }

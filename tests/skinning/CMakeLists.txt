@@ -2,6 +2,7 @@
 skinray_add_test(skinning_tests LABEL skinning
   SOURCES
     angle_error_test.cpp
+    base_text_test.cpp
     joint_regions_test.cpp
     joint_error_stats_test.cpp
     error_over_time_test.cpp

@@ -58,12 +58,17 @@ TEST(Posing, TranslationInvariance) {
     worst_exact = std::max(
         worst_exact, glm::radians(angle_degrees(normal_at(a.posed, NormalMethod::kExact, v),
                                                 normal_at(b.posed, NormalMethod::kExact, v))));
+    // Relative to each pose's origin the poses are the same to the float precision of the arm's
+    // size (not of 1e4); in the world they are `offset` apart.
     const glm::dvec3 pa(a.posed.parts[0].positions[v]), pb(b.posed.parts[0].positions[v]);
-    EXPECT_LT(glm::length(pb - pa - offset), 2e-3);  // float spacing at 1e4 is 1e-3
+    EXPECT_LT(glm::length(pb - pa), 1e-5);
+    EXPECT_LT(glm::length(b.posed.world_position(0, v) - a.posed.world_position(0, v) - offset),
+              1e-5);
   }
   EXPECT_LT(worst_exact, 1e-3);
   EXPECT_NEAR(b.pose.origin.x, a.pose.origin.x + offset.x, 1e-9);
-  EXPECT_NEAR(b.posed.bounds.lo.y, a.posed.bounds.lo.y + offset.y, 2e-3);
+  EXPECT_EQ(b.posed.origin, b.pose.origin);
+  EXPECT_NEAR(b.posed.world_bounds().lo.y, a.posed.world_bounds().lo.y + offset.y, 2e-3);
 }
 
 // The bent elbow: the exact method is far closer to recomputed normals than eq2/eq3, and the
@@ -75,7 +80,7 @@ TEST(Posing, ElbowPoseAndMethodsOrdering) {
   const std::size_t last_ring = c.parts[0].mesh.positions.size() - 48;
   glm::dvec3 centre(0.0);
   for (std::size_t v = last_ring; v < last_ring + 48; ++v)
-    centre += glm::dvec3(rig.posed.parts[0].positions[v]) / 48.0;
+    centre += rig.posed.world_position(0, v) / 48.0;
   const double a = glm::radians(100.0);
   EXPECT_LT(glm::length(centre - glm::dvec3(1 + std::cos(a), std::sin(a), 0)), 1e-5);
 
@@ -145,7 +150,7 @@ TEST(Posing, RigidPartFollowsItsNode) {
   for (std::size_t v = 0; v < hat.mesh.positions.size(); ++v) {
     const glm::dvec3 expected =
         glm::dvec3(world * glm::dvec4(glm::dvec3(hat.mesh.positions[v]), 1));
-    EXPECT_LT(glm::length(glm::dvec3(rig.posed.parts[1].positions[v]) - expected), 1e-5);
+    EXPECT_LT(glm::length(rig.posed.world_position(1, v) - expected), 1e-5);
     for (NormalMethod m : kLinearBlendMethods)
       EXPECT_LT(angle_degrees(normal_at(rig.posed, m, v, 1),
                               normal_at(rig.posed, NormalMethod::kExact, v, 1)),
