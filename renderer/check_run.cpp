@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <tuple>
 
 #include "renderer/figures/compare_still.h"
@@ -100,9 +101,10 @@ Image render_skinnings_case(const CheckCase& c, const Study& study) {
     bounds.extend(pose.posed.bounds);
   }
   const FrameView view = make_frame_view(bounds, c.settings);
-  return std::move(
-      render_skinning_compare_still(rows, view, compare_title(c, study.loaded()), c.settings)
-          .layout.image);
+  SkinningCompareStill still =
+      render_skinning_compare_still(rows, view, compare_title(c, study.loaded()), c.settings);
+  check_not_blank(still.hit_samples, study.loaded().character.source);
+  return std::move(still.layout.image);
 }
 
 // The images of the cases `indices` (all posing alike), in that order.
@@ -128,10 +130,10 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
                                         .focus = focus_request(c.focus, study.prepared(), "focus"),
                                         .skinning = skinning,
                                         .reference = first.reference.method};
-      images[i] =
-          std::move(render_compare_still(scene, posed, view, c.compared,
-                                         compare_title(c, study.loaded()), c.settings, options)
-                        .layout.image);
+      CompareStill still = render_compare_still(
+          scene, posed, view, c.compared, compare_title(c, study.loaded()), c.settings, options);
+      check_not_blank(still.hit_samples, study.loaded().character.source);
+      images[i] = std::move(still.layout.image);
       done[i] = true;
       continue;
     }
@@ -155,7 +157,7 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
                         other.method, first.reference.method});
     }
     RenderedPanels rendered = render_panels(scene, posed, view, c.settings, panels);
-    check_not_blank(rendered, scene.prepared().character->source);
+    check_not_blank(rendered.hit_samples, scene.prepared().character->source);
     for (std::size_t k = 0; k < members.size(); ++k) {
       images[members[k]] = std::move(rendered.panels[k].image);
       done[members[k]] = true;
@@ -259,6 +261,7 @@ std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& opt
   }
   // What a case names that only its character can tell (the model's contents, the animation,
   // the time, a focus joint) is checked for every group before any case renders or writes.
+  std::set<std::string> reported;  // characters whose load the caller has seen (on_loaded)
   for (const std::vector<std::size_t>& group : groups) {
     const auto in_case = [&](const CheckCase& c, const InputError& e) {
       return InputError(spec.file.string() + ": case '" + c.name + "': " + e.what(), e.rule());
@@ -268,7 +271,10 @@ std::vector<CaseResult> run_check(const CheckSpec& spec, const CheckOptions& opt
     std::optional<PreparedCharacter> prepared;
     try {
       loaded.emplace(load_character(first.character));
-      if (options.on_loaded) options.on_loaded(*loaded);
+      // Groups differ by time, skinning or reference too: each character is reported once.
+      if (options.on_loaded &&
+          reported.insert(loaded->character.source + '\n' + loaded->label).second)
+        options.on_loaded(*loaded);
       prepared.emplace(prepare_for_reference(*loaded, first.reference));
     } catch (const InputError& e) {
       throw in_case(first, e);

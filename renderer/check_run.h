@@ -23,9 +23,10 @@ struct CheckOptions {
   float difference_scale = 8.0f;     // the amplified difference: |render - expected| x this
   // Called with each case's result as soon as it is known (in the order cases finish), so that
   // progress is seen, and kept, case by case.
-  std::function<void(const CaseResult&)> on_case;
-  // Called once per character the cases name, as it is loaded (its load warnings).
-  std::function<void(const LoadedCharacter&)> on_loaded;
+  std::function<void(const CaseResult&)> on_case = {};
+  // Called once per character the cases name (model or built-in scene), as it is first loaded
+  // (its load warnings).
+  std::function<void(const LoadedCharacter&)> on_loaded = {};
 };
 
 struct CaseResult {

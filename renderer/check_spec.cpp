@@ -53,11 +53,10 @@ int integer(const json& value, const std::string& key, const Place& at, int lo, 
                             ? value.get<uint64_t>() <= uint64_t(std::max(hi, 0)) &&
                                   int64_t(value.get<uint64_t>()) >= lo
                             : value.get<int64_t>() >= lo && value.get<int64_t>() <= hi;
-  const long long x = in_range ? value.get<long long>() : 0;
   if (!in_range)
     at.fail(key + ": " + value.dump() + " is outside " + std::to_string(lo) + " .. " +
             std::to_string(hi));
-  return int(x);
+  return int(value.get<long long>());
 }
 
 const double kInf = HUGE_VAL;

@@ -228,6 +228,7 @@ void write_report(const ReportRequest& options) {
   const CompareStill still = render_compare_still(
       *study.pose().scene, posed, study.view(), compared, title, settings,
       {.focus = study.focus(), .skinning = skinning, .reference = reference.method});
+  check_not_blank(still.hit_samples, character.source);
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
   write_file_atomically(
       dir / "compare.json",

@@ -133,10 +133,11 @@ nlohmann::ordered_json stats_document(const CharacterRequest& options,
   return doc;
 }
 
-nlohmann::ordered_json focus_to_json(const CompareStill& still) {
+nlohmann::ordered_json focus_to_json(const CompareStill& still, glm::dvec3 origin) {
   const std::optional<CloseUpFocus>& focus = still.focus;
   if (!focus) return nullptr;
-  const Bounds& r = focus->region;
+  const Bounds r{glm::vec3(glm::dvec3(focus->region.lo) + origin),
+                 glm::vec3(glm::dvec3(focus->region.hi) + origin)};  // in world space
   nlohmann::ordered_json doc = {
       {"joint", focus->joint},
       {"index", focus->node},
@@ -193,7 +194,7 @@ nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const Pos
   nlohmann::ordered_json& render = doc["render"] = render_header(settings, image);
   add_error_scale(render, settings, still.error_max_deg);
   render["error_panels"] = panels;
-  render["focus"] = focus_to_json(still);
+  render["focus"] = focus_to_json(still, posed.origin);
   if (!still.diffs.empty()) {
     nlohmann::ordered_json diffs = nlohmann::ordered_json::array();
     for (const DiffPanelStats& d : still.diffs)

@@ -58,7 +58,8 @@ nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_ti
 // The close-up row's joint, region and errors: {"joint", "index", "region": {"lo", "hi"},
 // "visible_vertices", "fov_deg", "method", "p95_deg", "max_deg", "methods": {"<name>":
 // {"mean_deg", "p95_deg", "max_deg"}}}, or null without close-ups.
-nlohmann::ordered_json focus_to_json(const CompareStill& still);
+// `origin`: the pose's (PosedCharacter::origin); the region is written in world space.
+nlohmann::ordered_json focus_to_json(const CompareStill& still, glm::dvec3 origin);
 
 // The .json beside a compare still (and the report's compare.json): stats_to_json for every
 // method, plus "render": {"image", "panel_width", "panel_height", "size" ("auto"/"fixed"),

@@ -112,6 +112,8 @@ json parse_json(const std::string& file, std::string_view text, const std::strin
   }
 }
 
+const json* member(const json& object, const char* key);  // below
+
 // The glTF properties tinygltf reads into an int by a plain cast (2^32 + 3 would read as 3, a
 // scene root of 2^32 as node 0); so are the values of a primitive's "attributes" and of each of
 // its morph "targets". The byte offsets, lengths, strides and counts it reads as size_t.
@@ -140,6 +142,19 @@ void check_int(const std::string& file, const json& value, const std::string& pa
                      std::to_string(std::numeric_limits<int>::max()) + ")");
 }
 
+// A sparse accessor's count and its two byteOffsets, which tinygltf reads as int there (and as
+// size_t elsewhere, so the keys are not read_as_int's).
+void check_sparse_integers(const std::string& file, const json& sparse, const std::string& path) {
+  if (const json* count = member(sparse, "count"); count && count->is_number_integer())
+    check_int(file, *count, path + ".count");
+  for (const char* part : {"indices", "values"}) {
+    const json* offset =
+        member(sparse, part) ? member(*member(sparse, part), "byteOffset") : nullptr;
+    if (offset && offset->is_number_integer())
+      check_int(file, *offset, path + "." + part + ".byteOffset");
+  }
+}
+
 // Refuses, before tinygltf narrows them, integers that an int cannot hold in the properties it
 // reads as int (read_as_int), everywhere but inside "extras" (the file's own data). `ints`: the
 // object's members are all such properties (attributes, morph targets).
@@ -150,6 +165,7 @@ void check_narrowed_integers(const std::string& file, const json& object, const 
     const std::string at = path.empty() ? key : path + "." + key;
     const bool narrowed = ints || read_as_int(key);
     if (value.is_number_integer() && narrowed) check_int(file, value, at);
+    if (key == "sparse" && value.is_object()) check_sparse_integers(file, value, at);
     if (value.is_object()) check_narrowed_integers(file, value, at, key == "attributes");
     if (!value.is_array()) continue;
     for (std::size_t i = 0; i < value.size(); ++i) {

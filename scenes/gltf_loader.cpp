@@ -392,8 +392,9 @@ Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& op
   gltf::InputBudget budget(file, options.max_input_bytes, document.backing_bytes);
   CharacterBuilder builder(model, path, options, document.images, budget);
   Character character = builder.build();
-  for (const std::string& line : split_lines(warn))
-    character.notes.push_back("warning: " + printable(line));
+  for (const std::string& line : split_lines(warn)) character.notes.push_back("warning: " + line);
+  // Notes quote the file (names, extension names, tinygltf's words): printable, once, here.
+  for (std::string& note : character.notes) note = printable(note);
   return character;
 }
 

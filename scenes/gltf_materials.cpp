@@ -1,8 +1,10 @@
 #include "scenes/gltf_materials.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 // Debian's libstb provides the implementation (libtinygltf links the same library).
@@ -146,10 +148,13 @@ class TextureDecoder {
   std::vector<Slot> slots_;
 };
 
-bool all_finite(const std::vector<double>& values) {
-  for (double v : values)
-    if (!std::isfinite(v)) return false;
-  return true;
+// A finite double that stays finite as a float (1e39 does not).
+bool float_finite(double value) {
+  return std::isfinite(value) && std::abs(value) <= double(std::numeric_limits<float>::max());
+}
+
+bool all_float_finite(const std::vector<double>& values) {
+  return std::all_of(values.begin(), values.end(), float_finite);
 }
 
 }  // namespace
@@ -163,7 +168,7 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
     Material out;
     out.name = in.name;
     const auto& factor = in.pbrMetallicRoughness.baseColorFactor;
-    if (factor.size() == 4 && all_finite(factor))
+    if (factor.size() == 4 && all_float_finite(factor))
       out.base_color_factor = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
     const std::string material = "material " + std::to_string(m);
     // The Character texture of glTF texture `index` (-1 with a warning when it has no image or
@@ -208,7 +213,7 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
                                    std::to_string(normal.texCoord) + " (at most TEXCOORD_" +
                                    std::to_string(kMaxNormalMapTexcoord) +
                                    " is read): no normal map");
-      } else if (!std::isfinite(normal.scale)) {
+      } else if (!float_finite(normal.scale)) {
         character->notes.push_back("warning: " + material +
                                    ": normal texture scale is not finite: no normal map");
       } else if (!has_image) {

@@ -102,10 +102,15 @@ std::size_t PreparedCharacter::triangle_count() const {
 }
 
 void PreparedCharacter::check_has_triangles() const {
-  if (triangle_count() == 0)
-    throw InputError(character->source +
-                     ": no triangles: nothing to render or measure (points, lines and other "
-                     "primitive modes are ignored; see the warnings)");
+  std::size_t degenerate = 0;
+  for (const PreparedMesh& mesh : parts) degenerate += mesh.report.degenerate_triangles;
+  if (triangle_count() == degenerate)
+    throw InputError(character->source + ": no triangles" +
+                     (degenerate
+                          ? " of non-zero area (" + std::to_string(degenerate) + " degenerate)"
+                          : std::string()) +
+                     ": nothing to render or measure (points, lines and other primitive modes "
+                     "are ignored; see the warnings)");
 }
 
 std::size_t PreparedCharacter::flat_shaded_parts() const {

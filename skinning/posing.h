@@ -51,8 +51,9 @@ struct PreparedCharacter {
   std::size_t flat_shaded_parts() const;
   std::size_t flat_shaded_vertices() const;
   std::size_t triangle_count() const;
-  // Throws InputError naming the character's source when it has no triangle: nothing to render
-  // or measure (a file of POINTS or LINES only, or of primitives that are all empty).
+  // Throws InputError naming the character's source when it has no triangle of non-zero area at
+  // rest: nothing to render or measure (a file of POINTS or LINES only, or of degenerate or
+  // empty primitives).
   void check_has_triangles() const;
 };
 

@@ -54,7 +54,7 @@ void run_check_command(const CheckCommand& options) {
                 r.updated  ? "UPDATED"
                 : r.passed ? "PASS"
                            : "FAIL",
-                r.name.c_str(), skinning.c_str(), printable(r.message).c_str());
+                printable(r.name).c_str(), skinning.c_str(), printable(r.message).c_str());
     std::fflush(stdout);
     failed += r.passed ? 0 : 1;
     updated += r.updated ? 1 : 0;

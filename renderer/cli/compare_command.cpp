@@ -79,6 +79,7 @@ void run_compare_skinnings(const CompareCommand& options) {
   const LoadedCharacter& loaded = study.loaded();
   const SkinningCompareStill still =
       render_skinning_compare_still(inputs, study.view(), study.title(), study.settings());
+  check_not_blank(still.hit_samples, loaded.character.source);
   const std::string json_text =
       compare_skinnings_document(loaded, per_model, still, study.settings(), image_path.string())
           .dump(2) +
@@ -139,6 +140,7 @@ void run_compare(const CompareCommand& options) {
   const CompareStill still = render_compare_still(
       *pose.scene, pose.posed, study.view(), compared, study.title(), study.settings(),
       {.diff = options.diff, .focus = focus, .skinning = skinning, .reference = reference.method});
+  check_not_blank(still.hit_samples, study.loaded().character.source);
   const std::string json_text = compare_document(study.loaded(), pose.posed, stats, still,
                                                  study.settings(), image_path.string())
                                     .dump(2) +

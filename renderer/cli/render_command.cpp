@@ -57,7 +57,7 @@ void run_render(const RenderCommand& options) {
                        reference.method};
   RenderedPanels rendered = render_panels(*study.pose().scene, study.pose().posed, study.view(),
                                           settings, std::span(&spec, 1));
-  check_not_blank(rendered, study.loaded().character.source);
+  check_not_blank(rendered.hit_samples, study.loaded().character.source);
   const double before_layout = timer.seconds();
   PanelImage panel = std::move(rendered.panels[0]);
   Image image;

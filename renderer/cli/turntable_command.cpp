@@ -143,7 +143,12 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   if (job.skinning != SkinningModel::kLinearBlend)
     job.title += ", " + std::string(skinning_description(job.skinning));
   job.folder = folder;
-  job.framing = turntable_framing(job);  // refuses a character that cannot be traced, here
+  // Complete frames are skipped (read only: the folder may not exist yet); with frames left the
+  // framing refuses a character that cannot be traced, before the folder is made.
+  const int selected = static_cast<int>(job.frames.size());
+  job.frames = frames_to_render(folder, job.frames);
+  const int skipped = selected - static_cast<int>(job.frames.size());
+  if (!job.frames.empty()) job.framing = turntable_framing(job);
 
   // Everything is checked: only now is the folder made (a failed run leaves nothing behind).
   std::error_code ec;
@@ -160,10 +165,6 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   for (const fs::path& path : leftovers.ignored)
     std::fprintf(stderr, "ignored %s (another host's or a running process's temporary file)\n",
                  path.c_str());
-
-  const int selected = static_cast<int>(job.frames.size());
-  job.frames = frames_to_render(folder, job.frames);
-  const int skipped = selected - static_cast<int>(job.frames.size());
 
   std::vector<std::size_t> palette_sizes;
   for (const auto& bones :

@@ -96,11 +96,11 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     observe = [&visible](const FrameHits& hits) { visible->add(hits); };
   }
   const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
-  check_not_blank(rendered, scene.prepared().character->source);
   still.error_max_deg = rendered.error_max_deg;
   still.diff_max = rendered.diff_max;
   still.trace_seconds = rendered.trace_seconds;
   still.shade_seconds = rendered.shade_seconds;
+  still.hit_samples = rendered.hit_samples;
 
   // The close-up row: the same panels from the same eye and lights, aimed at the region.
   RenderedPanels close_ups;
@@ -230,8 +230,8 @@ SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowIn
                 PanelSpec{PanelSpec::Kind::kShaded, engine},
                 PanelSpec{PanelSpec::Kind::kError, engine, NormalMethod::kExact}};
     rendered[r] = render_panels(*rows[r].scene, *rows[r].posed, view, settings, specs[r]);
-    check_not_blank(rendered[r], rows[r].scene->prepared().character->source);
     still.error_max_deg = std::max(still.error_max_deg, rendered[r].error_max_deg);
+    if (r == 0) still.hit_samples = rendered[r].hit_samples;
     still.trace_seconds += rendered[r].trace_seconds;
     still.shade_seconds += rendered[r].shade_seconds;
   }

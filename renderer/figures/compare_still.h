@@ -58,6 +58,7 @@ struct CompareStill {
   std::optional<FrameView> close_up;
   // Both rows; focus: choosing the joint.
   double trace_seconds = 0.0, shade_seconds = 0.0, focus_seconds = 0.0, layout_seconds = 0.0;
+  std::size_t hit_samples = 0;  // of the full view (RenderedPanels::hit_samples)
 };
 
 // `compared`: methods other than exact (exact is dropped if listed), in panel order; `posed` must
@@ -109,6 +110,7 @@ struct SkinningCompareStill {
   std::vector<ErrorPanelStats> errors;
   double error_max_deg = 0.0;  // one scale for every row (settings', or automatic)
   double trace_seconds = 0.0, shade_seconds = 0.0, layout_seconds = 0.0;
+  std::size_t hit_samples = 0;  // of the first row (every row is the same view)
 };
 
 // A row per model, top to bottom, under the heading "lbs: linear blend skinning": (a) its exact

@@ -189,6 +189,8 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
     result.shade_seconds += first.shade_seconds;
     return result;
   }
+  // Here, on the calling thread, rather than first in a worker's tile.
+  check_traceable(view, scene.prepared().character->source);
   const Timer wall;
   const std::size_t pixels = std::size_t(settings.width) * settings.height;
   const int spp = settings.spp;
@@ -334,8 +336,8 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
   return result;
 }
 
-void check_not_blank(const RenderedPanels& rendered, const std::string& source) {
-  if (rendered.hit_samples == 0)
+void check_not_blank(std::size_t hit_samples, const std::string& source) {
+  if (hit_samples == 0)
     throw InputError(source +
                      ": the image would be blank: no ray hit the character (nothing to see from "
                      "this camera, or only degenerate triangles)");

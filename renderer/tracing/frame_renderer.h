@@ -67,9 +67,10 @@ struct RenderedPanels {
   std::size_t hit_samples = 0;  // primary samples that hit the character (0: a blank image)
 };
 
-// Throws InputError naming `source` when no sample of `rendered` hit anything: a still of the
-// background alone is refused, not written.
-void check_not_blank(const RenderedPanels& rendered, const std::string& source);
+// Throws InputError naming `source` when no sample hit anything (`hit_samples` of
+// RenderedPanels or a still): a still of the background alone is refused, not written. For
+// stills only: a turntable frame may be empty on purpose.
+void check_not_blank(std::size_t hit_samples, const std::string& source);
 
 // Rec. 709 luminance Y of a linear RGB colour.
 inline float rec709_luminance(glm::vec3 c) {

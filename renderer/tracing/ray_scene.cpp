@@ -20,9 +20,10 @@ void check_traceable(const Bounds& bounds, const std::string& source, const std:
   if (reach > kMaxTraceCoordinate) {
     char text[64];
     std::snprintf(text, sizeof text, "%.3g", double(reach));
-    throw InputError(
-        source + ": " + what + " reaches " + text + " units from its centre, more " +
-        "than the ray tracer holds (1e12): check the file's node scales and positions");
+    static_assert(kMaxTraceCoordinate == 1e12f, "the message names the limit");
+    throw InputError(source + ": " + what + " reaches " + text +
+                     " units from the pose's origin, more than the ray tracer holds (1e12): "
+                     "check the file's node scales and positions");
   }
 }
 

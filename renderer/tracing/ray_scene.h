@@ -20,7 +20,8 @@ namespace skinray {
 // The largest coordinate the tracer lets reach Embree (scene bounds, camera, lights). Embree's
 // float triangle test multiplies three coordinates (its distance is a triple product), so
 // beyond about 7e12 it overflows to infinite hits, and infinite rays abort the process in its
-// validity assertion (which itself allows 1.8e18). 1e12 leaves room for the camera's distance.
+// validity assertion (which itself allows 1.8e18). The camera and the lights, framed around the
+// character, are held to the same bound, so a character can reach a few times less.
 inline constexpr float kMaxTraceCoordinate = 1e12f;
 
 // Throws InputError naming `source` and `what` unless every coordinate of `bounds` is finite and

@@ -81,7 +81,6 @@ struct FrameTimes {
   FrameTimes& operator+=(const FrameTimes& other);
 };
 
-// One turntable run: the frames to render of one character's animation.
 // Where every frame of a turntable is posed and framed: the origin they are all posed relative
 // to (turntable_origin) and the union of their bounds (animation_bounds over every frame time).
 struct TurntableFraming {
@@ -89,6 +88,7 @@ struct TurntableFraming {
   Bounds box;
 };
 
+// One turntable run: the frames to render of one character's animation.
 struct TurntableJob {
   const PreparedCharacter* prepared = nullptr;           // not owned
   int animation = -1;                                    // -1: rest pose

@@ -85,7 +85,7 @@ TEST(Reliability, ACharacterTooLargeToTraceIsExitTwoInEveryCommand) {
   const fs::path scaled =
       write(under_root(make_two_bone_model(), {{"scale", {1e15, 1e15, 1e15}}}), models / "s.gltf");
   const fs::path huge =
-      write(triangle_model({-3.4e38f, 0, 0, 3.4e38f, 0, 0, 0, 1, 0}), models / "huge.gltf");
+      write(triangle_model({-3.4e38f, 0, 0, 3.4e38f, 0, 0, 0, 3.4e38f, 0}), models / "huge.gltf");
   for (const fs::path& model : {scaled, huge}) {
     const std::string m = model.string() + " --size 32x24 --spp 1 ";
     for (const std::string& command :
@@ -158,8 +158,9 @@ TEST(Reliability, LoadWarningsReachEveryCommandOnceAndEveryJson) {
     ASSERT_EQ(doc["warnings"].size(), 1u) << json;
     EXPECT_NE(doc["warnings"][0].get<std::string>().find("mode 1"), std::string::npos);
   }
-  std::ofstream(folder / "spec.json") << R"({"cases": [{"name": "lines", "model": "lines.gltf",
-    "size": "32x24", "spp": 1}]})";
+  // Two cases of the character posed apart (two skinning models): its warnings once.
+  std::ofstream(folder / "spec.json") << R"({"defaults": {"model": "lines.gltf", "size": "32x24",
+    "spp": 1}, "cases": [{"name": "lines"}, {"name": "lines_dqs", "skinning": "dqs"}]})";
   const CliRun check = run_skinray("check " + (folder / "spec.json").string() + " --update");
   EXPECT_EQ(check.exit_code, 0) << check.all();
   EXPECT_EQ(count(check.err, "skinray: warning: "), 1u) << check.err;
@@ -170,12 +171,16 @@ TEST(Reliability, AModelWithoutTrianglesIsExitTwoNotABlankImageOrZeroStatistics)
   const std::string points =
       write(triangle_model({0, 0, 0, 1, 0, 0, 0, 1, 0}, /*mode=POINTS*/ 0), models / "p.gltf")
           .string();
-  for (const std::string& command :
-       {"render " + points + " -o " + (folder / "x.png").string(),
-        "compare " + points + " -o " + (folder / "x.png").string(),
-        "turntable " + points + " --frames 2 -o " + (folder / "t").string(),
-        "stats " + points + " --json"})
-    expect_refused(command, folder, "no triangles: nothing to render or measure");
+  // One triangle of zero area: nothing a ray can hit either.
+  const std::string flat =
+      write(triangle_model({0, 0, 0, 1, 1, 1, 2, 2, 2}), models / "flat.gltf").string();
+  for (const std::string& model : {points, flat})
+    for (const std::string& command :
+         {"render " + model + " -o " + (folder / "x.png").string(),
+          "compare " + model + " -o " + (folder / "x.png").string(),
+          "turntable " + model + " --frames 2 -o " + (folder / "t").string(),
+          "stats " + model + " --json"})
+      expect_refused(command, folder, "no triangles");
 }
 
 TEST(Reliability, IntegersThatWouldWrapAreRefused) {
@@ -208,6 +213,20 @@ TEST(Reliability, IntegersThatWouldWrapAreRefused) {
         std::pair{"child.gltf", "nodes[1].children[1]: 4294967298"}})
     expect_refused("info " + (folder / file).string(), folder,
                    where + std::string(" is outside the 32-bit range"));
+  GltfFile sparse = make_two_bone_model();
+  sparse.accessor(0)["sparse"] = {
+      {"count", (1ull << 32) + 1},
+      {"indices", {{"bufferView", 0}, {"componentType", kUnsignedShort}}},
+      {"values", {{"bufferView", 0}}}};
+  write(sparse, folder / "sparse.gltf");
+  expect_refused("info " + (folder / "sparse.gltf").string(), folder,
+                 "accessors[0].sparse.count: 4294967297 is outside the 32-bit range");
+  // Large integers where glTF holds numbers are numbers: a translation of 5e9 loads.
+  GltfFile far = make_two_bone_model();
+  far.doc["nodes"][1]["translation"] = {5000000000ull, 0, 0};
+  write(far, folder / "far.gltf");
+  const CliRun far_run = run_skinray("info " + (folder / "far.gltf").string());
+  EXPECT_EQ(far_run.exit_code, 0) << far_run.all();
   // Values inside extras are the file's own: left alone.
   GltfFile extras = make_two_bone_model();
   extras.doc["nodes"][1]["extras"]["mesh"] = 1ull << 40;

@@ -182,8 +182,8 @@ TEST(SkinningCli, PosePlyUnderDqsHasTheLibrarysDqsPositions) {
     for (std::size_t v = 0; v < dqs.parts[p].positions.size(); ++v, at += 3) {
       ASSERT_LT(at + 2, positions.size());
       const glm::vec3 file(positions[at], positions[at + 1], positions[at + 2]);
-      max_dqs = std::max(max_dqs, double(glm::length(file - dqs.parts[p].positions[v])));
-      max_lbs = std::max(max_lbs, double(glm::length(file - lbs.parts[p].positions[v])));
+      max_dqs = std::max(max_dqs, glm::length(glm::dvec3(file) - dqs.world_position(p, v)));
+      max_lbs = std::max(max_lbs, glm::length(glm::dvec3(file) - lbs.world_position(p, v)));
     }
   EXPECT_EQ(at, positions.size());
   EXPECT_LT(max_dqs, 1e-6);

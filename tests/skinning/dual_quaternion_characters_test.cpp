@@ -120,7 +120,7 @@ TEST(DualQuaternionClosedForm, CandyWrapperKeepsRadiusUnderDqsCollapsesUnderLbs)
   for (std::size_t v = 0; v < rest.vertex_count; ++v) {
     const glm::dvec3 p(rest.x[v], rest.y[v], rest.z[v]);
     const double radius = std::hypot(p.x, p.z);
-    const glm::dvec3 d(dqs.parts[0].positions[v]), l(lbs.parts[0].positions[v]);
+    const glm::dvec3 d = dqs.world_position(0, v), l = lbs.world_position(0, v);
     if (radius > 1e-3)
       worst_everywhere = std::max(
           {worst_everywhere, std::abs(std::hypot(d.x, d.z) / radius - 1.0), std::abs(d.y - p.y)});
@@ -150,7 +150,7 @@ TEST(DualQuaternionClosedForm, CandyWrapperKeepsRadiusUnderDqsCollapsesUnderLbs)
   for (std::size_t v = 0; v < prepared_150.parts[0].vertex_count; ++v) {
     const PreparedMesh& m = prepared_150.parts[0];
     if (std::abs(m.y[v]) > 1e-6 || std::hypot(m.x[v], m.z[v]) < 0.2) continue;
-    const glm::dvec3 l(lbs_150.parts[0].positions[v]);
+    const glm::dvec3 l = lbs_150.world_position(0, v);
     least = std::min(least, std::hypot(l.x, l.z) / std::hypot(m.x[v], m.z[v]));
   }
   EXPECT_NEAR(least, std::cos(glm::radians(75.0)), 0.01);
