@@ -197,7 +197,9 @@ CaseResult check_case(const CheckCase& c, const Image& image, const CheckOptions
   std::error_code ec;
   const bool have_expected = fs::is_regular_file(c.expected, ec);
   if (have_expected) {
-    const StoredImage expected = read_image_values(c.expected);
+    // Its size from the header first; decoded only when it matches, within the memory limit.
+    const StoredImage expected =
+        read_expected_image(c.expected, render, memory_limit_bytes(options.max_memory_bytes));
     result.comparison = compare_images(render, expected, c.thresholds);
     result.passed = result.comparison.passed;
     result.message = result.comparison.summary(c.thresholds);

@@ -12,7 +12,9 @@
 
 #include "renderer/study_options.h"
 #include "scenes/builtin_characters.h"
+#include "scenes/gltf_files.h"
 #include "skinning/base/input_error.h"
+#include "skinning/base/printable.h"
 
 namespace skinray {
 
@@ -61,12 +63,43 @@ int integer(const json& value, const std::string& key, const Place& at, int lo, 
 
 const double kInf = HUGE_VAL;
 
-// Applies one case key to `c`; the spec's folder resolves model paths.
-void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& folder,
+// `path` lies in `folder` or below, once both are canonical (links resolved, "." and ".."
+// folded), so that no SPEC key reads or writes elsewhere unless the user allows it.
+bool lies_inside(const fs::path& path, const fs::path& folder) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  const fs::path f = fs::weakly_canonical(fs::absolute(folder, ec), ec);
+  if (ec) return false;
+  auto pi = p.begin();
+  for (auto fi = f.begin(); fi != f.end(); ++fi, ++pi) {
+    if (fi->empty()) continue;  // the trailing "" of "/a/b/"
+    if (pi == p.end() || *pi != *fi) return false;
+  }
+  return true;
+}
+
+// at.fail naming `key` unless `path` lies inside `folder` (or the user allowed any path).
+void confine(const fs::path& path, const fs::path& folder, const std::string& key, const Place& at,
+             bool allow_outside) {
+  if (!allow_outside && !lies_inside(path, folder))
+    at.fail(key + ": " + path.string() + " is outside " + folder.string() +
+            " (--allow-outside-paths permits it)");
+}
+
+// Where a SPEC's keys may point: models inside `models` (model_folder, --models or the SPEC's
+// folder) unless `allow_outside`.
+struct SpecFolders {
+  fs::path models;
+  bool allow_outside = false;
+};
+
+// Applies one case key to `c`.
+void apply(CheckCase& c, const std::string& key, const json& v, const SpecFolders& folders,
            const Place& at) {
   RenderSettings& s = c.settings;
   if (key == "model") {
-    const fs::path model = folder / text(v, key, at);
+    const fs::path model = folders.models / text(v, key, at);
+    confine(model, folders.models, key, at, folders.allow_outside);
     std::error_code ec;
     if (!fs::is_regular_file(model, ec)) at.fail("model: " + model.string() + " does not exist");
     c.character.model = model.string();
@@ -192,13 +225,13 @@ void apply(CheckCase& c, const std::string& key, const json& v, const fs::path& 
   }
 }
 
-void apply_all(CheckCase& c, const json& keys, const fs::path& folder, const Place& at,
+void apply_all(CheckCase& c, const json& keys, const SpecFolders& folders, const Place& at,
                const std::set<std::string>& reserved) {
   if (!keys.is_object()) at.fail("expected an object of keys, got " + keys.dump());
   for (const auto& [key, value] : keys.items()) {
     if (reserved.count(key)) continue;
     try {
-      apply(c, key, value, folder, at);
+      apply(c, key, value, folders, at);
     } catch (
         const InputError& e) {  // method_for_skinning and compared_methods do not know the case
       if (std::string_view(e.what()).starts_with(at.prefix)) throw;
@@ -241,17 +274,19 @@ void resolve_methods(CheckCase& c, const Place& at) {
 }
 
 CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& model_folder,
-                          SkinningModel skinning) {
+                          SkinningModel skinning, const CheckSpecLimits& limits) {
   const Place top{file.string() + ": "};
-  std::ifstream in(file);
-  if (!in) top.fail("cannot read the SPEC file");
-  std::stringstream content;
-  content << in.rdbuf();
+  // A regular file of bounded size (not /dev/zero, not a FIFO that never ends).
+  const std::vector<uint8_t> bytes = gltf::read_regular_file(file, limits.max_spec_bytes + 1);
+  if (bytes.size() > limits.max_spec_bytes)
+    top.fail("the SPEC is larger than " + std::to_string(limits.max_spec_bytes >> 20) +
+             " MB (--max-spec-mb)");
   json doc;
   try {
-    doc = json::parse(content.str());
+    doc = json::parse(bytes.begin(), bytes.end());
   } catch (const json::parse_error& e) {
-    top.fail(std::string("not JSON: ") + e.what());
+    // Where, not what: the bytes of a file that is not JSON are not echoed.
+    top.fail("not JSON: syntax error at byte " + std::to_string(e.byte));
   }
   if (!doc.is_object()) top.fail("expected an object with \"cases\"");
   const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
@@ -266,7 +301,8 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
       top.fail("unknown key '" + key + "' (expected_folder, model_folder, defaults, cases)");
   }
   if (model_folder) models = *model_folder;
-  const fs::path& folder_of_models = models;
+  confine(expected_folder, folder, "expected_folder", top, limits.allow_outside_paths);
+  const SpecFolders folder_of_models{models, limits.allow_outside_paths};
   CheckCase defaults;
   defaults.skinnings = {skinning};
   if (doc.contains("defaults"))
@@ -299,9 +335,7 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
     }
     // The name becomes file names in --out and the expected folder: one plain file name.
     if (c.name == "." || c.name == ".." || c.name.front() == '.' ||
-        c.name.find_first_of("/\\") != std::string::npos ||
-        std::any_of(c.name.begin(), c.name.end(),
-                    [](char ch) { return static_cast<unsigned char>(ch) < 0x20; }))
+        c.name.find_first_of("/\\") != std::string::npos || printable(c.name) != c.name)
       at.fail("name: use a plain file name (no '/', no leading '.', no control characters)");
     apply_all(c, item, folder_of_models, at, {"name", "expected", "times"});
     if (c.view != CheckCase::View::kCompare && (c.focus != "none" || c.diff))
@@ -312,6 +346,7 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
       c.expected =
           expected_folder /
           (item.contains("expected") ? text(item["expected"], "expected", at) : c.name + ".png");
+      confine(c.expected, folder, "expected", at, limits.allow_outside_paths);
       spec.cases.push_back(std::move(c));
       continue;
     }

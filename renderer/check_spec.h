@@ -52,6 +52,14 @@ struct CheckSpec {
   std::vector<CheckCase> cases;  // in the file's order
 };
 
+// What a SPEC may be and point at.
+struct CheckSpecLimits {
+  std::size_t max_spec_bytes = std::size_t{16} << 20;  // --max-spec-mb
+  // --allow-outside-paths: expected images and models anywhere (not only inside the SPEC's
+  // folder and the model folder).
+  bool allow_outside_paths = false;
+};
+
 // Reads `file`:
 //   {"expected_folder": "DIR" (relative to the SPEC's folder; default: the SPEC's folder),
 //    "model_folder": "DIR" (where model paths resolve, relative to the SPEC's folder; default:
@@ -72,10 +80,15 @@ struct CheckSpec {
 // fail, failpercent, hardfail, meanfail, expected (file in expected_folder; default NAME.png); or,
 // instead of time and expected, times ([seconds, ...]): one case per time, named NAME_tT (T
 // printed as %g) and compared with NAME_tT.png, e.g. the frames of an animation.
-// Throws InputError naming the file and the case for anything wrong: not JSON, an unknown key,
-// a wrong type or range, a duplicate name, a model file that does not exist.
+// Throws InputError naming the file and the case for anything wrong: not a regular file of at
+// most limits.max_spec_bytes, not JSON (naming the byte, never echoing the file), an unknown
+// key, a wrong type or range, a duplicate name, a model file that does not exist, and unless
+// limits.allow_outside_paths an expected image outside the SPEC's folder or a model outside the
+// model folder (once links and ".." are resolved).
+
 CheckSpec read_check_spec(const std::filesystem::path& file,
                           const std::optional<std::filesystem::path>& model_folder = {},
-                          SkinningModel skinning = SkinningModel::kLinearBlend);
+                          SkinningModel skinning = SkinningModel::kLinearBlend,
+                          const CheckSpecLimits& limits = {});
 
 }  // namespace skinray

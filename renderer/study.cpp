@@ -22,14 +22,16 @@ std::size_t output_image_bytes(std::size_t pixels, int panels) {
   return pixels * std::size_t(panels) * kBytesPerPixel;
 }
 
+std::size_t memory_limit_bytes(std::size_t max_memory_bytes) {
+  if (max_memory_bytes > 0) return max_memory_bytes;
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page_size > 0 ? std::size_t(pages) * std::size_t(page_size) / 2
+                                    : std::size_t{4096} << 20;
+}
+
 std::size_t check_output_memory(const RenderSettings& settings, int panels, int error_panels,
                                 std::size_t max_memory_bytes) {
-  std::size_t limit_mb = max_memory_bytes >> 20;
-  if (max_memory_bytes == 0) {
-    const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
-    limit_mb = pages > 0 && page_size > 0 ? std::size_t(pages) * std::size_t(page_size) / 2 >> 20
-                                          : std::size_t{4096};
-  }
+  const std::size_t limit_mb = memory_limit_bytes(max_memory_bytes) >> 20;
   const std::size_t pixels =
       settings.auto_size ? max_auto_panel_pixels() : std::size_t(settings.width) * settings.height;
   // Every thread TBB may start (--threads can only lower it), whatever holds it back now.

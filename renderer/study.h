@@ -119,6 +119,9 @@ std::string skinning_title_note(SkinningModel skinning);
 // copy, encoded file).
 std::size_t output_image_bytes(std::size_t pixels, int panels);
 
+// `max_memory_bytes` (--max-memory-mb), or 0: half of the physical memory.
+std::size_t memory_limit_bytes(std::size_t max_memory_bytes);
+
 // Throws InputError, before any work, when the output images of `panels` panels of `settings`'
 // size (with settings.auto_size at most max_auto_panel_pixels()) and the renderer's working
 // memory for `error_panels` error views need more than `max_memory_bytes` (0: half of the

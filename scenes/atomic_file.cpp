@@ -6,10 +6,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <random>
+#include <set>
 #include <system_error>
+#include <vector>
 
 #include "skinning/base/input_error.h"
 
@@ -46,11 +50,13 @@ void check_parent_folder(const fs::path& path) {
                      "' is not writable");
 }
 
-// ".NAME.tmp@HOST@PID@N.EXT" beside `final_path` (NAME: the stem shortened so that the name stays
-// within NAME_MAX where the final one does; EXT kept so that writers that go by the extension
-// still work).
+// ".NAME.tmp@HOST@PID@R.EXT" beside `final_path` (NAME: the stem shortened so that the name stays
+// within NAME_MAX where the final one does; R: 64 random bits, so that nobody can plant a link
+// at a name before it is made; EXT kept so that writers that go by the extension still work).
 fs::path temp_sibling(const fs::path& final_path, const std::string& name, const std::string& ext) {
-  static std::atomic<unsigned> counter{0};
+  std::random_device random;
+  char bits[24];
+  std::snprintf(bits, sizeof bits, "%08x%08x", unsigned(random()), unsigned(random()));
   // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string.
   std::string temp(1, '.');
   temp += name.substr(0, 96);
@@ -59,9 +65,59 @@ fs::path temp_sibling(const fs::path& final_path, const std::string& name, const
   temp += '@';
   temp += std::to_string(::getpid());
   temp += '@';
-  temp += std::to_string(counter++);
+  temp += bits;
   temp += ext;
   return folder_of(final_path) / temp;
+}
+
+// This process's temporary files and folders not committed yet, so that a signal does not leave
+// them behind (remove_own_temporaries), and the folders whose stale temporaries it has removed.
+// Process-wide by nature, as signals are.
+class TempRegistry {
+ public:
+  static TempRegistry& get() {
+    static TempRegistry registry;
+    return registry;
+  }
+  void add(const fs::path& path) {
+    const std::lock_guard lock(mutex_);
+    paths_.push_back(path);
+  }
+  void remove(const fs::path& path) {
+    const std::lock_guard lock(mutex_);
+    std::erase(paths_, path);
+  }
+  void remove_all_files() {
+    const std::lock_guard lock(mutex_);
+    for (const fs::path& path : paths_) {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+    paths_.clear();
+  }
+  // True the first time a folder is named (canonical): its stale temporaries are due.
+  bool first_visit(const fs::path& folder) {
+    std::error_code ec;
+    const fs::path key = fs::weakly_canonical(folder, ec);
+    const std::lock_guard lock(mutex_);
+    return visited_.insert(key.string()).second;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<fs::path> paths_;
+  std::set<std::string> visited_;
+};
+
+// Once per folder and process, before the first temporary goes there: the stale temporaries of
+// killed runs on this host are removed (remove_leftover_temps).
+void clean_folder_once(const fs::path& folder) {
+  if (!TempRegistry::get().first_visit(folder)) return;
+  try {
+    remove_leftover_temps(folder);
+  } catch (const InputError&) {
+    // A folder that cannot be listed is reported by the write that follows, if it matters.
+  }
 }
 
 }  // namespace
@@ -79,11 +135,16 @@ std::string this_host_name() {
   return host;
 }
 
+void remove_own_temporaries() {
+  TempRegistry::get().remove_all_files();
+}
+
 AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_path)) {
   check_parent_folder(final_path_);
   std::error_code ec;
   if (fs::is_directory(final_path_, ec))
     throw InputError(final_path_.string() + ": cannot write: it is a folder");
+  clean_folder_once(folder_of(final_path_));
   temp_path_ = next_temp_path();
 }
 
@@ -92,15 +153,26 @@ fs::path AtomicOutput::next_temp_path() const {
 }
 
 AtomicOutput::~AtomicOutput() {
-  // Only a file this object made (or handed to a writer): never one that was there before.
-  if (!committed_ && (created_ || handed_out_)) {
-    std::error_code ec;
-    fs::remove(temp_path_, ec);
-  }
+  // Only what this object made: never a file that was there before.
+  std::error_code ec;
+  if (!committed_ && created_) fs::remove(temp_path_, ec);
+  if (!private_folder_.empty()) fs::remove_all(private_folder_, ec);
+  TempRegistry::get().remove(temp_path_);
+  TempRegistry::get().remove(private_folder_);
 }
 
-const fs::path& AtomicOutput::temp_path() const {
-  handed_out_ = true;
+const fs::path& AtomicOutput::writer_path() {
+  if (private_folder_.empty()) {
+    // mkdtemp: a new folder of mode 0700 under a random name, so that nobody else can have put
+    // a link where the writer will write.
+    std::string pattern = temp_sibling(final_path_, final_path_.stem().string(), "").string();
+    pattern.resize(pattern.rfind('@') + 1);
+    pattern += "XXXXXX";
+    if (!::mkdtemp(pattern.data())) throw InputError(write_error(final_path_, errno));
+    private_folder_ = pattern;
+    TempRegistry::get().add(private_folder_);
+    temp_path_ = private_folder_ / final_path_.filename();
+  }
   return temp_path_;
 }
 
@@ -115,6 +187,7 @@ void AtomicOutput::write(std::span<const unsigned char> bytes) {
   }
   if (fd < 0) throw InputError(write_error(final_path_, errno));
   created_ = true;
+  TempRegistry::get().add(temp_path_);
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -143,11 +216,29 @@ void AtomicOutput::commit() {
   if (!synced_)
     if (const int error = sync_path(temp_path_, O_RDONLY))
       throw InputError(write_error(final_path_, error));
+  // rename() replaces a link under the final name; it never writes through one.
   std::error_code ec;
   fs::rename(temp_path_, final_path_, ec);
   if (ec) throw InputError(final_path_.string() + ": cannot write: " + ec.message());
   committed_ = true;
+  TempRegistry::get().remove(temp_path_);
   sync_path(folder_of(final_path_), O_RDONLY | O_DIRECTORY);  // the rename itself; best effort
+}
+
+bool AtomicOutput::commit_if_absent() {
+  if (!synced_)
+    if (const int error = sync_path(temp_path_, O_RDONLY))
+      throw InputError(write_error(final_path_, error));
+  if (::link(temp_path_.c_str(), final_path_.c_str()) != 0) {
+    if (errno == EEXIST) return false;  // the destructor removes the temporary file
+    throw InputError(write_error(final_path_, errno));
+  }
+  std::error_code ec;
+  fs::remove(temp_path_, ec);
+  TempRegistry::get().remove(temp_path_);
+  committed_ = true;
+  sync_path(folder_of(final_path_), O_RDONLY | O_DIRECTORY);  // best effort, as commit()
+  return true;
 }
 
 void write_file_atomically(const fs::path& path, std::span<const unsigned char> bytes) {
@@ -176,6 +267,7 @@ AtomicFolder::AtomicFolder(fs::path final_path, bool replaceable)
                        ": cannot write: the folder exists and holds other files; choose another "
                        "name or remove it");
   }
+  clean_folder_once(folder_of(final_path_));
   temp_path_ = temp_sibling(final_path_, final_path_.filename().string(), "");
 }
 
@@ -184,6 +276,7 @@ AtomicFolder::~AtomicFolder() {
     std::error_code ec;
     fs::remove_all(temp_path_, ec);
   }
+  if (created_) TempRegistry::get().remove(temp_path_);
 }
 
 const fs::path& AtomicFolder::temp_path() {
@@ -192,6 +285,7 @@ const fs::path& AtomicFolder::temp_path() {
       if (attempt > 0) temp_path_ = temp_sibling(final_path_, final_path_.filename().string(), "");
       if (::mkdir(temp_path_.c_str(), 0777) == 0) {
         created_ = true;
+        TempRegistry::get().add(temp_path_);
         return temp_path_;
       }
       if (errno != EEXIST) break;
@@ -241,6 +335,7 @@ std::optional<TempFileOwner> parse_temp_name(const std::string& file_name) {
 }
 
 LeftoverTemps remove_leftover_temps(const fs::path& folder) {
+  TempRegistry::get().first_visit(folder);  // so that no AtomicOutput there scans it again
   LeftoverTemps result;
   const std::string host = this_host_name();
   std::error_code ec;
@@ -250,13 +345,15 @@ LeftoverTemps remove_leftover_temps(const fs::path& folder) {
     if (ec) throw InputError(folder.string() + ": cannot list the folder: " + ec.message());
     const fs::directory_entry& entry = *it;
     const std::optional<TempFileOwner> owner = parse_temp_name(entry.path().filename().string());
+    // Files, and folders (AtomicFolder's, a writer's private one) that are not links.
     std::error_code type_error;
-    if (!owner || !entry.is_regular_file(type_error)) continue;
+    const fs::file_status status = entry.symlink_status(type_error);
+    if (!owner || !(fs::is_regular_file(status) || fs::is_directory(status))) continue;
     // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it runs).
     const bool gone = owner->host == host && owner->pid != ::getpid() &&
                       ::kill(owner->pid, 0) != 0 && errno == ESRCH;
     std::error_code remove_error;
-    if (gone && fs::remove(entry.path(), remove_error))
+    if (gone && fs::remove_all(entry.path(), remove_error) > 0)
       result.removed.push_back(entry.path());
     else
       result.ignored.push_back(entry.path());

@@ -23,11 +23,15 @@ class AtomicOutput {
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
 
-  // Where to write: same folder and extension as the final path, hidden, named
-  // ".STEM.tmp@HOST@PID@N.EXT" so that a later run can tell a leftover of a killed process on
-  // this host (parse_temp_name) from a file another machine is still writing.
-  // For a writer of its own (ffmpeg); the file it makes there is then removed unless committed.
-  const std::filesystem::path& temp_path() const;
+  // Where write() writes: same folder and extension as the final path, hidden, named
+  // ".STEM.tmp@HOST@PID@R.EXT" (R random) so that a later run can tell a leftover of a killed
+  // process on this host (parse_temp_name) from a file another machine is still writing.
+  const std::filesystem::path& temp_path() const { return temp_path_; }
+  // For a writer of its own (ffmpeg) instead of write(): FINAL_NAME inside a private folder
+  // that mkdtemp makes beside the final path (".STEM.tmp@HOST@PID@XXXXXX", mode 0700), so that
+  // no link planted in a shared folder is written through; the folder is removed with the
+  // object, and commit() renames the file out of it. Throws InputError.
+  const std::filesystem::path& writer_path();
   const std::filesystem::path& final_path() const { return final_path_; }
 
   // Writes `bytes` as the whole temporary file, checking every write. Throws InputError naming
@@ -36,15 +40,18 @@ class AtomicOutput {
   // Flushes the temporary file to disk, renames it to the final name and flushes the folder.
   // Throws InputError on failure (the temporary file is then removed by the destructor).
   void commit();
+  // The same, but only where nothing is under the final name yet (link(), which never replaces):
+  // false, leaving what is there, when another process got there first.
+  bool commit_if_absent();
 
  private:
   std::filesystem::path next_temp_path() const;
 
   std::filesystem::path final_path_, temp_path_;
+  std::filesystem::path private_folder_;  // writer_path()'s; empty until asked for
   bool committed_ = false;
-  bool created_ = false;             // write() made the temporary file
-  bool synced_ = false;              // and flushed it
-  mutable bool handed_out_ = false;  // temp_path() was given to another writer
+  bool created_ = false;  // write() made the temporary file
+  bool synced_ = false;   // and flushed it
 };
 
 // An output folder that appears whole or not at all: its files are written into a hidden
@@ -93,12 +100,19 @@ struct TempFileOwner {
 };
 std::optional<TempFileOwner> parse_temp_name(const std::string& file_name);
 
+// Removes this process's temporary files and folders not committed yet (every AtomicOutput's
+// and AtomicFolder's): for a signal that ends the process (the command line's SIGINT and
+// SIGTERM handling), so that it leaves no debris.
+void remove_own_temporaries();
+
 // This machine's host name, as temporary names record it.
 std::string this_host_name();
 
-// Temporary files in `folder` that runs left behind: those whose name records this host and a
-// process that no longer runs are removed; the others (another host's, or a live process's)
-// are listed and left alone, since shards on other machines may share the folder.
+// Temporary files and folders in `folder` that runs left behind: those whose name records this
+// host and a process that no longer runs are removed; the others (another host's, or a live
+// process's) are listed and left alone, since shards on other machines may share the folder.
+// AtomicOutput and AtomicFolder do this once per folder and process before their first write
+// there (silently); a caller that wants the lists calls it first.
 struct LeftoverTemps {
   std::vector<std::filesystem::path> removed, ignored;
 };

@@ -107,6 +107,8 @@ json parse_json(const std::string& file, std::string_view text, const std::strin
     std::string why = e.what();
     if (const std::size_t end = why.find("] "); why.starts_with("[json.") && end != why.npos)
       why = why.substr(end + 2);
+    // Where, not what: the bytes of a file that does not parse are not echoed.
+    if (const std::size_t bytes = why.find("; last read: "); bytes != why.npos) why.resize(bytes);
     throw InputError(file + ": not a valid glTF 2.0 file: invalid JSON" + what + ": " +
                      printable(why));
   }

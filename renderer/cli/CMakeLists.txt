@@ -16,6 +16,7 @@ add_library(skinray_cli STATIC
   turntable_progress.cpp
   report_command.cpp
   version.cpp
+  signal_cleanup.cpp
 )
 # skinray --version's header, checked on every build (version.cmake rewrites it only when the
 # commit or the versions change).

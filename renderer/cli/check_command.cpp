@@ -30,13 +30,17 @@ struct CheckCommand {
   ProcessOptions process;
   SkinningModel skinning = SkinningModel::kLinearBlend;  // of cases without a "skinning" key
   bool quiet = false;
+  int max_spec_mb = 16;
+  bool allow_outside_paths = false;
 };
 
 void run_check_command(const CheckCommand& options) {
   const Timer wall;
   const CheckSpec spec = read_check_spec(
       options.spec, options.models.empty() ? std::nullopt : std::optional<fs::path>(options.models),
-      options.skinning);
+      options.skinning,
+      {.max_spec_bytes = std::size_t(options.max_spec_mb) << 20,
+       .allow_outside_paths = options.allow_outside_paths});
   if (!options.junit.empty()) const AtomicOutput probe(options.junit);  // fails before the work
   const fs::path spec_folder = fs::path(options.spec).parent_path();
   const fs::path out = options.out.empty() ? spec_folder / "check_output" : fs::path(options.out);
@@ -101,6 +105,12 @@ void add_check_command(CLI::App& app) {
   command->add_option("--models", options->models,
                       "resolve the SPEC's model paths in this folder (instead of its "
                       "model_folder)");
+  command->add_option("--max-spec-mb", options->max_spec_mb, "refuse a larger SPEC file (MB)")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  command->add_flag("--allow-outside-paths", options->allow_outside_paths,
+                    "let the SPEC's expected images and models lie outside its folder and its "
+                    "model folder (default: refused, naming the key)");
   add_process_options(*command, options->process);
   add_quiet_flag(*command, options->quiet);
   command

@@ -3,16 +3,19 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 
 #include <CLI/CLI.hpp>
 
 #include "renderer/cli/commands.h"
 #include "renderer/cli/method_help.h"
+#include "renderer/cli/signal_cleanup.h"
 #include "renderer/cli/version.h"
 #include "skinning/base/input_error.h"
 #include "skinning/base/printable.h"
 
 int main(int argc, char** argv) {
+  skinray::cli::clean_up_on_signals();  // first: before any other thread starts
   CLI::App app{skinray::cli::app_description()};
   app.set_version_flag("--version", skinray::cli::version_text,
                        "version, git commit, Embree and OpenImageIO versions, kernels");
@@ -40,6 +43,10 @@ int main(int argc, char** argv) {
     else if (e.rule() == skinray::InputError::Rule::kInputBudget)
       option = " (--max-input-mb)";
     std::fprintf(stderr, "skinray: error: %s%s\n", skinray::printable(e.what()).c_str(), option);
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // Not exit 1, which says that a check failed.
+    std::fprintf(stderr, "skinray: error: out of memory (lower --size or --spp, or the input)\n");
     return 2;
   } catch (const skinray::cli::ChecksFailed& e) {
     std::fprintf(stderr, "skinray: %s\n", skinray::printable(e.what()).c_str());

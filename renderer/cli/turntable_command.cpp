@@ -156,8 +156,7 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   if (!fs::is_directory(folder))
     throw InputError(options.output + ": cannot create the output folder" +
                      (ec ? ": " + ec.message() : std::string()));
-  if (!read_manifest(folder))  // (checked equal above)
-    write_manifest(folder, options.frames, load_warnings(loaded.character));
+  // Before any write there (which would remove them silently): the leftovers, listed.
   const LeftoverTemps leftovers = remove_leftover_temps(folder);
   if (!leftovers.removed.empty())
     std::fprintf(stderr, "removed %zu temporary file(s) of killed runs on this host\n",
@@ -165,6 +164,12 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   for (const fs::path& path : leftovers.ignored)
     std::fprintf(stderr, "ignored %s (another host's or a running process's temporary file)\n",
                  path.c_str());
+  // Another run may have written it since the check above: compared again, or put in place only
+  // where there is still none (write_manifest compares when it loses that race).
+  if (read_manifest(folder))
+    check_manifest(folder, options.frames);
+  else
+    write_manifest(folder, options.frames, load_warnings(loaded.character));
 
   std::vector<std::size_t> palette_sizes;
   for (const auto& bones :

@@ -73,8 +73,15 @@ StoredImage srgb8_values(const Image& image) {
   return values;
 }
 
-StoredImage read_image_values(const fs::path& path) {
-  return image_library().read(path.string());
+StoredImage read_image_values(const fs::path& path, std::size_t max_bytes) {
+  return image_library().read(path.string(), max_bytes);
+}
+
+StoredImage read_expected_image(const fs::path& path, const StoredImage& render,
+                                std::size_t max_bytes) {
+  StoredImage header = image_library().read_header(path.string());
+  if (header.width != render.width || header.height != render.height) return header;
+  return read_image_values(path, max_bytes);
 }
 
 ImageComparison compare_images(const StoredImage& render, const StoredImage& expected,

@@ -42,8 +42,15 @@ struct ImageComparison {
 // The image as the 8-bit sRGB PNG it would be written as (its codes, as stored values).
 StoredImage srgb8_values(const Image& image);
 
-// An image file's values as stored (8-bit: code/255). Throws InputError naming the file.
-StoredImage read_image_values(const std::filesystem::path& path);
+// An image file's values as stored (8-bit: code/255). Throws InputError naming the file, and
+// before decoding when they would need more than `max_bytes` (0: no limit).
+StoredImage read_image_values(const std::filesystem::path& path, std::size_t max_bytes = 0);
+
+// The expected image of a comparison with `render`: only its header when its size differs (the
+// comparison then says so without decoding a file of any size), else its values within
+// `max_bytes` (read_image_values).
+StoredImage read_expected_image(const std::filesystem::path& path, const StoredImage& render,
+                                std::size_t max_bytes);
 
 ImageComparison compare_images(const StoredImage& render, const StoredImage& expected,
                                const CompareThresholds& thresholds);

@@ -66,8 +66,11 @@ class ImageLibrary {
 
   // The first subimage of any format OpenImageIO reads, straight from the file (not through
   // its image cache, which serves a stale copy of a file rewritten in the same process).
-  // Throws InputError naming the file.
-  virtual StoredImage read(const std::string& path) = 0;
+  // Throws InputError naming the file, and (before decoding) when its pixels as floats would
+  // need more than `max_bytes` (0: no limit).
+  virtual StoredImage read(const std::string& path, std::size_t max_bytes = 0) = 0;
+  // Its size and channels from the header alone (StoredImage::values empty). Throws InputError.
+  virtual StoredImage read_header(const std::string& path) = 0;
 
   // Text in DejaVu Sans at `size` pixels: its width (-1 when the font is missing), and drawn
   // in white on interleaved linear RGB floats with its baseline at `baseline`.

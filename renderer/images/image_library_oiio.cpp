@@ -96,17 +96,36 @@ class OiioImageLibrary final : public ImageLibrary {
     return bytes;
   }
 
-  StoredImage read(const std::string& path) override {
+  static std::unique_ptr<OIIO::ImageInput> open(const std::string& path) {
     std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
     if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
+    return in;
+  }
+  static StoredImage header_of(const OIIO::ImageSpec& spec) {
     StoredImage image;
     image.width = spec.width, image.height = spec.height, image.channels = spec.nchannels;
     image.floating_point = spec.format.is_floating_point();
-    image.values.resize(std::size_t(spec.width) * spec.height * spec.nchannels);
+    return image;
+  }
+
+  StoredImage read(const std::string& path, std::size_t max_bytes) override {
+    std::unique_ptr<OIIO::ImageInput> in = open(path);
+    const OIIO::ImageSpec& spec = in->spec();
+    StoredImage image = header_of(spec);
+    const std::size_t values = std::size_t(spec.width) * std::size_t(spec.height) * spec.nchannels;
+    if (max_bytes > 0 && values > max_bytes / sizeof(float))
+      throw InputError(
+          path + ": its " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+          " pixels need " + std::to_string((values * sizeof(float)) >> 20) +
+          " MB to decode, more than " + std::to_string(max_bytes >> 20) + " MB (--max-memory-mb)");
+    image.values.resize(values);
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.values.data()))
       throw InputError(path + ": cannot read image: " + in->geterror());
     return image;
+  }
+
+  StoredImage read_header(const std::string& path) override {
+    return header_of(open(path)->spec());
   }
 
   int text_width(std::string_view text, int size) override {

@@ -168,7 +168,7 @@ void write_mp4(const fs::path& ffmpeg, const fs::path& folder, int frame_count, 
   std::snprintf(rate, sizeof rate, "%g", fps);
   const std::string pattern = (folder / "frame_%04d.png").string();
   const std::string count = std::to_string(frame_count);
-  const std::string temp = output.temp_path().string();
+  const std::string temp = output.writer_path().string();
   // Even width and height for yuv420p; yuv420p so that ordinary players accept the file.
   std::vector<std::string> args = {ffmpeg.string(),
                                    "-nostdin",  // never read (or stop on) our standard input
@@ -197,8 +197,19 @@ void write_mp4(const fs::path& ffmpeg, const fs::path& folder, int frame_count, 
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  if (posix_spawn(&pid, ffmpeg.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    throw InputError(mp4.string() + ": cannot run " + ffmpeg.string());
+  // ffmpeg gets no blocked signals (the command line blocks SIGINT and SIGTERM in its threads to
+  // take them on one) and the default actions, so that Ctrl-C stops it too.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none, all;
+  sigemptyset(&none);
+  sigfillset(&all);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setsigdefault(&attributes, &all);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  const int spawned = posix_spawn(&pid, ffmpeg.c_str(), nullptr, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
+  if (spawned != 0) throw InputError(mp4.string() + ": cannot run " + ffmpeg.string());
   int status = 0;
   pid_t waited = -1;
   while ((waited = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {

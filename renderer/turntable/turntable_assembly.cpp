@@ -50,7 +50,11 @@ void write_manifest(const fs::path& folder, int frame_count,
   doc["frames"] = frame_count;
   doc["warnings"] = std::vector<std::string>(warnings.begin(), warnings.end());
   const std::string text = doc.dump() + "\n";
-  write_file_atomically(manifest_path(folder), bytes_of(text));
+  // Put in place only where there is none (link, never replace): of two turntables started
+  // together in one folder exactly one writes it, and the other compares with what it finds.
+  AtomicOutput output(manifest_path(folder));
+  output.write(bytes_of(text));
+  if (!output.commit_if_absent()) check_manifest(folder, frame_count);
 }
 
 std::string missing_frames_text(const fs::path& folder, int frame_count) {

@@ -22,7 +22,9 @@ std::optional<int> read_manifest(const std::filesystem::path& folder);
 // belong to another turntable (every shard of one turntable must give the same --frames).
 void check_manifest(const std::filesystem::path& folder, int frame_count);
 
-// Writes the manifest atomically (shards that start at once write the same bytes). A rerun
+// Writes the manifest atomically, where there is none yet: if another run wrote one first, that
+// one stays and is compared (check_manifest: InputError for another frame count), so of two
+// turntables of different --frames started together in one folder exactly one goes on. A rerun
 // finds it there and does not write it again (a full disk then fails only what needs room).
 // `warnings`: the character's load warnings (load_warnings), listed as "warnings".
 void write_manifest(const std::filesystem::path& folder, int frame_count,

@@ -95,6 +95,11 @@ CliRun run_skinray(const std::vector<std::string>& arguments, const CliOptions& 
       const rlimit limit{rlim_t(*options.file_size_limit), rlim_t(*options.file_size_limit)};
       ::setrlimit(RLIMIT_FSIZE, &limit);
     }
+    if (options.address_space_limit) {
+      const rlimit limit{rlim_t(*options.address_space_limit),
+                         rlim_t(*options.address_space_limit)};
+      ::setrlimit(RLIMIT_AS, &limit);
+    }
     ::alarm(options.timeout_seconds);  // pending alarms survive exec
     ::execve(binary.c_str(), argv.data(), envp.data());
     ::_exit(127);

@@ -22,6 +22,9 @@ struct CliOptions {
   // RLIMIT_FSIZE in bytes for the command, with SIGXFSZ ignored, so that a write past it fails
   // with EFBIG as a full disk fails with ENOSPC.
   std::optional<std::size_t> file_size_limit = {};
+  // RLIMIT_AS in bytes for the command: allocations past it fail (std::bad_alloc), as they do on
+  // a machine without overcommit.
+  std::optional<std::size_t> address_space_limit = {};
   std::filesystem::path working_directory = {};  // empty: the test's own
   // "NAME=value" entries that replace (or add to) the test's environment for the command.
   std::vector<std::string> environment = {};

@@ -51,7 +51,7 @@ munged --foreground --force --key-file="$work/munge/munge.key" --socket="$socket
   --pid-file="$work/run/munged.pid" --log-file="$work/log/munged.log" \
   --seed-file="$work/munge/munge.seed" > "$work/log/munged.out" 2>&1 &
 pids+=($!)
-for _ in $(seq 50); do [ -S "$socket" ] && break; sleep 0.1; done
+for _ in $(seq 600); do [ -S "$socket" ] && break; sleep 0.1; done
 [ -S "$socket" ] || skip "munged did not start: $(cat "$work/log/munged.out" "$work/log/munged.log" 2> /dev/null)"
 
 # --- slurm: controller and one node, private ports, state and spool ------------------------
@@ -93,7 +93,7 @@ slurmctld -D -i -f "$SLURM_CONF" > "$work/log/slurmctld.out" 2>&1 &
 pids+=($!)
 slurmd -D -N localhost -f "$SLURM_CONF" > "$work/log/slurmd.out" 2>&1 &
 pids+=($!)
-for _ in $(seq 100); do
+for _ in $(seq 600); do
   state=$(sinfo -h -N -o %t 2> /dev/null || true)
   [ "$state" = idle ] && break
   sleep 0.2
@@ -127,27 +127,45 @@ grep -q "^kernels: skinning .*, embree " skinray-turntable-"${array}"_0.log ||
 echo "array of 4: 12 frames byte-identical to a single-process render, GIF of 12 frames"
 
 # --- 2. Task 3 cancelled mid-run; resubmitted alone; assembled ---------------------------
-# Bigger frames, so that a task takes about a second per frame: task 3 (frames 3, 7, 11) is
-# still rendering when its first frame appears.
-export OUT="$work/jobs/slow" GIF="$work/jobs/slow.gif" OPTIONS="--size 480x360 --spp 64"
+# A barrier the test controls, not a race against the clock: while $HOLD exists, task 3 runs
+# skinray through a wrapper that renders its first frame (3) only, then waits on a FIFO that
+# nobody opens; so scancel always finds it running, and frames 7 and 11 are always missing.
+hold="$work/jobs/hold" fifo="$work/jobs/hold.fifo" wrapper="$work/jobs/held_skinray"
+mkfifo "$fifo"
+touch "$hold"
+cat > "$wrapper" << WRAPPER
+#!/usr/bin/env bash
+set -euo pipefail
+if [ "\${SLURM_ARRAY_TASK_ID:-}" != 3 ] || [ ! -e "$hold" ]; then exec "$skinray" "\$@"; fi
+args=()
+while [ \$# -gt 0 ]; do  # the shard's first frame instead of the whole shard
+  case "\$1" in --shard | --shard-count) shift 2 ;; *) args+=("\$1"); shift ;; esac
+done
+"$skinray" "\${args[@]}" --range 3-3
+exec cat "$fifo"  # blocks until scancel ends the task
+WRAPPER
+chmod +x "$wrapper"
+export OUT="$work/jobs/slow" GIF="$work/jobs/slow.gif" OPTIONS="$small" SKINRAY="$wrapper"
 array=$(sbatch --parsable --array=0-3 "$script")
 assembly=$(sbatch --parsable --dependency="afterok:$array" --kill-on-invalid-dep=yes \
   --output=skinray-assemble-%j.log "$script" assemble)
-for _ in $(seq 600); do [ -f "$OUT/frame_0003.png" ] && break; sleep 0.1; done
-[ -f "$OUT/frame_0003.png" ] || fail "task 3 did not render its first frame within 60 s"
+# Waits for events, each bounded only so that a broken cluster fails instead of hanging.
+for _ in $(seq 3000); do [ -f "$OUT/frame_0003.png" ] && break; sleep 0.1; done
+[ -f "$OUT/frame_0003.png" ] || fail "task 3 did not render its first frame within 300 s"
 scancel "${array}_3"
-for _ in $(seq 900); do [ -z "$(squeue -h -j "$array" 2> /dev/null)" ] && break; sleep 0.2; done
+for _ in $(seq 1500); do [ -z "$(squeue -h -j "$array" 2> /dev/null)" ] && break; sleep 0.2; done
 [ -z "$(squeue -h -j "$array")" ] || fail "the array did not end"
 missing=()
 for k in 7 11; do [ -f "$OUT/$(printf frame_%04d.png "$k")" ] || missing+=("$k"); done
-[ ${#missing[@]} -gt 0 ] || fail "task 3 finished before it was cancelled: make its frames slower"
+[ "${missing[*]}" = "7 11" ] || fail "task 3 was held after frame 3, yet frames ${missing[*]} are missing"
 [ ! -f "$GIF" ] || fail "a GIF was made although task 3 was cancelled"
+rm "$hold"  # the resubmitted task runs skinray itself
 # slurmctld finds the dependency unfulfillable on its next scheduling pass, not at once.
 assembly_ended() {
   scontrol show job "$assembly" 2> /dev/null | grep -q "JobState=\(CANCELLED\|FAILED\)" ||
     [ -z "$(squeue -h -j "$assembly" 2> /dev/null)" ]
 }
-for _ in $(seq 600); do assembly_ended && break; sleep 0.2; done
+for _ in $(seq 1500); do assembly_ended && break; sleep 0.2; done
 assembly_ended ||
   fail "the assembly job is still there: $(scontrol show job "$assembly" | head -n 5)"
 before=$(cd "$OUT" && stat -c '%n %i %Y' frame_*.png)
