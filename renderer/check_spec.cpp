@@ -359,6 +359,7 @@ CheckSpec read_check_spec(const fs::path& file, const std::optional<fs::path>& m
       if (!names.insert(at_time.name).second)
         at.fail("times: a second case named '" + at_time.name + "'");
       at_time.expected = expected_folder / (at_time.name + ".png");
+      confine(at_time.expected, folder, "times", at, limits.allow_outside_paths);
       spec.cases.push_back(std::move(at_time));
     }
   }

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <stdio.h>  // renameat2
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -76,9 +77,11 @@ fs::path temp_sibling(const fs::path& final_path, const std::string& name, const
 class TempRegistry {
  public:
   static TempRegistry& get() {
-    static TempRegistry registry;
+    // Never destroyed: the signal thread may use it while the process exits.
+    static TempRegistry& registry = *new TempRegistry;
     return registry;
   }
+  // Before the path is made, so that no signal finds it made but unknown.
   void add(const fs::path& path) {
     const std::lock_guard lock(mutex_);
     paths_.push_back(path);
@@ -87,11 +90,29 @@ class TempRegistry {
     const std::lock_guard lock(mutex_);
     std::erase(paths_, path);
   }
-  void remove_all_files() {
+  void add_writer(pid_t pid) {
     const std::lock_guard lock(mutex_);
+    writers_.push_back(pid);
+  }
+  void remove_writer(pid_t pid) {
+    const std::lock_guard lock(mutex_);
+    std::erase(writers_, pid);
+  }
+  // Ends the writing processes, removes every path, and keeps the lock for good: whatever
+  // thread would make another temporary waits until the process ends.
+  void remove_all_for_good() {
+    mutex_.lock();
+    for (pid_t pid : writers_) {
+      ::kill(pid, SIGKILL);
+      while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+    }
     for (const fs::path& path : paths_) {
       std::error_code ec;
-      fs::remove_all(path, ec);
+      // A folder another thread was writing into may have gained a file meanwhile: again.
+      for (int attempt = 0;
+           attempt < 3 && fs::remove_all(path, ec) == static_cast<std::uintmax_t>(-1); ++attempt) {
+      }
     }
     paths_.clear();
   }
@@ -106,6 +127,7 @@ class TempRegistry {
  private:
   std::mutex mutex_;
   std::vector<fs::path> paths_;
+  std::vector<pid_t> writers_;
   std::set<std::string> visited_;
 };
 
@@ -136,7 +158,7 @@ std::string this_host_name() {
 }
 
 void remove_own_temporaries() {
-  TempRegistry::get().remove_all_files();
+  TempRegistry::get().remove_all_for_good();
 }
 
 AtomicOutput::AtomicOutput(fs::path final_path) : final_path_(std::move(final_path)) {
@@ -152,7 +174,14 @@ fs::path AtomicOutput::next_temp_path() const {
   return temp_sibling(final_path_, final_path_.stem().string(), final_path_.extension().string());
 }
 
+void AtomicOutput::set_writer_process(pid_t pid) {
+  if (writer_pid_ > 0) TempRegistry::get().remove_writer(writer_pid_);
+  writer_pid_ = pid;
+  if (pid > 0) TempRegistry::get().add_writer(pid);
+}
+
 AtomicOutput::~AtomicOutput() {
+  if (writer_pid_ > 0) TempRegistry::get().remove_writer(writer_pid_);
   // Only what this object made: never a file that was there before.
   std::error_code ec;
   if (!committed_ && created_) fs::remove(temp_path_, ec);
@@ -182,12 +211,17 @@ void AtomicOutput::write(std::span<const unsigned char> bytes) {
   int fd = -1;
   for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
     if (attempt > 0) temp_path_ = next_temp_path();
+    TempRegistry::get().add(temp_path_);
     fd = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) break;
+    if (fd < 0) {
+      const int error = errno;
+      TempRegistry::get().remove(temp_path_);  // not ours
+      errno = error;
+      if (error != EEXIST) break;
+    }
   }
   if (fd < 0) throw InputError(write_error(final_path_, errno));
   created_ = true;
-  TempRegistry::get().add(temp_path_);
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -229,12 +263,21 @@ bool AtomicOutput::commit_if_absent() {
   if (!synced_)
     if (const int error = sync_path(temp_path_, O_RDONLY))
       throw InputError(write_error(final_path_, error));
-  if (::link(temp_path_.c_str(), final_path_.c_str()) != 0) {
-    if (errno == EEXIST) return false;  // the destructor removes the temporary file
-    throw InputError(write_error(final_path_, errno));
+  // link() never replaces; where the file system has no hard links, renameat2(NOREPLACE).
+  bool placed = ::link(temp_path_.c_str(), final_path_.c_str()) == 0;
+  if (!placed && errno != EEXIST) {
+    if (errno != EPERM && errno != EOPNOTSUPP && errno != ENOSYS)
+      throw InputError(write_error(final_path_, errno));
+    if (::renameat2(AT_FDCWD, temp_path_.c_str(), AT_FDCWD, final_path_.c_str(),
+                    RENAME_NOREPLACE) != 0) {
+      if (errno == EEXIST) return false;
+      throw InputError(write_error(final_path_, errno));
+    }
+    placed = true;
   }
+  if (!placed) return false;  // EEXIST: the destructor removes the temporary file
   std::error_code ec;
-  fs::remove(temp_path_, ec);
+  fs::remove(temp_path_, ec);  // (after a rename there is nothing left to remove)
   TempRegistry::get().remove(temp_path_);
   committed_ = true;
   sync_path(folder_of(final_path_), O_RDONLY | O_DIRECTORY);  // best effort, as commit()
@@ -283,12 +326,15 @@ const fs::path& AtomicFolder::temp_path() {
   if (!created_) {
     for (int attempt = 0; attempt < 100; ++attempt) {
       if (attempt > 0) temp_path_ = temp_sibling(final_path_, final_path_.filename().string(), "");
+      TempRegistry::get().add(temp_path_);
       if (::mkdir(temp_path_.c_str(), 0777) == 0) {
         created_ = true;
-        TempRegistry::get().add(temp_path_);
         return temp_path_;
       }
-      if (errno != EEXIST) break;
+      const int error = errno;
+      TempRegistry::get().remove(temp_path_);  // not ours
+      errno = error;
+      if (error != EEXIST) break;
     }
     throw InputError(write_error(final_path_, errno));
   }
@@ -345,15 +391,17 @@ LeftoverTemps remove_leftover_temps(const fs::path& folder) {
     if (ec) throw InputError(folder.string() + ": cannot list the folder: " + ec.message());
     const fs::directory_entry& entry = *it;
     const std::optional<TempFileOwner> owner = parse_temp_name(entry.path().filename().string());
-    // Files, and folders (AtomicFolder's, a writer's private one) that are not links.
-    std::error_code type_error;
-    const fs::file_status status = entry.symlink_status(type_error);
-    if (!owner || !(fs::is_regular_file(status) || fs::is_directory(status))) continue;
+    // Files, and folders (AtomicFolder's, a writer's private one), that are not links and are
+    // this user's: never another user's folder, or one planted under such a name.
+    struct stat st {};
+    if (!owner || ::lstat(entry.path().c_str(), &st) != 0 ||
+        !(S_ISREG(st.st_mode) || S_ISDIR(st.st_mode)) || st.st_uid != ::geteuid())
+      continue;
     // kill(pid, 0) fails with ESRCH only when no such process exists (EPERM: it runs).
     const bool gone = owner->host == host && owner->pid != ::getpid() &&
                       ::kill(owner->pid, 0) != 0 && errno == ESRCH;
     std::error_code remove_error;
-    if (gone && fs::remove_all(entry.path(), remove_error) > 0)
+    if (gone && fs::remove_all(entry.path(), remove_error) > 0 && !remove_error)
       result.removed.push_back(entry.path());
     else
       result.ignored.push_back(entry.path());

@@ -32,6 +32,9 @@ class AtomicOutput {
   // no link planted in a shared folder is written through; the folder is removed with the
   // object, and commit() renames the file out of it. Throws InputError.
   const std::filesystem::path& writer_path();
+  // The process writing writer_path(): a signal that ends this one ends it first
+  // (remove_own_temporaries), so that it neither writes on nor recreates the file.
+  void set_writer_process(pid_t pid);
   const std::filesystem::path& final_path() const { return final_path_; }
 
   // Writes `bytes` as the whole temporary file, checking every write. Throws InputError naming
@@ -49,13 +52,14 @@ class AtomicOutput {
 
   std::filesystem::path final_path_, temp_path_;
   std::filesystem::path private_folder_;  // writer_path()'s; empty until asked for
+  pid_t writer_pid_ = 0;
   bool committed_ = false;
   bool created_ = false;  // write() made the temporary file
   bool synced_ = false;   // and flushed it
 };
 
 // An output folder that appears whole or not at all: its files are written into a hidden
-// temporary folder beside it (".NAME.tmp@HOST@PID@N", the same naming as AtomicOutput's), which
+// temporary folder beside it (".NAME.tmp@HOST@PID@R", the same naming as AtomicOutput's), which
 // commit() renames to the final name. A folder already under the final name is replaced only
 // when the caller says it may be (an earlier output of the same kind, or empty): it is then
 // exchanged with the new one in one step (renameat2 RENAME_EXCHANGE) and removed.
@@ -93,16 +97,17 @@ void write_file_atomically(const std::filesystem::path& path, std::span<const un
 // "PATH: cannot write: " + strerror(error): the message of every failed output.
 std::string write_error(const std::filesystem::path& path, int error);
 
-// The owner recorded in a temporary file's name, if `file_name` is one (".STEM.tmp@HOST@PID@N").
+// The owner recorded in a temporary file's name, if `file_name` is one (".STEM.tmp@HOST@PID@R").
 struct TempFileOwner {
   std::string host;
   pid_t pid = 0;
 };
 std::optional<TempFileOwner> parse_temp_name(const std::string& file_name);
 
-// Removes this process's temporary files and folders not committed yet (every AtomicOutput's
-// and AtomicFolder's): for a signal that ends the process (the command line's SIGINT and
-// SIGTERM handling), so that it leaves no debris.
+// Ends the writing processes (AtomicOutput::set_writer_process) and removes this process's
+// temporary files and folders not committed yet (every AtomicOutput's and AtomicFolder's), then
+// makes any later temporary wait for good: for a signal that ends the process (the command
+// line's SIGINT, SIGTERM and SIGHUP handling), so that it leaves no debris.
 void remove_own_temporaries();
 
 // This machine's host name, as temporary names record it.

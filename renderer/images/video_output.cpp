@@ -197,19 +197,18 @@ void write_mp4(const fs::path& ffmpeg, const fs::path& folder, int frame_count, 
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  // ffmpeg gets no blocked signals (the command line blocks SIGINT and SIGTERM in its threads to
-  // take them on one) and the default actions, so that Ctrl-C stops it too.
+  // ffmpeg gets no blocked signals (the command line blocks SIGINT, SIGTERM and SIGHUP in its
+  // threads to take them on one), so that Ctrl-C stops it too; what was ignored stays ignored.
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
-  sigset_t none, all;
+  sigset_t none;
   sigemptyset(&none);
-  sigfillset(&all);
   posix_spawnattr_setsigmask(&attributes, &none);
-  posix_spawnattr_setsigdefault(&attributes, &all);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   const int spawned = posix_spawn(&pid, ffmpeg.c_str(), nullptr, &attributes, argv.data(), environ);
   posix_spawnattr_destroy(&attributes);
   if (spawned != 0) throw InputError(mp4.string() + ": cannot run " + ffmpeg.string());
+  output.set_writer_process(pid);  // a signal that ends skinray ends ffmpeg first
   int status = 0;
   pid_t waited = -1;
   while ((waited = ::waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
@@ -218,6 +217,7 @@ void write_mp4(const fs::path& ffmpeg, const fs::path& folder, int frame_count, 
   if (waited != pid)
     throw InputError(mp4.string() +
                      ": cannot tell whether ffmpeg succeeded: " + std::strerror(errno));
+  output.set_writer_process(0);  // ended
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw InputError(mp4.string() + ": ffmpeg failed (" +
                      (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))

@@ -166,8 +166,16 @@ TEST(Signals, ATerminatedRunLeavesNoTemporaries) {
       run_skinray("turntable --scene arm --resolution 8 --size 16x12 --spp 1 --frames 2 --mp4 " +
                       (folder / "turn.mp4").string() + " -o " + (folder / "frames").string(),
                   {.environment = {"PATH=" + (folder / "bin").string() + ":/usr/bin:/bin"}});
-  // Releases the stand-in ffmpeg (opening the FIFO for writing ends its cat).
-  std::ofstream(fifo) << "";
+  // Releases the stand-in ffmpeg: opening the FIFO for writing ends its cat. Non-blocking, so
+  // that a run that never started it cannot hang the test (ENXIO: no reader yet, or never).
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0) {
+      ::close(fd);
+      break;
+    }
+    ::usleep(10000);  // waits for the stand-in to reach its cat; not a timing assumption
+  }
   EXPECT_EQ(run.signal, SIGTERM) << run.exit_code << "\n" << run.all();
   EXPECT_FALSE(fs::exists(folder / "turn.mp4"));
   for (const fs::path& dir : {folder, folder / "frames"})
@@ -217,9 +225,11 @@ TEST(PlantedLinks, NoOutputIsWrittenThroughALink) {
                                                                    {frames / "turntable", ".json"}};
     for (const auto& [stem, ext] : outputs)
       for (int n = 0; n < 64; ++n) {
-        const fs::path link =
-            stem.parent_path() / ("." + stem.filename().string() + ".tmp@" + host + "@" + pid +
-                                  "@" + std::to_string(n) + ext);
+        // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "." + string.
+        std::string name(1, '.');
+        name += stem.filename().string();
+        name += ".tmp@" + host + "@" + pid + "@" + std::to_string(n) + ext;
+        const fs::path link = stem.parent_path() / name;
         std::error_code ec;
         fs::create_symlink(folder / "victim.txt", link, ec);
       }

@@ -47,6 +47,25 @@ TEST(TempNames, RecordHostAndProcess) {
   EXPECT_FALSE(parse_temp_name(".frame_0009.tmp@@12@0.png"));
 }
 
+// A link planted at the very name the output would write (here known; in a real run random)
+// is not written through: another name is made instead, and the link's target is unchanged.
+TEST(AtomicOutputWrite, ALinkAtTheTemporaryNameIsNotWrittenThrough) {
+  const fs::path folder = fresh_folder("planted_temp_link");
+  std::ofstream(folder / "victim.txt") << "precious";
+  AtomicOutput output(folder / "out.bin");
+  const fs::path planted = output.temp_path();
+  fs::create_symlink(folder / "victim.txt", planted);
+  const std::vector<unsigned char> bytes(100, 7);
+  output.write(bytes);
+  EXPECT_NE(output.temp_path(), planted);
+  output.commit();
+  EXPECT_EQ(read_file(folder / "victim.txt"), "precious");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(folder / "out.bin")));
+  EXPECT_EQ(fs::file_size(folder / "out.bin"), bytes.size());
+  // Two outputs of one name never share a temporary name.
+  EXPECT_NE(AtomicOutput(folder / "a.png").temp_path(), AtomicOutput(folder / "a.png").temp_path());
+}
+
 TEST(AtomicOutputWrite, AFullDiskThrowsNamingTheFileAndLeavesNothing) {
   SmallDisk disk(std::size_t{1} << 20);
   if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
@@ -132,8 +151,8 @@ TEST(TurntableResume, LeftoverTempsOfDeadProcessesAreRemovedOthersListedNoneCoun
   const std::string running = ".frame_0003.tmp@" + host + "@1@0.png";
   for (const std::string& name : {dead, other_host, running})
     std::ofstream(frames / name) << "partial frame";
-  const CliRun run =
-      run_skinray("turntable " + kSmallArm + "--frames 4 --size 64x48 --spp 1 -o " + frames.string());
+  const CliRun run = run_skinray("turntable " + kSmallArm + "--frames 4 --size 64x48 --spp 1 -o " +
+                                 frames.string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
   EXPECT_NE(run.out.find("rendered 4 frames (0 already complete"), std::string::npos) << run.out;
   EXPECT_NE(run.err.find("removed 1 temporary file(s) of killed runs"), std::string::npos)
@@ -165,8 +184,8 @@ TEST(ValidateFirst, AFailedTurntableCreatesNoFolder) {
 TEST(ValidateFirst, CompareWhoseJsonIsAFolderWritesNothing) {
   const fs::path folder = fresh_folder("json_folder");
   fs::create_directories(folder / "c.json");
-  const CliRun run =
-      run_skinray("compare " + kSmallArm + "--size 64x48 --spp 1 -o " + (folder / "c.png").string());
+  const CliRun run = run_skinray("compare " + kSmallArm + "--size 64x48 --spp 1 -o " +
+                                 (folder / "c.png").string());
   EXPECT_EQ(run.exit_code, 2) << run.all();
   EXPECT_NE(run.err.find((folder / "c.json").string() + ": cannot write: it is a folder"),
             std::string::npos)
@@ -176,8 +195,9 @@ TEST(ValidateFirst, CompareWhoseJsonIsAFolderWritesNothing) {
 
 TEST(RenderMemory, OutputImagesAreCheckedBeforeAnyWork) {
   const fs::path folder = fresh_folder("memory_check");
-  const CliRun render = run_skinray("render " + kSmallArm + "--size 4096x4096 --max-memory-mb 100 -o " +
-                                    (folder / "x.png").string());
+  const CliRun render =
+      run_skinray("render " + kSmallArm + "--size 4096x4096 --max-memory-mb 100 -o " +
+                  (folder / "x.png").string());
   EXPECT_EQ(render.exit_code, 2) << render.all();
   // 4096^2 pixels x 31 bytes (float panel, layout, 8-bit copy, file): about 496 MB.
   EXPECT_NE(render.err.find("--size 4096x4096 with 1 panel image(s) needs about"),
@@ -195,9 +215,9 @@ TEST(RenderMemory, OutputImagesAreCheckedBeforeAnyWork) {
   EXPECT_EQ(compare.exit_code, 2) << compare.all();
   EXPECT_NE(compare.err.find("with 5 panel image(s) needs about 417"), std::string::npos)
       << compare.err;
-  const CliRun close_ups =
-      run_skinray("compare " + kSmallArm + "--size 16384x16384 --spp 1024 --max-memory-mb 30000 -o " +
-                  (folder / "c.png").string());
+  const CliRun close_ups = run_skinray("compare " + kSmallArm +
+                                       "--size 16384x16384 --spp 1024 --max-memory-mb 30000 -o " +
+                                       (folder / "c.png").string());
   EXPECT_EQ(close_ups.exit_code, 2) << close_ups.all();
   EXPECT_NE(close_ups.err.find("with 10 panel image(s) needs about 814"), std::string::npos)
       << close_ups.err;
