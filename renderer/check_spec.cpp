@@ -69,13 +69,7 @@ bool lies_inside(const fs::path& path, const fs::path& folder) {
   std::error_code ec;
   const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
   const fs::path f = fs::weakly_canonical(fs::absolute(folder, ec), ec);
-  if (ec) return false;
-  auto pi = p.begin();
-  for (auto fi = f.begin(); fi != f.end(); ++fi, ++pi) {
-    if (fi->empty()) continue;  // the trailing "" of "/a/b/"
-    if (pi == p.end() || *pi != *fi) return false;
-  }
-  return true;
+  return !ec && gltf::is_inside(p, f);
 }
 
 // at.fail naming `key` unless `path` lies inside `folder` (or the user allowed any path).

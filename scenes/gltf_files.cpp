@@ -72,16 +72,6 @@ std::string read_file(const fs::path& path, std::size_t max_length, std::vector<
   return error;
 }
 
-// `path` lies in `folder` or below (both canonical).
-bool is_inside(const fs::path& path, const fs::path& folder) {
-  auto p = path.begin();
-  for (auto f = folder.begin(); f != folder.end(); ++f, ++p) {
-    if (f->empty()) continue;  // the trailing "" of "/a/b/"
-    if (p == path.end() || *p != *f) return false;
-  }
-  return true;
-}
-
 int base64_value(unsigned char c) {
   if (c >= 'A' && c <= 'Z') return c - 'A';
   if (c >= 'a' && c <= 'z') return c - 'a' + 26;
@@ -98,6 +88,15 @@ bool is_data(const std::string& uri) {
 }
 
 }  // namespace
+
+bool is_inside(const fs::path& path, const fs::path& folder) {
+  auto p = path.begin();
+  for (auto f = folder.begin(); f != folder.end(); ++f, ++p) {
+    if (f->empty()) continue;  // the trailing "" of "/a/b/"
+    if (p == path.end() || *p != *f) return false;
+  }
+  return true;
+}
 
 bool is_data_uri(const std::string& uri) {
   return is_data(uri);

@@ -54,6 +54,9 @@ struct DataUri {
 };
 DataUri decode_data_uri(const std::string& uri);
 
+// `path` lies in `folder` or below; both canonical (links resolved, "." and ".." folded).
+bool is_inside(const std::filesystem::path& path, const std::filesystem::path& folder);
+
 // RFC 3986 percent-decoding ('+' stays '+'); throws std::invalid_argument on a malformed
 // escape or an encoded NUL.
 std::string percent_decode(const std::string& text);

@@ -103,11 +103,15 @@ void add_quiet_flag(CLI::App& command, bool& quiet) {
                    "read; its JSON still lists them)");
 }
 
+std::function<void(const LoadedCharacter&)> load_warning_printer(bool quiet) {
+  return [quiet](const LoadedCharacter& loaded) { print_load_warnings(loaded, quiet); };
+}
+
 void print_load_warnings(const LoadedCharacter& loaded, bool quiet) {
   if (quiet) return;
   for (const std::string& warning : load_warnings(loaded.character))
     std::fprintf(stderr, "skinray: warning: %s: %s\n", printable(loaded.character.source).c_str(),
-                 printable(warning).c_str());
+                 warning.c_str());  // the loader made its notes printable
 }
 
 }  // namespace skinray::cli

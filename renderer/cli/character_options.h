@@ -3,6 +3,8 @@
 // (scenes/character_request.h), and what it is measured against (scenes/reference.h).
 #pragma once
 
+#include <functional>
+
 #include <CLI/CLI.hpp>
 
 #include "scenes/character_request.h"
@@ -31,6 +33,8 @@ void add_quiet_flag(CLI::App& command, bool& quiet);
 // stderr as "skinray: warning: FILE: ...", unless `quiet`. Every command that loads a character
 // prints them once, as soon as it is loaded; its JSON lists them too.
 void print_load_warnings(const LoadedCharacter& loaded, bool quiet);
+// print_load_warnings as the callback StudyRequest::on_loaded (and check's) takes.
+std::function<void(const LoadedCharacter&)> load_warning_printer(bool quiet);
 
 // Adds --reference, --rest-normals and --no-limit-creases.
 void add_reference_options(CLI::App& command, ReferenceOptions& options);

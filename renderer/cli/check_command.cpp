@@ -58,7 +58,7 @@ void run_check_command(const CheckCommand& options) {
                 r.updated  ? "UPDATED"
                 : r.passed ? "PASS"
                            : "FAIL",
-                printable(r.name).c_str(), skinning.c_str(), printable(r.message).c_str());
+                r.name.c_str(), skinning.c_str(), printable(r.message).c_str());
     std::fflush(stdout);
     failed += r.passed ? 0 : 1;
     updated += r.updated ? 1 : 0;
@@ -68,9 +68,7 @@ void run_check_command(const CheckCommand& options) {
                        .max_memory_bytes = options.process.max_memory_bytes(),
                        .out = out,
                        .on_case = print_case,
-                       .on_loaded = [&](const LoadedCharacter& loaded) {
-                         print_load_warnings(loaded, options.quiet);
-                       }});
+                       .on_loaded = load_warning_printer(options.quiet)});
   if (!options.junit.empty()) {
     const std::string xml = junit_xml(fs::path(options.spec).stem().string(), results);
     write_file_atomically(options.junit, bytes_of(xml));

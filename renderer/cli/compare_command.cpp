@@ -62,14 +62,13 @@ void run_compare_skinnings(const CompareCommand& options) {
   const std::filesystem::path json_path = checked_json_path(image_path);
   const auto threads = limit_threads(options.process.threads);
   const int rows = int(options.character.skinnings.size());
-  const Study study(
-      {.character = options.character,
-       .settings = options.settings,
-       .panels = skinning_compare_panel_count(rows),
-       .error_panels = rows,
-       .max_memory_bytes = options.process.max_memory_bytes(),
-       .stats = true,
-       .on_loaded = [&](const LoadedCharacter& l) { print_load_warnings(l, options.quiet); }});
+  const Study study({.character = options.character,
+                     .settings = options.settings,
+                     .panels = skinning_compare_panel_count(rows),
+                     .error_panels = rows,
+                     .max_memory_bytes = options.process.max_memory_bytes(),
+                     .stats = true,
+                     .on_loaded = load_warning_printer(options.quiet)});
   std::vector<SkinningRowInput> inputs;
   std::vector<SkinningStats> per_model;
   for (const StudyPose& pose : study.poses()) {
@@ -133,7 +132,7 @@ void run_compare(const CompareCommand& options) {
        .max_memory_bytes = options.process.max_memory_bytes(),
        .stats = true,
        .focus = options.focus,
-       .on_loaded = [&](const LoadedCharacter& l) { print_load_warnings(l, options.quiet); }});
+       .on_loaded = load_warning_printer(options.quiet)});
   const FocusRequest& focus = study.focus();
   const StudyPose& pose = study.pose();
   const CharacterErrorStats& stats = *pose.stats;

@@ -42,16 +42,15 @@ void run_render(const RenderCommand& options) {
   const auto threads = limit_threads(options.process.threads);
 
   const NormalMethod one[] = {method};
-  const Study study(
-      {.character = options.character,
-       .reference = reference,
-       .methods =
-           error_view ? methods_with_reference(one, reference) : std::vector<NormalMethod>{method},
-       .settings = options.settings,
-       .panels = 1,
-       .error_panels = error_view ? 1 : 0,
-       .max_memory_bytes = options.process.max_memory_bytes(),
-       .on_loaded = [&](const LoadedCharacter& l) { print_load_warnings(l, options.quiet); }});
+  const Study study({.character = options.character,
+                     .reference = reference,
+                     .methods = error_view ? methods_with_reference(one, reference)
+                                           : std::vector<NormalMethod>{method},
+                     .settings = options.settings,
+                     .panels = 1,
+                     .error_panels = error_view ? 1 : 0,
+                     .max_memory_bytes = options.process.max_memory_bytes(),
+                     .on_loaded = load_warning_printer(options.quiet)});
   const RenderSettings& settings = study.settings();
   const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, method,
                        reference.method};

@@ -30,9 +30,7 @@ void run_report(ReportCommand options) {
   request.reference = parse_reference(options.reference);
   request.max_memory_bytes = options.process.max_memory_bytes();
   const auto threads = limit_threads(options.process.threads);
-  request.on_loaded = [quiet = options.quiet](const LoadedCharacter& loaded) {
-    print_load_warnings(loaded, quiet);
-  };
+  request.on_loaded = load_warning_printer(options.quiet);
   write_report(request);
   std::printf("wrote %s (open %s in a browser) in %.2f s\n", request.output.c_str(),
               (std::filesystem::path(request.output) / "index.html").c_str(), timer.seconds());

@@ -124,14 +124,13 @@ void run_turntable(const TurntableCommand& options, bool frames_given) {
   // One frame traced while the last one is written; the finished frames that wait for the
   // writer (render_turntable) keep within what the limit leaves.
   const int panels = options.compare ? compare_panel_count(job.compared) : 1;
-  const Study study(
-      {.character = options.character,
-       .settings = options.settings,
-       .panels = 2 * panels,
-       .error_panels = options.compare ? int(job.compared.size()) : 0,
-       .max_memory_bytes = options.process.max_memory_bytes(),
-       .still = false,
-       .on_loaded = [&](const LoadedCharacter& l) { print_load_warnings(l, options.quiet); }});
+  const Study study({.character = options.character,
+                     .settings = options.settings,
+                     .panels = 2 * panels,
+                     .error_panels = options.compare ? int(job.compared.size()) : 0,
+                     .max_memory_bytes = options.process.max_memory_bytes(),
+                     .still = false,
+                     .on_loaded = load_warning_printer(options.quiet)});
   job.max_unwritten_bytes = std::min(job.max_unwritten_bytes, study.spare_memory_bytes());
   const LoadedCharacter& loaded = study.loaded();
   job.prepared = &study.prepared();

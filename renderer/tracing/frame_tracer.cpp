@@ -225,7 +225,6 @@ FrameRays frame_rays(const RayScene& scene, const FrameView& view, const RenderS
     throw std::invalid_argument("trace_frame: size and samples must be positive");
   if (view.lights.size() > kMaxLights)
     throw std::invalid_argument("trace_frame: at most " + std::to_string(kMaxLights) + " lights");
-  check_traceable(view, scene.prepared().character->source);
   const glm::vec3 extent = scene.bounds().extent();
   return FrameRays{scene,
                    view,
@@ -289,6 +288,7 @@ FrameHits trace_frame(const RayScene& scene, const FrameView& view,
 
 void trace_frame(const RayScene& scene, const FrameView& view, const RenderSettings& settings,
                  FrameHits& hits) {
+  check_traceable(view, scene.prepared().character->source);
   const FrameRays frame = frame_rays(scene, view, settings);
   resize_hits(hits, PixelRect{0, 0, settings.width, settings.height}, settings.spp);
   const int tiles_x = (hits.width + kTile - 1) / kTile;

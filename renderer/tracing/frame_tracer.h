@@ -25,8 +25,8 @@ struct FrameView {
 };
 
 // Throws InputError naming `source` unless the camera and the lights are finite and within
-// kMaxTraceCoordinate (ray_scene.h): no ray that Embree would refuse is ever cast. Every trace
-// checks its view so.
+// kMaxTraceCoordinate (ray_scene.h): no ray that Embree would refuse is ever cast. trace_frame
+// and render_panels check their view so, once, on the calling thread.
 void check_traceable(const FrameView& view, const std::string& source);
 
 // A rectangle of pixels of a frame; (x, y) its top-left pixel.
@@ -65,7 +65,8 @@ glm::vec2 pixel_sample_offset(int x, int y, int s, int spp);
 // settings.width x settings.height) into `hits`, reusing its storage. Serial: callers trace
 // regions in parallel. Samples are stratified on a ceil(sqrt(spp))^2 grid (the first spp cells)
 // and jittered by a hash of (pixel, sample), so a pixel's samples do not depend on the region
-// or the thread that traces it. Throws std::invalid_argument for more than kMaxLights lights, a
+// or the thread that traces it. `view` must have passed check_traceable (its callers check it
+// once, not per region). Throws std::invalid_argument for more than kMaxLights lights, a
 // non-positive size or spp, or a region outside the frame.
 void trace_region(const RayScene& scene, const FrameView& view, const RenderSettings& settings,
                   PixelRect region, FrameHits& hits);
