@@ -69,6 +69,7 @@ class CharacterBuilder {
 
   Character build() {
     note_extensions();
+    read_front();
     read_nodes();
     read_skins();
     gltf::read_materials(model_, images_, options_.load_textures, options_.load_base_color_textures,
@@ -118,6 +119,14 @@ class CharacterBuilder {
     if (!required.empty())
       warn("required extensions not supported, loading what is supported: " + join(required));
     if (!ignored.empty()) warn("unsupported extensions ignored: " + join(ignored));
+  }
+
+  // VRM 0.x avatars face -Z (its extension is named "VRM"); VRMC_vrm (VRM 1.0) faces glTF's +Z.
+  // The extension itself stays unsupported: its note above still names it.
+  void read_front() {
+    character_.front_faces_minus_z =
+        std::find(model_.extensionsUsed.begin(), model_.extensionsUsed.end(), "VRM") !=
+        model_.extensionsUsed.end();
   }
 
   void read_nodes() {

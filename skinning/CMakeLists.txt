@@ -15,6 +15,7 @@ add_library(skinray_skinning
   tangent_generation.cpp
   texture_sampling.cpp
   welding.cpp
+  worst_time.cpp
 )
 # What every translation unit of the library and of its kernels is built with.
 add_library(skinray_skinning_flags INTERFACE)

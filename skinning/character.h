@@ -148,6 +148,8 @@ struct Character {
   std::vector<Texture> textures;
   // Time that best shows the methods' differences (built-ins: the most bent pose).
   std::optional<double> showcase_time;
+  // The front faces -Z instead of glTF's +Z (VRM 0.x avatars); front_direction() reads it.
+  bool front_faces_minus_z = false;
   // What loading did that a user should know: welded, computed, ignored (one line each); those
   // that start with kWarningPrefix are warnings (load_warnings).
   std::vector<std::string> notes;

@@ -346,6 +346,24 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
   for (const std::string& note : c.notes) EXPECT_EQ(note.find('\n'), std::string::npos);
 }
 
+TEST(GltfLoader, Vrm0AvatarsFaceMinusZ) {
+  TempDir dir;
+  GltfFile file = test::make_two_bone_model();
+  file.write_gltf(dir / "plain.gltf");
+  EXPECT_FALSE(load_gltf(dir / "plain.gltf").front_faces_minus_z);
+  // VRM 1.0 (VRMC_vrm) faces glTF's +Z.
+  file.doc["extensionsUsed"] = {"VRMC_vrm"};
+  file.write_gltf(dir / "vrm1.gltf");
+  EXPECT_FALSE(load_gltf(dir / "vrm1.gltf").front_faces_minus_z);
+  // VRM 0.x faces -Z; the extension is still named as ignored.
+  file.doc["extensionsUsed"] = {"KHR_materials_unlit", "VRM"};
+  file.write_gltf(dir / "vrm0.gltf");
+  const Character vrm0 = load_gltf(dir / "vrm0.gltf");
+  EXPECT_TRUE(vrm0.front_faces_minus_z);
+  EXPECT_TRUE(has_note(vrm0, "warning: unsupported extensions ignored: KHR_materials_unlit, VRM"))
+      << all_notes(vrm0);
+}
+
 TEST(GltfLoader, FileWithoutSkinLoadsRigidParts) {
   TempDir dir;
   GltfFile file = test::make_two_bone_model();

@@ -22,5 +22,6 @@ skinray_add_test(skinning_tests LABEL skinning
     tangent_frames_test.cpp
     normal_map_convergence_test.cpp
     normal_map_test.cpp
+    worst_time_test.cpp
   LIBS skinray_skinning skinray_scenes nlohmann_json::nlohmann_json)
 target_include_directories(skinning_tests PRIVATE ${PROJECT_SOURCE_DIR})
