@@ -1,8 +1,11 @@
 #include "scenes/builtin_characters.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "skinning/animation.h"
@@ -66,9 +69,17 @@ void add_ring_quads(RestMesh& mesh, uint32_t ring_count, int around, RingVertex 
     }
 }
 
-// Rest mesh in the skeleton's local frame (shoulder at the origin), `resolution` segments
-// around, 2 * resolution rings along the cylinder (resolution per bone).
-RestMesh make_capsule_mesh(int resolution, glm::dvec3 offset) {
+// Where a capsule goes: `placement` takes the shoulder's frame (the capsule along +y from the
+// shoulder at the origin) to the bind pose, a rotation and a translation; the weights go to skin
+// joints `upper` (the shoulder) and upper + 1 (the elbow).
+struct CapsulePlacement {
+  glm::dmat4 placement{1.0};
+  uint16_t upper = 0;
+};
+
+// Rest mesh placed by `at`, `resolution` segments around, 2 * resolution rings along the
+// cylinder (resolution per bone).
+RestMesh make_capsule_mesh(int resolution, const CapsulePlacement& at) {
   const int around = resolution;
   const double length = 2.0 * kCapsuleBoneLength;
   const double pi = std::numbers::pi;
@@ -78,9 +89,9 @@ RestMesh make_capsule_mesh(int resolution, glm::dvec3 offset) {
   RestMesh mesh;
   mesh.influences_per_vertex = 2;
   auto add_vertex = [&](glm::dvec3 p) {
-    mesh.positions.push_back(glm::vec3(p + offset));
+    mesh.positions.push_back(glm::vec3(glm::dvec3(at.placement * glm::dvec4(p, 1.0))));
     const double w1 = capsule_elbow_weight(p.y);
-    mesh.joints.insert(mesh.joints.end(), {0, 1});
+    mesh.joints.insert(mesh.joints.end(), {at.upper, uint16_t(at.upper + 1)});
     mesh.weights.insert(mesh.weights.end(), {float(1.0 - w1), float(w1)});
   };
   add_vertex({0.0, -kCapsuleRadius, 0.0});  // bottom pole
@@ -111,7 +122,7 @@ constexpr double kBumpSpan = 2.0 * kCapsuleBoneLength + 2.0 * kCapsuleRadius;
 // The --bumps mesh: the same rings, `resolution` + 1 columns (u = 1 repeats the first column's
 // position), one pole vertex per column of the fan at (i + 1/2) / resolution, texture
 // coordinates (capsule_bump_uv) and the analytic tangent d/dtheta with handedness +1.
-RestMesh make_bumpy_capsule_mesh(int resolution, glm::dvec3 offset) {
+RestMesh make_bumpy_capsule_mesh(int resolution, const CapsulePlacement& placement) {
   const int around = resolution;
   const int columns = around + 1;
   const double length = 2.0 * kCapsuleBoneLength;
@@ -126,12 +137,13 @@ RestMesh make_bumpy_capsule_mesh(int resolution, glm::dvec3 offset) {
     // the two weld.
     const double at = theta >= 2.0 * pi ? 0.0 : theta;
     const glm::dvec3 p(radius * std::sin(at), y, radius * std::cos(at));
-    mesh.positions.push_back(glm::vec3(p + offset));
+    mesh.positions.push_back(glm::vec3(glm::dvec3(placement.placement * glm::dvec4(p, 1.0))));
     const double w1 = capsule_elbow_weight(y);
-    mesh.joints.insert(mesh.joints.end(), {0, 1});
+    mesh.joints.insert(mesh.joints.end(), {placement.upper, uint16_t(placement.upper + 1)});
     mesh.weights.insert(mesh.weights.end(), {float(1.0 - w1), float(w1)});
     mesh.uvs.push_back(glm::vec2(capsule_bump_uv(theta, y)));
-    mesh.tangents.push_back(glm::vec4(float(std::cos(at)), 0.0f, float(-std::sin(at)), 1.0f));
+    const glm::dvec3 tangent(std::cos(at), 0.0, -std::sin(at));
+    mesh.tangents.push_back(glm::vec4(glm::vec3(glm::dmat3(placement.placement) * tangent), 1.0f));
   };
   for (int i = 0; i < around; ++i)  // bottom poles
     add_vertex(2.0 * pi * (i + 0.5) / around, -kCapsuleRadius, 0.0);
@@ -189,8 +201,49 @@ AnimationChannel there_and_back(int node, AnimatedPath path, glm::vec4 rest, glm
   return channel;
 }
 
-// Root (centres the capsule on the origin) -> shoulder -> elbow; skin [shoulder, elbow] with
-// inverse bind matrices = inverse rest world matrices, one part, one animation, one material.
+// The skin of `joints` (node indices) with inverse bind matrices = inverse rest world matrices.
+Skin make_skin(const Character& character, std::vector<int> joints) {
+  const std::vector<glm::dmat4> rest_world =
+      world_matrices(character, sample_local_transforms(character, -1, 0.0));
+  Skin skin;
+  skin.name = character.name + " skin";
+  skin.joints = std::move(joints);
+  for (int joint : skin.joints) skin.inverse_bind.push_back(glm::inverse(rest_world[joint]));
+  return skin;
+}
+
+// The capsule placed by `at`, with the bumps' texture coordinates and tangents when asked for.
+RestMesh capsule_mesh(int resolution, const CapsulePlacement& at, bool bumps) {
+  return bumps ? make_bumpy_capsule_mesh(resolution, at) : make_capsule_mesh(resolution, at);
+}
+
+// Gives `material` the bumps' normal map, which the character holds once whoever uses it.
+void add_bump_map(Character& character, std::size_t material) {
+  if (character.textures.empty()) {
+    character.textures.push_back(bake_bump_texture());
+    character.notes.push_back("normal map: procedural bumps (rings and ridges, amplitude " +
+                              std::to_string(kBumpAmplitude).substr(0, 5) + ")");
+  }
+  character.materials[material].normal_texcoord = 0;
+  character.materials[material].normal_texture = 0;
+}
+
+// A skinned part of `character` on skin 0 with a material of its own.
+void add_part(Character& character, std::string name, glm::vec4 base_color, RestMesh mesh,
+              bool bumps) {
+  character.materials.push_back({name, base_color, -1});
+  if (bumps) add_bump_map(character, character.materials.size() - 1);
+  Part part;
+  part.name = std::move(name);
+  part.node = 0;
+  part.skin = 0;
+  part.material = int(character.materials.size() - 1);
+  part.mesh = std::move(mesh);
+  character.parts.push_back(std::move(part));
+}
+
+// Root (centres the capsule on the origin) -> shoulder -> elbow; skin [shoulder, elbow], one
+// part, one animation, one material.
 Character make_two_bone_capsule(std::string name, int resolution, Animation animation,
                                 glm::vec4 base_color, bool bumps) {
   Character character;
@@ -204,34 +257,11 @@ Character make_two_bone_capsule(std::string name, int resolution, Animation anim
   Node elbow{"elbow", 1, {}};
   elbow.rest.translation = glm::dvec3(0.0, kCapsuleBoneLength, 0.0);
   character.nodes = {root, shoulder, elbow};
+  character.skins.push_back(make_skin(character, {1, 2}));
 
-  const std::vector<glm::dmat4> rest_world =
-      world_matrices(character, sample_local_transforms(character, -1, 0.0));
-  Skin skin;
-  skin.name = name + " skin";
-  skin.joints = {1, 2};
-  for (int joint : skin.joints) skin.inverse_bind.push_back(glm::inverse(rest_world[joint]));
-  character.skins.push_back(skin);
-
-  character.materials.push_back({name, base_color, -1});
-  Part part;
-  part.name = name;
-  part.node = 0;
-  part.skin = 0;
-  part.material = 0;
-  if (bumps) {
-    part.mesh = make_bumpy_capsule_mesh(resolution, root_offset);
-    Material& material = character.materials.back();
-    material.normal_texcoord = 0;
-    material.normal_texture = 0;
-    character.textures.push_back(bake_bump_texture());
-    character.notes.push_back("normal map: procedural bumps (rings and ridges, amplitude " +
-                              std::to_string(kBumpAmplitude).substr(0, 5) + ")");
-  } else {
-    part.mesh = make_capsule_mesh(resolution, root_offset);
-  }
-  character.parts.push_back(std::move(part));
-
+  add_part(character, name, base_color,
+           capsule_mesh(resolution, {glm::translate(glm::dmat4(1.0), root_offset), 0}, bumps),
+           bumps);
   character.animations.push_back(std::move(animation));
   character.showcase_time = most_bent_time(character, 0);
   return character;
@@ -272,6 +302,175 @@ Character make_scale(int resolution, bool bumps) {
                                glm::vec4(0.85f, 0.62f, 0.22f, 1.0f), bumps);  // ochre
 }
 
+// The figures ("arms", "arms-back"): a box torso centred on the root, its front facing +z
+// (glTF's front), and two arms of the capsule's shape from the shoulders. The torso is wide and
+// tall enough to hide an arm reaching backward from the upper back, bent down, from the front.
+constexpr double kTorsoHalfWidth = 0.7, kTorsoHalfHeight = 1.0, kTorsoHalfDepth = 0.35;
+constexpr double kShoulderHeight = 0.6;
+// A hair's gap between an arm's pole and the torso: touching, the pole would lie on the torso's
+// face, and whether it is beside, in front of or behind it would be a matter of rounding.
+constexpr double kShoulderGap = 0.01;
+
+// A box centred on the origin, every vertex wholly on skin joint `joint`: four vertices per face
+// with the face's normal (hard edges, as a box has), two counter-clockwise triangles each.
+RestMesh make_box_mesh(glm::dvec3 half, uint16_t joint) {
+  RestMesh mesh;
+  mesh.influences_per_vertex = 1;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {-1.0, 1.0}) {
+      glm::dvec3 n(0.0), u(0.0), v(0.0);
+      n[axis] = sign;
+      u[(axis + (sign > 0.0 ? 1 : 2)) % 3] = 1.0;  // u x v = n
+      v[(axis + (sign > 0.0 ? 2 : 1)) % 3] = 1.0;
+      const uint32_t first = uint32_t(mesh.positions.size());
+      for (glm::dvec2 c :
+           {glm::dvec2(-1, -1), glm::dvec2(1, -1), glm::dvec2(1, 1), glm::dvec2(-1, 1)}) {
+        mesh.positions.push_back(glm::vec3(half * (n + c.x * u + c.y * v)));
+        mesh.normals.push_back(glm::vec3(n));
+        mesh.joints.push_back(joint);
+        mesh.weights.push_back(1.0f);
+      }
+      mesh.triangles.push_back({first, first + 1, first + 2});
+      mesh.triangles.push_back({first, first + 2, first + 3});
+    }
+  return mesh;
+}
+
+// One arm of a figure: its shoulder's rest place and rotation (which takes the capsule's +y to
+// where the arm reaches), and its elbow's bend at the end of "bend", about an axis of the
+// elbow's own frame.
+struct FigureArm {
+  std::string side;  // "left" or "right": the character's own, as its joints are named
+  glm::dvec3 shoulder;
+  glm::dquat reach;
+  glm::dvec3 bend_axis;
+  double bend_degrees;
+  glm::vec4 base_color;
+};
+
+// Rest to the bend in one second, LINEAR: the bend is exact at the end.
+AnimationChannel bend_to(int node, glm::vec4 bent) {
+  AnimationChannel channel;
+  channel.node = node;
+  channel.path = AnimatedPath::kRotation;
+  channel.interpolation = Interpolation::kLinear;
+  channel.times = {0.0f, 1.0f};
+  channel.values = {kRestRotation, bent};
+  return channel;
+}
+
+// root -> SIDE_shoulder -> SIDE_elbow per arm; one skin of all five joints (root first, then
+// each arm's shoulder and elbow), a part per torso and arm, animation "bend".
+Character make_figure(std::string name, const std::array<FigureArm, 2>& arms, int resolution,
+                      bool bumps) {
+  Character character;
+  character.name = std::move(name);
+  character.source = "built-in";
+  character.nodes.push_back({"root", -1, {}});
+  Animation bend;
+  bend.name = "bend";
+  for (const FigureArm& arm : arms) {
+    Node shoulder{arm.side + "_shoulder", 0, {}};
+    shoulder.rest.translation = arm.shoulder;
+    shoulder.rest.rotation = arm.reach;
+    Node elbow{arm.side + "_elbow", int(character.nodes.size()), {}};
+    elbow.rest.translation = glm::dvec3(0.0, kCapsuleBoneLength, 0.0);
+    character.nodes.push_back(shoulder);
+    character.nodes.push_back(elbow);
+    bend.channels.push_back(
+        bend_to(int(character.nodes.size() - 1), quat_xyzw(arm.bend_axis, arm.bend_degrees)));
+  }
+  character.skins.push_back(make_skin(character, {0, 1, 2, 3, 4}));
+
+  // The torso has no texture coordinates: the bumps are the arms' only.
+  add_part(character, "torso", glm::vec4(0.42f, 0.46f, 0.55f, 1.0f),  // slate
+           make_box_mesh({kTorsoHalfWidth, kTorsoHalfHeight, kTorsoHalfDepth}, 0), false);
+  const std::vector<glm::dmat4> rest_world =
+      world_matrices(character, sample_local_transforms(character, -1, 0.0));
+  for (std::size_t a = 0; a < arms.size(); ++a) {
+    const int shoulder = int(1 + 2 * a);
+    add_part(character, arms[a].side + " arm", arms[a].base_color,
+             capsule_mesh(resolution, {rest_world[shoulder], uint16_t(shoulder)}, bumps), bumps);
+  }
+  character.animations.push_back(std::move(bend));
+  character.showcase_time = most_bent_time(character, 0);
+  return character;
+}
+
+const glm::vec4 kLeftArmColor(0.80f, 0.42f, 0.30f, 1.0f);   // terracotta
+const glm::vec4 kRightArmColor(0.16f, 0.50f, 0.56f, 1.0f);  // teal
+
+// Held out sideways at shoulder height, the pole a hair from the torso's side, reaching +-x; the
+// elbow bends up in the xy plane, the plane a camera on +z sees.
+FigureArm sideways_arm(std::string side, double bend_degrees, glm::vec4 base_color) {
+  const double x = side == "left" ? 1.0 : -1.0;  // the character's left is +x facing +z
+  const glm::dvec3 shoulder(x * (kTorsoHalfWidth + kCapsuleRadius + kShoulderGap), kShoulderHeight,
+                            0.0);
+  // +y to +-x about z; the elbow's +z is then the world's, and a turn about it by the angle on
+  // the left, by minus the angle on the right, lifts the forearm.
+  return {std::move(side),
+          shoulder,
+          glm::angleAxis(glm::radians(-90.0 * x), glm::dvec3(0, 0, 1)),
+          glm::dvec3(0.0, 0.0, 1.0),
+          x * bend_degrees,
+          base_color};
+}
+
+// Left 120, right 30 degrees: two joints of clearly different error for a close-up to tell apart.
+Character make_arms(int resolution, bool bumps) {
+  return make_figure(
+      "arms",
+      {sideways_arm("left", 120.0, kLeftArmColor), sideways_arm("right", 30.0, kRightArmColor)},
+      resolution, bumps);
+}
+
+// The left arm reaches back (-z) from the upper back, its pole a hair behind it, and bends down
+// 120 degrees in the yz plane, staying behind the torso: from the front none of it shows.
+Character make_arms_back(int resolution, bool bumps) {
+  const glm::dvec3 shoulder(0.5 * kTorsoHalfWidth, kShoulderHeight,
+                            -(kTorsoHalfDepth + kCapsuleRadius + kShoulderGap));
+  // +y to -z about x; the elbow's +x is the world's, and a turn about it by -120 degrees takes
+  // the forearm down (the elbow's +z is the world's +y).
+  const FigureArm left{"left",
+                       shoulder,
+                       glm::angleAxis(glm::radians(-90.0), glm::dvec3(1, 0, 0)),
+                       glm::dvec3(1.0, 0.0, 0.0),
+                       -120.0,
+                       kLeftArmColor};
+  return make_figure("arms-back", {left, sideways_arm("right", 30.0, kRightArmColor)}, resolution,
+                     bumps);
+}
+
+// The capsule wholly on one joint, which swings it 90 degrees about its end: every vertex has one
+// influence of weight 1, its weight gradients are zero, and every method's normal is the same
+// rotation of the rest normal.
+Character make_rigid(int resolution, bool bumps) {
+  Character character;
+  character.name = "rigid";
+  character.source = "built-in";
+  const glm::dvec3 root_offset(0.0, -kCapsuleBoneLength, 0.0);
+  Node root{"root", -1, {}};
+  root.rest.translation = root_offset;
+  character.nodes = {root, Node{"shoulder", 0, {}}};
+  character.skins.push_back(make_skin(character, {1}));
+
+  RestMesh mesh =
+      capsule_mesh(resolution, {glm::translate(glm::dmat4(1.0), root_offset), 0}, bumps);
+  mesh.influences_per_vertex = 1;
+  mesh.joints.assign(mesh.positions.size(), 0);
+  mesh.weights.assign(mesh.positions.size(), 1.0f);
+  add_part(character, "rigid", glm::vec4(0.55f, 0.60f, 0.30f, 1.0f),  // olive
+           std::move(mesh), bumps);
+
+  Animation swing;
+  swing.name = "swing";
+  swing.channels.push_back(
+      there_and_back(1, AnimatedPath::kRotation, kRestRotation, quat_xyzw({0.0, 0.0, 1.0}, 90.0)));
+  character.animations.push_back(std::move(swing));
+  character.showcase_time = most_bent_time(character, 0);
+  return character;
+}
+
 std::string valid_names() {
   std::string names;
   for (const std::string& n : builtin_character_names()) names += (names.empty() ? "" : ", ") + n;
@@ -281,7 +480,7 @@ std::string valid_names() {
 }  // namespace
 
 std::vector<std::string> builtin_character_names() {
-  return {"arm", "twist", "scale"};
+  return {"arm", "twist", "scale", "arms", "arms-back", "rigid"};
 }
 
 double capsule_elbow_weight(double y) {
@@ -324,6 +523,9 @@ Character make_builtin_character(std::string_view name, int resolution,
   if (name == "arm") return make_arm(resolution, options.bumps);
   if (name == "twist") return make_twist(resolution, options.bumps);
   if (name == "scale") return make_scale(resolution, options.bumps);
+  if (name == "arms") return make_arms(resolution, options.bumps);
+  if (name == "arms-back") return make_arms_back(resolution, options.bumps);
+  if (name == "rigid") return make_rigid(resolution, options.bumps);
   throw InputError("unknown built-in character '" + std::string(name) +
                    "' (valid: " + valid_names() + ")");
 }

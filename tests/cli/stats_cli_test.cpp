@@ -116,7 +116,7 @@ TEST(StatsCli, HelpDescribesEveryOption) {
 TEST(StatsCli, BadOptionsExitWithCode2AndAClearMessage) {
   // Each bad option, and a word the message must contain.
   const std::pair<const char*, const char*> cases[] = {
-      {"--scene leg", "arm, twist, scale"},
+      {"--scene leg", "arm, twist, scale, arms, arms-back, rigid"},
       {"--resolution 2", "--resolution"},
       {"--resolution abc", "abc"},
       {"--time nan", "finite"},
