@@ -2,6 +2,7 @@ add_library(skinray_renderer
   # The entry points the commands call: a still, a report, a check SPEC's cases, their JSON
   check_run.cpp
   check_spec.cpp
+  facing.cpp
   report.cpp
   study.cpp
   study_json.cpp
@@ -20,6 +21,7 @@ add_library(skinray_renderer
   tracing/kernel_report.cpp
   tracing/panel_pixels.cpp
   tracing/ray_scene.cpp
+  tracing/visible_error.cpp
   tracing/visible_vertices.cpp
   # figures/: panel sizes, layouts, the comparison still, close-ups, charts, the HTML page
   figures/close_up_focus.cpp

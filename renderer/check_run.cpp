@@ -25,14 +25,15 @@ namespace {
 
 // Cases with equal keys pose the same character the same way.
 // (Normal maps on or off decide whether tangents are posed.)
-std::tuple<std::string, std::string, std::string, std::optional<double>, int, bool, bool, bool,
-           std::vector<SkinningModel>, NormalMethod, RestNormals, bool>
+std::tuple<std::string, std::string, std::string, std::optional<double>, TimeRule, int, bool, bool,
+           bool, std::vector<SkinningModel>, NormalMethod, RestNormals, bool>
 pose_key(const CheckCase& c) {
   const CharacterRequest& o = c.character;
   return {o.model,
           o.scene,
           o.anim,
           o.time,
+          o.time_rule,
           o.resolution,
           o.bumps,
           c.settings.shading.normal_maps,

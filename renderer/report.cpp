@@ -186,6 +186,7 @@ void write_report(const ReportRequest& options) {
                      .max_memory_bytes = options.max_memory_bytes,
                      .stats = true,
                      .focus = "auto",
+                     .facing = options.facing,
                      .on_loaded = options.on_loaded});
   const LoadedCharacter& loaded = study.loaded();
   const Character& character = loaded.character;
@@ -232,7 +233,7 @@ void write_report(const ReportRequest& options) {
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
   write_file_atomically(
       dir / "compare.json",
-      bytes_of(compare_document(loaded, posed, stats, still, settings, "compare.png").dump(2) +
+      bytes_of(compare_document(loaded, posed, stats, still, settings, "compare.png", study.facing()).dump(2) +
                "\n"));
   ReportSection& pictures = page.sections.emplace_back();
   pictures.heading = "Comparison still";

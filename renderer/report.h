@@ -19,6 +19,7 @@ struct ReportRequest {
   CharacterRequest character;
   Reference reference;
   RenderSettings settings;                            // the comparison still's
+  std::string facing = "auto";                        // StudyRequest::facing
   int turntable_frames = 24;                          // 0 leaves the GIF out
   int turntable_width = 320, turntable_height = 240;  // each panel of the GIF
   double fps = 12.0;

@@ -9,6 +9,7 @@
 
 #include "renderer/figures/panel_size.h"
 #include "renderer/images/image_library.h"
+#include "renderer/parallel.h"
 #include "renderer/study_options.h"
 #include "skinning/base/input_error.h"
 #include "skinning/base/timer.h"
@@ -60,6 +61,9 @@ std::string skinning_title_note(SkinningModel skinning) {
 
 Study::Study(const StudyRequest& request) : reference_(request.reference) {
   const Timer timer;
+  const std::optional<Facing> facing =
+      request.facing.empty() ? std::nullopt
+                             : std::optional(parse_facing(request.facing, "--facing"));
   if (request.panels > 0)
     spare_memory_bytes_ = check_output_memory(request.settings, request.panels,
                                               request.error_panels, request.max_memory_bytes);
@@ -69,12 +73,14 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
   times_.load = timer.seconds();
   prepared_ = prepare_for_reference(loaded_, reference_);
   prepared_.check_has_triangles();
+  resolve_worst_time(loaded_, prepared_, tbb_ranges());
   focus_ = focus_request(request.focus, prepared_, "--focus");
   if (!request.still) {
     device_ = std::make_unique<EmbreeDevice>();
     return;
   }
   Bounds bounds;
+  std::vector<NormalMethod> first_methods;  // the first pose's
   for (SkinningModel skinning : request.character.skinnings) {
     StudyPose& pose = poses_.emplace_back();
     pose.skinning = skinning;
@@ -82,6 +88,7 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
     const std::vector<NormalMethod> methods =
         request.methods.empty() ? methods_with_reference(model_methods, reference_)
                                 : request.methods;
+    if (first_methods.empty()) first_methods = methods;
     pose.posed = pose_for_shading(prepared_, loaded_.animation, loaded_.time, methods, skinning,
                                   request.settings.shading);
     if (request.stats) pose.stats = character_error_stats(prepared_, pose.posed, model_methods);
@@ -90,11 +97,32 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
   times_.pose = timer.seconds() - times_.load;
   // Before the bounds size anything: every pose has the same origin (the same bones).
   check_traceable(bounds, loaded_.character.source, "the posed character");
-  settings_ = sized_settings(request.settings, bounds);
   device_ = std::make_unique<EmbreeDevice>();
   for (StudyPose& pose : poses_)
     pose.scene = std::make_unique<RayScene>(*device_, prepared_, pose.posed);
   times_.scene = timer.seconds() - times_.load - times_.pose;
+  // The azimuth before the size: the figure's shape depends on where it is seen from.
+  RenderSettings settings = request.settings;
+  if (facing) {
+    const StudyPose& first = poses_.front();
+    // The approximation that auto surveys: the first one, or the first posed (render eq3).
+    const auto posed_method = [&](NormalMethod m) {
+      return std::find(first_methods.begin(), first_methods.end(), m) != first_methods.end();
+    };
+    std::optional<NormalMethod> surveyed;
+    if (posed_method(NormalMethod::kExact)) {
+      if (posed_method(first_approximation(first.skinning)))
+        surveyed = first_approximation(first.skinning);
+      for (std::size_t i = 0; !surveyed && i < first_methods.size(); ++i)
+        if (first_methods[i] != NormalMethod::kExact && first_methods[i] != NormalMethod::kLimit)
+          surveyed = first_methods[i];
+    }
+    facing_ = choose_facing(
+        *facing, front_azimuth_deg(loaded_.character, loaded_.animation, loaded_.time),
+        *first.scene, first.posed, bounds, settings, surveyed);
+    settings.framing.azimuth_deg = facing_->azimuth_deg;
+  }
+  settings_ = sized_settings(settings, bounds);
   view_ = make_frame_view(bounds, settings_);
 }
 
@@ -121,9 +149,11 @@ std::string Study::title() const {
   const std::string notes =
       poses_.size() > 1 ? "   one row per skinning"
                         : skinning_title_note(loaded_.skinning) + reference_note(reference_);
+  const std::string rule = time_rule_caption(loaded_.time_rule, loaded_.skinning);
   char title[512];
-  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s", loaded_.label.c_str(),
-                loaded_.animation_label.c_str(), loaded_.time, missing_normals_note().c_str(),
+  std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s%s", loaded_.label.c_str(),
+                loaded_.animation_label.c_str(), loaded_.time,
+                rule.empty() ? "" : (" (" + rule + ")").c_str(), missing_normals_note().c_str(),
                 notes.c_str());
   return title;
 }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/facing.h"
 #include "renderer/figures/close_up_focus.h"
 #include "renderer/tracing/embree_device.h"
 #include "renderer/tracing/frame_renderer.h"
@@ -45,6 +46,9 @@ struct StudyRequest {
   // The close-up's joint (--focus): auto, none or a joint's name, checked against the character
   // as soon as it is prepared, before it is posed.
   std::string focus = "none";
+  // Where the still is seen from: "" keeps settings.framing.azimuth_deg as given (--azimuth);
+  // else auto, front, back, left or right (renderer/facing.h), checked before anything loads.
+  std::string facing = {};
   // Called once the character is loaded, before anything else may fail: the command prints the
   // load warnings (print_load_warnings) where the user looks, whatever happens next.
   std::function<void(const LoadedCharacter&)> on_loaded = {};
@@ -88,9 +92,12 @@ class Study {
   const RenderSettings& settings() const { return settings_; }
   const FrameView& view() const { return view_; }
   const FocusRequest& focus() const { return focus_; }  // StudyRequest::focus
+  // How the azimuth was chosen; none when StudyRequest::facing is empty or without a still.
+  const std::optional<FacingChoice>& facing() const { return facing_; }
 
   // What a still's title line says of the study: "CesiumMan.glb   animation #0   t = 1.000 s"
-  // and its notes (flat-shaded parts, the skinning model and the reference, or with several
+  // with the rule that chose the time ("(the worst error of eq2)", "(the most bent pose)") and
+  // its notes (flat-shaded parts, the skinning model and the reference, or with several
   // models "one row per skinning").
   std::string title() const;
   // The flat-shading note of the title: "" when every part has normals, else
@@ -108,6 +115,7 @@ class Study {
   RenderSettings settings_;
   FrameView view_;
   FocusRequest focus_;
+  std::optional<FacingChoice> facing_;
   StudyTimes times_;
 };
 

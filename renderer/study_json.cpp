@@ -4,13 +4,14 @@
 #include <string>
 
 #include "scenes/builtin_characters.h"
+#include "skinning/joint_regions.h"
 
 namespace skinray {
 
 nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& s) {
   return {{"count", s.count},     {"mean_deg", s.mean_deg}, {"rms_deg", s.rms_deg},
           {"p95_deg", s.p95_deg}, {"max_deg", s.max_deg},   {"over5", s.over5},
-          {"over15", s.over15},   {"over30", s.over30}};
+          {"over15", s.over15},   {"over30", s.over30},     {"over90", s.over90}};
 }
 
 nlohmann::ordered_json limit_surface_to_json(const LimitSurfaceReport& report) {
@@ -65,6 +66,7 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
   doc["source"] = loaded.character.source;
   doc["animation"] = loaded.animation_label;
   doc["time"] = loaded.time;
+  doc["time_rule"] = std::string(time_rule_name(loaded.time_rule));
   doc["warnings"] = load_warnings(loaded.character);
   doc["skinning"] = std::string(skinning_name(loaded.skinning));
   doc["vertices"] = stats.vertices;
@@ -133,17 +135,45 @@ nlohmann::ordered_json stats_document(const CharacterRequest& options,
   return doc;
 }
 
-nlohmann::ordered_json focus_to_json(const CompareStill& still, glm::dvec3 origin) {
+nlohmann::ordered_json visible_error_to_json(const JointVisibleError& joint,
+                                             const Character& character) {
+  return {{"joint", joint_label(character, joint.node)},
+          {"index", joint.node},
+          {"visible_error", joint.visible_error},
+          {"pixels", joint.pixels},
+          {"pixels_over_5", joint.pixels_over_5},
+          {"pixels_over_15", joint.pixels_over_15},
+          {"pixels_over_90", joint.pixels_over_90}};
+}
+
+nlohmann::ordered_json focus_to_json(const CompareStill& still, const Character& character,
+                                     glm::dvec3 origin) {
   const std::optional<CloseUpFocus>& focus = still.focus;
-  if (!focus) return nullptr;
+  nlohmann::ordered_json candidates = nlohmann::ordered_json::array();
+  for (const JointVisibleError& joint : still.candidates)
+    candidates.push_back(visible_error_to_json(joint, character));
+  if (!focus) {
+    if (still.no_focus_reason.empty() && still.candidates.empty()) return nullptr;  // none asked
+    return {{"joint", nullptr}, {"reason", still.no_focus_reason}, {"candidates", candidates}};
+  }
   const Bounds r{glm::vec3(glm::dvec3(focus->region.lo) + origin),
                  glm::vec3(glm::dvec3(focus->region.hi) + origin)};  // in world space
+  const Camera& close_up = still.close_up->camera;
   nlohmann::ordered_json doc = {
       {"joint", focus->joint},
       {"index", focus->node},
       {"region", {{"lo", {r.lo.x, r.lo.y, r.lo.z}}, {"hi", {r.hi.x, r.hi.y, r.hi.z}}}},
       {"visible_vertices", focus->visible_vertices},
-      {"fov_deg", still.close_up->camera.vertical_fov_deg}};  // of the close-up camera
+      // The close-up's part of the full view's field, [0,1]^2 (x right, y down).
+      {"window",
+       {{"lo", {close_up.window_lo.x, close_up.window_lo.y}},
+        {"hi", {close_up.window_hi.x, close_up.window_hi.y}}}}};
+  if (focus->visible) {
+    doc["visible_error"] = focus->visible->visible_error;
+    doc["pixels_over_5"] = focus->visible->pixels_over_5;
+    doc["pixels_over_15"] = focus->visible->pixels_over_15;
+    doc["pixels_over_90"] = focus->visible->pixels_over_90;
+  }
   // The method that ranks the joints first, then every compared method.
   if (!focus->methods.empty()) {
     doc["method"] = std::string(method_name(focus->methods[0].method));
@@ -156,6 +186,7 @@ nlohmann::ordered_json focus_to_json(const CompareStill& still, glm::dvec3 origi
                                                    {"p95_deg", m.vs_exact.p95_deg},
                                                    {"max_deg", m.vs_exact.max_deg}};
   doc["methods"] = methods;
+  doc["candidates"] = candidates;
   return doc;
 }
 
@@ -170,6 +201,17 @@ nlohmann::ordered_json render_header(const RenderSettings& settings, const std::
           {"spp", settings.spp}};
 }
 
+// Where the still is seen from, when a facing rule chose it (null: --azimuth as given).
+nlohmann::ordered_json facing_to_json(const std::optional<FacingChoice>& facing) {
+  if (!facing) return nullptr;
+  constexpr const char* kRules[] = {"auto", "front", "back", "left", "right"};
+  return {{"rule", kRules[int(facing->rule)]},
+          {"side", facing->side},
+          {"azimuth_deg", facing->azimuth_deg},
+          {"front_azimuth_deg", facing->front_azimuth_deg},
+          {"why", facing->why}};
+}
+
 // The error panels' scale: the one drawn and how it was chosen.
 void add_error_scale(nlohmann::ordered_json& render, const RenderSettings& settings,
                      double error_max_deg) {
@@ -182,7 +224,8 @@ void add_error_scale(nlohmann::ordered_json& render, const RenderSettings& setti
 
 nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                         const CharacterErrorStats& stats, const CompareStill& still,
-                                        const RenderSettings& settings, const std::string& image) {
+                                        const RenderSettings& settings, const std::string& image,
+                                        const std::optional<FacingChoice>& facing) {
   nlohmann::ordered_json doc =
       stats_to_json(loaded, posed, stats, skinning_methods(loaded.skinning));
   nlohmann::ordered_json panels = nlohmann::ordered_json::array();
@@ -192,9 +235,11 @@ nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const Pos
                       {"pixel_max_deg", e.max_deg},
                       {"pixel_mean_deg", e.mean_deg}});
   nlohmann::ordered_json& render = doc["render"] = render_header(settings, image);
+  render["azimuth_deg"] = settings.framing.azimuth_deg;
+  render["facing"] = facing_to_json(facing);
   add_error_scale(render, settings, still.error_max_deg);
   render["error_panels"] = panels;
-  render["focus"] = focus_to_json(still, posed.origin);
+  render["focus"] = focus_to_json(still, loaded.character, posed.origin);
   if (!still.diffs.empty()) {
     nlohmann::ordered_json diffs = nlohmann::ordered_json::array();
     for (const DiffPanelStats& d : still.diffs)
@@ -211,12 +256,14 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& first,
                                                   std::span<const SkinningStats> skinnings,
                                                   const SkinningCompareStill& still,
                                                   const RenderSettings& settings,
-                                                  const std::string& image) {
+                                                  const std::string& image,
+                                                  const std::optional<FacingChoice>& facing) {
   nlohmann::ordered_json doc;
   doc["model"] = first.label;
   doc["source"] = first.character.source;
   doc["animation"] = first.animation_label;
   doc["time"] = first.time;
+  doc["time_rule"] = std::string(time_rule_name(first.time_rule));
   doc["warnings"] = load_warnings(first.character);
   nlohmann::ordered_json names = nlohmann::ordered_json::array();
   for (const SkinningStats& s : skinnings) names.push_back(std::string(skinning_name(s.skinning)));
@@ -243,6 +290,8 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& first,
   nlohmann::ordered_json& render = doc["render"] = render_header(settings, image);
   render["rows"] = skinnings.size();
   render["panels_per_row"] = 3;
+  render["azimuth_deg"] = settings.framing.azimuth_deg;
+  render["facing"] = facing_to_json(facing);
   add_error_scale(render, settings, still.error_max_deg);
   return doc;
 }

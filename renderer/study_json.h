@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "renderer/facing.h"
+
 #include "renderer/figures/compare_still.h"
 #include "renderer/tracing/render_settings.h"
 #include "scenes/character_request.h"
@@ -16,13 +18,13 @@
 
 namespace skinray {
 
-// {"model", "source", "animation", "time", "warnings" (load_warnings), "skinning" ("lbs", "dqs"),
+// {"model", "source", "animation", "time", "time_rule" (worst, bent, given, none), "warnings" (load_warnings), "skinning" ("lbs", "dqs"),
 //  "vertices", "excluded_from_recomputed", "flat_shaded_parts", "flat_shaded_vertices" (left out of
 //  every S), "smooth_missing_normals", "rest_normals" ("authored", "limit"), "limit_surface" (when
 //  the limit surface is built: limit_surface_to_json), "methods": {"<name>": {"vs_exact": S,
 //  "vs_recomputed": S, "vs_limit": S (when the posed character holds the limit normals),
 //  "fallback_vertices": n}}}
-// with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30"},
+// with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30", "over90"},
 // for each method in `methods` (in that order; callers pass skinning_methods(loaded.skinning)).
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                      const CharacterErrorStats& stats,
@@ -55,21 +57,34 @@ nlohmann::ordered_json stats_document(const CharacterRequest& options,
 nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_time,
                                          std::span<const NormalMethod> methods);
 
+// One joint's visible error in a view: {"joint", "index", "visible_error" (degree-pixels above
+// kVisibleErrorFloorDeg), "pixels", "pixels_over_5", "pixels_over_15", "pixels_over_90"}.
+nlohmann::ordered_json visible_error_to_json(const JointVisibleError& joint,
+                                             const Character& character);
+
 // The close-up row's joint, region and errors: {"joint", "index", "region": {"lo", "hi"},
-// "visible_vertices", "fov_deg", "method", "p95_deg", "max_deg", "methods": {"<name>":
-// {"mean_deg", "p95_deg", "max_deg"}}}, or null without close-ups.
-// `origin`: the pose's (PosedCharacter::origin); the region is written in world space.
-nlohmann::ordered_json focus_to_json(const CompareStill& still, glm::dvec3 origin);
+// "visible_vertices", "window": {"lo", "hi"} (the close-up's part of the full view's field,
+// [0,1]^2), "visible_error", "pixels_over_5", "pixels_over_15", "pixels_over_90" (its share of
+// the full view), "method", "p95_deg", "max_deg" (over its visible vertices), "methods":
+// {"<name>": {"mean_deg", "p95_deg", "max_deg"}}, "candidates": [visible_error_to_json of every
+// joint the full view sees, largest first]}; with a focus asked for and none found {"joint":
+// null, "reason", "candidates"}; null without close-ups asked for. `origin`: the pose's
+// (PosedCharacter::origin); the region is written in world space.
+nlohmann::ordered_json focus_to_json(const CompareStill& still, const Character& character,
+                                     glm::dvec3 origin);
 
 // The .json beside a compare still (and the report's compare.json): stats_to_json for every
 // method, plus "render": {"image", "panel_width", "panel_height", "size" ("auto"/"fixed"),
-// "spp", "error_max_deg" (the scale used), "error_max" ("auto" or the number asked for),
+// "spp", "azimuth_deg", "facing" ({"rule" (auto, front, back, left, right), "side", "azimuth_deg",
+// "front_azimuth_deg", "why"}, or null when --azimuth gave the azimuth), "error_max_deg" (the
+// scale used), "error_max" ("auto" or the number asked for),
 // "error_panels": [{"method", "reference" (exact, recomputed, limit), "pixel_max_deg",
 // "pixel_mean_deg"}], "focus" (focus_to_json),
 // and with difference panels "diff_max" and "diff_panels": [{"method", "darkest", "brightest"}]}.
 nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                         const CharacterErrorStats& stats, const CompareStill& still,
-                                        const RenderSettings& settings, const std::string& image);
+                                        const RenderSettings& settings, const std::string& image,
+                                        const std::optional<FacingChoice>& facing = std::nullopt);
 
 // One skinning model's pose and statistics (compare --skinning lbs,dqs); not owned.
 struct SkinningStats {
@@ -79,7 +94,7 @@ struct SkinningStats {
 };
 
 // The .json beside a compare still of several skinning models: "model", "source", "animation",
-// "time", "warnings", "skinning": ["lbs", "dqs"], "skinnings": [stats_to_json of each model with
+// "time", "time_rule", "warnings", "skinning": ["lbs", "dqs"], "skinnings": [stats_to_json of each model with
 // its methods, plus "engine_method", "bounds": {"lo", "hi"} (the posed positions') and
 // "error_panel": {"row", "method", "pixel_max_deg", "pixel_mean_deg"}], and "render": {"image",
 // "panel_width", "panel_height", "size", "spp", "rows", "panels_per_row", "error_max_deg",
@@ -88,6 +103,8 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& loaded,
                                                   std::span<const SkinningStats> skinnings,
                                                   const SkinningCompareStill& still,
                                                   const RenderSettings& settings,
-                                                  const std::string& image);
+                                                  const std::string& image,
+                                                  const std::optional<FacingChoice>& facing =
+                                                      std::nullopt);
 
 }  // namespace skinray

@@ -400,19 +400,20 @@ Character make_figure(std::string name, const std::array<FigureArm, 2>& arms, in
 const glm::vec4 kLeftArmColor(0.80f, 0.42f, 0.30f, 1.0f);   // terracotta
 const glm::vec4 kRightArmColor(0.16f, 0.50f, 0.56f, 1.0f);  // teal
 
-// Held out sideways at shoulder height, the pole a hair from the torso's side, reaching +-x; the
-// elbow bends up in the xy plane, the plane a camera on +z sees.
-FigureArm sideways_arm(std::string side, double bend_degrees, glm::vec4 base_color) {
+// Hanging at the torso's side, the pole a hair from it; the elbow bends forward in the yz plane,
+// so that the inside of the bend faces up and forward, towards a camera on +z above the horizon,
+// with the forearm below its line of sight.
+FigureArm hanging_arm(std::string side, double bend_degrees, glm::vec4 base_color) {
   const double x = side == "left" ? 1.0 : -1.0;  // the character's left is +x facing +z
   const glm::dvec3 shoulder(x * (kTorsoHalfWidth + kCapsuleRadius + kShoulderGap), kShoulderHeight,
                             0.0);
-  // +y to +-x about z; the elbow's +z is then the world's, and a turn about it by the angle on
-  // the left, by minus the angle on the right, lifts the forearm.
+  // +y to -y about z; the elbow's +x is then the world's -x, and a turn about it by minus the
+  // angle takes the forearm (its +y, down) forward to +z.
   return {std::move(side),
           shoulder,
-          glm::angleAxis(glm::radians(-90.0 * x), glm::dvec3(0, 0, 1)),
-          glm::dvec3(0.0, 0.0, 1.0),
-          x * bend_degrees,
+          glm::angleAxis(glm::radians(180.0), glm::dvec3(0, 0, 1)),
+          glm::dvec3(1.0, 0.0, 0.0),
+          -bend_degrees,
           base_color};
 }
 
@@ -420,7 +421,7 @@ FigureArm sideways_arm(std::string side, double bend_degrees, glm::vec4 base_col
 Character make_arms(int resolution, bool bumps) {
   return make_figure(
       "arms",
-      {sideways_arm("left", 120.0, kLeftArmColor), sideways_arm("right", 30.0, kRightArmColor)},
+      {hanging_arm("left", 120.0, kLeftArmColor), hanging_arm("right", 30.0, kRightArmColor)},
       resolution, bumps);
 }
 
@@ -437,7 +438,7 @@ Character make_arms_back(int resolution, bool bumps) {
                        glm::dvec3(1.0, 0.0, 0.0),
                        -120.0,
                        kLeftArmColor};
-  return make_figure("arms-back", {left, sideways_arm("right", 30.0, kRightArmColor)}, resolution,
+  return make_figure("arms-back", {left, hanging_arm("right", 30.0, kRightArmColor)}, resolution,
                      bumps);
 }
 

@@ -12,9 +12,13 @@ glm::vec3 Camera::ray_direction(float u, float v) const {
 PixelRays::PixelRays(const Camera& camera, int width, int height)
     : inv_width_(1.0f / float(width)), inv_height_(1.0f / float(height)) {
   const float half_height = std::tan(glm::radians(camera.vertical_fov_deg) * 0.5f);
-  step_u_ = 2.0f * half_height * camera.aspect * camera.right;
-  step_v_ = -2.0f * half_height * camera.up;
-  corner_ = camera.forward - 0.5f * step_u_ - 0.5f * step_v_;
+  // The whole field's steps, then the window's share of them.
+  const glm::vec3 field_u = 2.0f * half_height * camera.aspect * camera.right;
+  const glm::vec3 field_v = -2.0f * half_height * camera.up;
+  const glm::vec2 lo = camera.window_lo, size = camera.window_hi - camera.window_lo;
+  step_u_ = size.x * field_u;
+  step_v_ = size.y * field_v;
+  corner_ = camera.forward + (lo.x - 0.5f) * field_u + (lo.y - 0.5f) * field_v;
 }
 
 glm::vec3 project_to_pixels(const Camera& camera, glm::vec3 p, int width, int height) {
@@ -25,7 +29,9 @@ glm::vec3 project_to_pixels(const Camera& camera, glm::vec3 p, int width, int he
   const float half_height = std::tan(glm::radians(camera.vertical_fov_deg) * 0.5f);
   const float sx = glm::dot(d, camera.right) / (z * half_height * camera.aspect);
   const float sy = glm::dot(d, camera.up) / (z * half_height);
-  return {(0.5f + 0.5f * sx) * float(width), (0.5f - 0.5f * sy) * float(height), z};
+  const glm::vec2 field(0.5f + 0.5f * sx, 0.5f - 0.5f * sy);  // in the whole field, [0,1]^2
+  const glm::vec2 in_window = (field - camera.window_lo) / (camera.window_hi - camera.window_lo);
+  return {in_window.x * float(width), in_window.y * float(height), z};
 }
 
 CameraAxes camera_axes(const CameraFraming& framing) {

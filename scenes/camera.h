@@ -12,6 +12,11 @@ struct Camera {
   glm::vec3 up{0.0f, 1.0f, 0.0f};        // unit
   float vertical_fov_deg = 30.0f;
   float aspect = 1.0f;  // width / height
+  // The part of the field of view the image shows, in [0,1]^2 coordinates of the whole field
+  // (x right, y down): a close-up is a window of its full view, from the same eye through the
+  // same rays, so that its highlights are the full view's. The whole field by default; `aspect`
+  // stays the whole field's.
+  glm::vec2 window_lo{0.0f}, window_hi{1.0f};
   // Primary ray direction (unit) through the image point (u, v) in [0,1]^2, v down.
   glm::vec3 ray_direction(float u, float v) const;
 };
@@ -31,9 +36,9 @@ class PixelRays {
   float inv_width_, inv_height_;
 };
 
-// Where the point `p` appears in a width x height image of `camera`: (x, y) in the pixel
-// coordinates PixelRays takes ((0, 0) the top-left corner), z its depth along camera.forward
-// (x and y mean nothing when z <= 0: the point is behind the eye).
+// Where the point `p` appears in a width x height image of `camera` (of its window): (x, y) in
+// the pixel coordinates PixelRays takes ((0, 0) the top-left corner), z its depth along
+// camera.forward (x and y mean nothing when z <= 0: the point is behind the eye).
 glm::vec3 project_to_pixels(const Camera& camera, glm::vec3 p, int width, int height);
 
 struct CameraFraming {

@@ -11,6 +11,7 @@
 #include "skinning/base/input_error.h"
 #include "skinning/base/parse_integer.h"
 #include "skinning/posing.h"
+#include "skinning/worst_time.h"
 
 namespace skinray {
 
@@ -19,6 +20,27 @@ GltfLoadOptions gltf_load_options(bool allow_outside_uris, std::size_t max_input
   options.allow_outside_uris = allow_outside_uris;
   options.max_input_bytes = max_input_bytes;
   return options;
+}
+
+std::string_view time_rule_name(TimeRule rule) {
+  switch (rule) {
+    case TimeRule::kWorst: return "worst";
+    case TimeRule::kBent: return "bent";
+    case TimeRule::kGiven: return "given";
+    case TimeRule::kNone: return "none";
+  }
+  return "none";
+}
+
+NormalMethod first_approximation(SkinningModel skinning) {
+  return default_compared_methods(skinning).front();
+}
+
+std::string time_rule_caption(TimeRule rule, SkinningModel skinning) {
+  if (rule == TimeRule::kWorst)
+    return "the worst error of " + std::string(method_name(first_approximation(skinning)));
+  if (rule == TimeRule::kBent) return "the most bent pose";
+  return "";
 }
 
 namespace {
@@ -71,6 +93,7 @@ LoadedCharacter load_character(const CharacterRequest& request) {
   loaded.animation = resolve_animation(character, request.anim);
   if (loaded.animation < 0) {
     loaded.animation_label = "(none)";
+    loaded.time_rule = TimeRule::kNone;
     if (request.time && *request.time != 0.0)
       throw InputError(character.source + ": --time given but there is no animation");
     return loaded;
@@ -92,12 +115,25 @@ LoadedCharacter load_character(const CharacterRequest& request) {
       throw InputError(message.str());
     }
     loaded.time = *request.time;
-  } else if (character.showcase_time && (request.anim.empty() || loaded.animation == 0)) {
-    loaded.time = *character.showcase_time;
+    loaded.time_rule = TimeRule::kGiven;
+  } else if (request.time_rule == TimeRule::kWorst) {
+    loaded.time = animation.start_time();  // resolve_worst_time sets it
+    loaded.time_rule = TimeRule::kWorst;
   } else {
-    loaded.time = most_bent_time(character, loaded.animation);
+    loaded.time_rule = TimeRule::kBent;
+    loaded.time = character.showcase_time && loaded.animation == 0
+                      ? *character.showcase_time
+                      : most_bent_time(character, loaded.animation);
   }
   return loaded;
+}
+
+void resolve_worst_time(LoadedCharacter& loaded, const PreparedCharacter& prepared,
+                        const ParallelRanges& parallel) {
+  if (loaded.time_rule != TimeRule::kWorst) return;
+  loaded.time = worst_error_time(prepared, loaded.animation, first_approximation(loaded.skinning),
+                                 loaded.skinning, parallel)
+                    .time;
 }
 
 }  // namespace skinray

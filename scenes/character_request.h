@@ -12,15 +12,30 @@
 #include "scenes/gltf_loader.h"
 #include "skinning/character.h"
 #include "skinning/normal_methods.h"
+#include "skinning/posing.h"
 #include "skinning/rest_preparation.h"
 
 namespace skinray {
+
+// How a command's time is chosen when none is given (--time worst|bent): the moment of the
+// largest area-weighted error of the first approximation against exact (skinning/worst_time.h),
+// or the most bent pose (skinning/animation.h). kGiven: the seconds given; kNone: no animation.
+enum class TimeRule { kWorst, kBent, kGiven, kNone };
+// "worst", "bent", "given", "none": the JSON's time_rule.
+std::string_view time_rule_name(TimeRule rule);
+// What a caption says of the rule: "the worst error of eq2", "the most bent pose", "" (given or
+// none: the time alone says it).
+std::string time_rule_caption(TimeRule rule, SkinningModel skinning);
+// The method whose error kWorst maximizes: the first compared approximation of `skinning`
+// (eq2 for linear blend skinning, rotation for dual quaternions).
+NormalMethod first_approximation(SkinningModel skinning);
 
 struct CharacterRequest {
   std::string model;                    // glTF path; empty: built-in
   std::string scene;                    // built-in name; empty with no model: the default built-in
   std::string anim;                     // index or name; empty: the first animation
-  std::optional<double> time;           // seconds; none: the character's showcase (most bent) time
+  std::optional<double> time;           // seconds; none: chosen by `time_rule`
+  TimeRule time_rule = TimeRule::kWorst;  // without `time`: kWorst or kBent
   int resolution = 0;                   // built-in tessellation; 0: the default
   bool bumps = false;                   // built-in: with its normal map of bumps
   bool smooth_missing_normals = false;  // glTF primitives without NORMAL: smooth, not flat
@@ -44,17 +59,26 @@ GltfLoadOptions gltf_load_options(bool allow_outside_uris, std::size_t max_input
 struct LoadedCharacter {
   Character character;
   int animation = -1;              // -1: the character has no animation (rest pose)
-  double time = 0.0;               // resolved time in seconds
+  double time = 0.0;               // resolved time in seconds (kWorst: by resolve_worst_time)
+  TimeRule time_rule = TimeRule::kNone;  // what chose `time`
   std::string label;               // "arm", "CesiumMan.glb"
   std::string animation_label;     // "bend", "#0", "(none)"
   PrepareOptions prepare_options;  // for prepare_character (--smooth-missing-normals)
   SkinningModel skinning = SkinningModel::kLinearBlend;  // request.skinning()
 };
 
-// Loads the built-in or the file and resolves the animation and the time. Throws InputError with
-// a clear message (unknown scene, unknown animation, time outside the animation, bad file).
+// Loads the built-in or the file and resolves the animation and the time, but for kWorst, which
+// needs the prepared rest data: resolve_worst_time then sets it (until then `time` is the start
+// of the animation). Throws InputError with a clear message (unknown scene, unknown animation,
+// time outside the animation, bad file).
 // Flat-shaded parts (glTF primitives without NORMAL) get one vertex per triangle corner in
 // `character`, so that texture coordinates and mesh export index the prepared vertices.
 LoadedCharacter load_character(const CharacterRequest& request);
+
+// For loaded.time_rule kWorst: loaded.time = worst_error_time of first_approximation(
+// loaded.skinning) on `prepared` (the loaded character's); nothing for the other rules. Every
+// command that poses calls it once it has prepared the character.
+void resolve_worst_time(LoadedCharacter& loaded, const PreparedCharacter& prepared,
+                        const ParallelRanges& parallel = {});
 
 }  // namespace skinray

@@ -4,6 +4,7 @@ add_library(skinray_skinning
   bone_dual_quaternions.cpp
   joint_error_stats.cpp
   joint_regions.cpp
+  method_agreement.cpp
   animation.cpp
   cpu_features.cpp
   error_over_time.cpp

@@ -18,7 +18,7 @@ AngleErrorStats summarize_angles(std::span<const double> angles_deg) {
   stats.count = angles_deg.size();
   if (angles_deg.empty()) return stats;
   double sum = 0.0, sum2 = 0.0, max = angles_deg.front();
-  std::size_t over5 = 0, over15 = 0, over30 = 0;
+  std::size_t over5 = 0, over15 = 0, over30 = 0, over90 = 0;
   for (double a : angles_deg) {
     sum += a;
     sum2 += a * a;
@@ -26,6 +26,7 @@ AngleErrorStats summarize_angles(std::span<const double> angles_deg) {
     over5 += a > 5.0;
     over15 += a > 15.0;
     over30 += a > 30.0;
+    over90 += a > 90.0;
   }
   const double n = static_cast<double>(angles_deg.size());
   stats.mean_deg = sum / n;
@@ -41,6 +42,7 @@ AngleErrorStats summarize_angles(std::span<const double> angles_deg) {
   stats.over5 = over5 / n;
   stats.over15 = over15 / n;
   stats.over30 = over30 / n;
+  stats.over90 = over90 / n;
   return stats;
 }
 

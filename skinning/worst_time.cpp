@@ -125,7 +125,6 @@ glm::dvec3 front_direction(const Character& character, int animation, double tim
   const glm::dvec3 rest_front(0.0, 0.0, character.front_faces_minus_z ? -1.0 : 1.0);
   // The root of the first skin with joints: its first joint whose parent is outside the skin.
   int root = -1;
-  glm::dmat4 inverse_bind(1.0);
   for (const Skin& skin : character.skins) {
     for (std::size_t i = 0; i < skin.joints.size() && root < 0; ++i) {
       const int joint = skin.joints[i];
@@ -133,7 +132,6 @@ glm::dvec3 front_direction(const Character& character, int animation, double tim
       const int parent = character.nodes[joint].parent;
       if (std::find(skin.joints.begin(), skin.joints.end(), parent) != skin.joints.end()) continue;
       root = joint;
-      if (i < skin.inverse_bind.size()) inverse_bind = skin.inverse_bind[i];
     }
     if (!skin.joints.empty()) break;
   }
@@ -143,11 +141,15 @@ glm::dvec3 front_direction(const Character& character, int animation, double tim
       sample_local_transforms(character, animation, time);
     return rest_front;
   }
-  // The bone matrix as posing builds it (sample_frame_pose), in double.
-  const glm::dmat4 bone =
-      world_matrices(character, sample_local_transforms(character, animation, time))[root] *
-      inverse_bind;
-  const glm::dvec3 turned = glm::dmat3(bone) * rest_front;
+  // The root's motion from the rest pose, where the asset faces rest_front as drawn: its world
+  // matrix at `time` after the inverse of its rest one (the inverse bind matrix would measure
+  // from the bind pose instead, which a Z-up export or a bind pose other than the rest turns).
+  const glm::dmat3 at_time(
+      world_matrices(character, sample_local_transforms(character, animation, time))[root]);
+  const glm::dmat3 at_rest(world_matrices(character, sample_local_transforms(character, -1, 0.0))[root]);
+  const double det = glm::determinant(at_rest);
+  if (!std::isfinite(det) || std::abs(det) < 1e-12) return rest_front;
+  const glm::dvec3 turned = at_time * glm::inverse(at_rest) * rest_front;
   const double length = glm::length(turned);
   if (!(length > 0.0)) return rest_front;  // a bone scaled to nothing (or not finite)
   const glm::dvec3 horizontal(turned.x / length, 0.0, turned.z / length);

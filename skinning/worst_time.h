@@ -66,12 +66,14 @@ WorstTime worst_error_time(const PreparedCharacter& prepared, int animation, Nor
                            const WorstTimeSearch& search = {});
 
 // The unit horizontal (y = 0) world direction the character's front faces at `time` of
-// `animation` (-1: rest): the rest front (glTF's +Z, or -Z when front_faces_minus_z) turned by
-// the skeleton root's bone matrix B = world(root) * inverse_bind(root), its 3x3 applied to the
-// rest front, normalized, projected on the XZ plane and normalized again. The root is that of
-// the first skin with joints: its first joint whose parent is not one of the skin's joints.
-// B is the root's motion from its bind pose, so the yaw is relative to the bind pose: a Z-up
-// export whose root is rotated -90 degrees about X at rest still faces the rest front there.
+// `animation` (-1: rest): the rest front (glTF's +Z, or -Z when front_faces_minus_z: how the
+// asset faces as drawn at rest) turned by the skeleton root's motion from its rest pose,
+// M = world(root, time) * inverse(world(root, rest)), its 3x3 applied to the rest front,
+// normalized, projected on the XZ plane and normalized again. The root is that of the first skin
+// with joints: its first joint whose parent is not one of the skin's joints. Measured from the
+// rest pose, not the bind pose (the inverse bind matrix): a Z-up export whose root is rotated
+// -90 degrees about X at rest, or whose bind pose is not its rest pose, faces the rest front at
+// rest.
 // The rest front when there is no skin, or when the turned front is within 1e-3 of vertical
 // (the root pitched straight up or down: no yaw to speak of). Throws InputError for an
 // animation that does not exist.

@@ -1,6 +1,8 @@
 #include "renderer/cli/character_options.h"
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <limits>
 #include <string>
@@ -35,9 +37,29 @@ void add_character_options(CLI::App& command, CharacterRequest& options, bool wi
   command.add_option("--anim", options.anim, "animation index or name (default: the first)");
   if (with_time)
     command
-        .add_option("--time", options.time,
-                    "seconds into the animation (default: the most bent pose)")
-        ->check(CLI::Range(-1e9, 1e9));
+        .add_option_function<std::string>(
+            "--time",
+            [&options](const std::string& text) {
+              options.time.reset();
+              if (text == "worst") {
+                options.time_rule = TimeRule::kWorst;
+              } else if (text == "bent") {
+                options.time_rule = TimeRule::kBent;
+              } else {
+                char* end = nullptr;
+                const double seconds = std::strtod(text.c_str(), &end);
+                if (text.empty() || *end != '\0' || !std::isfinite(seconds) ||
+                    std::abs(seconds) > 1e9)
+                  throw CLI::ValidationError(
+                      "--time", "'" + printable(text) +
+                                    "': expected worst, bent or seconds (a number within 1e9)");
+                options.time = seconds;
+              }
+            },
+            "seconds into the animation, or worst (default: the time of the largest "
+            "area-weighted error of the first approximation against exact, eq2 or rotation, "
+            "searched over the clip) or bent (the most bent pose)")
+        ->type_name("worst|bent|SECONDS");
   add_smooth_missing_normals_flag(command, options.smooth_missing_normals);
   add_model_load_options(command, options.allow_outside_uris, options.max_input_bytes);
   command

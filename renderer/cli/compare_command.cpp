@@ -31,6 +31,7 @@ struct CompareCommand {
   ProcessOptions process;
   std::vector<std::string> methods;  // added to eq2 and eq3
   std::string focus = "auto";        // auto, none or a joint name
+  std::string facing;                // StudyRequest::facing (add_render_options)
   std::string output = "compare.png";
   bool diff = false;  // --diff: the luminance difference panels
   bool quiet = false;
@@ -68,6 +69,7 @@ void run_compare_skinnings(const CompareCommand& options) {
                      .error_panels = rows,
                      .max_memory_bytes = options.process.max_memory_bytes(),
                      .stats = true,
+                     .facing = options.facing,
                      .on_loaded = load_warning_printer(options.quiet)});
   std::vector<SkinningRowInput> inputs;
   std::vector<SkinningStats> per_model;
@@ -80,7 +82,8 @@ void run_compare_skinnings(const CompareCommand& options) {
       render_skinning_compare_still(inputs, study.view(), study.title(), study.settings());
   check_not_blank(still.hit_samples, loaded.character.source);
   const std::string json_text =
-      compare_skinnings_document(loaded, per_model, still, study.settings(), image_path.string())
+      compare_skinnings_document(loaded, per_model, still, study.settings(), image_path.string(),
+                                 study.facing())
           .dump(2) +
       "\n";
   const double before_write = timer.seconds();
@@ -132,6 +135,7 @@ void run_compare(const CompareCommand& options) {
        .max_memory_bytes = options.process.max_memory_bytes(),
        .stats = true,
        .focus = options.focus,
+       .facing = options.facing,
        .on_loaded = load_warning_printer(options.quiet)});
   const FocusRequest& focus = study.focus();
   const StudyPose& pose = study.pose();
@@ -141,7 +145,8 @@ void run_compare(const CompareCommand& options) {
       {.diff = options.diff, .focus = focus, .skinning = skinning, .reference = reference.method});
   check_not_blank(still.hit_samples, study.loaded().character.source);
   const std::string json_text = compare_document(study.loaded(), pose.posed, stats, still,
-                                                 study.settings(), image_path.string())
+                                                 study.settings(), image_path.string(),
+                                                 study.facing())
                                     .dump(2) +
                                 "\n";
   const double before_write = timer.seconds();
@@ -162,6 +167,10 @@ void run_compare(const CompareCommand& options) {
   if (stats.has_limit && stats.limit.excluded() > 0)
     std::printf("  limit surface: %zu vertices left out (creases, non-manifold, degenerate)\n",
                 stats.limit.excluded());
+  if (study.facing())
+    std::printf("  seen from: %s, azimuth %.1f deg (%s)\n", study.facing()->side.c_str(),
+                study.facing()->azimuth_deg, study.facing()->why.c_str());
+  if (!still.no_focus_reason.empty()) std::printf("  %s\n", still.no_focus_reason.c_str());
   if (still.focus)
     std::printf("  close-up: %s, %zu visible vertices%s\n", still.focus->joint.c_str(),
                 still.focus->visible_vertices,
@@ -199,7 +208,7 @@ void add_compare_command(CLI::App& app) {
                     "also, per compared method, its shaded image's luminance (Rec. 709) minus "
                     "exact's: blue darker, red brighter, on a symmetric scale of its own (the "
                     "99th percentile of |difference| rounded up to a 1-2-5 step)");
-  add_render_options(*command, options->settings, options->process);
+  add_render_options(*command, options->settings, options->process, &options->facing);
   command->callback([options] { run_compare(*options); });
 }
 

@@ -79,11 +79,12 @@ void run_pose(const PoseOptions& options) {
   CharacterRequest character_options = options.character;
   character_options.textures = false;  // a mesh file holds no texture: none is decoded
   character_options.all_tangents = options.tangents;
-  const LoadedCharacter loaded = load_character(character_options);
+  LoadedCharacter loaded = load_character(character_options);
   print_load_warnings(loaded, options.quiet);
   const Character& character = loaded.character;
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   if (options.rest) return write_rest_pose(options, loaded, prepared);
+  resolve_worst_time(loaded, prepared, tbb_ranges());
   const std::array<NormalMethod, 1> methods = {method};
   const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods,
                                        tbb_ranges(), skinning, options.tangents);

@@ -27,7 +27,8 @@ struct RenderCommand {
   std::string method = "exact";
   std::string view = "shaded";
   std::string output;
-  bool bare = false;  // error view without caption and colour bar
+  std::string facing;  // StudyRequest::facing (add_render_options)
+  bool bare = false;   // error view without caption and colour bar
   bool quiet = false;
 };
 
@@ -50,6 +51,7 @@ void run_render(const RenderCommand& options) {
                      .panels = 1,
                      .error_panels = error_view ? 1 : 0,
                      .max_memory_bytes = options.process.max_memory_bytes(),
+                     .facing = options.facing,
                      .on_loaded = load_warning_printer(options.quiet)});
   const RenderSettings& settings = study.settings();
   const PanelSpec spec{error_view ? PanelSpec::Kind::kError : PanelSpec::Kind::kShaded, method,
@@ -110,7 +112,7 @@ void add_render_command(CLI::App& app) {
                     "labelled colour bar that are otherwise added below it");
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->required();
-  add_render_options(*command, options->settings, options->process);
+  add_render_options(*command, options->settings, options->process, &options->facing);
   command->callback([options] { run_render(*options); });
 }
 

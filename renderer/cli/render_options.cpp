@@ -25,7 +25,8 @@ CLI::Validator finite_number() {
       "");
 }
 
-void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOptions& process) {
+void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOptions& process,
+                        std::string* facing) {
   // The command line's defaults: the panel follows the figure, the error scale the errors.
   settings.auto_size = true;
   settings.auto_error_max = true;
@@ -41,12 +42,31 @@ void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOpti
   command.add_option("--spp", settings.spp, "samples per pixel (stratified, jittered)")
       ->check(CLI::Range(1, 1024))
       ->capture_default_str();
-  command
-      .add_option("--azimuth", settings.framing.azimuth_deg,
-                  "camera angle around +Y in degrees (0 looks along -Z)")
-      ->check(finite_number())
-      ->check(CLI::Range(-1e6, 1e6))
-      ->capture_default_str();
+  CLI::Option* azimuth =
+      command
+          .add_option("--azimuth", settings.framing.azimuth_deg,
+                      facing ? "camera angle around +Y in degrees (0 looks along -Z), instead of "
+                               "--facing"
+                             : "camera angle around +Y in degrees (0 looks along -Z)")
+          ->check(finite_number())
+          ->check(CLI::Range(-1e6, 1e6));
+  if (facing) {
+    *facing = "auto";
+    CLI::Option* side =
+        command
+            .add_option("--facing", *facing,
+                        "where the still is seen from: auto (the character's front, glTF's +Z "
+                        "turned by its root's yaw, unless the joint with the worst visible error "
+                        "is hidden from it: then the one of 8 sides that shows it most), front, "
+                        "back, left or right")
+            ->type_name("auto|front|back|left|right")
+            ->check(CLI::IsMember({"auto", "front", "back", "left", "right"}))
+            ->capture_default_str();
+    azimuth->excludes(side);
+    azimuth->each([facing](const std::string&) { facing->clear(); });
+  } else {
+    azimuth->capture_default_str();
+  }
   command
       .add_option("--elevation", settings.framing.elevation_deg,
                   "camera angle above the horizon in degrees")

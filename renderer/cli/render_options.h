@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <string>
 
 #include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
@@ -24,7 +25,10 @@ struct ProcessOptions {
 // --shininess, --background R,G,B and --error-max to `command`, writing into `settings` (which
 // holds the defaults shown in --help), and the process options (add_process_options). Sets
 // settings.auto_size (until --size) and settings.auto_error_max (until --error-max NUMBER).
-void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOptions& process);
+// With `facing` (a still's commands), also --facing into *facing (default auto), which --azimuth
+// excludes and empties (StudyRequest::facing: the azimuth as given).
+void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOptions& process,
+                        std::string* facing = nullptr);
 
 // Adds --threads and --max-memory-mb.
 void add_process_options(CLI::App& command, ProcessOptions& process);

@@ -59,7 +59,8 @@ void add_report_command(CLI::App& app) {
       ->add_option("--turntable-size", options->turntable_size,
                    "panel size of the turntable GIF, WxH")
       ->capture_default_str();
-  add_render_options(*command, options->request.settings, options->process);
+  add_render_options(*command, options->request.settings, options->process,
+                     &options->request.facing);
   command->callback([options] { run_report(*options); });
 }
 

@@ -99,13 +99,14 @@ void print_over_time(const std::vector<TimeErrorStats>& over_time,
 void print_table(const char* title, const std::array<AngleErrorStats, kMethodCount>& stats,
                  std::span<const NormalMethod> methods) {
   std::printf("\n%s\n", title);
-  std::printf("  %-11s %9s %9s %9s %9s %7s %7s %7s\n", "method", "mean", "rms", "p95", "max", ">5",
-              ">15", ">30");
+  std::printf("  %-11s %9s %9s %9s %9s %7s %7s %7s %7s\n", "method", "mean", "rms", "p95", "max",
+              ">5", ">15", ">30", ">90");
   for (NormalMethod method : methods) {
     const AngleErrorStats& s = stats[method_index(method)];
-    std::printf("  %-11s %9.4f %9.4f %9.4f %9.4f %6.2f%% %6.2f%% %6.2f%%\n",
+    std::printf("  %-11s %9.4f %9.4f %9.4f %9.4f %6.2f%% %6.2f%% %6.2f%% %6.2f%%\n",
                 std::string(method_name(method)).c_str(), s.mean_deg, s.rms_deg, s.p95_deg,
-                s.max_deg, 100.0 * s.over5, 100.0 * s.over15, 100.0 * s.over30);
+                s.max_deg, 100.0 * s.over5, 100.0 * s.over15, 100.0 * s.over30,
+                100.0 * s.over90);
   }
 }
 
@@ -126,13 +127,14 @@ void run_stats(const StatsOptions& options) {
   // stats draws nothing: only the normal maps are decoded (mapped.<m>.vs_exact samples them).
   character_options.base_color_textures = false;
   character_options.all_tangents = options.tangents;
-  const LoadedCharacter loaded = load_character(character_options);
+  LoadedCharacter loaded = load_character(character_options);
   print_load_warnings(loaded, options.quiet);
   const Character& character = loaded.character;
   if (options.over_time > 0 && loaded.animation < 0)
     throw InputError("--over-time: '" + loaded.label + "' has no animation (rest pose only)");
   const PreparedCharacter prepared = prepare_for_reference(loaded, reference);
   prepared.check_has_triangles();  // no 0.0000-degree statistics of nothing
+  resolve_worst_time(loaded, prepared, tbb_ranges());
   const PosedCharacter posed =
       pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(methods, reference),
               tbb_ranges(), skinning, /*tangents=*/true);
@@ -268,7 +270,7 @@ void add_stats_command(CLI::App& app) {
       "methods.<method>.vs_exact|vs_recomputed|vs_limit (the skinning's methods; "
       "vs_limit and limit_surface when the limit surface is built: --reference limit "
       "or --rest-normals limit)."
-      "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30}, vertices, "
+      "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30, over90}, vertices, "
       "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
       "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals, rest_normals; with "
       "--by-joint joints[] {name, index, vertices, methods.<method>.vs_exact|"

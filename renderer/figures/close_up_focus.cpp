@@ -1,7 +1,10 @@
 #include "renderer/figures/close_up_focus.h"
 
 #include <algorithm>
-#include <map>
+#include <cstdio>
+#include <utility>
+
+#include "renderer/figures/close_up_view.h"
 
 #include "skinning/base/input_error.h"
 #include "skinning/joint_regions.h"
@@ -9,17 +12,6 @@
 namespace skinray {
 
 namespace {
-
-// The region's margin: a twentieth of its own diagonal on every side, and at least a fiftieth
-// of the character's, so that a joint seen at a few vertices still gets some surroundings.
-Bounds grown_region(const Bounds& vertices, const Bounds& character) {
-  const float pad =
-      std::max(0.05f * glm::length(vertices.extent()), 0.02f * glm::length(character.extent()));
-  Bounds region = vertices;
-  region.lo -= glm::vec3(pad);
-  region.hi += glm::vec3(pad);
-  return region;
-}
 
 // Per joint: where its vertices are, visible or not, and the visible ones' errors per method.
 struct JointVertices {
@@ -55,24 +47,46 @@ int find_focus_joint(const PreparedCharacter& prepared, const std::string& name)
                    "' to focus on; the joints are: " + (listed.empty() ? "(none)" : listed));
 }
 
-std::optional<CloseUpFocus> choose_focus(const PreparedCharacter& prepared,
-                                         const PosedCharacter& posed,
-                                         const VisibleVertices& visible,
-                                         const FocusRequest& request,
-                                         std::span<const NormalMethod> methods) {
-  if (request.kind == FocusRequest::Kind::kNone) return std::nullopt;
+FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter& posed,
+                         const VisibleVertices& visible,
+                         std::vector<JointVisibleError> candidates, const FocusRequest& request,
+                         std::span<const NormalMethod> methods, double figure_pixels,
+                         const Camera& camera, int width, int height) {
+  FocusChoice choice;
+  choice.candidates = std::move(candidates);
+  if (request.kind == FocusRequest::Kind::kNone) return choice;
+  int node = request.node;
+  if (request.kind == FocusRequest::Kind::kAuto) {
+    const double min_pixels = kMinFocusShare * figure_pixels;
+    node = -1;
+    for (const JointVisibleError& joint : choice.candidates)
+      if (joint.visible_error > 0.0 && joint.pixels >= min_pixels) {
+        node = joint.node;
+        break;
+      }
+    if (node < 0) {
+      char reason[160];
+      std::snprintf(reason, sizeof reason,
+                    "no close-up: no joint covering %.1f%% of the figure shows more than %g degrees "
+                    "of error",
+                    100.0 * kMinFocusShare, kVisibleErrorFloorDeg);
+      choice.no_focus_reason = reason;
+      return choice;
+    }
+  }
+
+  // The joint's vertices: where they are, visible or not, and the visible ones' errors.
   const std::vector<std::vector<int>> owners = dominant_joint_nodes(prepared);
-  std::map<int, JointVertices> joints;
+  JointVertices joint;
+  joint.angles.resize(methods.size());
+  bool any = false;
   for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
     if (prepared.parts[p].flat_shaded) continue;
     const PosedPart& part = posed.parts[p];
     const Vec3Soa& exact = part.normals[method_index(NormalMethod::kExact)];
     for (std::size_t v = 0; v < owners[p].size(); ++v) {
-      const int node = owners[p][v];
-      if (node < 0 || (request.kind == FocusRequest::Kind::kJoint && node != request.node))
-        continue;
-      JointVertices& joint = joints[node];
-      joint.angles.resize(methods.size());
+      if (owners[p][v] != node) continue;
+      any = true;
       const glm::vec3 position = part.positions[v];
       joint.all.extend(position);
       if (!visible.visible(p, v)) continue;
@@ -83,35 +97,30 @@ std::optional<CloseUpFocus> choose_focus(const PreparedCharacter& prepared,
             glm::dvec3(part.normals[method_index(methods[m])][v]), glm::dvec3(exact[v])));
     }
   }
-
-  auto focus_on = [&](int node, const JointVertices& joint) {
-    CloseUpFocus focus;
-    focus.node = node;
-    focus.joint = joint_label(*prepared.character, node);
-    focus.region = grown_region(joint.visible_count ? joint.visible : joint.all, posed.bounds);
-    focus.visible_vertices = joint.visible_count;
-    for (std::size_t m = 0; m < methods.size(); ++m)
-      focus.methods.push_back({methods[m], summarize_angles(joint.angles[m])});
-    return focus;
-  };
-  if (request.kind == FocusRequest::Kind::kJoint) {
-    const auto joint = joints.find(request.node);
-    if (joint == joints.end())
-      throw InputError(prepared.character->name + ": joint node " + std::to_string(request.node) +
-                       " has no vertices of a smooth part to focus on");
-    return focus_on(joint->first, joint->second);
+  if (!any)
+    throw InputError(prepared.character->name + ": joint node " + std::to_string(node) +
+                     " has no vertices of a smooth part to focus on");
+  CloseUpFocus& focus = choice.focus.emplace();
+  focus.node = node;
+  focus.joint = joint_label(*prepared.character, node);
+  focus.region = joint.visible_count ? joint.visible : joint.all;
+  focus.visible_vertices = joint.visible_count;
+  for (std::size_t m = 0; m < methods.size(); ++m)
+    focus.methods.push_back({methods[m], summarize_angles(joint.angles[m])});
+  for (const JointVisibleError& seen : choice.candidates)
+    if (seen.node == node) focus.visible = seen;
+  if (focus.visible && focus.visible->error_lo != focus.visible->error_hi) {
+    focus.screen_lo = focus.visible->error_lo, focus.screen_hi = focus.visible->error_hi;
+  } else if (focus.visible) {
+    focus.screen_lo = focus.visible->lo, focus.screen_hi = focus.visible->hi;
+  } else if (const std::optional<PanelRect> shown =
+                 region_on_image(camera, focus.region, width, height)) {
+    focus.screen_lo = {float(shown->x), float(shown->y)};
+    focus.screen_hi = {float(shown->x + shown->width), float(shown->y + shown->height)};
+  } else {
+    focus.screen_lo = {0.0f, 0.0f}, focus.screen_hi = {float(width), float(height)};
   }
-  // kAuto: the largest p95 of the first method; on a tie the first joint in node order.
-  const JointVertices* best = nullptr;
-  int best_node = -1;
-  double best_p95 = -1.0;
-  for (const auto& [node, joint] : joints) {
-    if (joint.visible_count == 0) continue;
-    const double p95 = methods.empty() ? 0.0 : summarize_angles(joint.angles[0]).p95_deg;
-    if (p95 > best_p95) best = &joint, best_node = node, best_p95 = p95;
-  }
-  if (!best) return std::nullopt;
-  return focus_on(best_node, *best);
+  return choice;
 }
 
 }  // namespace skinray

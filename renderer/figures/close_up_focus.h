@@ -1,6 +1,7 @@
-// What the close-up row of a comparison still looks at (compare --focus): a joint's vertices as
-// the full view sees them, the box around them, and their errors. A vertex belongs to the joint
-// of its largest weight (skinning/joint_regions.h).
+// What the close-up row of a comparison still looks at (compare --focus): the joint that puts
+// the most error on screen in the full view (renderer/tracing/visible_error.h), the pixels it
+// covers there, its visible vertices and their errors. A vertex belongs to the joint of its
+// largest weight (skinning/joint_regions.h).
 #pragma once
 
 #include <cstddef>
@@ -9,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "renderer/tracing/visible_error.h"
 #include "renderer/tracing/visible_vertices.h"
+#include "scenes/camera.h"
 #include "skinning/angle_error.h"
 #include "skinning/base/bounds.h"
 #include "skinning/posing.h"
@@ -19,12 +22,17 @@ namespace skinray {
 struct FocusRequest {
   enum class Kind {
     kNone,   // no close-ups
-    kAuto,   // the joint whose visible vertices have the largest p95 error of the first method
+    kAuto,   // the joint with the largest visible error of the first method (visible_error.h)
+             // among those covering at least kMinFocusShare of the figure
     kJoint,  // the joint `node`
   };
   Kind kind = Kind::kNone;
   int node = -1;  // kJoint: a node find_focus_joint accepts
 };
+
+// kAuto leaves out a joint that covers less than this share of the figure's pixels (those where
+// the full view hits the character): a few pixels are no close-up.
+inline constexpr double kMinFocusShare = 0.005;
 
 // One method's error against exact over the focus joint's visible vertices.
 struct FocusMethodStats {
@@ -36,8 +44,14 @@ struct CloseUpFocus {
   int node = -1;      // into Character::nodes
   std::string joint;  // joint_label of node
   // The posed bounds of the joint's visible vertices (all its vertices when none is visible),
-  // grown by a margin: what the close-up frames and the full view marks.
+  // relative to PosedCharacter::origin.
   Bounds region;
+  // What the close-up must show, in the full view's pixel coordinates: the pixels where the
+  // joint's error is above the floor, else those it covers, or (not seen) its region's
+  // projection.
+  glm::vec2 screen_lo{0.0f}, screen_hi{0.0f};
+  // Its share of the full view's visible error; none when the view does not see it.
+  std::optional<JointVisibleError> visible;
   std::size_t visible_vertices = 0;
   std::vector<FocusMethodStats> methods;  // per compared method, in the order given
 };
@@ -50,14 +64,28 @@ std::vector<int> focus_joints(const PreparedCharacter& prepared);
 // naming the character and listing the joints for any other name.
 int find_focus_joint(const PreparedCharacter& prepared, const std::string& name);
 
-// The focus for `request` (none for kNone, or for kAuto when no vertex of a smooth part is
-// visible). `methods`: the compared methods, the first of which ranks the joints for kAuto.
-// Flat-shaded parts are left out, as in the error statistics: every method gives their face
-// normal. `posed` must hold exact's normals and each method's.
-std::optional<CloseUpFocus> choose_focus(const PreparedCharacter& prepared,
-                                         const PosedCharacter& posed,
-                                         const VisibleVertices& visible,
-                                         const FocusRequest& request,
-                                         std::span<const NormalMethod> methods);
+// The focus of a still and the joints it was chosen from.
+struct FocusChoice {
+  // Every joint of a smooth part the full view sees, the largest visible error first (of the
+  // first compared method): what kAuto ranks.
+  std::vector<JointVisibleError> candidates;
+  std::optional<CloseUpFocus> focus;  // none: no close-up row
+  // Without a focus for kAuto: why ("no joint shows more than 2 degrees of error").
+  std::string no_focus_reason;
+};
+
+// The focus for `request`: none for kNone; for kAuto the first of `candidates` (VisibleErrorTally::
+// ranked of the first method over the full view) that covers at least kMinFocusShare of
+// `figure_pixels` (the full view's pixels that hit the character) and has a visible error, else
+// none (with the reason); for kJoint
+// that joint, seen or not. `methods`: the compared methods (their statistics over the joint's
+// visible vertices). Flat-shaded parts are left out, as in the error statistics: every method
+// gives their face normal. `posed` must hold exact's normals and each method's; `camera` is the
+// full view's, of width x height pixels.
+FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter& posed,
+                         const VisibleVertices& visible,
+                         std::vector<JointVisibleError> candidates, const FocusRequest& request,
+                         std::span<const NormalMethod> methods, double figure_pixels,
+                         const Camera& camera, int width, int height);
 
 }  // namespace skinray

@@ -19,29 +19,46 @@ std::array<glm::vec3, 8> corners(const Bounds& box) {
 
 }  // namespace
 
-FrameView close_up_view(const FrameView& full, const Bounds& region, float margin) {
-  FrameView view = full;  // the lights, unchanged
-  Camera& camera = view.camera;
-  const glm::vec3 to_center = region.center() - camera.position;
-  if (glm::length(to_center) <= 0.0f) return full;
-  camera.forward = glm::normalize(to_center);
-  // Upright as frame_camera makes it, unless looking (nearly) straight up or down.
-  const glm::vec3 right = glm::cross(camera.forward, glm::vec3(0.0f, 1.0f, 0.0f));
-  camera.right = glm::length(right) > 1e-4f ? glm::normalize(right) : full.camera.right;
-  camera.up = glm::cross(camera.right, camera.forward);
+CloseUpFrame close_up_frame(const FrameView& full, int width, int height, glm::vec2 lo,
+                            glm::vec2 hi, float margin) {
+  const glm::vec2 full_size{float(width), float(height)};
+  const float larger = std::max(full_size.x, full_size.y);
+  const glm::vec2 center = 0.5f * (lo + hi);
+  glm::vec2 size = glm::max(hi - lo, glm::vec2(0.0f)) * std::max(margin, 1.0f) +
+                   glm::vec2(larger / 20.0f);  // a fortieth on each side
+  size = glm::max(size, glm::vec2(larger / 16.0f));
 
-  // tan(half fov) must hold |y| / z and |x| / (z aspect) of every corner, times the margin.
-  float needed = 0.0f;
-  for (const glm::vec3& p : corners(region)) {
-    const glm::vec3 d = p - camera.position;
-    const float z = glm::dot(d, camera.forward);
-    if (z <= 0.0f) return full;  // the eye is inside (or beside) the box: keep the full view
-    needed = std::max({needed, std::abs(glm::dot(d, camera.up)) / z,
-                       std::abs(glm::dot(d, camera.right)) / (z * camera.aspect)});
-  }
-  const float fov = 2.0f * glm::degrees(std::atan(needed * std::max(margin, 1.0f)));
-  camera.vertical_fov_deg = std::clamp(fov, 0.01f, full.camera.vertical_fov_deg);
-  return view;
+  CloseUpFrame frame;
+  frame.width = width;
+  const float shaped = float(width) * size.y / size.x;  // the height at the rectangle's shape
+  frame.height = int(std::lround(
+      std::clamp(shaped, std::min(float(width) / 3.0f, full_size.y), full_size.y)));
+  frame.height = std::max(frame.height, 1);
+  // Widen or heighten to the panel's shape, never shrink: nothing asked for is cut off.
+  const float panel_aspect = float(frame.width) / float(frame.height);
+  if (size.x / size.y < panel_aspect)
+    size.x = size.y * panel_aspect;
+  else
+    size.y = size.x / panel_aspect;
+  glm::vec2 corner = center - 0.5f * size;
+  for (int axis = 0; axis < 2; ++axis)  // inside the full view where it fits
+    if (size[axis] <= full_size[axis])
+      corner[axis] = std::clamp(corner[axis], 0.0f, full_size[axis] - size[axis]);
+  // Whole pixels of the full view: the outline drawn there is exactly the window.
+  const int x0 = int(std::floor(corner.x)), y0 = int(std::floor(corner.y));
+  const int x1 = std::max(x0 + 1, int(std::ceil(corner.x + size.x)));
+  const int y1 = std::max(y0 + 1, int(std::ceil(corner.y + size.y)));
+  frame.mark = PanelRect{x0, y0, x1 - x0, y1 - y0};
+  // The snapped window's own shape, so that the close-up is not stretched by the rounding.
+  frame.height =
+      std::max(1, int(std::lround(float(width) * float(frame.mark.height) / float(frame.mark.width))));
+
+  frame.view = full;  // the eye, the axes and the lights, unchanged
+  const Camera& outer = full.camera;
+  const glm::vec2 outer_size = outer.window_hi - outer.window_lo;
+  frame.view.camera.window_lo = outer.window_lo + glm::vec2(float(x0), float(y0)) / full_size * outer_size;
+  frame.view.camera.window_hi = outer.window_lo + glm::vec2(float(x1), float(y1)) / full_size * outer_size;
+  return frame;
 }
 
 std::optional<PanelRect> region_on_image(const Camera& camera, const Bounds& region, int width,

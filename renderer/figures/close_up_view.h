@@ -1,7 +1,7 @@
-// The close-up of a region seen from the full view's eye: the camera stays where it is and turns
-// to the region's centre with a narrower field of view; the lights stay those of the full view.
-// View and light vectors at every surface point are unchanged, so a close-up shows the full
-// view's highlights larger, not new ones.
+// The close-up of a region seen from the full view's eye: a window of the full view's field
+// (Camera::window_lo, window_hi), so that every close-up pixel's ray is a ray of the full view,
+// and the lights of the full view. View and light vectors at every surface point are unchanged:
+// a close-up shows the full view's highlights larger, not new ones.
 #pragma once
 
 #include <optional>
@@ -12,10 +12,25 @@
 
 namespace skinray {
 
-// `full`'s camera position, aspect and lights; forward to region.center(); the vertical field
-// of view the smallest that holds the region's box shrunk by `margin` (> 1 leaves room, as
-// CameraFraming::margin), never wider than full's (nor when the eye is inside the box).
-FrameView close_up_view(const FrameView& full, const Bounds& region, float margin);
+// A close-up's camera and panel.
+struct CloseUpFrame {
+  FrameView view;             // the full view with its camera's window narrowed
+  int width = 0, height = 0;  // the close-up panel's pixels
+  // The window in the full view's pixels: exactly what the close-up shows, and what the full
+  // row outlines.
+  PanelRect mark;
+};
+
+// The close-up of what covers the pixels [lo, hi) of the full view's width x height image: that
+// rectangle grown about its centre by `margin` (> 1 leaves room, as CameraFraming::margin) and
+// by at least a fortieth of the full view's larger side, no smaller than a sixteenth of it (a
+// few pixels are not magnified without end); then a panel of the full view's width whose height
+// follows the rectangle's shape (from a third of the width, a landscape strip, up to the full
+// view's height), the rectangle widened or heightened to the panel's shape, moved inside the
+// full view where it fits, and snapped to whole pixels of the full view. The window is of the
+// full camera's own window, so a close-up of a close-up works too.
+CloseUpFrame close_up_frame(const FrameView& full, int width, int height, glm::vec2 lo,
+                            glm::vec2 hi, float margin);
 
 // The pixels of a width x height image of `camera` that the region's box covers (the bounds of
 // its eight corners' projections), clipped to the image; none when a corner is behind the eye

@@ -82,12 +82,16 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
   if (rows.empty()) throw std::invalid_argument("compose_layout: no panels");
   for (const LayoutRow& row : rows)
     if (row.panels.empty()) throw std::invalid_argument("compose_layout: no panels");
+  // One width for every panel, so that the rows' columns line up; one height per row (a
+  // close-up row takes its region's shape). The text is sized by the first row.
   const int w = rows[0].panels[0].image->width, h = rows[0].panels[0].image->height;
   int n = 0;  // panels of the widest row
+  std::vector<int> row_height;
   for (const LayoutRow& row : rows) {
     n = std::max(n, int(row.panels.size()));
+    row_height.push_back(row.panels[0].image->height);
     for (const LayoutPanel& panel : row.panels)
-      if (panel.image->width != w || panel.image->height != h)
+      if (panel.image->width != w || panel.image->height != row_height.back())
         throw std::invalid_argument("compose_layout: panels differ in size");
   }
 
@@ -124,7 +128,7 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
   const int bar_band = bars.empty() ? 0 : font * 4;
   int height = title_band + bar_band;
   for (std::size_t r = 0; r < rows.size(); ++r)
-    height += (rows[r].heading.empty() ? 0 : heading_band) + h + caption_band(r);
+    height += (rows[r].heading.empty() ? 0 : heading_band) + row_height[r] + caption_band(r);
 
   CompareLayout layout;
   layout.image = Image(width, height, kCanvas);
@@ -141,15 +145,16 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
                   TextAlign::kLeft);
       top += heading_band;
     }
+    const int h_row = row_height[r];
     for (std::size_t i = 0; i < rows[r].panels.size(); ++i) {
       const LayoutPanel& panel = rows[r].panels[i];
-      const PanelRect rect{gap + int(i) * (w + gap), top, w, h};
+      const PanelRect rect{gap + int(i) * (w + gap), top, w, h_row};
       canvas.paste(*panel.image, rect.x, rect.y);
       if (panel.mark) {
         // The outline inside the mark's rectangle, clipped to the picture.
         const int x0 = std::max(0, panel.mark->x), y0 = std::max(0, panel.mark->y);
         const int x1 = std::min(w, panel.mark->x + panel.mark->width);
-        const int y1 = std::min(h, panel.mark->y + panel.mark->height);
+        const int y1 = std::min(h_row, panel.mark->y + panel.mark->height);
         if (x0 < x1 && y0 < y1) {
           const int t = mark_width;
           canvas.fill(rect.x + x0, rect.y + y0, rect.x + x1, rect.y + std::min(y1, y0 + t),
@@ -163,11 +168,12 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
         }
       }
       for (std::size_t k = 0; k < captions[r][i].size(); ++k)
-        canvas.line(rect.x + w / 2, rect.y + h + font / 2 + int(k) * line_height, captions[r][i][k],
+        canvas.line(rect.x + w / 2, rect.y + h_row + font / 2 + int(k) * line_height,
+                    captions[r][i][k],
                     caption_font, TextAlign::kCenter);
       layout.panels.push_back(rect);
     }
-    top += h + caption_band(r);
+    top += h_row + caption_band(r);
   }
 
   // Each bar in its own share of the width, centred there.

@@ -18,7 +18,7 @@ struct PanelRect {
 };
 
 struct LayoutPanel {
-  const Image* image = nullptr;  // not owned; all panels the same size
+  const Image* image = nullptr;  // not owned; all panels of a row the same size
   std::string caption;           // one or two lines ("\n")
   // Outlined with a thin line on the picture (pixels of the panel): a close-up's region.
   std::optional<PanelRect> mark = {};
@@ -55,8 +55,10 @@ CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::str
                              const Colormap& colormap = Colormap());
 
 // Rows of panels, top to bottom, each under its heading and captioned below, the colour bars
-// under the last; one row without a heading is the layout above. Throws std::invalid_argument
-// if panels differ in size (across rows too), or a row or all rows are empty.
+// under the last; one row without a heading is the layout above. Every panel has the first's
+// width; each row its own height (a close-up row its region's shape). Throws
+// std::invalid_argument if panels differ in width, or in height within a row, or a row or all
+// rows are empty.
 CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string& title,
                              std::span<const ColorBarSpec> bars,
                              const Colormap& colormap = Colormap());

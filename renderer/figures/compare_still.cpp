@@ -1,6 +1,7 @@
 #include "renderer/figures/compare_still.h"
 
 #include "renderer/figures/close_up_view.h"
+#include "renderer/tracing/visible_error.h"
 #include "renderer/tracing/visible_vertices.h"
 #include "skinning/base/timer.h"
 
@@ -88,12 +89,18 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     for (NormalMethod m : methods)
       specs.push_back({PanelSpec::Kind::kDiff, m, NormalMethod::kExact});
   CompareStill still;
-  // With a focus, the full view's hits also say which vertices it sees.
+  // With a focus, the full view's hits also say which vertices it sees and how much error of
+  // the first compared method each joint puts on screen.
   std::optional<VisibleVertices> visible;
+  std::optional<VisibleErrorTally> tally;
   TileHitsObserver observe;
   if (options.focus.kind != FocusRequest::Kind::kNone) {
     visible.emplace(scene.prepared());
-    observe = [&visible](const FrameHits& hits) { visible->add(hits); };
+    if (!methods.empty()) tally.emplace(scene, posed, methods.front());
+    observe = [&visible, &tally](const FrameHits& hits) {
+      visible->add(hits);
+      if (tally) tally->add(hits);
+    };
   }
   const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
   still.error_max_deg = rendered.error_max_deg;
@@ -102,17 +109,31 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   still.shade_seconds = rendered.shade_seconds;
   still.hit_samples = rendered.hit_samples;
 
-  // The close-up row: the same panels from the same eye and lights, aimed at the region.
+  // The close-up row: the same panels through a window of the full view, at the region.
   RenderedPanels close_ups;
+  std::optional<PanelRect> mark;
   if (visible) {
     const Timer focus_timer;
-    still.focus = choose_focus(scene.prepared(), posed, *visible, options.focus, methods);
+    FocusChoice choice = choose_focus(scene.prepared(), posed, *visible,
+                                      tally ? tally->ranked() : std::vector<JointVisibleError>{},
+                                      options.focus, methods,
+                                      double(rendered.hit_samples) / double(settings.spp),
+                                      view.camera, settings.width, settings.height);
+    still.candidates = std::move(choice.candidates);
+    still.focus = std::move(choice.focus);
+    still.no_focus_reason = std::move(choice.no_focus_reason);
     still.focus_seconds = focus_timer.seconds();
   }
   if (still.focus) {
-    still.close_up = close_up_view(view, still.focus->region, settings.framing.margin);
+    const CloseUpFrame frame =
+        close_up_frame(view, settings.width, settings.height, still.focus->screen_lo,
+                       still.focus->screen_hi, settings.framing.margin);
+    still.close_up = frame.view;
+    mark = frame.mark;
     // The full row's scales: one colour is one error (or difference) across the still.
     RenderSettings close_up_settings = settings;
+    close_up_settings.width = frame.width;
+    close_up_settings.height = frame.height;
     close_up_settings.auto_error_max = false;
     close_up_settings.error_max_deg = float(still.error_max_deg);
     close_up_settings.diff_max = float(still.diff_max);
@@ -123,10 +144,7 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
 
   const Timer timer;
   std::vector<LayoutRow> rows(still.focus ? 2 : 1);
-  const std::optional<PanelRect> mark =
-      still.focus
-          ? region_on_image(view.camera, still.focus->region, settings.width, settings.height)
-          : std::nullopt;
+  rows[0].heading = still.no_focus_reason;
   char letter = 'a';
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const PanelImage& panel = rendered.panels[i];

@@ -53,9 +53,13 @@ struct CompareStill {
   std::vector<DiffPanelStats> diffs;  // with options.diff: one per compared method
   double error_max_deg = 0.0;         // the error panels' scale used (settings' or automatic)
   double diff_max = 0.0;              // the difference panels' scale used: -diff_max..diff_max
+  // With a focus asked for: every joint the full view sees, the largest visible error of the
+  // first compared method first (FocusChoice::candidates).
+  std::vector<JointVisibleError> candidates;
   // The close-up row's joint, region and errors, and its view; none without close-ups.
   std::optional<CloseUpFocus> focus;
   std::optional<FrameView> close_up;
+  std::string no_focus_reason;  // kAuto without a focus: why (also the still's first heading)
   // Both rows; focus: choosing the joint.
   double trace_seconds = 0.0, shade_seconds = 0.0, focus_seconds = 0.0, layout_seconds = 0.0;
   std::size_t hit_samples = 0;  // of the full view (RenderedPanels::hit_samples)

@@ -29,7 +29,11 @@ void check_traceable(const FrameView& view, const std::string& source) {
   eye.extend(camera.position);
   check_traceable(eye, source, "the camera");
   const bool axes = finite(camera.forward) && finite(camera.right) && finite(camera.up) &&
-                    std::isfinite(camera.vertical_fov_deg) && std::isfinite(camera.aspect);
+                    std::isfinite(camera.vertical_fov_deg) && std::isfinite(camera.aspect) &&
+                    std::isfinite(camera.window_lo.x) && std::isfinite(camera.window_lo.y) &&
+                    std::isfinite(camera.window_hi.x) && std::isfinite(camera.window_hi.y) &&
+                    camera.window_hi.x > camera.window_lo.x &&
+                    camera.window_hi.y > camera.window_lo.y;
   if (!axes) throw InputError(source + ": the camera's directions are not finite");
   for (const Light& light : view.lights) {
     Bounds where;

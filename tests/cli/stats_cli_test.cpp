@@ -76,6 +76,7 @@ TEST(StatsCli, JsonHasTheStableKeysAndTheLibrarysNumbers) {
       EXPECT_NEAR(s.at("over5").get<double>(), expected.over5, 1e-12);
       EXPECT_NEAR(s.at("over15").get<double>(), expected.over15, 1e-12);
       EXPECT_NEAR(s.at("over30").get<double>(), expected.over30, 1e-12);
+      EXPECT_NEAR(s.at("over90").get<double>(), expected.over90, 1e-12);
     }
   }
   // What the numbers must say on the bent arm.

@@ -28,10 +28,12 @@ TEST(AngleError, SummaryStatisticsClosedForm) {
   EXPECT_DOUBLE_EQ(s.over5, 15.0 / 20.0);
   EXPECT_DOUBLE_EQ(s.over15, 5.0 / 20.0);
   EXPECT_DOUBLE_EQ(s.over30, 0.0);
-  const std::vector<double> mixed = {0, 31, 31, 4};
+  EXPECT_DOUBLE_EQ(s.over90, 0.0);
+  const std::vector<double> mixed = {0, 31, 31, 4, 90, 145};
   const AngleErrorStats m = summarize_angles(mixed);
-  EXPECT_DOUBLE_EQ(m.p95_deg, 31.0);
-  EXPECT_DOUBLE_EQ(m.over30, 0.5);
+  EXPECT_DOUBLE_EQ(m.p95_deg, 145.0);
+  EXPECT_DOUBLE_EQ(m.over30, 4.0 / 6.0);
+  EXPECT_DOUBLE_EQ(m.over90, 1.0 / 6.0);  // 90 itself is not over
   EXPECT_EQ(summarize_angles({}).count, 0u);
 }
 

@@ -1,0 +1,85 @@
+#include "skinning/method_agreement.h"
+
+#include <algorithm>
+#include <map>
+
+#include "skinning/angle_error.h"
+#include "skinning/joint_regions.h"
+
+namespace skinray {
+
+bool rigid_skin(const PreparedCharacter& prepared) {
+  for (std::size_t p = 0; p < prepared.parts.size(); ++p) {
+    if (prepared.character->parts[p].skin < 0) continue;
+    const PreparedMesh& mesh = prepared.parts[p];
+    for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+      int influences = 0;
+      for (int k = 0; k < mesh.influence_count; ++k)
+        influences += mesh.weight[std::size_t(k) * mesh.vertex_count + v] > 0.0f;
+      if (influences > 1) return false;
+    }
+  }
+  return true;
+}
+
+double largest_angle_between(const PreparedCharacter& prepared, const PosedCharacter& posed,
+                             NormalMethod a, NormalMethod b) {
+  const std::vector<std::vector<double>> angles =
+      grouped_angles(prepared, posed, a, b, one_group(prepared));
+  return angles[0].empty() ? 0.0 : *std::max_element(angles[0].begin(), angles[0].end());
+}
+
+std::vector<std::vector<NormalMethod>> agreeing_methods(const PreparedCharacter& prepared,
+                                                        const PosedCharacter& posed,
+                                                        std::span<const NormalMethod> methods) {
+  std::vector<std::vector<NormalMethod>> groups;
+  for (NormalMethod method : methods) {
+    auto same = std::find_if(groups.begin(), groups.end(), [&](const auto& group) {
+      return largest_angle_between(prepared, posed, group.front(), method) <= kAgreementDeg;
+    });
+    if (same != groups.end())
+      same->push_back(method);
+    else
+      groups.push_back({method});
+  }
+  return groups;
+}
+
+std::string joined_names(std::span<const NormalMethod> group) {
+  std::string names;
+  for (NormalMethod method : group)
+    names += (names.empty() ? "" : " = ") + std::string(method_name(method));
+  return names;
+}
+
+std::vector<FlippedRegion> flipped_regions(const PreparedCharacter& prepared,
+                                           const PosedCharacter& posed, NormalMethod method) {
+  const std::vector<std::vector<int>> owners = dominant_joint_nodes(prepared);
+  // One group per joint node that owns a vertex, in node order.
+  std::map<int, int> group_of_node;
+  for (const std::vector<int>& part : owners)
+    for (int node : part) group_of_node.emplace(node, 0);
+  std::vector<int> nodes;
+  for (auto& [node, group] : group_of_node) group = int(nodes.size()), nodes.push_back(node);
+  VertexGroups groups;
+  groups.count = nodes.size();
+  for (const std::vector<int>& part : owners) {
+    std::vector<int>& group_of = groups.group_of.emplace_back(part.size());
+    for (std::size_t v = 0; v < part.size(); ++v) group_of[v] = group_of_node.at(part[v]);
+  }
+  const std::vector<std::vector<double>> angles =
+      grouped_angles(prepared, posed, method, NormalMethod::kExact, groups);
+  std::vector<FlippedRegion> flipped;
+  for (std::size_t g = 0; g < nodes.size(); ++g) {
+    const auto count = std::count_if(angles[g].begin(), angles[g].end(),
+                                     [](double a) { return a > kFlippedDeg; });
+    if (count > 0) flipped.push_back({nodes[g], std::size_t(count)});
+  }
+  std::stable_sort(flipped.begin(), flipped.end(),
+                   [](const FlippedRegion& a, const FlippedRegion& b) {
+                     return a.vertices > b.vertices;
+                   });
+  return flipped;
+}
+
+}  // namespace skinray

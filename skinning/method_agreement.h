@@ -1,0 +1,52 @@
+// Which methods give the same normals on a pose, and where a method's normals flip: what a still
+// and the statistics say instead of showing identical panels or a lone "max 145 deg".
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "skinning/normal_methods.h"
+#include "skinning/posing.h"
+
+namespace skinray {
+
+// Two methods agree when no vertex's normals differ by more than this: float precision of unit
+// normals (about 1e-5 degrees) with a wide margin, far below any visible difference.
+inline constexpr double kAgreementDeg = 1e-3;
+
+// Beyond this angle to exact a normal faces away from the true surface: flipped.
+inline constexpr double kFlippedDeg = 90.0;
+
+// True when every vertex of every skinned part has exactly one joint of nonzero weight (and
+// parts without a skin are rigid anyway): a rigid skin. Where its bones do not scale unevenly
+// every method then gives exact's normal (agreeing_methods measures it).
+bool rigid_skin(const PreparedCharacter& prepared);
+
+// The largest angle (degrees) between methods `a` and `b` over the vertices of the parts that
+// are not flat-shaded (every method gives the face normal there); 0 without such vertices.
+// `posed` must hold both.
+double largest_angle_between(const PreparedCharacter& prepared, const PosedCharacter& posed,
+                             NormalMethod a, NormalMethod b);
+
+// `methods` split into groups that agree (kAgreementDeg) with their group's first, each group in
+// the order given and the groups in the order of their first: {{exact}, {eq2}, {eq3, blended}}
+// when eq3 and blended agree. `posed` must hold every method.
+std::vector<std::vector<NormalMethod>> agreeing_methods(const PreparedCharacter& prepared,
+                                                        const PosedCharacter& posed,
+                                                        std::span<const NormalMethod> methods);
+
+// "eq3 = blended": a group's names joined by " = ".
+std::string joined_names(std::span<const NormalMethod> group);
+
+// Where `method` flips: per joint region (skinning/joint_regions.h) with a vertex more than
+// kFlippedDeg from exact, the count of such vertices, most first (node order on a tie).
+struct FlippedRegion {
+  int node = -1;
+  std::size_t vertices = 0;
+};
+std::vector<FlippedRegion> flipped_regions(const PreparedCharacter& prepared,
+                                           const PosedCharacter& posed, NormalMethod method);
+
+}  // namespace skinray
