@@ -400,15 +400,15 @@ Character make_figure(std::string name, const std::array<FigureArm, 2>& arms, in
 const glm::vec4 kLeftArmColor(0.80f, 0.42f, 0.30f, 1.0f);   // terracotta
 const glm::vec4 kRightArmColor(0.16f, 0.50f, 0.56f, 1.0f);  // teal
 
-// Hanging at the torso's side, the pole a hair from it; the elbow bends forward in the yz plane,
-// so that the inside of the bend faces up and forward, towards a camera on +z above the horizon,
-// with the forearm below its line of sight.
+// Hanging at the torso's side, the pole a hair from it; the elbow bends back in the yz plane, so
+// that the outside of the bend faces a camera on +z (the front), the forearm reaching back
+// behind the upper arm.
 FigureArm hanging_arm(std::string side, double bend_degrees, glm::vec4 base_color) {
   const double x = side == "left" ? 1.0 : -1.0;  // the character's left is +x facing +z
   const glm::dvec3 shoulder(x * (kTorsoHalfWidth + kCapsuleRadius + kShoulderGap), kShoulderHeight,
                             0.0);
   // +y to -y about z; the elbow's +x is then the world's -x, and a turn about it by minus the
-  // angle takes the forearm (its +y, down) forward to +z.
+  // angle takes the forearm (its +y, down) backward, toward -z.
   return {std::move(side),
           shoulder,
           glm::angleAxis(glm::radians(180.0), glm::dvec3(0, 0, 1)),

@@ -18,9 +18,10 @@ inline constexpr int kDefaultBuiltinResolution = 48;
 //   1.4 x 2 x 0.7 on joint "root", centred on the origin, and two arms of the capsule's shape
 //   from shoulders at y = 0.6, joints "left_shoulder", "left_elbow" (the character's left, +x)
 //   and "right_shoulder", "right_elbow" (-x). Animation "bend" (0 to 1 s, LINEAR) bends the
-//   left elbow 120 degrees and the right one 30. In "arms" both arms are held out sideways and
-//   bend up in the xy plane; in "arms-back" the left arm reaches back (-z) from the upper back
-//   and bends down in the yz plane, hidden behind the torso from the front at every time.
+//   left elbow 120 degrees and the right one 30. In "arms" both arms hang at the torso's sides
+//   and the elbows bend back (-z) in the yz plane; in "arms-back" the right arm does so, and the
+//   left arm reaches back (-z) from the upper back and bends down in the yz plane, hidden behind
+//   the torso from the front at every time.
 // "rigid": the capsule wholly on one joint ("shoulder", one influence per vertex), which
 //   animation "swing" turns 90 degrees: every normal method agrees.
 std::vector<std::string> builtin_character_names();

@@ -408,6 +408,8 @@ TEST(BuiltinFigures, ABoxTorsoAndTheCapsuleFromEachShoulder) {
 }
 
 TEST(BuiltinFigures, BendTheLeftElbow120AndTheRight30Degrees) {
+  const double pi = std::numbers::pi;
+  const double side = kTorsoHalf.x + kRadius + kGap;
   for (const std::string& name : kFigures) {
     SCOPED_TRACE(name);
     const Character character = make_builtin_character(name, 16);
@@ -422,60 +424,80 @@ TEST(BuiltinFigures, BendTheLeftElbow120AndTheRight30Degrees) {
       EXPECT_EQ(channel.path, AnimatedPath::kRotation);
     }
     EXPECT_EQ(character.showcase_time, std::optional<double>(1.0));
-    // Straight at 0; at the end the elbows' bones turn 120 and 30 degrees, nothing else turns;
-    // LINEAR slerps at a constant rate, half way at 0.5 s.
-    for (const auto& [time, share] : {std::pair{0.0, 0.0}, {0.5, 0.5}, {1.0, 1.0}}) {
-      const std::vector<glm::dmat4> bones = bones_at(character, time);
-      EXPECT_NEAR(rotation_degrees(bones[kLeftElbow]), 120.0 * share, 1e-4) << time;
-      EXPECT_NEAR(rotation_degrees(bones[kRightElbow]), 30.0 * share, 1e-4) << time;
-      for (int j : {0, 1, 3}) EXPECT_NEAR(rotation_degrees(bones[j]), 0.0, 1e-9);
-    }
-    // In the plane facing the camera (xy: about z), but for the backward arm (yz: about x).
-    const std::vector<glm::dmat4> bones = bones_at(character, 1.0);
-    const int left_axis = name == "arms" ? 2 : 0;
-    EXPECT_NEAR(std::abs(rotation_axis(bones[kLeftElbow])[left_axis]), 1.0, 1e-6);
-    EXPECT_NEAR(std::abs(rotation_axis(bones[kRightElbow]).z), 1.0, 1e-6);
-    // Where the forearms' far poles go (1.25 from the elbow): both up in "arms", the left one
-    // down and forward in "arms-back".
-    const double pi = std::numbers::pi;
-    const double side = kTorsoHalf.x + kRadius + kGap;
-    const glm::dvec3 right_elbow(-side - 1.0, kShoulderY, 0.0);
-    const glm::dvec3 right_pole =
-        right_elbow + 1.25 * glm::dvec3(-std::cos(pi / 6), std::sin(pi / 6), 0.0);
-    const glm::dvec3 left_pole =
-        name == "arms" ? glm::dvec3(side + 1.0, kShoulderY, 0.0) +
-                             1.25 * glm::dvec3(std::cos(2 * pi / 3), std::sin(2 * pi / 3), 0.0)
-                       : glm::dvec3(0.35, kShoulderY, -(kTorsoHalf.z + kRadius + kGap) - 1.0) +
-                             1.25 * glm::dvec3(0.0, -std::sin(2 * pi / 3), -std::cos(2 * pi / 3));
     const PreparedCharacter prepared = prepare_character(character);
-    const std::vector<glm::dvec3> left = posed_part(prepared, kLeftArm, 1.0);
-    const std::vector<glm::dvec3> right = posed_part(prepared, kRightArm, 1.0);
-    // make_capsule_mesh's last vertex is the far (top) pole.
-    EXPECT_NEAR(glm::length(left.back() - left_pole), 0.0, 1e-5);
-    EXPECT_NEAR(glm::length(right.back() - right_pole), 0.0, 1e-5);
+    // Straight at 0; at the end the elbows' bones turn 120 and 30 degrees, nothing else turns;
+    // LINEAR slerps at a constant rate, half way at 0.5 s. Every bend is about x (in the yz
+    // plane).
+    for (const auto& [time, share] : {std::pair{0.0, 0.0}, {0.5, 0.5}, {1.0, 1.0}}) {
+      SCOPED_TRACE(time);
+      const std::vector<glm::dmat4> bones = bones_at(character, time);
+      EXPECT_NEAR(rotation_degrees(bones[kLeftElbow]), 120.0 * share, 1e-4);
+      EXPECT_NEAR(rotation_degrees(bones[kRightElbow]), 30.0 * share, 1e-4);
+      for (int j : {0, 1, 3}) EXPECT_NEAR(rotation_degrees(bones[j]), 0.0, 1e-9);
+      if (time > 0.0) {
+        EXPECT_NEAR(std::abs(rotation_axis(bones[kLeftElbow]).x), 1.0, 1e-6);
+        EXPECT_NEAR(std::abs(rotation_axis(bones[kRightElbow]).x), 1.0, 1e-6);
+      }
+      // Where the forearms' far poles go (1.25 from the elbow). A hanging arm's elbow is a bone
+      // below its shoulder, (+-0.96, -0.4, 0); its forearm turns from straight down (-y) back by
+      // the angle a: (0, -cos a, -sin a). The backward arm's elbow is a bone behind its
+      // shoulder, (0.35, 0.6, -1.61); its forearm turns from straight back (-z) down: (0, -sin a,
+      // -cos a).
+      const double left_angle = 2 * pi / 3 * share, right_angle = pi / 6 * share;
+      const glm::dvec3 right_pole =
+          glm::dvec3(-side, kShoulderY - 1.0, 0.0) +
+          1.25 * glm::dvec3(0.0, -std::cos(right_angle), -std::sin(right_angle));
+      const glm::dvec3 left_pole =
+          name == "arms" ? glm::dvec3(side, kShoulderY - 1.0, 0.0) +
+                               1.25 * glm::dvec3(0.0, -std::cos(left_angle), -std::sin(left_angle))
+                         : glm::dvec3(0.35, kShoulderY, -(kTorsoHalf.z + kRadius + kGap) - 1.0) +
+                               1.25 * glm::dvec3(0.0, -std::sin(left_angle), -std::cos(left_angle));
+      const std::vector<glm::dvec3> left = posed_part(prepared, kLeftArm, time);
+      const std::vector<glm::dvec3> right = posed_part(prepared, kRightArm, time);
+      // make_capsule_mesh's last vertex is the far (forearm's) pole.
+      EXPECT_NEAR(glm::length(left.back() - left_pole), 0.0, 1e-5);
+      EXPECT_NEAR(glm::length(right.back() - right_pole), 0.0, 1e-5);
+      // At the end, written out to four places (1.25 cos 30 = 1.08253...): the right pole
+      // (-0.96, -1.4825, -0.625) and, hanging, the left one (0.96, 0.225, -1.0825).
+      if (time == 1.0) {
+        EXPECT_NEAR(glm::length(right.back() - glm::dvec3(-0.96, -1.4825, -0.625)), 0.0, 1e-4);
+        if (name == "arms") {
+          EXPECT_NEAR(glm::length(left.back() - glm::dvec3(0.96, 0.225, -1.0825)), 0.0, 1e-4);
+        }
+      }
+    }
   }
 }
 
-TEST(BuiltinFigures, ArmsBendInThePlaneTheFrontCameraSees) {
-  // Turns about z at the elbows keep every arm vertex's depth, so a camera on +z sees the whole
-  // bend and its crease; the backward arm turns about x and keeps its x instead.
+TEST(BuiltinFigures, ArmsBendInTheYzPlaneOfTheirShoulders) {
+  // Turns about x at the elbows keep every arm vertex's x: each arm bends in the yz plane
+  // through its shoulder. The hanging arms bend back: the forearm reaches out behind (-z), while
+  // nothing goes more than a little in front of the straight arm (the outside of the bend, just
+  // above the elbow, bulges by less than 0.01).
   for (const std::string& name : kFigures) {
     SCOPED_TRACE(name);
     const Character character = make_builtin_character(name, 24);
     const PreparedCharacter prepared = prepare_character(character);
     for (std::size_t part : {kLeftArm, kRightArm}) {
-      const int kept = name == "arms-back" && part == kLeftArm ? 0 : 2;
+      SCOPED_TRACE(character.parts[part].name);
+      const bool hanging = name == "arms" || part == kRightArm;
       const std::vector<glm::dvec3> rest = posed_part(prepared, part, 0.0);
       for (double time : {0.25, 0.5, 1.0}) {
+        SCOPED_TRACE(time);
         const std::vector<glm::dvec3> posed = posed_part(prepared, part, time);
         ASSERT_EQ(posed.size(), rest.size());
         double moved = 0.0, off_plane = 0.0;
         for (std::size_t v = 0; v < rest.size(); ++v) {
           moved = std::max(moved, glm::length(posed[v] - rest[v]));
-          off_plane = std::max(off_plane, std::abs(posed[v][kept] - rest[v][kept]));
+          off_plane = std::max(off_plane, std::abs(posed[v].x - rest[v].x));
         }
-        EXPECT_GT(moved, 0.1) << time;
-        EXPECT_LT(off_plane, 1e-5) << time;
+        EXPECT_GT(moved, 0.1);
+        EXPECT_LT(off_plane, 1e-5);
+        if (hanging) {
+          const Box box = bounds_of(posed);
+          EXPECT_LT(box.lo.z, -kRadius - 0.05);
+          EXPECT_LT(box.hi.z, kRadius + 0.01);
+        }
       }
     }
   }
@@ -505,30 +527,43 @@ TEST(BuiltinFigures, ArmsBackHidesTheWholeLeftArmBehindTheTorsoFromTheFront) {
     EXPECT_GT(arm.lo.y, torso.lo.y + 0.3);
     EXPECT_LT(arm.hi.y, torso.hi.y - 0.1);
     EXPECT_LT(arm.hi.z, torso.lo.z - 0.005);
-    // From the back and the sides: nothing else reaches as far back, so nothing is between a
-    // camera behind and the arm, and a camera beside sees it clear of the torso and right arm.
-    const Box right = bounds_of(posed_part(prepared, kRightArm, time));
-    EXPECT_LT(arm.hi.z, std::min(torso.lo.z, right.lo.z));
+    // From the back and the sides it reaches well beyond the torso's back: its elbow is a bone
+    // behind the shoulder, 1.61 behind the centre, and the arm's outline around it further.
+    EXPECT_LT(arm.lo.z, torso.lo.z - 1.0);
   }
 }
 
-TEST(BuiltinFigures, ArmsShowsTheLeftArmBesideTheTorsoFromTheFront) {
-  const Character character = make_builtin_character("arms", 32);
-  const PreparedCharacter prepared = prepare_character(character);
-  for (double time : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-    SCOPED_TRACE(time);
-    const Box torso = bounds_of(posed_part(prepared, kTorso, time));
-    // Outside the torso's silhouette along -z, on the character's left (+x) and right (-x).
-    const Box left = bounds_of(posed_part(prepared, kLeftArm, time));
-    const Box right = bounds_of(posed_part(prepared, kRightArm, time));
-    EXPECT_GT(left.lo.x, torso.hi.x);
-    EXPECT_LT(right.hi.x, torso.lo.x);
-    // Bent, the forearm rises above the torso, its far pole (the last vertex) still beside it.
-    if (time == 1.0) {
-      const glm::dvec3 pole = posed_part(prepared, kLeftArm, time).back();
-      EXPECT_GT(pole.y, torso.hi.y);
-      EXPECT_GT(pole.x, torso.hi.x + 0.5);
+TEST(BuiltinFigures, ArmsHangBesideTheTorsoAndTheLeftForearmReachesBack) {
+  for (const std::string& name : kFigures) {
+    SCOPED_TRACE(name);
+    const Character character = make_builtin_character(name, 32);
+    const PreparedCharacter prepared = prepare_character(character);
+    for (double time : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+      SCOPED_TRACE(time);
+      const Box torso = bounds_of(posed_part(prepared, kTorso, time));
+      // Outside the torso's silhouette along -z (|x| beyond its half width 0.7), on the
+      // character's left (+x) and right (-x); "arms-back" has only the right arm hanging.
+      // Hanging from the shoulder: the top of the arm is the shoulder's pole, 0.25 above it.
+      const Box right = bounds_of(posed_part(prepared, kRightArm, time));
+      EXPECT_LT(right.hi.x, torso.lo.x);
+      EXPECT_LT(right.hi.x, -kTorsoHalf.x);
+      EXPECT_NEAR(right.hi.y, kShoulderY + kRadius, 1e-5);
+      if (name == "arms") {
+        const Box left = bounds_of(posed_part(prepared, kLeftArm, time));
+        EXPECT_GT(left.lo.x, torso.hi.x);
+        EXPECT_GT(left.lo.x, kTorsoHalf.x);
+        EXPECT_NEAR(left.hi.y, kShoulderY + kRadius, 1e-5);
+      }
     }
+    if (name != "arms") continue;
+    // Bent 120 degrees, the forearm's far pole (the last vertex) is behind the torso's back,
+    // beside it and within its height: (0.96, 0.225, -1.0825). A camera in front sees the outside
+    // of the bend, the forearm reaching away behind the upper arm.
+    const glm::dvec3 pole = posed_part(prepared, kLeftArm, 1.0).back();
+    EXPECT_LT(pole.z, -kTorsoHalf.z - 0.5);
+    EXPECT_GT(pole.x, kTorsoHalf.x);
+    EXPECT_GT(pole.y, -kTorsoHalf.y);
+    EXPECT_LT(pole.y, kTorsoHalf.y);
   }
 }
 
