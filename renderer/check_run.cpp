@@ -1,5 +1,7 @@
 #include "renderer/check_run.h"
 
+#include "renderer/facing.h"
+
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -101,9 +103,20 @@ Image render_skinnings_case(const CheckCase& c, const Study& study) {
     rows.push_back({pose.skinning, pose.scene.get(), &pose.posed});
     bounds.extend(pose.posed.bounds);
   }
-  const FrameView view = make_frame_view(bounds, c.settings);
+  RenderSettings settings = c.settings;
+  if (!c.facing.empty()) {  // as compare --skinning lbs,dqs: surveyed on the first model's pose
+    const LoadedCharacter& loaded = study.loaded();
+    const StudyPose& first = study.poses().front();
+    settings.framing.azimuth_deg =
+        choose_facing(parse_facing(c.facing, "facing"),
+                      front_azimuth_deg(loaded.character, loaded.animation, loaded.time),
+                      *first.scene, first.posed, bounds, c.settings,
+                      first_approximation(first.skinning))
+            .azimuth_deg;
+  }
+  const FrameView view = make_frame_view(bounds, settings);
   SkinningCompareStill still =
-      render_skinning_compare_still(rows, view, compare_title(c, study.loaded()), c.settings);
+      render_skinning_compare_still(rows, view, compare_title(c, study.loaded()), settings);
   check_not_blank(still.hit_samples, study.loaded().character.source);
   return std::move(still.layout.image);
 }
@@ -121,18 +134,31 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
   const SkinningModel skinning = first.skinnings.front();
   const PosedCharacter& posed = study.pose().posed;
   const RayScene& scene = *study.pose().scene;
+  // Each case's settings with the azimuth its facing rule chooses, as the commands choose it.
+  std::vector<RenderSettings> settings(indices.size());
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    const CheckCase& c = spec.cases[indices[i]];
+    settings[i] = c.settings;
+    if (c.facing.empty()) continue;
+    const LoadedCharacter& loaded = study.loaded();
+    settings[i].framing.azimuth_deg =
+        choose_facing(parse_facing(c.facing, "facing"),
+                      front_azimuth_deg(loaded.character, loaded.animation, loaded.time), scene,
+                      posed, posed.bounds, c.settings, first_approximation(skinning))
+            .azimuth_deg;
+  }
   std::vector<bool> done(indices.size(), false);
   for (std::size_t i = 0; i < indices.size(); ++i) {
     if (done[i]) continue;
     const CheckCase& c = spec.cases[indices[i]];
-    const FrameView view = make_frame_view(posed, c.settings);
+    const FrameView view = make_frame_view(posed, settings[i]);
     if (c.view == CheckCase::View::kCompare) {
       const CompareStillOptions options{.diff = c.diff,
                                         .focus = focus_request(c.focus, study.prepared(), "focus"),
                                         .skinning = skinning,
                                         .reference = first.reference.method};
       CompareStill still = render_compare_still(
-          scene, posed, view, c.compared, compare_title(c, study.loaded()), c.settings, options);
+          scene, posed, view, c.compared, compare_title(c, study.loaded()), settings[i], options);
       check_not_blank(still.hit_samples, study.loaded().character.source);
       images[i] = std::move(still.layout.image);
       done[i] = true;
@@ -147,7 +173,7 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
     for (std::size_t j = i; j < indices.size(); ++j) {
       const CheckCase& other = spec.cases[indices[j]];
       if (done[j] || other.view == CheckCase::View::kCompare ||
-          !same_render(other.settings, c.settings))
+          !same_render(settings[j], settings[i]))
         continue;
       const bool error = other.view == CheckCase::View::kError;
       if (error && has_error && other.settings.auto_error_max) continue;
@@ -157,7 +183,7 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
                                                               : PanelSpec::Kind::kShaded,
                         other.method, first.reference.method});
     }
-    RenderedPanels rendered = render_panels(scene, posed, view, c.settings, panels);
+    RenderedPanels rendered = render_panels(scene, posed, view, settings[i], panels);
     check_not_blank(rendered.hit_samples, scene.prepared().character->source);
     for (std::size_t k = 0; k < members.size(); ++k) {
       images[members[k]] = std::move(rendered.panels[k].image);

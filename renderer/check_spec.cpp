@@ -1,5 +1,7 @@
 #include "renderer/check_spec.h"
 
+#include "renderer/facing.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -174,6 +176,14 @@ void apply(CheckCase& c, const std::string& key, const json& v, const SpecFolder
     s.spp = integer(v, key, at, 1, 4096);
   } else if (key == "azimuth") {
     s.framing.azimuth_deg = float(number(v, key, at, -1e6, 1e6));
+    c.facing.clear();  // the azimuth as given, as --azimuth
+  } else if (key == "facing") {
+    c.facing = text(v, key, at);
+    try {
+      parse_facing(c.facing, "facing");
+    } catch (const InputError& e) {
+      at.fail(e.what());
+    }
   } else if (key == "elevation") {
     s.framing.elevation_deg = float(number(v, key, at, -89.0, 89.0));
   } else if (key == "fov") {
@@ -226,6 +236,8 @@ void apply(CheckCase& c, const std::string& key, const json& v, const SpecFolder
 void apply_all(CheckCase& c, const json& keys, const SpecFolders& folders, const Place& at,
                const std::set<std::string>& reserved) {
   if (!keys.is_object()) at.fail("expected an object of keys, got " + keys.dump());
+  if (keys.contains("facing") && keys.contains("azimuth"))
+    at.fail("facing and azimuth: give one (azimuth replaces the facing rule)");
   for (const auto& [key, value] : keys.items()) {
     if (reserved.count(key)) continue;
     try {

@@ -33,6 +33,9 @@ struct CheckCase {
   // compare: the close-up row ("auto", "none" or a joint name) and the difference panels.
   std::string focus = "none";
   bool diff = false;
+  // Where the case is seen from (renderer/facing.h: auto, front, back, left, right), as the
+  // commands' --facing; empty when an "azimuth" key gives the azimuth.
+  std::string facing = "auto";
   // compare: the layout's title; {model}, {animation}, {time} and {skinning} (the model's
   // descriptions) are replaced; without {skinning} one model other than lbs is added at the end
   // (several: each row's heading names its model).

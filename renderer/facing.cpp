@@ -43,7 +43,7 @@ float front_azimuth_deg(const Character& character, int animation, double time) 
 
 FacingChoice choose_facing(Facing rule, float front_azimuth, const RayScene& scene,
                            const PosedCharacter& posed, const Bounds& bounds,
-                           const RenderSettings& settings, std::optional<NormalMethod> method) {
+                           const RenderSettings& settings, NormalMethod method) {
   FacingChoice choice;
   choice.rule = rule;
   choice.front_azimuth_deg = front_azimuth;
@@ -54,13 +54,17 @@ FacingChoice choose_facing(Facing rule, float front_azimuth, const RayScene& sce
     return choice;
   };
   switch (rule) {
-    case Facing::kFront: return take(0, "--facing front");
-    case Facing::kLeft: return take(2, "--facing left");
-    case Facing::kBack: return take(4, "--facing back");
-    case Facing::kRight: return take(6, "--facing right");
-    case Facing::kAuto: break;
+    case Facing::kFront:
+      return take(0, "--facing front");
+    case Facing::kLeft:
+      return take(2, "--facing left");
+    case Facing::kBack:
+      return take(4, "--facing back");
+    case Facing::kRight:
+      return take(6, "--facing right");
+    case Facing::kAuto:
+      break;
   }
-  if (!method) return take(0, "auto: no approximation to survey, the front");
 
   // Per side, per joint node: its visible error and the pixels it covers.
   std::array<std::map<int, JointVisibleError>, kSides.size()> seen;
@@ -76,10 +80,9 @@ FacingChoice choose_facing(Facing rule, float front_azimuth, const RayScene& sce
     survey.framing.azimuth_deg = front_azimuth + 45.0f * float(side);
     FrameView view = make_frame_view(sphere, survey);
     view.lights.clear();  // primary rays only
-    VisibleErrorTally tally(scene, posed, *method);
+    VisibleErrorTally tally(scene, posed, method);
     tally.add(trace_frame(scene, view, survey));
-    for (const JointVisibleError& joint : tally.ranked())
-      seen[side][joint.node] = joint;
+    for (const JointVisibleError& joint : tally.ranked()) seen[side][joint.node] = joint;
   }
   // The worst joint: the largest visible error from any side, and the side that shows it.
   int worst = -1, best_side = 0;

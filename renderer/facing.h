@@ -45,10 +45,10 @@ struct FacingChoice {
 // (renderer/tracing/visible_error.h), all framed on the bounds' sphere (one scale from every
 // side); the joint with the largest visible error in any view is the worst; the front is kept
 // unless it is hidden there (fewer than kFrontShareKept of the pixels it covers from the side
-// that sees most of it), else the side where its visible error is largest is taken; without
-// `method` (nothing but exact posed) the front. `posed` must hold exact's and `method`'s normals.
+// that sees most of it), else the side where its visible error is largest is taken. `posed` must
+// hold exact's and `method`'s normals (the first approximation: first_approximation()).
 FacingChoice choose_facing(Facing rule, float front_azimuth, const RayScene& scene,
                            const PosedCharacter& posed, const Bounds& bounds,
-                           const RenderSettings& settings, std::optional<NormalMethod> method);
+                           const RenderSettings& settings, NormalMethod method);
 
 }  // namespace skinray

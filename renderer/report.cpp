@@ -90,25 +90,46 @@ ReportTable whole_character_table(const CharacterErrorStats& stats,
   return table;
 }
 
-// The worst joints first: p95, max and the share above 15 degrees of `ranked` (the method that
-// ranks them: lbs eq2, dqs rotation) against exact, then the p95 of every other method of the
-// model but exact (lbs: eq3, blended, recomputed; dqs: recomputed).
-ReportTable joint_table(const std::vector<JointErrorStats>& joints, NormalMethod ranked,
+// The worst joints first, by the error they put on screen in the still's full view (its focus
+// candidates, VisibleErrorTally: the still's close-up is the first), then those it does not see
+// by p95; per joint its visible error and pixels over 5 and 15 degrees, then the vertex
+// statistics: p95, max and the share above 15 degrees of `ranked` (the method that ranks them:
+// lbs eq2, dqs rotation) against exact, and the p95 of every other method of the model but exact.
+ReportTable joint_table(const std::vector<JointErrorStats>& joints,
+                        std::span<const JointVisibleError> seen, NormalMethod ranked,
                         std::span<const NormalMethod> methods) {
   ReportTable table;
   const std::string name(method_name(ranked));
-  table.header = {"joint", "vertices", name + " p95", name + " max", name + " > 15 deg"};
+  table.header = {"joint",       name + " visible error (deg px)",
+                  "px > 5 deg",  "px > 15 deg",
+                  "vertices",    name + " p95",
+                  name + " max", name + " > 15 deg"};
   for (NormalMethod m : methods)
     if (m != NormalMethod::kExact && m != ranked)
       table.header.push_back(std::string(method_name(m)) + " p95");
   table.numeric.assign(table.header.size(), true);
   table.numeric[0] = false;
-  for (std::size_t j = 0; j < std::min(kJointsShown, joints.size()); ++j) {
-    const JointErrorStats& joint = joints[j];
-    const auto& e = joint.vs_exact;
-    std::vector<std::string> row = {
-        joint.name, std::to_string(joint.vertices), degrees(e[method_index(ranked)].p95_deg),
-        degrees(e[method_index(ranked)].max_deg), percent(e[method_index(ranked)].over15)};
+  // The order: the seen joints as the still ranks them, then the others as `joints` does.
+  std::vector<std::pair<const JointErrorStats*, const JointVisibleError*>> order;
+  for (const JointVisibleError& v : seen)
+    for (const JointErrorStats& joint : joints)
+      if (joint.node == v.node) order.push_back({&joint, &v});
+  for (const JointErrorStats& joint : joints)
+    if (std::none_of(seen.begin(), seen.end(),
+                     [&](const JointVisibleError& v) { return v.node == joint.node; }))
+      order.push_back({&joint, nullptr});
+  for (std::size_t j = 0; j < std::min(kJointsShown, order.size()); ++j) {
+    const auto [joint, visible] = order[j];
+    const auto& e = joint->vs_exact;
+    const auto pixels = [](double p) { return std::to_string(std::llround(p)); };
+    std::vector<std::string> row = {joint->name,
+                                    visible ? pixels(visible->visible_error) : "not seen",
+                                    visible ? pixels(visible->pixels_over_5) : "-",
+                                    visible ? pixels(visible->pixels_over_15) : "-",
+                                    std::to_string(joint->vertices),
+                                    degrees(e[method_index(ranked)].p95_deg),
+                                    degrees(e[method_index(ranked)].max_deg),
+                                    percent(e[method_index(ranked)].over15)};
     for (NormalMethod m : methods)
       if (m != NormalMethod::kExact && m != ranked)
         row.push_back(degrees(e[method_index(m)].p95_deg));
@@ -231,10 +252,11 @@ void write_report(const ReportRequest& options) {
       {.focus = study.focus(), .skinning = skinning, .reference = reference.method});
   check_not_blank(still.hit_samples, character.source);
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
-  write_file_atomically(
-      dir / "compare.json",
-      bytes_of(compare_document(loaded, posed, stats, still, settings, "compare.png", study.facing()).dump(2) +
-               "\n"));
+  write_file_atomically(dir / "compare.json",
+                        bytes_of(compare_document(loaded, posed, stats, still, settings,
+                                                  "compare.png", study.facing())
+                                     .dump(2) +
+                                 "\n"));
   ReportSection& pictures = page.sections.emplace_back();
   pictures.heading = "Comparison still";
   pictures.paragraphs = {
@@ -274,9 +296,12 @@ void write_report(const ReportRequest& options) {
   per_joint.paragraphs = {
       "A joint's region is the vertices whose largest skin weight is on it. The " +
       std::to_string(std::min(kJointsShown, joints.size())) + " of " +
-      std::to_string(joints.size()) + " joints with the largest 95th percentile of " + ranked +
-      "'s angle to the exact normal, degrees."};
-  per_joint.tables.push_back(joint_table(joints, compared.front(), methods));
+      std::to_string(joints.size()) + " joints that put the most of " + ranked +
+      "'s error on screen in the still's full view (visible error: over the pixels where the "
+      "joint is seen, the angle to the exact normal above 2 degrees, in degree-pixels; the "
+      "still's close-up is the first), then those it does not see; then each joint's vertex "
+      "statistics, degrees."};
+  per_joint.tables.push_back(joint_table(joints, still.candidates, compared.front(), methods));
 
   ReportSection& distributions = page.sections.emplace_back();
   distributions.heading = "How much: error distributions";

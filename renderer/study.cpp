@@ -80,15 +80,17 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
     return;
   }
   Bounds bounds;
-  std::vector<NormalMethod> first_methods;  // the first pose's
   for (SkinningModel skinning : request.character.skinnings) {
     StudyPose& pose = poses_.emplace_back();
     pose.skinning = skinning;
     const std::span<const NormalMethod> model_methods = skinning_methods(skinning);
-    const std::vector<NormalMethod> methods =
-        request.methods.empty() ? methods_with_reference(model_methods, reference_)
-                                : request.methods;
-    if (first_methods.empty()) first_methods = methods;
+    std::vector<NormalMethod> methods = request.methods.empty()
+                                            ? methods_with_reference(model_methods, reference_)
+                                            : request.methods;
+    // The facing's survey measures the first approximation against exact on the first pose.
+    if (facing == Facing::kAuto && poses_.size() == 1)
+      for (NormalMethod m : {NormalMethod::kExact, first_approximation(skinning)})
+        if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
     pose.posed = pose_for_shading(prepared_, loaded_.animation, loaded_.time, methods, skinning,
                                   request.settings.shading);
     if (request.stats) pose.stats = character_error_stats(prepared_, pose.posed, model_methods);
@@ -105,21 +107,9 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
   RenderSettings settings = request.settings;
   if (facing) {
     const StudyPose& first = poses_.front();
-    // The approximation that auto surveys: the first one, or the first posed (render eq3).
-    const auto posed_method = [&](NormalMethod m) {
-      return std::find(first_methods.begin(), first_methods.end(), m) != first_methods.end();
-    };
-    std::optional<NormalMethod> surveyed;
-    if (posed_method(NormalMethod::kExact)) {
-      if (posed_method(first_approximation(first.skinning)))
-        surveyed = first_approximation(first.skinning);
-      for (std::size_t i = 0; !surveyed && i < first_methods.size(); ++i)
-        if (first_methods[i] != NormalMethod::kExact && first_methods[i] != NormalMethod::kLimit)
-          surveyed = first_methods[i];
-    }
     facing_ = choose_facing(
         *facing, front_azimuth_deg(loaded_.character, loaded_.animation, loaded_.time),
-        *first.scene, first.posed, bounds, settings, surveyed);
+        *first.scene, first.posed, bounds, settings, first_approximation(first.skinning));
     settings.framing.azimuth_deg = facing_->azimuth_deg;
   }
   settings_ = sized_settings(settings, bounds);

@@ -132,17 +132,39 @@ nlohmann::ordered_json stats_document(const CharacterRequest& options,
   doc["influences_per_vertex"] = totals.sum.influence_count;
   if (!joints.empty()) doc["joints"] = joints_to_json(joints, methods);
   if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, methods);
+  add_agreement(doc, method_agreement(prepared, posed, methods), *prepared.character);
   return doc;
+}
+
+void add_agreement(nlohmann::ordered_json& doc, const MethodAgreement& agreement,
+                   const Character& character) {
+  doc["rigid_skin"] = agreement.rigid_skin;
+  nlohmann::ordered_json same = nlohmann::ordered_json::array();
+  for (const std::vector<NormalMethod>& group : agreement.groups) {
+    if (group.size() < 2) continue;
+    nlohmann::ordered_json names = nlohmann::ordered_json::array();
+    for (NormalMethod m : group) names.push_back(std::string(method_name(m)));
+    same.push_back(names);
+  }
+  doc["same_normals"] = same;
+  doc["agreement"] = agreement.note;
+  nlohmann::ordered_json where = nlohmann::ordered_json::object();
+  for (const auto& [method, regions] : agreement.flipped) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const FlippedRegion& region : regions)
+      list.push_back({{"joint", joint_label(character, region.node)},
+                      {"index", region.node},
+                      {"vertices", region.vertices}});
+    where[std::string(method_name(method))] = list;
+  }
+  doc["flipped"] = where;
 }
 
 nlohmann::ordered_json visible_error_to_json(const JointVisibleError& joint,
                                              const Character& character) {
-  return {{"joint", joint_label(character, joint.node)},
-          {"index", joint.node},
-          {"visible_error", joint.visible_error},
-          {"pixels", joint.pixels},
-          {"pixels_over_5", joint.pixels_over_5},
-          {"pixels_over_15", joint.pixels_over_15},
+  return {{"joint", joint_label(character, joint.node)}, {"index", joint.node},
+          {"visible_error", joint.visible_error},        {"pixels", joint.pixels},
+          {"pixels_over_5", joint.pixels_over_5},        {"pixels_over_15", joint.pixels_over_15},
           {"pixels_over_90", joint.pixels_over_90}};
 }
 
@@ -233,8 +255,19 @@ nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const Pos
     panels.push_back({{"method", std::string(method_name(e.method))},
                       {"reference", std::string(method_name(e.reference))},
                       {"pixel_max_deg", e.max_deg},
-                      {"pixel_mean_deg", e.mean_deg}});
+                      {"pixel_mean_deg", e.mean_deg},
+                      {"pixels_over_90", e.pixels_over_90}});
   nlohmann::ordered_json& render = doc["render"] = render_header(settings, image);
+  nlohmann::ordered_json agreeing = nlohmann::ordered_json::array();
+  for (const std::vector<NormalMethod>& group : still.agreeing) {
+    if (group.size() < 2) continue;
+    nlohmann::ordered_json names = nlohmann::ordered_json::array();
+    for (NormalMethod m : group) names.push_back(std::string(method_name(m)));
+    agreeing.push_back(names);
+  }
+  render["rigid_skin"] = still.rigid_skin;
+  render["same_normals"] = agreeing;
+  render["agreement"] = still.agreement_note;
   render["azimuth_deg"] = settings.framing.azimuth_deg;
   render["facing"] = facing_to_json(facing);
   add_error_scale(render, settings, still.error_max_deg);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "renderer/facing.h"
+#include "skinning/method_agreement.h"
 
 #include "renderer/figures/compare_still.h"
 #include "renderer/tracing/render_settings.h"
@@ -18,14 +19,16 @@
 
 namespace skinray {
 
-// {"model", "source", "animation", "time", "time_rule" (worst, bent, given, none), "warnings" (load_warnings), "skinning" ("lbs", "dqs"),
+// {"model", "source", "animation", "time", "time_rule" (worst, bent, given, none), "warnings"
+// (load_warnings), "skinning" ("lbs", "dqs"),
 //  "vertices", "excluded_from_recomputed", "flat_shaded_parts", "flat_shaded_vertices" (left out of
 //  every S), "smooth_missing_normals", "rest_normals" ("authored", "limit"), "limit_surface" (when
 //  the limit surface is built: limit_surface_to_json), "methods": {"<name>": {"vs_exact": S,
 //  "vs_recomputed": S, "vs_limit": S (when the posed character holds the limit normals),
 //  "fallback_vertices": n}}}
-// with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30", "over90"},
-// for each method in `methods` (in that order; callers pass skinning_methods(loaded.skinning)).
+// with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30",
+// "over90"}, for each method in `methods` (in that order; callers pass
+// skinning_methods(loaded.skinning)).
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                      const CharacterErrorStats& stats,
                                      std::span<const NormalMethod> methods);
@@ -45,7 +48,8 @@ nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
 
 // The whole document of `stats --json` (and of the report's stats.json): stats_to_json for every
 // method, plus "scene", "resolution" (built-ins), "fallbacks", "dropped_gradient",
-// "influences_per_vertex", and "joints" / "over_time" when those are not empty.
+// "influences_per_vertex", "joints" / "over_time" when those are not empty, and add_agreement's
+// keys.
 nlohmann::ordered_json stats_document(const CharacterRequest& options,
                                       const LoadedCharacter& loaded,
                                       const PreparedCharacter& prepared,
@@ -56,6 +60,12 @@ nlohmann::ordered_json stats_document(const CharacterRequest& options,
 // [{"time" (seconds), "methods": {"<name>": {"vs_exact": S}}}], one entry per sample.
 nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_time,
                                          std::span<const NormalMethod> methods);
+
+// Adds to a statistics document "rigid_skin", "same_normals" ([["eq3", "blended"]]: the methods
+// that give the same normals), "agreement" (agreement_note) and "flipped": {"<method>": [{"joint",
+// "index", "vertices"}]} (where a method is more than 90 degrees from exact, most first).
+void add_agreement(nlohmann::ordered_json& doc, const MethodAgreement& agreement,
+                   const Character& character);
 
 // One joint's visible error in a view: {"joint", "index", "visible_error" (degree-pixels above
 // kVisibleErrorFloorDeg), "pixels", "pixels_over_5", "pixels_over_15", "pixels_over_90"}.
@@ -78,8 +88,11 @@ nlohmann::ordered_json focus_to_json(const CompareStill& still, const Character&
 // "spp", "azimuth_deg", "facing" ({"rule" (auto, front, back, left, right), "side", "azimuth_deg",
 // "front_azimuth_deg", "why"}, or null when --azimuth gave the azimuth), "error_max_deg" (the
 // scale used), "error_max" ("auto" or the number asked for),
-// "error_panels": [{"method", "reference" (exact, recomputed, limit), "pixel_max_deg",
-// "pixel_mean_deg"}], "focus" (focus_to_json),
+// "rigid_skin" (every vertex on one joint), "same_normals" ([["eq3", "blended"]]: the methods
+// that give the same normals, one panel each group), "agreement" (the still's note of them, ""
+// when none agree), "error_panels": [{"method", "reference" (exact, recomputed, limit),
+// "pixel_max_deg", "pixel_mean_deg", "pixels_over_90" (flipped, hatched)}] (one per group),
+// "focus" (focus_to_json),
 // and with difference panels "diff_max" and "diff_panels": [{"method", "darkest", "brightest"}]}.
 nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                         const CharacterErrorStats& stats, const CompareStill& still,
@@ -94,17 +107,14 @@ struct SkinningStats {
 };
 
 // The .json beside a compare still of several skinning models: "model", "source", "animation",
-// "time", "time_rule", "warnings", "skinning": ["lbs", "dqs"], "skinnings": [stats_to_json of each model with
-// its methods, plus "engine_method", "bounds": {"lo", "hi"} (the posed positions') and
+// "time", "time_rule", "warnings", "skinning": ["lbs", "dqs"], "skinnings": [stats_to_json of each
+// model with its methods, plus "engine_method", "bounds": {"lo", "hi"} (the posed positions') and
 // "error_panel": {"row", "method", "pixel_max_deg", "pixel_mean_deg"}], and "render": {"image",
 // "panel_width", "panel_height", "size", "spp", "rows", "panels_per_row", "error_max_deg",
 // "error_max"}.
-nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& loaded,
-                                                  std::span<const SkinningStats> skinnings,
-                                                  const SkinningCompareStill& still,
-                                                  const RenderSettings& settings,
-                                                  const std::string& image,
-                                                  const std::optional<FacingChoice>& facing =
-                                                      std::nullopt);
+nlohmann::ordered_json compare_skinnings_document(
+    const LoadedCharacter& loaded, std::span<const SkinningStats> skinnings,
+    const SkinningCompareStill& still, const RenderSettings& settings, const std::string& image,
+    const std::optional<FacingChoice>& facing = std::nullopt);
 
 }  // namespace skinray

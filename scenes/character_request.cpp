@@ -24,10 +24,14 @@ GltfLoadOptions gltf_load_options(bool allow_outside_uris, std::size_t max_input
 
 std::string_view time_rule_name(TimeRule rule) {
   switch (rule) {
-    case TimeRule::kWorst: return "worst";
-    case TimeRule::kBent: return "bent";
-    case TimeRule::kGiven: return "given";
-    case TimeRule::kNone: return "none";
+    case TimeRule::kWorst:
+      return "worst";
+    case TimeRule::kBent:
+      return "bent";
+    case TimeRule::kGiven:
+      return "given";
+    case TimeRule::kNone:
+      return "none";
   }
   return "none";
 }

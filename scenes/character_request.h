@@ -31,15 +31,15 @@ std::string time_rule_caption(TimeRule rule, SkinningModel skinning);
 NormalMethod first_approximation(SkinningModel skinning);
 
 struct CharacterRequest {
-  std::string model;                    // glTF path; empty: built-in
-  std::string scene;                    // built-in name; empty with no model: the default built-in
-  std::string anim;                     // index or name; empty: the first animation
-  std::optional<double> time;           // seconds; none: chosen by `time_rule`
+  std::string model;           // glTF path; empty: built-in
+  std::string scene;           // built-in name; empty with no model: the default built-in
+  std::string anim;            // index or name; empty: the first animation
+  std::optional<double> time;  // seconds; none: chosen by `time_rule`
   TimeRule time_rule = TimeRule::kWorst;  // without `time`: kWorst or kBent
-  int resolution = 0;                   // built-in tessellation; 0: the default
-  bool bumps = false;                   // built-in: with its normal map of bumps
-  bool smooth_missing_normals = false;  // glTF primitives without NORMAL: smooth, not flat
-  bool allow_outside_uris = false;      // buffer/image URIs may leave the model's folder
+  int resolution = 0;                     // built-in tessellation; 0: the default
+  bool bumps = false;                     // built-in: with its normal map of bumps
+  bool smooth_missing_normals = false;    // glTF primitives without NORMAL: smooth, not flat
+  bool allow_outside_uris = false;        // buffer/image URIs may leave the model's folder
   std::size_t max_input_bytes = std::size_t{1024} << 20;  // most decoded data a model may produce
   bool textures = true;  // decode the textures; false for commands that draw nothing (stats, pose)
   bool base_color_textures = true;  // with textures: false decodes the normal maps only (stats)
@@ -58,12 +58,12 @@ GltfLoadOptions gltf_load_options(bool allow_outside_uris, std::size_t max_input
 
 struct LoadedCharacter {
   Character character;
-  int animation = -1;              // -1: the character has no animation (rest pose)
-  double time = 0.0;               // resolved time in seconds (kWorst: by resolve_worst_time)
+  int animation = -1;                    // -1: the character has no animation (rest pose)
+  double time = 0.0;                     // resolved time in seconds (kWorst: by resolve_worst_time)
   TimeRule time_rule = TimeRule::kNone;  // what chose `time`
-  std::string label;               // "arm", "CesiumMan.glb"
-  std::string animation_label;     // "bend", "#0", "(none)"
-  PrepareOptions prepare_options;  // for prepare_character (--smooth-missing-normals)
+  std::string label;                     // "arm", "CesiumMan.glb"
+  std::string animation_label;           // "bend", "#0", "(none)"
+  PrepareOptions prepare_options;        // for prepare_character (--smooth-missing-normals)
   SkinningModel skinning = SkinningModel::kLinearBlend;  // request.skinning()
 };
 

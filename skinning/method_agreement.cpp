@@ -71,15 +71,45 @@ std::vector<FlippedRegion> flipped_regions(const PreparedCharacter& prepared,
       grouped_angles(prepared, posed, method, NormalMethod::kExact, groups);
   std::vector<FlippedRegion> flipped;
   for (std::size_t g = 0; g < nodes.size(); ++g) {
-    const auto count = std::count_if(angles[g].begin(), angles[g].end(),
-                                     [](double a) { return a > kFlippedDeg; });
+    const auto count =
+        std::count_if(angles[g].begin(), angles[g].end(), [](double a) { return a > kFlippedDeg; });
     if (count > 0) flipped.push_back({nodes[g], std::size_t(count)});
   }
-  std::stable_sort(flipped.begin(), flipped.end(),
-                   [](const FlippedRegion& a, const FlippedRegion& b) {
-                     return a.vertices > b.vertices;
-                   });
+  std::stable_sort(
+      flipped.begin(), flipped.end(),
+      [](const FlippedRegion& a, const FlippedRegion& b) { return a.vertices > b.vertices; });
   return flipped;
+}
+
+MethodAgreement method_agreement(const PreparedCharacter& prepared, const PosedCharacter& posed,
+                                 std::span<const NormalMethod> methods) {
+  std::vector<NormalMethod> with_exact = {NormalMethod::kExact};
+  for (NormalMethod m : methods)
+    if (m != NormalMethod::kExact) with_exact.push_back(m);
+  MethodAgreement agreement;
+  agreement.groups = agreeing_methods(prepared, posed, with_exact);
+  agreement.rigid_skin = rigid_skin(prepared);
+  for (std::size_t m = 1; m < with_exact.size(); ++m) {
+    std::vector<FlippedRegion> regions = flipped_regions(prepared, posed, with_exact[m]);
+    if (!regions.empty()) agreement.flipped.push_back({with_exact[m], std::move(regions)});
+  }
+  agreement.note = agreement_note(agreement.groups, agreement.rigid_skin);
+  return agreement;
+}
+
+std::string agreement_note(const std::vector<std::vector<NormalMethod>>& groups, bool rigid_skin) {
+  if (groups.size() == 1 && groups.front().size() > 1)
+    return rigid_skin ? "rigid skin: every method gives the same normals"
+                      : "every method gives the same normals here";
+  std::string note;
+  for (const std::vector<NormalMethod>& group : groups) {
+    if (group.size() < 2) continue;
+    const bool eq3_blended =
+        group.size() == 2 && group[0] == NormalMethod::kEq3 && group[1] == NormalMethod::kBlended;
+    note += (note.empty() ? "" : "; ") + joined_names(group) +
+            (eq3_blended ? " here: no bone scales" : " here");
+  }
+  return note;
 }
 
 }  // namespace skinray

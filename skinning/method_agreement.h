@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "skinning/normal_methods.h"
@@ -48,5 +49,27 @@ struct FlippedRegion {
 };
 std::vector<FlippedRegion> flipped_regions(const PreparedCharacter& prepared,
                                            const PosedCharacter& posed, NormalMethod method);
+
+// What a still, `stats` and a report say of a pose's methods: which agree, whether the skin is
+// rigid, and where each method flips.
+struct MethodAgreement {
+  // exact, then `methods` (exact left out of them), in groups that agree (agreeing_methods).
+  std::vector<std::vector<NormalMethod>> groups;
+  bool rigid_skin = false;  // rigid_skin()
+  // Each method but exact with a vertex more than kFlippedDeg from exact: flipped_regions().
+  std::vector<std::pair<NormalMethod, std::vector<FlippedRegion>>> flipped;
+  // agreement_note(groups, rigid_skin).
+  std::string note;
+};
+// `posed` must hold exact and every method.
+MethodAgreement method_agreement(const PreparedCharacter& prepared, const PosedCharacter& posed,
+                                 std::span<const NormalMethod> methods);
+
+// What is said when methods agree: with every method in exact's group "rigid skin: every
+// method gives the same normals" (rigid) or "every method gives the same normals here"; else
+// per further group of several, "eq3 = blended here: no bone scales" when that group is eq3 and
+// blended (they differ only through bone scales and shears), "A = B here" otherwise, joined by
+// "; "; "" when nothing agrees.
+std::string agreement_note(const std::vector<std::vector<NormalMethod>>& groups, bool rigid_skin);
 
 }  // namespace skinray

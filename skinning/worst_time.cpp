@@ -88,12 +88,15 @@ WorstTime worst_error_time(const PreparedCharacter& prepared, int animation, Nor
 
   WorstTime best;
   bool found = false;
-  // Poses one time and keeps it when it is worse, or as bad and earlier.
+  // Poses one time and keeps it when it is worse by more than float noise (a millionth): the
+  // first evaluated wins a tie, so the coarse grid's times (the clip's ends among them, where a
+  // growing bend peaks) win over refined ones that differ only in the last digits, and within
+  // the grid the earliest wins.
   auto evaluate = [&](double time) {
     const PosedCharacter posed = pose_at(prepared, animation, time, methods, parallel, skinning);
     const double error = area_weighted_error_deg(areas, posed, method);
     ++best.poses;
-    if (!found || error > best.error_deg || (error == best.error_deg && time < best.time)) {
+    if (!found || error > best.error_deg * (1.0 + kWorstTimeTieTolerance)) {
       best.time = time;
       best.error_deg = error;
       found = true;
@@ -146,7 +149,8 @@ glm::dvec3 front_direction(const Character& character, int animation, double tim
   // from the bind pose instead, which a Z-up export or a bind pose other than the rest turns).
   const glm::dmat3 at_time(
       world_matrices(character, sample_local_transforms(character, animation, time))[root]);
-  const glm::dmat3 at_rest(world_matrices(character, sample_local_transforms(character, -1, 0.0))[root]);
+  const glm::dmat3 at_rest(
+      world_matrices(character, sample_local_transforms(character, -1, 0.0))[root]);
   const double det = glm::determinant(at_rest);
   if (!std::isfinite(det) || std::abs(det) < 1e-12) return rest_front;
   const glm::dvec3 turned = at_time * glm::inverse(at_rest) * rest_front;

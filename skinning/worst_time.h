@@ -39,6 +39,9 @@ double area_weighted_error_deg(const RestVertexAreas& areas, const PosedCharacte
                                NormalMethod method);
 
 // How finely worst_error_time searches: a coarse pass, then rounds that zoom in on its best.
+// Errors within this relative difference are a tie for worst_error_time (float noise).
+inline constexpr double kWorstTimeTieTolerance = 1e-6;
+
 struct WorstTimeSearch {
   int samples = 64;         // evenly spaced times over the whole animation (>= 2)
   int refine_samples = 16;  // times per refinement round (>= 2 when there are rounds)
@@ -56,9 +59,11 @@ struct WorstTime {
 // of `method` against exact under `skinning`: the best of `samples` evenly spaced times
 // (evenly_spaced_times), then `refine_rounds` times the best of `refine_samples` evenly spaced
 // times in [best - h, best + h] clamped to the animation, h the spacing of the previous pass;
-// the earliest maximum wins on ties. A search, not a proof: a peak narrower than the coarse
-// spacing can be missed. Each time costs one pose_at with exact and `method` only, so the cost
-// is poses = samples + refine_rounds * refine_samples poses (96 by default); a zero-length
+// a time replaces the best only when its error is larger by more than kWorstTimeTieTolerance,
+// so the first evaluated wins a tie: the coarse grid's (the earliest of them), whose times
+// include the clip's ends, where a growing bend peaks. A search, not a proof: a peak narrower than
+// the coarse spacing can be missed. Each time costs one pose_at with exact and `method` only, so
+// the cost is poses = samples + refine_rounds * refine_samples poses (96 by default); a zero-length
 // animation is posed once. Animation -1 (none): {0, the error at rest, 1 pose}. Throws
 // InputError for an animation that does not exist or search settings out of range.
 WorstTime worst_error_time(const PreparedCharacter& prepared, int animation, NormalMethod method,

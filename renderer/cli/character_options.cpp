@@ -52,7 +52,8 @@ void add_character_options(CLI::App& command, CharacterRequest& options, bool wi
                     std::abs(seconds) > 1e9)
                   throw CLI::ValidationError(
                       "--time", "'" + printable(text) +
-                                    "': expected worst, bent or seconds (a number within 1e9)");
+                                    "': expected worst, bent or seconds (a finite number within "
+                                    "1e9)");
                 options.time = seconds;
               }
             },

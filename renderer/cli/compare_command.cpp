@@ -144,11 +144,11 @@ void run_compare(const CompareCommand& options) {
       *pose.scene, pose.posed, study.view(), compared, study.title(), study.settings(),
       {.diff = options.diff, .focus = focus, .skinning = skinning, .reference = reference.method});
   check_not_blank(still.hit_samples, study.loaded().character.source);
-  const std::string json_text = compare_document(study.loaded(), pose.posed, stats, still,
-                                                 study.settings(), image_path.string(),
-                                                 study.facing())
-                                    .dump(2) +
-                                "\n";
+  const std::string json_text =
+      compare_document(study.loaded(), pose.posed, stats, still, study.settings(),
+                       image_path.string(), study.facing())
+          .dump(2) +
+      "\n";
   const double before_write = timer.seconds();
   write_image_and_text(still.layout.image, image_path, json_text, json_path);
   const double write_seconds = timer.seconds() - before_write;

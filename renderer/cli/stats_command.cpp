@@ -2,9 +2,10 @@
 // own normals, as an aligned table or as JSON with stable keys.
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <iostream>
 #include <memory>
 #include <optional>
 #include <span>
@@ -24,6 +25,8 @@
 #include "skinning/angle_error.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
+#include "skinning/joint_regions.h"
+#include "skinning/method_agreement.h"
 #include "skinning/posing.h"
 
 namespace skinray::cli {
@@ -95,18 +98,33 @@ void print_over_time(const std::vector<TimeErrorStats>& over_time,
   }
 }
 
-// Rest preparation figures summed over the parts.
+// One row per method, methods that give the same normals (`agreeing`, agreeing_methods) in one
+// row named by all of them ("eq3 = blended").
 void print_table(const char* title, const std::array<AngleErrorStats, kMethodCount>& stats,
-                 std::span<const NormalMethod> methods) {
-  std::printf("\n%s\n", title);
-  std::printf("  %-11s %9s %9s %9s %9s %7s %7s %7s %7s\n", "method", "mean", "rms", "p95", "max",
-              ">5", ">15", ">30", ">90");
+                 std::span<const NormalMethod> methods,
+                 const std::vector<std::vector<NormalMethod>>& agreeing) {
+  std::vector<std::pair<std::string, NormalMethod>> rows;
   for (NormalMethod method : methods) {
+    std::string label(method_name(method));
+    for (const std::vector<NormalMethod>& group : agreeing)
+      if (std::find(group.begin(), group.end(), method) != group.end()) {
+        const auto first = std::find_if(group.begin(), group.end(), [&](NormalMethod m) {
+          return std::find(methods.begin(), methods.end(), m) != methods.end();
+        });
+        label = *first == method ? joined_names(group) : "";  // else in its group's row
+      }
+    if (!label.empty()) rows.push_back({label, method});
+  }
+  int width = 11;
+  for (const auto& row : rows) width = std::max(width, int(row.first.size()));
+  std::printf("\n%s\n", title);
+  std::printf("  %-*s %9s %9s %9s %9s %7s %7s %7s %7s\n", width, "method", "mean", "rms", "p95",
+              "max", ">5", ">15", ">30", ">90");
+  for (const auto& [label, method] : rows) {
     const AngleErrorStats& s = stats[method_index(method)];
-    std::printf("  %-11s %9.4f %9.4f %9.4f %9.4f %6.2f%% %6.2f%% %6.2f%% %6.2f%%\n",
-                std::string(method_name(method)).c_str(), s.mean_deg, s.rms_deg, s.p95_deg,
-                s.max_deg, 100.0 * s.over5, 100.0 * s.over15, 100.0 * s.over30,
-                100.0 * s.over90);
+    std::printf("  %-*s %9.4f %9.4f %9.4f %9.4f %6.2f%% %6.2f%% %6.2f%% %6.2f%%\n", width,
+                label.c_str(), s.mean_deg, s.rms_deg, s.p95_deg, s.max_deg, 100.0 * s.over5,
+                100.0 * s.over15, 100.0 * s.over30, 100.0 * s.over90);
   }
 }
 
@@ -165,10 +183,19 @@ void run_stats(const StatsOptions& options) {
   if (options.json) {
     const nlohmann::ordered_json doc =
         stats_document(options.character, loaded, prepared, posed, stats, joints, over_time);
-    std::cout << doc.dump(2) << "\n";
+    // Written and flushed here: a full disk's error is then the one the write met (main's last
+    // flush sees only the stream's error flag once a larger document was written in parts).
+    const std::string text = doc.dump(2) + "\n";
+    errno = 0;
+    if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
+      throw InputError(std::string("standard output: cannot write: ") +
+                       std::strerror(errno ? errno : EIO));
     return;
   }
 
+  // Which methods give the same normals here, and where each flips (over 90 degrees).
+  const MethodAgreement agreement = method_agreement(prepared, posed, methods);
+  const std::vector<std::vector<NormalMethod>>& agreeing = agreement.groups;
   std::printf("scene       %s (%s)\n", loaded.label.c_str(), character.source.c_str());
   std::printf("animation   %s, time %.4f s\n", loaded.animation_label.c_str(), loaded.time);
   std::printf("skinning    %s (%s)\n", std::string(skinning_name(skinning)).c_str(),
@@ -203,9 +230,22 @@ void run_stats(const StatsOptions& options) {
                   ? "Angle to exact (eq. 1), degrees; share of vertices above 5/15/30 degrees"
                   : "Angle to exact (the DQS Jacobian), degrees; share of vertices above 5/15/30 "
                     "degrees",
-              stats.vs_exact, methods);
+              stats.vs_exact, methods, agreeing);
   print_table("Angle to recomputed (the posed mesh's face-averaged normals), degrees",
-              stats.vs_recomputed, methods);
+              stats.vs_recomputed, methods, agreeing);
+  if (!agreement.note.empty()) std::printf("  %s\n", agreement.note.c_str());
+  for (const auto& [method, regions] : agreement.flipped) {
+    std::size_t count = 0;
+    std::string where;
+    for (const FlippedRegion& region : regions) {
+      count += region.vertices;
+      if (where.size() < 200)
+        where += (where.empty() ? "" : ", ") + joint_label(character, region.node) + " (" +
+                 std::to_string(region.vertices) + ")";
+    }
+    std::printf("  flipped: %s has %zu vertices over 90 degrees from exact, at %s\n",
+                std::string(method_name(method)).c_str(), count, where.c_str());
+  }
   if (stats.has_limit) {
     const LimitSurfaceReport& limit = stats.limit;
     std::printf(
@@ -223,7 +263,7 @@ void run_stats(const StatsOptions& options) {
           "model?): --no-limit-creases makes one smooth surface over them\n");
     if (limit.parts == 0)
       std::printf("hint        every part is flat shaded and has no limit surface\n");
-    print_table("Angle to the posed limit surface, degrees", stats.vs_limit, methods);
+    print_table("Angle to the posed limit surface, degrees", stats.vs_limit, methods, agreeing);
   }
   if (stats.has_tangents) {
     std::printf(
@@ -231,12 +271,12 @@ void run_stats(const StatsOptions& options) {
         "MikkTSpace%s)\n",
         stats.tangent_vertices, stats.tangent_parts,
         options.tangents ? " for every textured primitive" : " for normal maps");
-    print_table("Tangent angle to exact's (J t), degrees", stats.tangents_vs_exact, methods);
+    print_table("Tangent angle to exact's (J t), degrees", stats.tangents_vs_exact, methods, {});
     if (stats.has_mapped) {
       std::printf("\nnormal maps %zu vertices in %zu part(s), the map sampled at each vertex\n",
                   stats.mapped_vertices, stats.mapped_parts);
       print_table("Normal-mapped normal angle to exact's (cof(J) m'), degrees",
-                  stats.mapped_vs_exact, methods);
+                  stats.mapped_vs_exact, methods, {});
     }
   } else if (!options.tangents &&
              std::any_of(character.parts.begin(), character.parts.end(), [](const Part& part) {

@@ -48,10 +48,9 @@ int find_focus_joint(const PreparedCharacter& prepared, const std::string& name)
 }
 
 FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter& posed,
-                         const VisibleVertices& visible,
-                         std::vector<JointVisibleError> candidates, const FocusRequest& request,
-                         std::span<const NormalMethod> methods, double figure_pixels,
-                         const Camera& camera, int width, int height) {
+                         const VisibleVertices& visible, std::vector<JointVisibleError> candidates,
+                         const FocusRequest& request, std::span<const NormalMethod> methods,
+                         double figure_pixels, const Camera& camera, int width, int height) {
   FocusChoice choice;
   choice.candidates = std::move(candidates);
   if (request.kind == FocusRequest::Kind::kNone) return choice;
@@ -66,10 +65,11 @@ FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter
       }
     if (node < 0) {
       char reason[160];
-      std::snprintf(reason, sizeof reason,
-                    "no close-up: no joint covering %.1f%% of the figure shows more than %g degrees "
-                    "of error",
-                    100.0 * kMinFocusShare, kVisibleErrorFloorDeg);
+      std::snprintf(
+          reason, sizeof reason,
+          "no close-up: no joint covering %.1f%% of the figure shows more than %g degrees "
+          "of error",
+          100.0 * kMinFocusShare, kVisibleErrorFloorDeg);
       choice.no_focus_reason = reason;
       return choice;
     }

@@ -83,9 +83,8 @@ struct FocusChoice {
 // gives their face normal. `posed` must hold exact's normals and each method's; `camera` is the
 // full view's, of width x height pixels.
 FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter& posed,
-                         const VisibleVertices& visible,
-                         std::vector<JointVisibleError> candidates, const FocusRequest& request,
-                         std::span<const NormalMethod> methods, double figure_pixels,
-                         const Camera& camera, int width, int height);
+                         const VisibleVertices& visible, std::vector<JointVisibleError> candidates,
+                         const FocusRequest& request, std::span<const NormalMethod> methods,
+                         double figure_pixels, const Camera& camera, int width, int height);
 
 }  // namespace skinray

@@ -31,8 +31,8 @@ CloseUpFrame close_up_frame(const FrameView& full, int width, int height, glm::v
   CloseUpFrame frame;
   frame.width = width;
   const float shaped = float(width) * size.y / size.x;  // the height at the rectangle's shape
-  frame.height = int(std::lround(
-      std::clamp(shaped, std::min(float(width) / 3.0f, full_size.y), full_size.y)));
+  frame.height =
+      int(std::lround(std::clamp(shaped, std::min(float(width) / 3.0f, full_size.y), full_size.y)));
   frame.height = std::max(frame.height, 1);
   // Widen or heighten to the panel's shape, never shrink: nothing asked for is cut off.
   const float panel_aspect = float(frame.width) / float(frame.height);
@@ -44,20 +44,17 @@ CloseUpFrame close_up_frame(const FrameView& full, int width, int height, glm::v
   for (int axis = 0; axis < 2; ++axis)  // inside the full view where it fits
     if (size[axis] <= full_size[axis])
       corner[axis] = std::clamp(corner[axis], 0.0f, full_size[axis] - size[axis]);
-  // Whole pixels of the full view: the outline drawn there is exactly the window.
+  frame.window_lo = corner, frame.window_hi = corner + size;
+  // The outline drawn: the window's pixels, rounded outwards.
   const int x0 = int(std::floor(corner.x)), y0 = int(std::floor(corner.y));
-  const int x1 = std::max(x0 + 1, int(std::ceil(corner.x + size.x)));
-  const int y1 = std::max(y0 + 1, int(std::ceil(corner.y + size.y)));
-  frame.mark = PanelRect{x0, y0, x1 - x0, y1 - y0};
-  // The snapped window's own shape, so that the close-up is not stretched by the rounding.
-  frame.height =
-      std::max(1, int(std::lround(float(width) * float(frame.mark.height) / float(frame.mark.width))));
+  const int x1 = int(std::ceil(corner.x + size.x)), y1 = int(std::ceil(corner.y + size.y));
+  frame.mark = PanelRect{x0, y0, std::max(1, x1 - x0), std::max(1, y1 - y0)};
 
   frame.view = full;  // the eye, the axes and the lights, unchanged
   const Camera& outer = full.camera;
   const glm::vec2 outer_size = outer.window_hi - outer.window_lo;
-  frame.view.camera.window_lo = outer.window_lo + glm::vec2(float(x0), float(y0)) / full_size * outer_size;
-  frame.view.camera.window_hi = outer.window_lo + glm::vec2(float(x1), float(y1)) / full_size * outer_size;
+  frame.view.camera.window_lo = outer.window_lo + frame.window_lo / full_size * outer_size;
+  frame.view.camera.window_hi = outer.window_lo + frame.window_hi / full_size * outer_size;
   return frame;
 }
 

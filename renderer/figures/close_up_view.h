@@ -16,8 +16,9 @@ namespace skinray {
 struct CloseUpFrame {
   FrameView view;             // the full view with its camera's window narrowed
   int width = 0, height = 0;  // the close-up panel's pixels
-  // The window in the full view's pixels: exactly what the close-up shows, and what the full
-  // row outlines.
+  // The window in the full view's pixel coordinates: exactly what the close-up shows; and the
+  // whole pixels it covers, what the full row outlines.
+  glm::vec2 window_lo{0.0f}, window_hi{0.0f};
   PanelRect mark;
 };
 
@@ -26,9 +27,9 @@ struct CloseUpFrame {
 // by at least a fortieth of the full view's larger side, no smaller than a sixteenth of it (a
 // few pixels are not magnified without end); then a panel of the full view's width whose height
 // follows the rectangle's shape (from a third of the width, a landscape strip, up to the full
-// view's height), the rectangle widened or heightened to the panel's shape, moved inside the
-// full view where it fits, and snapped to whole pixels of the full view. The window is of the
-// full camera's own window, so a close-up of a close-up works too.
+// view's height), the rectangle widened or heightened to the panel's shape (never narrowed) and
+// moved inside the full view where it fits. The window is of the full camera's own window, so a
+// close-up of a close-up works too.
 CloseUpFrame close_up_frame(const FrameView& full, int width, int height, glm::vec2 lo,
                             glm::vec2 hi, float margin);
 

@@ -119,8 +119,11 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
       heading_font = std::min(heading_font, std::max(7, font * (width - 2 * gap) / heading_width));
   }
   const int line_height = int(std::lround(caption_font * 1.25));
-  const int title_font = int(std::lround(font * 1.15));
-  const int title_band = title_font * 2;
+  // The title shrinks to fit the width too (a one-panel still is narrow).
+  int title_font = int(std::lround(font * 1.15));
+  if (const int title_width = text_width(title, title_font); title_width > width - 2 * gap)
+    title_font = std::max(7, title_font * (width - 2 * gap) / title_width);
+  const int title_band = int(std::lround(font * 1.15)) * 2;  // the same whatever the title
   const int heading_band = int(std::lround(heading_font * 1.8));
   auto caption_band = [&](std::size_t r) {
     return font / 2 + int(caption_lines[r]) * line_height + font / 2;
@@ -169,8 +172,7 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
       }
       for (std::size_t k = 0; k < captions[r][i].size(); ++k)
         canvas.line(rect.x + w / 2, rect.y + h_row + font / 2 + int(k) * line_height,
-                    captions[r][i][k],
-                    caption_font, TextAlign::kCenter);
+                    captions[r][i][k], caption_font, TextAlign::kCenter);
       layout.panels.push_back(rect);
     }
     top += h_row + caption_band(r);

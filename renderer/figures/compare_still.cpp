@@ -4,39 +4,53 @@
 #include "renderer/tracing/visible_error.h"
 #include "renderer/tracing/visible_vertices.h"
 #include "skinning/base/timer.h"
+#include "skinning/method_agreement.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace skinray {
 
 namespace {
 
-std::string shaded_caption(char letter, NormalMethod method,
+// `label`: the method's name, or the names of the methods that agree with it ("eq3 = blended").
+std::string shaded_caption(char letter, NormalMethod method, const std::string& label,
                            SkinningModel skinning = SkinningModel::kLinearBlend) {
-  return std::string("(") + letter + ") " + std::string(method_name(method)) + "\n" +
+  return std::string("(") + letter + ") " + label + "\n" +
          std::string(method_description(method, skinning));
 }
 
+// Pixels of an error panel whose mean angle is over kFlippedDeg: flipped normals.
+std::size_t flipped_pixels(const PanelImage& error) {
+  return std::size_t(std::count_if(error.pixel_values.begin(), error.pixel_values.end(),
+                                   [](float deg) { return deg > kFlippedDeg; }));
+}
+
 // "(d) error of eq2" against exact, "(d) error of eq2 vs limit" against another reference.
-std::string error_caption(char letter, NormalMethod method, NormalMethod reference,
+// With flipped pixels, also their count: the hatched ones ("140 px flipped").
+std::string error_caption(char letter, const std::string& label, NormalMethod reference,
                           const PanelImage& error, const char* suffix = "") {
-  char stats[96];
+  char stats[128];
+  const std::size_t flipped = flipped_pixels(error);
   std::snprintf(stats, sizeof stats, "max %.1f deg, mean %.2f deg", error.max_deg, error.mean_deg);
-  return std::string("(") + letter + ") error of " + std::string(method_name(method)) +
-         versus_reference(reference) + suffix + "\n" + stats;
+  if (flipped > 0)
+    std::snprintf(stats + std::strlen(stats), sizeof stats - std::strlen(stats), ", %zu px flipped",
+                  flipped);
+  return std::string("(") + letter + ") error of " + label + versus_reference(reference) + suffix +
+         "\n" + stats;
 }
 
 // The close-up of an error panel: the focus joint's visible-vertex errors of its method.
-std::string close_up_error_caption(char letter, const FocusMethodStats& stats) {
+std::string close_up_error_caption(char letter, const std::string& label,
+                                   const FocusMethodStats& stats) {
   char line[96];
   std::snprintf(line, sizeof line, "vertices p95 %.1f, max %.1f deg", stats.vs_exact.p95_deg,
                 stats.vs_exact.max_deg);
-  return std::string("(") + letter + ") error of " + std::string(method_name(stats.method)) +
-         ", close-up\n" + line;
+  return std::string("(") + letter + ") error of " + label + ", close-up\n" + line;
 }
 
 // "close-up: elbow, 812 visible vertices: eq2 p95 12.3 deg, max 20.1 deg; eq3 ...".
@@ -54,8 +68,8 @@ std::string close_up_heading(const CloseUpFocus& focus) {
   return heading;
 }
 
-std::string diff_caption(char letter, NormalMethod method, const PanelImage& diff,
-                         DiffPanelStats& stats) {
+std::string diff_caption(char letter, NormalMethod method, const std::string& label,
+                         const PanelImage& diff, DiffPanelStats& stats) {
   stats.method = method;
   for (float d : diff.pixel_values)
     if (!std::isnan(d))
@@ -63,8 +77,7 @@ std::string diff_caption(char letter, NormalMethod method, const PanelImage& dif
       stats.brightest = std::max(stats.brightest, double(d));
   char range[96];
   std::snprintf(range, sizeof range, "luminance %+.3f .. %+.3f", stats.darkest, stats.brightest);
-  return std::string("(") + letter + ") " + std::string(method_name(method)) + " minus exact\n" +
-         range;
+  return std::string("(") + letter + ") " + label + " minus exact\n" + range;
 }
 
 }  // namespace
@@ -73,9 +86,29 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
                                   const FrameView& view, std::span<const NormalMethod> compared,
                                   const std::string& title, const RenderSettings& settings,
                                   const CompareStillOptions& options) {
-  std::vector<NormalMethod> methods;
+  std::vector<NormalMethod> asked;
   for (NormalMethod m : compared)
-    if (m != NormalMethod::kExact) methods.push_back(m);
+    if (m != NormalMethod::kExact) asked.push_back(m);
+  CompareStill still;
+  // Methods that give the same normals share one panel, named by all of them; when all agree
+  // with exact there is exact's panel alone.
+  std::vector<NormalMethod> with_exact = {NormalMethod::kExact};
+  with_exact.insert(with_exact.end(), asked.begin(), asked.end());
+  if (options.merge_agreeing) {
+    still.agreeing = agreeing_methods(scene.prepared(), posed, with_exact);
+  } else {
+    for (NormalMethod m : with_exact) still.agreeing.push_back({m});
+  }
+  still.rigid_skin = rigid_skin(scene.prepared());
+  std::vector<NormalMethod> methods;  // one per group, exact's group left out
+  for (const std::vector<NormalMethod>& group : still.agreeing)
+    if (group.front() != NormalMethod::kExact) methods.push_back(group.front());
+  const auto names_of = [&](NormalMethod m) {
+    for (const std::vector<NormalMethod>& group : still.agreeing)
+      if (group.front() == m) return joined_names(group);
+    return std::string(method_name(m));
+  };
+  still.agreement_note = agreement_note(still.agreeing, still.rigid_skin);
 
   // Panel order: (a) exact, the compared methods shaded, then their errors against the
   // reference (exact's too when the reference is another).
@@ -88,13 +121,12 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   if (options.diff)
     for (NormalMethod m : methods)
       specs.push_back({PanelSpec::Kind::kDiff, m, NormalMethod::kExact});
-  CompareStill still;
   // With a focus, the full view's hits also say which vertices it sees and how much error of
   // the first compared method each joint puts on screen.
   std::optional<VisibleVertices> visible;
   std::optional<VisibleErrorTally> tally;
   TileHitsObserver observe;
-  if (options.focus.kind != FocusRequest::Kind::kNone) {
+  if (options.focus.kind != FocusRequest::Kind::kNone && !methods.empty()) {
     visible.emplace(scene.prepared());
     if (!methods.empty()) tally.emplace(scene, posed, methods.front());
     observe = [&visible, &tally](const FrameHits& hits) {
@@ -114,11 +146,11 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   std::optional<PanelRect> mark;
   if (visible) {
     const Timer focus_timer;
-    FocusChoice choice = choose_focus(scene.prepared(), posed, *visible,
-                                      tally ? tally->ranked() : std::vector<JointVisibleError>{},
-                                      options.focus, methods,
-                                      double(rendered.hit_samples) / double(settings.spp),
-                                      view.camera, settings.width, settings.height);
+    FocusChoice choice =
+        choose_focus(scene.prepared(), posed, *visible,
+                     tally ? tally->ranked() : std::vector<JointVisibleError>{}, options.focus,
+                     methods, double(rendered.hit_samples) / double(settings.spp), view.camera,
+                     settings.width, settings.height);
     still.candidates = std::move(choice.candidates);
     still.focus = std::move(choice.focus);
     still.no_focus_reason = std::move(choice.no_focus_reason);
@@ -144,21 +176,29 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
 
   const Timer timer;
   std::vector<LayoutRow> rows(still.focus ? 2 : 1);
-  rows[0].heading = still.no_focus_reason;
+  rows[0].heading = still.agreement_note;
+  if (!still.no_focus_reason.empty())
+    rows[0].heading += (rows[0].heading.empty() ? "" : "; ") + still.no_focus_reason;
   char letter = 'a';
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const PanelImage& panel = rendered.panels[i];
     if (specs[i].kind == PanelSpec::Kind::kShaded) {
       rows[0].panels.push_back(
-          {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning), mark});
+          {&panel.image,
+           shaded_caption(letter++, specs[i].method, names_of(specs[i].method), options.skinning),
+           mark});
     } else if (specs[i].kind == PanelSpec::Kind::kError) {
       rows[0].panels.push_back(
-          {&panel.image, error_caption(letter++, specs[i].method, reference, panel), mark});
-      still.errors.push_back({specs[i].method, panel.max_deg, panel.mean_deg, reference});
+          {&panel.image, error_caption(letter++, names_of(specs[i].method), reference, panel),
+           mark});
+      still.errors.push_back(
+          {specs[i].method, panel.max_deg, panel.mean_deg, reference, flipped_pixels(panel)});
     } else {
       still.diffs.emplace_back();
-      rows[0].panels.push_back(
-          {&panel.image, diff_caption(letter++, specs[i].method, panel, still.diffs.back()), mark});
+      rows[0].panels.push_back({&panel.image,
+                                diff_caption(letter++, specs[i].method, names_of(specs[i].method),
+                                             panel, still.diffs.back()),
+                                mark});
     }
   }
   if (still.focus) {
@@ -168,17 +208,20 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
       const PanelImage& panel = close_ups.panels[i];
       if (specs[i].kind == PanelSpec::Kind::kShaded) {
         rows[1].panels.push_back(
-            {&panel.image, shaded_caption(letter++, specs[i].method, options.skinning)});
+            {&panel.image, shaded_caption(letter++, specs[i].method, names_of(specs[i].method),
+                                          options.skinning)});
       } else if (specs[i].kind == PanelSpec::Kind::kError && reference != NormalMethod::kExact) {
-        rows[1].panels.push_back({&panel.image, error_caption(letter++, specs[i].method, reference,
-                                                              panel, ", close-up")});
+        rows[1].panels.push_back({&panel.image, error_caption(letter++, names_of(specs[i].method),
+                                                              reference, panel, ", close-up")});
       } else if (specs[i].kind == PanelSpec::Kind::kError) {
         rows[1].panels.push_back(
-            {&panel.image, close_up_error_caption(letter++, still.focus->methods[error_panel++])});
+            {&panel.image, close_up_error_caption(letter++, names_of(specs[i].method),
+                                                  still.focus->methods[error_panel++])});
       } else {
         DiffPanelStats close_up_diff;
         rows[1].panels.push_back(
-            {&panel.image, diff_caption(letter++, specs[i].method, panel, close_up_diff)});
+            {&panel.image, diff_caption(letter++, specs[i].method, names_of(specs[i].method), panel,
+                                        close_up_diff)});
       }
     }
   }
@@ -276,13 +319,15 @@ SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowIn
         std::string(skinning_name(skinning)) + ": " + std::string(skinning_description(skinning));
     const std::vector<PanelImage>& panels = rendered[r].panels;
     layout_rows[r].panels.push_back(
-        {&panels[0].image, shaded_caption(letter++, NormalMethod::kExact, skinning)});
+        {&panels[0].image, shaded_caption(letter++, NormalMethod::kExact, "exact", skinning)});
     layout_rows[r].panels.push_back(
-        {&panels[1].image, shaded_caption(letter++, specs[r][1].method, skinning)});
+        {&panels[1].image, shaded_caption(letter++, specs[r][1].method,
+                                          std::string(method_name(specs[r][1].method)), skinning)});
     layout_rows[r].panels.push_back(
-        {&panels[2].image,
-         error_caption(letter++, specs[r][2].method, NormalMethod::kExact, panels[2])});
-    still.errors.push_back({specs[r][2].method, panels[2].max_deg, panels[2].mean_deg});
+        {&panels[2].image, error_caption(letter++, std::string(method_name(specs[r][2].method)),
+                                         NormalMethod::kExact, panels[2])});
+    still.errors.push_back({specs[r][2].method, panels[2].max_deg, panels[2].mean_deg,
+                            NormalMethod::kExact, flipped_pixels(panels[2])});
   }
   ColorBarSpec bar{.max_value = float(still.error_max_deg),
                    .label = "angle to the model's exact normal (degrees)"};

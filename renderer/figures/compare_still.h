@@ -22,6 +22,7 @@ struct ErrorPanelStats {
   NormalMethod method;
   double max_deg = 0.0, mean_deg = 0.0;           // over hit samples
   NormalMethod reference = NormalMethod::kExact;  // what the angle is measured against
+  std::size_t pixels_over_90 = 0;                 // flipped: hatched in the panel
 };
 
 // A signed luminance difference panel: the method's Phong image minus exact's.
@@ -43,6 +44,9 @@ struct CompareStillOptions {
   // must hold its normals) adds exact's own error panel before the compared methods'; the
   // difference panels and the focus stay relative to exact.
   NormalMethod reference = NormalMethod::kExact;
+  // Methods that give the same normals share one panel (CompareStill::agreeing); false keeps a
+  // panel per method, for frames that must all have one layout (a turntable's).
+  bool merge_agreeing = true;
 };
 
 struct CompareStill {
@@ -60,6 +64,12 @@ struct CompareStill {
   std::optional<CloseUpFocus> focus;
   std::optional<FrameView> close_up;
   std::string no_focus_reason;  // kAuto without a focus: why (also the still's first heading)
+  // Exact and the compared methods in groups that give the same normals (agreeing_methods);
+  // each group has one panel, named by all its methods. rigid_skin(): every vertex on one
+  // joint. agreement_note: what the still says of them (skinning/method_agreement.h).
+  std::vector<std::vector<NormalMethod>> agreeing;
+  bool rigid_skin = false;
+  std::string agreement_note;
   // Both rows; focus: choosing the joint.
   double trace_seconds = 0.0, shade_seconds = 0.0, focus_seconds = 0.0, layout_seconds = 0.0;
   std::size_t hit_samples = 0;  // of the full view (RenderedPanels::hit_samples)

@@ -94,7 +94,7 @@ ErrorView shade_error(const FrameHits& hits, const RayScene& scene, const PosedC
     for (int x = 0; x < hits.width; ++x) {
       const std::size_t pixel = std::size_t(y) * hits.width + x;
       const AngleSum angles = shade.angles(hits, pixel * hits.spp, sample_deg.data());
-      view.image.at(x, y) = shade.color(sample_deg.data(), hits.spp, settings.error_max_deg);
+      view.image.at(x, y) = shade.color(sample_deg.data(), hits.spp, settings.error_max_deg, x, y);
       view.pixel_deg[pixel] = pixel_mean_deg(angles);
       rows[y].add(angles);
     }
@@ -270,7 +270,8 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
             } else if (error[k]) {
               float* sample_deg = defer ? &deferred_deg[k][pixel * spp] : samples.data();
               const AngleSum e = error[k]->angles(hits, first, sample_deg);
-              if (!defer) out = error[k]->color(sample_deg, spp, fixed_error_max);
+              if (!defer)
+                out = error[k]->color(sample_deg, spp, fixed_error_max, region.x + x, region.y + y);
               panel.pixel_values[pixel] = pixel_mean_deg(e);
               angles.add(e);
             } else {
@@ -306,8 +307,9 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
       for (std::size_t k = 0; k < specs.size(); ++k) {
         if (!error[k]) continue;
         tbb::parallel_for(std::size_t{0}, pixels, [&](std::size_t pixel) {
-          result.panels[k].image.pixels[pixel] =
-              error[k]->color(&deferred_deg[k][pixel * spp], spp, float(result.error_max_deg));
+          result.panels[k].image.pixels[pixel] = error[k]->color(
+              &deferred_deg[k][pixel * spp], spp, float(result.error_max_deg),
+              int(pixel % std::size_t(settings.width)), int(pixel / std::size_t(settings.width)));
         });
       }
   }

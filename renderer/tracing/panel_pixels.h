@@ -20,6 +20,7 @@
 #include "renderer/tracing/phong.h"
 #include "renderer/tracing/ray_scene.h"
 #include "renderer/tracing/render_settings.h"
+#include "skinning/method_agreement.h"
 #include "skinning/normal_map.h"
 #include "skinning/normal_methods.h"
 #include "skinning/posing.h"
@@ -193,15 +194,25 @@ class ErrorPixels {
   }
 
   // The mean over the samples of the colour map at angle / error_max_deg (background where a
-  // sample missed).
-  glm::vec3 color(const float* sample_deg, int spp, float error_max_deg) const {
+  // sample missed). A sample flipped (over kFlippedHatchDeg) is magenta on the diagonal hatch
+  // lines through pixel (x, y): marked whatever the scale, over the map's top colour between
+  // the lines.
+  glm::vec3 color(const float* sample_deg, int spp, float error_max_deg, int x, int y) const {
     static const Colormap colormap;
     const float scale = error_max_deg > 0.0f ? 1.0f / error_max_deg : 0.0f;
+    const bool on_hatch = ((x + y) / kHatchWidth) % 2 == 0;
     glm::vec3 color(0.0f);
     for (int s = 0; s < spp; ++s)
-      color += std::isnan(sample_deg[s]) ? background_ : colormap(sample_deg[s] * scale);
+      color += std::isnan(sample_deg[s])                      ? background_
+               : on_hatch && sample_deg[s] > kFlippedHatchDeg ? kFlippedColor
+                                                              : colormap(sample_deg[s] * scale);
     return color * (1.0f / float(spp));
   }
+
+  // Flipped normals' marking in the error views: magenta diagonal lines kHatchWidth pixels wide.
+  static constexpr float kFlippedHatchDeg = float(kFlippedDeg);
+  static constexpr int kHatchWidth = 3;
+  static constexpr glm::vec3 kFlippedColor{1.0f, 0.0f, 1.0f};
 
  private:
   std::vector<PartShading> parts_, reference_;

@@ -243,7 +243,7 @@ TurntableResult render_turntable(const EmbreeDevice& device, const TurntableJob&
     if (job.compare) {
       CompareStill still =
           render_compare_still(*scene, posed, view, job.compared, frame_title(job, frame), settings,
-                               {.skinning = job.skinning});
+                               {.skinning = job.skinning, .merge_agreeing = false});
       image = std::move(still.layout.image);
     } else {
       image = render_method(*scene, posed, view, job.method, settings);

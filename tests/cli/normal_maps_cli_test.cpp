@@ -18,7 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kArm = " --scene arm --resolution 24 --size 96x72 --spp 1 ";
+// The view these figures were measured from (the default facing would frame the arm anew).
+const std::string kArm = " --scene arm --resolution 24 --size 96x72 --spp 1 --azimuth 30 ";
 
 // Renders and returns the image (the test fails when the command does).
 Image render(const fs::path& folder, const std::string& name, const std::string& arguments) {

@@ -22,7 +22,9 @@ using test::CliRun;
 using test::run_skinray;
 
 nlohmann::ordered_json stats_json(const std::string& arguments) {
-  const CliRun run = run_skinray("stats --scene arm --resolution 16 --json " + arguments);
+  // At the showcase (most bent) time, where library_stats poses the arm.
+  const CliRun run =
+      run_skinray("stats --scene arm --resolution 16 --time bent --json " + arguments);
   EXPECT_EQ(run.exit_code, 0) << run.all();
   return nlohmann::ordered_json::parse(run.out);
 }
@@ -220,10 +222,8 @@ TEST(ReferenceCli, BadValuesExit2NamingTheChoicesWithNoOutput) {
 TEST(ReferenceCli, CheckSpecTakesTheReferencePerCase) {
   const fs::path dir = test::fresh_test_folder();
   const auto write_spec = [&](const std::string& cases) {
-    std::ofstream(dir / "spec.json")
-        << R"({"defaults": {"size": "40x30", "spp": 1, "scene": "arm"},
-              "cases": [)" +
-               cases + "]}";
+    std::ofstream(dir / "spec.json") << R"({"defaults": {"size": "40x30", "spp": 1, "scene": "arm"},
+              "cases": [)" + cases + "]}";
   };
   write_spec(R"({"name": "plain", "method": "eq2", "view": "error"},
                 {"name": "limit", "method": "eq2", "view": "error", "reference": "limit"})");

@@ -27,7 +27,8 @@ int run(const std::string& arguments) {
 TEST(CompareCli, MethodsAddPanelsAfterEq2AndEq3) {
   const fs::path folder = fresh_folder("methods");
   const fs::path still = folder / "c.png";
-  ASSERT_EQ(run("compare --scene arm --resolution 16 --size 80x60 --spp 1 --methods "
+  // The scaled arm: its bones scale, so that eq3 and blended differ (else they share a panel).
+  ASSERT_EQ(run("compare --scene scale --resolution 16 --size 80x60 --spp 1 --methods "
                 "blended,eq3 -o " +
                 still.string()),
             0);
@@ -55,20 +56,28 @@ TEST(CompareCli, FocusAddsACloseUpRowRecordedInTheJson) {
   const nlohmann::json automatic = json("auto"), elbow = json("elbow"), none = json("none");
   EXPECT_TRUE(none.is_null());
   ASSERT_TRUE(automatic.is_object());
-  for (const char* key :
-       {"joint", "index", "region", "visible_vertices", "fov_deg", "p95_deg", "max_deg"})
+  for (const char* key : {"joint", "index", "region", "visible_vertices", "window", "visible_error",
+                          "p95_deg", "max_deg", "candidates"})
     EXPECT_TRUE(automatic.contains(key)) << key;
   EXPECT_EQ(automatic["method"], "eq2");
   EXPECT_GT(automatic["visible_vertices"].get<int>(), 0);
-  EXPECT_LT(automatic["fov_deg"].get<double>(), 30.0) << "narrower than the full view's";
+  // A window of the full view's field, smaller than it.
+  const auto& window = automatic["window"];
+  const double width = window["hi"][0].get<double>() - window["lo"][0].get<double>();
+  const double height = window["hi"][1].get<double>() - window["lo"][1].get<double>();
+  EXPECT_GT(width, 0.0);
+  EXPECT_GT(height, 0.0);
+  EXPECT_LT(width * height, 1.0) << "narrower than the full view";
+  EXPECT_EQ(automatic["joint"], automatic["candidates"][0]["joint"]);
   EXPECT_EQ(elbow["joint"], "elbow");
   EXPECT_EQ(elbow["index"], 2);
   for (int k = 0; k < 3; ++k)
     EXPECT_LT(elbow["region"]["lo"][k].get<double>(), elbow["region"]["hi"][k].get<double>());
   // One row of 60-pixel panels, or two.
   const int one_row = read_image(folder / "none.png").height;
-  EXPECT_GT(read_image(folder / "auto.png").height, one_row + 60);
-  EXPECT_EQ(read_image(folder / "elbow.png").height, read_image(folder / "auto.png").height);
+  // The close-up row's height follows its region's shape: at least a third of the width.
+  EXPECT_GE(read_image(folder / "auto.png").height, one_row + 80 / 3);
+  EXPECT_GE(read_image(folder / "elbow.png").height, one_row + 80 / 3);
   EXPECT_EQ(read_image(folder / "auto.png").width, read_image(folder / "none.png").width);
 }
 
@@ -101,7 +110,9 @@ TEST(CompareCli, WithoutSizeThePanelTakesTheFiguresShapeAndTheScaleIsAutomatic) 
   const PreparedCharacter prepared = prepare_character(arm);
   const PosedCharacter posed =
       pose_character(prepared, sample_frame_pose(arm, 0, doc["time"].get<double>()), {});
-  const PanelSize size = auto_panel_size(posed.bounds, CameraFraming{});
+  CameraFraming framing;
+  framing.azimuth_deg = render["azimuth_deg"].get<float>();  // the facing's
+  const PanelSize size = auto_panel_size(posed.bounds, framing);
   EXPECT_NE(size.width, 640);  // not the fixed default: the test would not tell them apart
   EXPECT_EQ(render["panel_width"], size.width);
   EXPECT_EQ(render["panel_height"], size.height);

@@ -34,7 +34,8 @@ nlohmann::ordered_json parse_json(const std::string& text) {
 }
 
 TEST(SkinningCli, StatsUnderDqsNamesItAndHasTheLibrarysNumbers) {
-  const CliRun run = run_skinray("stats --scene arm --resolution 16 --skinning dqs --json");
+  const CliRun run =
+      run_skinray("stats --scene arm --resolution 16 --skinning dqs --time bent --json");
   ASSERT_EQ(run.exit_code, 0) << run.all();
   const nlohmann::ordered_json doc = parse_json(run.out);
   EXPECT_EQ(doc.at("skinning"), "dqs");
@@ -73,14 +74,16 @@ TEST(SkinningCli, StatsUnderDqsNamesItAndHasTheLibrarysNumbers) {
   EXPECT_GT(doc["methods"]["rotation"]["vs_exact"]["max_deg"].get<double>(), 0.1);
 
   // The default is lbs, and says so.
-  const CliRun lbs_run = run_skinray("stats --scene arm --resolution 16 --json");
+  const CliRun lbs_run = run_skinray("stats --scene arm --resolution 16 --time bent --json");
   ASSERT_EQ(lbs_run.exit_code, 0) << lbs_run.all();
   EXPECT_EQ(parse_json(lbs_run.out).at("skinning"), "lbs");
   EXPECT_TRUE(parse_json(lbs_run.out).at("methods").contains("eq2"));
 }
 
 TEST(SkinningCli, StatsTableAndJointsUnderDqs) {
-  const CliRun run = run_skinray("stats --scene twist --resolution 16 --skinning dqs --by-joint");
+  // The bending arm: under the twist DQS's rotation equals exact, one row "exact = rotation".
+  const CliRun run =
+      run_skinray("stats --scene arm --resolution 16 --skinning dqs --time bent --by-joint");
   ASSERT_EQ(run.exit_code, 0) << run.all();
   EXPECT_NE(run.out.find("skinning    dqs (dual quaternion skinning)"), std::string::npos)
       << run.out;
@@ -161,7 +164,7 @@ TEST(SkinningCli, PosePlyUnderDqsHasTheLibrarysDqsPositions) {
   const fs::path dir = test::fresh_test_folder();
   const fs::path out = dir / "twist.ply";
   const CliRun run = run_skinray(
-      "pose --scene twist --resolution 16 --skinning dqs "
+      "pose --scene twist --resolution 16 --skinning dqs --time bent "
       "--method rotation --out " +
       out.string());
   ASSERT_EQ(run.exit_code, 0) << run.all();
@@ -200,7 +203,10 @@ int image_height(const fs::path& file, int* width) {
 
 TEST(SkinningCli, CompareLbsDqsHasOneRowPerSkinning) {
   const fs::path dir = test::fresh_test_folder();
-  const std::string common = "compare --scene twist --resolution 16 --size 80x60 --spp 1 -o ";
+  // The bending arm: under the twist eq2 = eq3 and DQS's rotation = exact, which would share
+  // panels.
+  const std::string common =
+      "compare --scene arm --resolution 16 --size 80x60 --spp 1 --time bent -o ";
   const CliRun two = run_skinray(common + (dir / "both.png").string() + " --skinning lbs,dqs");
   ASSERT_EQ(two.exit_code, 0) << two.all();
   const CliRun one = run_skinray(common + (dir / "lbs.png").string() + " --focus none");
@@ -238,8 +244,8 @@ TEST(SkinningCli, CompareLbsDqsHasOneRowPerSkinning) {
   EXPECT_EQ(rows[1].at("methods").size(), 3u);
   EXPECT_FALSE(rows[1].at("methods").contains("eq2"));
   // Each row's statistics are its own model's: the library's, in-process.
-  const Character twist = make_builtin_character("twist", 16);
-  const PreparedCharacter prepared = prepare_character(twist);
+  const Character arm = make_builtin_character("arm", 16);
+  const PreparedCharacter prepared = prepare_character(arm);
   const double time = doc.at("time").get<double>();
   for (int r = 0; r < 2; ++r) {
     const SkinningModel model = r == 0 ? SkinningModel::kLinearBlend : kDqs;

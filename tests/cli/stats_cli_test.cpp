@@ -36,7 +36,8 @@ StatsResult run_skinray(const std::string& arguments, bool with_stderr = false) 
 }
 
 nlohmann::ordered_json stats_json(const std::string& arguments) {
-  const StatsResult run = run_skinray("stats " + arguments + " --json");
+  // At the most bent pose, where the oracles below pose the built-ins.
+  const StatsResult run = run_skinray("stats " + arguments + " --time bent --json");
   EXPECT_EQ(run.exit_code, 0) << arguments;
   return nlohmann::ordered_json::parse(run.out);
 }
@@ -103,8 +104,10 @@ TEST(StatsCli, TableListsEveryMethodForBothReferences) {
   EXPECT_NE(run.out.find("Angle to exact"), std::string::npos);
   EXPECT_NE(run.out.find("Angle to recomputed"), std::string::npos);
   EXPECT_NE(run.out.find("time 0.5000 s"), std::string::npos);
-  for (const char* name : {"exact", "eq2", "eq3", "blended", "recomputed"})
+  // One row per method; eq3 and blended agree on the arm (no bone scales): one row for both.
+  for (const char* name : {"exact", "eq2", "eq3 = blended", "recomputed"})
     EXPECT_NE(run.out.find(std::string("\n  ") + name + " "), std::string::npos) << name;
+  EXPECT_NE(run.out.find("eq3 = blended here: no bone scales"), std::string::npos) << run.out;
 }
 
 TEST(StatsCli, HelpDescribesEveryOption) {

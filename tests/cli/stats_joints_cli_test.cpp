@@ -19,7 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 
 nlohmann::ordered_json stats_json(const std::string& arguments) {
-  const test::CliRun run = test::run_skinray("stats " + arguments + " --json");
+  // At the most bent pose, where the oracles pose the built-ins.
+  const test::CliRun run = test::run_skinray("stats " + arguments + " --time bent --json");
   EXPECT_EQ(run.exit_code, 0) << arguments << ": " << run.err;
   return run.exit_code == 0 ? nlohmann::ordered_json::parse(run.out) : nlohmann::ordered_json{};
 }

@@ -79,13 +79,14 @@ std::unique_ptr<PosedScene> pose_builtin(const std::string& name, const RenderSe
 // The cases of `spec_file` (tests/golden/*.json, which `skinray check` runs too) whose names
 // start with `prefix`_, run as `skinray check` runs them (renderer/check_run.h): rendered,
 // compared with the goldens, or rewritten where they differ when updating_goldens().
-void expect_matches_goldens(const CheckSpec& spec, const std::string& prefix) {
+void expect_matches_goldens(const CheckSpec& spec, const std::string& prefix,
+                            std::size_t min_cases = 10) {
   CheckSpec mine{.file = spec.file, .cases = {}};
   for (const CheckCase& c : spec.cases)
     if (c.name.rfind(prefix + "_", 0) == 0) mine.cases.push_back(c);
   // Every method, every error view and the compare still; some characters also have the still
   // with close-ups (focus) and with difference panels (diff).
-  ASSERT_GE(mine.cases.size(), 10u) << spec.file << ": the cases of " << prefix;
+  ASSERT_GE(mine.cases.size(), min_cases) << spec.file << ": the cases of " << prefix;
   // Each case is reported as soon as it is known (check prints and flushes it then).
   std::vector<std::string> reported;
   const std::vector<CaseResult> results =
@@ -113,6 +114,13 @@ TEST_P(BuiltinGolden, EveryMethodErrorViewAndCompareStillMatch) {
 
 INSTANTIATE_TEST_SUITE_P(Characters, BuiltinGolden, ::testing::Values("arm", "twist", "scale"),
                          [](const auto& info) { return info.param; });
+
+// The default still's choices on the figures built for them: the worst time, the front or the
+// side that shows the hidden worst joint, the close-up framed for its region; a rigid skin's one
+// panel; eq3 = blended sharing a panel.
+TEST(WorstViewGolden, TheFiguresDefaultStillsMatch) {
+  expect_matches_goldens(read_check_spec(kGoldenDir / "builtin.json"), "figure", 4);
+}
 
 // --- Shared characters (skipped when ../shared/models is absent) ------------------------
 

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
 #include <memory>
 #include <set>
 #include <utility>
@@ -15,6 +18,7 @@
 #include "renderer/tracing/embree_device.h"
 #include "renderer/tracing/frame_renderer.h"
 #include "renderer/tracing/ray_scene.h"
+#include "renderer/tracing/visible_error.h"
 #include "scenes/builtin_characters.h"
 #include "skinning/angle_error.h"
 #include "skinning/base/input_error.h"
@@ -78,14 +82,29 @@ TEST(VisibleVertices, AreTheCornersOfTheTrianglesTheFullViewHits) {
     EXPECT_EQ(visible.visible(0, v), expected.count({0, v}) == 1) << v;
 }
 
-TEST(CloseUp, ArmRegionHoldsTheWorstVisibleVertexAndTheEyeStays) {
+// Literally: per joint, over every sample of the whole frame that hits a smooth part, the
+// excess of eq2's interpolated normal's angle to exact's over the floor, in pixels; the joint of a
+// hit is the dominant joint of its triangle's corner of largest barycentric weight.
+std::map<int, double> literal_visible_error(const ArmScene& s) {
+  const FrameHits hits = trace_frame(s.scene, s.view, s.settings);
+  const std::vector<std::vector<int>> owners = dominant_joint_nodes(s.prepared);
+  std::map<int, double> error;
+  for (std::size_t i = 0; i < hits.sample_count(); ++i) {
+    if (hits.part[i] < 0) continue;
+    const std::size_t p = std::size_t(hits.part[i]);
+    const glm::uvec3 c = s.prepared.parts[p].triangles[hits.triangle[i]];
+    const float w[3] = {1.0f - hits.u[i] - hits.v[i], hits.u[i], hits.v[i]};
+    const int nearest = w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2;
+    const double angle =
+        sample_error_deg(hits, s.scene, s.posed, i, NormalMethod::kEq2, NormalMethod::kExact);
+    error[owners[p][c[nearest]]] += std::max(0.0, angle - kVisibleErrorFloorDeg) / double(hits.spp);
+  }
+  return error;
+}
+
+TEST(CloseUp, AutoPicksTheJointWithTheMostVisibleErrorAndTheEyeStays) {
   const ArmScene s;
   const std::set<VertexId> seen = corners_of_hit_triangles(s);
-  VertexId worst = *seen.begin();
-  for (const VertexId& v : seen)
-    if (eq2_error(s, v) > eq2_error(s, worst)) worst = v;
-  ASSERT_GT(eq2_error(s, worst), 1.0) << "the arm's bend makes eq2 err";
-
   const std::vector<NormalMethod> compared = default_compared_methods();
   const CompareStill still =
       render_compare_still(s.scene, s.posed, s.view, compared, "t", s.settings,
@@ -93,9 +112,21 @@ TEST(CloseUp, ArmRegionHoldsTheWorstVisibleVertexAndTheEyeStays) {
   ASSERT_TRUE(still.focus);
   ASSERT_TRUE(still.close_up);
   const CloseUpFocus& focus = *still.focus;
-  EXPECT_TRUE(contains(focus.region, s.posed.parts[worst.first].positions[worst.second]))
-      << "worst visible vertex " << worst.second << " (" << eq2_error(s, worst)
-      << " deg) outside the region of " << focus.joint;
+
+  // The candidates are every seen joint's visible error, as the literal sum gives it, largest
+  // first; auto takes the first.
+  const std::map<int, double> literal = literal_visible_error(s);
+  ASSERT_EQ(still.candidates.size(), literal.size());
+  for (std::size_t c = 0; c < still.candidates.size(); ++c) {
+    const JointVisibleError& joint = still.candidates[c];
+    EXPECT_NEAR(joint.visible_error, literal.at(joint.node), 1e-6 * literal.at(joint.node));
+    if (c > 0) {
+      EXPECT_LE(joint.visible_error, still.candidates[c - 1].visible_error);
+    }
+  }
+  EXPECT_EQ(focus.node, still.candidates.front().node);
+  ASSERT_TRUE(focus.visible);
+  EXPECT_GT(focus.visible->visible_error, 100.0) << "the arm's bend makes eq2 err visibly";
 
   // The joint's visible-vertex statistics, literally.
   const std::vector<std::vector<int>> owners = dominant_joint_nodes(s.prepared);
@@ -107,21 +138,18 @@ TEST(CloseUp, ArmRegionHoldsTheWorstVisibleVertexAndTheEyeStays) {
   EXPECT_EQ(focus.methods[0].method, NormalMethod::kEq2);
   EXPECT_DOUBLE_EQ(focus.methods[0].vs_exact.p95_deg, summarize_angles(angles).p95_deg);
   EXPECT_DOUBLE_EQ(focus.methods[0].vs_exact.max_deg, summarize_angles(angles).max_deg);
-  // auto: no other joint's visible vertices have a larger eq2 p95.
-  for (int node : focus_joints(s.prepared)) {
-    std::vector<double> other;
-    for (const VertexId& v : seen)
-      if (owners[v.first][v.second] == node) other.push_back(eq2_error(s, v));
-    EXPECT_LE(summarize_angles(other).p95_deg, focus.methods[0].vs_exact.p95_deg) << node;
-  }
 
-  // Same eye, aimed at the region's centre, narrower.
+  // Same eye, same axes and field: a window of the full view, inside it.
   const Camera& close = still.close_up->camera;
   EXPECT_EQ(close.position, s.view.camera.position);
-  EXPECT_GT(glm::dot(close.forward, glm::normalize(focus.region.center() - close.position)),
-            1.0f - 1e-6f);
-  EXPECT_LT(close.vertical_fov_deg, s.view.camera.vertical_fov_deg);
+  EXPECT_EQ(close.forward, s.view.camera.forward);
+  EXPECT_EQ(close.right, s.view.camera.right);
+  EXPECT_EQ(close.vertical_fov_deg, s.view.camera.vertical_fov_deg);
   EXPECT_EQ(close.aspect, s.view.camera.aspect);
+  EXPECT_TRUE(glm::all(glm::lessThanEqual(glm::vec2(0.0f), close.window_lo)));
+  EXPECT_TRUE(glm::all(glm::lessThan(close.window_lo, close.window_hi)));
+  EXPECT_TRUE(glm::all(glm::lessThanEqual(close.window_hi, glm::vec2(1.0f))));
+  EXPECT_LT((close.window_hi - close.window_lo).x * (close.window_hi - close.window_lo).y, 0.5f);
 }
 
 TEST(CloseUp, LightsAreTheFullViewsLights) {
@@ -141,49 +169,96 @@ TEST(CloseUp, LightsAreTheFullViewsLights) {
     EXPECT_EQ(close[l].color, full[l].color);
     EXPECT_EQ(close[l].casts_shadows, full[l].casts_shadows);
   }
-  // Lights made for the close-up camera would differ (the fill and rim follow the camera).
-  const std::vector<Light> rederived =
-      default_lights(still.close_up->camera, s.posed.bounds.lo, s.posed.bounds.hi);
-  EXPECT_NE(rederived[1].direction, full[1].direction);
 }
 
-TEST(CloseUp, ViewFitsTheRegionTightly) {
-  const ArmScene s;
-  // A box inside the arm's bounds, off centre.
-  const Bounds& arm = s.posed.bounds;
-  Bounds region;
-  region.extend(arm.lo + glm::vec3(0.3f, 0.2f, 0.4f) * arm.extent());
-  region.extend(arm.lo + glm::vec3(0.6f, 0.5f, 0.7f) * arm.extent());
-  const float margin = 1.08f;
-  const FrameView close = close_up_view(s.view, region, margin);
-  float extreme = 0.0f;  // largest |screen coordinate| of a corner, -1..1 is the image
-  for (int c = 0; c < 8; ++c) {
-    const glm::vec3 p(c & 1 ? region.hi.x : region.lo.x, c & 2 ? region.hi.y : region.lo.y,
-                      c & 4 ? region.hi.z : region.lo.z);
-    const glm::vec3 q = project_to_pixels(close.camera, p, 2, 2);
-    ASSERT_GT(q.z, 0.0f);
-    extreme = std::max({extreme, std::abs(q.x - 1.0f), std::abs(q.y - 1.0f)});
+// The corners of the close-up's image, cast as rays and seen from the full view.
+std::array<glm::vec2, 4> close_up_corners_in_full_view(const ArmScene& s, const CloseUpFrame& f) {
+  const PixelRays rays(f.view.camera, f.width, f.height);
+  std::array<glm::vec2, 4> corners;
+  for (int c = 0; c < 4; ++c) {
+    const glm::vec3 d =
+        rays.direction(c & 1 ? float(f.width) : 0.0f, c & 2 ? float(f.height) : 0.0f);
+    const glm::vec3 q = project_to_pixels(s.view.camera, f.view.camera.position + 10.0f * d,
+                                          s.settings.width, s.settings.height);
+    corners[c] = glm::vec2(q);
   }
-  EXPECT_LE(extreme, 1.0f / margin + 1e-4f);
-  EXPECT_GE(extreme, 1.0f / margin - 1e-3f);
-  // Projected into the full view, the region is a rectangle inside the image, smaller than it.
-  const std::optional<PanelRect> rect =
-      region_on_image(s.view.camera, region, s.settings.width, s.settings.height);
-  ASSERT_TRUE(rect);
-  EXPECT_GT(rect->width, 2);
-  EXPECT_LT(rect->width, s.settings.width);
-  const glm::vec3 centre = project_to_pixels(s.view.camera, region.center(), 160, 120);
-  EXPECT_GT(centre.x, rect->x);
-  EXPECT_LT(centre.x, rect->x + rect->width);
-  EXPECT_GT(centre.y, rect->y);
-  EXPECT_LT(centre.y, rect->y + rect->height);
-  // The eye inside the box: no narrower view to make, the full one stays.
-  Bounds around;
-  around.extend(s.view.camera.position - glm::vec3(1.0f));
-  around.extend(s.view.camera.position + glm::vec3(0.5f));
-  const FrameView inside = close_up_view(s.view, around, margin);
-  EXPECT_EQ(inside.camera.forward, s.view.camera.forward);
-  EXPECT_EQ(inside.camera.vertical_fov_deg, s.view.camera.vertical_fov_deg);
+  return corners;
+}
+
+TEST(CloseUp, TheMarkIsTheCloseUpsFrustumAndHoldsTheRegion) {
+  const ArmScene s;
+  const float margin = 1.08f;
+  struct Case {
+    glm::vec2 lo, hi;
+    bool landscape;
+  };
+  // A wide strip, a tall one and a small square, in the full view's 160 x 120 pixels.
+  for (const Case& c : {Case{{30, 50}, {110, 62}, true}, Case{{70, 10}, {82, 110}, false},
+                        Case{{20, 20}, {24, 24}, false}}) {
+    SCOPED_TRACE(testing::Message() << c.lo.x << "," << c.lo.y);
+    const CloseUpFrame f =
+        close_up_frame(s.view, s.settings.width, s.settings.height, c.lo, c.hi, margin);
+    // The frustum's corners, projected into the full view, are the window's corners, and the
+    // outline drawn is the whole pixels around them.
+    const std::array<glm::vec2, 4> corners = close_up_corners_in_full_view(s, f);
+    const glm::vec2 lo = f.window_lo, hi = f.window_hi;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(corners[k].x, k & 1 ? hi.x : lo.x, 1e-3f) << k;
+      EXPECT_NEAR(corners[k].y, k & 2 ? hi.y : lo.y, 1e-3f) << k;
+    }
+    EXPECT_EQ(f.mark.x, int(std::floor(lo.x)));
+    EXPECT_EQ(f.mark.y, int(std::floor(lo.y)));
+    EXPECT_EQ(f.mark.x + f.mark.width, int(std::ceil(hi.x)));
+    EXPECT_EQ(f.mark.y + f.mark.height, int(std::ceil(hi.y)));
+    // Nothing asked for is cut off, with room around it.
+    EXPECT_LE(lo.x, c.lo.x - 1.0f);
+    EXPECT_LE(lo.y, c.lo.y - 1.0f);
+    EXPECT_GE(hi.x, c.hi.x + 1.0f);
+    EXPECT_GE(hi.y, c.hi.y + 1.0f);
+    // The panel keeps the full view's width and takes the window's shape, not stretched: a
+    // landscape strip for the wide region, the full view's height (at most) for the others.
+    EXPECT_EQ(f.width, s.settings.width);
+    EXPECT_NEAR(float(f.width) / float(f.height), (hi.x - lo.x) / (hi.y - lo.y), 1e-4f);
+    if (c.landscape)
+      EXPECT_LT(f.height, s.settings.height / 2);
+    else
+      EXPECT_EQ(f.height, s.settings.height);
+  }
+}
+
+TEST(CloseUp, TheFocusRegionLiesInsideItsCloseUp) {
+  const ArmScene s;
+  const CompareStill still =
+      render_compare_still(s.scene, s.posed, s.view, default_compared_methods(), "t", s.settings,
+                           CompareStillOptions{.focus = {FocusRequest::Kind::kAuto}});
+  ASSERT_TRUE(still.focus && still.close_up);
+  const CloseUpFrame f =
+      close_up_frame(s.view, s.settings.width, s.settings.height, still.focus->screen_lo,
+                     still.focus->screen_hi, s.settings.framing.margin);
+  EXPECT_EQ(f.view.camera.window_lo, still.close_up->camera.window_lo);
+  EXPECT_EQ(f.view.camera.window_hi, still.close_up->camera.window_hi);
+  // Every full-view pixel where the joint's error is above the floor is inside the close-up.
+  const FrameHits hits = trace_frame(s.scene, s.view, s.settings);
+  const std::vector<std::vector<int>> owners = dominant_joint_nodes(s.prepared);
+  int inside = 0;
+  for (std::size_t i = 0; i < hits.sample_count(); ++i) {
+    if (hits.part[i] < 0) continue;
+    const glm::uvec3 c = s.prepared.parts[hits.part[i]].triangles[hits.triangle[i]];
+    const float w[3] = {1.0f - hits.u[i] - hits.v[i], hits.u[i], hits.v[i]};
+    const int nearest = w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2;
+    if (owners[hits.part[i]][c[nearest]] != still.focus->node) continue;
+    if (sample_error_deg(hits, s.scene, s.posed, i, NormalMethod::kEq2, NormalMethod::kExact) <=
+        kVisibleErrorFloorDeg)
+      continue;
+    const int pixel = int(i / std::size_t(hits.spp));
+    const float x = float(pixel % s.settings.width), y = float(pixel / s.settings.width);
+    EXPECT_GE(x, f.window_lo.x);
+    EXPECT_LE(x + 1.0f, f.window_hi.x);
+    EXPECT_GE(y, f.window_lo.y);
+    EXPECT_LE(y + 1.0f, f.window_hi.y);
+    ++inside;
+  }
+  EXPECT_GT(inside, 50);
 }
 
 TEST(CloseUp, NamedJointOrUnknownNameListingTheJoints) {
@@ -239,17 +314,21 @@ TEST(CloseUp, StillHasASecondRowAndMarksTheRegion) {
     EXPECT_EQ(two.layout.panels[5 + i].x, two.layout.panels[i].x);
     EXPECT_GT(two.layout.panels[5 + i].y, two.layout.panels[i].y + s.settings.height);
   }
-  // The close-ups are the panels rendered from the close-up view.
-  const Image exact_close =
-      render_method(s.scene, s.posed, *two.close_up, NormalMethod::kExact, s.settings);
+  // The close-ups are the panels rendered from the close-up view, at the close-up's size.
   const PanelRect& f = two.layout.panels[5];
-  for (int y = 0; y < s.settings.height; y += 5)
-    for (int x = 0; x < s.settings.width; x += 5)
+  EXPECT_EQ(f.width, s.settings.width);
+  RenderSettings close_settings = s.settings;
+  close_settings.height = f.height;
+  const Image exact_close =
+      render_method(s.scene, s.posed, *two.close_up, NormalMethod::kExact, close_settings);
+  for (int y = 0; y < f.height; y += 5)
+    for (int x = 0; x < f.width; x += 5)
       EXPECT_EQ(two.layout.image.at(f.x + x, f.y + y), exact_close.at(x, y)) << x << " " << y;
-  // The first row's panels are the full view's, but on the region's outline.
+  // The first row's panels are the full view's, but on the close-up window's outline.
   const std::optional<PanelRect> mark =
-      region_on_image(s.view.camera, two.focus->region, s.settings.width, s.settings.height);
-  ASSERT_TRUE(mark);
+      close_up_frame(s.view, s.settings.width, s.settings.height, two.focus->screen_lo,
+                     two.focus->screen_hi, s.settings.framing.margin)
+          .mark;
   const PanelRect& a = two.layout.panels[0];
   const PanelRect& a1 = one.layout.panels[0];
   int outline = 0, changed_inside = 0;

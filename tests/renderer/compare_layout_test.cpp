@@ -113,10 +113,15 @@ TEST(CompareStill, PaperOrderFivePanelsOrMoreWithMethods) {
   test::TestScene scene;
   const test::MeshData sphere = test::make_sphere(glm::vec3(0.0f), 1.0f, 48, 24);
   const int part = test::add_mesh(scene, sphere, glm::vec4(0.8f));
-  std::vector<glm::vec3> tilted;
-  for (const glm::vec3& n : sphere.normals)
-    tilted.push_back(glm::normalize(n + glm::vec3(0.3f, 0, 0)));
-  scene.set_normals(part, NormalMethod::kEq3, tilted);  // eq2 stays exact: zero error
+  // Each method tilted its own way: no two agree (methods that agree would share a panel).
+  const auto tilted = [&](glm::vec3 by) {
+    std::vector<glm::vec3> normals;
+    for (const glm::vec3& n : sphere.normals) normals.push_back(glm::normalize(n + by));
+    return normals;
+  };
+  scene.set_normals(part, NormalMethod::kEq2, tilted({0.0f, 0.02f, 0.0f}));  // a little
+  scene.set_normals(part, NormalMethod::kEq3, tilted({0.3f, 0.0f, 0.0f}));
+  scene.set_normals(part, NormalMethod::kBlended, tilted({0.0f, 0.0f, 0.3f}));
   EmbreeDevice device;
   RayScene rays(device, scene.prepared, scene.posed);
   RenderSettings settings;
@@ -129,7 +134,8 @@ TEST(CompareStill, PaperOrderFivePanelsOrMoreWithMethods) {
   ASSERT_EQ(still.errors.size(), 2u);
   EXPECT_EQ(still.errors[0].method, NormalMethod::kEq2);
   EXPECT_EQ(still.errors[1].method, NormalMethod::kEq3);
-  EXPECT_NEAR(still.errors[0].max_deg, 0.0, 1e-6);
+  EXPECT_LT(still.errors[0].max_deg, 2.0);
+  EXPECT_GT(still.errors[0].max_deg, 0.1);
   EXPECT_GT(still.errors[1].max_deg, 5.0);
   // Panel (a) is the exact render, (e) the eq3 error view, from the same hits.
   const FrameHits hits = trace_frame(rays, view, settings);
