@@ -105,13 +105,10 @@ Image render_skinnings_case(const CheckCase& c, const Study& study) {
   }
   RenderSettings settings = c.settings;
   if (!c.facing.empty()) {  // as compare --skinning lbs,dqs: surveyed on the first model's pose
-    const LoadedCharacter& loaded = study.loaded();
     const StudyPose& first = study.poses().front();
     settings.framing.azimuth_deg =
-        choose_facing(parse_facing(c.facing, "facing"),
-                      front_azimuth_deg(loaded.character, loaded.animation, loaded.time),
-                      *first.scene, first.posed, bounds, c.settings,
-                      first_approximation(first.skinning))
+        choose_facing(parse_facing(c.facing, "facing"), study.loaded(), *first.scene, first.posed,
+                      bounds, c.settings, first.skinning)
             .azimuth_deg;
   }
   const FrameView view = make_frame_view(bounds, settings);
@@ -140,11 +137,9 @@ std::vector<Image> render_group(const CheckSpec& spec, const std::vector<std::si
     const CheckCase& c = spec.cases[indices[i]];
     settings[i] = c.settings;
     if (c.facing.empty()) continue;
-    const LoadedCharacter& loaded = study.loaded();
     settings[i].framing.azimuth_deg =
-        choose_facing(parse_facing(c.facing, "facing"),
-                      front_azimuth_deg(loaded.character, loaded.animation, loaded.time), scene,
-                      posed, posed.bounds, c.settings, first_approximation(skinning))
+        choose_facing(parse_facing(c.facing, "facing"), study.loaded(), scene, posed, posed.bounds,
+                      c.settings, skinning)
             .azimuth_deg;
   }
   std::vector<bool> done(indices.size(), false);

@@ -124,11 +124,15 @@ void apply(CheckCase& c, const std::string& key, const json& v, const SpecFolder
     c.character.anim =
         v.is_number_integer() ? std::to_string(integer(v, key, at, 0, 1 << 20)) : text(v, key, at);
   } else if (key == "time") {
-    c.character.time.reset();
-    if (v.is_string() && (v.get<std::string>() == "worst" || v.get<std::string>() == "bent"))
-      c.character.time_rule = v.get<std::string>() == "worst" ? TimeRule::kWorst : TimeRule::kBent;
-    else
+    if (v.is_string()) {
+      try {
+        parse_time(v.get<std::string>(), c.character, "time");
+      } catch (const InputError& e) {
+        at.fail(e.what());
+      }
+    } else {
       c.character.time = number(v, key, at, -1e9, 1e9);
+    }
   } else if (key == "smooth_missing_normals") {
     c.character.smooth_missing_normals = boolean(v, key, at);
   } else if (key == "skinning") {

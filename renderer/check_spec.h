@@ -72,10 +72,13 @@ struct CheckSpecLimits {
 // CASE KEYS: model (glTF path, relative to the model folder) or scene (built-in), bumps
 // (built-in: its normal map, true/false), normal_maps (false: --no-normal-maps),
 // normal_map_transform ("exact", "tbn"), mapped (error views of the mapped normals), animation,
-// time, smooth_missing_normals, skinning ("lbs" or "dqs"; for view compare also a list, ["lbs",
-// "dqs"] or "lbs,dqs": one row per model; default `skinning`), method (the model's), view
+// time (seconds, "worst" (default) or "bent", as --time), smooth_missing_normals, skinning ("lbs"
+// or "dqs"; for view compare also a list, ["lbs", "dqs"] or "lbs,dqs": one row per model; default
+// `skinning`), method (the model's), view
 // ("shaded", "error", "compare"), methods (compare: more than eq2 and eq3, or than rotation
-// under dqs; not with several models), title, size ("WxH"), spp, azimuth, elevation, fov, key,
+// under dqs; not with several models), title, size ("WxH"), spp, facing ("auto" (default),
+// "front", "back", "left", "right", as --facing), azimuth (instead of facing; not both in one
+// object), elevation, fov, key,
 // fill, rim, shadows, ambient, diffuse, specular, shininess, background ([r, g, b]), error_max
 // (degrees or "auto"), focus (compare: "auto", "none" or a joint), diff (compare: true/false),
 // reference ("exact", "recomputed", "limit"), rest_normals ("authored", "limit"), limit_creases

@@ -19,9 +19,25 @@ namespace {
 constexpr std::array<const char*, 8> kSides = {"front", "front-left", "left",  "back-left",
                                                "back",  "back-right", "right", "front-right"};
 
-// The survey's square panel: enough pixels that a joint's share is measured, few enough to be
-// cheap.
-constexpr int kSurveyPixels = 192 * 192;
+// The survey's square panel side: enough pixels that a joint's share is measured, few enough to
+// be cheap.
+constexpr int kSurveySide = 192;
+
+// A camera at `azimuth` (and the framing's elevation and field of view) on the sphere around
+// `bounds` at the distance that fits the sphere in its view: the same scale from every side.
+Camera sphere_camera(const Bounds& bounds, CameraFraming framing, float azimuth) {
+  framing.azimuth_deg = azimuth;
+  const CameraAxes axes = camera_axes(framing);
+  const float radius = std::max(0.5f * glm::length(bounds.extent()), 1e-6f);
+  const float half_fov = 0.5f * glm::radians(framing.vertical_fov_deg);
+  Camera camera;
+  camera.forward = axes.forward, camera.right = axes.right, camera.up = axes.up;
+  camera.vertical_fov_deg = framing.vertical_fov_deg;
+  camera.aspect = 1.0f;
+  camera.position = bounds.center() +
+                    axes.to_camera * (radius * std::max(framing.margin, 1.0f) / std::sin(half_fov));
+  return camera;
+}
 
 }  // namespace
 
@@ -35,15 +51,32 @@ Facing parse_facing(std::string_view text, const std::string& option) {
                    "': expected auto, front, back, left or right");
 }
 
+std::string_view facing_name(Facing facing) {
+  switch (facing) {
+    case Facing::kAuto:
+      return "auto";
+    case Facing::kFront:
+      return "front";
+    case Facing::kBack:
+      return "back";
+    case Facing::kLeft:
+      return "left";
+    case Facing::kRight:
+      return "right";
+  }
+  return "auto";
+}
+
 float front_azimuth_deg(const Character& character, int animation, double time) {
   const glm::dvec3 front = front_direction(character, animation, time);
   // Azimuth a puts the camera at (sin a, ., cos a) from the centre: on the front's side.
   return float(glm::degrees(std::atan2(front.x, front.z)));
 }
 
-FacingChoice choose_facing(Facing rule, float front_azimuth, const RayScene& scene,
+FacingChoice choose_facing(Facing rule, const LoadedCharacter& loaded, const RayScene& scene,
                            const PosedCharacter& posed, const Bounds& bounds,
-                           const RenderSettings& settings, NormalMethod method) {
+                           const RenderSettings& settings, SkinningModel skinning) {
+  const float front_azimuth = front_azimuth_deg(loaded.character, loaded.animation, loaded.time);
   FacingChoice choice;
   choice.rule = rule;
   choice.front_azimuth_deg = front_azimuth;
@@ -69,18 +102,13 @@ FacingChoice choose_facing(Facing rule, float front_azimuth, const RayScene& sce
   // Per side, per joint node: its visible error and the pixels it covers.
   std::array<std::map<int, JointVisibleError>, kSides.size()> seen;
   RenderSettings survey = settings;
-  survey.width = survey.height = int(std::lround(std::sqrt(double(kSurveyPixels))));
+  survey.width = survey.height = kSurveySide;
   survey.spp = 1;
   survey.shading.shadows = false;
-  // Framed on the bounds' sphere, the same size from every side: a side that sees the figure
-  // narrower is not magnified into more pixels of error.
-  const float radius = 0.5f * glm::length(bounds.extent());
-  const Bounds sphere{bounds.center() - glm::vec3(radius), bounds.center() + glm::vec3(radius)};
   for (std::size_t side = 0; side < kSides.size(); ++side) {
-    survey.framing.azimuth_deg = front_azimuth + 45.0f * float(side);
-    FrameView view = make_frame_view(sphere, survey);
-    view.lights.clear();  // primary rays only
-    VisibleErrorTally tally(scene, posed, method);
+    // Primary rays only: no lights.
+    const FrameView view{sphere_camera(bounds, settings.framing, front_azimuth + 45.0f * side), {}};
+    VisibleErrorTally tally(scene, posed, first_approximation(skinning));
     tally.add(trace_frame(scene, view, survey));
     for (const JointVisibleError& joint : tally.ranked()) seen[side][joint.node] = joint;
   }

@@ -10,6 +10,7 @@
 
 #include "renderer/tracing/ray_scene.h"
 #include "renderer/tracing/render_settings.h"
+#include "scenes/character_request.h"
 #include "skinning/base/bounds.h"
 #include "skinning/character.h"
 #include "skinning/normal_methods.h"
@@ -22,6 +23,8 @@ enum class Facing { kAuto, kFront, kBack, kLeft, kRight };
 // "auto", "front", "back", "left", "right"; throws InputError naming `option` and the choices
 // for any other text.
 Facing parse_facing(std::string_view text, const std::string& option);
+// The text parse_facing reads: "auto", "front", ...
+std::string_view facing_name(Facing facing);
 
 // The camera azimuth (CameraFraming: around +Y, 0 on +Z looking along -Z) that looks at the
 // character's front at `time`.
@@ -39,16 +42,18 @@ struct FacingChoice {
   std::string why;                 // one line: what decided it
 };
 
-// The azimuth for `rule`: front, back, left (the character's left side: front + 90 degrees) or
-// right; for kAuto, 8 views around the character (front + k 45 degrees, framed on `bounds` as
-// `settings` frames, at a low resolution, primary rays only) tally the visible error of `method`
-// (renderer/tracing/visible_error.h), all framed on the bounds' sphere (one scale from every
-// side); the joint with the largest visible error in any view is the worst; the front is kept
-// unless it is hidden there (fewer than kFrontShareKept of the pixels it covers from the side
-// that sees most of it), else the side where its visible error is largest is taken. `posed` must
-// hold exact's and `method`'s normals (the first approximation: first_approximation()).
-FacingChoice choose_facing(Facing rule, float front_azimuth, const RayScene& scene,
+// The azimuth for `rule`: front (front_azimuth_deg of `loaded` at its time), back, left (the
+// character's left side: front + 90 degrees) or right; for kAuto, 8 views around the character
+// (front + k 45 degrees at settings' elevation and field of view, the eye at one distance from
+// the centre of `bounds`' sphere so that every side is seen at one scale, a low resolution,
+// primary rays only) tally the visible error of the first approximation of `skinning`
+// (first_approximation(), renderer/tracing/visible_error.h); the joint with the largest visible
+// error in any view is the worst; the front is kept unless that joint is hidden there (fewer
+// than kFrontShareKept of the pixels it covers from the side that sees most of it), else the
+// side where its visible error is largest is taken. `posed` (whose scene is `scene`) must hold
+// exact's normals and the first approximation's.
+FacingChoice choose_facing(Facing rule, const LoadedCharacter& loaded, const RayScene& scene,
                            const PosedCharacter& posed, const Bounds& bounds,
-                           const RenderSettings& settings, NormalMethod method);
+                           const RenderSettings& settings, SkinningModel skinning);
 
 }  // namespace skinray

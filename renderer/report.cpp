@@ -4,6 +4,7 @@
 // complete under its name or not at all.
 #include "renderer/report.h"
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +29,8 @@
 #include "skinning/base/input_error.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
+#include "skinning/joint_regions.h"
+#include "skinning/method_agreement.h"
 
 namespace skinray {
 
@@ -67,8 +70,10 @@ std::size_t joint_count(const Character& character) {
   return joints.size();
 }
 
+// One row per method, one for the methods that give the same normals (`agreeing`).
 ReportTable whole_character_table(const CharacterErrorStats& stats,
-                                  std::span<const NormalMethod> methods) {
+                                  std::span<const NormalMethod> methods,
+                                  const std::vector<std::vector<NormalMethod>>& agreeing) {
   ReportTable table;
   table.header = {"method",   "vs exact: mean",      "p95", "max",
                   "> 15 deg", "vs recomputed: mean", "p95", "max",
@@ -77,9 +82,9 @@ ReportTable whole_character_table(const CharacterErrorStats& stats,
     table.header.insert(table.header.end(), {"vs limit: mean", "p95", "max", "> 15 deg"});
   table.numeric.assign(table.header.size(), true);
   table.numeric[0] = false;
-  for (NormalMethod method : methods) {
+  for (const auto& [method, label] : one_per_group(methods, agreeing)) {
     std::vector<std::string>& row = table.rows.emplace_back();
-    row.push_back(std::string(method_name(method)));
+    row.push_back(label);
     for (const auto* against : {&stats.vs_exact, &stats.vs_recomputed, &stats.vs_limit}) {
       if (against == &stats.vs_limit && !stats.has_limit) break;
       const AngleErrorStats& e = (*against)[method_index(method)];
@@ -221,10 +226,11 @@ void write_report(const ReportRequest& options) {
   if (!lbs) page.title += " (" + std::string(skinning_description(skinning)) + ")";
   ReportSection& about = page.sections.emplace_back();
   about.heading = "Character";
+  const std::string time_rule = time_rule_note(loaded.time_rule, loaded.skinning);
   about.facts = {{"model", loaded.label},
                  {"source", character.source},
                  {"animation", loaded.animation_label},
-                 {"time shown", degrees(loaded.time) + " s"},
+                 {"time shown", degrees(loaded.time) + " s" + time_rule},
                  {"skinning", std::string(skinning_name(skinning)) + " (" +
                                   std::string(skinning_description(skinning)) + ")"},
                  {"vertices", std::to_string(stats.vertices)},
@@ -245,7 +251,7 @@ void write_report(const ReportRequest& options) {
   const RenderSettings& settings = study.settings();
   // The report's still has always given the time to 2 decimals (Study::title() to 3).
   const std::string title = loaded.label + "   animation " + loaded.animation_label +
-                            "   t = " + degrees(loaded.time) + " s" + missing_normals +
+                            "   t = " + degrees(loaded.time) + " s" + time_rule + missing_normals +
                             skinning_title_note(skinning) + reference_note(reference);
   const CompareStill still = render_compare_still(
       *study.pose().scene, posed, study.view(), compared, title, settings,
@@ -287,7 +293,16 @@ void write_report(const ReportRequest& options) {
         "vs limit: against the normal of the posed Loop limit surface of the rest mesh (the skin "
         "weights subdivided with it): a smooth truth where the mesh is coarse. Vertices on "
         "creases, non-manifold or degenerate are left out.");
-  numbers.tables.push_back(whole_character_table(stats, methods));
+  const MethodAgreement agreement = method_agreement(prepared, posed, methods);
+  if (!agreement.note.empty()) {
+    std::string note = agreement.note;
+    note[0] = char(std::toupper(static_cast<unsigned char>(note[0])));
+    numbers.paragraphs.push_back(note + ".");
+  }
+  for (const auto& [method, regions] : agreement.flipped)
+    numbers.paragraphs.push_back("Flipped normals: " + flipped_summary(character, method, regions) +
+                                 ".");
+  numbers.tables.push_back(whole_character_table(stats, methods, agreement.groups));
 
   const std::vector<JointErrorStats> joints =
       joint_error_stats(prepared, posed, methods, compared.front());
@@ -299,22 +314,24 @@ void write_report(const ReportRequest& options) {
       std::to_string(joints.size()) + " joints that put the most of " + ranked +
       "'s error on screen in the still's full view (visible error: over the pixels where the "
       "joint is seen, the angle to the exact normal above 2 degrees, in degree-pixels; the "
-      "still's close-up is the first), then those it does not see; then each joint's vertex "
-      "statistics, degrees."};
+      "still's close-up is the first of them that covers 0.5% of the figure), then those it "
+      "does not see; then each joint's vertex statistics, degrees."};
   per_joint.tables.push_back(joint_table(joints, still.candidates, compared.front(), methods));
 
   ReportSection& distributions = page.sections.emplace_back();
   distributions.heading = "How much: error distributions";
-  distributions.images.push_back(write_chart(
-      dir, "errors_vs_exact.svg", angle_cdf_chart(prepared, posed, methods, NormalMethod::kExact),
-      "share of vertices under each angle to the exact normal"));
   distributions.images.push_back(
-      write_chart(dir, "errors_vs_recomputed.svg",
-                  angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed),
-                  "share of vertices under each angle to the posed mesh's own normals"));
+      write_chart(dir, "errors_vs_exact.svg",
+                  angle_cdf_chart(prepared, posed, methods, NormalMethod::kExact, agreement.groups),
+                  "share of vertices under each angle to the exact normal"));
+  distributions.images.push_back(write_chart(
+      dir, "errors_vs_recomputed.svg",
+      angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed, agreement.groups),
+      "share of vertices under each angle to the posed mesh's own normals"));
   if (stats.has_limit)
     distributions.images.push_back(write_chart(
-        dir, "errors_vs_limit.svg", angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit),
+        dir, "errors_vs_limit.svg",
+        angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit, agreement.groups),
         "share of vertices under each angle to the posed limit surface's normals"));
 
   std::vector<TimeErrorStats> over_time;

@@ -107,9 +107,8 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
   RenderSettings settings = request.settings;
   if (facing) {
     const StudyPose& first = poses_.front();
-    facing_ = choose_facing(
-        *facing, front_azimuth_deg(loaded_.character, loaded_.animation, loaded_.time),
-        *first.scene, first.posed, bounds, settings, first_approximation(first.skinning));
+    facing_ = choose_facing(*facing, loaded_, *first.scene, first.posed, bounds, settings,
+                            first.skinning);
     settings.framing.azimuth_deg = facing_->azimuth_deg;
   }
   settings_ = sized_settings(settings, bounds);
@@ -139,12 +138,11 @@ std::string Study::title() const {
   const std::string notes =
       poses_.size() > 1 ? "   one row per skinning"
                         : skinning_title_note(loaded_.skinning) + reference_note(reference_);
-  const std::string rule = time_rule_caption(loaded_.time_rule, loaded_.skinning);
   char title[512];
   std::snprintf(title, sizeof title, "%s   animation %s   t = %.3f s%s%s%s", loaded_.label.c_str(),
                 loaded_.animation_label.c_str(), loaded_.time,
-                rule.empty() ? "" : (" (" + rule + ")").c_str(), missing_normals_note().c_str(),
-                notes.c_str());
+                time_rule_note(loaded_.time_rule, loaded_.skinning).c_str(),
+                missing_normals_note().c_str(), notes.c_str());
   return title;
 }
 

@@ -136,17 +136,26 @@ nlohmann::ordered_json stats_document(const CharacterRequest& options,
   return doc;
 }
 
-void add_agreement(nlohmann::ordered_json& doc, const MethodAgreement& agreement,
-                   const Character& character) {
-  doc["rigid_skin"] = agreement.rigid_skin;
+namespace {
+
+// [["eq3", "blended"]]: the groups of several methods.
+nlohmann::ordered_json same_normals_to_json(const std::vector<std::vector<NormalMethod>>& groups) {
   nlohmann::ordered_json same = nlohmann::ordered_json::array();
-  for (const std::vector<NormalMethod>& group : agreement.groups) {
+  for (const std::vector<NormalMethod>& group : groups) {
     if (group.size() < 2) continue;
     nlohmann::ordered_json names = nlohmann::ordered_json::array();
     for (NormalMethod m : group) names.push_back(std::string(method_name(m)));
     same.push_back(names);
   }
-  doc["same_normals"] = same;
+  return same;
+}
+
+}  // namespace
+
+void add_agreement(nlohmann::ordered_json& doc, const MethodAgreement& agreement,
+                   const Character& character) {
+  doc["rigid_skin"] = agreement.rigid_skin;
+  doc["same_normals"] = same_normals_to_json(agreement.groups);
   doc["agreement"] = agreement.note;
   nlohmann::ordered_json where = nlohmann::ordered_json::object();
   for (const auto& [method, regions] : agreement.flipped) {
@@ -226,8 +235,7 @@ nlohmann::ordered_json render_header(const RenderSettings& settings, const std::
 // Where the still is seen from, when a facing rule chose it (null: --azimuth as given).
 nlohmann::ordered_json facing_to_json(const std::optional<FacingChoice>& facing) {
   if (!facing) return nullptr;
-  constexpr const char* kRules[] = {"auto", "front", "back", "left", "right"};
-  return {{"rule", kRules[int(facing->rule)]},
+  return {{"rule", std::string(facing_name(facing->rule))},
           {"side", facing->side},
           {"azimuth_deg", facing->azimuth_deg},
           {"front_azimuth_deg", facing->front_azimuth_deg},
@@ -258,15 +266,8 @@ nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const Pos
                       {"pixel_mean_deg", e.mean_deg},
                       {"pixels_over_90", e.pixels_over_90}});
   nlohmann::ordered_json& render = doc["render"] = render_header(settings, image);
-  nlohmann::ordered_json agreeing = nlohmann::ordered_json::array();
-  for (const std::vector<NormalMethod>& group : still.agreeing) {
-    if (group.size() < 2) continue;
-    nlohmann::ordered_json names = nlohmann::ordered_json::array();
-    for (NormalMethod m : group) names.push_back(std::string(method_name(m)));
-    agreeing.push_back(names);
-  }
   render["rigid_skin"] = still.rigid_skin;
-  render["same_normals"] = agreeing;
+  render["same_normals"] = same_normals_to_json(still.agreeing);
   render["agreement"] = still.agreement_note;
   render["azimuth_deg"] = settings.framing.azimuth_deg;
   render["facing"] = facing_to_json(facing);

@@ -10,6 +10,7 @@
 #include "skinning/animation.h"
 #include "skinning/base/input_error.h"
 #include "skinning/base/parse_integer.h"
+#include "skinning/base/printable.h"
 #include "skinning/posing.h"
 #include "skinning/worst_time.h"
 
@@ -40,11 +41,25 @@ NormalMethod first_approximation(SkinningModel skinning) {
   return default_compared_methods(skinning).front();
 }
 
-std::string time_rule_caption(TimeRule rule, SkinningModel skinning) {
+std::string time_rule_note(TimeRule rule, SkinningModel skinning) {
   if (rule == TimeRule::kWorst)
-    return "the worst error of " + std::string(method_name(first_approximation(skinning)));
-  if (rule == TimeRule::kBent) return "the most bent pose";
+    return " (the worst error of " + std::string(method_name(first_approximation(skinning))) + ")";
+  if (rule == TimeRule::kBent) return " (the most bent pose)";
   return "";
+}
+
+void parse_time(const std::string& text, CharacterRequest& request, const std::string& option) {
+  if (text == "worst" || text == "bent") {
+    request.time.reset();
+    request.time_rule = text == "worst" ? TimeRule::kWorst : TimeRule::kBent;
+    return;
+  }
+  char* end = nullptr;
+  const double seconds = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(seconds) || std::abs(seconds) > 1e9)
+    throw InputError(option + " '" + printable(text) +
+                     "': expected worst, bent or seconds (a finite number within 1e9)");
+  request.time = seconds;
 }
 
 namespace {

@@ -23,9 +23,9 @@ namespace skinray {
 enum class TimeRule { kWorst, kBent, kGiven, kNone };
 // "worst", "bent", "given", "none": the JSON's time_rule.
 std::string_view time_rule_name(TimeRule rule);
-// What a caption says of the rule: "the worst error of eq2", "the most bent pose", "" (given or
-// none: the time alone says it).
-std::string time_rule_caption(TimeRule rule, SkinningModel skinning);
+// What a caption adds after the time for the rule that chose it: " (the worst error of eq2)",
+// " (the most bent pose)", "" (given or none: the time alone says it).
+std::string time_rule_note(TimeRule rule, SkinningModel skinning);
 // The method whose error kWorst maximizes: the first compared approximation of `skinning`
 // (eq2 for linear blend skinning, rotation for dual quaternions).
 NormalMethod first_approximation(SkinningModel skinning);
@@ -52,6 +52,11 @@ struct CharacterRequest {
   // The first model: the one of a command that takes one.
   SkinningModel skinning() const { return skinnings.front(); }
 };
+
+// Reads a time's text into `request` (--time, a SPEC's "time"): "worst" and "bent" set
+// time_rule, anything else must be seconds, a finite number within 1e9, and sets time. Throws
+// InputError naming `option` for any other text.
+void parse_time(const std::string& text, CharacterRequest& request, const std::string& option);
 
 // The loader's options for a request's file: its URI rule and input budget.
 GltfLoadOptions gltf_load_options(bool allow_outside_uris, std::size_t max_input_bytes);

@@ -52,6 +52,24 @@ std::string joined_names(std::span<const NormalMethod> group) {
   return names;
 }
 
+std::vector<LabelledMethod> one_per_group(std::span<const NormalMethod> methods,
+                                          const std::vector<std::vector<NormalMethod>>& groups) {
+  const auto listed = [&](NormalMethod m) {
+    return std::find(methods.begin(), methods.end(), m) != methods.end();
+  };
+  std::vector<LabelledMethod> rows;
+  for (NormalMethod method : methods) {
+    std::string label(method_name(method));
+    for (const std::vector<NormalMethod>& group : groups)
+      if (std::find(group.begin(), group.end(), method) != group.end()) {
+        const NormalMethod first = *std::find_if(group.begin(), group.end(), listed);
+        label = first == method ? joined_names(group) : "";  // else in its group's row
+      }
+    if (!label.empty()) rows.push_back({method, label});
+  }
+  return rows;
+}
+
 std::vector<FlippedRegion> flipped_regions(const PreparedCharacter& prepared,
                                            const PosedCharacter& posed, NormalMethod method) {
   const std::vector<std::vector<int>> owners = dominant_joint_nodes(prepared);
@@ -81,6 +99,23 @@ std::vector<FlippedRegion> flipped_regions(const PreparedCharacter& prepared,
   return flipped;
 }
 
+std::string flipped_summary(const Character& character, NormalMethod method,
+                            std::span<const FlippedRegion> regions) {
+  constexpr std::size_t kNamed = 8;
+  std::size_t count = 0;
+  std::string where;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    count += regions[r].vertices;
+    if (r < kNamed)
+      where += (r ? ", " : "") + joint_label(character, regions[r].node) + " (" +
+               std::to_string(regions[r].vertices) + ")";
+  }
+  if (regions.size() > kNamed)
+    where += " and " + std::to_string(regions.size() - kNamed) + " more joints";
+  return std::string(method_name(method)) + " has " + std::to_string(count) +
+         " vertices more than 90 degrees from exact, at " + where;
+}
+
 MethodAgreement method_agreement(const PreparedCharacter& prepared, const PosedCharacter& posed,
                                  std::span<const NormalMethod> methods) {
   std::vector<NormalMethod> with_exact = {NormalMethod::kExact};
@@ -104,8 +139,9 @@ std::string agreement_note(const std::vector<std::vector<NormalMethod>>& groups,
   std::string note;
   for (const std::vector<NormalMethod>& group : groups) {
     if (group.size() < 2) continue;
-    const bool eq3_blended =
-        group.size() == 2 && group[0] == NormalMethod::kEq3 && group[1] == NormalMethod::kBlended;
+    const bool eq3_blended = group.size() == 2 &&
+                             std::count(group.begin(), group.end(), NormalMethod::kEq3) == 1 &&
+                             std::count(group.begin(), group.end(), NormalMethod::kBlended) == 1;
     note += (note.empty() ? "" : "; ") + joined_names(group) +
             (eq3_blended ? " here: no bone scales" : " here");
   }

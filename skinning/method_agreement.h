@@ -41,6 +41,16 @@ std::vector<std::vector<NormalMethod>> agreeing_methods(const PreparedCharacter&
 // "eq3 = blended": a group's names joined by " = ".
 std::string joined_names(std::span<const NormalMethod> group);
 
+// `methods` with each group of agreeing methods (`groups`, agreeing_methods) reduced to its first
+// member among `methods`, labelled by the group's names ("eq3 = blended"): one row or curve for
+// methods that give the same normals. Methods in no group keep their own name.
+struct LabelledMethod {
+  NormalMethod method;
+  std::string label;
+};
+std::vector<LabelledMethod> one_per_group(std::span<const NormalMethod> methods,
+                                          const std::vector<std::vector<NormalMethod>>& groups);
+
 // Where `method` flips: per joint region (skinning/joint_regions.h) with a vertex more than
 // kFlippedDeg from exact, the count of such vertices, most first (node order on a tie).
 struct FlippedRegion {
@@ -49,6 +59,11 @@ struct FlippedRegion {
 };
 std::vector<FlippedRegion> flipped_regions(const PreparedCharacter& prepared,
                                            const PosedCharacter& posed, NormalMethod method);
+
+// "eq2 has 12 vertices more than 90 degrees from exact, at upper_leg (8), spine (4)": the
+// regions most first, at most 8 named ("and 3 more joints").
+std::string flipped_summary(const Character& character, NormalMethod method,
+                            std::span<const FlippedRegion> regions);
 
 // What a still, `stats` and a report say of a pose's methods: which agree, whether the skin is
 // rigid, and where each method flips.

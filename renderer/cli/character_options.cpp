@@ -1,13 +1,12 @@
 #include "renderer/cli/character_options.h"
 
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include <limits>
 #include <string>
 
 #include "scenes/builtin_characters.h"
+#include "skinning/base/input_error.h"
 #include "skinning/base/printable.h"
 #include "skinning/character.h"
 #include "skinning/normal_methods.h"
@@ -40,21 +39,10 @@ void add_character_options(CLI::App& command, CharacterRequest& options, bool wi
         .add_option_function<std::string>(
             "--time",
             [&options](const std::string& text) {
-              options.time.reset();
-              if (text == "worst") {
-                options.time_rule = TimeRule::kWorst;
-              } else if (text == "bent") {
-                options.time_rule = TimeRule::kBent;
-              } else {
-                char* end = nullptr;
-                const double seconds = std::strtod(text.c_str(), &end);
-                if (text.empty() || *end != '\0' || !std::isfinite(seconds) ||
-                    std::abs(seconds) > 1e9)
-                  throw CLI::ValidationError(
-                      "--time", "'" + printable(text) +
-                                    "': expected worst, bent or seconds (a finite number within "
-                                    "1e9)");
-                options.time = seconds;
+              try {
+                parse_time(text, options, "--time");
+              } catch (const InputError& e) {
+                throw CLI::ValidationError(e.what());
               }
             },
             "seconds into the animation, or worst (default: the time of the largest "

@@ -198,9 +198,9 @@ void add_compare_command(CLI::App& app) {
       ->delimiter(',');
   command
       ->add_option("--focus", options->focus,
-                   "close-ups under the full figures: auto (the joint whose vertices seen in the "
-                   "full view have the largest p95 error of the first compared method), a joint "
-                   "name, or none")
+                   "close-ups under the full figures: auto (the joint that puts the most error of "
+                   "the first compared method on screen in the full view: its pixels' angle to "
+                   "exact above 2 degrees, summed), a joint name, or none")
       ->capture_default_str();
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->capture_default_str();

@@ -103,24 +103,13 @@ void print_over_time(const std::vector<TimeErrorStats>& over_time,
 void print_table(const char* title, const std::array<AngleErrorStats, kMethodCount>& stats,
                  std::span<const NormalMethod> methods,
                  const std::vector<std::vector<NormalMethod>>& agreeing) {
-  std::vector<std::pair<std::string, NormalMethod>> rows;
-  for (NormalMethod method : methods) {
-    std::string label(method_name(method));
-    for (const std::vector<NormalMethod>& group : agreeing)
-      if (std::find(group.begin(), group.end(), method) != group.end()) {
-        const auto first = std::find_if(group.begin(), group.end(), [&](NormalMethod m) {
-          return std::find(methods.begin(), methods.end(), m) != methods.end();
-        });
-        label = *first == method ? joined_names(group) : "";  // else in its group's row
-      }
-    if (!label.empty()) rows.push_back({label, method});
-  }
+  const std::vector<LabelledMethod> rows = one_per_group(methods, agreeing);
   int width = 11;
-  for (const auto& row : rows) width = std::max(width, int(row.first.size()));
+  for (const LabelledMethod& row : rows) width = std::max(width, int(row.label.size()));
   std::printf("\n%s\n", title);
   std::printf("  %-*s %9s %9s %9s %9s %7s %7s %7s %7s\n", width, "method", "mean", "rms", "p95",
               "max", ">5", ">15", ">30", ">90");
-  for (const auto& [label, method] : rows) {
+  for (const auto& [method, label] : rows) {
     const AngleErrorStats& s = stats[method_index(method)];
     std::printf("  %-*s %9.4f %9.4f %9.4f %9.4f %6.2f%% %6.2f%% %6.2f%% %6.2f%%\n", width,
                 label.c_str(), s.mean_deg, s.rms_deg, s.p95_deg, s.max_deg, 100.0 * s.over5,
@@ -159,16 +148,19 @@ void run_stats(const StatsOptions& options) {
   const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
   std::vector<JointErrorStats> joints;
   if (options.by_joint) joints = joint_error_stats(prepared, posed, methods, rank_by);
+  // Which methods give the same normals here (one row and one curve each), and where each flips.
+  const MethodAgreement agreement = method_agreement(prepared, posed, methods);
+  const std::vector<std::vector<NormalMethod>>& agreeing = agreement.groups;
   std::vector<TimeErrorStats> over_time;
   if (options.over_time > 0)
     over_time = error_over_time(prepared, loaded.animation, options.over_time, methods,
                                 tbb_ranges(), skinning);
   if (plot) {
     std::vector<Chart> charts = {
-        angle_cdf_chart(prepared, posed, methods, NormalMethod::kExact),
-        angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed)};
+        angle_cdf_chart(prepared, posed, methods, NormalMethod::kExact, agreeing),
+        angle_cdf_chart(prepared, posed, methods, NormalMethod::kRecomputed, agreeing)};
     if (stats.has_limit)
-      charts.push_back(angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit));
+      charts.push_back(angle_cdf_chart(prepared, posed, methods, NormalMethod::kLimit, agreeing));
     if (!over_time.empty()) charts.push_back(p95_over_time_chart(over_time, methods));
     const std::string model_note = skinning == SkinningModel::kLinearBlend
                                        ? ""
@@ -193,9 +185,6 @@ void run_stats(const StatsOptions& options) {
     return;
   }
 
-  // Which methods give the same normals here, and where each flips (over 90 degrees).
-  const MethodAgreement agreement = method_agreement(prepared, posed, methods);
-  const std::vector<std::vector<NormalMethod>>& agreeing = agreement.groups;
   std::printf("scene       %s (%s)\n", loaded.label.c_str(), character.source.c_str());
   std::printf("animation   %s, time %.4f s\n", loaded.animation_label.c_str(), loaded.time);
   std::printf("skinning    %s (%s)\n", std::string(skinning_name(skinning)).c_str(),
@@ -234,18 +223,8 @@ void run_stats(const StatsOptions& options) {
   print_table("Angle to recomputed (the posed mesh's face-averaged normals), degrees",
               stats.vs_recomputed, methods, agreeing);
   if (!agreement.note.empty()) std::printf("  %s\n", agreement.note.c_str());
-  for (const auto& [method, regions] : agreement.flipped) {
-    std::size_t count = 0;
-    std::string where;
-    for (const FlippedRegion& region : regions) {
-      count += region.vertices;
-      if (where.size() < 200)
-        where += (where.empty() ? "" : ", ") + joint_label(character, region.node) + " (" +
-                 std::to_string(region.vertices) + ")";
-    }
-    std::printf("  flipped: %s has %zu vertices over 90 degrees from exact, at %s\n",
-                std::string(method_name(method)).c_str(), count, where.c_str());
-  }
+  for (const auto& [method, regions] : agreement.flipped)
+    std::printf("  flipped: %s\n", flipped_summary(character, method, regions).c_str());
   if (stats.has_limit) {
     const LimitSurfaceReport& limit = stats.limit;
     std::printf(

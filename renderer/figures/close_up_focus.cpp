@@ -109,9 +109,7 @@ FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter
     focus.methods.push_back({methods[m], summarize_angles(joint.angles[m])});
   for (const JointVisibleError& seen : choice.candidates)
     if (seen.node == node) focus.visible = seen;
-  if (focus.visible && focus.visible->error_lo != focus.visible->error_hi) {
-    focus.screen_lo = focus.visible->error_lo, focus.screen_hi = focus.visible->error_hi;
-  } else if (focus.visible) {
+  if (focus.visible) {
     focus.screen_lo = focus.visible->lo, focus.screen_hi = focus.visible->hi;
   } else if (const std::optional<PanelRect> shown =
                  region_on_image(camera, focus.region, width, height)) {

@@ -46,9 +46,8 @@ struct CloseUpFocus {
   // The posed bounds of the joint's visible vertices (all its vertices when none is visible),
   // relative to PosedCharacter::origin.
   Bounds region;
-  // What the close-up must show, in the full view's pixel coordinates: the pixels where the
-  // joint's error is above the floor, else those it covers, or (not seen) its region's
-  // projection.
+  // What the close-up must show, in the full view's pixel coordinates: the pixels the joint
+  // covers there (all of it that is seen), or (not seen) its region's projection.
   glm::vec2 screen_lo{0.0f}, screen_hi{0.0f};
   // Its share of the full view's visible error; none when the view does not see it.
   std::optional<JointVisibleError> visible;

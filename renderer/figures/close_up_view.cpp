@@ -28,22 +28,32 @@ CloseUpFrame close_up_frame(const FrameView& full, int width, int height, glm::v
                    glm::vec2(larger / 20.0f);  // a fortieth on each side
   size = glm::max(size, glm::vec2(larger / 16.0f));
 
+  size = glm::min(size, full_size);  // never wider than the full view: a close-up zooms in
+
   CloseUpFrame frame;
   frame.width = width;
-  const float shaped = float(width) * size.y / size.x;  // the height at the rectangle's shape
-  frame.height =
-      int(std::lround(std::clamp(shaped, std::min(float(width) / 3.0f, full_size.y), full_size.y)));
-  frame.height = std::max(frame.height, 1);
-  // Widen or heighten to the panel's shape, never shrink: nothing asked for is cut off.
-  const float panel_aspect = float(frame.width) / float(frame.height);
-  if (size.x / size.y < panel_aspect)
-    size.x = size.y * panel_aspect;
+  // The panel's height follows the rectangle's shape, from a third of the width (a landscape
+  // strip) to the full view's height; the rectangle is then widened or heightened to the
+  // panel's shape, never narrowed, so nothing asked for is cut off, and within the full view.
+  const float shaped = float(width) * size.y / size.x;
+  const float panel_height =
+      std::clamp(shaped, std::min(float(width) / 3.0f, full_size.y), full_size.y);
+  if (size.x / size.y < float(width) / panel_height)
+    size.x = std::min(full_size.x, size.y * float(width) / panel_height);
   else
-    size.y = size.x / panel_aspect;
+    size.y = std::min(full_size.y, size.x * panel_height / float(width));
+  // The window's own shape in whole pixels, and the window grown to the rounded shape, so that
+  // the close-up is not stretched (but for a window as large as the full view).
+  frame.height =
+      std::clamp(int(std::lround(float(width) * size.y / size.x)), 1, std::max(1, height));
+  const float rounded = float(frame.width) / float(frame.height);
+  if (size.x / size.y > rounded)
+    size.y = std::min(full_size.y, size.x / rounded);
+  else
+    size.x = std::min(full_size.x, size.y * rounded);
   glm::vec2 corner = center - 0.5f * size;
-  for (int axis = 0; axis < 2; ++axis)  // inside the full view where it fits
-    if (size[axis] <= full_size[axis])
-      corner[axis] = std::clamp(corner[axis], 0.0f, full_size[axis] - size[axis]);
+  for (int axis = 0; axis < 2; ++axis)  // inside the full view
+    corner[axis] = std::clamp(corner[axis], 0.0f, full_size[axis] - size[axis]);
   frame.window_lo = corner, frame.window_hi = corner + size;
   // The outline drawn: the window's pixels, rounded outwards.
   const int x0 = int(std::floor(corner.x)), y0 = int(std::floor(corner.y));

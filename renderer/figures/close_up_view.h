@@ -24,11 +24,12 @@ struct CloseUpFrame {
 
 // The close-up of what covers the pixels [lo, hi) of the full view's width x height image: that
 // rectangle grown about its centre by `margin` (> 1 leaves room, as CameraFraming::margin) and
-// by at least a fortieth of the full view's larger side, no smaller than a sixteenth of it (a
-// few pixels are not magnified without end); then a panel of the full view's width whose height
-// follows the rectangle's shape (from a third of the width, a landscape strip, up to the full
-// view's height), the rectangle widened or heightened to the panel's shape (never narrowed) and
-// moved inside the full view where it fits. The window is of the full camera's own window, so a
+// by a fortieth of the full view's larger side on each side, no smaller than a sixteenth of it
+// (a few pixels are not magnified without end) and no larger than the full view; then a panel of
+// the full view's width whose height follows the rectangle's shape (from a third of the width, a
+// landscape strip, up to the full view's height), the rectangle widened or heightened to the
+// panel's shape (never narrowed, never beyond the full view; the panel then takes the window's
+// shape) and moved inside the full view. The window is of the full camera's own window, so a
 // close-up of a close-up works too.
 CloseUpFrame close_up_frame(const FrameView& full, int width, int height, glm::vec2 lo,
                             glm::vec2 hi, float margin);

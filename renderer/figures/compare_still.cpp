@@ -24,10 +24,9 @@ std::string shaded_caption(char letter, NormalMethod method, const std::string& 
          std::string(method_description(method, skinning));
 }
 
-// Pixels of an error panel whose mean angle is over kFlippedDeg: flipped normals.
+// The hatched pixels of an error panel (samples over kFlippedDeg / spp), rounded.
 std::size_t flipped_pixels(const PanelImage& error) {
-  return std::size_t(std::count_if(error.pixel_values.begin(), error.pixel_values.end(),
-                                   [](float deg) { return deg > kFlippedDeg; }));
+  return std::size_t(std::llround(error.flipped_pixels));
 }
 
 // "(d) error of eq2" against exact, "(d) error of eq2 vs limit" against another reference.
@@ -100,12 +99,13 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     for (NormalMethod m : with_exact) still.agreeing.push_back({m});
   }
   still.rigid_skin = rigid_skin(scene.prepared());
-  std::vector<NormalMethod> methods;  // one per group, exact's group left out
-  for (const std::vector<NormalMethod>& group : still.agreeing)
-    if (group.front() != NormalMethod::kExact) methods.push_back(group.front());
+  const std::vector<LabelledMethod> panels = one_per_group(with_exact, still.agreeing);
+  std::vector<NormalMethod> methods;  // one per group, exact's group left out (its panel is (a))
+  for (const LabelledMethod& panel : panels)
+    if (panel.method != NormalMethod::kExact) methods.push_back(panel.method);
   const auto names_of = [&](NormalMethod m) {
-    for (const std::vector<NormalMethod>& group : still.agreeing)
-      if (group.front() == m) return joined_names(group);
+    for (const LabelledMethod& panel : panels)
+      if (panel.method == m) return panel.label;
     return std::string(method_name(m));
   };
   still.agreement_note = agreement_note(still.agreeing, still.rigid_skin);
@@ -126,9 +126,11 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   std::optional<VisibleVertices> visible;
   std::optional<VisibleErrorTally> tally;
   TileHitsObserver observe;
+  if (options.focus.kind != FocusRequest::Kind::kNone && methods.empty())
+    still.no_focus_reason = "no close-up: nothing differs from exact";
   if (options.focus.kind != FocusRequest::Kind::kNone && !methods.empty()) {
     visible.emplace(scene.prepared());
-    if (!methods.empty()) tally.emplace(scene, posed, methods.front());
+    tally.emplace(scene, posed, methods.front());
     observe = [&visible, &tally](const FrameHits& hits) {
       visible->add(hits);
       if (tally) tally->add(hits);

@@ -1,8 +1,9 @@
 // The comparison still: (a) exact, then each compared method shaded, then each compared
 // method's error against exact (the paper's figure 1 order), optionally each compared method's
 // signed luminance difference to exact, traced once and shaded from the same hits; with a focus,
-// a second row of the same panels re-rendered as close-ups of one joint (close_up_focus.h,
-// close_up_view.h), whose region the first row marks. Used by
+// a second row of the same panels re-rendered through a window of the full view on one joint
+// (close_up_focus.h, close_up_view.h), which the first row outlines. Methods that give the same
+// normals share a panel. Used by
 // `skinray compare` and by `skinray turntable --compare`.
 #pragma once
 

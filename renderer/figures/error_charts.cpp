@@ -5,6 +5,7 @@
 #include <string>
 
 #include "skinning/angle_error.h"
+#include "skinning/method_agreement.h"
 
 namespace skinray {
 
@@ -28,7 +29,8 @@ std::vector<glm::dvec2> angle_cdf_points(std::span<const double> angles_deg, int
 }
 
 Chart angle_cdf_chart(const PreparedCharacter& prepared, const PosedCharacter& posed,
-                      std::span<const NormalMethod> methods, NormalMethod reference) {
+                      std::span<const NormalMethod> methods, NormalMethod reference,
+                      const std::vector<std::vector<NormalMethod>>& agreeing) {
   const std::string against(method_name(reference));
   Chart chart;
   chart.title = "Vertices within each angle of " + against;
@@ -36,10 +38,10 @@ Chart angle_cdf_chart(const PreparedCharacter& prepared, const PosedCharacter& p
              AxisScale::kLog};
   chart.y = {"vertices at or under (%)", 0.0, 100.0, AxisScale::kLinear};
   const VertexGroups everything = one_group(prepared);
-  for (NormalMethod m : methods) {
+  for (const auto& [m, label] : one_per_group(methods, agreeing)) {
     if (m == reference) continue;
     chart.series.push_back(
-        {std::string(method_name(m)), method_colour(m),
+        {label, method_colour(m),
          angle_cdf_points(grouped_angles(prepared, posed, m, reference, everything)[0])});
   }
   return chart;
@@ -49,11 +51,26 @@ Chart p95_over_time_chart(std::span<const TimeErrorStats> over_time,
                           std::span<const NormalMethod> methods) {
   Chart chart;
   chart.title = "95th percentile of the angle to exact over time";
-  double highest = 0.0;
+  // Methods whose curves coincide at every time, grouped as agreeing_methods groups normals.
+  std::vector<std::vector<NormalMethod>> coinciding;
   for (NormalMethod m : methods) {
+    const auto same = std::find_if(coinciding.begin(), coinciding.end(), [&](const auto& group) {
+      return std::all_of(over_time.begin(), over_time.end(), [&](const TimeErrorStats& at) {
+        return std::abs(at.vs_exact[method_index(m)].p95_deg -
+                        at.vs_exact[method_index(group.front())].p95_deg) <= kAgreementDeg;
+      });
+    });
+    if (same != coinciding.end() && m != NormalMethod::kExact &&
+        same->front() != NormalMethod::kExact)
+      same->push_back(m);
+    else
+      coinciding.push_back({m});
+  }
+  double highest = 0.0;
+  for (const auto& [m, label] : one_per_group(methods, coinciding)) {
     if (m == NormalMethod::kExact) continue;
     ChartSeries& series = chart.series.emplace_back();
-    series.name = method_name(m);
+    series.name = label;
     series.rgb = method_colour(m);
     for (const TimeErrorStats& at : over_time) {
       series.points.emplace_back(at.time, at.vs_exact[method_index(m)].p95_deg);

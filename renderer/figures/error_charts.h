@@ -26,11 +26,15 @@ std::array<double, 3> method_colour(NormalMethod method);
 std::vector<glm::dvec2> angle_cdf_points(std::span<const double> angles_deg, int samples = 1000);
 
 // One curve per method of `methods` other than `reference` itself (identically 0 there), of its
-// per-vertex angles to `reference` (grouped_angles() rules). `posed` must hold them all.
+// per-vertex angles to `reference` (grouped_angles() rules); methods that give the same normals
+// (`agreeing`, agreeing_methods of this pose) share one curve named by all of them ("eq3 =
+// blended"). `posed` must hold them all.
 Chart angle_cdf_chart(const PreparedCharacter& prepared, const PosedCharacter& posed,
-                      std::span<const NormalMethod> methods, NormalMethod reference);
+                      std::span<const NormalMethod> methods, NormalMethod reference,
+                      const std::vector<std::vector<NormalMethod>>& agreeing = {});
 
-// p95 against exact over time, one curve per method of `methods` other than exact.
+// p95 against exact over time, one curve per method of `methods` other than exact; methods whose
+// p95 agree within kAgreementDeg at every time share one curve named by all of them.
 Chart p95_over_time_chart(std::span<const TimeErrorStats> over_time,
                           std::span<const NormalMethod> methods);
 

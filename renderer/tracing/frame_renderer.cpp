@@ -296,6 +296,7 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
       total.add(tile_angles[std::size_t(tile) * specs.size() + k]);
     result.panels[k].max_deg = total.max;
     result.panels[k].mean_deg = total.mean();
+    result.panels[k].flipped_pixels = double(total.flipped) / double(settings.spp);
   }
 
   // The scales need every pixel: the panels waiting for theirs are coloured now.

@@ -53,6 +53,9 @@ struct PanelImage {
   Image image;
   double max_deg = 0.0;   // kError: over all hit samples
   double mean_deg = 0.0;  // kError: over all hit samples
+  // kError: the samples more than 90 degrees off (flipped normals, hatched), in pixels
+  // (samples / spp).
+  double flipped_pixels = 0.0;
   // Per pixel, NaN where no sample hit: kError the mean angle of its hit samples (degrees),
   // kDiff the luminance difference. Empty for kShaded.
   std::vector<float> pixel_values = {};

@@ -149,10 +149,12 @@ class PhongPixels {
 struct AngleSum {
   double max = 0.0, sum = 0.0;
   std::size_t count = 0;
+  std::size_t flipped = 0;  // samples more than kFlippedDeg off: hatched in the error view
   void add(const AngleSum& other) {
     max = std::max(max, other.max);
     sum += other.sum;
     count += other.count;
+    flipped += other.flipped;
   }
   double mean() const { return count ? sum / double(count) : 0.0; }
 };
@@ -188,7 +190,7 @@ class ErrorPixels {
                                   : interpolate_normal(reference_[p], tri, u, v);
       const double angle = angle_deg(a, b);
       sample_deg[s] = float(angle);
-      sum.add({angle, angle, 1});
+      sum.add({angle, angle, 1, float(angle) > kFlippedHatchDeg ? 1u : 0u});
     }
     return sum;
   }

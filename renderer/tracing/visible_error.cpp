@@ -29,7 +29,6 @@ void JointVisibleError::merge(const JointVisibleError& other) {
   pixels_over_15 += other.pixels_over_15;
   pixels_over_90 += other.pixels_over_90;
   extend_pixels(lo, hi, other.lo, other.hi);
-  extend_pixels(error_lo, error_hi, other.error_lo, other.error_hi);
 }
 
 VisibleErrorTally::VisibleErrorTally(const RayScene& scene, const PosedCharacter& posed,
@@ -63,7 +62,6 @@ void VisibleErrorTally::add(const FrameHits& hits) {
     sample.pixels_over_15 = angle > 15.0 ? sample_area : 0.0;
     sample.pixels_over_90 = angle > 90.0 ? sample_area : 0.0;
     sample.lo = at, sample.hi = at + 1.0f;
-    if (sample.visible_error > 0.0) sample.error_lo = at, sample.error_hi = at + 1.0f;
     region[node].merge(sample);
   }
   const std::lock_guard lock(mutex_);

@@ -32,10 +32,8 @@ struct JointVisibleError {
   // Pixels whose samples are more than 5, 15 and 90 degrees off (90: a flipped normal).
   double pixels_over_5 = 0.0, pixels_over_15 = 0.0, pixels_over_90 = 0.0;
   // The pixels the joint covers, in the image's pixel coordinates ((0, 0) the top-left corner of
-  // the top-left pixel): the pixel rectangle [lo, hi); and those where its error is above the
-  // floor (empty, lo = hi, without any): what a close-up of its error shows.
+  // the top-left pixel): the pixel rectangle [lo, hi); what its close-up shows.
   glm::vec2 lo{0.0f}, hi{0.0f};
-  glm::vec2 error_lo{0.0f}, error_hi{0.0f};
   // Adds another region's sums of the same joint.
   void merge(const JointVisibleError& other);
 };

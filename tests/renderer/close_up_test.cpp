@@ -2,6 +2,7 @@
 // close-up's camera and lights, and the two-row still. Checked on the built-in arm against a
 // literal slow computation over the hits of the whole frame.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <array>
@@ -95,8 +96,15 @@ std::map<int, double> literal_visible_error(const ArmScene& s) {
     const glm::uvec3 c = s.prepared.parts[p].triangles[hits.triangle[i]];
     const float w[3] = {1.0f - hits.u[i] - hits.v[i], hits.u[i], hits.v[i]};
     const int nearest = w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2;
+    // The angle, from the posed normals themselves: interpolated, in double.
+    const auto interpolated = [&](NormalMethod m) {
+      const Vec3Soa& n = s.posed.parts[p].normals[method_index(m)];
+      glm::dvec3 sum(0.0);
+      for (int k = 0; k < 3; ++k) sum += double(w[k]) * glm::dvec3(n[c[k]]);
+      return sum;
+    };
     const double angle =
-        sample_error_deg(hits, s.scene, s.posed, i, NormalMethod::kEq2, NormalMethod::kExact);
+        angle_degrees(interpolated(NormalMethod::kEq2), interpolated(NormalMethod::kExact));
     error[owners[p][c[nearest]]] += std::max(0.0, angle - kVisibleErrorFloorDeg) / double(hits.spp);
   }
   return error;
@@ -119,7 +127,8 @@ TEST(CloseUp, AutoPicksTheJointWithTheMostVisibleErrorAndTheEyeStays) {
   ASSERT_EQ(still.candidates.size(), literal.size());
   for (std::size_t c = 0; c < still.candidates.size(); ++c) {
     const JointVisibleError& joint = still.candidates[c];
-    EXPECT_NEAR(joint.visible_error, literal.at(joint.node), 1e-6 * literal.at(joint.node));
+    // Float normals interpolated in float there, in double here.
+    EXPECT_NEAR(joint.visible_error, literal.at(joint.node), 1e-3 * literal.at(joint.node) + 1e-3);
     if (c > 0) {
       EXPECT_LE(joint.visible_error, still.candidates[c - 1].visible_error);
     }
@@ -149,7 +158,7 @@ TEST(CloseUp, AutoPicksTheJointWithTheMostVisibleErrorAndTheEyeStays) {
   EXPECT_TRUE(glm::all(glm::lessThanEqual(glm::vec2(0.0f), close.window_lo)));
   EXPECT_TRUE(glm::all(glm::lessThan(close.window_lo, close.window_hi)));
   EXPECT_TRUE(glm::all(glm::lessThanEqual(close.window_hi, glm::vec2(1.0f))));
-  EXPECT_LT((close.window_hi - close.window_lo).x * (close.window_hi - close.window_lo).y, 0.5f);
+  EXPECT_LT((close.window_hi - close.window_lo).x * (close.window_hi - close.window_lo).y, 0.9f);
 }
 
 TEST(CloseUp, LightsAreTheFullViewsLights) {
@@ -226,6 +235,91 @@ TEST(CloseUp, TheMarkIsTheCloseUpsFrustumAndHoldsTheRegion) {
   }
 }
 
+TEST(CloseUp, AWindowStaysInsideTheFullView) {
+  const ArmScene s;
+  const int w = s.settings.width, h = s.settings.height;
+  // A region as large as the view: the close-up is the whole view, not a zoom out.
+  const CloseUpFrame all = close_up_frame(s.view, w, h, {0, 0}, {float(w), float(h)}, 1.08f);
+  EXPECT_EQ(all.window_lo, glm::vec2(0.0f));
+  EXPECT_EQ(all.window_hi, glm::vec2(float(w), float(h)));
+  EXPECT_EQ(all.height, h);
+  // At the border: moved inside, the region still in it.
+  const CloseUpFrame edge = close_up_frame(s.view, w, h, {150, 5}, {159, 15}, 1.08f);
+  EXPECT_GE(edge.window_lo.x, 0.0f);
+  EXPECT_GE(edge.window_lo.y, 0.0f);
+  EXPECT_LE(edge.window_hi.x, float(w));
+  EXPECT_LE(edge.window_hi.y, float(h));
+  EXPECT_LE(edge.window_lo.x, 150.0f);
+  EXPECT_GE(edge.window_hi.x, 159.0f);
+  EXPECT_LE(edge.window_lo.y, 5.0f);
+  EXPECT_GE(edge.window_hi.y, 15.0f);
+  // A close-up of a close-up: a window of the window, through the same rays.
+  const CloseUpFrame inner =
+      close_up_frame(edge.view, edge.width, edge.height, {10, 10}, {30, 20}, 1.0f);
+  const glm::vec2 outer = edge.view.camera.window_hi - edge.view.camera.window_lo;
+  EXPECT_GE(inner.view.camera.window_lo.x, edge.view.camera.window_lo.x);
+  EXPECT_LE(inner.view.camera.window_hi.x, edge.view.camera.window_lo.x + outer.x + 1e-6f);
+}
+
+TEST(CloseUp, AutoSkipsTinyJointsAndSaysWhenNoneIsLeft) {
+  const ArmScene s;
+  VisibleVertices visible(s.prepared);
+  const PanelSpec spec{PanelSpec::Kind::kShaded, NormalMethod::kExact};
+  render_panels(s.scene, s.posed, s.view, s.settings, std::span(&spec, 1),
+                [&](const FrameHits& hits) { visible.add(hits); });
+  const std::vector<NormalMethod> methods = {NormalMethod::kEq2};
+  // The shoulder (node 1) errs most but covers 40 of 10000 pixels: under 0.5%; the elbow wins.
+  std::vector<JointVisibleError> candidates(2);
+  candidates[0].node = 1, candidates[0].visible_error = 1000, candidates[0].pixels = 40;
+  candidates[1].node = 2, candidates[1].visible_error = 10, candidates[1].pixels = 60;
+  candidates[0].lo = {10, 10}, candidates[0].hi = {20, 20};
+  candidates[1].lo = {40, 40}, candidates[1].hi = {60, 50};
+  const FocusChoice elbow =
+      choose_focus(s.prepared, s.posed, visible, candidates, {FocusRequest::Kind::kAuto}, methods,
+                   10000.0, s.view.camera, s.settings.width, s.settings.height);
+  ASSERT_TRUE(elbow.focus);
+  EXPECT_EQ(elbow.focus->node, 2);
+  EXPECT_EQ(elbow.focus->screen_lo, glm::vec2(40, 40));
+  EXPECT_EQ(elbow.focus->screen_hi, glm::vec2(60, 50));
+  // Both tiny: no close-up, and the reason.
+  const FocusChoice none =
+      choose_focus(s.prepared, s.posed, visible, candidates, {FocusRequest::Kind::kAuto}, methods,
+                   100000.0, s.view.camera, s.settings.width, s.settings.height);
+  EXPECT_FALSE(none.focus);
+  EXPECT_NE(none.no_focus_reason.find("no close-up"), std::string::npos);
+  EXPECT_EQ(none.candidates.size(), 2u);
+  // A named joint is shown whatever its size.
+  const FocusChoice named =
+      choose_focus(s.prepared, s.posed, visible, candidates, {FocusRequest::Kind::kJoint, 1},
+                   methods, 100000.0, s.view.camera, s.settings.width, s.settings.height);
+  ASSERT_TRUE(named.focus);
+  EXPECT_EQ(named.focus->node, 1);
+}
+
+TEST(CloseUp, CandidatesDoNotDependOnTheThreads) {
+  const ArmScene s;
+  const auto candidates = [&] {
+    return render_compare_still(s.scene, s.posed, s.view, default_compared_methods(), "t",
+                                s.settings,
+                                CompareStillOptions{.focus = {FocusRequest::Kind::kAuto}})
+        .candidates;
+  };
+  const std::vector<JointVisibleError> all = candidates();
+  std::vector<JointVisibleError> one;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = candidates();
+  }
+  ASSERT_EQ(one.size(), all.size());
+  for (std::size_t c = 0; c < all.size(); ++c) {
+    EXPECT_EQ(one[c].node, all[c].node);
+    EXPECT_EQ(one[c].visible_error, all[c].visible_error);  // bit for bit
+    EXPECT_EQ(one[c].pixels, all[c].pixels);
+    EXPECT_EQ(one[c].lo, all[c].lo);
+    EXPECT_EQ(one[c].hi, all[c].hi);
+  }
+}
+
 TEST(CloseUp, TheFocusRegionLiesInsideItsCloseUp) {
   const ArmScene s;
   const CompareStill still =
@@ -237,7 +331,8 @@ TEST(CloseUp, TheFocusRegionLiesInsideItsCloseUp) {
                      still.focus->screen_hi, s.settings.framing.margin);
   EXPECT_EQ(f.view.camera.window_lo, still.close_up->camera.window_lo);
   EXPECT_EQ(f.view.camera.window_hi, still.close_up->camera.window_hi);
-  // Every full-view pixel where the joint's error is above the floor is inside the close-up.
+  // Every full-view pixel where the joint is seen is inside the close-up: nothing of it is cut
+  // off.
   const FrameHits hits = trace_frame(s.scene, s.view, s.settings);
   const std::vector<std::vector<int>> owners = dominant_joint_nodes(s.prepared);
   int inside = 0;
@@ -247,9 +342,6 @@ TEST(CloseUp, TheFocusRegionLiesInsideItsCloseUp) {
     const float w[3] = {1.0f - hits.u[i] - hits.v[i], hits.u[i], hits.v[i]};
     const int nearest = w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2;
     if (owners[hits.part[i]][c[nearest]] != still.focus->node) continue;
-    if (sample_error_deg(hits, s.scene, s.posed, i, NormalMethod::kEq2, NormalMethod::kExact) <=
-        kVisibleErrorFloorDeg)
-      continue;
     const int pixel = int(i / std::size_t(hits.spp));
     const float x = float(pixel % s.settings.width), y = float(pixel / s.settings.width);
     EXPECT_GE(x, f.window_lo.x);

@@ -100,6 +100,30 @@ TEST(WorstView, AHiddenLeftArmTurnsTheViewAndIsStillPicked) {
   EXPECT_FALSE(on_left_arm(still.focus->joint)) << still.focus->joint;
 }
 
+TEST(WorstView, TheFrontTurnsWithTheRootsYaw) {
+  Character arms = make_builtin_character("arms");
+  // The root turns 90 degrees about +Y over the bend: +Z, the front, to +X.
+  AnimationChannel turn;
+  turn.node = 0;
+  turn.path = AnimatedPath::kRotation;
+  turn.times = {0.0f, 1.0f};
+  const float s = std::sqrt(0.5f);
+  turn.values = {glm::vec4(0, 0, 0, 1), glm::vec4(0, s, 0, s)};
+  arms.animations[0].channels.push_back(turn);
+  EXPECT_NEAR(front_azimuth_deg(arms, 0, 0.0), 0.0f, 1e-3f);
+  EXPECT_NEAR(front_azimuth_deg(arms, 0, 0.5), 45.0f, 1e-3f);
+  EXPECT_NEAR(front_azimuth_deg(arms, 0, 1.0), 90.0f, 1e-3f);  // the camera on +X
+  // The camera at that azimuth looks at the front: along minus the front's direction.
+  CameraFraming framing;
+  framing.azimuth_deg = front_azimuth_deg(arms, 0, 1.0);
+  framing.elevation_deg = 0.0f;
+  const glm::dvec3 front = front_direction(arms, 0, 1.0);
+  EXPECT_NEAR(glm::dot(glm::dvec3(camera_axes(framing).forward), front), -1.0, 1e-6);
+  arms.front_faces_minus_z = true;  // a VRM 0.x avatar
+  EXPECT_NEAR(std::abs(front_azimuth_deg(arms, 0, 1.0)), 90.0f, 1e-3f);
+  EXPECT_NEAR(std::abs(front_azimuth_deg(arms, 0, 0.0)), 180.0f, 1e-3f);
+}
+
 TEST(WorstView, FacingSidesTurnFromTheFront) {
   const Character arms = make_builtin_character("arms");
   const float front = front_azimuth_deg(arms, 0, 1.0);
@@ -188,6 +212,8 @@ TEST(WorstView, FlippedNormalsAreHatchedAndCounted) {
   EXPECT_GT(hit, 1000);
   EXPECT_GT(magenta, hit / 3);
   EXPECT_GT(top, hit / 3);
+  // Every hit sample is flipped: the panel counts them all, in pixels.
+  EXPECT_DOUBLE_EQ(panel.flipped_pixels, double(rendered.hit_samples) / settings.spp);
 }
 
 }  // namespace
