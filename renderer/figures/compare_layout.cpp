@@ -77,6 +77,17 @@ CompareLayout compose_layout(std::span<const LayoutPanel> panels, const std::str
   return compose_layout(std::span(&row, 1), title, bars, colormap);
 }
 
+namespace {
+
+// The largest size up to `size`, and at least 7, at which `text` fits in `room` pixels: measured,
+// since glyph widths do not scale exactly with the size.
+int fitting_font(const std::string& text, int size, int room) {
+  while (size > 7 && text_width(text, size) > room) --size;
+  return size;
+}
+
+}  // namespace
+
 CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string& title,
                              std::span<const ColorBarSpec> bars, const Colormap& colormap) {
   if (rows.empty()) throw std::invalid_argument("compose_layout: no panels");
@@ -97,7 +108,14 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
 
   const int gap = std::max(4, w / 40);
   const int font = std::clamp(h / 18, 9, 22);
-  const int width = n * w + (n + 1) * gap;
+  // A narrow still (a single panel) widens to hold its title and headings at three quarters of
+  // their size, up to three times its panels' width, rather than shrink them illegibly.
+  const int panels_width = n * w + (n + 1) * gap;
+  int text_needed = text_width(title, int(std::lround(font * 1.15 * 0.75)));
+  for (const LayoutRow& row : rows)
+    if (!row.heading.empty())
+      text_needed = std::max(text_needed, text_width(row.heading, font * 3 / 4));
+  const int width = std::max(panels_width, std::min(3 * panels_width, text_needed + 2 * gap));
   // Captions shrink to fit their panel, headings to fit the width; one size for all rows.
   int caption_font = font, heading_font = font;
   std::vector<std::vector<std::vector<std::string>>> captions;  // per row, per panel, lines
@@ -114,15 +132,12 @@ CompareLayout compose_layout(std::span<const LayoutRow> rows, const std::string&
           caption_font = std::min(caption_font, std::max(7, font * (w - 4) / line_width));
       }
     }
-    const int heading_width = row.heading.empty() ? 0 : text_width(row.heading, font);
-    if (heading_width > width - 2 * gap)
-      heading_font = std::min(heading_font, std::max(7, font * (width - 2 * gap) / heading_width));
+    if (!row.heading.empty())
+      heading_font = std::min(heading_font, fitting_font(row.heading, font, width - 2 * gap));
   }
   const int line_height = int(std::lround(caption_font * 1.25));
   // The title shrinks to fit the width too (a one-panel still is narrow).
-  int title_font = int(std::lround(font * 1.15));
-  if (const int title_width = text_width(title, title_font); title_width > width - 2 * gap)
-    title_font = std::max(7, title_font * (width - 2 * gap) / title_width);
+  const int title_font = fitting_font(title, int(std::lround(font * 1.15)), width - 2 * gap);
   const int title_band = int(std::lround(font * 1.15)) * 2;  // the same whatever the title
   const int heading_band = int(std::lround(heading_font * 1.8));
   auto caption_band = [&](std::size_t r) {

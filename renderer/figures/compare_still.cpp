@@ -126,8 +126,10 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   std::optional<VisibleVertices> visible;
   std::optional<VisibleErrorTally> tally;
   TileHitsObserver observe;
+  // Nothing differs from exact: the agreement note says why there is no close-up.
   if (options.focus.kind != FocusRequest::Kind::kNone && methods.empty())
-    still.no_focus_reason = "no close-up: nothing differs from exact";
+    still.no_focus_reason =
+        still.agreement_note.empty() ? "no close-up: nothing differs from exact" : "";
   if (options.focus.kind != FocusRequest::Kind::kNone && !methods.empty()) {
     visible.emplace(scene.prepared());
     tally.emplace(scene, posed, methods.front());

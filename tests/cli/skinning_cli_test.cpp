@@ -204,9 +204,9 @@ int image_height(const fs::path& file, int* width) {
 TEST(SkinningCli, CompareLbsDqsHasOneRowPerSkinning) {
   const fs::path dir = test::fresh_test_folder();
   // The bending arm: under the twist eq2 = eq3 and DQS's rotation = exact, which would share
-  // panels.
+  // panels. Panels wide enough for the titles (a narrow still widens for its title).
   const std::string common =
-      "compare --scene arm --resolution 16 --size 80x60 --spp 1 --time bent -o ";
+      "compare --scene arm --resolution 16 --size 160x60 --spp 1 --time bent -o ";
   const CliRun two = run_skinray(common + (dir / "both.png").string() + " --skinning lbs,dqs");
   ASSERT_EQ(two.exit_code, 0) << two.all();
   const CliRun one = run_skinray(common + (dir / "lbs.png").string() + " --focus none");
@@ -220,9 +220,9 @@ TEST(SkinningCli, CompareLbsDqsHasOneRowPerSkinning) {
   const int height1 = image_height(dir / "lbs.png", &width1);
   const int height_dqs = image_height(dir / "dqs.png", &width_dqs);
   // Three panels a row (exact, the engine method, its error) against LBS's five, two rows.
-  EXPECT_GE(width2, 3 * 80);
-  EXPECT_LT(width2, 4 * 80);
-  EXPECT_GE(width1, 5 * 80);
+  EXPECT_GE(width2, 3 * 160);
+  EXPECT_LT(width2, 4 * 160);
+  EXPECT_GE(width1, 5 * 160);
   EXPECT_GT(height2, height1 + 60);
   // DQS alone: exact, rotation, its error: three panels in one row.
   EXPECT_EQ(width_dqs, width2);
