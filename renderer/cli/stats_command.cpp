@@ -186,7 +186,8 @@ void run_stats(const StatsOptions& options) {
   }
 
   std::printf("scene       %s (%s)\n", loaded.label.c_str(), character.source.c_str());
-  std::printf("animation   %s, time %.4f s\n", loaded.animation_label.c_str(), loaded.time);
+  std::printf("animation   %s, time %.4f s%s\n", loaded.animation_label.c_str(), loaded.time,
+              time_rule_note(loaded.time_rule, loaded.skinning).c_str());
   std::printf("skinning    %s (%s)\n", std::string(skinning_name(skinning)).c_str(),
               std::string(skinning_description(skinning)).c_str());
   std::printf("vertices    %zu in %zu part(s); rest normals computed for %zu part(s)\n",

@@ -135,7 +135,7 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
     tally.emplace(scene, posed, methods.front());
     observe = [&visible, &tally](const FrameHits& hits) {
       visible->add(hits);
-      if (tally) tally->add(hits);
+      tally->add(hits);
     };
   }
   const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
@@ -151,9 +151,8 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   if (visible) {
     const Timer focus_timer;
     FocusChoice choice =
-        choose_focus(scene.prepared(), posed, *visible,
-                     tally ? tally->ranked() : std::vector<JointVisibleError>{}, options.focus,
-                     methods, double(rendered.hit_samples) / double(settings.spp), view.camera,
+        choose_focus(scene.prepared(), posed, *visible, tally->ranked(), options.focus, methods,
+                     double(rendered.hit_samples) / double(settings.spp), view.camera,
                      settings.width, settings.height);
     still.candidates = std::move(choice.candidates);
     still.focus = std::move(choice.focus);
