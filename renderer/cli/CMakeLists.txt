@@ -8,6 +8,7 @@ add_library(skinray_cli STATIC
   info_command.cpp
   junit_report.cpp
   method_help.cpp
+  name_suggestions.cpp
   pose_command.cpp
   render_command.cpp
   render_options.cpp
