@@ -356,11 +356,11 @@ void write_report(const ReportRequest& options) {
     turntable.images.push_back(write_turntable_gif(study.device(), options, loaded, prepared, dir));
   }
 
-  write_file_atomically(
-      dir / "stats.json",
-      bytes_of(stats_document(options.character, loaded, prepared, posed, stats, joints, over_time)
-                   .dump(2) +
-               "\n"));
+  write_file_atomically(dir / "stats.json",
+                        bytes_of(stats_document(options.character, loaded, prepared, posed, stats,
+                                                joints, over_time, agreement)
+                                     .dump(2) +
+                                 "\n"));
   ReportSection& data = page.sections.emplace_back();
   data.heading = "Data";
   data.links = {

@@ -114,7 +114,8 @@ nlohmann::ordered_json stats_document(const CharacterRequest& options,
                                       const PreparedCharacter& prepared,
                                       const PosedCharacter& posed, const CharacterErrorStats& stats,
                                       std::span<const JointErrorStats> joints,
-                                      std::span<const TimeErrorStats> over_time) {
+                                      std::span<const TimeErrorStats> over_time,
+                                      const MethodAgreement& agreement) {
   PrepareTotals totals;
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
   const std::span<const NormalMethod> methods = skinning_methods(loaded.skinning);
@@ -132,7 +133,7 @@ nlohmann::ordered_json stats_document(const CharacterRequest& options,
   doc["influences_per_vertex"] = totals.sum.influence_count;
   if (!joints.empty()) doc["joints"] = joints_to_json(joints, methods);
   if (!over_time.empty()) doc["over_time"] = over_time_to_json(over_time, methods);
-  add_agreement(doc, method_agreement(prepared, posed, methods), *prepared.character);
+  add_agreement(doc, agreement, *prepared.character);
   return doc;
 }
 

@@ -49,13 +49,14 @@ nlohmann::ordered_json joints_to_json(std::span<const JointErrorStats> joints,
 // The whole document of `stats --json` (and of the report's stats.json): stats_to_json for every
 // method, plus "scene", "resolution" (built-ins), "fallbacks", "dropped_gradient",
 // "influences_per_vertex", "joints" / "over_time" when those are not empty, and add_agreement's
-// keys.
+// keys of `agreement` (method_agreement of this pose, which the caller has made already).
 nlohmann::ordered_json stats_document(const CharacterRequest& options,
                                       const LoadedCharacter& loaded,
                                       const PreparedCharacter& prepared,
                                       const PosedCharacter& posed, const CharacterErrorStats& stats,
                                       std::span<const JointErrorStats> joints,
-                                      std::span<const TimeErrorStats> over_time);
+                                      std::span<const TimeErrorStats> over_time,
+                                      const MethodAgreement& agreement);
 
 // [{"time" (seconds), "methods": {"<name>": {"vs_exact": S}}}], one entry per sample.
 nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_time,

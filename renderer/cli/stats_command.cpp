@@ -173,8 +173,8 @@ void run_stats(const StatsOptions& options) {
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
 
   if (options.json) {
-    const nlohmann::ordered_json doc =
-        stats_document(options.character, loaded, prepared, posed, stats, joints, over_time);
+    const nlohmann::ordered_json doc = stats_document(options.character, loaded, prepared, posed,
+                                                      stats, joints, over_time, agreement);
     // Written and flushed here: a full disk's error is then the one the write met (main's last
     // flush sees only the stream's error flag once a larger document was written in parts).
     const std::string text = doc.dump(2) + "\n";

@@ -69,12 +69,18 @@ bool contains(const Bounds& box, glm::vec3 p) {
   return glm::all(glm::lessThanEqual(box.lo, p)) && glm::all(glm::lessThanEqual(p, box.hi));
 }
 
-TEST(VisibleVertices, AreTheCornersOfTheTrianglesTheFullViewHits) {
-  const ArmScene s;
+// The vertices the full view sees, as render_panels' observer collects them.
+VisibleVertices seen_by_render(const ArmScene& s) {
   VisibleVertices visible(s.prepared);
   const PanelSpec spec{PanelSpec::Kind::kShaded, NormalMethod::kExact};
   render_panels(s.scene, s.posed, s.view, s.settings, std::span(&spec, 1),
                 [&](const FrameHits& hits) { visible.add(hits); });
+  return visible;
+}
+
+TEST(VisibleVertices, AreTheCornersOfTheTrianglesTheFullViewHits) {
+  const ArmScene s;
+  const VisibleVertices visible = seen_by_render(s);
   const std::set<VertexId> expected = corners_of_hit_triangles(s);
   ASSERT_GT(expected.size(), 100u);
   EXPECT_LT(expected.size(), s.prepared.parts[0].vertex_count) << "the far side is hidden";
@@ -263,10 +269,7 @@ TEST(CloseUp, AWindowStaysInsideTheFullView) {
 
 TEST(CloseUp, AutoSkipsTinyJointsAndSaysWhenNoneIsLeft) {
   const ArmScene s;
-  VisibleVertices visible(s.prepared);
-  const PanelSpec spec{PanelSpec::Kind::kShaded, NormalMethod::kExact};
-  render_panels(s.scene, s.posed, s.view, s.settings, std::span(&spec, 1),
-                [&](const FrameHits& hits) { visible.add(hits); });
+  const VisibleVertices visible = seen_by_render(s);
   const std::vector<NormalMethod> methods = {NormalMethod::kEq2};
   // The shoulder (node 1) errs most but covers 40 of 10000 pixels: under 0.5%; the elbow wins.
   std::vector<JointVisibleError> candidates(2);
