@@ -19,8 +19,10 @@ add_library(skinray_renderer
   tracing/frame_renderer.cpp
   tracing/frame_tracer.cpp
   tracing/kernel_report.cpp
+  tracing/material_model.cpp
   tracing/panel_pixels.cpp
   tracing/ray_scene.cpp
+  tracing/tone_curve.cpp
   tracing/visible_error.cpp
   tracing/visible_vertices.cpp
   # figures/: panel sizes, layouts, the comparison still, close-ups, charts, the HTML page

@@ -208,6 +208,21 @@ void apply(CheckCase& c, const std::string& key, const json& v, const SpecFolder
     s.shading.specular = float(number(v, key, at, 0.0, 10.0));
   } else if (key == "shininess") {
     s.shading.shininess = float(number(v, key, at, 0.0, 10000.0));
+  } else if (key == "material") {
+    try {
+      s.shading.material = parse_material_model(text(v, key, at));
+    } catch (const InputError& e) {
+      at.fail(std::string("material: ") + e.what());
+    }
+    c.character.metallic_roughness_textures = s.shading.material == MaterialModel::kGltf;
+  } else if (key == "tone") {
+    try {
+      s.shading.tone = parse_tone_curve(text(v, key, at));
+    } catch (const InputError& e) {
+      at.fail(std::string("tone: ") + e.what());
+    }
+  } else if (key == "exposure") {
+    s.shading.exposure = float(number(v, key, at, 1e-3, 1e3));
   } else if (key == "background") {
     if (!v.is_array() || v.size() != 3) at.fail("background: expected [r, g, b] (linear, 0..1)");
     for (int i = 0; i < 3; ++i) s.shading.background[i] = float(number(v[i], key, at, 0.0, 1e3));

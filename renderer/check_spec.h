@@ -79,7 +79,8 @@ struct CheckSpecLimits {
 // under dqs; not with several models), title, size ("WxH"), spp, facing ("auto" (default),
 // "front", "back", "left", "right", as --facing), azimuth (instead of facing; not both in one
 // object), elevation, fov, key,
-// fill, rim, shadows, ambient, diffuse, specular, shininess, background ([r, g, b]), error_max
+// fill, rim, shadows, ambient, diffuse, specular, shininess, material ("uniform", "gltf"), tone
+// ("shoulder", "none"), exposure, background ([r, g, b]), error_max
 // (degrees or "auto"), focus (compare: "auto", "none" or a joint), diff (compare: true/false),
 // reference ("exact", "recomputed", "limit"), rest_normals ("authored", "limit"), limit_creases
 // (true/false: false is --no-limit-creases),

@@ -68,7 +68,9 @@ Study::Study(const StudyRequest& request) : reference_(request.reference) {
     spare_memory_bytes_ = check_output_memory(request.settings, request.panels,
                                               request.error_panels, request.max_memory_bytes);
   preload_image_library();  // OpenImageIO loads while the character loads, poses and traces
-  loaded_ = load_character(request.character);
+  CharacterRequest character = request.character;
+  character.metallic_roughness_textures = request.settings.shading.material == MaterialModel::kGltf;
+  loaded_ = load_character(character);
   if (request.on_loaded) request.on_loaded(loaded_);
   times_.load = timer.seconds();
   prepared_ = prepare_for_reference(loaded_, reference_);

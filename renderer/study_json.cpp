@@ -243,6 +243,18 @@ nlohmann::ordered_json facing_to_json(const std::optional<FacingChoice>& facing)
           {"why", facing->why}};
 }
 
+// The shaded panels' display curve (renderer/tracing/tone_curve.h), null without shaded panels.
+nlohmann::ordered_json tone_to_json(const std::optional<ToneCurve>& tone) {
+  if (!tone) return nullptr;
+  nlohmann::ordered_json doc = {{"curve", std::string(tone_curve_name(tone->kind))},
+                                {"exposure", tone->exposure}};
+  if (tone->kind == ToneCurveKind::kShoulder) {
+    doc["knee"] = tone->knee;
+    doc["white"] = tone->white;
+  }
+  return doc;
+}
+
 // The error panels' scale: the one drawn and how it was chosen.
 void add_error_scale(nlohmann::ordered_json& render, const RenderSettings& settings,
                      double error_max_deg) {
@@ -273,6 +285,8 @@ nlohmann::ordered_json compare_document(const LoadedCharacter& loaded, const Pos
   render["azimuth_deg"] = settings.framing.azimuth_deg;
   render["facing"] = facing_to_json(facing);
   add_error_scale(render, settings, still.error_max_deg);
+  render["material"] = std::string(material_model_name(settings.shading.material));
+  render["tone"] = tone_to_json(still.tone);
   render["error_panels"] = panels;
   render["focus"] = focus_to_json(still, loaded.character, posed.origin);
   if (!still.diffs.empty()) {
@@ -328,6 +342,8 @@ nlohmann::ordered_json compare_skinnings_document(const LoadedCharacter& first,
   render["azimuth_deg"] = settings.framing.azimuth_deg;
   render["facing"] = facing_to_json(facing);
   add_error_scale(render, settings, still.error_max_deg);
+  render["material"] = std::string(material_model_name(settings.shading.material));
+  render["tone"] = tone_to_json(still.tone);
   return doc;
 }
 

@@ -94,6 +94,7 @@ LoadedCharacter load_character(const CharacterRequest& request) {
     GltfLoadOptions load = gltf_load_options(request.allow_outside_uris, request.max_input_bytes);
     load.load_textures = request.textures;
     load.load_base_color_textures = request.base_color_textures;
+    load.load_metallic_roughness_textures = request.metallic_roughness_textures;
     if (request.all_tangents) load.tangents = TangentGeneration::kTextured;
     loaded.character = load_gltf(request.model, load);
     loaded.label = std::filesystem::path(request.model).filename().string();

@@ -43,6 +43,8 @@ struct CharacterRequest {
   std::size_t max_input_bytes = std::size_t{1024} << 20;  // most decoded data a model may produce
   bool textures = true;  // decode the textures; false for commands that draw nothing (stats, pose)
   bool base_color_textures = true;  // with textures: false decodes the normal maps only (stats)
+  // With base_color_textures: also the metallic-roughness textures (`--material gltf`).
+  bool metallic_roughness_textures = false;
   // Generate MikkTSpace tangents for every primitive with NORMAL and UVs, not only those with
   // a normal map (pose --tangents).
   bool all_tangents = false;

@@ -72,8 +72,7 @@ class CharacterBuilder {
     read_front();
     read_nodes();
     read_skins();
-    gltf::read_materials(model_, images_, options_.load_textures, options_.load_base_color_textures,
-                         options_.decode_texture_pixels, reader_, budget_, &character_);
+    gltf::read_materials(model_, images_, options_, reader_, budget_, &character_);
     traverse_scene();
     const std::vector<std::string> morph_animations =
         gltf::read_animations(model_, reader_, file_, &character_);

@@ -22,6 +22,9 @@ struct GltfLoadOptions {
   // With load_textures: false decodes the normal maps only (for `stats`, which samples them at
   // the vertices and draws nothing).
   bool load_base_color_textures = true;
+  // With load_textures and load_base_color_textures: also the metallic-roughness textures
+  // (for `--material gltf`, the only shading that reads them).
+  bool load_metallic_roughness_textures = false;
   TangentGeneration tangents = TangentGeneration::kNormalMapped;
   // With load_textures: false reads and checks each texture's header (format, size, the
   // input budget) but decodes no pixels (Texture::pixels stays empty): for `info`, which

@@ -160,9 +160,11 @@ bool all_float_finite(const std::vector<double>& values) {
 }  // namespace
 
 void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
-                    bool load_textures, bool load_base_color, bool decode_pixels,
-                    const AccessorReader& reader, InputBudget& budget, Character* character) {
-  TextureDecoder decoder(images, reader, budget, character, decode_pixels);
+                    const GltfLoadOptions& options, const AccessorReader& reader,
+                    InputBudget& budget, Character* character) {
+  const bool load_textures = options.load_textures;
+  const bool load_base_color = load_textures && options.load_base_color_textures;
+  TextureDecoder decoder(images, reader, budget, character, options.decode_texture_pixels);
   for (std::size_t m = 0; m < model.materials.size(); ++m) {
     const tinygltf::Material& in = model.materials[m];
     Material out;
@@ -170,6 +172,12 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
     const auto& factor = in.pbrMetallicRoughness.baseColorFactor;
     if (factor.size() == 4 && all_float_finite(factor))
       out.base_color_factor = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
+    const tinygltf::PbrMetallicRoughness& pbr = in.pbrMetallicRoughness;
+    // Out of [0, 1] the factors mean nothing (the specification's range): clamped.
+    if (float_finite(pbr.metallicFactor))
+      out.metallic_factor = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
+    if (float_finite(pbr.roughnessFactor))
+      out.roughness_factor = std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f);
     const std::string material = "material " + std::to_string(m);
     // The Character texture of glTF texture `index` (-1 with a warning when it has no image or
     // none decodes; `fallback` says what is used instead).
@@ -194,16 +202,24 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
                                  "): " + fallback);
       return -1;
     };
-    const tinygltf::TextureInfo& info = in.pbrMetallicRoughness.baseColorTexture;
-    if (info.index >= 0 && load_textures && load_base_color) {
-      if (info.texCoord != 0)
-        character->notes.push_back("warning: " + material + ": base color texture uses TEXCOORD_" +
+    // The textures read over TEXCOORD_0, like the base colour (-1 when absent or unusable).
+    auto load_texcoord0_texture = [&](const tinygltf::TextureInfo& info, const std::string& what,
+                                      const std::string& fallback) {
+      if (info.index < 0) return -1;
+      if (info.texCoord != 0) {
+        character->notes.push_back("warning: " + material + ": " + what + " uses TEXCOORD_" +
                                    std::to_string(info.texCoord) +
                                    " (only TEXCOORD_0 is read): texture ignored");
-      else
-        out.base_color_texture =
-            load_texture(info.index, "base color texture", "base colour factor used");
-    }
+        return -1;
+      }
+      return load_texture(info.index, what, fallback);
+    };
+    if (load_base_color)
+      out.base_color_texture = load_texcoord0_texture(pbr.baseColorTexture, "base color texture",
+                                                      "base colour factor used");
+    if (load_base_color && options.load_metallic_roughness_textures)
+      out.metallic_roughness_texture = load_texcoord0_texture(
+          pbr.metallicRoughnessTexture, "metallic-roughness texture", "its factors used");
     const tinygltf::NormalTextureInfo& normal = in.normalTexture;
     if (normal.index >= 0) {
       const bool has_image = normal.index < static_cast<int>(model.textures.size()) &&

@@ -11,6 +11,7 @@
 
 #include "scenes/gltf_accessor.h"
 #include "scenes/gltf_document.h"
+#include "scenes/gltf_loader.h"
 #include "skinning/character.h"
 
 namespace skinray::gltf {
@@ -18,11 +19,12 @@ namespace skinray::gltf {
 // Highest TEXCOORD_n a normal map may read (files use 0 or 1).
 inline constexpr int kMaxNormalMapTexcoord = 7;
 
-// Fills character->materials, ->textures and adds notes. `load_textures` false: factors only;
-// `load_base_color` false: the normal maps' textures only.
+// Fills character->materials, ->textures and adds notes, decoding the textures `options` asks
+// for (GltfLoadOptions: load_textures false: factors only; load_base_color_textures false: the
+// normal maps' textures only; load_metallic_roughness_textures; decode_texture_pixels).
 // Decoded pixels are charged to `budget` before decoding.
 void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
-                    bool load_textures, bool load_base_color, bool decode_pixels,
-                    const AccessorReader& reader, InputBudget& budget, Character* character);
+                    const GltfLoadOptions& options, const AccessorReader& reader,
+                    InputBudget& budget, Character* character);
 
 }  // namespace skinray::gltf

@@ -122,6 +122,12 @@ struct Material {
   int normal_texcoord = -1;
   int normal_texture = -1;
   float normal_scale = 1.0f;  // scales the map's x and y
+  // glTF's metallic-roughness model, in [0, 1] (the specification's defaults are 1 and 1);
+  // metallic_roughness_texture (TEXCOORD_0; B: metallic, G: roughness, linear) scales them, -1
+  // when not decoded (it is only for `--material gltf`).
+  float metallic_factor = 1.0f;
+  float roughness_factor = 1.0f;
+  int metallic_roughness_texture = -1;
 };
 
 // One primitive of one mesh instance. Skinned when `skin >= 0` (the node's own transform is

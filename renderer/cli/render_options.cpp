@@ -124,6 +124,33 @@ void add_render_options(CLI::App& command, RenderSettings& settings, ProcessOpti
         ->check(finite_number())
         ->capture_default_str();
   command
+      .add_option_function<std::string>(
+          "--material",
+          [&settings](const std::string& s) {
+            settings.shading.material = parse_material_model(s);
+          },
+          "uniform (default: one glossy Phong material, kd, ks and s as given, with each part's "
+          "base colour: a rough material has no highlight to compare) or gltf (each glTF "
+          "material's metallic and roughness, times its metallic-roughness texture: s from the "
+          "roughness, the highlight tinted by a metal's colour; skinning/README.md, Shading)")
+      ->check(CLI::IsMember({"uniform", "gltf"}));
+  command
+      .add_option_function<std::string>(
+          "--tone",
+          [&settings](const std::string& s) { settings.shading.tone = parse_tone_curve(s); },
+          "display curve of the shaded panels: shoulder (default: the radiance as it is up to "
+          "0.5, then a Reinhard shoulder that reaches white only 25% above the brightest the "
+          "lights and materials can make any point, so that no highlight clips; one curve for "
+          "every panel) or none (values over 1 clip to white; with EXR output, the radiance "
+          "itself)")
+      ->check(CLI::IsMember({"shoulder", "none"}));
+  command
+      .add_option("--exposure", settings.shading.exposure,
+                  "scales the radiance before the display curve")
+      ->check(finite_number())
+      ->check(CLI::Range(1e-3, 1e3))
+      ->capture_default_str();
+  command
       .add_option_function<std::vector<float>>(
           "--background",
           [&settings](const std::vector<float>& c) {

@@ -22,7 +22,7 @@ struct ProcessOptions {
 
 // Adds --size WxH, --spp, --azimuth, --elevation, --fov, --key, --fill, --rim, --no-shadows,
 // --no-normal-maps, --normal-map-transform, --mapped, --ambient, --diffuse, --specular,
-// --shininess, --background R,G,B and --error-max to `command`, writing into `settings` (which
+// --shininess, --material, --tone, --exposure, --background R,G,B and --error-max to `command`, writing into `settings` (which
 // holds the defaults shown in --help), and the process options (add_process_options). Sets
 // settings.auto_size (until --size) and settings.auto_error_max (until --error-max NUMBER).
 // With `facing` (a still's commands), also --facing into *facing (default auto), which --azimuth

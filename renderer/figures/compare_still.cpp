@@ -141,6 +141,7 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
   still.error_max_deg = rendered.error_max_deg;
   still.diff_max = rendered.diff_max;
+  still.tone = rendered.tone;
   still.trace_seconds = rendered.trace_seconds;
   still.shade_seconds = rendered.shade_seconds;
   still.hit_samples = rendered.hit_samples;
@@ -295,7 +296,7 @@ SkinningCompareStill render_skinning_compare_still(std::span<const SkinningRowIn
                 PanelSpec{PanelSpec::Kind::kError, engine, NormalMethod::kExact}};
     rendered[r] = render_panels(*rows[r].scene, *rows[r].posed, view, settings, specs[r]);
     still.error_max_deg = std::max(still.error_max_deg, rendered[r].error_max_deg);
-    if (r == 0) still.hit_samples = rendered[r].hit_samples;
+    if (r == 0) still.hit_samples = rendered[r].hit_samples, still.tone = rendered[r].tone;
     still.trace_seconds += rendered[r].trace_seconds;
     still.shade_seconds += rendered[r].shade_seconds;
   }

@@ -58,6 +58,7 @@ struct CompareStill {
   std::vector<DiffPanelStats> diffs;  // with options.diff: one per compared method
   double error_max_deg = 0.0;         // the error panels' scale used (settings' or automatic)
   double diff_max = 0.0;              // the difference panels' scale used: -diff_max..diff_max
+  std::optional<ToneCurve> tone;      // the shaded panels' display curve (RenderedPanels::tone)
   // With a focus asked for: every joint the full view sees, the largest visible error of the
   // first compared method first (FocusChoice::candidates).
   std::vector<JointVisibleError> candidates;
@@ -123,7 +124,8 @@ struct SkinningCompareStill {
   CompareLayout layout;
   // Per row (in the order given): the engine method's error panel against that model's exact.
   std::vector<ErrorPanelStats> errors;
-  double error_max_deg = 0.0;  // one scale for every row (settings', or automatic)
+  double error_max_deg = 0.0;     // one scale for every row (settings', or automatic)
+  std::optional<ToneCurve> tone;  // the shaded panels' display curve, one for every row
   double trace_seconds = 0.0, shade_seconds = 0.0, layout_seconds = 0.0;
   std::size_t hit_samples = 0;  // of the first row (every row is the same view)
 };

@@ -229,6 +229,11 @@ RenderedPanels render_panels(const RayScene& scene, const PosedCharacter& posed,
       diff_coverage[k].resize(pixels);
     }
   }
+  for (std::size_t k = 0; k < specs.size() && !result.tone; ++k) {
+    const DiffSources& d = diff[k];
+    const std::optional<PhongPixels>& shaded = phong[k] ? phong[k] : d.own_method;
+    if (shaded) result.tone = shaded->tone();
+  }
   const float fixed_error_max = settings.error_max_deg;
 
   const int side = tile_side(spp);

@@ -65,6 +65,8 @@ struct RenderedPanels {
   std::vector<PanelImage> panels;  // one per spec, in order
   double error_max_deg = 0.0;      // the kError panels' scale (0 without one)
   double diff_max = 0.0;           // the kDiff panels' scale, -diff_max..diff_max (0: none)
+  // The display curve of the kShaded panels (and of the colours kDiff compares); none without.
+  std::optional<ToneCurve> tone;
   // Seconds spent tracing and shading, as shares of the wall time of the whole call.
   double trace_seconds = 0.0, shade_seconds = 0.0;
   std::size_t hit_samples = 0;  // primary samples that hit the character (0: a blank image)

@@ -17,9 +17,11 @@
 #include "renderer/images/colormap.h"
 #include "renderer/images/image.h"
 #include "renderer/tracing/frame_tracer.h"
+#include "renderer/tracing/material_model.h"
 #include "renderer/tracing/phong.h"
 #include "renderer/tracing/ray_scene.h"
 #include "renderer/tracing/render_settings.h"
+#include "renderer/tracing/tone_curve.h"
 #include "skinning/method_agreement.h"
 #include "skinning/normal_map.h"
 #include "skinning/normal_methods.h"
@@ -33,6 +35,14 @@ struct PartShading {
   glm::vec3 color{1.0f};             // base colour factor (linear)
   const Texture* texture = nullptr;  // with uvs
   const glm::vec2* uvs = nullptr;
+  // Its Phong material (material_model.h): `kd`, `ks`, `s` as the settings give them, and with
+  // `gltf` its material's metallic and roughness factors, times its metallic-roughness texture
+  // at uvs where it has one.
+  bool gltf = false;
+  float kd = 0.0f, ks = 0.0f, s = 0.0f;
+  float metallic = 0.0f, roughness = 1.0f;
+  const Texture* metallic_roughness = nullptr;
+  float specular_cutoff = 0.0f;  // of the part's fixed ks' and s; 0 (always) with the texture
   const glm::uvec3* triangles = nullptr;
   const float *nx = nullptr, *ny = nullptr, *nz = nullptr;  // the method's normals
   // With a normal map (part_normal_map, shading.normal_maps): its texels at normal_uvs, x and y
@@ -52,6 +62,11 @@ struct PartShading {
 // (pose with tangents when shades_normal_maps()).
 std::vector<PartShading> part_shading(const RayScene& scene, const PosedCharacter& posed,
                                       NormalMethod method, const ShadingSettings& shading);
+
+// The one tone curve of the shaded panels of `parts` under `lights` (tone_curve.h): its white
+// point from brightest_phong_radiance of the brightest part.
+ToneCurve shaded_tone_curve(std::span<const PartShading> parts, std::span<const Light> lights,
+                            const ShadingSettings& shading);
 
 // Barycentric interpolation over triangle corners c of per-vertex x, y, z arrays.
 inline glm::vec3 interpolate(const float* x, const float* y, const float* z, glm::uvec3 c, float u,
@@ -99,7 +114,20 @@ inline glm::vec3 shading_normal(const PartShading& part, uint32_t triangle, floa
                     interpolate(part.tx, part.ty, part.tz, c, u, v), w);
 }
 
-// A method's Phong colour of one pixel from its stored samples.
+// The Phong parameters of a part at a sample of base colour `color` and texture coordinates
+// `uv` (read only with a metallic-roughness texture).
+inline PhongSurface part_surface(const PartShading& part, glm::vec3 color, glm::vec2 uv) {
+  static const ByteToFloat linear(false);
+  if (!part.gltf) return uniform_surface(color, part.kd, part.ks, part.s);
+  float metallic = part.metallic, roughness = part.roughness;
+  if (part.metallic_roughness) {
+    const glm::vec3 texel = sample_texture(*part.metallic_roughness, uv, linear);
+    metallic *= texel.z, roughness *= texel.y;  // glTF: B metallic, G roughness
+  }
+  return gltf_surface(color, metallic, roughness, part.kd, part.ks, part.s);
+}
+
+// A method's Phong colour of one pixel from its stored samples, through the still's tone curve.
 class PhongPixels {
  public:
   PhongPixels(const RayScene& scene, const PosedCharacter& posed, const FrameView& view,
@@ -107,9 +135,12 @@ class PhongPixels {
       : parts_(part_shading(scene, posed, method, settings.shading)),
         view_(view),
         shading_(settings.shading),
-        cutoff_(specular_cutoff(settings.shading)) {}
+        tone_(shaded_tone_curve(parts_, view.lights, settings.shading)) {}
 
-  // The mean over the samples of the region's pixel whose first sample is `first`.
+  const ToneCurve& tone() const { return tone_; }
+
+  // The mean over the samples of the region's pixel whose first sample is `first`: the tone
+  // curve per sample (so a highlight's edge averages what is shown), the background as it is.
   glm::vec3 operator()(const FrameHits& hits, std::size_t first) const {
     static const ByteToFloat srgb(true);
     glm::vec3 sum(0.0f);
@@ -127,13 +158,15 @@ class PhongPixels {
       // Flip before the fallback: ng already faces the viewer.
       const glm::vec3 n = safe_normalize(float(hits.side[i]) * shading_normal(part, tri, u, v), ng);
       glm::vec3 color = part.color;
-      if (part.texture) {
+      glm::vec2 uv(0.0f);
+      if (part.uvs) {
         const glm::uvec3 c = part.triangles[tri];
-        const glm::vec2 uv = (1.0f - u - v) * part.uvs[c.x] + u * part.uvs[c.y] + v * part.uvs[c.z];
-        color *= sample_texture(*part.texture, uv, srgb);
+        uv = (1.0f - u - v) * part.uvs[c.x] + u * part.uvs[c.y] + v * part.uvs[c.z];
       }
+      if (part.texture) color *= sample_texture(*part.texture, uv, srgb);
       const glm::vec3 point = view_.camera.position + hits.t[i] * d;
-      sum += phong(color, n, -d, point, view_.lights, hits.visible[i], shading_, cutoff_);
+      sum += tone_(phong(part_surface(part, color, uv), shading_.ambient, n, -d, point,
+                         view_.lights, hits.visible[i], part.specular_cutoff));
     }
     return sum * (1.0f / float(hits.spp));
   }
@@ -142,7 +175,7 @@ class PhongPixels {
   std::vector<PartShading> parts_;
   const FrameView& view_;
   const ShadingSettings& shading_;
-  float cutoff_;
+  ToneCurve tone_;
 };
 
 // Angle statistics over hit samples, added up in a fixed order (so the same for any threads).

@@ -6,18 +6,27 @@
 
 #include <glm/glm.hpp>
 
+#include "renderer/tracing/material_model.h"
+#include "renderer/tracing/tone_curve.h"
 #include "scenes/camera.h"
 #include "skinning/normal_map.h"
 
 namespace skinray {
 
-// I = ka C + sum_l vis_l Lc_l (kd C max(0, N.L) + ks max(0, R.V)^s)  (skinning/README.md,
-// "Shading").
+// I = ka C + sum_l vis_l Lc_l (kd' C max(0, N.L) + ks' max(0, R.V)^s)  (skinning/README.md,
+// "Shading"), then the tone curve.
 struct ShadingSettings {
-  float ambient = 0.10f;                         // ka
-  float diffuse = 0.70f;                         // kd
-  float specular = 1.00f;                        // ks
-  float shininess = 20.0f;                       // s
+  float ambient = 0.10f;    // ka
+  float diffuse = 0.70f;    // kd
+  float specular = 1.00f;   // ks
+  float shininess = 20.0f;  // s
+  // kUniform: kd' = kd, ks' = ks white, s for every part; kGltf: from each part's material
+  // (material_model.h), kd, ks and s the reference of the mapping.
+  MaterialModel material = MaterialModel::kUniform;
+  // The shaded panels' display curve (tone_curve.h): its white point follows from the lights and
+  // the materials (brightest_phong_radiance), the same for every shaded panel.
+  ToneCurveKind tone = ToneCurveKind::kShoulder;
+  float exposure = 1.0f;
   bool shadows = true;                           // hard shadows by occlusion rays
   glm::vec3 background{0.030f, 0.033f, 0.040f};  // linear RGB
   glm::vec3 default_color{0.60f, 0.60f, 0.62f};  // linear; parts without a material

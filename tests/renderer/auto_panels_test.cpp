@@ -141,6 +141,9 @@ TEST(DiffPanel, SignedLuminanceDifferenceIsThePhongDifferenceAndChangesSignAcros
   RayScene rays(device, scene.prepared, scene.posed);
 
   RenderSettings settings;
+  // The difference of Phong's values: the displayed colours are those through the tone curve,
+  // which tone_curve_test checks.
+  settings.shading.tone = ToneCurveKind::kNone;
   settings.width = settings.height = 96;
   settings.spp = 1;  // the pixel centre
   settings.shading.shadows = false;

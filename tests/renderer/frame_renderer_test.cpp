@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include "renderer/images/colormap.h"
 #include "renderer/tracing/embree_device.h"
 #include "renderer/tracing/frame_renderer.h"
+#include "renderer/tracing/material_model.h"
 #include "renderer/tracing/phong.h"
 #include "renderer/tracing/ray_scene.h"
 #include "test_meshes.h"
@@ -42,6 +44,18 @@ glm::dvec3 phong_oracle(glm::dvec3 color, glm::dvec3 n, glm::dvec3 v, glm::dvec3
     result += light_color * (double(s.diffuse) * n_dot_l * color + double(s.specular) * spec);
   }
   return result;
+}
+
+// The display curve of skinning/README.md ("Shading") in double: the identity up to the knee
+// 0.5, then extended Reinhard on the rest, white at `white`.
+glm::dvec3 shoulder_oracle(glm::dvec3 x, double white) {
+  const double k = 0.5, w = (white - k) / (1.0 - k);
+  for (int c = 0; c < 3; ++c)
+    if (x[c] > k) {
+      const double t = (x[c] - k) / (1.0 - k);
+      x[c] = k + (1.0 - k) * t * (1.0 + t / (w * w)) / (1.0 + t);
+    }
+  return x;
 }
 
 TEST(FrameRenderer, SphereMatchesPhongFormulaWithin1Over255) {
@@ -78,8 +92,12 @@ TEST(FrameRenderer, SphereMatchesPhongFormulaWithin1Over255) {
         const glm::dvec3 n = glm::normalize(p);
         // Skip the silhouette, where the facets leave the analytic sphere.
         if (glm::dot(n, -d) < 0.2) continue;
-        expected = phong_oracle(glm::dvec3(color), n, -d, -glm::dvec3(light.direction),
-                                glm::dvec3(light.color), settings.shading);
+        // The white point: 1.25 times ka C + Lc (kd C + ks) at the largest channel, red's
+        // 0.1 0.8 + 1 (0.7 0.8 + 1) = 1.64.
+        expected =
+            shoulder_oracle(phong_oracle(glm::dvec3(color), n, -d, -glm::dvec3(light.direction),
+                                         glm::dvec3(light.color), settings.shading),
+                            1.25 * 1.64);
         if (glm::dot(n, -glm::dvec3(light.direction)) <= 0.0) ++unlit;
         const glm::dvec3 r =
             2.0 * glm::dot(n, -glm::dvec3(light.direction)) * n + glm::dvec3(light.direction);
@@ -99,6 +117,85 @@ TEST(FrameRenderer, SphereMatchesPhongFormulaWithin1Over255) {
   EXPECT_GT(unlit, 3);       // and the ambient-only side
 }
 
+// --material gltf against its mapping written out (skinning/README.md, "Shading"), on the sphere
+// with one light: `metallic` and `roughness` given as factors, or as factors of 1 times a 1x1
+// metallic-roughness texture holding them (B and G).
+void expect_gltf_sphere_matches_mapping(double metallic, double roughness, bool by_texture) {
+  SCOPED_TRACE("metallic " + std::to_string(metallic) + ", roughness " + std::to_string(roughness) +
+               (by_texture ? ", by texture" : ", by factors"));
+  TestScene scene;
+  const glm::vec4 color(0.8f, 0.35f, 0.2f, 1.0f);
+  const int part = test::add_mesh(scene, test::make_sphere(glm::vec3(0.0f), 1.0f, 512, 256), color);
+  Material& material = scene.character->materials[scene.character->parts[part].material];
+  if (by_texture) {
+    // The values as bytes (128: 0.502), read back as the texture holds them.
+    Texture texture{.width = 1, .height = 1, .channels = 4};
+    texture.pixels = {0, uint8_t(std::lround(roughness * 255.0)),
+                      uint8_t(std::lround(metallic * 255.0)), 255};
+    scene.character->textures.push_back(texture);
+    material.metallic_roughness_texture = int(scene.character->textures.size()) - 1;
+    roughness = texture.pixels[1] / 255.0, metallic = texture.pixels[2] / 255.0;
+  } else {
+    material.metallic_factor = float(metallic), material.roughness_factor = float(roughness);
+  }
+  EmbreeDevice device;
+  RayScene rays(device, scene.prepared, scene.posed);
+  RenderSettings settings;
+  settings.width = settings.height = 64;
+  settings.spp = 1;
+  settings.shading.material = MaterialModel::kGltf;
+  settings.shading.tone = ToneCurveKind::kNone;  // the tone curve has its own tests
+  FrameView view;
+  view.camera = looking_at({0, 0, 4}, {0, 0, 0}, 35.0f, 1.0f);
+  Light light;
+  light.direction = glm::normalize(glm::vec3(-0.3f, -0.2f, -1.0f));  // nearly from the camera
+  view.lights = {light};
+  const Image image = shade_method(trace_frame(rays, view, settings), rays, scene.posed, view,
+                                   NormalMethod::kExact, settings);
+
+  const ShadingSettings& s = settings.shading;
+  const double alpha = roughness * roughness;
+  const double exponent = std::clamp((2.0 / (alpha * alpha) - 2.0) / 4.0, 1.0, 10000.0);
+  const glm::dvec3 c(color);
+  const glm::dvec3 ks = double(s.specular) * (exponent + 2.0) / (double(s.shininess) + 2.0) *
+                        ((1.0 - metallic) * glm::dvec3(1.0) + metallic * c);
+  const double kd = double(s.diffuse) * (1.0 - metallic);
+  int checked = 0;
+  double peak = 0.0;
+  for (int y = 0; y < settings.height; ++y)
+    for (int x = 0; x < settings.width; ++x) {
+      const glm::dvec3 o(view.camera.position);
+      const glm::dvec3 d(
+          view.camera.ray_direction((x + 0.5f) / settings.width, (y + 0.5f) / settings.height));
+      const double b = glm::dot(o, d), disc = b * b - (glm::dot(o, o) - 1.0);
+      if (disc <= 0.0) continue;
+      const glm::dvec3 n = glm::normalize(o + (-b - std::sqrt(disc)) * d);
+      if (glm::dot(n, -d) < 0.2) continue;  // the silhouette's facets
+      const glm::dvec3 l = -glm::dvec3(light.direction);
+      glm::dvec3 expected = double(s.ambient) * c;
+      const double n_dot_l = glm::dot(n, l);
+      if (n_dot_l > 0.0) {
+        const double lobe = std::pow(std::max(0.0, glm::dot(2.0 * n_dot_l * n - l, -d)), exponent);
+        expected += kd * n_dot_l * c + lobe * ks;
+        peak = std::max(peak, lobe);
+      }
+      const glm::vec3 got = image.at(x, y);
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(got[k], expected[k], 2e-3 * std::max(1.0, expected[k]))
+            << "pixel " << x << "," << y;
+      ++checked;
+    }
+  EXPECT_GT(checked, 1000);
+  EXPECT_GT(peak, 0.9);  // the highlight's centre was among them
+}
+
+TEST(FrameRenderer, GltfMaterialsFollowTheirMetallicRoughnessMapping) {
+  expect_gltf_sphere_matches_mapping(1.0, 0.5, false);  // a metal: tinted, no diffuse, s = 7.5
+  expect_gltf_sphere_matches_mapping(0.0, 0.3, false);  // a dielectric: white, s about 61
+  expect_gltf_sphere_matches_mapping(0.0, 1.0, false);  // rough: s = 1, ks 3/22
+  expect_gltf_sphere_matches_mapping(1.0, 0.5, true);   // the same through the texture
+}
+
 TEST(FrameRenderer, OccludedPointIsDarkAndOpenPointIsLit) {
   TestScene scene;
   const glm::vec4 color(0.5f, 0.6f, 0.7f, 1.0f);
@@ -109,6 +206,7 @@ TEST(FrameRenderer, OccludedPointIsDarkAndOpenPointIsLit) {
 
   RenderSettings settings;
   settings.width = 120, settings.height = 90, settings.spp = 1;
+  settings.shading.tone = ToneCurveKind::kNone;  // Phong's values (the curve: tone_curve_test)
   FrameView view;
   view.camera = looking_at({0, 5, 5}, {0, 0, 0}, 50.0f, 120.0f / 90.0f);
   Light sun;
@@ -280,6 +378,7 @@ TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
   EmbreeDevice device;
   RayScene rays(device, scene.prepared, scene.posed);
   RenderSettings settings;
+  settings.shading.tone = ToneCurveKind::kNone;  // ka C itself (the curve: tone_curve_test)
   settings.width = settings.height = 48, settings.spp = 1;
   settings.shading.ambient = 1.0f;  // no lights: the image is ka * C
   FrameView view;

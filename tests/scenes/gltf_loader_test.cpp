@@ -304,6 +304,44 @@ TEST(GltfLoader, MaterialsKeepBaseColorFactorAndDecodedTexture) {
   EXPECT_EQ(untextured.materials[0].base_color_texture, -1);
 }
 
+TEST(GltfLoader, MetallicRoughnessFactorsAndTheirTextureOnlyWhenAskedFor) {
+  TempDir dir;
+  GltfFile file = test::make_two_bone_model();
+  const int image_view = file.add_view(test::tiny_bmp());
+  file.doc["images"] = {{{"bufferView", image_view}, {"mimeType", "image/bmp"}}};
+  file.doc["textures"] = {{{"source", 0}}};
+  file.doc["materials"] = {
+      {{"name", "metal"},
+       {"pbrMetallicRoughness",
+        {{"metallicFactor", 0.75},
+         {"roughnessFactor", 0.25},
+         {"metallicRoughnessTexture", {{"index", 0}}}}}},
+      {{"name", "defaults"}},
+      {{"name", "out of range"},
+       {"pbrMetallicRoughness", {{"metallicFactor", 3.0}, {"roughnessFactor", -1.0}}}}};
+  file.doc["meshes"][0]["primitives"][0]["material"] = 0;
+  file.doc["meshes"][1]["primitives"][0]["material"] = 1;
+  file.write_gltf(dir / "pbr.gltf");
+
+  const Character plain = load_gltf(dir / "pbr.gltf");
+  ASSERT_EQ(plain.materials.size(), 3u);
+  EXPECT_EQ(plain.materials[0].metallic_factor, 0.75f);
+  EXPECT_EQ(plain.materials[0].roughness_factor, 0.25f);
+  EXPECT_EQ(plain.materials[0].metallic_roughness_texture, -1);  // not decoded unless asked
+  EXPECT_TRUE(plain.textures.empty());
+  // The specification's defaults, and its range [0, 1].
+  EXPECT_EQ(plain.materials[1].metallic_factor, 1.0f);
+  EXPECT_EQ(plain.materials[1].roughness_factor, 1.0f);
+  EXPECT_EQ(plain.materials[2].metallic_factor, 1.0f);
+  EXPECT_EQ(plain.materials[2].roughness_factor, 0.0f);
+
+  GltfLoadOptions options;
+  options.load_metallic_roughness_textures = true;
+  const Character textured = load_gltf(dir / "pbr.gltf", options);
+  ASSERT_EQ(textured.materials[0].metallic_roughness_texture, 0);
+  EXPECT_EQ(textured.textures.at(0).width, 2);
+}
+
 TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
   TempDir dir;
   GltfFile file = test::make_two_bone_model();
