@@ -10,8 +10,9 @@ namespace skinray {
 
 nlohmann::ordered_json angle_stats_to_json(const AngleErrorStats& s) {
   return {{"count", s.count},     {"mean_deg", s.mean_deg}, {"rms_deg", s.rms_deg},
-          {"p95_deg", s.p95_deg}, {"max_deg", s.max_deg},   {"over5", s.over5},
-          {"over15", s.over15},   {"over30", s.over30},     {"over90", s.over90}};
+          {"p95_deg", s.p95_deg}, {"p99_deg", s.p99_deg},   {"max_deg", s.max_deg},
+          {"over5", s.over5},     {"over15", s.over15},     {"over30", s.over30},
+          {"over90", s.over90}};
 }
 
 nlohmann::ordered_json limit_surface_to_json(const LimitSurfaceReport& report) {
@@ -158,6 +159,11 @@ void add_agreement(nlohmann::ordered_json& doc, const MethodAgreement& agreement
   doc["rigid_skin"] = agreement.rigid_skin;
   doc["same_normals"] = same_normals_to_json(agreement.groups);
   doc["agreement"] = agreement.note;
+  doc["flipped"] = flipped_to_json(agreement, character);
+}
+
+nlohmann::ordered_json flipped_to_json(const MethodAgreement& agreement,
+                                       const Character& character) {
   nlohmann::ordered_json where = nlohmann::ordered_json::object();
   for (const auto& [method, regions] : agreement.flipped) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
@@ -167,7 +173,7 @@ void add_agreement(nlohmann::ordered_json& doc, const MethodAgreement& agreement
                       {"vertices", region.vertices}});
     where[std::string(method_name(method))] = list;
   }
-  doc["flipped"] = where;
+  return where;
 }
 
 nlohmann::ordered_json visible_error_to_json(const JointVisibleError& joint,

@@ -26,8 +26,8 @@ namespace skinray {
 //  the limit surface is built: limit_surface_to_json), "methods": {"<name>": {"vs_exact": S,
 //  "vs_recomputed": S, "vs_limit": S (when the posed character holds the limit normals),
 //  "fallback_vertices": n}}}
-// with S = {"count", "mean_deg", "rms_deg", "p95_deg", "max_deg", "over5", "over15", "over30",
-// "over90"}, for each method in `methods` (in that order; callers pass
+// with S = {"count", "mean_deg", "rms_deg", "p95_deg", "p99_deg", "max_deg", "over5", "over15",
+// "over30", "over90"}, for each method in `methods` (in that order; callers pass
 // skinning_methods(loaded.skinning)).
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                      const CharacterErrorStats& stats,
@@ -67,6 +67,10 @@ nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_ti
 // "index", "vertices"}]} (where a method is more than 90 degrees from exact, most first).
 void add_agreement(nlohmann::ordered_json& doc, const MethodAgreement& agreement,
                    const Character& character);
+
+// add_agreement's "flipped": {"<method>": [{"joint", "index", "vertices"}]}.
+nlohmann::ordered_json flipped_to_json(const MethodAgreement& agreement,
+                                       const Character& character);
 
 // One joint's visible error in a view: {"joint", "index", "visible_error" (degree-pixels above
 // kVisibleErrorFloorDeg), "pixels", "pixels_over_5", "pixels_over_15", "pixels_over_90"}.

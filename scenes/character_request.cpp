@@ -88,6 +88,12 @@ int resolve_animation(const Character& character, const std::string& anim) {
 
 }  // namespace
 
+std::string animation_label(const Character& character, int animation) {
+  if (animation < 0) return "(none)";
+  const std::string& name = character.animations[static_cast<std::size_t>(animation)].name;
+  return name.empty() ? "#" + std::to_string(animation) : name;
+}
+
 LoadedCharacter load_character(const CharacterRequest& request) {
   LoadedCharacter loaded;
   if (!request.model.empty()) {
@@ -118,8 +124,7 @@ LoadedCharacter load_character(const CharacterRequest& request) {
     return loaded;
   }
   const Animation& animation = character.animations[loaded.animation];
-  loaded.animation_label =
-      animation.name.empty() ? "#" + std::to_string(loaded.animation) : animation.name;
+  loaded.animation_label = animation_label(character, loaded.animation);
   if (request.time) {
     if (!std::isfinite(*request.time))
       throw InputError("--time must be a finite number of seconds");

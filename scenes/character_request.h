@@ -72,6 +72,10 @@ struct LoadedCharacter {
   SkinningModel skinning = SkinningModel::kLinearBlend;  // request.skinning()
 };
 
+// What outputs call animation `animation` of `character`: its name, "#2" without one, "(none)"
+// for -1.
+std::string animation_label(const Character& character, int animation);
+
 // Loads the built-in or the file and resolves the animation and the time, but for kWorst, which
 // needs the prepared rest data: resolve_worst_time then sets it (until then `time` is the start
 // of the animation). Throws InputError with a clear message (unknown scene, unknown animation,

@@ -8,6 +8,7 @@ add_library(skinray_skinning
   animation.cpp
   cpu_features.cpp
   error_over_time.cpp
+  animation_worst_errors.cpp
   normal_methods.cpp
   posing.cpp
   rest_preparation.cpp

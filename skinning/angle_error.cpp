@@ -31,13 +31,18 @@ AngleErrorStats summarize_angles(std::span<const double> angles_deg) {
   const double n = static_cast<double>(angles_deg.size());
   stats.mean_deg = sum / n;
   stats.rms_deg = std::sqrt(sum2 / n);
-  // Nearest rank: the smallest value with at least 95% of the values at or below it. A
+  // Nearest rank: the smallest value with at least q of the values at or below it. A
   // selection, not a sort: over-time statistics summarize every method at every sample.
-  const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * n));
   std::vector<double> values(angles_deg.begin(), angles_deg.end());
-  const auto nth = values.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(rank, 1) - 1);
-  std::nth_element(values.begin(), nth, values.end());
-  stats.p95_deg = *nth;
+  const auto nearest_rank = [&values, n](double q) {
+    const std::size_t rank = static_cast<std::size_t>(std::ceil(q * n));
+    const auto nth =
+        values.begin() + static_cast<std::ptrdiff_t>(std::max<std::size_t>(rank, 1) - 1);
+    std::nth_element(values.begin(), nth, values.end());
+    return *nth;
+  };
+  stats.p95_deg = nearest_rank(0.95);
+  stats.p99_deg = nearest_rank(0.99);
   stats.max_deg = max;
   stats.over5 = over5 / n;
   stats.over15 = over15 / n;

@@ -18,12 +18,12 @@ double angle_degrees(glm::dvec3 a, glm::dvec3 b);
 
 struct AngleErrorStats {
   std::size_t count = 0;  // vertices included
-  double mean_deg = 0, rms_deg = 0, p95_deg = 0, max_deg = 0;
+  double mean_deg = 0, rms_deg = 0, p95_deg = 0, p99_deg = 0, max_deg = 0;
   // Share of vertices (0..1) above 5/15/30 degrees, and above 90 (flipped: facing away).
   double over5 = 0, over15 = 0, over30 = 0, over90 = 0;
 };
 
-// Statistics of the per-vertex angles; p95 by the nearest-rank method.
+// Statistics of the per-vertex angles; p95 and p99 by the nearest-rank method.
 AngleErrorStats summarize_angles(std::span<const double> angles_deg);
 
 // Groups of vertices whose angles are summarized together: per part (parallel to

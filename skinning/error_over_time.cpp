@@ -16,6 +16,24 @@ std::vector<double> evenly_spaced_times(const Animation& animation, int samples)
   return times;
 }
 
+TimeErrorStats errors_at(const PreparedCharacter& prepared, int animation, double time,
+                         std::span<const NormalMethod> methods, const ParallelRanges& parallel,
+                         SkinningModel skinning) {
+  std::vector<NormalMethod> posed_methods(methods.begin(), methods.end());
+  if (std::find(posed_methods.begin(), posed_methods.end(), NormalMethod::kExact) ==
+      posed_methods.end())
+    posed_methods.push_back(NormalMethod::kExact);
+  const PosedCharacter posed =
+      pose_at(prepared, animation, time, posed_methods, parallel, skinning);
+  const VertexGroups everything = one_group(prepared);
+  TimeErrorStats at;
+  at.time = time;
+  for (NormalMethod m : methods)
+    at.vs_exact[method_index(m)] =
+        summarize_angles(grouped_angles(prepared, posed, m, NormalMethod::kExact, everything)[0]);
+  return at;
+}
+
 std::vector<TimeErrorStats> error_over_time(const PreparedCharacter& prepared, int animation,
                                             int samples, std::span<const NormalMethod> methods,
                                             const ParallelRanges& parallel,
@@ -25,21 +43,9 @@ std::vector<TimeErrorStats> error_over_time(const PreparedCharacter& prepared, i
     throw InputError("error over time needs an animation; '" + character.source + "' has " +
                      (character.animations.empty() ? std::string("none")
                                                    : "no animation #" + std::to_string(animation)));
-  std::vector<NormalMethod> posed_methods(methods.begin(), methods.end());
-  if (std::find(posed_methods.begin(), posed_methods.end(), NormalMethod::kExact) ==
-      posed_methods.end())
-    posed_methods.push_back(NormalMethod::kExact);
-  const VertexGroups everything = one_group(prepared);
   std::vector<TimeErrorStats> result;
-  for (double time : evenly_spaced_times(character.animations[animation], samples)) {
-    const PosedCharacter posed =
-        pose_at(prepared, animation, time, posed_methods, parallel, skinning);
-    TimeErrorStats& at = result.emplace_back();
-    at.time = time;
-    for (NormalMethod m : methods)
-      at.vs_exact[method_index(m)] =
-          summarize_angles(grouped_angles(prepared, posed, m, NormalMethod::kExact, everything)[0]);
-  }
+  for (double time : evenly_spaced_times(character.animations[animation], samples))
+    result.push_back(errors_at(prepared, animation, time, methods, parallel, skinning));
   return result;
 }
 

@@ -23,9 +23,15 @@ struct TimeErrorStats {
 // included. Throws InputError when samples < 2 or the animation does not exist.
 std::vector<double> evenly_spaced_times(const Animation& animation, int samples);
 
-// At each of evenly_spaced_times(): the prepared character posed (pose_at, with exact added to
-// `methods`) and each method's statistics against exact. The rest data is prepared once; each
-// sample costs one pose.
+// Each method's statistics against exact at `time` of `animation` (-1: rest): one pose_at with
+// exact added to `methods`.
+TimeErrorStats errors_at(const PreparedCharacter& prepared, int animation, double time,
+                         std::span<const NormalMethod> methods, const ParallelRanges& parallel = {},
+                         SkinningModel skinning = SkinningModel::kLinearBlend);
+
+// At each of evenly_spaced_times() (errors_at): the prepared character posed (pose_at, with exact
+// added to `methods`) and each method's statistics against exact. The rest data is prepared once;
+// each sample costs one pose.
 std::vector<TimeErrorStats> error_over_time(const PreparedCharacter& prepared, int animation,
                                             int samples, std::span<const NormalMethod> methods,
                                             const ParallelRanges& parallel = {},

@@ -24,6 +24,7 @@ TEST(AngleError, SummaryStatisticsClosedForm) {
   EXPECT_DOUBLE_EQ(s.mean_deg, 10.5);
   EXPECT_DOUBLE_EQ(s.rms_deg, std::sqrt(2870.0 / 20.0));  // sum k^2 = 2870
   EXPECT_DOUBLE_EQ(s.p95_deg, 19.0);                      // nearest rank ceil(0.95 * 20) = 19
+  EXPECT_DOUBLE_EQ(s.p99_deg, 20.0);                      // ceil(0.99 * 20) = 20
   EXPECT_DOUBLE_EQ(s.max_deg, 20.0);
   EXPECT_DOUBLE_EQ(s.over5, 15.0 / 20.0);
   EXPECT_DOUBLE_EQ(s.over15, 5.0 / 20.0);
@@ -35,6 +36,10 @@ TEST(AngleError, SummaryStatisticsClosedForm) {
   EXPECT_DOUBLE_EQ(m.over30, 4.0 / 6.0);
   EXPECT_DOUBLE_EQ(m.over90, 1.0 / 6.0);  // 90 itself is not over
   EXPECT_EQ(summarize_angles({}).count, 0u);
+  std::vector<double> one_to_200;
+  for (int i = 1; i <= 200; ++i) one_to_200.push_back(i);
+  EXPECT_DOUBLE_EQ(summarize_angles(one_to_200).p99_deg, 198.0);  // ceil(0.99 * 200) = 198
+  EXPECT_DOUBLE_EQ(summarize_angles(one_to_200).p95_deg, 190.0);
 }
 
 }  // namespace
