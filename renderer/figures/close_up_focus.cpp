@@ -47,6 +47,10 @@ int find_focus_joint(const PreparedCharacter& prepared, const std::string& name)
                    "' to focus on; the joints are: " + (listed.empty() ? "(none)" : listed));
 }
 
+bool can_be_focus(const JointVisibleError& joint, double figure_pixels) {
+  return joint.visible_error > 0.0 && joint.pixels >= kMinFocusShare * figure_pixels;
+}
+
 FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter& posed,
                          const VisibleVertices& visible, std::vector<JointVisibleError> candidates,
                          const FocusRequest& request, std::span<const NormalMethod> methods,
@@ -56,10 +60,9 @@ FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter
   if (request.kind == FocusRequest::Kind::kNone) return choice;
   int node = request.node;
   if (request.kind == FocusRequest::Kind::kAuto) {
-    const double min_pixels = kMinFocusShare * figure_pixels;
     node = -1;
     for (const JointVisibleError& joint : choice.candidates)
-      if (joint.visible_error > 0.0 && joint.pixels >= min_pixels) {
+      if (can_be_focus(joint, figure_pixels)) {
         node = joint.node;
         break;
       }

@@ -34,6 +34,10 @@ struct FocusRequest {
 // the full view hits the character): a few pixels are no close-up.
 inline constexpr double kMinFocusShare = 0.005;
 
+// True when kAuto may choose `joint`: it covers at least kMinFocusShare of `figure_pixels` and
+// shows some visible error.
+bool can_be_focus(const JointVisibleError& joint, double figure_pixels);
+
 // One method's error against exact over the focus joint's visible vertices.
 struct FocusMethodStats {
   NormalMethod method = NormalMethod::kEq2;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <stdexcept>
 
 namespace skinray {
@@ -125,7 +126,9 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   // the first compared method each joint puts on screen.
   std::optional<VisibleVertices> visible;
   std::optional<VisibleErrorTally> tally;
-  TileHitsObserver observe;
+  // Every visible method's own tally (std::deque: a tally holds a mutex and does not move).
+  std::deque<VisibleErrorTally> visible_tallies;
+  for (NormalMethod m : options.visible_methods) visible_tallies.emplace_back(scene, posed, m);
   // Nothing differs from exact: the agreement note says why there is no close-up.
   if (options.focus.kind != FocusRequest::Kind::kNone && methods.empty())
     still.no_focus_reason =
@@ -133,17 +136,25 @@ CompareStill render_compare_still(const RayScene& scene, const PosedCharacter& p
   if (options.focus.kind != FocusRequest::Kind::kNone && !methods.empty()) {
     visible.emplace(scene.prepared());
     tally.emplace(scene, posed, methods.front());
-    observe = [&visible, &tally](const FrameHits& hits) {
-      visible->add(hits);
-      tally->add(hits);
-    };
   }
+  TileHitsObserver observe;
+  if (visible || !visible_tallies.empty())
+    observe = [&visible, &tally, &visible_tallies](const FrameHits& hits) {
+      if (visible) visible->add(hits), tally->add(hits);
+      for (VisibleErrorTally& each : visible_tallies) each.add(hits);
+    };
   const RenderedPanels rendered = render_panels(scene, posed, view, settings, specs, observe);
   still.error_max_deg = rendered.error_max_deg;
   still.diff_max = rendered.diff_max;
   still.trace_seconds = rendered.trace_seconds;
   still.shade_seconds = rendered.shade_seconds;
   still.hit_samples = rendered.hit_samples;
+  for (std::size_t m = 0; m < visible_tallies.size(); ++m) {
+    MethodVisibleError& seen = still.visible.emplace_back();
+    seen.method = options.visible_methods[m];
+    for (const JointVisibleError& joint : visible_tallies[m].ranked()) seen.total.merge(joint);
+    seen.total.node = -1;
+  }
 
   // The close-up row: the same panels through a window of the full view, at the region.
   RenderedPanels close_ups;

@@ -48,6 +48,17 @@ struct CompareStillOptions {
   // Methods that give the same normals share one panel (CompareStill::agreeing); false keeps a
   // panel per method, for frames that must all have one layout (a turntable's).
   bool merge_agreeing = true;
+  // Methods (besides the panels') whose visible error over the full view is tallied too, from the
+  // same traced hits (CompareStill::visible): a report's shares of the visible surface.
+  std::vector<NormalMethod> visible_methods = {};
+};
+
+// One method's error over every pixel of the full view that hits a smooth (not flat-shaded) part
+// of the character: the visible surface. `total.node` is -1; its pixels are the visible surface
+// in pixels, its pixels_over_5/15/90 the pixels more than 5, 15 and 90 degrees from exact.
+struct MethodVisibleError {
+  NormalMethod method = NormalMethod::kEq2;
+  JointVisibleError total;
 };
 
 struct CompareStill {
@@ -61,6 +72,8 @@ struct CompareStill {
   // With a focus asked for: every joint the full view sees, the largest visible error of the
   // first compared method first (FocusChoice::candidates).
   std::vector<JointVisibleError> candidates;
+  // One per CompareStillOptions::visible_methods, in that order.
+  std::vector<MethodVisibleError> visible;
   // The close-up row's joint, region and errors, and its view; none without close-ups.
   std::optional<CloseUpFocus> focus;
   std::optional<FrameView> close_up;

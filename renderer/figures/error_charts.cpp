@@ -47,17 +47,60 @@ Chart angle_cdf_chart(const PreparedCharacter& prepared, const PosedCharacter& p
   return chart;
 }
 
-Chart p95_over_time_chart(std::span<const TimeErrorStats> over_time,
-                          std::span<const NormalMethod> methods) {
+namespace {
+
+// The measure's value of one method at one time, its axis label and the chart's title.
+double measured(const AngleErrorStats& e, OverTimeMeasure measure) {
+  switch (measure) {
+    case OverTimeMeasure::kP95:
+      return e.p95_deg;
+    case OverTimeMeasure::kP99:
+      return e.p99_deg;
+    case OverTimeMeasure::kMax:
+      return e.max_deg;
+    case OverTimeMeasure::kOver15:
+      return 100.0 * e.over15;
+  }
+  return 0.0;
+}
+
+struct MeasureText {
+  const char* title;
+  const char* axis;
+};
+
+MeasureText measure_text(OverTimeMeasure measure) {
+  switch (measure) {
+    case OverTimeMeasure::kP95:
+      return {"95th percentile of the angle to exact over time", "p95 angle to exact (degrees)"};
+    case OverTimeMeasure::kP99:
+      return {"99th percentile of the angle to exact over time", "p99 angle to exact (degrees)"};
+    case OverTimeMeasure::kMax:
+      return {"largest angle to exact over time", "max angle to exact (degrees)"};
+    case OverTimeMeasure::kOver15:
+      return {"share of vertices more than 15 degrees from exact over time",
+              "vertices over 15 degrees (%)"};
+  }
+  return {"", ""};
+}
+
+}  // namespace
+
+Chart over_time_chart(std::span<const TimeErrorStats> over_time,
+                      std::span<const NormalMethod> methods, OverTimeMeasure measure) {
   Chart chart;
-  chart.title = "95th percentile of the angle to exact over time";
+  const MeasureText text = measure_text(measure);
+  chart.title = text.title;
+  const double tolerance = measure == OverTimeMeasure::kOver15 ? 1e-7 : kAgreementDeg;
+  const auto value = [measure](const TimeErrorStats& at, NormalMethod m) {
+    return measured(at.vs_exact[method_index(m)], measure);
+  };
   // Methods whose curves coincide at every time, grouped as agreeing_methods groups normals.
   std::vector<std::vector<NormalMethod>> coinciding;
   for (NormalMethod m : methods) {
     const auto same = std::find_if(coinciding.begin(), coinciding.end(), [&](const auto& group) {
       return std::all_of(over_time.begin(), over_time.end(), [&](const TimeErrorStats& at) {
-        return std::abs(at.vs_exact[method_index(m)].p95_deg -
-                        at.vs_exact[method_index(group.front())].p95_deg) <= kAgreementDeg;
+        return std::abs(value(at, m) - value(at, group.front())) <= tolerance;
       });
     });
     if (same != coinciding.end() && m != NormalMethod::kExact &&
@@ -73,17 +116,22 @@ Chart p95_over_time_chart(std::span<const TimeErrorStats> over_time,
     series.name = label;
     series.rgb = method_colour(m);
     for (const TimeErrorStats& at : over_time) {
-      series.points.emplace_back(at.time, at.vs_exact[method_index(m)].p95_deg);
-      highest = std::max(highest, at.vs_exact[method_index(m)].p95_deg);
+      series.points.emplace_back(at.time, value(at, m));
+      highest = std::max(highest, value(at, m));
     }
   }
   const double start = over_time.empty() ? 0.0 : over_time.front().time;
   const double end = over_time.empty() ? 1.0 : over_time.back().time;
   chart.x = {"time (s)", start, end > start ? end : start + 1.0, AxisScale::kLinear};
-  // Headroom above the worst sample, at least 1 degree; the ticks give round numbers.
-  chart.y = {"p95 angle to exact (degrees)", 0.0, std::max(1.0, 1.08 * highest),
-             AxisScale::kLinear};
+  // Headroom above the worst sample, at least 1 (degree or percent); the ticks give round
+  // numbers.
+  chart.y = {text.axis, 0.0, std::max(1.0, 1.08 * highest), AxisScale::kLinear};
   return chart;
+}
+
+Chart p95_over_time_chart(std::span<const TimeErrorStats> over_time,
+                          std::span<const NormalMethod> methods) {
+  return over_time_chart(over_time, methods, OverTimeMeasure::kP95);
 }
 
 }  // namespace skinray

@@ -33,8 +33,16 @@ Chart angle_cdf_chart(const PreparedCharacter& prepared, const PosedCharacter& p
                       std::span<const NormalMethod> methods, NormalMethod reference,
                       const std::vector<std::vector<NormalMethod>>& agreeing = {});
 
-// p95 against exact over time, one curve per method of `methods` other than exact; methods whose
-// p95 agree within kAgreementDeg at every time share one curve named by all of them.
+// Which statistic of the angle to exact a chart over time follows.
+enum class OverTimeMeasure { kP95, kP99, kMax, kOver15 };
+
+// One statistic against exact over time (kOver15 in percent of the vertices), one curve per
+// method of `methods` other than exact; methods whose values agree within kAgreementDeg (kOver15:
+// within 1e-7 of a share) at every time share one curve named by all of them.
+Chart over_time_chart(std::span<const TimeErrorStats> over_time,
+                      std::span<const NormalMethod> methods, OverTimeMeasure measure);
+
+// over_time_chart of the p95.
 Chart p95_over_time_chart(std::span<const TimeErrorStats> over_time,
                           std::span<const NormalMethod> methods);
 

@@ -30,12 +30,16 @@ void append_section(std::string& html, const ReportSection& section) {
     html += "</dl>\n";
   }
   for (const ReportImage& image : section.images) {
-    html += "<figure><img src=\"" + markup_escape(image.file) + "\" alt=\"" +
-            markup_escape(image.caption) + "\"";
+    html += "<figure>";
+    if (!image.link.empty()) html += "<a href=\"" + markup_escape(image.link) + "\">";
+    html += "<img src=\"" + markup_escape(image.file) + "\" alt=\"" + markup_escape(image.caption) +
+            "\"";
     if (image.width > 0 && image.height > 0)
       html += " width=\"" + std::to_string(image.width) + "\" height=\"" +
               std::to_string(image.height) + "\"";
-    html += "><figcaption>" + markup_escape(image.caption) + "</figcaption></figure>\n";
+    html += ">";
+    if (!image.link.empty()) html += "</a>";
+    html += "<figcaption>" + markup_escape(image.caption) + "</figcaption></figure>\n";
   }
   for (const ReportTable& table : section.tables) {
     html += "<table>\n<tr>";

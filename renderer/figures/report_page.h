@@ -14,6 +14,7 @@ struct ReportImage {
   std::string file;           // relative to the page (a file in the report's folder)
   std::string caption;        // shown under the image; also its alt text
   int width = 0, height = 0;  // pixels, for the layout before the image has loaded
+  std::string link = {};      // a file the image links to (its full size); empty: none
 };
 
 struct ReportTable {

@@ -170,5 +170,27 @@ TEST(ErrorCharts, P95OverTimeHasOneCurvePerApproximation) {
   EXPECT_GE(chart.y.max, 8.0);
 }
 
+TEST(ErrorCharts, OverTimeFollowsTheStatisticAskedFor) {
+  std::vector<TimeErrorStats> over_time(2);
+  for (int i = 0; i < 2; ++i) {
+    AngleErrorStats& e = over_time[i].vs_exact[method_index(NormalMethod::kEq2)];
+    over_time[i].time = i;
+    e.p95_deg = 1.0 + i, e.p99_deg = 3.0 + i, e.max_deg = 10.0 + i, e.over15 = 0.25 * i;
+    over_time[i].vs_exact[method_index(NormalMethod::kEq3)] = e;  // one curve with eq2
+  }
+  const std::vector<NormalMethod> methods = {NormalMethod::kEq2, NormalMethod::kEq3};
+  const auto points = [&](OverTimeMeasure measure) {
+    const Chart chart = over_time_chart(over_time, methods, measure);
+    EXPECT_EQ(chart.series.size(), 1u);
+    EXPECT_EQ(chart.series[0].name, "eq2 = eq3");
+    return chart.series[0].points;
+  };
+  EXPECT_EQ(points(OverTimeMeasure::kP99), (std::vector<glm::dvec2>{{0, 3}, {1, 4}}));
+  EXPECT_EQ(points(OverTimeMeasure::kMax), (std::vector<glm::dvec2>{{0, 10}, {1, 11}}));
+  EXPECT_EQ(points(OverTimeMeasure::kOver15), (std::vector<glm::dvec2>{{0, 0}, {1, 25}}));
+  EXPECT_EQ(over_time_chart(over_time, methods, OverTimeMeasure::kOver15).y.label,
+            "vertices over 15 degrees (%)");
+}
+
 }  // namespace
 }  // namespace skinray

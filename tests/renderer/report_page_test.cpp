@@ -29,6 +29,7 @@ TEST(ReportPage, HasTheMarkerAndTheSectionsInOrder) {
   pictures.heading = "Stills";
   pictures.images.push_back({"compare.png", "a \"still\"", 640, 480});
   pictures.links.push_back({"stats.json", "statistics"});
+  pictures.images.push_back({"close_up_1_elbow.png", "elbow", 200, 100, "close_up_1_elbow.png"});
   page.sections = {joints, pictures};
   const std::string html = report_html(page);
   EXPECT_EQ(html.rfind("<!DOCTYPE html>\n", 0), 0u);
@@ -42,6 +43,10 @@ TEST(ReportPage, HasTheMarkerAndTheSectionsInOrder) {
                       "height=\"480\">"),
             std::string::npos);
   EXPECT_NE(html.find("<a href=\"stats.json\">statistics</a>"), std::string::npos);
+  EXPECT_NE(html.find("<a href=\"close_up_1_elbow.png\"><img src=\"close_up_1_elbow.png\" "
+                      "alt=\"elbow\" width=\"200\" height=\"100\"></a>"),
+            std::string::npos)
+      << "a thumbnail links to its image";
   EXPECT_LT(html.find("Per joint"), html.find("Stills"));
 }
 
