@@ -3,7 +3,9 @@ add_library(skinray_renderer
   check_run.cpp
   check_spec.cpp
   facing.cpp
+  method_verdict.cpp
   report.cpp
+  report_summary.cpp
   study.cpp
   study_json.cpp
   study_options.cpp
@@ -25,6 +27,7 @@ add_library(skinray_renderer
   tracing/visible_vertices.cpp
   # figures/: panel sizes, layouts, the comparison still, close-ups, charts, the HTML page
   figures/close_up_focus.cpp
+  figures/close_up_thumbnail.cpp
   figures/close_up_view.cpp
   figures/compare_layout.cpp
   figures/compare_still.cpp

@@ -4,7 +4,9 @@
 // complete under its name or not at all.
 #include "renderer/report.h"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/figures/close_up_thumbnail.h"
 #include "renderer/figures/compare_still.h"
 #include "renderer/figures/error_charts.h"
 #include "renderer/figures/plot.h"
@@ -20,12 +23,14 @@
 #include "renderer/images/image_output.h"
 #include "renderer/images/video_output.h"
 #include "renderer/parallel.h"
+#include "renderer/report_summary.h"
 #include "renderer/study.h"
 #include "renderer/study_json.h"
 #include "renderer/study_options.h"
 #include "renderer/turntable/turntable.h"
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
+#include "skinning/animation_worst_errors.h"
 #include "skinning/base/input_error.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
@@ -41,6 +46,8 @@ namespace fs = std::filesystem;
 constexpr std::size_t kJointsShown = 15;
 constexpr int kOverTimeSamples = 32;
 constexpr int kChartWidth = 560, kChartHeight = 400;
+constexpr std::size_t kThumbnails = 3;     // the worst regions' close-ups shown small
+constexpr int kThumbnailPanelWidth = 200;  // pixels of each of a thumbnail's two panels
 
 // A folder this command wrote before (its index.html carries the marker), or an empty one: the
 // only folders a report may replace.
@@ -50,6 +57,13 @@ bool is_earlier_report(const fs::path& folder) {
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
   return head.find(kReportMarker) != std::string::npos;
+}
+
+// Seconds as the tables give them: 4 decimals (a worst time found between key frames).
+std::string time_text(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4f", seconds);
+  return text;
 }
 
 std::string degrees(double value) {
@@ -143,6 +157,87 @@ ReportTable joint_table(const std::vector<JointErrorStats>& joints,
   return table;
 }
 
+// One row per animation of the file at its own worst time (animation_worst_errors): its worst
+// time, then per approximation group p95, max and share over 15 degrees against exact.
+ReportTable animations_table(const Character& character,
+                             std::span<const AnimationWorstError> animations,
+                             const std::vector<LabelledMethod>& approximations) {
+  ReportTable table;
+  table.header = {"animation", "duration (s)", "worst time (s)"};
+  for (const LabelledMethod& a : approximations)
+    table.header.insert(table.header.end(),
+                        {a.label + " p95", a.label + " max", a.label + " > 15 deg"});
+  table.numeric.assign(table.header.size(), true);
+  table.numeric[0] = false;
+  for (const AnimationWorstError& row : animations) {
+    const Animation& clip = character.animations[row.animation];
+    std::vector<std::string>& cells = table.rows.emplace_back();
+    cells = {animation_label(character, row.animation),
+             degrees(clip.end_time() - clip.start_time()), time_text(row.worst.time)};
+    for (const LabelledMethod& a : approximations) {
+      const AngleErrorStats& e = row.at_worst.vs_exact[method_index(a.method)];
+      cells.insert(cells.end(), {degrees(e.p95_deg), degrees(e.max_deg), percent(e.over15)});
+    }
+  }
+  return table;
+}
+
+// summary.json's "animations": [{"name", "index", "time" (the worst), "error_deg" (its
+// area-weighted error), "poses" (what the search cost), "methods": {"<name>": S}}].
+nlohmann::ordered_json animations_to_json(const Character& character,
+                                          std::span<const AnimationWorstError> animations,
+                                          std::span<const NormalMethod> methods) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const AnimationWorstError& row : animations) {
+    nlohmann::ordered_json per_method = nlohmann::ordered_json::object();
+    for (NormalMethod m : methods)
+      if (m != NormalMethod::kExact)
+        per_method[std::string(method_name(m))] =
+            angle_stats_to_json(row.at_worst.vs_exact[method_index(m)]);
+    list.push_back({{"name", animation_label(character, row.animation)},
+                    {"index", row.animation},
+                    {"time", row.worst.time},
+                    {"error_deg", row.worst.error_deg},
+                    {"poses", row.worst.poses},
+                    {"methods", per_method}});
+  }
+  return list;
+}
+
+// A file name for a joint's thumbnail: its rank, then its name with anything but letters,
+// digits, '-' and '_' as '_' (names come from the user's file), e.g. "close_up_1_LeftArm.png".
+std::string thumbnail_file(std::size_t rank, const std::string& joint) {
+  std::string name;
+  for (char c : joint.substr(0, 48))
+    name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  return "close_up_" + std::to_string(rank + 1) + "_" + name + ".png";
+}
+
+// The page's first section: the summary in plain words, its figures as a table, and how the
+// report was made.
+ReportSection summary_section(const ReportSummary& summary, const Character& character,
+                              SkinningModel skinning) {
+  ReportSection section;
+  section.heading = "Summary";
+  section.paragraphs = summary_paragraphs(summary, character, skinning);
+  ReportTable& table = section.tables.emplace_back();
+  table.header = {"approximation",      "visible > 5 deg",   "visible > 15 deg",
+                  "visible flipped",    "vertices > 5 deg",  "vertices > 15 deg",
+                  "vertices p95 (deg)", "vertices max (deg)"};
+  table.numeric.assign(table.header.size(), true);
+  table.numeric[0] = false;
+  for (const SummaryApproximation& a : summary.approximations)
+    table.rows.push_back({a.label, percent(a.visible_share(a.visible.pixels_over_5)),
+                          percent(a.visible_share(a.visible.pixels_over_15)),
+                          percent(a.visible_share(a.visible.pixels_over_90)),
+                          percent(a.vertices.over5), percent(a.vertices.over15),
+                          degrees(a.vertices.p95_deg), degrees(a.vertices.max_deg)});
+  section.facts = {{"command line", summary.command_line},
+                   {"skinray", summary.version},
+                   {"date (UTC)", summary.date}};
+  return section;
+}
+
 ReportImage write_chart(const fs::path& folder, const std::string& file, Chart chart,
                         const std::string& caption) {
   const std::string svg =
@@ -197,12 +292,13 @@ void write_report(const ReportRequest& options) {
   check_mapped_errors(options.settings, reference.method);
   const bool lbs = skinning == SkinningModel::kLinearBlend;
   const std::span<const NormalMethod> methods = skinning_methods(skinning);
-  const std::vector<NormalMethod> compared = default_compared_methods(skinning);
+  const std::vector<NormalMethod> compared = compared_methods(options.methods, skinning);
   const std::string ranked(method_name(compared.front()));
-  // The still as `compare` makes it by default: close-ups of the worst visible joint.
+  // The still as `compare` makes it with the same options: by default close-ups of the worst
+  // visible joint.
+  const bool close_ups = options.focus != "none";
   const int error_panels = compare_error_panel_count(compared, reference.method);
-  const int panels =
-      compare_panel_count(compared, /*diff=*/false, /*close_ups=*/true, reference.method);
+  const int panels = compare_panel_count(compared, options.diff, close_ups, reference.method);
   AtomicFolder folder(options.output, is_earlier_report(options.output));
   const Study study({.character = options.character,
                      .reference = reference,
@@ -211,7 +307,7 @@ void write_report(const ReportRequest& options) {
                      .error_panels = error_panels,
                      .max_memory_bytes = options.max_memory_bytes,
                      .stats = true,
-                     .focus = "auto",
+                     .focus = options.focus,
                      .facing = options.facing,
                      .on_loaded = options.on_loaded});
   const LoadedCharacter& loaded = study.loaded();
@@ -253,9 +349,22 @@ void write_report(const ReportRequest& options) {
   const std::string title = loaded.label + "   animation " + loaded.animation_label +
                             "   t = " + degrees(loaded.time) + " s" + time_rule + missing_normals +
                             skinning_title_note(skinning) + reference_note(reference);
-  const CompareStill still = render_compare_still(
-      *study.pose().scene, posed, study.view(), compared, title, settings,
-      {.focus = study.focus(), .skinning = skinning, .reference = reference.method});
+  // The summary's approximations: the compared ones and the engine's method, one per group of
+  // methods that give the same normals, each tallied over the still's visible surface.
+  const MethodAgreement agreement = method_agreement(prepared, posed, methods);
+  std::vector<NormalMethod> judged = compared;
+  if (std::find(judged.begin(), judged.end(), engine_method(skinning)) == judged.end())
+    judged.push_back(engine_method(skinning));
+  const std::vector<LabelledMethod> approximations = one_per_group(judged, agreement.groups);
+  std::vector<NormalMethod> visible_methods;
+  for (const LabelledMethod& a : approximations) visible_methods.push_back(a.method);
+  const CompareStill still =
+      render_compare_still(*study.pose().scene, posed, study.view(), compared, title, settings,
+                           {.diff = options.diff,
+                            .focus = study.focus(),
+                            .skinning = skinning,
+                            .reference = reference.method,
+                            .visible_methods = visible_methods});
   check_not_blank(still.hit_samples, character.source);
   write_file_atomically(dir / "compare.png", encode_image(still.layout.image, "compare.png"));
   write_file_atomically(dir / "compare.json",
@@ -282,6 +391,32 @@ void write_report(const ReportRequest& options) {
         "full row marks the region.");
   pictures.images.push_back(
       {"compare.png", "comparison still", still.layout.image.width, still.layout.image.height});
+  // The three best-ranked focus candidates' close-ups, small, each linked to its image.
+  const double figure_pixels = double(still.hit_samples) / double(settings.spp);
+  const std::vector<JointVisibleError> worst_regions =
+      best_focus_candidates(still.candidates, figure_pixels, kThumbnails);
+  nlohmann::ordered_json thumbnails = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < worst_regions.size(); ++k) {
+    const std::string joint = joint_label(character, worst_regions[k].node);
+    const CompareLayout thumbnail =
+        close_up_thumbnail(*study.pose().scene, posed, study.view(), settings, worst_regions[k],
+                           compared.front(), still.error_max_deg, kThumbnailPanelWidth, joint);
+    const std::string file = thumbnail_file(k, joint);
+    write_file_atomically(dir / file, encode_image(thumbnail.image, file));
+    const ReportImage image = {
+        file,
+        std::to_string(k + 1) + ". " + joint + ": " + ranked + " visible error " +
+            std::to_string(std::llround(worst_regions[k].visible_error)) + " deg px",
+        thumbnail.image.width, thumbnail.image.height, file};
+    pictures.images.push_back(image);
+    thumbnails.push_back({{"joint", joint}, {"index", worst_regions[k].node}, {"file", file}});
+  }
+  if (!worst_regions.empty())
+    pictures.paragraphs.push_back(
+        "Below the still, the close-ups of the " + std::to_string(worst_regions.size()) +
+        " joints that put the most " + ranked +
+        " error on screen (each covering at least 0.5% of the figure), exact beside " + ranked +
+        "'s error on the still's scale; each links to its image.");
 
   ReportSection& numbers = page.sections.emplace_back();
   numbers.heading = "Whole character";
@@ -293,7 +428,6 @@ void write_report(const ReportRequest& options) {
         "vs limit: against the normal of the posed Loop limit surface of the rest mesh (the skin "
         "weights subdivided with it): a smooth truth where the mesh is coarse. Vertices on "
         "creases, non-manifold or degenerate are left out.");
-  const MethodAgreement agreement = method_agreement(prepared, posed, methods);
   if (!agreement.note.empty()) {
     std::string note = agreement.note;
     note[0] = char(std::toupper(static_cast<unsigned char>(note[0])));
@@ -340,14 +474,46 @@ void write_report(const ReportRequest& options) {
                                 skinning);
     // recomputed is left out here: at hard edges it is far from exact at every time, and its
     // curve would flatten the others (lbs: eq2, eq3, blended; dqs: rotation).
-    std::vector<NormalMethod> approximations;
+    std::vector<NormalMethod> over_time_methods;
     for (NormalMethod m : methods)
-      if (m != NormalMethod::kExact && m != NormalMethod::kRecomputed) approximations.push_back(m);
+      if (m != NormalMethod::kExact && m != NormalMethod::kRecomputed)
+        over_time_methods.push_back(m);
     ReportSection& when = page.sections.emplace_back();
     when.heading = "When: over the animation";
+    const std::string samples =
+        std::to_string(kOverTimeSamples) + " times over animation " + loaded.animation_label;
     when.images.push_back(write_chart(
-        dir, "errors_over_time.svg", p95_over_time_chart(over_time, approximations),
-        std::to_string(kOverTimeSamples) + " times over animation " + loaded.animation_label));
+        dir, "errors_over_time.svg",
+        over_time_chart(over_time, over_time_methods, OverTimeMeasure::kP95), "p95, " + samples));
+    when.images.push_back(write_chart(
+        dir, "errors_over_time_p99.svg",
+        over_time_chart(over_time, over_time_methods, OverTimeMeasure::kP99), "p99, " + samples));
+    when.images.push_back(write_chart(
+        dir, "errors_over_time_max.svg",
+        over_time_chart(over_time, over_time_methods, OverTimeMeasure::kMax), "max, " + samples));
+    when.images.push_back(
+        write_chart(dir, "errors_over_time_over15.svg",
+                    over_time_chart(over_time, over_time_methods, OverTimeMeasure::kOver15),
+                    "share of vertices over 15 degrees, " + samples));
+  }
+
+  // Every clip of the file at its own worst time, searched as --time worst searches.
+  const std::vector<AnimationWorstError> animations = animation_worst_errors(
+      prepared, first_approximation(skinning), methods, skinning, tbb_ranges());
+  if (!animations.empty()) {
+    ReportSection& clips = page.sections.emplace_back();
+    clips.heading = "Every animation at its worst";
+    const WorstTimeSearch& search = animations.front().search;
+    clips.paragraphs = {
+        "Each animation of the file at its own worst time: the time of the largest area-weighted "
+        "angle of " +
+        std::string(method_name(first_approximation(skinning))) +
+        " to exact (the rule of --time worst), searched over " + std::to_string(search.samples) +
+        " evenly spaced times and " + std::to_string(search.refine_rounds) + " rounds of " +
+        std::to_string(search.refine_samples) +
+        " around the best; then every approximation's angle to exact over all vertices there, "
+        "in degrees, and the share of vertices above 15 degrees."};
+    clips.tables.push_back(animations_table(character, animations, approximations));
   }
 
   if (options.turntable_frames > 0) {
@@ -361,9 +527,22 @@ void write_report(const ReportRequest& options) {
                                                 joints, over_time, agreement)
                                      .dump(2) +
                                  "\n"));
+  ReportSummary summary = report_summary(loaded, still, stats, agreement, approximations);
+  summary.command_line = options.command_line;
+  summary.version = options.version;
+  summary.date = utc_now_iso8601();
+  nlohmann::ordered_json summary_doc = {
+      {"summary", summary_to_json(summary, character)},
+      {"animations", animations_to_json(character, animations, methods)},
+      {"close_ups", thumbnails}};
+  write_file_atomically(dir / "summary.json", bytes_of(summary_doc.dump(2) + "\n"));
+  page.sections.insert(page.sections.begin(), summary_section(summary, character, skinning));
+
   ReportSection& data = page.sections.emplace_back();
   data.heading = "Data";
   data.links = {
+      {"summary.json",
+       "the summary's figures, every animation at its worst time and the close-ups (JSON)"},
       {"stats.json", "statistics (JSON, as skinray stats --json --by-joint --over-time 32" +
                          std::string(lbs ? "" : " --skinning dqs") + reference_flags(reference) +
                          ")"},

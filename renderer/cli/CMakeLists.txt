@@ -3,7 +3,9 @@
 add_library(skinray_cli STATIC
   character_options.cpp
   check_command.cpp
+  command_line.cpp
   compare_command.cpp
+  compare_figure_options.cpp
   frame_selection.cpp
   info_command.cpp
   junit_report.cpp

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -14,7 +15,8 @@ void add_pose_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_turntable_command(CLI::App& app);
-void add_report_command(CLI::App& app);
+// `command_line`: how skinray was run (shell_command_line), which a report records.
+void add_report_command(CLI::App& app, const std::string& command_line);
 void add_check_command(CLI::App& app);
 
 // Thrown by `check` when cases fail (its results are printed): main exits 1, not 2.

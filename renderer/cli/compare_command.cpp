@@ -9,6 +9,7 @@
 
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/cli/compare_figure_options.h"
 #include "renderer/cli/method_help.h"
 #include "renderer/cli/render_options.h"
 #include "renderer/figures/compare_still.h"
@@ -29,11 +30,9 @@ struct CompareCommand {
   ReferenceOptions reference;
   RenderSettings settings;
   ProcessOptions process;
-  std::vector<std::string> methods;  // added to eq2 and eq3
-  std::string focus = "auto";        // auto, none or a joint name
-  std::string facing;                // StudyRequest::facing (add_render_options)
+  CompareFigureOptions figure;  // --methods, --focus, --diff
+  std::string facing;           // StudyRequest::facing (add_render_options)
   std::string output = "compare.png";
-  bool diff = false;  // --diff: the luminance difference panels
   bool quiet = false;
 };
 
@@ -50,14 +49,15 @@ std::filesystem::path checked_json_path(const std::filesystem::path& image_path)
 // error), from one camera framed on every model's pose, with each model's statistics.
 void run_compare_skinnings(const CompareCommand& options) {
   const Timer timer;
-  if (!options.methods.empty())
+  if (!options.figure.methods.empty())
     throw InputError(
         "--methods: with several --skinning models each row shows the model's exact and its "
         "engine method (" +
         engine_methods_text() + "); compare one model for other methods");
-  if (options.diff) throw InputError("--diff: with several --skinning models there is no --diff");
-  if (options.focus != "auto" && options.focus != "none")
-    throw InputError("--focus " + options.focus +
+  if (options.figure.diff)
+    throw InputError("--diff: with several --skinning models there is no --diff");
+  if (options.figure.focus != "auto" && options.figure.focus != "none")
+    throw InputError("--focus " + options.figure.focus +
                      ": with several --skinning models there is no close-up row");
   const std::filesystem::path image_path = options.output;
   const std::filesystem::path json_path = checked_json_path(image_path);
@@ -121,28 +121,31 @@ void run_compare(const CompareCommand& options) {
   }
   const Timer timer;
   const SkinningModel skinning = options.character.skinning();
-  const std::vector<NormalMethod> compared = compared_methods(options.methods, skinning);
+  const std::vector<NormalMethod> compared = compared_methods(options.figure.methods, skinning);
   const std::filesystem::path image_path = options.output;
   const std::filesystem::path json_path = checked_json_path(image_path);
-  const bool close_ups = options.focus != "none";
+  const bool close_ups = options.figure.focus != "none";
   const auto threads = limit_threads(options.process.threads);
   const Study study(
       {.character = options.character,
        .reference = reference,
        .settings = options.settings,
-       .panels = compare_panel_count(compared, options.diff, close_ups, reference.method),
+       .panels = compare_panel_count(compared, options.figure.diff, close_ups, reference.method),
        .error_panels = compare_error_panel_count(compared, reference.method),
        .max_memory_bytes = options.process.max_memory_bytes(),
        .stats = true,
-       .focus = options.focus,
+       .focus = options.figure.focus,
        .facing = options.facing,
        .on_loaded = load_warning_printer(options.quiet)});
   const FocusRequest& focus = study.focus();
   const StudyPose& pose = study.pose();
   const CharacterErrorStats& stats = *pose.stats;
-  const CompareStill still = render_compare_still(
-      *pose.scene, pose.posed, study.view(), compared, study.title(), study.settings(),
-      {.diff = options.diff, .focus = focus, .skinning = skinning, .reference = reference.method});
+  const CompareStill still = render_compare_still(*pose.scene, pose.posed, study.view(), compared,
+                                                  study.title(), study.settings(),
+                                                  {.diff = options.figure.diff,
+                                                   .focus = focus,
+                                                   .skinning = skinning,
+                                                   .reference = reference.method});
   check_not_blank(still.hit_samples, study.loaded().character.source);
   const std::string json_text =
       compare_document(study.loaded(), pose.posed, stats, still, study.settings(),
@@ -191,23 +194,9 @@ void add_compare_command(CLI::App& app) {
                         /*several_skinnings=*/true);
   add_quiet_flag(*command, options->quiet);
   add_reference_options(*command, options->reference);
-  command
-      ->add_option("--methods", options->methods,
-                   "more methods to compare with exact after " + compared_list() +
-                       ", comma-separated: " + addable_list())
-      ->delimiter(',');
-  command
-      ->add_option("--focus", options->focus,
-                   "close-ups under the full figures: auto (the joint that puts the most error of "
-                   "the first compared method on screen in the full view: its pixels' angle to "
-                   "exact above 2 degrees, summed), a joint name, or none")
-      ->capture_default_str();
+  add_compare_figure_options(*command, options->figure);
   command->add_option("-o,--output", options->output, "image file (.png, .exr, .tif, .jpg)")
       ->capture_default_str();
-  command->add_flag("--diff", options->diff,
-                    "also, per compared method, its shaded image's luminance (Rec. 709) minus "
-                    "exact's: blue darker, red brighter, on a symmetric scale of its own (the "
-                    "99th percentile of |difference| rounded up to a 1-2-5 step)");
   add_render_options(*command, options->settings, options->process, &options->facing);
   command->callback([options] { run_compare(*options); });
 }

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "renderer/cli/command_line.h"
 #include "renderer/cli/commands.h"
 #include "renderer/cli/method_help.h"
 #include "renderer/cli/name_suggestions.h"
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
   skinray::cli::add_render_command(app);
   skinray::cli::add_compare_command(app);
   skinray::cli::add_turntable_command(app);
-  skinray::cli::add_report_command(app);
+  skinray::cli::add_report_command(app, skinray::cli::shell_command_line(argc, argv));
   skinray::cli::add_check_command(app);
   try {
     // Misspelled commands and options first, with the closest name (CLI11 would misread them).

@@ -6,7 +6,9 @@
 
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/cli/compare_figure_options.h"
 #include "renderer/cli/render_options.h"
+#include "renderer/cli/version.h"
 #include "renderer/report.h"
 #include "renderer/study_options.h"
 #include "skinning/base/timer.h"
@@ -19,6 +21,7 @@ struct ReportCommand {
   ReportRequest request;
   ReferenceOptions reference;
   ProcessOptions process;
+  CompareFigureOptions figure;  // --methods, --focus, --diff, as compare takes them
   std::string turntable_size = "320x240";
   bool quiet = false;
 };
@@ -31,6 +34,10 @@ void run_report(ReportCommand options) {
   request.max_memory_bytes = options.process.max_memory_bytes();
   const auto threads = limit_threads(options.process.threads);
   request.on_loaded = load_warning_printer(options.quiet);
+  request.methods = options.figure.methods;
+  request.focus = options.figure.focus;
+  request.diff = options.figure.diff;
+  request.version = version_line();
   write_report(request);
   std::printf("wrote %s (open %s in a browser) in %.2f s\n", request.output.c_str(),
               (std::filesystem::path(request.output) / "index.html").c_str(), timer.seconds());
@@ -38,12 +45,16 @@ void run_report(ReportCommand options) {
 
 }  // namespace
 
-void add_report_command(CLI::App& app) {
+void add_report_command(CLI::App& app, const std::string& command_line) {
   auto options = std::make_shared<ReportCommand>();
+  options->request.command_line = command_line;
   CLI::App* command = app.add_subcommand(
       "report",
-      "A report to share: DIR/index.html with the comparison still, per-joint errors, error "
-      "plots, a short turntable GIF and the statistics as JSON. Static HTML, no script, opens "
+      "A report to share: DIR/index.html with a summary (which method to use, by a stated "
+      "rule), the comparison still (--methods, --focus, --diff and --time as for compare) and "
+      "its worst regions' close-ups, per-joint errors, every animation at its worst time, "
+      "error plots, a short turntable GIF and the statistics as JSON. Static HTML, no script, "
+      "opens "
       "from disk. DIR appears complete or not at all; an earlier report there is replaced.");
   add_character_options(*command, options->request.character);
   add_quiet_flag(*command, options->quiet);
@@ -59,6 +70,7 @@ void add_report_command(CLI::App& app) {
       ->add_option("--turntable-size", options->turntable_size,
                    "panel size of the turntable GIF, WxH")
       ->capture_default_str();
+  add_compare_figure_options(*command, options->figure);
   add_render_options(*command, options->request.settings, options->process,
                      &options->request.facing);
   command->callback([options] { run_report(*options); });

@@ -8,4 +8,7 @@ namespace skinray::cli {
 
 std::string version_text();
 
+// Its first line: "skinray 0.1.0 (git 1a2b3c4)".
+std::string version_line();
+
 }  // namespace skinray::cli
