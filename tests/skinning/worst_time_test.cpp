@@ -13,6 +13,7 @@
 #include "scenes/builtin_characters.h"
 #include "skinning/angle_error.h"
 #include "skinning/animation.h"
+#include "skinning/animation_worst_errors.h"
 #include "skinning/base/input_error.h"
 #include "tests/skinning/test_rigs.h"
 
@@ -165,6 +166,43 @@ TEST(WorstTime, FindsAPeakKeyedOffTheGrid) {
   const WorstTime dqs =
       worst_error_time(prepared, 0, NormalMethod::kRotation, SkinningModel::kDualQuaternion);
   EXPECT_LT(std::abs(dqs.time - t0), last_spacing);
+}
+
+TEST(AnimationWorstErrors, EveryClipWithinThePoseBudget) {
+  // Up to 16 clips: the full search, so each clip's time is --time worst's.
+  const WorstTimeSearch full;
+  const auto poses = [](const WorstTimeSearch& s) {
+    return s.samples + s.refine_rounds * s.refine_samples;
+  };
+  EXPECT_EQ(poses(animation_search(16)), 96);
+  EXPECT_EQ(animation_search(16).samples, full.samples);
+  // 17 clips: 1536 / 17 = 90 poses each, 15 per round, 60 on the grid; 1000 clips: 12 each.
+  EXPECT_EQ(animation_search(17).refine_samples, 15);
+  EXPECT_EQ(animation_search(17).samples, 60);
+  EXPECT_LE(17 * poses(animation_search(17)), kAnimationTablePoses);
+  EXPECT_EQ(poses(animation_search(1000)), 12);
+
+  Character arm = peaked_arm();
+  const Animation clip = arm.animations[0];
+  arm.animations.assign(17, clip);
+  arm.animations[3].channels.clear();  // no keys: zero length, its error the rest pose's
+  const PreparedCharacter prepared = prepare_character(arm);
+  const std::vector<NormalMethod> methods = {NormalMethod::kEq2, NormalMethod::kEq3};
+  const std::vector<AnimationWorstError> table =
+      animation_worst_errors(prepared, NormalMethod::kEq2, methods, SkinningModel::kLinearBlend);
+  ASSERT_EQ(table.size(), 17u);
+  for (const AnimationWorstError& row : table) {
+    EXPECT_EQ(row.worst.poses, row.animation == 3 ? 1 : 90);  // zero length: one pose
+    const WorstTime direct = worst_error_time(prepared, row.animation, NormalMethod::kEq2,
+                                              SkinningModel::kLinearBlend, {}, row.search);
+    EXPECT_EQ(row.worst.time, direct.time);
+    const TimeErrorStats at = errors_at(prepared, row.animation, row.worst.time, methods);
+    EXPECT_EQ(row.at_worst.vs_exact[method_index(NormalMethod::kEq2)].p95_deg,
+              at.vs_exact[method_index(NormalMethod::kEq2)].p95_deg);
+  }
+  EXPECT_LT(std::abs(table[0].worst.time - kPeak), 2.0 / 59);  // within the coarse spacing
+  EXPECT_LT(table[3].at_worst.vs_exact[method_index(NormalMethod::kEq2)].p95_deg,
+            table[0].at_worst.vs_exact[method_index(NormalMethod::kEq2)].p95_deg);
 }
 
 TEST(WorstTime, EarliestMaximumWinsAndRefinementStaysInTheAnimation) {
