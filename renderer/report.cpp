@@ -372,13 +372,21 @@ void write_report(const ReportRequest& options) {
                                                   "compare.png", study.facing())
                                      .dump(2) +
                                  "\n"));
+  std::string compared_names;  // "eq2, eq3 and blended"
+  for (std::size_t i = 0; i < compared.size(); ++i)
+    compared_names += (i == 0                     ? ""
+                       : i + 1 == compared.size() ? " and "
+                                                  : ", ") +
+                      std::string(method_name(compared[i]));
   ReportSection& pictures = page.sections.emplace_back();
   pictures.heading = "Comparison still";
   pictures.paragraphs = {
-      lbs ? "The exact normal (eq. 1 of Merry, Marais and Gain 2006) beside the approximations "
-            "eq2 and eq3, shaded from the same ray hits, and the angle between each approximation "
-            "and the exact normal per pixel, on one colour scale (the 99th percentile of the pixel "
-            "errors, rounded up)."
+      lbs ? "The exact normal (eq. 1 of Merry, Marais and Gain 2006) beside the approximations " +
+                compared_names +
+                ", shaded from the same ray hits, and the angle between each approximation "
+                "and the exact normal per pixel, on one colour scale (the 99th percentile of the "
+                "pixel "
+                "errors, rounded up)."
           : "Dual quaternion skinning (Kavan et al. 2008): the exact normal (from the Jacobian of "
             "the whole DQS map, weight gradients included) beside rotation (the blended rotation, "
             "what engines do), shaded from the same ray hits, and the angle between them per "
