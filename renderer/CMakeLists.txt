@@ -12,6 +12,7 @@ add_library(skinray_renderer
   images/image_compare.cpp
   images/image_library.cpp
   images/image_output.cpp
+  images/palette_dither.cpp
   images/video_output.cpp
   # tracing/: the Embree scene, the tiled tracer, Phong and error shading
   tracing/auto_scale.cpp

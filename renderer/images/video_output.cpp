@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <gif_lib.h>
 
 #include "renderer/images/image_library.h"
+#include "renderer/images/palette_dither.h"
 #include "scenes/atomic_file.h"
 #include "skinning/base/input_error.h"
 
@@ -125,6 +127,25 @@ void write_gif(std::span<const fs::path> frames, const fs::path& gif, double fps
     if (!palette || GifQuantizeBuffer(width, height, &colors, frame.r.data(), frame.g.data(),
                                       frame.b.data(), indices.data(), palette->Colors) == GIF_ERROR)
       fail("frame " + std::to_string(i) + " palette");
+    // giflib's boxes (median cut), but not its colours nor its indices: it gives each pixel the
+    // entry of its 5-bit cell, so smooth shading bands in steps of 8 codes. The entries move to
+    // their pixels' means (pixel_means: a flat background gets its own colour exactly), and the
+    // pixels are dithered onto them. Error diffusion rather than ordered dithering: a
+    // median-cut palette is irregular, and only error diffusion keeps local means on any
+    // palette (an ordered pattern's spread would have to match the local spacing of the
+    // entries). Its known fault, "boiling" where a static image changes pattern from frame to
+    // frame, hardly arises in a turntable: the camera orbits, so the character's pixels change
+    // every frame anyway (as does the palette, made per frame), and the static background is
+    // one flat colour with an entry of its own, so it has no error to diffuse.
+    std::array<Rgb8, 256> giflib_entries;
+    for (int c = 0; c < 256; ++c)
+      giflib_entries[c] = {palette->Colors[c].Red, palette->Colors[c].Green,
+                           palette->Colors[c].Blue};
+    const std::vector<Rgb8> entries =
+        pixel_means(frame.r, frame.g, frame.b, indices, giflib_entries);
+    for (int c = 0; c < 256; ++c)
+      palette->Colors[c] = {entries[c][0], entries[c][1], entries[c][2]};
+    indices = dither_to_palette(frame.r, frame.g, frame.b, width, height, entries);
     GraphicsControlBlock control{};
     control.DisposalMode = DISPOSE_DO_NOT;
     control.DelayTime = delay;

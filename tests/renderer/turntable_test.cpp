@@ -1,5 +1,6 @@
 // Turntable frame scheduling, naming, resuming, interrupted writes, GIF and MP4 assembly.
 #include "renderer/turntable/turntable.h"
+#include "renderer/images/palette_dither.h"
 #include "renderer/images/video_output.h"
 
 #include <signal.h>
@@ -7,13 +8,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <random>
+#include <span>
 #include <string>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
+#include <gif_lib.h>
 #include <gtest/gtest.h>
 
 #include "renderer/images/image_output.h"
@@ -363,6 +369,168 @@ TEST(WriteGif, AGradientKeepsItsColoursAndTheGifLoops) {
   }
   EXPECT_LT(total / read.size(), 3.0);
   EXPECT_LE(worst, 8);
+}
+
+// An interleaved 8-bit RGB image as one PNG frame.
+fs::path write_rgb_frame(const fs::path& path, int width, int height,
+                         const std::vector<unsigned char>& pixels) {
+  auto out = OIIO::ImageOutput::create(path.string());
+  EXPECT_TRUE(out);
+  EXPECT_TRUE(out->open(path.string(), OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::UINT8)));
+  EXPECT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, pixels.data()));
+  out->close();
+  return path;
+}
+
+std::vector<unsigned char> read_gif_frame(const fs::path& gif, int width, int height) {
+  auto in = OIIO::ImageInput::open(gif.string());
+  EXPECT_TRUE(in) << OIIO::geterror();
+  std::vector<unsigned char> read(static_cast<std::size_t>(width) * height * 3);
+  if (in) EXPECT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, read.data()));
+  return read;
+}
+
+// The largest and the mean difference, over 8x8 blocks and channels, of two images' block means,
+// over the blocks at least `margin` pixels from the image's edges.
+struct BlockError {
+  double max = 0.0, mean = 0.0;
+};
+BlockError block_mean_error(const std::vector<unsigned char>& a, const std::vector<double>& b,
+                            int width, int height, int margin) {
+  constexpr int kBlock = 8;
+  BlockError error;
+  int blocks = 0;
+  for (int by = margin; by + kBlock <= height - margin; by += kBlock)
+    for (int bx = margin; bx + kBlock <= width - margin; bx += kBlock)
+      for (int k = 0; k < 3; ++k) {
+        double sum_a = 0.0, sum_b = 0.0;
+        for (int y = by; y < by + kBlock; ++y)
+          for (int x = bx; x < bx + kBlock; ++x) {
+            const std::size_t i = (static_cast<std::size_t>(y) * width + x) * 3 + k;
+            sum_a += a[i], sum_b += b[i];
+          }
+        const double difference = std::abs(sum_a - sum_b) / (kBlock * kBlock);
+        error.max = std::max(error.max, difference);
+        error.mean += difference;
+        ++blocks;
+      }
+  error.mean /= blocks;
+  return error;
+}
+
+// Smooth shading does not band: a two-way gradient (red along x, green along y, more colours
+// than a palette holds) written as a GIF and decoded keeps its 8x8 block means within about one
+// 8-bit level, where giflib's own indices (each pixel the entry of its 5-bit cell, what the
+// writer did before dithering) are off by several. At the gradient's ends no palette reaches
+// the source (an entry is the mean of a box of colours, up to half a box inside it, and a box is
+// up to about 24 levels wide here), so the blocks compared are those 24 pixels (16 levels of
+// red, 22 of green) or more from the edges.
+TEST(WriteGif, AGradientIsDitheredSoThatBlockMeansFollowTheSource) {
+  const fs::path folder = test_folder();
+  const int width = 320, height = 160, kMargin = 24;
+  std::vector<double> exact(static_cast<std::size_t>(width) * height * 3);
+  std::vector<unsigned char> pixels(exact.size());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * width + x) * 3;
+      const int levels[3] = {16 + 208 * x / (width - 1), 40 + 150 * y / (height - 1), 96};
+      for (int k = 0; k < 3; ++k) pixels[i + k] = static_cast<unsigned char>(levels[k]);
+    }
+  for (std::size_t i = 0; i < exact.size(); ++i) exact[i] = pixels[i];
+  const fs::path frame = write_rgb_frame(folder / "frame_0000.png", width, height, pixels);
+  write_gif(std::vector<fs::path>{frame}, folder / "gradient.gif", 10.0);
+  const BlockError dithered = block_mean_error(
+      read_gif_frame(folder / "gradient.gif", width, height), exact, width, height, kMargin);
+
+  // The undithered reference: giflib's palette and its own nearest-cell indices.
+  const std::size_t count = static_cast<std::size_t>(width) * height;
+  std::vector<GifByteType> r(count), g(count), b(count), indices(count);
+  for (std::size_t p = 0; p < count; ++p)
+    r[p] = pixels[3 * p], g[p] = pixels[3 * p + 1], b[p] = pixels[3 * p + 2];
+  int colours = 256;
+  std::array<GifColorType, 256> palette{};
+  ASSERT_EQ(GifQuantizeBuffer(width, height, &colours, r.data(), g.data(), b.data(), indices.data(),
+                              palette.data()),
+            GIF_OK);
+  std::vector<unsigned char> banded(exact.size());
+  for (std::size_t p = 0; p < count; ++p) {
+    const GifColorType& c = palette[indices[p]];
+    banded[3 * p] = c.Red, banded[3 * p + 1] = c.Green, banded[3 * p + 2] = c.Blue;
+  }
+  const BlockError undithered = block_mean_error(banded, exact, width, height, kMargin);
+  std::printf(
+      "8x8 block means vs the source: dithered max %.2f mean %.3f, undithered max %.2f "
+      "mean %.3f (levels)\n",
+      dithered.max, dithered.mean, undithered.max, undithered.mean);
+  EXPECT_LT(dithered.max, 1.5);
+  EXPECT_LT(dithered.mean, 0.5);
+  EXPECT_GT(undithered.max, 4.0);
+  EXPECT_GT(undithered.mean, 5.0 * dithered.mean);
+}
+
+// What a turntable's background needs: a flat colour off giflib's 8-code grid is decoded as
+// itself in every pixel (its entry is its pixels' mean, so there is no error to diffuse and no
+// speckle), while a gradient beside it is still dithered.
+TEST(WriteGif, AFlatBackgroundKeepsItsExactColourBesideAGradient) {
+  const fs::path folder = test_folder();
+  const int width = 128, height = 64;
+  std::vector<unsigned char> pixels(static_cast<std::size_t>(width) * height * 3);
+  const unsigned char background[3] = {49, 51, 57};  // render_settings.h's, encoded
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      unsigned char* p = &pixels[(static_cast<std::size_t>(y) * width + x) * 3];
+      const bool figure = x >= 40 && x < 100 && y >= 8 && y < 56;
+      for (int k = 0; k < 3; ++k)
+        p[k] = figure ? static_cast<unsigned char>(60 + 2 * (x - 40) + 30 * k) : background[k];
+    }
+  const fs::path frame = write_rgb_frame(folder / "frame_0000.png", width, height, pixels);
+  write_gif(std::vector<fs::path>{frame}, folder / "flat.gif", 10.0);
+  const std::vector<unsigned char> read = read_gif_frame(folder / "flat.gif", width, height);
+  int changed = 0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const bool figure = x >= 40 && x < 100 && y >= 8 && y < 56;
+      const std::size_t i = (static_cast<std::size_t>(y) * width + x) * 3;
+      if (!figure)
+        for (int k = 0; k < 3; ++k) changed += read[i + k] != background[k];
+    }
+  EXPECT_EQ(changed, 0) << "background channels decoded to another code";
+}
+
+// The nearest-entry lookup (16^3 cells, each with its candidates) against a search of every
+// entry, on palettes with ties (repeated entries), few entries and 256, over random colours
+// and a grid through every cell.
+TEST(NearestPaletteIndexTest, AgreesWithBruteForceIncludingTies) {
+  std::mt19937 random(28);
+  std::uniform_int_distribution<int> code(0, 255);
+  const auto brute_force = [](std::span<const Rgb8> palette, Rgb8 c) {
+    int best = 0, best_distance = 1 << 30;
+    for (std::size_t i = 0; i < palette.size(); ++i) {
+      int d = 0;
+      for (int k = 0; k < 3; ++k) d += (palette[i][k] - c[k]) * (palette[i][k] - c[k]);
+      if (d < best_distance) best = int(i), best_distance = d;
+    }
+    return best;
+  };
+  for (const int size : {1, 3, 17, 256}) {
+    std::vector<Rgb8> palette(size);
+    for (Rgb8& entry : palette)
+      for (auto& c : entry) c = static_cast<uint8_t>(code(random));
+    if (size >= 17) palette[9] = palette[4];  // a repeated entry: the lower index wins
+    if (size == 256)  // and entries on a grid, as giflib's are: equidistant colours tie
+      for (int i = 0; i < 64; ++i) palette[i] = {uint8_t(64 * (i % 4)), uint8_t(8 * (i / 4)), 128};
+    NearestPaletteIndex nearest(palette);
+    for (int i = 0; i < 100000; ++i) {
+      const Rgb8 c = {uint8_t(code(random)), uint8_t(code(random)), uint8_t(code(random))};
+      ASSERT_EQ(nearest(c), brute_force(palette, c)) << "palette of " << size;
+    }
+    for (int r = 0; r < 256; r += 5)
+      for (int g = 0; g < 256; g += 5)
+        for (int b = 0; b < 256; b += 5) {
+          const Rgb8 c = {uint8_t(r), uint8_t(g), uint8_t(b)};
+          ASSERT_EQ(nearest(c), brute_force(palette, c)) << "palette of " << size;
+        }
+  }
 }
 
 TEST(WriteGif, MissingFrameIsAnErrorAndLeavesNoGif) {
