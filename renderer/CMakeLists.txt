@@ -9,6 +9,7 @@ add_library(skinray_renderer
   study_options.cpp
   # images/: the OpenImageIO module's interface, image files, GIF/MP4, comparison, colour maps
   images/colormap.cpp
+  images/error_colours.cpp
   images/image_compare.cpp
   images/image_library.cpp
   images/image_output.cpp

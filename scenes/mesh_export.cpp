@@ -38,6 +38,7 @@ std::vector<MeshExportPart> posed_mesh_parts(const Character& character,
                      &normals,
                      character.parts[i].mesh.triangles,
                      {},
+                     {},
                      posed.origin});
   }
   return parts;
@@ -76,10 +77,16 @@ std::string one_line(std::string text) {
   return text;
 }
 
-void check_part(const MeshExportPart& part) {
+void check_part(const MeshExportPart& part, bool colours) {
   if (!part.positions || !part.normals || part.positions->size() != part.normals->size() ||
-      (!part.tangents.empty() && part.tangents.size() != part.positions->size()))
+      (!part.tangents.empty() && part.tangents.size() != part.positions->size()) ||
+      (colours && part.colours.size() != part.positions->size()))
     throw std::logic_error("mesh export: part '" + part.name + "' has mismatched arrays");
+}
+
+bool has_colours(std::span<const MeshExportPart> parts) {
+  return std::any_of(parts.begin(), parts.end(),
+                     [](const MeshExportPart& part) { return !part.colours.empty(); });
 }
 
 // Little-endian regardless of the host.
@@ -99,13 +106,16 @@ void put_f32(std::string& out, float f) {
 void write_ply(std::ostream& out, std::span<const MeshExportPart> parts, const std::string& comment,
                bool tangents) {
   std::size_t vertices = 0, faces = 0;
+  const bool colours = has_colours(parts);
   for (const MeshExportPart& part : parts) {
-    check_part(part);
+    check_part(part, colours);
     vertices += part.positions->size();
     faces += part.triangles.size();
   }
   out << "ply\nformat binary_little_endian 1.0\n";
-  if (!comment.empty()) out << "comment " << one_line(comment) << "\n";
+  std::istringstream comment_lines(comment);
+  for (std::string line; std::getline(comment_lines, line);)
+    out << "comment " << one_line(line) << "\n";
   if (tangents)
     out << "comment tx ty tz tw: the tangent and its handedness (glTF TANGENT: bitangent = tw "
            "(n x t)); 0 0 0 0 where the primitive has none\n";
@@ -114,6 +124,7 @@ void write_ply(std::ostream& out, std::span<const MeshExportPart> parts, const s
       << "property float nx\nproperty float ny\nproperty float nz\n";
   if (tangents)
     out << "property float tx\nproperty float ty\nproperty float tz\nproperty float tw\n";
+  if (colours) out << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out << "element face " << faces << "\n"
       << "property list uchar uint vertex_indices\nend_header\n";
   std::string block;
@@ -121,7 +132,7 @@ void write_ply(std::ostream& out, std::span<const MeshExportPart> parts, const s
     const Vec3Soa& p = *part.positions;
     const Vec3Soa& n = *part.normals;
     block.clear();
-    block.reserve(p.size() * (tangents ? 40 : 24));
+    block.reserve(p.size() * ((tangents ? 40 : 24) + (colours ? 3 : 0)));
     for (std::size_t v = 0; v < p.size(); ++v) {
       const glm::vec3 position = world_position(part, v);
       put_f32(block, position.x), put_f32(block, position.y), put_f32(block, position.z);
@@ -130,6 +141,7 @@ void write_ply(std::ostream& out, std::span<const MeshExportPart> parts, const s
         const glm::vec4 t = part.tangents.empty() ? glm::vec4(0.0f) : part.tangents[v];
         put_f32(block, t.x), put_f32(block, t.y), put_f32(block, t.z), put_f32(block, t.w);
       }
+      if (colours) block.append(reinterpret_cast<const char*>(part.colours[v].data()), 3);
     }
     out.write(block.data(), static_cast<std::streamsize>(block.size()));
   }
@@ -152,7 +164,7 @@ void write_obj(std::ostream& out, std::span<const MeshExportPart> parts,
   char line[160];
   std::size_t offset = 1;  // OBJ indices are 1-based and global
   for (const MeshExportPart& part : parts) {
-    check_part(part);
+    check_part(part, false);
     std::string name = part.name.empty() ? "part" : part.name;
     std::replace_if(
         name.begin(), name.end(), [](unsigned char c) { return std::isspace(c); }, '_');
@@ -185,6 +197,8 @@ void write_mesh_file(const std::filesystem::path& path, std::span<const MeshExpo
                      "' (use .ply or .obj)");
   if (tangents && *format != MeshFormat::kPly)
     throw InputError(path.string() + ": OBJ has no tangent attribute (write .ply for tangents)");
+  if (has_colours(parts) && *format != MeshFormat::kPly)
+    throw InputError(path.string() + ": OBJ has no vertex colours (write .ply for colours)");
   AtomicOutput output(path);
   // Made in memory, then written by AtomicOutput, which checks every write and names the cause.
   std::ostringstream out(std::ios::binary);

@@ -10,8 +10,12 @@
 
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
+#include "renderer/images/error_colours.h"
 #include "renderer/parallel.h"
+#include "renderer/study_options.h"
+#include "renderer/tracing/auto_scale.h"
 #include "scenes/mesh_export.h"
+#include "skinning/angle_error.h"
 #include "skinning/normal_methods.h"
 #include "skinning/posing.h"
 
@@ -23,6 +27,8 @@ struct PoseOptions {
   CharacterRequest character;
   std::string method;
   std::string out;
+  std::string error_colours;  // --error-colors METHOD: vertex colours of its angle to exact
+  std::string error_max = "auto";
   bool rest = false;
   bool tangents = false;
   bool quiet = false;
@@ -38,6 +44,59 @@ std::size_t triangle_count(std::span<const MeshExportPart> parts) {
   std::size_t triangles = 0;
   for (const MeshExportPart& part : parts) triangles += part.triangles.size();
   return triangles;
+}
+
+// --error-colors: which method's error, on which scale (--error-max, as the stills take it).
+struct ErrorColours {
+  NormalMethod method = NormalMethod::kExact;  // kExact: no colours
+  RenderSettings scale;                        // auto_error_max or error_max_deg
+};
+
+// The checks --error-colors makes before anything loads.
+ErrorColours parse_error_colours(const PoseOptions& options, SkinningModel skinning) {
+  ErrorColours colours;
+  if (options.error_colours.empty()) {
+    if (options.error_max != "auto")
+      throw InputError("--error-max: sets the scale of --error-colors, which is not given");
+    return colours;
+  }
+  if (options.rest)
+    throw InputError("--error-colors: the bind pose (--rest) has no error to colour");
+  colours.method = method_for_skinning(options.error_colours, "--error-colors", skinning);
+  if (colours.method == NormalMethod::kExact)
+    throw InputError(
+        "--error-colors exact: exact is what the error is measured against (zero "
+        "everywhere); give one of the other methods: " +
+        method_list(skinning, ", ", " or "));
+  if (mesh_format_for(options.out) != MeshFormat::kPly)
+    throw InputError(options.out + ": OBJ has no vertex colours (write .ply for --error-colors)");
+  parse_error_max(options.error_max, colours.scale);
+  return colours;
+}
+
+// Per part, the vertex colours of `colours.method`'s angle to exact, as the stills' error views
+// colour it; `scale_deg` gets the colour map's top (with auto: auto_error_max_deg over every
+// vertex's angle, as a still's over its pixels').
+std::vector<std::vector<VertexColour>> error_vertex_colours(const PosedCharacter& posed,
+                                                            const ErrorColours& colours,
+                                                            double& scale_deg) {
+  std::vector<float> angles;
+  std::vector<std::size_t> part_start;
+  for (const PosedPart& part : posed.parts) {
+    const Vec3Soa& n = part.normals[method_index(colours.method)];
+    const Vec3Soa& exact = part.normals[method_index(NormalMethod::kExact)];
+    part_start.push_back(angles.size());
+    for (std::size_t v = 0; v < n.size(); ++v)
+      angles.push_back(float(angle_degrees(glm::dvec3(n[v]), glm::dvec3(exact[v]))));
+  }
+  part_start.push_back(angles.size());
+  scale_deg = colours.scale.auto_error_max ? auto_error_max_deg(angles)
+                                           : double(colours.scale.error_max_deg);
+  const std::vector<VertexColour> all = error_colours_srgb8(angles, float(scale_deg));
+  std::vector<std::vector<VertexColour>> per_part(posed.parts.size());
+  for (std::size_t p = 0; p < per_part.size(); ++p)
+    per_part[p].assign(all.begin() + part_start[p], all.begin() + part_start[p + 1]);
+  return per_part;
 }
 
 // --rest: the bind pose, as the file holds it, with the rest normals and tangents.
@@ -64,10 +123,13 @@ void run_pose(const PoseOptions& options) {
   const SkinningModel skinning = options.character.skinning();
   if (options.rest && !options.method.empty())
     throw InputError("--rest writes the bind pose and its rest normals: --method does not apply");
-  if (!options.rest && options.method.empty())
+  const ErrorColours colours = parse_error_colours(options, skinning);
+  if (!options.rest && options.method.empty() && options.error_colours.empty())
     throw InputError("--method is required (or --rest for the bind pose)");
-  const NormalMethod method = options.rest
-                                  ? NormalMethod::kExact
+  // Without --method, the normals of the method whose error the colours show.
+  const NormalMethod method = options.rest ? NormalMethod::kExact
+                              : options.method.empty()
+                                  ? colours.method
                                   : method_for_skinning(options.method, "--method", skinning);
   if (options.tangents && method == NormalMethod::kLimit)
     throw InputError("--tangents: the limit surface has no tangent frame (use another --method)");
@@ -85,10 +147,18 @@ void run_pose(const PoseOptions& options) {
   const PreparedCharacter prepared = prepare_character(character, loaded.prepare_options);
   if (options.rest) return write_rest_pose(options, loaded, prepared);
   resolve_worst_time(loaded, prepared, tbb_ranges());
-  const std::array<NormalMethod, 1> methods = {method};
+  std::vector<NormalMethod> methods = {method};
+  if (colours.method != NormalMethod::kExact)
+    for (NormalMethod m : {colours.method, NormalMethod::kExact})
+      if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
   const PosedCharacter posed = pose_at(prepared, loaded.animation, loaded.time, methods,
                                        tbb_ranges(), skinning, options.tangents);
   std::vector<MeshExportPart> parts = posed_mesh_parts(character, posed, method);
+  double scale_deg = 0.0;
+  const std::vector<std::vector<VertexColour>> vertex_colours =
+      colours.method == NormalMethod::kExact ? std::vector<std::vector<VertexColour>>()
+                                             : error_vertex_colours(posed, colours, scale_deg);
+  for (std::size_t p = 0; p < vertex_colours.size(); ++p) parts[p].colours = vertex_colours[p];
   // The method's posed tangents with the rest handedness, where the part has a tangent frame.
   std::vector<std::vector<glm::vec4>> tangents(parts.size());
   for (std::size_t p = 0; options.tangents && p < parts.size(); ++p) {
@@ -105,6 +175,15 @@ void run_pose(const PoseOptions& options) {
           << loaded.time << " s, skinning: " << skinning_name(skinning)
           << ", normals: " << method_name(method);
   if (options.tangents) comment << ", tangents: " << method_name(method);
+  if (colours.method != NormalMethod::kExact)
+    comment << "\nskinray error colours: " << method_name(colours.method) << " vs exact, 0.."
+            << scale_deg << " degrees ("
+            << (colours.scale.auto_error_max
+                    ? "auto: the 99th percentile of the vertices' angles, rounded up to 1, 2 or "
+                      "5 times a power of ten"
+                    : "--error-max")
+            << "), colormap viridis (as the stills' error views, 8-bit sRGB; beyond the top: "
+               "the top colour)";
   write_mesh_file(options.out, parts, comment.str(), options.tangents);
 
   if (options.tangents)
@@ -122,6 +201,9 @@ void run_pose(const PoseOptions& options) {
       loaded.label.c_str(), loaded.animation_label.c_str(), loaded.time,
       std::string(skinning_name(skinning)).c_str(), std::string(method_name(method)).c_str(),
       posed.fallback_vertices[method_index(method)]);
+  if (colours.method != NormalMethod::kExact)
+    std::printf("vertex colours: %s's angle to exact, viridis from 0 to %g degrees\n",
+                std::string(method_name(colours.method)).c_str(), scale_deg);
 }
 
 }  // namespace
@@ -131,12 +213,14 @@ void add_pose_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "pose",
       "Write the posed mesh in world space with one method's normals: binary PLY (one vertex\n"
-      "and face list for the whole scene) or OBJ (one group per primitive).");
+      "and face list for the whole scene) or OBJ (one group per primitive); with\n"
+      "--error-colors, a PLY whose vertex colours show a method's angle to exact.");
   add_character_options(*command, options->character);
   add_quiet_flag(*command, options->quiet);
-  command->add_option("--method", options->method,
-                      "normal method (required unless --rest): " + method_choices_text());
-  command->add_option("--out", options->out, "output file, .ply or .obj")->required();
+  command->add_option(
+      "--method", options->method,
+      "normal method (required unless --rest or --error-colors): " + method_choices_text());
+  command->add_option("-o,--out", options->out, "output file, .ply or .obj")->required();
   command->add_flag("--rest", options->rest,
                     "write the bind pose instead: each primitive as the file stores it (mesh\n"
                     "space, no node transform, no skinning) with its rest normals");
@@ -144,6 +228,17 @@ void add_pose_command(CLI::App& app) {
                     "PLY only: add tx ty tz tw per vertex: the method's posed tangent (with\n"
                     "--rest, the file's TANGENT or MikkTSpace tangents, generated for every\n"
                     "primitive with NORMAL and UVs) and its handedness");
+  command
+      ->add_option("--error-colors", options->error_colours,
+                   "PLY only: vertex colours (red green blue) of METHOD's angle to exact, in\n"
+                   "the stills' colour map and scale (the header comment states them); the\n"
+                   "normals are --method's, or METHOD's without it")
+      ->type_name("METHOD");
+  command
+      ->add_option("--error-max", options->error_max,
+                   "the colours' top in degrees, or auto (the 99th percentile of the vertices'\n"
+                   "angles, rounded up to 1, 2 or 5 times a power of ten, at least 1)")
+      ->capture_default_str();
   command->callback([options] { run_pose(*options); });
 }
 

@@ -83,6 +83,47 @@ TEST(MeshExport, PlyIsOneBinaryVertexAndFaceListForTheWholeScene) {
   }
 }
 
+// Vertex colours: `red green blue` uchars after the normals (what Blender and MeshLab read),
+// every part's in order; a comment of several lines is several comment lines; OBJ refuses them.
+TEST(MeshExport, PlyVertexColoursFollowTheNormalsAsUchars) {
+  const TwoParts data;
+  const std::vector<VertexColour> c0 = {{{1, 2, 3}}, {{4, 5, 6}}, {{7, 8, 9}}};
+  const std::vector<VertexColour> c1 = {
+      {{255, 0, 10}}, {{20, 30, 40}}, {{0, 0, 0}}, {{9, 99, 199}}};
+  std::vector<MeshExportPart> parts = data.parts();
+  parts[0].colours = c0, parts[1].colours = c1;
+  std::ostringstream out;
+  write_ply(out, parts, "first line\nsecond line");
+  const std::string bytes = out.str();
+  const std::string header_end = "end_header\n";
+  const std::size_t body = bytes.find(header_end) + header_end.size();
+  EXPECT_EQ(bytes.substr(0, body),
+            "ply\nformat binary_little_endian 1.0\ncomment first line\ncomment second line\n"
+            "element vertex 7\nproperty float x\nproperty float y\nproperty float z\n"
+            "property float nx\nproperty float ny\nproperty float nz\n"
+            "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face 3\n"
+            "property list uchar uint vertex_indices\nend_header\n");
+  ASSERT_EQ(bytes.size(), body + 7 * 27 + 3 * 13);
+  std::vector<VertexColour> read;
+  std::size_t at = body;
+  for (int v = 0; v < 7; ++v) {
+    at += 24;
+    read.push_back(
+        {read_le<uint8_t>(bytes, at), read_le<uint8_t>(bytes, at), read_le<uint8_t>(bytes, at)});
+  }
+  std::vector<VertexColour> expected = c0;
+  expected.insert(expected.end(), c1.begin(), c1.end());
+  EXPECT_EQ(read, expected);
+  EXPECT_EQ(read_le<uint8_t>(bytes, at), 3) << "the faces follow";
+
+  test::TempDir dir;
+  EXPECT_THROW(write_mesh_file(dir / "posed.obj", parts), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "posed.obj"));
+  parts[1].colours = {};  // some parts with colours, some without: a caller's mistake
+  std::ostringstream mixed;
+  EXPECT_THROW(write_ply(mixed, parts), std::logic_error);
+}
+
 TEST(MeshExport, ObjHasOneGroupPerPrimitiveWithVertexNormalFaces) {
   const TwoParts data;
   std::ostringstream out;
