@@ -11,6 +11,7 @@
 #include "skinning/base/input_error.h"
 #include "skinning/base/parse_integer.h"
 #include "skinning/base/printable.h"
+#include "skinning/name_match.h"
 #include "skinning/posing.h"
 #include "skinning/worst_time.h"
 
@@ -71,19 +72,20 @@ int resolve_animation(const Character& character, const std::string& anim) {
     return -1;
   }
   if (anim.empty()) return 0;
-  for (std::size_t i = 0; i < character.animations.size(); ++i)
-    if (character.animations[i].name == anim) return static_cast<int>(i);
+  std::vector<std::string> names, listed;
+  for (std::size_t i = 0; i < character.animations.size(); ++i) {
+    names.push_back(character.animations[i].name);
+    listed.push_back(std::to_string(i) + (names[i].empty() ? " (unnamed)" : " '" + names[i] + "'"));
+  }
+  const NameMatch match = match_name(anim, names);
+  if (match.exact) return static_cast<int>(match.names.front());
   if (const std::optional<int64_t> index =
           parse_integer(anim, 0, int64_t(character.animations.size()) - 1))
     return static_cast<int>(*index);
-  std::ostringstream message;
-  message << character.source << ": no animation '" << anim << "'; the file has "
-          << character.animations.size() << ":";
-  for (std::size_t i = 0; i < character.animations.size(); ++i) {
-    const std::string& name = character.animations[i].name;
-    message << (i ? ", " : " ") << i << (name.empty() ? " (unnamed)" : " '" + name + "'");
-  }
-  throw InputError(message.str());
+  throw InputError(character.source + ": " +
+                   unmatched_name_message("animation", anim, names, match,
+                                          "skinray info " + character.source + " lists them",
+                                          listed));
 }
 
 }  // namespace

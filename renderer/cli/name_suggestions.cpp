@@ -5,25 +5,11 @@
 
 #include "skinning/base/input_error.h"
 #include "skinning/base/printable.h"
+#include "skinning/name_match.h"
 
 namespace skinray::cli {
 
 namespace {
-
-// Optimal string alignment: Levenshtein's edits plus the swap of two neighbours ("foucs").
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i)
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min(
-          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1] ? 1 : 0)});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return d[a.size()][b.size()];
-}
 
 std::string joined(const std::vector<std::string>& names, const std::string& prefix) {
   std::string text;
@@ -32,17 +18,6 @@ std::string joined(const std::vector<std::string>& names, const std::string& pre
 }
 
 }  // namespace
-
-std::string closest_name(const std::string& word, const std::vector<std::string>& candidates) {
-  const std::size_t allowed = std::clamp<std::size_t>(word.size() / 3, 1, 3);
-  std::string best;
-  std::size_t best_distance = allowed + 1;
-  for (const std::string& candidate : candidates) {
-    const std::size_t d = edit_distance(word, candidate);
-    if (d < best_distance) best = candidate, best_distance = d;
-  }
-  return best;
-}
 
 void check_command_line_names(CLI::App& app, int argc, const char* const* argv) {
   if (argc < 2) return;

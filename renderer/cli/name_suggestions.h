@@ -3,21 +3,14 @@
 // "A subcommand is required" or a misread positional argument.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <CLI/CLI.hpp>
 
 namespace skinray::cli {
 
-// The candidate closest to `word` by edit distance (insertions, deletions and substitutions of
-// one character, and swaps of two neighbours), when it is at most a third of the word's length
-// (at least 1, at most 3); "" when none is that close. On a tie, the first candidate.
-std::string closest_name(const std::string& word, const std::vector<std::string>& candidates);
-
 // Throws InputError, before any parsing, for a first argument that is neither an option nor a
 // command of `app`, and for a long option (--name or --name=value, before a bare "--") that the
-// chosen command does not have; the message names it and suggests the closest. Leaves
+// chosen command does not have; the message names it and suggests the closest
+// (closest_name, skinning/name_match.h). Leaves
 // everything else (values, short options, positional arguments) to CLI11.
 void check_command_line_names(CLI::App& app, int argc, const char* const* argv);
 

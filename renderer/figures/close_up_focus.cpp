@@ -8,6 +8,7 @@
 
 #include "skinning/base/input_error.h"
 #include "skinning/joint_regions.h"
+#include "skinning/name_match.h"
 
 namespace skinray {
 
@@ -37,14 +38,13 @@ std::vector<int> focus_joints(const PreparedCharacter& prepared) {
 int find_focus_joint(const PreparedCharacter& prepared, const std::string& name) {
   const Character& character = *prepared.character;
   const std::vector<int> nodes = focus_joints(prepared);
-  std::string listed;
-  for (int node : nodes) {
-    const std::string label = joint_label(character, node);
-    if (label == name) return node;
-    listed += (listed.empty() ? "" : ", ") + label;
-  }
-  throw InputError(character.name + ": no joint '" + name +
-                   "' to focus on; the joints are: " + (listed.empty() ? "(none)" : listed));
+  std::vector<std::string> labels;
+  for (int node : nodes) labels.push_back(joint_label(character, node));
+  const NameMatch match = match_name(name, labels);
+  if (match.exact) return nodes[match.names.front()];
+  throw InputError(character.name + ": " +
+                   unmatched_name_message("joint", name, labels, match,
+                                          "skinray stats --by-joint --json lists every joint"));
 }
 
 FocusChoice choose_focus(const PreparedCharacter& prepared, const PosedCharacter& posed,

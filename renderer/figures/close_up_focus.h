@@ -59,8 +59,9 @@ struct CloseUpFocus {
 // belongs to, in node order.
 std::vector<int> focus_joints(const PreparedCharacter& prepared);
 
-// The node of the joint labelled `name` (joint_label) among focus_joints. Throws InputError
-// naming the character and listing the joints for any other name.
+// The node of the joint labelled exactly `name` (joint_label) among focus_joints. Throws
+// InputError naming the character for any other name, with the joints it may have meant
+// (match_name: "LeftArm" for "mixamorig:LeftArm") or else at most 10 of them.
 int find_focus_joint(const PreparedCharacter& prepared, const std::string& name);
 
 // The focus of a still and the joints it was chosen from.
