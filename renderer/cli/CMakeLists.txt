@@ -9,6 +9,7 @@ add_library(skinray_cli STATIC
   junit_report.cpp
   method_help.cpp
   name_suggestions.cpp
+  output_names.cpp
   pose_command.cpp
   render_command.cpp
   render_options.cpp

@@ -10,6 +10,7 @@
 #include "renderer/cli/commands.h"
 #include "renderer/cli/method_help.h"
 #include "renderer/cli/name_suggestions.h"
+#include "renderer/cli/output_names.h"
 #include "renderer/cli/signal_cleanup.h"
 #include "renderer/cli/version.h"
 #include "skinning/base/input_error.h"
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   skinray::cli::add_turntable_command(app);
   skinray::cli::add_report_command(app);
   skinray::cli::add_check_command(app);
+  skinray::cli::check_output_names(app);  // a folder or a wrong extension, before any work
   try {
     // Misspelled commands and options first, with the closest name (CLI11 would misread them).
     skinray::cli::check_command_line_names(app, argc, argv);

@@ -75,7 +75,9 @@ TEST(Cli, UnknownMethodOrExtensionExitsTwoBeforeWriting) {
   const CommandResult extension =
       run("pose " + quoted(dir / "m.gltf") + " --method exact --out " + quoted(dir / "o.stl"));
   EXPECT_EQ(extension.exit_code, 2);
-  EXPECT_NE(extension.out.find("unknown mesh format"), std::string::npos) << extension.out;
+  EXPECT_NE(extension.out.find("--out writes a mesh, so its name ends in .ply or .obj (not .stl)"),
+            std::string::npos)
+      << extension.out;
   const CommandResult missing_out = run("pose " + quoted(dir / "m.gltf") + " --method exact");
   EXPECT_EQ(missing_out.exit_code, 2);
   EXPECT_EQ(files_in(dir.path()), 1u);

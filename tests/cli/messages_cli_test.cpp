@@ -1,9 +1,12 @@
 // Messages a person understands: a misspelled command, option, joint or animation is refused
-// before anything is written, naming it and suggesting what it most likely meant.
+// before anything is written, naming it and suggesting what it most likely meant; an output
+// name that is a folder or whose extension is not the option's format is refused before any
+// work.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "skinning/name_match.h"
@@ -143,6 +146,52 @@ TEST(MessagesCli, NameMatchingRules) {
   EXPECT_EQ(unmatched_name_message("joint", "zzzzzzzz", many, none, "HINT"),
             "no joint 'zzzzzzzz'; the joints are: bone0, bone1, bone2, bone3, bone4, bone5, "
             "bone6, bone7, bone8, bone9 and 57 more (HINT)");
+}
+
+TEST(MessagesCli, AnOutputThatIsAFolderOrOfAnotherFormatIsRefusedBeforeAnyWork) {
+  const auto folder = fresh_test_folder();
+  const std::string dir = (folder / "out").string();
+  std::filesystem::create_directories(dir);
+  std::ofstream(folder / "spec.json") << "{}";
+  const std::string small = "--scene arm --resolution 16 --size 64x48 --spp 1 ";
+  const struct {
+    std::string arguments, message;
+  } cases[] = {
+      {"compare " + small + "-o " + dir,
+       "-o " + dir + ": is a folder; give a file name such as " + dir + "/compare.png"},
+      {"compare " + small + "-o " + dir + "/",
+       "-o " + dir + "/: is a folder; give a file name such as " + dir + "/compare.png"},
+      {"render " + small + "-o " + dir + "/x.gif",
+       "-o " + dir +
+           "/x.gif: -o writes an image, so its name ends in .png, .exr, .tif or .jpg "
+           "(not .gif)"},
+      {"turntable " + small + "--frames 2 --gif " + dir + "/x.png -o " + dir + "/frames",
+       "--gif " + dir + "/x.png: --gif writes a GIF, so its name ends in .gif (not .png)"},
+      {"turntable " + small + "--frames 2 --mp4 " + dir + "/x.gif -o " + dir + "/frames",
+       "--mp4 " + dir + "/x.gif: --mp4 writes an MP4 video, so its name ends in .mp4 (not .gif)"},
+      {"pose --scene arm --method exact -o " + dir + "/x.png",
+       "--out " + dir + "/x.png: --out writes a mesh, so its name ends in .ply or .obj (not .png)"},
+      {"pose --scene arm --method exact --out " + dir,
+       "--out " + dir + ": is a folder; give a file name such as " + dir + "/pose.ply"},
+      {"stats --scene arm --plot " + dir + "/x.gif",
+       "--plot " + dir + "/x.gif: --plot writes a chart, so its name ends in .svg or .png"},
+      {"check " + (folder / "spec.json").string() + " --junit " + dir + "/x.json",
+       "--junit " + dir + "/x.json: --junit writes a JUnit XML report, so its name ends in .xml"},
+      {"render " + small + "-o " + dir + "/noextension",
+       "so its name ends in .png, .exr, .tif or .jpg (it has no extension)"},
+  };
+  for (const auto& c : cases) {
+    const CliRun run = run_skinray(c.arguments);
+    EXPECT_EQ(run.exit_code, 2) << c.arguments << "\n" << run.all();
+    EXPECT_NE(run.err.find(c.message), std::string::npos) << c.arguments << "\n" << run.err;
+  }
+  EXPECT_EQ(files_in(dir), std::vector<std::string>{}) << "nothing written, no frame folder";
+  EXPECT_EQ(files_in(folder), (std::vector<std::string>{"out", "spec.json"}));
+  // Any case of a known extension passes the check.
+  EXPECT_EQ(
+      run_skinray("pose --scene arm --resolution 16 --method exact --out " + dir + "/posed.PLY")
+          .exit_code,
+      0);
 }
 
 }  // namespace
