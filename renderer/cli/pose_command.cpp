@@ -1,12 +1,12 @@
 // skinray pose: the posed mesh, with one method's normals, as a PLY or OBJ file.
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <span>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "renderer/cli/character_options.h"
 #include "renderer/cli/commands.h"
@@ -63,11 +63,15 @@ ErrorColours parse_error_colours(const PoseOptions& options, SkinningModel skinn
   if (options.rest)
     throw InputError("--error-colors: the bind pose (--rest) has no error to colour");
   colours.method = method_for_skinning(options.error_colours, "--error-colors", skinning);
-  if (colours.method == NormalMethod::kExact)
+  if (colours.method == NormalMethod::kExact) {
+    std::vector<NormalMethod> others;
+    for (NormalMethod m : skinning_methods(skinning))
+      if (m != NormalMethod::kExact) others.push_back(m);
     throw InputError(
         "--error-colors exact: exact is what the error is measured against (zero "
         "everywhere); give one of the other methods: " +
-        method_list(skinning, ", ", " or "));
+        join_method_names(others, ", ", " or "));
+  }
   if (mesh_format_for(options.out) != MeshFormat::kPly)
     throw InputError(options.out + ": OBJ has no vertex colours (write .ply for --error-colors)");
   parse_error_max(options.error_max, colours.scale);

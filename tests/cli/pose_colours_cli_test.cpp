@@ -145,7 +145,8 @@ TEST(PoseColoursCli, UnknownMethodExactObjAndRestAreRefusedBeforeWriting) {
       {"--error-colors phong --out " + (folder / "a.ply").string(),
        "--error-colors phong: unknown method (one of exact, eq2, eq3, blended, recomputed"},
       {"--error-colors exact --out " + (folder / "a.ply").string(),
-       "--error-colors exact: exact is what the error is measured against"},
+       "--error-colors exact: exact is what the error is measured against (zero everywhere); "
+       "give one of the other methods: eq2, eq3, blended or recomputed"},
       {"--error-colors eq2 --out " + (folder / "a.obj").string(),
        "OBJ has no vertex colours (write .ply for --error-colors)"},
       {"--rest --error-colors eq2 --out " + (folder / "a.ply").string(),
