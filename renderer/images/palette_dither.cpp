@@ -92,6 +92,8 @@ std::vector<uint8_t> dither_to_palette(std::span<const uint8_t> r, std::span<con
   // The error carried to this row and to the next, per channel, one pixel of padding each side.
   const std::size_t padded = static_cast<std::size_t>(width) + 2;
   std::vector<float> here(3 * padded, 0.0f), below(3 * padded, 0.0f);
+  Rgb8 last_colour = {0, 0, 0};
+  uint8_t last_index = nearest(last_colour);
   for (int y = 0; y < height; ++y) {
     const bool rightwards = y % 2 == 0;
     const int step = rightwards ? 1 : -1;
@@ -106,7 +108,9 @@ std::vector<uint8_t> dither_to_palette(std::span<const uint8_t> r, std::span<con
         wanted[k] = std::clamp(planes[k][pixel] + here[k * padded + at], 0.0f, 255.0f);
         rounded[k] = static_cast<uint8_t>(wanted[k] + 0.5f);  // >= 0: rounds to nearest
       }
-      const uint8_t index = nearest(rounded);
+      // Most pixels of a frame are its flat background: the same colour as the one before.
+      if (rounded != last_colour) last_colour = rounded, last_index = nearest(rounded);
+      const uint8_t index = last_index;
       indices[pixel] = index;
       for (int k = 0; k < 3; ++k) {
         const float error = wanted[k] - palette[index][k];
