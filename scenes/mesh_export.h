@@ -34,7 +34,7 @@ struct MeshExportPart {
   const Vec3Soa* normals = nullptr;
   std::span<const glm::uvec3> triangles;
   std::span<const glm::vec4> tangents;
-  std::span<const VertexColour> colours;
+  std::span<const VertexColour> colours = {};
   glm::dvec3 origin{0.0};  // the files hold origin + position, in world space
 };
 

@@ -386,7 +386,9 @@ std::vector<unsigned char> read_gif_frame(const fs::path& gif, int width, int he
   auto in = OIIO::ImageInput::open(gif.string());
   EXPECT_TRUE(in) << OIIO::geterror();
   std::vector<unsigned char> read(static_cast<std::size_t>(width) * height * 3);
-  if (in) EXPECT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, read.data()));
+  if (in) {
+    EXPECT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, read.data()));
+  }
   return read;
 }
 
