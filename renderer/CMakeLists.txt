@@ -11,9 +11,11 @@ add_library(skinray_renderer
   study_options.cpp
   # images/: the OpenImageIO module's interface, image files, GIF/MP4, comparison, colour maps
   images/colormap.cpp
+  images/error_colours.cpp
   images/image_compare.cpp
   images/image_library.cpp
   images/image_output.cpp
+  images/palette_dither.cpp
   images/video_output.cpp
   # tracing/: the Embree scene, the tiled tracer, Phong and error shading
   tracing/auto_scale.cpp
