@@ -183,6 +183,38 @@ TEST(RenderCli, ErrorViewHasItsColourBarUnlessBare) {
   EXPECT_GT(bar.height, 60 + 30) << "caption and colour bar below the map";
 }
 
+TEST(CompareCli, TheToneCurveAndTheMaterialAreNamedInTheJson) {
+  const fs::path folder = fresh_folder("tone");
+  const auto render = [&](const std::string& name, const std::string& options) {
+    EXPECT_EQ(run("compare --resolution 16 --size 80x60 --spp 1 " + options + " -o " +
+                  (folder / (name + ".png")).string()),
+              0)
+        << options;
+    return read_json(folder / (name + ".json"))["render"];
+  };
+  const nlohmann::json shoulder = render("shoulder", "");
+  EXPECT_EQ(shoulder["material"], "uniform");
+  EXPECT_EQ(shoulder["tone"]["curve"], "shoulder");
+  EXPECT_EQ(shoulder["tone"]["exposure"], 1.0);
+  EXPECT_EQ(shoulder["tone"]["knee"], 0.5);
+  const double white = shoulder["tone"]["white"];
+  EXPECT_GT(white, 2.0);  // three lights: the bound is far above 1
+  // The white point is 1.25 times the exposed bound: twice the exposure, twice the white.
+  EXPECT_NEAR(double(render("exposed", "--exposure 2")["tone"]["white"]), 2.0 * white, 1e-5);
+  // Every light off: nothing can pass ka C < 1, and the curve is the identity (white 1).
+  EXPECT_EQ(render("dark", "--key 0 --fill 0 --rim 0")["tone"]["white"], 1.0);
+  EXPECT_EQ(render("none", "--tone none")["tone"],
+            nlohmann::json({{"curve", "none"}, {"exposure", 1.0}}));
+  EXPECT_EQ(render("gltf", "--material gltf")["material"], "gltf");
+
+  const fs::path bad = fresh_folder("tone_bad");
+  for (const char* options : {"--tone clip", "--material shiny", "--exposure 0", "--exposure nan"})
+    EXPECT_EQ(
+        run(std::string("compare --size 80x60 ") + options + " -o " + (bad / "c.png").string()), 2)
+        << options;
+  EXPECT_TRUE(fs::is_empty(bad));
+}
+
 TEST(RenderCli, BadOutputOrValuesExitTwoAndWriteNothing) {
   const fs::path folder = fresh_folder("bad");
   EXPECT_EQ(run("render --size 80x60 -o " + (folder / "missing" / "x.png").string()), 2);
