@@ -4,13 +4,13 @@
 
 namespace skinray {
 
-namespace {
-
 std::string percent_text(double share) {
   char text[32];
   std::snprintf(text, sizeof text, "%.2f%%", 100.0 * share);
   return text;
 }
+
+namespace {
 
 std::string angle_text() {
   char text[16];

@@ -31,6 +31,9 @@ struct MethodVerdict {
   std::string reason;  // "eq2 puts 3.2% of the visible surface more than 15 degrees off"
 };
 
+// A share (0..1) as the verdict says it: "3.20%".
+std::string percent_text(double share);
+
 // The rule in words, with `skinning`'s engine method named.
 std::string verdict_rule(SkinningModel skinning);
 

@@ -11,16 +11,6 @@
 
 namespace skinray {
 
-namespace {
-
-std::string percent(double share) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f%%", 100.0 * share);
-  return text;
-}
-
-}  // namespace
-
 double SummaryApproximation::visible_share(double pixels) const {
   return visible.pixels > 0.0 ? pixels / visible.pixels : 0.0;
 }
@@ -110,8 +100,8 @@ std::vector<std::string> summary_paragraphs(const ReportSummary& summary,
   for (std::size_t i = 0; i < summary.approximations.size(); ++i) {
     const SummaryApproximation& a = summary.approximations[i];
     how_much += (i ? "; " : " ") + a.label + " " +
-                percent(a.visible_share(a.visible.pixels_over_5)) + " / " +
-                percent(a.visible_share(a.visible.pixels_over_15));
+                percent_text(a.visible_share(a.visible.pixels_over_5)) + " / " +
+                percent_text(a.visible_share(a.visible.pixels_over_15));
   }
   how_much += ". The visible surface: " + std::string(kVisibleSurfaceDefinition) + ".";
   std::string flipped = "Flipped normals (more than 90 degrees from exact): ";
@@ -124,7 +114,7 @@ std::vector<std::string> summary_paragraphs(const ReportSummary& summary,
     flipped += (i ? "; " : "") + flipped_summary(character, method, summary.flipped[i].second);
     if (shown != summary.approximations.end())
       flipped += shown->visible.pixels_over_90 > 0.0
-                     ? " (" + percent(shown->visible_share(shown->visible.pixels_over_90)) +
+                     ? " (" + percent_text(shown->visible_share(shown->visible.pixels_over_90)) +
                            " of the visible surface)"
                      : " (none of them seen in the still)";
     if (i + 1 == summary.flipped.size()) flipped += ".";
