@@ -25,7 +25,25 @@ namespace {
 // Extensions whose content the loader handles in full.
 constexpr const char* kSupportedExtensions[] = {
     "KHR_mesh_quantization",  // any component type for attributes: the accessor reader handles it
+    "KHR_texture_transform",  // base colour, metallic-roughness and normal textures
 };
+
+bool is_supported_extension(const std::string& name) {
+  return std::any_of(std::begin(kSupportedExtensions), std::end(kSupportedExtensions),
+                     [&](const char* s) { return name == s; });
+}
+
+// Extensions that change only how a surface looks (materials, textures, lights): without them
+// the file still has its geometry and motion, and the loader falls back (the core material, a
+// base colour for an undecodable texture) with a note, even where the file requires them. Any
+// other required extension may change the geometry or the animation (compression, instancing,
+// animation pointers, ones we do not know): a file that requires one is refused.
+bool changes_appearance_only(const std::string& name) {
+  for (const char* prefix : {"KHR_materials_", "KHR_texture_", "EXT_texture_", "MSFT_texture_",
+                             "KHR_lights_", "EXT_lights_"})
+    if (name.starts_with(prefix)) return true;
+  return false;
+}
 
 std::string join(const std::vector<std::string>& items, const char* separator = ", ") {
   std::string out;
@@ -97,26 +115,32 @@ class CharacterBuilder {
     return "mesh " + std::to_string(mesh) + (name.empty() ? "" : " '" + name + "'");
   }
 
+  // Every extension the file names, in Character::extensions; a required one that may change
+  // the geometry or animation and that skinray cannot read refuses the file, up front.
   void note_extensions() {
-    std::vector<std::string> ignored, required;
-    for (const std::string& extension : model_.extensionsUsed) {
-      const bool supported =
-          std::any_of(std::begin(kSupportedExtensions), std::end(kSupportedExtensions),
-                      [&](const char* s) { return extension == s; });
-      if (supported) continue;
-      const bool is_required =
-          std::find(model_.extensionsRequired.begin(), model_.extensionsRequired.end(),
-                    extension) != model_.extensionsRequired.end();
-      (is_required ? required : ignored).push_back(extension);
-    }
+    std::vector<std::string> names = model_.extensionsUsed;
     for (const std::string& extension : model_.extensionsRequired)
-      if (std::find(model_.extensionsUsed.begin(), model_.extensionsUsed.end(), extension) ==
-              model_.extensionsUsed.end() &&
-          std::none_of(std::begin(kSupportedExtensions), std::end(kSupportedExtensions),
-                       [&](const char* s) { return extension == s; }))
-        required.push_back(extension);
+      if (std::find(names.begin(), names.end(), extension) == names.end())
+        names.push_back(extension);
+    std::vector<std::string> ignored, required, refused;
+    for (const std::string& name : names) {
+      const bool is_required =
+          std::find(model_.extensionsRequired.begin(), model_.extensionsRequired.end(), name) !=
+          model_.extensionsRequired.end();
+      const bool supported = is_supported_extension(name);
+      character_.extensions.push_back({name, is_required, supported});
+      if (supported) continue;
+      if (is_required && !changes_appearance_only(name))
+        refused.push_back(name);
+      else
+        (is_required ? required : ignored).push_back(name);
+    }
+    if (!refused.empty())
+      fail("requires " + join(refused) +
+           ", which skinray cannot read (it may change the geometry or the animation): refused");
     if (!required.empty())
-      warn("required extensions not supported, loading what is supported: " + join(required));
+      warn("required extensions not supported, shading falls back to the core material: " +
+           join(required));
     if (!ignored.empty()) warn("unsupported extensions ignored: " + join(ignored));
   }
 

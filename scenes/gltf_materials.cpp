@@ -157,6 +157,49 @@ bool all_float_finite(const std::vector<double>& values) {
   return std::all_of(values.begin(), values.end(), float_finite);
 }
 
+// A texture reference's coordinates: the TEXCOORD_n it reads and its KHR_texture_transform
+// (whose own texCoord overrides the reference's). A malformed transform is ignored with a note.
+struct TextureCoordinates {
+  int texcoord = 0;
+  UvTransform transform;
+};
+
+TextureCoordinates texture_coordinates(const tinygltf::ExtensionMap& extensions, int texcoord,
+                                       const std::string& what, std::vector<std::string>& notes) {
+  TextureCoordinates out{.texcoord = texcoord};
+  const auto it = extensions.find("KHR_texture_transform");
+  if (it == extensions.end()) return out;
+  const tinygltf::Value& ext = it->second;
+  bool ok = ext.IsObject();
+  // A pair of finite numbers, or absent (the default stays).
+  const auto pair = [&](const char* key, glm::vec2& value) {
+    if (!ok || !ext.Has(key)) return;
+    const tinygltf::Value& v = ext.Get(key);
+    ok = v.IsArray() && v.ArrayLen() == 2 && v.Get(0).IsNumber() && v.Get(1).IsNumber() &&
+         float_finite(v.Get(0).GetNumberAsDouble()) && float_finite(v.Get(1).GetNumberAsDouble());
+    if (ok) value = glm::vec2(v.Get(0).GetNumberAsDouble(), v.Get(1).GetNumberAsDouble());
+  };
+  pair("offset", out.transform.offset);
+  pair("scale", out.transform.scale);
+  if (ok && ext.Has("rotation")) {
+    const tinygltf::Value& r = ext.Get("rotation");
+    ok = r.IsNumber() && float_finite(r.GetNumberAsDouble());
+    if (ok) out.transform.rotation = float(r.GetNumberAsDouble());
+  }
+  if (ok && ext.Has("texCoord")) {
+    const tinygltf::Value& t = ext.Get("texCoord");
+    ok = t.IsInt() && t.GetNumberAsInt() >= 0;
+    if (ok) out.texcoord = t.GetNumberAsInt();
+  }
+  if (!ok) {
+    notes.push_back("warning: " + what +
+                    ": malformed KHR_texture_transform (offset and scale [x, y], rotation and "
+                    "texCoord numbers): read untransformed");
+    return {.texcoord = texcoord};
+  }
+  return out;
+}
+
 }  // namespace
 
 void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>& images,
@@ -204,29 +247,36 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
     };
     // The textures read over TEXCOORD_0, like the base colour (-1 when absent or unusable).
     auto load_texcoord0_texture = [&](const tinygltf::TextureInfo& info, const std::string& what,
-                                      const std::string& fallback) {
+                                      const std::string& fallback, UvTransform* transform) {
       if (info.index < 0) return -1;
-      if (info.texCoord != 0) {
+      const TextureCoordinates coordinates = texture_coordinates(
+          info.extensions, info.texCoord, material + ": " + what, character->notes);
+      if (coordinates.texcoord != 0) {
         character->notes.push_back("warning: " + material + ": " + what + " uses TEXCOORD_" +
-                                   std::to_string(info.texCoord) +
+                                   std::to_string(coordinates.texcoord) +
                                    " (only TEXCOORD_0 is read): texture ignored");
         return -1;
       }
+      *transform = coordinates.transform;
       return load_texture(info.index, what, fallback);
     };
     if (load_base_color)
-      out.base_color_texture = load_texcoord0_texture(pbr.baseColorTexture, "base color texture",
-                                                      "base colour factor used");
+      out.base_color_texture =
+          load_texcoord0_texture(pbr.baseColorTexture, "base color texture",
+                                 "base colour factor used", &out.base_color_transform);
     if (load_base_color && options.load_metallic_roughness_textures)
-      out.metallic_roughness_texture = load_texcoord0_texture(
-          pbr.metallicRoughnessTexture, "metallic-roughness texture", "its factors used");
+      out.metallic_roughness_texture =
+          load_texcoord0_texture(pbr.metallicRoughnessTexture, "metallic-roughness texture",
+                                 "its factors used", &out.metallic_roughness_transform);
     const tinygltf::NormalTextureInfo& normal = in.normalTexture;
     if (normal.index >= 0) {
       const bool has_image = normal.index < static_cast<int>(model.textures.size()) &&
                              !texture_sources(model.textures[normal.index]).empty();
-      if (normal.texCoord < 0 || normal.texCoord > kMaxNormalMapTexcoord) {
+      const TextureCoordinates coordinates = texture_coordinates(
+          normal.extensions, normal.texCoord, material + ": normal texture", character->notes);
+      if (coordinates.texcoord < 0 || coordinates.texcoord > kMaxNormalMapTexcoord) {
         character->notes.push_back("warning: " + material + ": normal texture reads TEXCOORD_" +
-                                   std::to_string(normal.texCoord) + " (at most TEXCOORD_" +
+                                   std::to_string(coordinates.texcoord) + " (at most TEXCOORD_" +
                                    std::to_string(kMaxNormalMapTexcoord) +
                                    " is read): no normal map");
       } else if (!float_finite(normal.scale)) {
@@ -236,15 +286,12 @@ void read_materials(const tinygltf::Model& model, const std::vector<ImageSource>
         character->notes.push_back("warning: " + material + ": normal texture " +
                                    std::to_string(normal.index) + " has no image: no normal map");
       } else {
-        out.normal_texcoord = normal.texCoord;
+        out.normal_texcoord = coordinates.texcoord;
+        out.normal_transform = coordinates.transform;
         out.normal_scale = static_cast<float>(normal.scale);
         if (load_textures)
           out.normal_texture =
               load_texture(normal.index, "normal texture", "no normal map shading");
-        if (normal.extensions.count("KHR_texture_transform"))
-          character->notes.push_back("warning: " + material +
-                                     ": the normal texture's KHR_texture_transform is not "
-                                     "supported: the map is read with untransformed coordinates");
       }
     }
     character->materials.push_back(std::move(out));

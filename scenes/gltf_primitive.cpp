@@ -63,6 +63,14 @@ PrimitiveRead read_primitive(const tinygltf::Model& model, const tinygltf::Primi
   if (normal_texcoord >= 0 && !has_normal_map_uvs)
     warn(label + ": its material's normal map reads TEXCOORD_" + std::to_string(normal_texcoord) +
          ", which the primitive lacks: no normal map");
+  // The normal texture's KHR_texture_transform, applied to its own copy of the coordinates:
+  // generated tangents then follow the texture as it is drawn, and every reader of the map
+  // (shading, stats) takes the coordinates as they are.
+  if (has_normal_map_uvs && !character->materials[part->material].normal_transform.identity()) {
+    if (mesh.normal_map_uvs.empty()) mesh.normal_map_uvs = mesh.uvs;
+    const UvTransform& transform = character->materials[part->material].normal_transform;
+    for (glm::vec2& uv : mesh.normal_map_uvs) uv = transform.apply(uv);
+  }
   if (const int a = attribute(primitive, "TANGENT"); a >= 0) {
     if (mesh.normals.empty()) {
       result.tangents_ignored = true;  // glTF: without NORMAL, tangents are ignored

@@ -2,6 +2,7 @@
 // scenes/ fills it (from glTF or procedurally); skinning/ prepares and poses it. No I/O here.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -111,10 +112,29 @@ struct Texture {
   std::vector<uint8_t> pixels;  // row-major, top row first
 };
 
+// glTF's KHR_texture_transform of a texture's coordinates: uv' = T(offset) R(rotation) S(scale) uv,
+// with R = [cos r, sin r; -sin r, cos r] as the extension writes it (rows), so that a positive
+// rotation turns the texture counter-clockwise in UV space.
+struct UvTransform {
+  glm::vec2 offset{0.0f};
+  float rotation = 0.0f;  // radians
+  glm::vec2 scale{1.0f};
+
+  bool identity() const {
+    return offset == glm::vec2(0.0f) && rotation == 0.0f && scale == glm::vec2(1.0f);
+  }
+  glm::vec2 apply(glm::vec2 uv) const {
+    const glm::vec2 s = scale * uv;
+    const float c = std::cos(rotation), n = std::sin(rotation);
+    return glm::vec2(c * s.x + n * s.y, -n * s.x + c * s.y) + offset;
+  }
+};
+
 struct Material {
   std::string name;
   glm::vec4 base_color_factor{1.0f};  // linear
   int base_color_texture = -1;        // index into Character::textures
+  UvTransform base_color_transform;   // KHR_texture_transform of the base colour texture
   // glTF normalTexture: tangent-space normals (linear data). normal_texcoord is the TEXCOORD_n
   // it reads, -1 when the material has none (or an unusable one, with a warning); tangents are
   // generated over that set whether or not its pixels are decoded. normal_texture indexes
@@ -122,12 +142,17 @@ struct Material {
   int normal_texcoord = -1;
   int normal_texture = -1;
   float normal_scale = 1.0f;  // scales the map's x and y
+  // The normal texture's KHR_texture_transform. The loader applies it to the part's
+  // normal-map coordinates (RestMesh::normal_map_uvs) before tangents are generated over them,
+  // so that the tangent frame follows the texture as drawn; shading reads those as they are.
+  UvTransform normal_transform;
   // glTF's metallic-roughness model, in [0, 1] (the specification's defaults are 1 and 1);
   // metallic_roughness_texture (TEXCOORD_0; B: metallic, G: roughness, linear) scales them, -1
   // when not decoded (it is only for `--material gltf`).
   float metallic_factor = 1.0f;
   float roughness_factor = 1.0f;
   int metallic_roughness_texture = -1;
+  UvTransform metallic_roughness_transform;
 };
 
 // One primitive of one mesh instance. Skinned when `skin >= 0` (the node's own transform is
@@ -143,9 +168,17 @@ struct Part {
   int source_primitive = -1;
 };
 
+// An extension a file names (extensionsUsed or extensionsRequired), and whether skinray reads it.
+struct FileExtension {
+  std::string name;
+  bool required = false;
+  bool supported = false;
+};
+
 struct Character {
-  std::string name;    // "arm", or the file's stem
-  std::string source;  // file path, or "built-in"
+  std::string name;                       // "arm", or the file's stem
+  std::string source;                     // file path, or "built-in"
+  std::vector<FileExtension> extensions;  // a file's, in its order; none for built-ins
   std::vector<Node> nodes;
   std::vector<Skin> skins;
   std::vector<Part> parts;  // in scene traversal order

@@ -112,6 +112,12 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
   std::printf("%-12s %zu (%zu with a normal map)\n", "materials", character.materials.size(),
               normal_mapped);
   std::printf("%-12s %zu\n", "textures", character.textures.size());
+  // Every extension the file names, required or not, and whether skinray reads it.
+  std::string extensions;
+  for (const FileExtension& e : character.extensions)
+    extensions += (extensions.empty() ? "" : ", ") + e.name + " (" +
+                  (e.required ? "required, " : "") + (e.supported ? "read" : "not read") + ")";
+  std::printf("%-12s %s\n", "extensions", extensions.empty() ? "none" : extensions.c_str());
   std::printf("%-12s %zu\n", "animations", character.animations.size());
   for (std::size_t a = 0; a < character.animations.size(); ++a) {
     const Animation& animation = character.animations[a];

@@ -37,12 +37,14 @@ std::vector<PartShading> part_shading(const RayScene& scene, const PosedCharacte
         return &character.textures[t];
       };
       out.texture = texture(material.base_color_texture);
+      out.texture_transform = material.base_color_transform;
       // Parts without a material keep the uniform one in either model (a grey of our choosing
       // has no metallic or roughness to map).
       out.gltf = shading.material == MaterialModel::kGltf;
       if (out.gltf) {
         out.metallic = material.metallic_factor, out.roughness = material.roughness_factor;
         out.metallic_roughness = texture(material.metallic_roughness_texture);
+        out.metallic_roughness_transform = material.metallic_roughness_transform;
       }
       if (out.texture || out.metallic_roughness) out.uvs = part.mesh.uvs.data();
     }

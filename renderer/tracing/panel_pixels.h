@@ -33,8 +33,9 @@ namespace skinray {
 // What shading needs of one part, looked up once per image.
 struct PartShading {
   glm::vec3 color{1.0f};             // base colour factor (linear)
-  const Texture* texture = nullptr;  // with uvs
+  const Texture* texture = nullptr;  // with uvs, through texture_transform
   const glm::vec2* uvs = nullptr;
+  UvTransform texture_transform, metallic_roughness_transform;  // KHR_texture_transform
   // Its Phong material (material_model.h): `kd`, `ks`, `s` as the settings give them, and with
   // `gltf` its material's metallic and roughness factors, times its metallic-roughness texture
   // at uvs where it has one.
@@ -121,7 +122,8 @@ inline PhongSurface part_surface(const PartShading& part, glm::vec3 color, glm::
   if (!part.gltf) return uniform_surface(color, part.kd, part.ks, part.s);
   float metallic = part.metallic, roughness = part.roughness;
   if (part.metallic_roughness) {
-    const glm::vec3 texel = sample_texture(*part.metallic_roughness, uv, linear);
+    const glm::vec3 texel = sample_texture(*part.metallic_roughness,
+                                           part.metallic_roughness_transform.apply(uv), linear);
     metallic *= texel.z, roughness *= texel.y;  // glTF: B metallic, G roughness
   }
   return gltf_surface(color, metallic, roughness, part.kd, part.ks, part.s);
@@ -163,7 +165,8 @@ class PhongPixels {
         const glm::uvec3 c = part.triangles[tri];
         uv = (1.0f - u - v) * part.uvs[c.x] + u * part.uvs[c.y] + v * part.uvs[c.z];
       }
-      if (part.texture) color *= sample_texture(*part.texture, uv, srgb);
+      if (part.texture)
+        color *= sample_texture(*part.texture, part.texture_transform.apply(uv), srgb);
       const glm::vec3 point = view_.camera.position + hits.t[i] * d;
       sum += tone_(phong(part_surface(part, color, uv), shading_.ambient, n, -d, point,
                          view_.lights, hits.visible[i], part.specular_cutoff));

@@ -27,6 +27,7 @@
 #include "scenes/builtin_characters.h"
 #include "skinning/base/input_error.h"
 #include "skinning/posing.h"
+#include "tests/golden/checker_quad_model.h"
 #include "tests/golden/golden_compare.h"
 #include "tests/golden/normal_mapped_model.h"
 
@@ -166,6 +167,18 @@ TEST(NormalMappedGolden, CesiumManWithAGeneratedNormalMapMatches) {
   write_normal_mapped_model(models / "CesiumMan.glb", folder, "CesiumManBumps");
   expect_matches_goldens(read_check_spec(kGoldenDir / "shared_normal_mapped.json", folder),
                          "CesiumManBumps");
+}
+
+// --- KHR_texture_transform ----------------------------------------------------------------
+
+// A checker quad plain and with its base colour texture moved by a known offset, rotation and
+// scale (checker_quad_model.h; texture_transform.json): the transform as rendered.
+TEST(TextureTransformGolden, TheCheckerMovesByItsOffsetRotationAndScale) {
+  const fs::path folder = kOutputDir / "checker_quads";
+  fs::create_directories(folder);
+  write_checker_quads(folder);
+  expect_matches_goldens(read_check_spec(kGoldenDir / "texture_transform.json", folder), "checker",
+                         2);
 }
 
 // --- The comparison can fail ------------------------------------------------------------

@@ -366,7 +366,11 @@ TEST(FrameRenderer, RefitFollowsNewPositions) {
   EXPECT_THROW(rays.update(wrong), std::invalid_argument);
 }
 
-TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
+// The base colour texture sampled at the hit's uv moved by `transform` (KHR_texture_transform,
+// written out below in double).
+void expect_texture_sampled_bilinearly(const UvTransform& transform) {
+  SCOPED_TRACE("offset " + std::to_string(transform.offset.x) + ", rotation " +
+               std::to_string(transform.rotation));
   TestScene scene;
   const int part = test::add_mesh(scene, test::make_quad_y(0.0f, -1, 1, -1, 1),
                                   glm::vec4(0.5f, 1.0f, 1.0f, 1.0f));
@@ -374,7 +378,9 @@ TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
   texture.width = 3, texture.height = 2, texture.channels = 3;
   texture.pixels = {200, 100, 50, 10, 20, 30, 255, 255, 255, 0, 0, 0, 90, 180, 240, 128, 64, 32};
   scene.character->textures.push_back(texture);
-  scene.character->materials[scene.character->parts[part].material].base_color_texture = 0;
+  Material& material = scene.character->materials[scene.character->parts[part].material];
+  material.base_color_texture = 0;
+  material.base_color_transform = transform;
   EmbreeDevice device;
   RayScene rays(device, scene.prepared, scene.posed);
   RenderSettings settings;
@@ -401,7 +407,13 @@ TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
       const glm::dvec3 d(view.camera.ray_direction((x + 0.5f) / 48.0f, (y + 0.5f) / 48.0f));
       const glm::dvec3 p = o + (-o.y / d.y) * d;
       if (std::abs(p.x) > 0.98 || std::abs(p.z) > 0.98) continue;
-      const double fx = (p.x + 1) / 2 * 3 - 0.5, fy = (p.z + 1) / 2 * 2 - 0.5;
+      // uv' = T R S uv, R = [cos, sin; -sin, cos] (the extension's matrix, by rows).
+      const double su = transform.scale.x * (p.x + 1) / 2, sv = transform.scale.y * (p.z + 1) / 2;
+      const double c = std::cos(double(transform.rotation)),
+                   n = std::sin(double(transform.rotation));
+      const double u = c * su + n * sv + transform.offset.x,
+                   v = -n * su + c * sv + transform.offset.y;
+      const double fx = u * 3 - 0.5, fy = v * 2 - 0.5;
       const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
       const double ax = fx - x0, ay = fy - y0;
       const glm::dvec3 expected =
@@ -413,6 +425,15 @@ TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
       ++checked;
     }
   EXPECT_GT(checked, 40);
+}
+
+TEST(FrameRenderer, TextureIsSampledBilinearlyAndSrgbDecoded) {
+  expect_texture_sampled_bilinearly({});
+}
+
+TEST(FrameRenderer, TheTextureTransformMovesTheCoordinatesAsTheExtensionWrites) {
+  expect_texture_sampled_bilinearly(
+      {.offset = {0.3f, -0.2f}, .rotation = 0.7f, .scale = {1.5f, 0.8f}});
 }
 
 TEST(FrameRenderer, ABackFaceIsShadedWithItsNormalsFlipped) {

@@ -6,7 +6,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <functional>
 #include <string>
 
@@ -18,6 +17,8 @@ struct ChildRun {
   int exit_code = -1;   // 0: body returned, 2: InputError, 3: another exception; -1: killed
   int signal = 0;       // the signal that killed it, if one did
   std::string message;  // the exception's message
+  // The child's CPU seconds (user + system), not the wall clock: a busy machine (CI runs beside
+  // other work) does not inflate them, so the bound says how much work the load did.
   double seconds = 0.0;
   long max_rss_mb = 0;  // peak resident memory of the child
 };
@@ -27,7 +28,6 @@ struct ChildRun {
 inline ChildRun run_in_child(const std::function<void()>& body, long max_memory_mb = 4096) {
   int fds[2];
   if (::pipe(fds) != 0) return {};
-  const auto start = std::chrono::steady_clock::now();
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::close(fds[0]);
@@ -62,7 +62,8 @@ inline ChildRun run_in_child(const std::function<void()>& body, long max_memory_
   int status = 0;
   rusage usage{};
   ::wait4(pid, &status, 0, &usage);
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto seconds = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  run.seconds = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   run.max_rss_mb = usage.ru_maxrss / 1024;
   if (WIFEXITED(status)) run.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) run.signal = WTERMSIG(status);

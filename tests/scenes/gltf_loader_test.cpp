@@ -342,15 +342,82 @@ TEST(GltfLoader, MetallicRoughnessFactorsAndTheirTextureOnlyWhenAskedFor) {
   EXPECT_EQ(textured.textures.at(0).width, 2);
 }
 
+TEST(GltfLoader, ARequiredExtensionThatMayChangeTheGeometryIsRefusedByName) {
+  TempDir dir;
+  for (const char* extension : {"EXT_mesh_gpu_instancing", "ACME_unknown_geometry"}) {
+    GltfFile file = test::make_two_bone_model();
+    file.doc["extensionsUsed"] = {extension};
+    file.doc["extensionsRequired"] = {extension};
+    file.write_gltf(dir / "required.gltf");
+    try {
+      load_gltf(dir / "required.gltf");
+      ADD_FAILURE() << extension << " was loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("required.gltf: requires ") + extension +
+                                           ", which skinray cannot read"),
+                std::string::npos)
+          << e.what();
+    }
+    // Used but not required: the file stays readable without it.
+    file.doc["extensionsRequired"] = nlohmann::json::array();
+    file.write_gltf(dir / "used.gltf");
+    EXPECT_NO_THROW(load_gltf(dir / "used.gltf"));
+  }
+}
+
+TEST(GltfLoader, TextureTransformsAreReadAndApplyAsTheExtensionWrites) {
+  // uv' = T R S uv with R = [cos, sin; -sin, cos]: a quarter turn takes (1, 0) to (0, -1).
+  const UvTransform turn{.offset = {0.5f, 0.25f}, .rotation = float(M_PI / 2), .scale = {2, 3}};
+  const glm::vec2 moved = turn.apply({1.0f, 1.0f});  // scaled (2, 3), turned (3, -2)
+  EXPECT_NEAR(moved.x, 3.5f, 1e-6f);
+  EXPECT_NEAR(moved.y, -1.75f, 1e-6f);
+  EXPECT_TRUE(UvTransform{}.identity());
+
+  TempDir dir;
+  GltfFile file = test::make_two_bone_model();
+  const int image_view = file.add_view(test::tiny_bmp());
+  file.doc["images"] = {{{"bufferView", image_view}, {"mimeType", "image/bmp"}}};
+  file.doc["textures"] = {{{"source", 0}}};
+  const nlohmann::json transform = {
+      {"offset", {0.5, 0.25}}, {"rotation", 0.3}, {"scale", {2.0, 3.0}}};
+  file.doc["materials"] = {
+      {{"pbrMetallicRoughness",
+        {{"baseColorTexture",
+          {{"index", 0}, {"extensions", {{"KHR_texture_transform", transform}}}}}}}},
+      // Its texCoord override: TEXCOORD_1, which a base colour cannot read.
+      {{"pbrMetallicRoughness",
+        {{"baseColorTexture",
+          {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"texCoord", 1}}}}}}}}}},
+      {{"pbrMetallicRoughness",
+        {{"baseColorTexture",
+          {{"index", 0},
+           {"extensions", {{"KHR_texture_transform", {{"offset", {1.0, "x"}}}}}}}}}}}};
+  file.doc["extensionsUsed"] = {"KHR_texture_transform"};
+  file.write_gltf(dir / "transform.gltf");
+  const Character c = load_gltf(dir / "transform.gltf");
+  const UvTransform& t = c.materials[0].base_color_transform;
+  EXPECT_EQ(t.offset, glm::vec2(0.5f, 0.25f));
+  EXPECT_FLOAT_EQ(t.rotation, 0.3f);
+  EXPECT_EQ(t.scale, glm::vec2(2.0f, 3.0f));
+  EXPECT_EQ(c.materials[0].base_color_texture, 0);
+  EXPECT_EQ(c.materials[1].base_color_texture, -1);
+  EXPECT_TRUE(has_note(c, "material 1: base color texture uses TEXCOORD_1")) << all_notes(c);
+  EXPECT_TRUE(c.materials[2].base_color_transform.identity());
+  EXPECT_TRUE(has_note(c, "material 2: base color texture: malformed KHR_texture_transform"))
+      << all_notes(c);
+  ASSERT_EQ(c.extensions.size(), 1u);
+  EXPECT_TRUE(c.extensions[0].supported);
+}
+
 TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
   TempDir dir;
   GltfFile file = test::make_two_bone_model();
   const int offsets = file.add_data(std::vector<float>(12, 0.1f), test::kFloat, "VEC3");
   file.doc["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", offsets}}};
   file.doc["meshes"][0]["weights"] = {0.5};
-  file.doc["extensionsUsed"] = {"KHR_materials_variants", "KHR_draco_mesh_compression",
+  file.doc["extensionsUsed"] = {"KHR_materials_variants", "KHR_materials_pbrSpecularGlossiness",
                                 "KHR_mesh_quantization"};
-  file.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  file.doc["extensionsRequired"] = {"KHR_materials_pbrSpecularGlossiness"};
   // A points primitive next to the triangles.
   file.doc["meshes"][1]["primitives"].push_back(file.doc["meshes"][1]["primitives"][0]);
   file.doc["meshes"][1]["primitives"][1]["mode"] = 0;
@@ -372,10 +439,17 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
       << all_notes(c);
   EXPECT_TRUE(has_note(c, "warning: unsupported extensions ignored: KHR_materials_variants"))
       << all_notes(c);
+  // A required material extension: the core material is the fallback.
   EXPECT_TRUE(has_note(c,
-                       "warning: required extensions not supported, loading what is "
-                       "supported: KHR_draco_mesh_compression"))
+                       "warning: required extensions not supported, shading falls back to the "
+                       "core material: KHR_materials_pbrSpecularGlossiness"))
       << all_notes(c);
+  ASSERT_EQ(c.extensions.size(), 3u);
+  EXPECT_EQ(c.extensions[1].name, "KHR_materials_pbrSpecularGlossiness");
+  EXPECT_TRUE(c.extensions[1].required);
+  EXPECT_FALSE(c.extensions[1].supported);
+  EXPECT_TRUE(c.extensions[2].supported);  // KHR_mesh_quantization
+  EXPECT_FALSE(c.extensions[2].required);
   EXPECT_FALSE(has_note(c, "KHR_mesh_quantization")) << all_notes(c);
   EXPECT_TRUE(has_note(c, "mesh 1 'tri' primitive 1: mode 0 (not triangles) ignored"))
       << all_notes(c);

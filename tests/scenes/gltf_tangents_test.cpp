@@ -177,15 +177,20 @@ TEST(GltfTangents, NormalMapTexcoordSetIsKnownWithoutDecodingTextures) {
   test::expect_reference_tangents(sheet, corner_tangents(c.parts[0].mesh), "no textures");
 }
 
-TEST(GltfTangents, TextureTransformOnTheNormalMapIsAOneLineWarning) {
+TEST(GltfTangents, TheNormalMapsTextureTransformMovesItsCoordinatesAndTheTangentsFollow) {
   TempDir dir;
   SheetSpec spec;
-  spec.texture_transform = true;
-  const Character c = load(sheet_model(test::reference_mesh("mirrored_sheet"), spec), dir);
-  EXPECT_NE(all_notes(c).find("warning: material 0: the normal texture's KHR_texture_transform "
-                              "is not supported: the map is read with untransformed coordinates"),
-            std::string::npos)
-      << all_notes(c);
+  spec.texture_transform = true;  // scale (2, 2)
+  const test::ReferenceMesh sheet = test::reference_mesh("mirrored_sheet");
+  const Character c = load(sheet_model(sheet, spec), dir);
+  const RestMesh& mesh = c.parts[0].mesh;
+  EXPECT_EQ(c.materials[0].normal_transform.scale, glm::vec2(2.0f));
+  ASSERT_EQ(mesh.normal_map_uvs.size(), mesh.uvs.size());
+  for (std::size_t v = 0; v < mesh.uvs.size(); ++v)
+    EXPECT_EQ(mesh.normal_map_uvs[v], 2.0f * mesh.uvs[v]) << "vertex " << v;
+  // A uniform scale leaves every tangent's direction: the reference code's, as untransformed.
+  test::expect_reference_tangents(sheet, corner_tangents(mesh), "scaled normal map");
+  EXPECT_EQ(all_notes(c).find("KHR_texture_transform"), std::string::npos) << all_notes(c);
 }
 
 // The shared character with UVs and normals, CesiumMan (none has a normal map, so tangents are

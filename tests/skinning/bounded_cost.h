@@ -4,8 +4,8 @@
 
 #include <sys/resource.h>
 
-#include <chrono>
 #include <cstddef>
+#include <ctime>
 
 namespace skinray::testing {
 
@@ -19,12 +19,20 @@ inline std::size_t peak_resident_bytes() {
   return static_cast<std::size_t>(usage.ru_maxrss) * 1024;
 }
 
-// Seconds that `work` takes.
+// This process's CPU seconds (every thread's, user and system).
+inline double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+// The CPU seconds that `work` takes, not the wall clock: a busy machine (CI runs beside other
+// work) does not inflate them, so the bound says how much work was done.
 template <class Work>
 double seconds_of(Work&& work) {
-  const auto start = std::chrono::steady_clock::now();
+  const double start = process_cpu_seconds();
   work();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return process_cpu_seconds() - start;
 }
 
 }  // namespace skinray::testing
