@@ -172,8 +172,8 @@ ReportTable animations_table(const Character& character,
   for (const AnimationWorstError& row : animations) {
     const Animation& clip = character.animations[row.animation];
     std::vector<std::string>& cells = table.rows.emplace_back();
-    cells = {animation_label(character, row.animation),
-             degrees(clip.end_time() - clip.start_time()), time_text(row.worst.time)};
+    cells = {animation_label(character, row.animation), degrees(clip.end_time()),
+             time_text(row.worst.time)};
     for (const LabelledMethod& a : approximations) {
       const AngleErrorStats& e = row.at_worst.vs_exact[method_index(a.method)];
       cells.insert(cells.end(), {degrees(e.p95_deg), degrees(e.max_deg), percent(e.over15)});

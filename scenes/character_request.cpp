@@ -131,20 +131,20 @@ LoadedCharacter load_character(const CharacterRequest& request) {
   if (request.time) {
     if (!std::isfinite(*request.time))
       throw InputError("--time must be a finite number of seconds");
-    // Key times are floats: allow their rounding at the ends.
-    const double slack = 1e-6 * std::max(1.0, std::abs(animation.end_time()));
-    if (*request.time < animation.start_time() - slack ||
-        *request.time > animation.end_time() + slack) {
+    // The clip is [0, end] (glTF: channels clamp to their first and last keys). The end key
+    // is a float: allow its rounding there.
+    const double end = animation.end_time();
+    const double slack = 1e-6 * std::max(1.0, end);
+    if (*request.time < 0.0 || *request.time > end + slack) {
       std::ostringstream message;
       message << character.source << ": --time " << *request.time << " is outside animation '"
-              << loaded.animation_label << "' (" << animation.start_time() << " to "
-              << animation.end_time() << " s)";
+              << loaded.animation_label << "' (0 to " << end << " s)";
       throw InputError(message.str());
     }
     loaded.time = *request.time;
     loaded.time_rule = TimeRule::kGiven;
   } else if (request.time_rule == TimeRule::kWorst) {
-    loaded.time = animation.start_time();  // resolve_worst_time sets it
+    loaded.time = 0.0;  // resolve_worst_time sets it
     loaded.time_rule = TimeRule::kWorst;
   } else {
     loaded.time_rule = TimeRule::kBent;

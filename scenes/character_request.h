@@ -79,9 +79,11 @@ struct LoadedCharacter {
 std::string animation_label(const Character& character, int animation);
 
 // Loads the built-in or the file and resolves the animation and the time, but for kWorst, which
-// needs the prepared rest data: resolve_worst_time then sets it (until then `time` is the start
-// of the animation). Throws InputError with a clear message (unknown scene, unknown animation,
-// time outside the animation, bad file).
+// needs the prepared rest data: resolve_worst_time then sets it (until then `time` is 0, where
+// every clip starts). A given time must lie in [0, end_time()] of the clip (glTF: each channel
+// clamps to its first and last keys, so a time before the first key is valid). Throws
+// InputError with a clear message (unknown scene, unknown animation, time outside [0, end],
+// bad file).
 // Flat-shaded parts (glTF primitives without NORMAL) get one vertex per triangle corner in
 // `character`, so that texture coordinates and mesh export index the prepared vertices.
 LoadedCharacter load_character(const CharacterRequest& request);

@@ -29,12 +29,13 @@ std::pair<double, double> key_range(const Animation& animation) {
 
 }  // namespace
 
-double Animation::start_time() const {
+double Animation::first_key_time() const {
   return key_range(*this).first;
 }
 
 double Animation::end_time() const {
-  return key_range(*this).second;
+  // glTF requires key times >= 0; a file with only negative ones still gets the range [0, 0].
+  return std::max(0.0, key_range(*this).second);
 }
 
 namespace {
@@ -217,12 +218,12 @@ constexpr std::size_t kMostBentWorkBudget = std::size_t(1) << 20;
 double most_bent_time(const Character& character, int animation, int samples) {
   if (animation < 0 || animation >= int(character.animations.size())) return 0.0;
   const Animation& anim = character.animations[animation];
-  const double first = anim.start_time(), last = anim.end_time();
+  const double last = anim.end_time();  // the clip is [0, last]
   // Validates the channels and the hierarchy (cycles, parents) once, with the messages of a
   // single sample, and gives the world matrices of every node that no channel moves.
-  sample_local_transforms(character, animation, first);
+  sample_local_transforms(character, animation, 0.0);
   const std::vector<glm::dmat4> rest_world =
-      world_matrices(character, sample_local_transforms(character, -1, first));
+      world_matrices(character, sample_local_transforms(character, -1, 0.0));
 
   // Only skinned joints are measured, so only they and their ancestors matter; of those, a
   // node whose chain no channel animates keeps its rest world matrix at every time.
@@ -285,12 +286,11 @@ double most_bent_time(const Character& character, int animation, int samples) {
   const std::size_t uniform = std::clamp<std::size_t>(max_times / 17, 2, requested);
   const std::size_t key_budget = std::min(16 * requested, max_times - uniform);
   std::vector<double> times;
-  for (std::size_t i = 0; i < uniform; ++i)
-    times.push_back(first + (last - first) * double(i) / double(uniform - 1));
+  for (std::size_t i = 0; i < uniform; ++i) times.push_back(last * double(i) / double(uniform - 1));
   std::vector<double> keys;
   for (const AnimationChannel& channel : anim.channels)
     for (float t : channel.times)
-      if (t >= first && t <= last) keys.push_back(t);
+      if (t >= 0.0 && t <= last) keys.push_back(t);
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   // Densely keyed (baked) animations are sampled finely enough by a bounded subset of keys.
@@ -300,7 +300,7 @@ double most_bent_time(const Character& character, int animation, int samples) {
   times.erase(std::unique(times.begin(), times.end()), times.end());
 
   std::vector<glm::dmat4> world = rest_world;
-  double best_time = first, best_angle = -1.0;
+  double best_time = 0.0, best_angle = -1.0;
   for (double t : times) {
     // The same arithmetic as world_matrices(sample_local_transforms(t)), for moving nodes only.
     for (int node : moving) {

@@ -9,10 +9,11 @@
 
 namespace skinray {
 
-// Value of one channel at `time` seconds, following the glTF 2.0 spec: times before the first
-// key and after the last clamp; STEP holds the previous key; LINEAR lerps (rotations slerp);
-// CUBICSPLINE is the Hermite spline with tangents scaled by the key interval; rotations are
-// normalized after interpolation. Returns xyz (w = 0) or a quaternion as xyzw.
+// Value of one channel at `time` seconds, following the glTF 2.0 spec: times before the
+// channel's own first key and after its own last clamp to those keys' values; STEP holds the
+// previous key; LINEAR lerps (rotations slerp); CUBICSPLINE is the Hermite spline with tangents
+// scaled by the key interval; rotations are normalized after interpolation. Returns xyz (w = 0) or
+// a quaternion as xyzw.
 glm::dvec4 sample_channel(const AnimationChannel& channel, double time);
 
 // Local transforms of every node at `time` in animation `animation` (-1: the rest pose).
@@ -26,7 +27,7 @@ std::vector<glm::dmat4> world_matrices(const Character& character,
 
 glm::dmat4 local_matrix(const NodeTransform& transform);
 
-// The time in [start_time, end_time] at which the skinned joints are bent furthest from the bind
+// The time in [0, end_time()] at which the skinned joints are bent furthest from the bind
 // pose: the largest sum, over every skin's joints, of the rotation angle of the bone matrix
 // world(joint) * inverse_bind (its polar rotation factor, so scale does not count). Candidates
 // are `samples` evenly spaced times plus the animation's key times (piecewise animations peak

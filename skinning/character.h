@@ -59,9 +59,11 @@ struct AnimationChannel {
 struct Animation {
   std::string name;
   std::vector<AnimationChannel> channels;
-  // Key times bound the animation; it need not start at 0, so its length is end - start.
-  double start_time() const;  // first key time over all channels (0 when none)
-  double end_time() const;    // last key time over all channels (0 when none)
+  // A clip runs from 0 to its last key (glTF 2.0: each channel holds its first key's value
+  // before that key and its last key's after), so every time in [0, end_time()] is valid and
+  // end_time() is its length; a clip whose keys start later holds the first pose until then.
+  double end_time() const;        // last key time over all channels (0 when none, never < 0)
+  double first_key_time() const;  // first key time over all channels (0 when none)
 };
 
 // Rest geometry of one primitive, as supplied (before welding and preparation).

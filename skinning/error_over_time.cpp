@@ -8,10 +8,9 @@ namespace skinray {
 std::vector<double> evenly_spaced_times(const Animation& animation, int samples) {
   if (samples < 2)
     throw InputError("error over time needs at least 2 samples, not " + std::to_string(samples));
-  const double start = animation.start_time(), end = animation.end_time();
+  const double end = animation.end_time();  // the clip is [0, end]
   std::vector<double> times(static_cast<std::size_t>(samples));
-  for (int i = 0; i < samples; ++i)
-    times[static_cast<std::size_t>(i)] = start + (end - start) * i / (samples - 1);
+  for (int i = 0; i < samples; ++i) times[static_cast<std::size_t>(i)] = end * i / (samples - 1);
   times.back() = end;  // exactly, whatever the rounding
   return times;
 }

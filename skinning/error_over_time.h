@@ -19,8 +19,9 @@ struct TimeErrorStats {
   std::array<AngleErrorStats, kMethodCount> vs_exact;
 };
 
-// `samples` (>= 2) evenly spaced times from start_time() to end_time() of `animation`, both
-// included. Throws InputError when samples < 2 or the animation does not exist.
+// `samples` (>= 2) evenly spaced times from 0 to end_time() of `animation`, both included (all
+// 0 for a pose: a clip whose keys are all at 0). Throws InputError when samples < 2 or the
+// animation does not exist.
 std::vector<double> evenly_spaced_times(const Animation& animation, int samples);
 
 // Each method's statistics against exact at `time` of `animation` (-1: rest): one pose_at with

@@ -107,15 +107,15 @@ WorstTime worst_error_time(const PreparedCharacter& prepared, int animation, Nor
     return best;
   }
   const Animation& anim = character.animations[animation];
-  const double start = anim.start_time(), end = anim.end_time();
-  if (!(end > start)) {  // one time only: nothing to search
-    evaluate(start);
+  const double end = anim.end_time();  // the clip is [0, end]
+  if (!(end > 0.0)) {                  // a pose: one time only, nothing to search
+    evaluate(0.0);
     return best;
   }
   for (double time : evenly_spaced_times(anim, search.samples)) evaluate(time);
-  double spacing = (end - start) / (search.samples - 1);
+  double spacing = end / (search.samples - 1);
   for (int round = 0; round < search.refine_rounds; ++round) {
-    const double lo = std::max(start, best.time - spacing);
+    const double lo = std::max(0.0, best.time - spacing);
     const double hi = std::min(end, best.time + spacing);
     const int n = search.refine_samples;
     for (int i = 0; i < n; ++i) evaluate(i + 1 == n ? hi : lo + (hi - lo) * i / (n - 1));

@@ -50,12 +50,12 @@ struct WorstTimeSearch {
 
 // The worst time found and what finding it cost.
 struct WorstTime {
-  double time = 0;       // seconds, in [start_time(), end_time()] of the animation
+  double time = 0;       // seconds, in [0, end_time()] of the animation
   double error_deg = 0;  // area_weighted_error_deg of the method at `time`
   int poses = 0;         // poses evaluated
 };
 
-// The time in [start_time(), end_time()] of `animation` with the largest area_weighted_error_deg
+// The time in [0, end_time()] of `animation` with the largest area_weighted_error_deg
 // of `method` against exact under `skinning`: the best of `samples` evenly spaced times
 // (evenly_spaced_times), then `refine_rounds` times the best of `refine_samples` evenly spaced
 // times in [best - h, best + h] clamped to the animation, h the spacing of the previous pass;
@@ -63,9 +63,10 @@ struct WorstTime {
 // so the first evaluated wins a tie: the coarse grid's (the earliest of them), whose times
 // include the clip's ends, where a growing bend peaks. A search, not a proof: a peak narrower than
 // the coarse spacing can be missed. Each time costs one pose_at with exact and `method` only, so
-// the cost is poses = samples + refine_rounds * refine_samples poses (96 by default); a zero-length
-// animation is posed once. Animation -1 (none): {0, the error at rest, 1 pose}. Throws
-// InputError for an animation that does not exist or search settings out of range.
+// the cost is poses = samples + refine_rounds * refine_samples poses (96 by default); a pose (end
+// time 0: every channel keyed at 0 only) is posed once, at 0. Animation -1 (none): {0, the error at
+// rest, 1 pose}. Throws InputError for an animation that does not exist or search settings out of
+// range.
 WorstTime worst_error_time(const PreparedCharacter& prepared, int animation, NormalMethod method,
                            SkinningModel skinning, const ParallelRanges& parallel = {},
                            const WorstTimeSearch& search = {});

@@ -52,15 +52,18 @@ const char* tangents_source(const Part& part) {
   return "none";
 }
 
-// "1.250 s", or "0.500 .. 3.000 s" when the animation does not start at 0.
-std::string time_span(const Animation& animation) {
+// "  2.000 s  (3 channels)": the clip's length, which runs from 0 (glTF); when its keys start
+// later, where (the first pose holds until then): "(3 channels, first key at 0.042 s)".
+std::string clip_summary(const Animation& animation) {
   char text[64];
-  if (animation.start_time() == 0.0)
-    std::snprintf(text, sizeof text, "%7.3f s", animation.end_time());
-  else
-    std::snprintf(text, sizeof text, "%.3f .. %.3f s", animation.start_time(),
-                  animation.end_time());
-  return text;
+  std::snprintf(text, sizeof text, "%7.3f s  (%zu channels", animation.end_time(),
+                animation.channels.size());
+  std::string summary = text;
+  if (animation.first_key_time() > 0.0) {
+    std::snprintf(text, sizeof text, ", first key at %.3f s", animation.first_key_time());
+    summary += text;
+  }
+  return summary + ")";
 }
 
 void print_info(const Character& character, const PreparedCharacter& prepared) {
@@ -115,9 +118,9 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
   std::printf("%-12s %zu\n", "animations", character.animations.size());
   for (std::size_t a = 0; a < character.animations.size(); ++a) {
     const Animation& animation = character.animations[a];
-    std::printf("  #%-3zu %-24s %s  (%zu channels)\n", a,
+    std::printf("  #%-3zu %-24s %s\n", a,
                 animation.name.empty() ? "(unnamed)" : animation.name.c_str(),
-                time_span(animation).c_str(), animation.channels.size());
+                clip_summary(animation).c_str());
   }
 
   std::printf("\nprimitives (each once; after preparation):\n");

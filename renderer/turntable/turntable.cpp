@@ -55,9 +55,7 @@ TurntableMotion turntable_motion(const LoadedCharacter& loaded, bool hold_time, 
   motion.azimuth0_deg = azimuth0_deg;
   motion.orbit_deg = orbit_deg;
   if (loaded.animation >= 0 && !hold_time) {
-    const Animation& animation = loaded.character.animations[loaded.animation];
-    motion.start_time = animation.start_time();
-    motion.end_time = animation.end_time();
+    motion.end_time = loaded.character.animations[loaded.animation].end_time();
   } else {
     motion.hold_time = loaded.time;
   }
@@ -66,7 +64,7 @@ TurntableMotion turntable_motion(const LoadedCharacter& loaded, bool hold_time, 
 
 double TurntableMotion::time(int frame) const {
   if (hold_time) return *hold_time;
-  return start_time + (end_time - start_time) * frame / frame_count;
+  return end_time * frame / frame_count;
 }
 
 float TurntableMotion::azimuth_deg(int frame) const {

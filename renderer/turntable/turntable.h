@@ -32,12 +32,13 @@ std::filesystem::path frame_path(const std::filesystem::path& folder, int frame)
 // written through AtomicOutput, so a file under the final name is always complete.
 std::vector<int> frames_to_render(const std::filesystem::path& folder, std::span<const int> frames);
 
-// Time and camera angle of each frame: the animation plays once over the frames
-// (t_k = start + (end - start) k / N, so frame N would be frame 0 again: a loop closes) unless
-// `hold_time` is set; the camera turns by orbit_deg over the frames (azimuth0 + orbit k / N).
+// Time and camera angle of each frame: the animation plays once over the frames, from 0 (where
+// a glTF clip starts) to end_time (t_k = end k / N, so frame N would be frame 0 again: a loop
+// closes) unless `hold_time` is set; the camera turns by orbit_deg over the frames
+// (azimuth0 + orbit k / N).
 struct TurntableMotion {
   int frame_count = 24;
-  double start_time = 0.0, end_time = 0.0;
+  double end_time = 0.0;
   std::optional<double> hold_time = {};
   float azimuth0_deg = 30.0f;
   float orbit_deg = 360.0f;

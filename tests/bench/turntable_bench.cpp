@@ -57,9 +57,7 @@ std::unique_ptr<Animated> animate(Character character) {
   a->prepared = std::make_unique<PreparedCharacter>(prepare_character(a->character));
   for (const PreparedMesh& mesh : a->prepared->parts) a->triangles += mesh.triangles.size();
   const Animation& animation = a->character.animations.at(0);
-  a->motion = {.frame_count = kFrames,
-               .start_time = animation.start_time(),
-               .end_time = animation.end_time()};
+  a->motion = {.frame_count = kFrames, .end_time = animation.end_time()};
   a->settings.width = 640, a->settings.height = 480, a->settings.spp = 4;
   std::vector<double> times;
   const NormalMethod methods[] = {NormalMethod::kExact};

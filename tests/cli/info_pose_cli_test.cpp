@@ -189,9 +189,10 @@ TEST(Cli, InfoOnSharedModelsMatchesTheManifest) {
   EXPECT_EQ(info_value(cesium.out, "vertices"), 3273);
   EXPECT_EQ(info_value(cesium.out, "triangles"), 4672);
   EXPECT_NE(cesium.out.find("skins        1 (joints: 19)"), std::string::npos) << cesium.out;
-  // Its keys start at 1/24 s: info prints where the animation starts and ends, not a length.
-  EXPECT_NE(cesium.out.find("(unnamed)                0.042 .. 2.000 s"), std::string::npos)
+  // Its keys start at 1/24 s: info prints the clip's length, from 0, and where its keys start.
+  EXPECT_NE(cesium.out.find("(unnamed)" + std::string(18, ' ') + "2.000 s  ("), std::string::npos)
       << cesium.out;
+  EXPECT_NE(cesium.out.find("channels, first key at 0.042 s)"), std::string::npos) << cesium.out;
   const CommandResult fox = run("info " + quoted(kModels / "Fox.glb"));
   ASSERT_EQ(fox.exit_code, 0) << fox.out;
   EXPECT_EQ(info_value(fox.out, "vertices"), 1728);

@@ -177,12 +177,14 @@ std::filesystem::path write_flat_triangle_gltf() {
   return path;
 }
 
-TEST(InfoCli, AnimationNotStartingAtZeroPrintsStartAndEnd) {
+TEST(InfoCli, AnimationWithKeysFromLaterPrintsItsLengthAndFirstKey) {
+  // glTF: the clip runs from 0 (its first pose held until 0.5 s) to 2 s.
   const std::filesystem::path file = write_flat_triangle_gltf();
   const StatsResult run = run_skinray("info " + file.string());
   ASSERT_EQ(run.exit_code, 0) << run.out;
-  EXPECT_NE(run.out.find("lift" + std::string(21, ' ') + "0.500 .. 2.000 s  (1 channels)"),
-            std::string::npos)
+  EXPECT_NE(
+      run.out.find("lift" + std::string(23, ' ') + "2.000 s  (1 channels, first key at 0.500 s)"),
+      std::string::npos)
       << run.out;
   std::filesystem::remove(file);
 }

@@ -93,21 +93,38 @@ TEST(FramesToRender, AFrameKilledMidWriteLeavesNoFinalFile) {
 }
 
 TEST(TurntableMotion, AnimationPlaysOnceAndCameraTurns) {
-  const TurntableMotion motion{.frame_count = 8,
-                               .start_time = 0.5,
-                               .end_time = 2.5,
-                               .azimuth0_deg = 30.0f,
-                               .orbit_deg = 360.0f};
-  EXPECT_DOUBLE_EQ(motion.time(0), 0.5);
-  EXPECT_DOUBLE_EQ(motion.time(4), 1.5);
-  EXPECT_DOUBLE_EQ(motion.time(7), 0.5 + 2.0 * 7 / 8);
+  const TurntableMotion motion{
+      .frame_count = 8, .end_time = 2.5, .azimuth0_deg = 30.0f, .orbit_deg = 360.0f};
+  EXPECT_DOUBLE_EQ(motion.time(0), 0.0);  // a glTF clip starts at 0, whatever its first key
+  EXPECT_DOUBLE_EQ(motion.time(4), 1.25);
+  EXPECT_DOUBLE_EQ(motion.time(7), 2.5 * 7 / 8);
   EXPECT_FLOAT_EQ(motion.azimuth_deg(0), 30.0f);
   EXPECT_FLOAT_EQ(motion.azimuth_deg(2), 120.0f);
   EXPECT_FLOAT_EQ(motion.azimuth_deg(7), 30.0f + 315.0f);
 }
 
+TEST(TurntableMotion, TheClipPlaysFromZeroWhateverItsFirstKey) {
+  // glTF: a clip whose keys run from 0.5 to 2 s is the clip [0, 2], its first pose held first.
+  LoadedCharacter loaded;
+  loaded.character = make_builtin_character("arm", 8);
+  loaded.animation = 0;
+  AnimationChannel& channel = loaded.character.animations[0].channels.at(0);
+  channel.times = {0.5f, 2.0f};
+  channel.values.resize(2);
+  const TurntableMotion motion = turntable_motion(loaded, false, 4, 0.0f, 360.0f);
+  EXPECT_EQ(motion.time(0), 0.0);
+  EXPECT_EQ(motion.time(2), 1.0);
+  EXPECT_EQ(motion.time(3), 1.5);
+  // One key, at 0: a pose, every frame at 0 (and the camera still turns).
+  channel.times = {0.0f};
+  channel.values.resize(1);
+  const TurntableMotion pose = turntable_motion(loaded, false, 4, 0.0f, 360.0f);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(pose.time(k), 0.0);
+  EXPECT_FLOAT_EQ(pose.azimuth_deg(1), 90.0f);
+}
+
 TEST(TurntableMotion, HoldTimeFreezesThePose) {
-  TurntableMotion motion{.frame_count = 4, .start_time = 0.0, .end_time = 2.0, .hold_time = 0.75};
+  TurntableMotion motion{.frame_count = 4, .end_time = 2.0, .hold_time = 0.75};
   motion.orbit_deg = 90.0f;
   for (int k = 0; k < 4; ++k) EXPECT_DOUBLE_EQ(motion.time(k), 0.75);
   EXPECT_FLOAT_EQ(motion.azimuth_deg(3), 30.0f + 67.5f);
@@ -184,9 +201,7 @@ TurntableJob small_arm_job(const PreparedCharacter& prepared, const fs::path& fo
   TurntableJob job;
   job.prepared = &prepared;
   job.animation = 0;
-  job.motion = {.frame_count = 8,
-                .start_time = prepared.character->animations[0].start_time(),
-                .end_time = prepared.character->animations[0].end_time()};
+  job.motion = {.frame_count = 8, .end_time = prepared.character->animations[0].end_time()};
   job.settings.width = 64, job.settings.height = 48, job.settings.spp = 1;
   job.folder = folder;
   job.frames = {0, 1, 2, 3, 4, 5, 6, 7};

@@ -135,8 +135,8 @@ TEST_P(SharedModel, PosedBoundsAreFiniteAndChangeWithTime) {
   const std::array<NormalMethod, 2> methods = {NormalMethod::kExact, NormalMethod::kEq3};
   std::array<PosedCharacter, 2> posed;
   const std::array<double, 2> times = {
-      animation.start_time() + 0.25 * (animation.end_time() - animation.start_time()),
-      animation.start_time() + 0.6 * (animation.end_time() - animation.start_time())};
+      animation.first_key_time() + 0.25 * (animation.end_time() - animation.first_key_time()),
+      animation.first_key_time() + 0.6 * (animation.end_time() - animation.first_key_time())};
   for (int i = 0; i < 2; ++i) {
     posed[i] = pose_character(prepared, sample_frame_pose(c, 0, times[i]), methods);
     for (int k = 0; k < 3; ++k) {

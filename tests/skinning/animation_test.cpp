@@ -155,16 +155,25 @@ TEST(SampleChannel, MalformedChannelsAreInputErrors) {
                InputError);
 }
 
-TEST(Animation, StartAndEndTimesSpanAllChannels) {
+TEST(Animation, FirstKeyAndEndTimesSpanAllChannels) {
   Animation animation;
-  EXPECT_EQ(animation.start_time(), 0.0);
+  EXPECT_EQ(animation.first_key_time(), 0.0);
   EXPECT_EQ(animation.end_time(), 0.0);
   animation.channels.push_back(make_channel(AnimatedPath::kTranslation, Interpolation::kLinear,
                                             {1.0f, 2.0f}, {{0, 0, 0, 0}, {1, 1, 1, 0}}));
   animation.channels.push_back(make_channel(AnimatedPath::kScale, Interpolation::kStep,
                                             {0.5f, 3.0f}, {{1, 1, 1, 0}, {2, 2, 2, 0}}));
-  EXPECT_EQ(animation.start_time(), 0.5);
-  EXPECT_EQ(animation.end_time(), 3.0);
+  EXPECT_EQ(animation.first_key_time(), 0.5);
+  EXPECT_EQ(animation.end_time(), 3.0);  // the clip is [0, 3]
+}
+
+TEST(Animation, OnlyNegativeKeysStillGiveTheRangeFromZeroToZero) {
+  // glTF requires key times >= 0; a file that breaks it must not make [0, end] empty.
+  Animation animation;
+  animation.channels.push_back(make_channel(AnimatedPath::kTranslation, Interpolation::kLinear,
+                                            {-2.0f, -1.0f}, {{0, 0, 0, 0}, {1, 1, 1, 0}}));
+  EXPECT_EQ(animation.first_key_time(), -2.0);
+  EXPECT_EQ(animation.end_time(), 0.0);
 }
 
 TEST(LocalMatrix, AppliesScaleThenRotationThenTranslation) {
@@ -288,6 +297,45 @@ TEST(MostBentTime, FindsTheLargestRotationAtAKey) {
       {rotation_xyzw({0, 1, 0}, 0), rotation_xyzw({0, 1, 0}, 100), rotation_xyzw({0, 1, 0}, 30)})});
   EXPECT_NEAR(most_bent_time(character, 0), 0.7, 1e-6);
   EXPECT_EQ(most_bent_time(character, -1), 0.0);
+}
+
+TEST(MostBentTime, AClipHoldingItsFirstKeyIsMostBentAtZero) {
+  // Keys from 0.5 s, bending most at the first: held on [0, 0.5], and the earliest time wins.
+  const Character late = one_joint_character(
+      {make_channel(AnimatedPath::kRotation, Interpolation::kLinear, {0.5f, 2.0f},
+                    {rotation_xyzw({0, 1, 0}, 80), rotation_xyzw({0, 1, 0}, 10)})});
+  EXPECT_EQ(most_bent_time(late, 0), 0.0);
+  // A pose (one key, at 0.7 s): every time of [0, 0.7] is the same; 0.
+  const Character pose = one_joint_character({make_channel(
+      AnimatedPath::kRotation, Interpolation::kLinear, {0.7f}, {rotation_xyzw({0, 1, 0}, 30)})});
+  EXPECT_EQ(most_bent_time(pose, 0), 0.0);
+}
+
+TEST(SampleLocalTransforms, EachChannelClampsToItsOwnKeys) {
+  // Two channels of one node: translation keyed on [0.5, 2], scale on [1, 1.5] (fewer, later
+  // keys). Each holds its own first value before its first key and its last after its last.
+  Character character;
+  character.source = "test";
+  character.nodes = {{"node", -1, {}}};
+  Animation animation;
+  animation.channels = {
+      make_channel(AnimatedPath::kTranslation, Interpolation::kLinear, {0.5f, 1.0f, 2.0f},
+                   {{1, 0, 0, 0}, {3, 0, 0, 0}, {5, 0, 0, 0}}),
+      make_channel(AnimatedPath::kScale, Interpolation::kLinear, {1.0f, 1.5f},
+                   {{2, 2, 2, 0}, {4, 4, 4, 0}})};
+  character.animations.push_back(animation);
+  EXPECT_EQ(character.animations[0].end_time(), 2.0);
+  const auto at = [&](double t) { return sample_local_transforms(character, 0, t)[0]; };
+  EXPECT_EQ(at(0.0).translation.x, 1.0);  // before both channels' first keys
+  EXPECT_EQ(at(0.0).scale.x, 2.0);
+  EXPECT_NEAR(at(0.75).translation.x, 2.0, kTolerance);  // translation runs, scale holds
+  EXPECT_EQ(at(0.75).scale.x, 2.0);
+  EXPECT_NEAR(at(1.25).scale.x, 3.0, kTolerance);  // both run
+  EXPECT_NEAR(at(1.25).translation.x, 3.5, kTolerance);
+  EXPECT_EQ(at(1.75).scale.x, 4.0);  // scale holds its last key, translation runs
+  EXPECT_NEAR(at(1.75).translation.x, 4.5, kTolerance);
+  EXPECT_EQ(at(2.0).translation.x, 5.0);
+  EXPECT_EQ(at(2.0).scale.x, 4.0);
 }
 
 TEST(MostBentTime, ScaleIsNotBending) {

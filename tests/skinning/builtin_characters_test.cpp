@@ -223,7 +223,7 @@ TEST(BuiltinCharacters, ArmBendsTo120DegreesAtTheShowcaseTime) {
   const Character arm = make_builtin_character("arm", 16);
   ASSERT_EQ(arm.animations.size(), 1u);
   EXPECT_EQ(arm.animations[0].name, "bend");
-  EXPECT_EQ(arm.animations[0].start_time(), 0.0);
+  EXPECT_EQ(arm.animations[0].first_key_time(), 0.0);
   EXPECT_EQ(arm.animations[0].end_time(), 2.0);
   const PoseAtShowcase pose = pose_at_showcase(arm);
   EXPECT_NEAR(pose.time, 1.0, 1e-9);
@@ -416,7 +416,7 @@ TEST(BuiltinFigures, BendTheLeftElbow120AndTheRight30Degrees) {
     ASSERT_EQ(character.animations.size(), 1u);
     const Animation& bend = character.animations[0];
     EXPECT_EQ(bend.name, "bend");
-    EXPECT_EQ(bend.start_time(), 0.0);
+    EXPECT_EQ(bend.first_key_time(), 0.0);
     EXPECT_EQ(bend.end_time(), 1.0);
     ASSERT_EQ(bend.channels.size(), 2u);
     for (const AnimationChannel& channel : bend.channels) {

@@ -1,5 +1,6 @@
-// Error over time: evenly spaced samples over start..end, each what posing at that time and the
-// one-time statistics give; on the arm, which bends most at 1 s, the worst p95 is at 1 s.
+// Error over time: evenly spaced samples over 0..end (a glTF clip starts at 0), each what posing at
+// that time and the one-time statistics give; on the arm, which bends most at 1 s, the worst p95 is
+// at 1 s.
 #include "skinning/error_over_time.h"
 
 #include <algorithm>
@@ -14,15 +15,26 @@
 namespace skinray {
 namespace {
 
-TEST(ErrorOverTime, TimesAreEvenlySpacedFromStartToEndInclusive) {
+TEST(ErrorOverTime, TimesAreEvenlySpacedFromZeroToEndInclusive) {
+  // Keys from 0.5 s: the clip still starts at 0, where every channel holds its first key.
   Animation animation;
   AnimationChannel channel;
   channel.times = {0.5f, 1.25f, 2.0f};
   channel.values.resize(3);
   animation.channels.push_back(channel);
-  EXPECT_EQ(evenly_spaced_times(animation, 4), (std::vector<double>{0.5, 1.0, 1.5, 2.0}));
-  EXPECT_EQ(evenly_spaced_times(animation, 2), (std::vector<double>{0.5, 2.0}));
+  EXPECT_EQ(evenly_spaced_times(animation, 5), (std::vector<double>{0.0, 0.5, 1.0, 1.5, 2.0}));
+  EXPECT_EQ(evenly_spaced_times(animation, 2), (std::vector<double>{0.0, 2.0}));
   EXPECT_THROW(evenly_spaced_times(animation, 1), InputError);
+}
+
+TEST(ErrorOverTime, APoseAtZeroIsSampledAtZeroOnly) {
+  // Every channel one key at 0: the clip is [0, 0], and every sample is that pose's time.
+  Animation pose;
+  AnimationChannel channel;
+  channel.times = {0.0f};
+  channel.values.resize(1);
+  pose.channels.push_back(channel);
+  EXPECT_EQ(evenly_spaced_times(pose, 3), (std::vector<double>{0.0, 0.0, 0.0}));
 }
 
 TEST(ErrorOverTime, EachSampleIsTheOneTimeStatisticsAtItsTime) {

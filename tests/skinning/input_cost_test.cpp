@@ -41,7 +41,7 @@ double rotation_angle_of(const glm::dmat4& m) {
 // The former most_bent_time, literally: every candidate time recomputes every node.
 double slow_reference_most_bent_time(const Character& character, int animation) {
   const Animation& anim = character.animations[animation];
-  const double first = anim.start_time(), last = anim.end_time();
+  const double first = 0.0, last = anim.end_time();  // the clip is [0, last]
   std::vector<double> times;
   const int n = 64;
   for (int i = 0; i < n; ++i) times.push_back(first + (last - first) * double(i) / double(n - 1));

@@ -206,7 +206,7 @@ TEST(AnimationWorstErrors, EveryClipWithinThePoseBudget) {
 }
 
 TEST(WorstTime, EarliestMaximumWinsAndRefinementStaysInTheAnimation) {
-  // The bend peaks at the very end: refinement clamps to [start, end] and keeps the end.
+  // The bend peaks at the very end: refinement clamps to [0, end] and keeps the end.
   Character arm = make_builtin_character("arm", 12);
   arm.animations[0].channels = {keyed_rotation(kElbow, {0.5f, 1.5f}, {0.0, 90.0}, {0.0, 0.0, 1.0})};
   const PreparedCharacter prepared = prepare_character(arm);
@@ -230,6 +230,47 @@ TEST(WorstTime, EarliestMaximumWinsAndRefinementStaysInTheAnimation) {
   const WorstTime first =
       worst_error_time(held, 0, NormalMethod::kEq2, SkinningModel::kLinearBlend, {}, {5, 4, 2});
   EXPECT_EQ(first.time, 1.0);  // the coarse grid 0, 0.5, 1, 1.5, 2; refinements start at 0.5
+}
+
+TEST(WorstTime, AClipStartsAtZeroWhereItHoldsItsFirstKeys) {
+  // The elbow keyed 90 -> 0 degrees from 0.5 s to 1.5 s: on [0, 0.5] it holds 90 degrees (glTF
+  // clamps before the first key), the largest bend, and the search starts at 0, so the earliest
+  // of those equal times wins.
+  Character arm = make_builtin_character("arm", 12);
+  arm.animations[0].channels = {keyed_rotation(kElbow, {0.5f, 1.5f}, {90.0, 0.0}, {0.0, 0.0, 1.0})};
+  const PreparedCharacter prepared = prepare_character(arm);
+  const WorstTime worst =
+      worst_error_time(prepared, 0, NormalMethod::kEq2, SkinningModel::kLinearBlend, {}, {7, 4, 2});
+  EXPECT_EQ(worst.time, 0.0);
+  EXPECT_EQ(worst.poses, 7 + 2 * 4);
+  const double at_first_key = area_weighted_error_deg(
+      prepared, pose_at(prepared, 0, 0.5, kLinearBlendMethods), NormalMethod::kEq2);
+  EXPECT_GT(at_first_key, 1.0);  // a 90-degree bend: eq2 is well off
+  EXPECT_DOUBLE_EQ(worst.error_deg, at_first_key);
+}
+
+TEST(WorstTime, AOneKeyPerChannelClipIsAPoseAtEveryTime) {
+  Character arm = make_builtin_character("arm", 12);
+  // Keyed at 0 only: the clip is [0, 0], posed once at 0.
+  arm.animations[0].channels = {keyed_rotation(kElbow, {0.0f}, {60.0}, {0.0, 0.0, 1.0})};
+  const PreparedCharacter at_zero = prepare_character(arm);
+  const WorstTime zero =
+      worst_error_time(at_zero, 0, NormalMethod::kEq2, SkinningModel::kLinearBlend);
+  EXPECT_EQ(zero.time, 0.0);
+  EXPECT_EQ(zero.poses, 1);
+  const double bent_60 = area_weighted_error_deg(
+      at_zero, pose_at(at_zero, 0, 0.0, kLinearBlendMethods), NormalMethod::kEq2);
+  EXPECT_GT(bent_60, 0.5);
+  EXPECT_DOUBLE_EQ(zero.error_deg, bent_60);
+  // Keyed at 0.7 s only: the clip is [0, 0.7], the same pose at every time of it; the search
+  // runs (it cannot know the clip is a pose) and the earliest time, 0, wins the tie.
+  arm.animations[0].channels = {keyed_rotation(kElbow, {0.7f}, {60.0}, {0.0, 0.0, 1.0})};
+  const PreparedCharacter held = prepare_character(arm);
+  const WorstTime late =
+      worst_error_time(held, 0, NormalMethod::kEq2, SkinningModel::kLinearBlend, {}, {5, 4, 1});
+  EXPECT_EQ(late.time, 0.0);
+  EXPECT_EQ(late.poses, 5 + 4);
+  EXPECT_DOUBLE_EQ(late.error_deg, bent_60);
 }
 
 TEST(WorstTime, ABadAnimationOrSearchIsAnInputError) {
