@@ -45,9 +45,10 @@ void add_character_options(CLI::App& command, CharacterRequest& options, bool wi
                 throw CLI::ValidationError(e.what());
               }
             },
-            "seconds into the animation, or worst (default: the time of the largest "
-            "area-weighted error of the first approximation against exact, eq2 or rotation, "
-            "searched over the clip) or bent (the most bent pose)")
+            "seconds into the animation, 0 to its last key (glTF: each channel holds its first "
+            "key before it), or worst (default: the time of the largest area-weighted error of "
+            "the first approximation against exact, eq2 or rotation, searched over that range) "
+            "or bent (the most bent pose)")
         ->type_name("worst|bent|SECONDS");
   add_smooth_missing_normals_flag(command, options.smooth_missing_normals);
   add_model_load_options(command, options.allow_outside_uris, options.max_input_bytes);
