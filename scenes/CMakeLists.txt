@@ -6,6 +6,7 @@ add_library(skinray_scenes
   gltf_accessor.cpp
   gltf_animation.cpp
   gltf_document.cpp
+  gltf_draco.cpp
   gltf_files.cpp
   gltf_loader.cpp
   gltf_materials.cpp
@@ -22,6 +23,11 @@ find_library(STB_LIBRARY NAMES stb REQUIRED)
 # the shared CPU library is found directly (the limit surface needs Far only).
 find_library(OSD_CPU_LIBRARY NAMES osdCPU REQUIRED)
 find_path(OSD_INCLUDE_DIR opensubdiv/far/primvarRefiner.h REQUIRED)
+# Debian's libdraco-dev: its CMake config's shared target (KHR_draco_mesh_compression).
+# libdraco.so exports a tinygltf of its own (another version, another Model layout): it must
+# come after libtinygltf on the link line, so that tinygltf's symbols resolve to Debian's.
+find_package(draco CONFIG REQUIRED)
 target_link_libraries(skinray_scenes PUBLIC skinray_skinning
-  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY} ${OSD_CPU_LIBRARY})
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY} ${OSD_CPU_LIBRARY}
+  draco::draco)
 target_include_directories(skinray_scenes PRIVATE /usr/include/stb)

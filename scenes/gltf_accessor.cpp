@@ -147,7 +147,14 @@ AccessorReader::Data AccessorReader::read(int index, const std::string& what,
   // Sizes are checked before the allocation: a malformed count must be an error, not bad_alloc.
   Range range;
   std::size_t stride = element_size;
-  if (accessor.bufferView >= 0) {
+  std::size_t offset = accessor.byteOffset;
+  const auto decoded = decoded_ ? decoded_->find(index) : DecodedAccessors::const_iterator{};
+  const bool is_decoded = decoded_ && decoded != decoded_->end();
+  if (is_decoded) {
+    range = {decoded->second.data(), decoded->second.size(), 0};
+    offset = 0;
+    check_fits(range, offset, stride, accessor.count, element_size, name);
+  } else if (accessor.bufferView >= 0) {
     range = view_range(accessor.bufferView, name);
     stride = range.stride ? range.stride : element_size;
     if (stride < element_size)
@@ -155,11 +162,11 @@ AccessorReader::Data AccessorReader::read(int index, const std::string& what,
            std::to_string(element_size) + " bytes)");
     check_fits(range, accessor.byteOffset, stride, accessor.count, element_size, name);
   }
-  budget_.charge(accessor.count * element_size, accessor.bufferView >= 0, name);
+  if (!is_decoded) budget_.charge(accessor.count * element_size, accessor.bufferView >= 0, name);
   data.values.assign(accessor.count * components, 0.0);  // no bufferView: zeros (glTF)
-  if (accessor.bufferView >= 0) {
+  if (is_decoded || accessor.bufferView >= 0) {
     for (std::size_t e = 0; e < accessor.count; ++e)
-      decode(range.bytes + accessor.byteOffset + e * stride, accessor.componentType, components,
+      decode(range.bytes + offset + e * stride, accessor.componentType, components,
              accessor.normalized, &data.values[e * components]);
   }
   if (accessor.sparse.isSparse) apply_sparse(accessor, name, element_size, &data);

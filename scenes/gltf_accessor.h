@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,10 @@ class InputBudget {
   std::size_t decoded_ = 0, unbacked_ = 0;
 };
 
+// Accessors whose data a decoder produced (KHR_draco_mesh_compression), by accessor index: each
+// element tightly packed in the accessor's componentType and type.
+using DecodedAccessors = std::map<int, std::vector<unsigned char>>;
+
 // Reads glTF accessors into plain numbers, checking every byte range against the bufferView
 // and buffer sizes, and charging each read to the budget before decoding it.
 class AccessorReader {
@@ -80,6 +85,16 @@ class AccessorReader {
   };
   Range view_range(int view, const std::string& what) const;
 
+  // This reader, reading the accessors in `decoded` from there (their decoder charged the
+  // budget) instead of from their bufferViews; `decoded` must outlive it.
+  AccessorReader with_decoded(const DecodedAccessors* decoded) const {
+    AccessorReader reader = *this;
+    reader.decoded_ = decoded;
+    return reader;
+  }
+  InputBudget& budget() const { return budget_; }
+  const std::string& file() const { return file_; }
+
  private:
   [[noreturn]] void fail(const std::string& what) const;
   void check_fits(const Range& range, std::size_t offset, std::size_t stride, std::size_t count,
@@ -90,6 +105,7 @@ class AccessorReader {
   const tinygltf::Model& model_;
   std::string file_;
   InputBudget& budget_;
+  const DecodedAccessors* decoded_ = nullptr;
 };
 
 }  // namespace skinray::gltf

@@ -25,6 +25,7 @@ namespace {
 // Extensions whose content the loader handles in full.
 constexpr const char* kSupportedExtensions[] = {
     "KHR_mesh_quantization",  // any component type for attributes: the accessor reader handles it
+    "KHR_draco_mesh_compression",  // gltf_draco.h decodes the primitives
 };
 
 std::string join(const std::vector<std::string>& items, const char* separator = ", ") {

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "scenes/gltf_draco.h"
+
 namespace skinray::gltf {
 
 namespace {
@@ -16,8 +18,11 @@ int attribute(const tinygltf::Primitive& primitive, const char* name) {
 
 PrimitiveRead read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
                              int skin, const std::string& label, TangentGeneration tangents,
-                             AccessorReader& reader, Character* character, PrimitiveCounts* counts,
-                             Part* part) {
+                             AccessorReader& file_reader, Character* character,
+                             PrimitiveCounts* counts, Part* part) {
+  // KHR_draco_mesh_compression: what its data backs is decoded first, then read as plain data.
+  const DecodedAccessors draco = decode_draco_primitive(model, primitive, label, file_reader);
+  AccessorReader reader = file_reader.with_decoded(&draco);
   PrimitiveRead result;
   auto fail = [&](const std::string& what) { throw InputError(character->source + ": " + what); };
   auto warn = [&](const std::string& what) { character->notes.push_back("warning: " + what); };

@@ -14,4 +14,5 @@ skinray_add_test(scenes_tests LABEL scenes
     gltf_valid_files_test.cpp
     limit_surface_test.cpp
     gltf_tangents_test.cpp
+    gltf_draco_test.cpp
   LIBS skinray_scenes skinray_skinning nlohmann_json::nlohmann_json ${OSD_CPU_LIBRARY})

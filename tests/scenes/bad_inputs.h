@@ -176,6 +176,29 @@ inline std::vector<BadInput> bad_inputs() {
          file.doc["skins"][0].erase("inverseBindMatrices");
          file.write_gltf(path);
        }});
+  // The committed Draco variant of the built-in arm with its compressed stream cut short:
+  // the glb stays valid, the Draco data does not.
+  cases.push_back(
+      {"TruncatedDracoData", "draco.glb",
+       "mesh 0 'arm' primitive 0 KHR_draco_mesh_compression: bad Draco data", [](const auto& path) {
+         const std::filesystem::path arm =
+             std::filesystem::path(SKINRAY_SOURCE_DIR) / "tests/data/compressed/arm.draco.glb";
+         std::ifstream in(arm, std::ios::binary);
+         std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+         const uint32_t json_length =
+             bytes[12] | bytes[13] << 8 | bytes[14] << 16 | uint32_t(bytes[15]) << 24;
+         auto json = nlohmann::json::parse(bytes.begin() + 20, bytes.begin() + 20 + json_length);
+         GltfFile file;
+         file.doc = json;
+         file.doc.erase("buffers");
+         const std::size_t bin = 20 + json_length + 8;
+         file.bin.assign(bytes.begin() + bin, bytes.end());
+         const int view = json["meshes"][0]["primitives"][0]["extensions"]
+                              ["KHR_draco_mesh_compression"]["bufferView"];
+         auto& length = file.doc["bufferViews"][view]["byteLength"];
+         length = length.get<std::size_t>() / 2;
+         file.write_glb(path);
+       }});
   return cases;
 }
 

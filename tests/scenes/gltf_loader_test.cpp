@@ -348,9 +348,9 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
   const int offsets = file.add_data(std::vector<float>(12, 0.1f), test::kFloat, "VEC3");
   file.doc["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", offsets}}};
   file.doc["meshes"][0]["weights"] = {0.5};
-  file.doc["extensionsUsed"] = {"KHR_materials_variants", "KHR_draco_mesh_compression",
-                                "KHR_mesh_quantization"};
-  file.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  file.doc["extensionsUsed"] = {"KHR_materials_variants", "EXT_mesh_gpu_instancing",
+                                "KHR_mesh_quantization", "KHR_draco_mesh_compression"};
+  file.doc["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
   // A points primitive next to the triangles.
   file.doc["meshes"][1]["primitives"].push_back(file.doc["meshes"][1]["primitives"][0]);
   file.doc["meshes"][1]["primitives"][1]["mode"] = 0;
@@ -374,9 +374,10 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
       << all_notes(c);
   EXPECT_TRUE(has_note(c,
                        "warning: required extensions not supported, loading what is "
-                       "supported: KHR_draco_mesh_compression"))
+                       "supported: EXT_mesh_gpu_instancing"))
       << all_notes(c);
   EXPECT_FALSE(has_note(c, "KHR_mesh_quantization")) << all_notes(c);
+  EXPECT_FALSE(has_note(c, "KHR_draco_mesh_compression")) << all_notes(c);  // used by none here
   EXPECT_TRUE(has_note(c, "mesh 1 'tri' primitive 1: mode 0 (not triangles) ignored"))
       << all_notes(c);
   ASSERT_EQ(c.animations.size(), 1u);
