@@ -272,5 +272,36 @@ TEST(StaleTemporaries, ARunRemovesThoseOfDeadProcessesOfThisHostBeforeItWrites) 
   EXPECT_EQ(files_in(folder), (std::vector<std::string>{live, "x.png"}));
 }
 
+// A Draco-compressed primitive whose stream is damaged (every byte after its header inverted):
+// exit 2 naming the file and the primitive, no output, within 512 MB of address space.
+TEST(BadDracoData, IsExitTwoNamingTheFileAndThePrimitive) {
+  const fs::path folder = fresh_folder("bad_draco");
+  std::string bytes =
+      read_file(fs::path(SKINRAY_SOURCE_DIR) / "tests/data/compressed/arm.draco.glb");
+  const uint32_t json_length = uint8_t(bytes[12]) | uint8_t(bytes[13]) << 8 |
+                               uint8_t(bytes[14]) << 16 | uint32_t(uint8_t(bytes[15])) << 24;
+  const nlohmann::json json = nlohmann::json::parse(bytes.substr(20, json_length));
+  const int view =
+      json["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"];
+  const std::size_t offset =
+      20 + json_length + 8 + json["bufferViews"][view].value("byteOffset", 0);
+  const std::size_t length = json["bufferViews"][view]["byteLength"];
+  for (std::size_t i = 16; i < length; ++i) bytes[offset + i] = char(~bytes[offset + i]);
+  const fs::path model = folder / "damaged.glb";
+  write_text(model, bytes);
+  CliOptions options;
+  options.address_space_limit = std::size_t{512} << 20;
+  options.watch_folder = folder;
+  const CliRun run = run_skinray(
+      {"pose", model.string(), "--method", "exact", "-o", (folder / "posed.ply").string()},
+      options);
+  EXPECT_EQ(run.exit_code, 2) << run.all();
+  EXPECT_NE(run.err.find(model.string()), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("mesh 0 'arm' primitive 0 KHR_draco_mesh_compression: bad Draco data"),
+            std::string::npos)
+      << run.err;
+  EXPECT_EQ(run.new_files, std::vector<std::string>{}) << "no output";
+}
+
 }  // namespace
 }  // namespace skinray::test

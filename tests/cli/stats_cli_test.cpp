@@ -231,5 +231,33 @@ TEST(StatsCli, FlatShadedVerticesAreLeftOutAndCounted) {
   std::filesystem::remove(file);
 }
 
+// KHR_draco_mesh_compression: `stats --json` of the committed Draco variant of the built-in arm
+// (tests/data/compressed/) and of its original agree, at the most bent time of both: the same
+// vertices, each method's mean and RMS against exact within twice the posed normal's
+// quantization (10-bit octahedral normals, 12-bit weights: 0.67 degrees, see
+// tests/scenes/gltf_draco_test.cpp); the Draco one warns of nothing.
+TEST(StatsCli, DracoVariantOfTheArmHasTheOriginalsStatistics) {
+  const std::filesystem::path data =
+      std::filesystem::path(SKINRAY_SOURCE_DIR) / "tests/data/compressed";
+  std::array<nlohmann::json, 2> stats;
+  for (int i = 0; i < 2; ++i) {
+    const test::CliRun run = test::run_skinray(
+        {"stats", "--json", "--time", "1.0", (data / (i ? "arm.draco.glb" : "arm.gltf")).string()});
+    ASSERT_EQ(run.exit_code, 0) << run.all();
+    stats[i] = nlohmann::json::parse(run.out);
+  }
+  EXPECT_TRUE(stats[1]["warnings"].empty()) << stats[1]["warnings"];
+  EXPECT_EQ(stats[1]["vertices"], stats[0]["vertices"]);
+  EXPECT_EQ(stats[1]["time"], stats[0]["time"]);
+  const double tolerance_deg = 0.672;
+  for (const char* method : {"eq2", "eq3", "blended", "recomputed"})
+    for (const char* key : {"mean_deg", "rms_deg", "p95_deg"}) {
+      const double a = stats[0]["methods"][method]["vs_exact"][key];
+      const double b = stats[1]["methods"][method]["vs_exact"][key];
+      EXPECT_GT(a, 0.0) << method << " " << key;
+      EXPECT_NEAR(b, a, tolerance_deg) << method << " " << key;
+    }
+}
+
 }  // namespace
 }  // namespace skinray
