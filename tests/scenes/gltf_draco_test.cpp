@@ -421,6 +421,27 @@ TEST(GltfDraco, MorphTargetOfAnotherCountThanTheDecodedPointsIsRefused) {
       << run.message;
 }
 
+// The arm's Draco primitive: 37,536 bytes of decoded arrays (3,744 16-bit indices, 626 points
+// of 48 bytes), which the accessors declare too; decoding is charged again for libdraco's own
+// mesh and 32 bytes a corner: 194,880 bytes, refused under a 100,000-byte limit before libdraco
+// runs, although the declared accessors fit.
+TEST(GltfDraco, DecodingIsChargedToTheBudgetBeforeLibdracoRuns) {
+  GltfLoadOptions options;
+  options.max_input_bytes = 100000;
+  try {
+    load_gltf(kData / "arm.draco.glb", options);
+    FAIL() << "loaded under a 100,000-byte limit";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "mesh 0 'arm' primitive 0 KHR_draco_mesh_compression decoder brings the data "
+                  "read to"),
+              std::string::npos)
+        << e.what();
+  }
+  options.max_input_bytes = 300000;
+  EXPECT_EQ(load_gltf(kData / "arm.draco.glb", options).parts.size(), 1u);
+}
+
 }  // namespace
 }  // namespace draco_test
 }  // namespace skinray
