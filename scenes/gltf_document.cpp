@@ -232,10 +232,37 @@ int type_code(const std::string& type) {
 }
 
 // Sums what the accessors declare (each once) and hides bufferView-less indices from tinygltf.
+// The accessors a KHR_draco_mesh_compression primitive's data backs (its indices and the
+// attributes the extension names): without a bufferView, yet no zeros.
+std::vector<bool> draco_backed_accessors(json& doc, std::size_t accessor_count) {
+  std::vector<bool> backed(accessor_count, false);
+  auto mark = [&](const json* index) {
+    int a = -1;
+    if (as_index(index, &a) && a < static_cast<int>(accessor_count)) backed[a] = true;
+  };
+  json* meshes = array_member(doc, "meshes");
+  for (std::size_t m = 0; meshes && m < meshes->size(); ++m) {
+    json* primitives = array_member((*meshes)[m], "primitives");
+    for (std::size_t p = 0; primitives && p < primitives->size(); ++p) {
+      const json& primitive = (*primitives)[p];
+      const json* extensions = member(primitive, "extensions");
+      const json* draco = extensions ? member(*extensions, "KHR_draco_mesh_compression") : nullptr;
+      const json* names = draco ? member(*draco, "attributes") : nullptr;
+      const json* attributes = member(primitive, "attributes");
+      if (!names || !names->is_object() || !attributes) continue;
+      mark(member(primitive, "indices"));
+      for (const auto& name : names->items()) mark(member(*attributes, name.key().c_str()));
+    }
+  }
+  return backed;
+}
+
 void scan_accessors(json& doc, Document* out) {
   json* accessors = array_member(doc, "accessors");
   if (!accessors) return;
-  for (const json& accessor : *accessors) {
+  const std::vector<bool> draco_backed = draco_backed_accessors(doc, accessors->size());
+  for (std::size_t a = 0; a < accessors->size(); ++a) {
+    const json& accessor = (*accessors)[a];
     std::size_t count = 0;
     int component_type = 0;
     if (!as_size(member(accessor, "count"), &count) ||
@@ -244,7 +271,7 @@ void scan_accessors(json& doc, Document* out) {
     const std::size_t bytes =
         accessor_bytes(count, component_type, type_code(string_member(accessor, "type")));
     out->decoded_bytes = saturating_add(out->decoded_bytes, bytes);
-    if (!member(accessor, "bufferView"))
+    if (!member(accessor, "bufferView") && !draco_backed[a])
       out->unbacked_bytes = saturating_add(out->unbacked_bytes, bytes);
   }
   json* meshes = array_member(doc, "meshes");

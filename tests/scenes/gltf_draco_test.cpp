@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scenes/gltf_document.h"
 #include "scenes/gltf_loader.h"
 #include "skinning/angle_error.h"
 #include "skinning/posing.h"
@@ -440,6 +441,18 @@ TEST(GltfDraco, DecodingIsChargedToTheBudgetBeforeLibdracoRuns) {
   }
   options.max_input_bytes = 300000;
   EXPECT_EQ(load_gltf(kData / "arm.draco.glb", options).parts.size(), 1u);
+}
+
+// The accessors a Draco primitive's data backs have no bufferView but are not zeros: the
+// budget's rule for zeros (64 times the file plus 1 MB) leaves them out.
+TEST(GltfDraco, DracoBackedAccessorsAreNotCountedAsZeros) {
+  std::ifstream in(kData / "arm.draco.glb", std::ios::binary);
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+  const gltf::Document document =
+      gltf::read_document(bytes, gltf::UriResolver(kData / "arm.draco.glb", false), 1 << 30);
+  EXPECT_EQ(document.unbacked_bytes, 0u);
+  // Indices (3,744 of 16 bits) and 626 points of JOINTS_0, NORMAL, POSITION and WEIGHTS_0.
+  EXPECT_GE(document.decoded_bytes, 3744u * 2 + 626u * (8 + 12 + 12 + 16));
 }
 
 }  // namespace
