@@ -416,7 +416,7 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
   file.doc["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", offsets}}};
   file.doc["meshes"][0]["weights"] = {0.5};
   file.doc["extensionsUsed"] = {"KHR_materials_variants", "KHR_materials_pbrSpecularGlossiness",
-                                "KHR_mesh_quantization"};
+                                "KHR_mesh_quantization", "KHR_draco_mesh_compression"};
   file.doc["extensionsRequired"] = {"KHR_materials_pbrSpecularGlossiness"};
   // A points primitive next to the triangles.
   file.doc["meshes"][1]["primitives"].push_back(file.doc["meshes"][1]["primitives"][0]);
@@ -444,13 +444,14 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
                        "warning: required extensions not supported, shading falls back to the "
                        "core material: KHR_materials_pbrSpecularGlossiness"))
       << all_notes(c);
-  ASSERT_EQ(c.extensions.size(), 3u);
+  ASSERT_EQ(c.extensions.size(), 4u);
   EXPECT_EQ(c.extensions[1].name, "KHR_materials_pbrSpecularGlossiness");
   EXPECT_TRUE(c.extensions[1].required);
   EXPECT_FALSE(c.extensions[1].supported);
   EXPECT_TRUE(c.extensions[2].supported);  // KHR_mesh_quantization
   EXPECT_FALSE(c.extensions[2].required);
   EXPECT_FALSE(has_note(c, "KHR_mesh_quantization")) << all_notes(c);
+  EXPECT_FALSE(has_note(c, "KHR_draco_mesh_compression")) << all_notes(c);  // used by none here
   EXPECT_TRUE(has_note(c, "mesh 1 'tri' primitive 1: mode 0 (not triangles) ignored"))
       << all_notes(c);
   ASSERT_EQ(c.animations.size(), 1u);
