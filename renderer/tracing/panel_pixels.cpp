@@ -95,14 +95,10 @@ ToneCurve shaded_tone_curve(std::span<const PartShading> parts, std::span<const 
     }
     // The largest ks' over the part: the smoothest exponent's, unmixed (metallic 0) or fully
     // tinted (metallic 1, by a colour up to color_max).
-    const PhongSurface surface = part_surface({.color = part.color,
-                                               .gltf = part.gltf,
-                                               .kd = part.kd,
-                                               .ks = part.ks,
-                                               .s = part.s,
-                                               .metallic = 0.0f,
-                                               .roughness = roughness},
-                                              part.color, glm::vec2(0.0f));
+    PartShading smoothest = part;
+    smoothest.metallic = 0.0f, smoothest.roughness = roughness;
+    smoothest.metallic_roughness = nullptr;
+    const PhongSurface surface = part_surface(smoothest, part.color, glm::vec2(0.0f));
     const float specular_max = surface.specular.x * std::max(1.0f, color_max);
     brightest = std::max(brightest, brightest_phong_radiance(lights, shading.ambient, color_max,
                                                              part.kd, specular_max));
