@@ -9,6 +9,7 @@ add_library(skinray_scenes
   gltf_files.cpp
   gltf_loader.cpp
   gltf_materials.cpp
+  gltf_meshopt.cpp
   gltf_primitive.cpp
   lights.cpp
   limit_surface.cpp
@@ -20,8 +21,10 @@ add_library(skinray_scenes
 find_library(STB_LIBRARY NAMES stb REQUIRED)
 # Debian's OpenSubdiv CMake config names static libraries that the package does not ship, so
 # the shared CPU library is found directly (the limit surface needs Far only).
+# EXT_meshopt_compression (gltf_meshopt.cpp): Debian's libmeshoptimizer-dev 0.18.
+find_package(meshoptimizer CONFIG REQUIRED)
 find_library(OSD_CPU_LIBRARY NAMES osdCPU REQUIRED)
 find_path(OSD_INCLUDE_DIR opensubdiv/far/primvarRefiner.h REQUIRED)
 target_link_libraries(skinray_scenes PUBLIC skinray_skinning
-  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ${STB_LIBRARY} ${OSD_CPU_LIBRARY})
+  PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer ${STB_LIBRARY} ${OSD_CPU_LIBRARY})
 target_include_directories(skinray_scenes PRIVATE /usr/include/stb)

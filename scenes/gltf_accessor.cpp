@@ -172,6 +172,9 @@ AccessorReader::Range AccessorReader::view_range(int view_index, const std::stri
   if (view_index < 0 || view_index >= static_cast<int>(model_.bufferViews.size()))
     fail(name + ": bufferView " + std::to_string(view_index) + " does not exist");
   const tinygltf::BufferView& view = model_.bufferViews[view_index];
+  if (decoded_views_)
+    if (const auto it = decoded_views_->find(view_index); it != decoded_views_->end())
+      return {it->second.data(), it->second.size(), view.byteStride};
   if (view.buffer < 0 || view.buffer >= static_cast<int>(model_.buffers.size()))
     fail(name + ": bufferView " + std::to_string(view_index) + " names buffer " +
          std::to_string(view.buffer) + ", which does not exist");

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -54,8 +55,11 @@ class InputBudget {
 // and buffer sizes, and charging each read to the budget before decoding it.
 class AccessorReader {
  public:
-  AccessorReader(const tinygltf::Model& model, std::string file, InputBudget& budget)
-      : model_(model), file_(std::move(file)), budget_(budget) {}
+  // `decoded_views`: the bytes of compressed bufferViews by index (gltf_meshopt.h), read in
+  // place of their buffers'.
+  AccessorReader(const tinygltf::Model& model, std::string file, InputBudget& budget,
+                 const std::map<int, std::vector<uint8_t>>* decoded_views = nullptr)
+      : model_(model), file_(std::move(file)), budget_(budget), decoded_views_(decoded_views) {}
 
   struct Data {
     std::size_t count = 0;
@@ -90,6 +94,7 @@ class AccessorReader {
   const tinygltf::Model& model_;
   std::string file_;
   InputBudget& budget_;
+  const std::map<int, std::vector<uint8_t>>* decoded_views_;
 };
 
 }  // namespace skinray::gltf

@@ -159,7 +159,8 @@ void check_sparse_integers(const std::string& file, const json& sparse, const st
 
 // Refuses, before tinygltf narrows them, integers that an int cannot hold in the properties it
 // reads as int (read_as_int), everywhere but inside "extras" (the file's own data). `ints`: the
-// object's members are all such properties (attributes, morph targets).
+// object's members are all such properties (attributes, morph targets, and an
+// EXT_meshopt_compression object, whose counts and lengths tinygltf keeps as an int Value).
 void check_narrowed_integers(const std::string& file, const json& object, const std::string& path,
                              bool ints) {
   for (const auto& [key, value] : object.items()) {
@@ -168,7 +169,9 @@ void check_narrowed_integers(const std::string& file, const json& object, const 
     const bool narrowed = ints || read_as_int(key);
     if (value.is_number_integer() && narrowed) check_int(file, value, at);
     if (key == "sparse" && value.is_object()) check_sparse_integers(file, value, at);
-    if (value.is_object()) check_narrowed_integers(file, value, at, key == "attributes");
+    if (value.is_object())
+      check_narrowed_integers(file, value, at,
+                              key == "attributes" || key == "EXT_meshopt_compression");
     if (!value.is_array()) continue;
     for (std::size_t i = 0; i < value.size(); ++i) {
       const json& element = value[i];

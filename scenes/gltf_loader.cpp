@@ -15,6 +15,7 @@
 #include "scenes/gltf_document.h"
 #include "scenes/gltf_files.h"
 #include "scenes/gltf_materials.h"
+#include "scenes/gltf_meshopt.h"
 #include "scenes/gltf_primitive.h"
 #include "skinning/base/printable.h"
 
@@ -25,6 +26,7 @@ namespace {
 // Extensions whose content the loader handles in full.
 constexpr const char* kSupportedExtensions[] = {
     "KHR_mesh_quantization",  // any component type for attributes: the accessor reader handles it
+    gltf::kMeshoptExtension,  // compressed bufferViews, decoded before anything reads them
 };
 
 std::string join(const std::vector<std::string>& items, const char* separator = ", ") {
@@ -56,13 +58,13 @@ class CharacterBuilder {
  public:
   CharacterBuilder(const tinygltf::Model& model, const std::filesystem::path& path,
                    const GltfLoadOptions& options, const std::vector<gltf::ImageSource>& images,
-                   gltf::InputBudget& budget)
+                   gltf::InputBudget& budget, const gltf::DecodedViews& decoded_views)
       : model_(model),
         file_(path.string()),
         options_(options),
         images_(images),
         budget_(budget),
-        reader_(model, file_, budget) {
+        reader_(model, file_, budget, &decoded_views) {
     character_.name = path.stem().string();
     character_.source = file_;
   }
@@ -398,7 +400,8 @@ Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& op
   gltf::restore(document, &model);
   make_names_printable(model);
   gltf::InputBudget budget(file, options.max_input_bytes, document.backing_bytes);
-  CharacterBuilder builder(model, path, options, document.images, budget);
+  const gltf::DecodedViews decoded_views = gltf::decode_meshopt_views(model, file, budget);
+  CharacterBuilder builder(model, path, options, document.images, budget, decoded_views);
   Character character = builder.build();
   for (const std::string& line : split_lines(warn)) character.notes.push_back("warning: " + line);
   // Notes quote the file (names, extension names, tinygltf's words): printable, once, here.

@@ -1,6 +1,7 @@
 # Tests of scenes/ (label `scenes`), also built and run under ASan/UBSan by .ci/run. The
 # commands that load files (info, pose) are tested end to end in tests/cli/.
 find_package(nlohmann_json REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)  # the encoder makes the meshopt test files
 
 skinray_add_test(scenes_tests LABEL scenes
   SOURCES
@@ -14,4 +15,12 @@ skinray_add_test(scenes_tests LABEL scenes
     gltf_valid_files_test.cpp
     limit_surface_test.cpp
     gltf_tangents_test.cpp
-  LIBS skinray_scenes skinray_skinning nlohmann_json::nlohmann_json ${OSD_CPU_LIBRARY})
+    gltf_meshopt_test.cpp
+  LIBS skinray_scenes skinray_skinning nlohmann_json::nlohmann_json ${OSD_CPU_LIBRARY}
+    meshoptimizer::meshoptimizer)
+
+# Test-only: a built-in character as a plain glTF, the input of
+# tests/data/compressed/regenerate_meshopt.sh.
+add_executable(skinray_write_builtin_gltf write_builtin_gltf.cpp)
+target_link_libraries(skinray_write_builtin_gltf PRIVATE skinray_scenes skinray_skinning
+  nlohmann_json::nlohmann_json)
