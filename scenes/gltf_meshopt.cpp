@@ -102,7 +102,7 @@ class ViewDecoder {
            " stream");
     if (vertex && version > 0)
       fail("vertex codec version " + std::to_string(version) +
-           " needs meshoptimizer 0.23 or newer (this build has 0.18, which decodes version 0)");
+           " needs a newer meshoptimizer than this build's 0.18, which decodes version 0 only");
     if (!vertex && version > 1)
       fail("index codec version " + std::to_string(version) +
            " is newer than meshoptimizer 0.18 decodes (versions 0 and 1)");

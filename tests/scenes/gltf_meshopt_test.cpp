@@ -88,9 +88,11 @@ TEST_P(MeshoptBuiltinVariant, PosesAsTheBuiltinWithinQuantizationError) {
   RecordProperty("posed_error", std::to_string(f.posed_error));
   std::printf(
       "%s: rest %.3g (step %.3g), weights %.3g (step %.3g), posed %.3g (tolerance "
-      "%.3g), normals %.3g rad (tolerance %.3g)\n",
+      "up to %.3g, worst ratio %.3g), normals %.3g rad (tolerance %.3g)\n",
       v.file.c_str(), f.position_error, f.position_step, f.weight_error, f.weight_step,
-      f.posed_error, f.posed_tolerance, f.normal_error, f.normal_tolerance);
+      f.posed_error, f.posed_tolerance, f.posed_ratio, f.normal_error, f.normal_tolerance);
+  const double mean = test::expect_stats_agree(original, variant, 0, *original.showcase_time);
+  std::printf("%s: stats means within %.3g degrees\n", v.file.c_str(), mean);
 }
 
 INSTANTIATE_TEST_SUITE_P(Committed, MeshoptBuiltinVariant,
@@ -131,9 +133,11 @@ TEST(MeshoptShared, CesiumManThroughGltfpackPosesAsTheOriginal) {
   const test::VariantFigures f = test::expect_variant_poses_as_original(original, variant, 0, time);
   std::printf(
       "CesiumMan: rest %.3g (step %.3g), weights %.3g (step %.3g), posed %.3g "
-      "(tolerance %.3g), normals %.3g rad (tolerance %.3g)\n",
+      "(tolerance up to %.3g, worst ratio %.3g), normals %.3g rad (tolerance %.3g)\n",
       f.position_error, f.position_step, f.weight_error, f.weight_step, f.posed_error,
-      f.posed_tolerance, f.normal_error, f.normal_tolerance);
+      f.posed_tolerance, f.posed_ratio, f.normal_error, f.normal_tolerance);
+  std::printf("CesiumMan: stats means within %.3g degrees\n",
+              test::expect_stats_agree(original, variant, 0, time));
 }
 
 }  // namespace

@@ -56,7 +56,8 @@ inline std::vector<BadInput> meshopt_bad_inputs() {
       [](MeshoptFile& file) { file.stream(kMeshoptIndexView)[0] ^= 0xFF; }));
   // A newer encoder's stream (the version is the header's low nibble) is refused by name.
   cases.push_back(meshopt_case(
-      "MeshoptVertexCodecVersion1", position + "vertex codec version 1 needs meshoptimizer 0.23",
+      "MeshoptVertexCodecVersion1",
+      position + "vertex codec version 1 needs a newer meshoptimizer than this build's 0.18",
       [](MeshoptFile& file) { file.stream(kMeshoptPositionView)[0] = 0xA1; }));
   cases.push_back(
       meshopt_case("MeshoptIndexCodecVersion2", indices + "index codec version 2",
