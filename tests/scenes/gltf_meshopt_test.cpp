@@ -113,7 +113,13 @@ std::filesystem::path gltfpack() {
   return std::filesystem::path(SKINRAY_BINARY_DIR) / "npm-tools/node_modules/.bin/gltfpack";
 }
 
-TEST(MeshoptShared, CesiumManThroughGltfpackPosesAsTheOriginal) {
+// gltfpack's options: -cc (every filter: OCTAHEDRAL normals, QUATERNION rotations, EXPONENTIAL
+// translations and scales) and -cf (a fallback buffer with the uncompressed data, in its own
+// .fallback.bin: read, but the compressed streams are decoded).
+class MeshoptShared : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MeshoptShared, CesiumManThroughGltfpackPosesAsTheOriginal) {
+  const std::string option = GetParam();
   const std::filesystem::path original_file = kSharedModels / "CesiumMan.glb";
   if (!std::filesystem::exists(original_file))
     GTEST_SKIP() << original_file << " is absent; the shared-model meshopt test is skipped";
@@ -122,23 +128,28 @@ TEST(MeshoptShared, CesiumManThroughGltfpackPosesAsTheOriginal) {
                  << " (.ci/run installs it; or set SKINRAY_GLTFPACK); test skipped";
   // Into the build folder: the shared models are not copied into the repository.
   const std::filesystem::path out =
-      std::filesystem::path(SKINRAY_BINARY_DIR) / "meshopt_variants/meshopt_CesiumMan.glb";
+      std::filesystem::path(SKINRAY_BINARY_DIR) /
+      ("meshopt_variants/meshopt_CesiumMan_" + option.substr(1) + ".glb");
   std::filesystem::create_directories(out.parent_path());
-  const std::string command = gltfpack().string() + " -cc -af 0 -kn -i '" + original_file.string() +
-                              "' -o '" + out.string() + "' > '" + out.string() + ".log' 2>&1";
+  const std::string command = gltfpack().string() + " " + option + " -af 0 -kn -i '" +
+                              original_file.string() + "' -o '" + out.string() + "' > '" +
+                              out.string() + ".log' 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const Character original = load_gltf(original_file);
   const Character variant = load_gltf(out);
   const double time = 0.6 * original.animations.at(0).end_time();
   const test::VariantFigures f = test::expect_variant_poses_as_original(original, variant, 0, time);
   std::printf(
-      "CesiumMan: rest %.3g (step %.3g), weights %.3g (step %.3g), posed %.3g "
+      "CesiumMan %s: rest %.3g (step %.3g), weights %.3g (step %.3g), posed %.3g "
       "(tolerance up to %.3g, worst ratio %.3g), normals %.3g rad (tolerance %.3g)\n",
-      f.position_error, f.position_step, f.weight_error, f.weight_step, f.posed_error,
-      f.posed_tolerance, f.posed_ratio, f.normal_error, f.normal_tolerance);
-  std::printf("CesiumMan: stats means within %.3g degrees\n",
+      option.c_str(), f.position_error, f.position_step, f.weight_error, f.weight_step,
+      f.posed_error, f.posed_tolerance, f.posed_ratio, f.normal_error, f.normal_tolerance);
+  std::printf("CesiumMan %s: stats means within %.3g degrees\n", option.c_str(),
               test::expect_stats_agree(original, variant, 0, time));
 }
+
+INSTANTIATE_TEST_SUITE_P(Gltfpack, MeshoptShared, ::testing::Values("-cc", "-cf"),
+                         [](const auto& info) { return info.param.substr(1); });
 
 }  // namespace
 }  // namespace skinray
