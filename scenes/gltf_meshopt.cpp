@@ -168,6 +168,12 @@ DecodedViews decode_meshopt_views(const tinygltf::Model& model, const std::strin
                                   InputBudget& budget) {
   DecodedViews decoded;
   for (std::size_t v = 0; v < model.bufferViews.size(); ++v) {
+    // Its Khronos successor (gltfpack -cz) writes vertex codec version 1 streams: refused by name
+    // rather than as a view whose fallback buffer has no data.
+    if (model.bufferViews[v].extensions.count("KHR_meshopt_compression"))
+      throw InputError(file + ": bufferView " + std::to_string(v) +
+                       ": KHR_meshopt_compression is not supported (this build's meshoptimizer "
+                       "0.18 decodes EXT_meshopt_compression with vertex codec version 0)");
     const auto it = model.bufferViews[v].extensions.find(kMeshoptExtension);
     if (it == model.bufferViews[v].extensions.end()) continue;
     const ViewDecoder decoder(model, file, static_cast<int>(v));

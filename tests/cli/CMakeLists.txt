@@ -29,3 +29,11 @@ add_test(NAME install_and_deb
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
     ${CMAKE_CURRENT_BINARY_DIR}/install_test)
 set_tests_properties(install_and_deb PROPERTIES LABELS cli TIMEOUT 600)
+
+# EXT_meshopt_compression end to end (the corrupt files come from meshoptimizer's encoder).
+find_package(meshoptimizer CONFIG REQUIRED)
+skinray_add_test(meshopt_cli_tests LABEL cli
+  SOURCES meshopt_cli_test.cpp
+  LIBS skinray_cli_runner skinray_scenes skinray_skinning nlohmann_json::nlohmann_json
+    meshoptimizer::meshoptimizer)
+add_dependencies(meshopt_cli_tests skinray)

@@ -59,6 +59,13 @@ inline std::vector<BadInput> meshopt_bad_inputs() {
       "MeshoptVertexCodecVersion1",
       position + "vertex codec version 1 needs a newer meshoptimizer than this build's 0.18",
       [](MeshoptFile& file) { file.stream(kMeshoptPositionView)[0] = 0xA1; }));
+  cases.push_back(meshopt_case(
+      "MeshoptKhrExtension", "bufferView 0: KHR_meshopt_compression is not supported",
+      [](MeshoptFile& file) {
+        nlohmann::json& extensions = file.doc["bufferViews"][kMeshoptPositionView]["extensions"];
+        extensions["KHR_meshopt_compression"] = extensions["EXT_meshopt_compression"];
+        extensions.erase("EXT_meshopt_compression");
+      }));
   cases.push_back(
       meshopt_case("MeshoptIndexCodecVersion2", indices + "index codec version 2",
                    [](MeshoptFile& file) { file.stream(kMeshoptIndexView)[0] = 0xE2; }));
