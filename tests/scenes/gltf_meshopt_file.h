@@ -54,9 +54,11 @@ struct MeshoptFile {
 };
 
 // Compresses the views of `file` read by one tightly packed accessor at offset 0: ATTRIBUTES
-// where the element size is a multiple of 4, TRIANGLES for 16- and 32-bit triangle indices;
-// other views (the rigid triangle's 8-bit indices) stay uncompressed in the fallback buffer.
-inline MeshoptFile compress_with_meshopt(const GltfFile& file) {
+// where the element size is a multiple of 4, `index_mode` (TRIANGLES, or INDICES: the index
+// sequence codec) for 16-bit indices; other views (the rigid triangle's 8-bit indices) stay
+// uncompressed in the fallback buffer.
+inline MeshoptFile compress_with_meshopt(const GltfFile& file,
+                                         const std::string& index_mode = "TRIANGLES") {
   MeshoptFile out;
   out.doc = file.doc;
   std::vector<uint8_t> fallback = file.bin;
@@ -92,15 +94,22 @@ inline MeshoptFile compress_with_meshopt(const GltfFile& file) {
       stream.resize(
           meshopt_encodeVertexBuffer(stream.data(), stream.size(), bytes, count, element));
     } else if (type == "SCALAR" && element == 2 && count % 3 == 0) {
-      mode = "TRIANGLES";
+      mode = index_mode;
       std::vector<uint32_t> indices(count);
       for (std::size_t i = 0; i < count; ++i) {
         uint16_t index;
         std::memcpy(&index, bytes + 2 * i, 2);
         indices[i] = index;
       }
-      stream.resize(meshopt_encodeIndexBufferBound(count, count));
-      stream.resize(meshopt_encodeIndexBuffer(stream.data(), stream.size(), indices.data(), count));
+      if (mode == "TRIANGLES") {
+        stream.resize(meshopt_encodeIndexBufferBound(count, count));
+        stream.resize(
+            meshopt_encodeIndexBuffer(stream.data(), stream.size(), indices.data(), count));
+      } else {
+        stream.resize(meshopt_encodeIndexSequenceBound(count, count));
+        stream.resize(
+            meshopt_encodeIndexSequence(stream.data(), stream.size(), indices.data(), count));
+      }
     } else {
       continue;
     }

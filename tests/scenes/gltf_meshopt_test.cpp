@@ -20,10 +20,15 @@ const std::filesystem::path kCompressedData =
     std::filesystem::path(SKINRAY_SOURCE_DIR) / "tests/data/compressed";
 const std::filesystem::path kSharedModels = SKINRAY_SHARED_MODELS;
 
-TEST(Meshopt, TwoBoneModelDecodesToTheUncompressedModelExactly) {
+// The quad's indices as TRIANGLES (the index codec) and as INDICES (the index sequence codec).
+class MeshoptIndexMode : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MeshoptIndexMode, TwoBoneModelDecodesToTheUncompressedModelExactly) {
   test::TempDir dir;
   test::make_two_bone_model().write_gltf(dir / "plain.gltf");
-  test::MeshoptFile compressed = test::meshopt_two_bone_model();
+  test::MeshoptFile compressed =
+      test::compress_with_meshopt(test::make_two_bone_model(), GetParam());
+  EXPECT_EQ(compressed.extension(test::kMeshoptIndexView)["mode"], GetParam());
   // POSITION, JOINTS_0, WEIGHTS_0, the quad's indices (TRIANGLES), the rigid triangle's
   // positions and normals, the inverse bind matrices; the 8-bit indices stay uncompressed.
   EXPECT_EQ(compressed.compressed_views, (std::vector<int>{0, 1, 2, 3, 4, 5, 7}));
@@ -43,6 +48,9 @@ TEST(Meshopt, TwoBoneModelDecodesToTheUncompressedModelExactly) {
   for (const std::string& note : decoded.notes)
     EXPECT_EQ(note.find("EXT_meshopt_compression"), note.npos) << note;  // supported: no note
 }
+
+INSTANTIATE_TEST_SUITE_P(Modes, MeshoptIndexMode, ::testing::Values("TRIANGLES", "INDICES"),
+                         [](const auto& info) { return info.param; });
 
 class MeshoptBadInput : public ::testing::TestWithParam<test::BadInput> {};
 
