@@ -59,8 +59,11 @@ using DecodedAccessors = std::map<int, std::vector<unsigned char>>;
 // and buffer sizes, and charging each read to the budget before decoding it.
 class AccessorReader {
  public:
-  AccessorReader(const tinygltf::Model& model, std::string file, InputBudget& budget)
-      : model_(model), file_(std::move(file)), budget_(budget) {}
+  // `decoded_views`: the bytes of compressed bufferViews by index (gltf_meshopt.h), read in
+  // place of their buffers'.
+  AccessorReader(const tinygltf::Model& model, std::string file, InputBudget& budget,
+                 const std::map<int, std::vector<uint8_t>>* decoded_views = nullptr)
+      : model_(model), file_(std::move(file)), budget_(budget), decoded_views_(decoded_views) {}
 
   struct Data {
     std::size_t count = 0;
@@ -106,6 +109,7 @@ class AccessorReader {
   std::string file_;
   InputBudget& budget_;
   const DecodedAccessors* decoded_ = nullptr;
+  const std::map<int, std::vector<uint8_t>>* decoded_views_;
 };
 
 }  // namespace skinray::gltf
