@@ -88,10 +88,10 @@ ToneCurve shaded_tone_curve(std::span<const PartShading> parts, std::span<const 
       // reads it: bilinear weights only mix texels.
       const Texture& t = *part.metallic_roughness;
       const std::size_t g = t.channels >= 3 ? 1 : 0;
-      uint8_t smoothest = 255;
+      uint8_t least = 255;
       for (std::size_t i = g; i < t.pixels.size(); i += std::size_t(t.channels))
-        smoothest = std::min(smoothest, t.pixels[i]);
-      roughness *= float(smoothest) / 255.0f;
+        least = std::min(least, t.pixels[i]);
+      roughness *= float(least) / 255.0f;
     }
     // The largest ks' over the part: the smoothest exponent's, unmixed (metallic 0) or fully
     // tinted (metallic 1, by a colour up to color_max).

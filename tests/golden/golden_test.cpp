@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -16,6 +17,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include "renderer/check_run.h"
 #include "renderer/check_spec.h"
@@ -167,6 +169,33 @@ TEST(NormalMappedGolden, CesiumManWithAGeneratedNormalMapMatches) {
   write_normal_mapped_model(models / "CesiumMan.glb", folder, "CesiumManBumps");
   expect_matches_goldens(read_check_spec(kGoldenDir / "shared_normal_mapped.json", folder),
                          "CesiumManBumps");
+}
+
+// --- A compressed shared character ------------------------------------------------------
+
+// CesiumMan through the pinned gltfpack (-cc: EXT_meshopt_compression with every filter and
+// KHR_mesh_quantization), made into the build folder at test time (shared_compressed.json):
+// decoding, dequantizing and posing as rendered. Skipped, saying so, without the shared models
+// or gltfpack (.ci/run installs it into the build folder's npmtools/; or SKINRAY_GLTFPACK).
+TEST(CompressedGolden, CesiumManThroughGltfpackMatches) {
+  const fs::path models(SKINRAY_SHARED_MODELS);
+  if (!fs::is_regular_file(models / "CesiumMan.glb"))
+    GTEST_SKIP() << models / "CesiumMan.glb"
+                 << " not found (SKINRAY_SHARED_MODELS): the compressed golden is skipped";
+  const char* set = std::getenv("SKINRAY_GLTFPACK");
+  const fs::path gltfpack =
+      set ? fs::path(set) : fs::path(SKINRAY_BINARY_DIR) / "npmtools/node_modules/.bin/gltfpack";
+  if (::access(gltfpack.c_str(), X_OK) != 0)
+    GTEST_SKIP() << "gltfpack is not at " << gltfpack << ": the compressed golden is skipped";
+  const fs::path folder = kOutputDir / "compressed";
+  fs::create_directories(folder);
+  const std::string command = gltfpack.string() + " -cc -af 0 -kn -i '" +
+                              (models / "CesiumMan.glb").string() + "' -o '" +
+                              (folder / "CesiumManMeshopt.glb").string() + "' > '" +
+                              (folder / "gltfpack.log").string() + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  expect_matches_goldens(read_check_spec(kGoldenDir / "shared_compressed.json", folder),
+                         "CesiumManMeshopt", 2);
 }
 
 // --- KHR_texture_transform ----------------------------------------------------------------

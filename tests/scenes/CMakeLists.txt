@@ -21,8 +21,3 @@ skinray_add_test(scenes_tests LABEL scenes
   LIBS skinray_scenes skinray_skinning nlohmann_json::nlohmann_json ${OSD_CPU_LIBRARY}
     meshoptimizer::meshoptimizer)
 
-# Test-only: a built-in character as a plain glTF, the input of
-# tests/data/compressed/regenerate_meshopt.sh.
-add_executable(skinray_write_builtin_gltf write_builtin_gltf.cpp)
-target_link_libraries(skinray_write_builtin_gltf PRIVATE skinray_scenes skinray_skinning
-  nlohmann_json::nlohmann_json)

@@ -158,12 +158,11 @@ PoseDifference pose_difference(const Character& original, const Character& decod
                                                NormalMethod::kEq3, NormalMethod::kBlended,
                                                NormalMethod::kRecomputed};
   const int animation = original.animations.empty() ? -1 : 0;
-  const double start = animation < 0 ? 0 : original.animations[0].start_time();
-  const double end = animation < 0 ? 0 : original.animations[0].end_time();
+  const double end = animation < 0 ? 0 : original.animations[0].end_time();  // from 0
   const int blended = method_index(NormalMethod::kBlended);
   PoseDifference worst;
   for (double f : fractions) {
-    const double time = start + f * (end - start);
+    const double time = f * end;
     const PosedCharacter a =
         pose_character(prepared_a, sample_frame_pose(original, animation, time), methods);
     const PosedCharacter b =

@@ -118,7 +118,7 @@ INSTANTIATE_TEST_SUITE_P(Committed, MeshoptBuiltinVariant,
 // gltfpack from the environment (SKINRAY_GLTFPACK) or where .ci/run installs it.
 std::filesystem::path gltfpack() {
   if (const char* set = std::getenv("SKINRAY_GLTFPACK")) return set;
-  return std::filesystem::path(SKINRAY_BINARY_DIR) / "npm-tools/node_modules/.bin/gltfpack";
+  return std::filesystem::path(SKINRAY_BINARY_DIR) / "npmtools/node_modules/.bin/gltfpack";
 }
 
 // gltfpack's options: -cc (every filter: OCTAHEDRAL normals, QUATERNION rotations, EXPONENTIAL

@@ -2,7 +2,7 @@
 # Regenerates the meshopt_*.glb variants of built-in characters (EXT_meshopt_compression with
 # KHR_mesh_quantization, vertex codec version 0: what Debian's meshoptimizer 0.18 decodes),
 # read by tests/scenes/gltf_meshopt_test.cpp. Usage, from the repository root, with a build
-# folder that has the test-only tool skinray_write_builtin_gltf (ninja skinray_write_builtin_gltf):
+# configured build folder (its test-only tool builtin_gltf, as regenerate.sh uses it, is built):
 #   bash tests/data/compressed/regenerate_meshopt.sh BUILD_DIR
 # The npm tools are installed, pinned, into a scratch folder outside the repository.
 set -euo pipefail
@@ -11,10 +11,11 @@ here=$(cd "$(dirname "$0")" && pwd)
 tools=${MESHOPT_NPM_TOOLS:-/tmp/skinray-meshopt-npm}
 mkdir -p "$tools"
 (cd "$tools" && npm install --no-audit --no-fund gltfpack@1.3.0 @gltf-transform/cli@4.5.1 >/dev/null)
+cmake --build "$build" --target builtin_gltf
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 for name in arm arms; do
-  "$build/tests/scenes/skinray_write_builtin_gltf" "$name" 16 "$scratch/$name.gltf"
+  "$build/tests/data/compressed/builtin_gltf" "$name" 16 "$scratch/$name.gltf"
 done
 # gltfpack: -cc compresses with the OCTAHEDRAL, QUATERNION and EXPONENTIAL filters (vertex codec
 # version 0; -cz would write KHR_meshopt_compression with version 1); -af 0 keeps the animation's
