@@ -13,6 +13,7 @@
 #include "scenes/gltf_accessor.h"
 #include "scenes/gltf_animation.h"
 #include "scenes/gltf_document.h"
+#include "scenes/gltf_draco.h"
 #include "scenes/gltf_files.h"
 #include "scenes/gltf_materials.h"
 #include "scenes/gltf_meshopt.h"
@@ -26,7 +27,7 @@ namespace {
 // Extensions whose content the loader handles in full.
 constexpr const char* kSupportedExtensions[] = {
     "KHR_mesh_quantization",  // any component type for attributes: the accessor reader handles it
-    "KHR_draco_mesh_compression",  // gltf_draco.h decodes the primitives
+    gltf::kDracoExtension,    // gltf_draco.h decodes the primitives
     "KHR_texture_transform",  // base colour, metallic-roughness and normal textures
     gltf::kMeshoptExtension,  // compressed bufferViews, decoded before anything reads them
 };

@@ -313,5 +313,29 @@ TEST(Cli, InfoShowsTheNoteOfATextureThatCannotBeDecoded) {
       << info.out;
 }
 
+TEST(Cli, InfoListsEveryExtensionRequiredOrNotAndWhetherItIsRead) {
+  test::TempDir dir;
+  test::GltfFile file = test::make_two_bone_model();
+  file.doc["extensionsUsed"] = {"KHR_materials_unlit", "KHR_texture_transform"};
+  file.doc["extensionsRequired"] = {"KHR_materials_unlit"};
+  file.write_gltf(dir / "used.gltf");
+  const CommandResult info = run("info " + quoted(dir / "used.gltf"));
+  EXPECT_EQ(info.exit_code, 0) << info.out;
+  EXPECT_NE(info.out.find("extensions   KHR_materials_unlit (required, not read), "
+                          "KHR_texture_transform (read)"),
+            std::string::npos)
+      << info.out;
+  // A required one that may change the geometry: refused by name, before any facts.
+  file.doc["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  file.doc["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+  file.write_gltf(dir / "required.gltf");
+  const CommandResult refused = run("info " + quoted(dir / "required.gltf"));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.out.find("requires EXT_mesh_gpu_instancing, which skinray cannot read"),
+            std::string::npos)
+      << refused.out;
+  EXPECT_EQ(refused.out.find("vertices"), std::string::npos) << refused.out;
+}
+
 }  // namespace
 }  // namespace skinray

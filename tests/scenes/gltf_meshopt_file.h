@@ -31,23 +31,7 @@ struct MeshoptFile {
 
   void write_glb(const std::filesystem::path& path) {
     doc["buffers"][0]["byteLength"] = compressed.size();
-    std::string json = doc.dump();
-    while (json.size() % 4) json += ' ';
-    std::vector<uint8_t> padded = compressed;
-    while (padded.size() % 4) padded.push_back(0);
-    std::vector<uint8_t> bytes;
-    auto put32 = [&](uint32_t v) {
-      for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
-    };
-    put32(0x46546C67u);  // "glTF"
-    put32(2);
-    put32(static_cast<uint32_t>(12 + 8 + json.size() + 8 + padded.size()));
-    put32(static_cast<uint32_t>(json.size()));
-    put32(0x4E4F534Au);  // "JSON"
-    bytes.insert(bytes.end(), json.begin(), json.end());
-    put32(static_cast<uint32_t>(padded.size()));
-    put32(0x004E4942u);  // "BIN\0"
-    bytes.insert(bytes.end(), padded.begin(), padded.end());
+    const std::vector<uint8_t> bytes = glb_container(doc, compressed);
     std::ofstream(path, std::ios::binary)
         .write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   }

@@ -48,6 +48,33 @@ inline std::vector<uint8_t> tiny_bmp() {
   return bmp;
 }
 
+inline std::vector<uint8_t> padded_to_4(std::vector<uint8_t> bytes) {
+  while (bytes.size() % 4) bytes.push_back(0);
+  return bytes;
+}
+
+// A .glb: header, the JSON chunk of `doc` (its buffers as given), the BIN chunk of `bin`.
+inline std::vector<uint8_t> glb_container(const nlohmann::json& doc,
+                                          const std::vector<uint8_t>& bin) {
+  std::string json = doc.dump();
+  while (json.size() % 4) json += ' ';
+  const std::vector<uint8_t> padded = padded_to_4(bin);
+  std::vector<uint8_t> bytes;
+  auto put32 = [&](uint32_t v) {
+    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  put32(0x46546C67u);  // "glTF"
+  put32(2);
+  put32(static_cast<uint32_t>(12 + 8 + json.size() + 8 + padded.size()));
+  put32(static_cast<uint32_t>(json.size()));
+  put32(0x4E4F534Au);  // "JSON"
+  bytes.insert(bytes.end(), json.begin(), json.end());
+  put32(static_cast<uint32_t>(padded.size()));
+  put32(0x004E4942u);  // "BIN\0"
+  bytes.insert(bytes.end(), padded.begin(), padded.end());
+  return bytes;
+}
+
 // A glTF document under construction with a single buffer.
 class GltfFile {
  public:
@@ -122,25 +149,8 @@ class GltfFile {
   // The .glb container bytes: header, JSON chunk, BIN chunk.
   std::vector<uint8_t> glb_bytes() const {
     nlohmann::json out = doc;
-    std::vector<uint8_t> padded = bin;
-    while (padded.size() % 4) padded.push_back(0);
-    out["buffers"] = {{{"byteLength", padded.size()}}};
-    std::string json = out.dump();
-    while (json.size() % 4) json += ' ';
-    std::vector<uint8_t> bytes;
-    auto put32 = [&](uint32_t v) {
-      for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
-    };
-    put32(0x46546C67u);  // "glTF"
-    put32(2);
-    put32(static_cast<uint32_t>(12 + 8 + json.size() + 8 + padded.size()));
-    put32(static_cast<uint32_t>(json.size()));
-    put32(0x4E4F534Au);  // "JSON"
-    bytes.insert(bytes.end(), json.begin(), json.end());
-    put32(static_cast<uint32_t>(padded.size()));
-    put32(0x004E4942u);  // "BIN\0"
-    bytes.insert(bytes.end(), padded.begin(), padded.end());
-    return bytes;
+    out["buffers"] = {{{"byteLength", padded_to_4(bin).size()}}};
+    return glb_container(out, bin);
   }
   void write_glb(const std::filesystem::path& path) const {
     const std::vector<uint8_t> bytes = glb_bytes();
