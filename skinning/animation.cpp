@@ -59,54 +59,142 @@ std::string describe(const AnimationChannel& channel) {
 
 }  // namespace
 
-glm::dvec4 sample_channel(const AnimationChannel& channel, double time) {
-  const std::size_t keys = channel.times.size();
-  const bool cubic = channel.interpolation == Interpolation::kCubicSpline;
-  const bool rotation = channel.path == AnimatedPath::kRotation;
-  if (keys == 0) throw InputError(describe(channel) + ": no keys");
-  if (channel.values.size() != keys * (cubic ? 3 : 1))
-    throw InputError(describe(channel) + ": " + std::to_string(channel.values.size()) +
-                     " values for " + std::to_string(keys) + " keys");
-  if (!std::isfinite(time)) throw InputError(describe(channel) + ": sample time is not finite");
+namespace {
 
-  // Key value k; for CUBICSPLINE the middle of (in-tangent, value, out-tangent).
-  auto value = [&](std::size_t k) { return glm::dvec4(channel.values[cubic ? 3 * k + 1 : k]); };
-  auto finish = [&](glm::dvec4 v) {
-    if (rotation) return normalized_rotation(v);
-    v.w = 0.0;
-    return v;
-  };
+// Where `time` falls among a channel's keys: entry `k` alone (before the first key, after the
+// last, or a single key), or the interval [t_k, t_{k+1}) at fraction s.
+struct KeyPosition {
+  std::size_t k = 0;
+  bool between = false;
+  double s = 0.0, interval = 0.0;
+};
 
-  if (keys == 1 || time <= channel.times.front()) return finish(value(0));
-  if (time >= channel.times.back()) return finish(value(keys - 1));
-
-  // Interval [t_k, t_{k+1}) that holds `time` (t_0 < time < t_last here).
-  const auto after = std::upper_bound(channel.times.begin(), channel.times.end(), time,
+KeyPosition locate_key(const std::vector<float>& times, double time) {
+  const std::size_t keys = times.size();
+  if (keys == 1 || time <= times.front()) return {0};
+  if (time >= times.back()) return {keys - 1};
+  const auto after = std::upper_bound(times.begin(), times.end(), time,
                                       [](double t, float key) { return t < double(key); });
-  const std::size_t k = std::size_t(after - channel.times.begin()) - 1;
+  const std::size_t k = std::size_t(after - times.begin()) - 1;
+  const double interval = double(times[k + 1]) - double(times[k]);
+  const double s = interval > 0.0 ? std::clamp((time - times[k]) / interval, 0.0, 1.0) : 0.0;
+  return {k, true, s, interval};
+}
 
-  const double t0 = channel.times[k], t1 = channel.times[k + 1];
-  const double interval = t1 - t0;
-  const double s = interval > 0.0 ? std::clamp((time - t0) / interval, 0.0, 1.0) : 0.0;
-
+// The channel's value at `at` from its entries (entry(i): the i-th stored value, of any type
+// with + and scalar *): STEP holds key k, LINEAR mixes (`mix`, so that rotations slerp),
+// CUBICSPLINE is glTF 2.0 Appendix C's Hermite spline, its tangents per unit of the spline
+// parameter s (hence * interval).
+template <class Value, class Entry, class Mix>
+Value interpolate(const AnimationChannel& channel, const KeyPosition& at, const Entry& entry,
+                  const Mix& mix) {
+  const bool cubic = channel.interpolation == Interpolation::kCubicSpline;
+  auto value = [&](std::size_t k) { return entry(cubic ? 3 * k + 1 : k); };
+  if (!at.between) return value(at.k);
+  const std::size_t k = at.k;
+  const double s = at.s;
   switch (channel.interpolation) {
     case Interpolation::kStep:
-      return finish(value(k));
+      return value(k);
     case Interpolation::kLinear:
-      if (rotation)  // slerp (shortest path) needs unit keys; files store near-unit ones
-        return finish(to_xyzw(glm::slerp(to_quat(normalized_rotation(value(k))),
-                                         to_quat(normalized_rotation(value(k + 1))), s)));
-      return finish(glm::mix(value(k), value(k + 1), s));
+      return mix(value(k), value(k + 1), s);
     case Interpolation::kCubicSpline: {
-      // glTF 2.0 Appendix C: tangents are per unit of the spline parameter s, hence * interval.
-      const glm::dvec4 out_tangent0 = glm::dvec4(channel.values[3 * k + 2]) * interval;
-      const glm::dvec4 in_tangent1 = glm::dvec4(channel.values[3 * (k + 1)]) * interval;
+      const Value out_tangent0 = entry(3 * k + 2) * at.interval;
+      const Value in_tangent1 = entry(3 * (k + 1)) * at.interval;
       const double s2 = s * s, s3 = s2 * s;
-      return finish((2 * s3 - 3 * s2 + 1) * value(k) + (s3 - 2 * s2 + s) * out_tangent0 +
-                    (-2 * s3 + 3 * s2) * value(k + 1) + (s3 - s2) * in_tangent1);
+      return (2 * s3 - 3 * s2 + 1) * value(k) + (s3 - 2 * s2 + s) * out_tangent0 +
+             (-2 * s3 + 3 * s2) * value(k + 1) + (s3 - s2) * in_tangent1;
     }
   }
-  return finish(value(k));
+  return value(k);
+}
+
+void check_keys(const AnimationChannel& channel, std::size_t entries, double time) {
+  const std::size_t keys = channel.times.size();
+  const bool cubic = channel.interpolation == Interpolation::kCubicSpline;
+  if (keys == 0) throw InputError(describe(channel) + ": no keys");
+  if (entries != keys * (cubic ? 3 : 1))
+    throw InputError(describe(channel) + ": " + std::to_string(entries) + " values for " +
+                     std::to_string(keys) + " keys");
+  if (!std::isfinite(time)) throw InputError(describe(channel) + ": sample time is not finite");
+}
+
+// A sampled translation, rotation or scale into a node's local transform (weights: nothing).
+void apply_channel(AnimatedPath path, const glm::dvec4& v, NodeTransform* transform) {
+  switch (path) {
+    case AnimatedPath::kTranslation:
+      transform->translation = glm::dvec3(v);
+      break;
+    case AnimatedPath::kRotation:
+      transform->rotation = to_quat(v);
+      break;
+    case AnimatedPath::kScale:
+      transform->scale = glm::dvec3(v);
+      break;
+    case AnimatedPath::kWeights:
+      break;
+  }
+}
+
+}  // namespace
+
+glm::dvec4 sample_channel(const AnimationChannel& channel, double time) {
+  if (channel.path == AnimatedPath::kWeights)
+    throw InputError(describe(channel) + ": a weights channel is sampled by sample_weights");
+  check_keys(channel, channel.values.size(), time);
+  const bool rotation = channel.path == AnimatedPath::kRotation;
+  const auto entry = [&](std::size_t i) { return glm::dvec4(channel.values[i]); };
+  const auto mix = [&](const glm::dvec4& a, const glm::dvec4& b, double s) {
+    if (!rotation) return glm::mix(a, b, s);
+    // slerp (shortest path) needs unit keys; files store near-unit ones
+    return to_xyzw(glm::slerp(to_quat(normalized_rotation(a)), to_quat(normalized_rotation(b)), s));
+  };
+  glm::dvec4 v = interpolate<glm::dvec4>(channel, locate_key(channel.times, time), entry, mix);
+  if (rotation) return normalized_rotation(v);
+  v.w = 0.0;
+  return v;
+}
+
+std::vector<float> sample_weights(const AnimationChannel& channel, double time) {
+  const std::size_t count = static_cast<std::size_t>(std::max(channel.weight_count, 0));
+  if (channel.path != AnimatedPath::kWeights || count == 0)
+    throw InputError(describe(channel) + ": not a weights channel");
+  if (channel.weights.size() % count != 0)
+    throw InputError(describe(channel) + ": " + std::to_string(channel.weights.size()) +
+                     " weights are not a multiple of " + std::to_string(count) + " targets");
+  check_keys(channel, channel.weights.size() / count, time);
+  const KeyPosition at = locate_key(channel.times, time);
+  std::vector<float> out(count);
+  const auto mix = [](double a, double b, double s) { return a + (b - a) * s; };
+  for (std::size_t w = 0; w < count; ++w) {
+    const auto entry = [&](std::size_t i) { return double(channel.weights[i * count + w]); };
+    out[w] = static_cast<float>(interpolate<double>(channel, at, entry, mix));
+  }
+  return out;
+}
+
+std::vector<std::vector<float>> sample_morph_weights(const Character& character, int animation,
+                                                     double time) {
+  std::vector<std::vector<float>> weights;
+  weights.reserve(character.nodes.size());
+  for (const Node& node : character.nodes) weights.push_back(node.morph_weights);
+  if (animation >= 0 && animation < int(character.animations.size()))
+    for (const AnimationChannel& channel : character.animations[animation].channels) {
+      if (channel.path != AnimatedPath::kWeights) continue;
+      if (channel.node < 0 || channel.node >= int(weights.size()) ||
+          std::size_t(std::max(channel.weight_count, 0)) != weights[channel.node].size())
+        throw InputError(character.source + ": animation '" + character.animations[animation].name +
+                         "' animates " + std::to_string(channel.weight_count) +
+                         " weights of node " + std::to_string(channel.node) +
+                         ", which does not have as many targets");
+      weights[channel.node] = sample_weights(channel, time);
+    }
+  for (std::size_t n = 0; n < weights.size(); ++n) {
+    const std::vector<float>& overrides = character.nodes[n].morph_weight_overrides;
+    for (std::size_t k = 0; k < overrides.size() && k < weights[n].size(); ++k)
+      if (!std::isnan(overrides[k])) weights[n][k] = overrides[k];
+  }
+  return weights;
 }
 
 std::vector<NodeTransform> sample_local_transforms(const Character& character, int animation,
@@ -126,19 +214,8 @@ std::vector<NodeTransform> sample_local_transforms(const Character& character, i
                        std::to_string(local.size()));
     NodeTransform& transform = local[channel.node];
     // glTF: a node with a matrix is not a valid animation target; its matrix stands.
-    if (transform.matrix) continue;
-    const glm::dvec4 v = sample_channel(channel, time);
-    switch (channel.path) {
-      case AnimatedPath::kTranslation:
-        transform.translation = glm::dvec3(v);
-        break;
-      case AnimatedPath::kRotation:
-        transform.rotation = to_quat(v);
-        break;
-      case AnimatedPath::kScale:
-        transform.scale = glm::dvec3(v);
-        break;
-    }
+    if (transform.matrix || channel.path == AnimatedPath::kWeights) continue;
+    apply_channel(channel.path, sample_channel(channel, time), &transform);
   }
   return local;
 }
@@ -230,7 +307,8 @@ double most_bent_time(const Character& character, int animation, int samples) {
   const std::size_t count = character.nodes.size();
   std::vector<std::vector<std::size_t>> node_channels(count);
   for (std::size_t c = 0; c < anim.channels.size(); ++c)
-    if (!character.nodes[anim.channels[c].node].rest.matrix)
+    if (anim.channels[c].path != AnimatedPath::kWeights &&
+        !character.nodes[anim.channels[c].node].rest.matrix)
       node_channels[anim.channels[c].node].push_back(c);
   std::vector<unsigned char> needed(count, 0);
   for (const Skin& skin : character.skins)
@@ -306,18 +384,7 @@ double most_bent_time(const Character& character, int animation, int samples) {
     for (int node : moving) {
       NodeTransform local = character.nodes[node].rest;
       for (std::size_t c : node_channels[node]) {
-        const glm::dvec4 v = sample_channel(anim.channels[c], t);
-        switch (anim.channels[c].path) {
-          case AnimatedPath::kTranslation:
-            local.translation = glm::dvec3(v);
-            break;
-          case AnimatedPath::kRotation:
-            local.rotation = to_quat(v);
-            break;
-          case AnimatedPath::kScale:
-            local.scale = glm::dvec3(v);
-            break;
-        }
+        apply_channel(anim.channels[c].path, sample_channel(anim.channels[c], t), &local);
       }
       const int parent = character.nodes[node].parent;
       world[node] = parent >= 0 ? world[parent] * local_matrix(local) : local_matrix(local);

@@ -16,6 +16,17 @@ namespace skinray {
 // a quaternion as xyzw.
 glm::dvec4 sample_channel(const AnimationChannel& channel, double time);
 
+// Values of a `weights` channel (AnimatedPath::kWeights) at `time`, weight_count of them, by
+// the same rules as sample_channel (no normalization).
+std::vector<float> sample_weights(const AnimationChannel& channel, double time);
+
+// Morph weights of every node at `time` in `animation` (-1: the rest pose), one vector per node
+// (empty for a node without morph targets): Node::morph_weights, replaced by the animation's
+// `weights` channel of that node where it has one, then Node::morph_weight_overrides over both.
+// Throws InputError on a channel whose weight count is not its node's target count.
+std::vector<std::vector<float>> sample_morph_weights(const Character& character, int animation,
+                                                     double time);
+
 // Local transforms of every node at `time` in animation `animation` (-1: the rest pose).
 std::vector<NodeTransform> sample_local_transforms(const Character& character, int animation,
                                                    double time);

@@ -34,6 +34,15 @@ struct Node {
   std::string name;
   int parent = -1;  // index into Character::nodes, -1 for a root
   NodeTransform rest;
+  // Morph weights of the node's mesh when it has morph targets (one per target; empty when it
+  // has none): the node's `weights`, else the mesh's, else zeros (glTF 2.0). An animation's
+  // `weights` channel replaces them while it plays.
+  std::vector<float> morph_weights;
+  // Names of those targets (the mesh's extras.targetNames; "" where the file names none).
+  std::vector<std::string> morph_target_names;
+  // Weights set by hand (`--morph NAME=W`), over the file's and the animation's: NaN where not
+  // set; empty when none is. morph_weights_at() (animation.h) applies them.
+  std::vector<float> morph_weight_overrides;
 };
 
 // world(joint_i) * inverse_bind[i] is bone i's matrix (glTF 2.0, skins).
@@ -44,17 +53,20 @@ struct Skin {
 };
 
 enum class Interpolation { kLinear, kStep, kCubicSpline };
-enum class AnimatedPath { kTranslation, kRotation, kScale };
+enum class AnimatedPath { kTranslation, kRotation, kScale, kWeights };
 
 // One sampler bound to one node property. `values` holds xyz (w unused) for translation and
 // scale, quaternion xyzw for rotation; for CUBICSPLINE three entries per key:
-// in-tangent, value, out-tangent (glTF order).
+// in-tangent, value, out-tangent (glTF order). A `weights` channel (the node's morph weights)
+// holds its keys in `weights` instead, weight_count per entry, entries as for `values`.
 struct AnimationChannel {
   int node = -1;
   AnimatedPath path = AnimatedPath::kTranslation;
   Interpolation interpolation = Interpolation::kLinear;
   std::vector<float> times;       // strictly increasing seconds
-  std::vector<glm::vec4> values;  // times.size() (x3 for CUBICSPLINE)
+  std::vector<glm::vec4> values;  // times.size() (x3 for CUBICSPLINE); empty for kWeights
+  int weight_count = 0;           // kWeights: the node's target count
+  std::vector<float> weights;     // kWeights: times.size() (x3) * weight_count, entry-major
 };
 
 struct Animation {
@@ -65,6 +77,15 @@ struct Animation {
   // end_time() is its length; a clip whose keys start later holds the first pose until then.
   double end_time() const;        // last key time over all channels (0 when none, never < 0)
   double first_key_time() const;  // first key time over all channels (0 when none)
+};
+
+// One morph target of a primitive (glTF mesh.primitives[].targets[k]): per-vertex displacements
+// added, times the target's weight, to the rest attributes before skinning. Each array is empty
+// when the target does not have that attribute, else one per vertex.
+struct MorphTarget {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<glm::vec3> tangents;  // xyz only: a target does not change the handedness
 };
 
 // Rest geometry of one primitive, as supplied (before welding and preparation).
@@ -86,6 +107,9 @@ struct RestMesh {
   int influences_per_vertex = 0;  // 0..kMaxInfluences; 0 means rigid (bone 0, weight 1)
   std::vector<uint16_t> joints;   // index into the part's bone palette (skin joint list)
   std::vector<float> weights;     // as stored; preparation normalizes them
+  // The primitive's morph targets, as many as the node's morph_weights (glTF: every primitive
+  // of a mesh has the same number).
+  std::vector<MorphTarget> morph_targets;
 
   const std::vector<glm::vec2>& normal_map_texcoords() const {
     return normal_map_uvs.empty() ? uvs : normal_map_uvs;
@@ -103,6 +127,11 @@ struct RestMesh {
     for (std::size_t i = 0; i < k; ++i) {
       joints.push_back(joints[v * k + i]);
       weights.push_back(weights[v * k + i]);
+    }
+    for (MorphTarget& target : morph_targets) {
+      if (!target.positions.empty()) target.positions.push_back(target.positions[v]);
+      if (!target.normals.empty()) target.normals.push_back(target.normals[v]);
+      if (!target.tangents.empty()) target.tangents.push_back(target.tangents[v]);
     }
     return copy;
   }
