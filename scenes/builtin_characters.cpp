@@ -10,6 +10,7 @@
 
 #include "skinning/animation.h"
 #include "skinning/normal_map.h"
+#include "skinning/rest_preparation.h"
 
 namespace skinray {
 
@@ -279,6 +280,63 @@ Character make_arm(int resolution, bool bumps) {
                                glm::vec4(0.80f, 0.42f, 0.30f, 1.0f), bumps);  // terracotta
 }
 
+// The arm with a corrective "bulge" target, driven by a weights channel in sync with the bend
+// (0 at rest, 1 at the full bend): the shape engines blend before skinning. Its NORMAL deltas
+// are the exact ones at weight 1 (the normal of the fully morphed surface minus the rest
+// surface's, by central differences along the smooth surface), so that at weights in between
+// the blended normal is what engines use and not the true normal.
+Character make_bulge(int resolution, bool bumps) {
+  Animation bend;
+  bend.name = "bend";
+  bend.channels.push_back(there_and_back(kElbowNode, AnimatedPath::kRotation, kRestRotation,
+                                         quat_xyzw({0.0, 0.0, 1.0}, 120.0)));
+  AnimationChannel bulge;
+  bulge.node = 0;  // the part's node
+  bulge.path = AnimatedPath::kWeights;
+  bulge.interpolation = Interpolation::kLinear;
+  bulge.times = {0.0f, 1.0f, 2.0f};
+  bulge.weight_count = 1;
+  bulge.weights = {0.0f, 1.0f, 0.0f};
+  bend.channels.push_back(std::move(bulge));
+  Character character = make_two_bone_capsule("bulge", resolution, std::move(bend),
+                                              glm::vec4(0.62f, 0.36f, 0.58f, 1.0f), bumps);  // plum
+  character.nodes[0].morph_weights = {0.0f};
+  character.nodes[0].morph_target_names = {"bulge"};
+  RestMesh& mesh = character.parts[0].mesh;
+  const glm::dvec3 to_shoulder(0.0, kCapsuleBoneLength, 0.0);  // the root offset undone
+  MorphTarget target;
+  // On the cylinder the surface is straight along y and curved around: finite differences step
+  // on it, along the frame of its outward normal.
+  const auto on_surface = [](const glm::dvec3& q) {
+    const double r = std::hypot(q.x, q.z);
+    return glm::dvec3(q.x * kCapsuleRadius / r, q.y, q.z * kCapsuleRadius / r);
+  };
+  const auto surface_normal = [&](const glm::dvec3& p, double weight) {
+    const glm::dvec3 outward = glm::normalize(glm::dvec3(p.x, 0.0, p.z));
+    const TangentFrame f = tangent_frame(glm::vec3(outward));
+    const double h = 1e-5;
+    const auto morphed = [&](const glm::dvec3& q) {
+      const glm::dvec3 x = on_surface(q);
+      return x + weight * bulge_delta(x);
+    };
+    const glm::dvec3 t1(f.t1), t2(f.t2);
+    return glm::normalize(glm::cross(morphed(p + h * t1) - morphed(p - h * t1),
+                                     morphed(p + h * t2) - morphed(p - h * t2)));
+  };
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::dvec3 p = glm::dvec3(mesh.positions[v]) + to_shoulder;
+    const glm::dvec3 d = bulge_delta(p);
+    target.positions.push_back(glm::vec3(d));
+    // The mesh's rest normals are computed (face averages): the delta is the analytic surface's.
+    const bool moved = d != glm::dvec3(0.0);
+    target.normals.push_back(moved ? glm::vec3(surface_normal(p, 1.0) - surface_normal(p, 0.0))
+                                   : glm::vec3(0.0f));
+  }
+  mesh.morph_targets.push_back(std::move(target));
+  character.notes.push_back("morph target 'bulge' (corrective, weight in sync with the bend)");
+  return character;
+}
+
 Character make_twist(int resolution, bool bumps) {
   Animation twist;
   twist.name = "twist";
@@ -481,7 +539,22 @@ std::string valid_names() {
 }  // namespace
 
 std::vector<std::string> builtin_character_names() {
-  return {"arm", "twist", "scale", "arms", "arms-back", "rigid"};
+  return {"arm", "twist", "scale", "arms", "arms-back", "rigid", "bulge"};
+}
+
+// The "bulge" target's displacement: along the cylinder's rest normal, on the inside of the bend
+// (-x, where the forearm folds), over the upper arm below the elbow; zero on the caps. A C2 bump
+// in both directions, so that the morphed surface is smooth for finite differences.
+glm::dvec3 bulge_delta(const glm::dvec3& shoulder_frame_position) {
+  const glm::dvec3 p = shoulder_frame_position;
+  const double along = (p.y - kBulgeCentre) / kBulgeHalfLength;
+  if (std::abs(along) >= 1.0) return glm::dvec3(0.0);
+  const double radius = std::hypot(p.x, p.z);
+  if (!(radius > 0.0)) return glm::dvec3(0.0);
+  const glm::dvec3 outward(p.x / radius, 0.0, p.z / radius);
+  const double side = 0.5 * (1.0 - outward.x);  // 1 on the inside (-x), 0 on the outside
+  const double profile = std::pow(1.0 - along * along, 3.0);
+  return kBulgeAmplitude * profile * side * side * outward;
 }
 
 double capsule_elbow_weight(double y) {
@@ -527,6 +600,7 @@ Character make_builtin_character(std::string_view name, int resolution,
   if (name == "arms") return make_arms(resolution, options.bumps);
   if (name == "arms-back") return make_arms_back(resolution, options.bumps);
   if (name == "rigid") return make_rigid(resolution, options.bumps);
+  if (name == "bulge") return make_bulge(resolution, options.bumps);
   throw InputError("unknown built-in character '" + std::string(name) +
                    "' (valid: " + valid_names() + ")");
 }

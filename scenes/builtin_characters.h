@@ -22,6 +22,9 @@ inline constexpr int kDefaultBuiltinResolution = 48;
 //   and the elbows bend back (-z) in the yz plane; in "arms-back" the right arm does so, and the
 //   left arm reaches back (-z) from the upper back and bends down in the yz plane, hidden behind
 //   the torso from the front at every time.
+// "bulge": the arm with a morph target "bulge" (bulge_delta below) whose weight follows the bend
+//   (a weights channel of animation "bend": 0, 1, 0 at 0, 1, 2 s), with the exact normal deltas
+//   of the fully morphed surface.
 // "rigid": the capsule wholly on one joint ("shoulder", one influence per vertex), which
 //   animation "swing" turns 90 degrees: every normal method agrees.
 std::vector<std::string> builtin_character_names();
@@ -46,6 +49,14 @@ inline constexpr double kCapsuleRadius = 0.25;
 inline constexpr double kCapsuleBoneLength = 1.0;
 inline constexpr double kCapsuleBlend = 0.25;  // half-width of the weight transition
 double capsule_elbow_weight(double y);
+
+// The "bulge" target: a displacement along the rest normal of up to kBulgeAmplitude, on the
+// inside of the bend (-x) around y = kBulgeCentre over +-kBulgeHalfLength, in the skeleton's
+// frame (the capsule's shoulder at the origin); zero on the caps. C2 everywhere.
+inline constexpr double kBulgeAmplitude = 0.06;
+inline constexpr double kBulgeCentre = 0.7;
+inline constexpr double kBulgeHalfLength = 0.45;
+glm::dvec3 bulge_delta(const glm::dvec3& shoulder_frame_position);
 
 // The displacement the bumps' normal map stands for: h along the rest normal of the cylinder at
 // angle theta (position (r sin theta, y, r cos theta)) and height y, and its derivatives; zero

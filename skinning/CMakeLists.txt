@@ -5,6 +5,7 @@ add_library(skinray_skinning
   joint_error_stats.cpp
   joint_regions.cpp
   method_agreement.cpp
+  morph_targets.cpp
   name_match.cpp
   animation.cpp
   cpu_features.cpp

@@ -4,11 +4,13 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "skinning/animation.h"
 #include "skinning/kernel/tangent_projection.h"
+#include "skinning/morph_targets.h"
 #include "skinning/tangent_generation.h"
 
 namespace skinray {
@@ -232,6 +234,15 @@ FramePose sample_frame_pose(const Character& character, int animation, double ti
       compute_bone_normals(pose.part_bones[p], pose.part_bone_normals[p]);
     }
   }
+  const std::vector<std::vector<float>> node_weights =
+      sample_morph_weights(character, animation, time);
+  pose.part_morph_weights.resize(part_count);
+  for (std::size_t p = 0; p < part_count; ++p) {
+    const int node = character.parts[p].node;
+    if (node >= 0 && node < int(node_weights.size()) &&
+        !character.parts[p].mesh.morph_targets.empty())
+      pose.part_morph_weights[p] = node_weights[node];
+  }
   if (skinning == SkinningModel::kDualQuaternion) {
     pose.part_bone_dqs.resize(part_count);
     for (std::size_t p = 0; p < part_count; ++p) {
@@ -266,8 +277,15 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
     Vec3Soa& relative = posed.positions;  // relative to pose.origin
     relative.resize(n);
 
+    // A morphing part reads its morphed rest data: every method the positions, the
+    // approximations the morphed rest normal and tangent, exact the morph's frame change.
+    std::optional<MorphedRest> morphed;
+    if (p < pose.part_morph_weights.size() &&
+        morph_active(mesh.morph_targets, pose.part_morph_weights[p]))
+      morphed = morph_rest(mesh, pose.part_morph_weights[p]);
     SkinningJob job;
     job.SetRest(mesh);
+    if (morphed) job.rest_x = morphed->x, job.rest_y = morphed->y, job.rest_z = morphed->z;
     job.bones = pose.part_bones.at(p);
     job.bone_normals = pose.part_bone_normals.at(p);
     job.skinning = pose.skinning;
@@ -288,6 +306,16 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       Vec3Soa& normals = posed.normals[method_index(m)];
       normals.resize(n);
       job.method = m;
+      if (morphed && m == NormalMethod::kExact) {
+        job.rest_nx = mesh.nx, job.rest_ny = mesh.ny, job.rest_nz = mesh.nz;
+        job.rest_tc = mesh.tangent_c, job.rest_td = mesh.tangent_s;
+        job.morph_vertices = morphed->region;
+        job.morph_dt1 = morphed->dt1, job.morph_dt2 = morphed->dt2;
+      } else if (morphed) {
+        job.rest_nx = morphed->nx, job.rest_ny = morphed->ny, job.rest_nz = morphed->nz;
+        job.rest_tc = morphed->tangent_c, job.rest_td = morphed->tangent_s;
+        job.morph_vertices = {}, job.morph_dt1 = job.morph_dt2 = {};
+      }
       if (positions_done) job.out_x = job.out_y = job.out_z = {};
       job.out_nx = normals.x, job.out_ny = normals.y, job.out_nz = normals.z;
       if (part_tangents) {
@@ -321,6 +349,11 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
       run_job(job, parallel, &counters);
     }
     const int limit = method_index(NormalMethod::kLimit);
+    if (want[limit] && !mesh.flat_shaded && morphed)
+      throw InputError(part_label(*prepared.character, p) +
+                       ": the limit-surface reference does not follow morph targets, and this "
+                       "part's are active (set their weights to 0 with --morph, or use another "
+                       "reference)");
     if (want[limit] && !mesh.flat_shaded) {
       // The same bones and model on the limit rest data; its positions (on the limit surface)
       // are not the mesh's and are dropped.

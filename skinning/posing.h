@@ -85,9 +85,13 @@ struct FramePose {
   std::vector<std::vector<BoneMatrix>> part_bones;  // per part: its palette (1 bone if rigid)
   std::vector<std::vector<BoneNormalMatrix>> part_bone_normals;  // linear blend only (eq3)
   std::vector<std::vector<BoneDualQuaternion>> part_bone_dqs;    // dual quaternion skinning only
+  // Per part: its node's morph weights at this time (sample_morph_weights), empty for a part
+  // without morph targets.
+  std::vector<std::vector<float>> part_morph_weights;
 };
 
-// animation -1: rest pose. `origin`: the world point the bones are made relative to; none: the
+// animation -1: rest pose (the morph weights are then the file's and the overrides). `origin`:
+// the world point the bones are made relative to; none: the
 // mean bone translation of this frame (near the character). Throws InputError on non-finite
 // matrices.
 FramePose sample_frame_pose(const Character& character, int animation, double time,
@@ -140,7 +144,9 @@ struct PosedCharacter {
 // must all be the model's (skinning_has_method) or kLimit when prepared.has_limit() (else
 // std::invalid_argument: callers validate user input first). kLimit is the model's exact
 // method run on the limit rest data. In a flat-shaded part every method's normal is the posed
-// face normal.
+// face normal. A part with active morph weights is morphed first (morph_targets.h): the exact
+// method follows the morph-then-skin map, the others start from the morphed rest normal, as
+// engines do; kLimit is then refused (InputError: the limit reference does not follow morphs).
 // How posing spreads the skinning of a large part over threads: `parallel(count, body)` must call
 // body(begin, end) for disjoint ranges covering [0, count), on any threads, and return when all
 // are done. Empty: one range on the calling thread. skinning/ starts no threads itself; the

@@ -1,6 +1,7 @@
 #include "skinning/rest_preparation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -81,18 +82,13 @@ GroupGradients group_gradients(const RestMesh& mesh,
   for (const glm::uvec3& tri : mesh.triangles) {
     const glm::dvec3 x[3] = {glm::dvec3(mesh.positions[tri[0]]), glm::dvec3(mesh.positions[tri[1]]),
                              glm::dvec3(mesh.positions[tri[2]])};
-    const FaceGeometry f = face_geometry(x[0], x[1], x[2]);
-    if (degenerate(f.cross, f.max_edge2) || group[tri[0]] == group[tri[1]] ||
-        group[tri[1]] == group[tri[2]] || group[tri[0]] == group[tri[2]]) {
+    glm::dvec3 basis[3];
+    const double area =
+        face_gradient_basis(x, {group[tri[0]], group[tri[1]], group[tri[2]]}, basis);
+    if (area == 0.0) {
       ++*degenerate_count;
       continue;
     }
-    const double area2 = glm::dot(f.cross, f.cross);  // (2A)^2
-    const double area = 0.5 * std::sqrt(area2);
-    // n_f x e_k / (2A) = c x e_k / |c|^2, with e_k the edge opposite corner k.
-    glm::dvec3 basis[3];
-    for (int k = 0; k < 3; ++k)
-      basis[k] = glm::cross(f.cross, x[(k + 2) % 3] - x[(k + 1) % 3]) / area2;
     uint16_t joints[3 * kMaxInfluences];
     int joint_count = 0;
     for (int c = 0; c < 3; ++c)
@@ -123,6 +119,19 @@ GroupGradients group_gradients(const RestMesh& mesh,
 }
 
 }  // namespace
+
+double face_gradient_basis(const glm::dvec3 (&x)[3], const std::array<uint32_t, 3>& groups,
+                           glm::dvec3 (&basis)[3]) {
+  const FaceGeometry f = face_geometry(x[0], x[1], x[2]);
+  if (degenerate(f.cross, f.max_edge2) || groups[0] == groups[1] || groups[1] == groups[2] ||
+      groups[0] == groups[2])
+    return 0.0;
+  const glm::dvec3& cross = f.cross;
+  const double area2 = glm::dot(cross, cross);  // (2A)^2
+  // n_f x e_k / (2A) = c x e_k / |c|^2, with e_k the edge opposite corner k.
+  for (int k = 0; k < 3; ++k) basis[k] = glm::cross(cross, x[(k + 2) % 3] - x[(k + 1) % 3]) / area2;
+  return 0.5 * std::sqrt(area2);
+}
 
 bool degenerate_triangle(const glm::dvec3& x0, const glm::dvec3& x1, const glm::dvec3& x2) {
   const FaceGeometry f = face_geometry(x0, x1, x2);
@@ -395,6 +404,7 @@ PreparedMesh prepare_rest_mesh(const RestMesh& input, const PrepareOptions& opti
       out.grad_t2[s] = static_cast<float>(glm::dot(e.gradient, t2));
     }
   }
+  out.morph_targets = prepare_morph_targets(mesh, out, what);
   return out;
 }
 

@@ -3,6 +3,7 @@
 // The result is struct-of-arrays, laid out for the skinning loop.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -10,6 +11,7 @@
 #include <glm/glm.hpp>
 
 #include "skinning/character.h"
+#include "skinning/morph_targets.h"
 #include "skinning/welding.h"
 
 namespace skinray {
@@ -105,6 +107,8 @@ struct PreparedMesh {
   // it, after the input's own vertices: vertex -> input vertex. Empty: the input's vertices
   // only (also when a flat input had one vertex per corner already).
   std::vector<uint32_t> source_vertex;
+  // The mesh's morph targets over these vertices (morph_targets.h); empty when it has none.
+  std::vector<PreparedMorphTarget> morph_targets;
   PrepareReport report;
 
   int gradient_slots() const { return gradient_slot_count(influence_count, implied_last_gradient); }
@@ -121,6 +125,13 @@ glm::vec2 slot_gradient(const PreparedMesh& mesh, int k, std::size_t v);
 std::vector<std::vector<Influence>> normalized_influences(const RestMesh& mesh,
                                                           const std::string& what,
                                                           std::size_t* renormalized = nullptr);
+
+// The faces that carry gradients (of weights, of morph deltas): not degenerate, and no two
+// corners in one welded group (`groups`). On such a face the linear interpolant of corner values
+// f_k has the gradient sum_k f_k basis[k] (skinning/README.md, "Rest normals and weight
+// gradients"); returns its area, or 0 (basis not set) for a face that carries none.
+double face_gradient_basis(const glm::dvec3 (&x)[3], const std::array<uint32_t, 3>& groups,
+                           glm::dvec3 (&basis)[3]);
 
 // Zero area at float resolution relative to the longest edge: such a triangle's normal and
 // weight gradient would be noise, and it contributes nothing.

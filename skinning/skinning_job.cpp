@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "skinning/kernel/skinning_kernel.h"
 #include "skinning/kernel/tangent_projection.h"
@@ -115,6 +116,37 @@ kernel::Vec3<float> jacobian_times_normal(const Sums& sums, const kernel::Vec3<f
   }
 }
 
+glm::vec3 to_glm(const kernel::Vec3<float>& v) {
+  return {v.x, v.y, v.z};
+}
+
+// Vertex v's outputs from the method's posed tangent J t (orthonormalized against the posed
+// normal the job wrote): its unit tangent, and for exact with the cofactor asked for, the
+// normal-map cofactor from J t, J s (s = n' x t) and J n'. Returns false where the tangent had
+// no part off the normal (it is then tangent_frame(N)'s t1).
+bool write_tangent_outputs(const KernelArgs& args, const TangentArgs& out, std::size_t v,
+                           const glm::vec3& jt, const glm::vec3& js, const glm::vec3& jn) {
+  const glm::vec3 normal(args.onx[v], args.ony[v], args.onz[v]);
+  glm::vec3 tangent;
+  const bool projected = project_tangent(jt, normal, &tangent);
+  out.x[v] = tangent.x, out.y[v] = tangent.y, out.z[v] = tangent.z;
+  if (!out.cofactor[0]) return projected;
+  CofactorColumns cof = cofactor_columns(jt, js, jn);
+  // Scaled so that cof(J) n' is the unit exact normal: interpolated like the normals, a flat
+  // texel then shades as exact's unmapped normal does. Where that normal is not defined (the
+  // normal test of the loop), the frame of the normal the job wrote.
+  const float n2 = glm::dot(cof.n, cof.n);
+  if (kernel::normal_is_defined(n2, glm::dot(jt, jt) * glm::dot(js, js)) && std::isfinite(n2)) {
+    const float scale = 1.0f / std::sqrt(n2);
+    cof = {scale * cof.t, scale * cof.s, scale * cof.n};
+  } else {
+    cof = {tangent, glm::cross(normal, tangent), normal};
+  }
+  const glm::vec3 columns[3] = {cof.t, cof.s, cof.n};
+  for (int c = 0; c < 9; ++c) out.cofactor[c][v] = columns[c / 3][c % 3];
+  return projected;
+}
+
 // The posed tangents of vertices [begin, end) by `method`, after the loop wrote their positions
 // and unit normals: the model's tangent formula on the same influence sums (one vertex at a
 // time, as the loop's formulas over float lanes), orthonormalized against the posed normal.
@@ -133,35 +165,72 @@ std::size_t posed_tangents(const KernelArgs& args, const TangentArgs& out, Skinn
                                         ? kernel::Vec3<float>{args.ox[v], args.oy[v], args.oz[v]}
                                         : Model::position(sums, rest);
       const kernel::Vec3<float> t = Model::tangent(sums, rest, p, rest_n, out.c[v], out.d[v]);
-      const glm::vec3 normal(args.onx[v], args.ony[v], args.onz[v]);
-      glm::vec3 tangent;
-      if (!project_tangent({t.x, t.y, t.z}, normal, &tangent)) ++fallbacks;
-      out.x[v] = tangent.x, out.y[v] = tangent.y, out.z[v] = tangent.z;
+      glm::vec3 js(0.0f), jn(0.0f);
       if constexpr (Model::kMethod == NormalMethod::kExact) {
         if (out.cofactor[0]) {
           // s = n' x t = c t2 - d t1 (t1 x t2 = n').
-          const kernel::Vec3<float> s = Model::tangent(sums, rest, p, rest_n, -out.d[v], out.c[v]);
-          const kernel::Vec3<float> jn = jacobian_times_normal<Model>(sums, rest_n);
-          const glm::vec3 jt(t.x, t.y, t.z), js(s.x, s.y, s.z);
-          CofactorColumns cof = cofactor_columns(jt, js, {jn.x, jn.y, jn.z});
-          // Scaled so that cof(J) n' is the unit exact normal: interpolated like the normals, a
-          // flat texel then shades as exact's unmapped normal does. Where that normal is not
-          // defined (the normal test of the loop), the frame of the normal the job wrote.
-          const float n2 = glm::dot(cof.n, cof.n);
-          if (kernel::normal_is_defined(n2, glm::dot(jt, jt) * glm::dot(js, js)) &&
-              std::isfinite(n2)) {
-            const float scale = 1.0f / std::sqrt(n2);
-            cof = {scale * cof.t, scale * cof.s, scale * cof.n};
-          } else {
-            cof = {tangent, glm::cross(normal, tangent), normal};
-          }
-          const glm::vec3 columns[3] = {cof.t, cof.s, cof.n};
-          for (int c = 0; c < 9; ++c) out.cofactor[c][v] = columns[c / 3][c % 3];
+          js = to_glm(Model::tangent(sums, rest, p, rest_n, -out.d[v], out.c[v]));
+          jn = to_glm(jacobian_times_normal<Model>(sums, rest_n));
         }
       }
+      if (!write_tangent_outputs(args, out, v, to_glm(t), js, jn)) ++fallbacks;
     }
     return fallbacks;
   });
+}
+
+struct MorphArgs {
+  std::span<const uint32_t> vertices;
+  std::span<const glm::vec3> dt1, dt2;
+};
+
+// The exact method on a morphed rest surface at the morph vertices in [begin, end), after the
+// loop (which read the morphed positions) and the tangent pass: J t1 and J t2 of the loop's
+// formulas plus A dt1 and A dt2 (jacobian_times_normal: the map's part without weight terms),
+// their normal, and from the same J the tangent and cofactor when asked. A vertex whose normal
+// is then not defined keeps the loop's (its fallback chain). Returns {normal, tangent} fallbacks.
+std::pair<std::size_t, std::size_t> morph_exact_pass(const KernelArgs& args,
+                                                     const TangentArgs* tangents,
+                                                     SkinningModel skinning, int k_count,
+                                                     const MorphArgs& morph, std::size_t begin,
+                                                     std::size_t end) {
+  using Pair = std::pair<std::size_t, std::size_t>;
+  const kernel::ScalarIo<float> io{args};
+  const auto first = std::lower_bound(morph.vertices.begin(), morph.vertices.end(), begin);
+  return with_model<Pair>(
+      args, skinning, k_count, NormalMethod::kExact, [&]<int K, class Model>() -> Pair {
+        Pair fallbacks{0, 0};
+        for (auto it = first; it != morph.vertices.end() && *it < end; ++it) {
+          const std::size_t i = static_cast<std::size_t>(it - morph.vertices.begin()), v = *it;
+          const kernel::Vec3<float> rest{args.x[v], args.y[v], args.z[v]};
+          const kernel::Vec3<float> rest_n{args.nx[v], args.ny[v], args.nz[v]};
+          const auto sums = kernel::influence_sums<K, Model>(io, v, rest);
+          const kernel::Vec3<float> p =
+              args.ox ? kernel::Vec3<float>{args.ox[v], args.oy[v], args.oz[v]}
+                      : Model::position(sums, rest);
+          const auto frame_image = [&](float c, float d, const glm::vec3& dt) {
+            return to_glm(Model::tangent(sums, rest, p, rest_n, c, d)) +
+                   to_glm(jacobian_times_normal<Model>(sums, {dt.x, dt.y, dt.z}));
+          };
+          const glm::vec3 j1 = frame_image(1.0f, 0.0f, morph.dt1[i]);
+          const glm::vec3 j2 = frame_image(0.0f, 1.0f, morph.dt2[i]);
+          const glm::vec3 n = glm::cross(j1, j2);
+          const float n2 = glm::dot(n, n);
+          if (kernel::normal_is_defined(n2, glm::dot(j1, j1) * glm::dot(j2, j2)) &&
+              std::isfinite(n2)) {
+            const glm::vec3 unit = n / std::sqrt(n2);
+            args.onx[v] = unit.x, args.ony[v] = unit.y, args.onz[v] = unit.z;
+          } else {
+            ++fallbacks.first;
+          }
+          if (!tangents) continue;
+          const float c = tangents->c[v], d = tangents->d[v];
+          const glm::vec3 jn = to_glm(jacobian_times_normal<Model>(sums, rest_n));
+          if (!write_tangent_outputs(args, *tangents, v, c * j1 + d * j2, -d * j1 + c * j2, jn))
+            ++fallbacks.second;
+        }
+        return fallbacks;
+      });
 }
 
 // The loop reads one triangle of S: the other must agree (to float rounding of a symmetric
@@ -206,13 +275,25 @@ static std::array<std::span<float>, 9> cofactor_outputs(const SkinningJob& job) 
           job.out_cof_sz, job.out_cof_nx, job.out_cof_ny, job.out_cof_nz};
 }
 
+// The tangent outputs and inputs of a job that asks for tangents (Validate() made the cofactor
+// outputs all vertex_count long or all empty).
+static TangentArgs tangent_args(const SkinningJob& job) {
+  TangentArgs tangents{job.rest_tc.data(), job.rest_td.data(), job.out_tx.data(),
+                       job.out_ty.data(),  job.out_tz.data(),  {}};
+  const std::array<std::span<float>, 9> cofactor = cofactor_outputs(job);
+  for (int c = 0; c < 9; ++c)
+    tangents.cofactor[c] = cofactor[c].empty() ? nullptr : cofactor[c].data();
+  return tangents;
+}
+
 static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t end,
                          std::string* why) {
   const auto& [skinning, method, kernel, bones, bone_normals, bone_dqs, vertex_count,
                influence_count, rest_x, rest_y, rest_z, rest_nx, rest_ny, rest_nz, joint, weight,
                grad_t1, grad_t2, implied_last_gradient, out_x, out_y, out_z, out_nx, out_ny, out_nz,
                rest_tc, rest_td, out_tx, out_ty, out_tz, out_cof_tx, out_cof_ty, out_cof_tz,
-               out_cof_sx, out_cof_sy, out_cof_sz, out_cof_nx, out_cof_ny, out_cof_nz] = job;
+               out_cof_sx, out_cof_sy, out_cof_sz, out_cof_nx, out_cof_ny, out_cof_nz,
+               morph_vertices, morph_dt1, morph_dt2] = job;
   auto fail = [why](std::string message) {
     if (why) *why = std::move(message);
     return false;
@@ -292,6 +373,15 @@ static bool validate_job(const SkinningJob& job, std::size_t begin, std::size_t 
   if (kernel == SkinningKernel::kAvx512 && bones.size() > kAvx512MaxBones)
     return fail("kernel avx512 takes at most " + std::to_string(kAvx512MaxBones) + " bones, not " +
                 std::to_string(bones.size()));
+  if (morph_dt1.size() != morph_vertices.size() || morph_dt2.size() != morph_vertices.size())
+    return fail("morph spans are not morph_vertices long");
+  for (std::size_t i = 0; i < morph_vertices.size(); ++i) {
+    if (morph_vertices[i] >= n || (i > 0 && !(morph_vertices[i] > morph_vertices[i - 1])))
+      return fail("morph vertices are not ascending vertex indices");
+    const glm::vec3 a = morph_dt1[i], b = morph_dt2[i];
+    if (!std::isfinite(a.x + a.y + a.z + b.x + b.y + b.z))
+      return fail("a morph derivative is not finite");
+  }
   if (begin > end || end > n) return fail("vertex range outside the mesh");
   uint16_t max_joint = 0;
   for (int k = 0; k < influence_count && end > begin; ++k)
@@ -355,12 +445,7 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
   if (bad > 0) fix_zero_normals(args, skinning, influence_count, method, begin, end);
   std::size_t tangent_fallbacks = 0, scalar_tangents = 0;
   if (!out_tx.empty()) {
-    TangentArgs tangents{rest_tc.data(), rest_td.data(), out_tx.data(),
-                         out_ty.data(),  out_tz.data(),  {}};
-    // Validate() made them all vertex_count long or all empty.
-    const std::array<std::span<float>, 9> cofactor = cofactor_outputs(*this);
-    for (int c = 0; c < 9; ++c)
-      tangents.cofactor[c] = cofactor[c].empty() ? nullptr : cofactor[c].data();
+    const TangentArgs tangents = tangent_args(*this);
     if (!kernel_tangents) {
       tangent_fallbacks =
           posed_tangents(args, tangents, skinning, influence_count, method, begin, end);
@@ -374,8 +459,17 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
         }
     }
   }
+  std::size_t morph_fallbacks = 0;
+  if (normals && method == NormalMethod::kExact && !morph_vertices.empty()) {
+    const TangentArgs tangents = tangent_args(*this);
+    const auto [normal_fallbacks, morph_tangent_fallbacks] =
+        morph_exact_pass(args, out_tx.empty() ? nullptr : &tangents, skinning, influence_count,
+                         {morph_vertices, morph_dt1, morph_dt2}, begin, end);
+    morph_fallbacks = normal_fallbacks;
+    tangent_fallbacks += morph_tangent_fallbacks;
+  }
   if (counters) {
-    counters->fallback_vertices += bad;
+    counters->fallback_vertices += bad + morph_fallbacks;
     counters->tangent_fallback_vertices += tangent_fallbacks;
     counters->scalar_tangent_vertices += scalar_tangents;
     counters->kernel = chosen;

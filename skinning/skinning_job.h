@@ -111,6 +111,16 @@ struct SkinningJob {
   std::span<float> out_cof_sx, out_cof_sy, out_cof_sz;
   std::span<float> out_cof_nx, out_cof_ny, out_cof_nz;
 
+  // Optional, for a morphed rest surface (skinning/README.md, "Morph targets"; morph_targets.h):
+  // the rest positions are then the morphed ones, and for the exact method the rest normal and
+  // gradients stay the un-morphed surface's, while at `morph_vertices` (ascending, each below
+  // vertex_count) its A t becomes A (t + dt), so that J t = A T + sum_i (g_i . t)(p~_i - v): the
+  // normal, tangent and cofactor of the morph-then-skin map. morph_dt1[i], morph_dt2[i] are
+  // sum_k m_k D_k t1 and sum_k m_k D_k t2 at vertex morph_vertices[i]. Read by exact only (the
+  // approximations start from a morphed rest normal instead); all empty: no morph.
+  std::span<const uint32_t> morph_vertices;
+  std::span<const glm::vec3> morph_dt1, morph_dt2;
+
   // True when every span has the right length and every joint index is inside `bones`.
   // On false, `why` (if given) says what is wrong.
   bool Validate(std::string* why = nullptr) const;

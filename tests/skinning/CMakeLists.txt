@@ -12,6 +12,7 @@ skinray_add_test(skinning_tests LABEL skinning
     input_cost_test.cpp
     flat_shading_test.cpp
     skinning_job_test.cpp
+    morph_targets_test.cpp
     skinning_kernels_test.cpp
     animation_test.cpp
     builtin_characters_test.cpp

@@ -263,13 +263,13 @@ TEST(BuiltinCharacters, BadNameOrResolutionIsAnInputErrorListingTheNames) {
       make();
       ADD_FAILURE() << "no error";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("arm, twist, scale, arms, arms-back, rigid"),
+      EXPECT_NE(std::string(e.what()).find("arm, twist, scale, arms, arms-back, rigid, bulge"),
                 std::string::npos)
           << e.what();
     }
   }
-  EXPECT_EQ(builtin_character_names(),
-            (std::vector<std::string>{"arm", "twist", "scale", "arms", "arms-back", "rigid"}));
+  EXPECT_EQ(builtin_character_names(), (std::vector<std::string>{"arm", "twist", "scale", "arms",
+                                                                 "arms-back", "rigid", "bulge"}));
 }
 
 // The figures (scenes/builtin_characters.h): a box torso 1.4 x 2 x 0.7 centred on the origin,

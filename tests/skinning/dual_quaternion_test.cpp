@@ -123,9 +123,6 @@ glm::dvec3 rest_normal(const RandomDqRig& dq, std::size_t v) {
 glm::dvec3 position_of(const JobOutput& o, std::size_t v) {
   return {o.x[v], o.y[v], o.z[v]};
 }
-glm::dvec3 normal_of(const JobOutput& o, std::size_t v) {
-  return {o.nx[v], o.ny[v], o.nz[v]};
-}
 
 std::string trace(SkinningKernel kernel, int bones, int k, const char* layout) {
   return std::string(kernel_name(kernel)) + ", " + std::to_string(bones) +
@@ -183,8 +180,8 @@ TEST(DualQuaternionSkinning, MatchesLiteralOracleOnEveryKernel) {
             for (const JobOutput* out : {&rotation, &exact, &only})
               worst_position =
                   std::max(worst_position, glm::length(position_of(*out, v) - positions[v]));
-            ASSERT_NEAR(glm::length(normal_of(rotation, v)), 1.0, 1e-5) << "vertex " << v;
-            worst_normal = std::max(worst_normal, angle_rad(normal_of(rotation, v), normals[v]));
+            ASSERT_NEAR(glm::length(rotation.normal(v)), 1.0, 1e-5) << "vertex " << v;
+            worst_normal = std::max(worst_normal, angle_rad(rotation.normal(v), normals[v]));
           }
           EXPECT_LT(worst_position, tolerance);
           EXPECT_LT(worst_normal, 1e-5);
@@ -397,11 +394,11 @@ TEST(DualQuaternionSkinning, ExactNormalMatchesFiniteDifferencesOnEveryKernel) {
             std::size_t compared = 0;
             double worst = 0, worst_rotation = 0;
             for (std::size_t v = 0; v < n; ++v) {
-              ASSERT_NEAR(glm::length(normal_of(exact, v)), 1.0, 1e-5) << "vertex " << v;
+              ASSERT_NEAR(glm::length(exact.normal(v)), 1.0, 1e-5) << "vertex " << v;
               if (std::isnan(fd[v].x)) continue;
               ++compared;
-              worst = std::max(worst, angle_rad(normal_of(exact, v), fd[v]));
-              worst_rotation = std::max(worst_rotation, angle_rad(normal_of(rotation, v), fd[v]));
+              worst = std::max(worst, angle_rad(exact.normal(v), fd[v]));
+              worst_rotation = std::max(worst_rotation, angle_rad(rotation.normal(v), fd[v]));
             }
             EXPECT_LT(worst, 1e-4);
             EXPECT_GT(compared, n * 3 / 4);
@@ -442,14 +439,14 @@ TEST(DualQuaternionSkinning, ExactTangentMatchesFiniteDifferencesOnEveryKernel) 
         const glm::dvec3 rest_t = double(dq.rig.mesh.tangent_c[v]) * glm::dvec3(f.t1) +
                                   double(dq.rig.mesh.tangent_s[v]) * glm::dvec3(f.t2);
         const OracleBlend b = blend(dq.parts, influences_of(dq, v));
-        const glm::dvec3 rn = normal_of(rotation, v);
+        const glm::dvec3 rn = rotation.normal(v);
         glm::dvec3 expected_r = rotate(b.real, b.s * rest_t);
         expected_r -= glm::dot(expected_r, rn) * rn;
         worst_rotation = std::max(worst_rotation, angle_rad(r, expected_r));
         ASSERT_NEAR(glm::length(t), 1.0, 1e-5) << v;
-        ASSERT_NEAR(glm::dot(t, normal_of(exact, v)), 0.0, 1e-5) << v;
+        ASSERT_NEAR(glm::dot(t, exact.normal(v)), 0.0, 1e-5) << v;
         ASSERT_NEAR(glm::length(r), 1.0, 1e-5) << v;
-        ASSERT_NEAR(glm::dot(r, normal_of(rotation, v)), 0.0, 1e-5) << v;
+        ASSERT_NEAR(glm::dot(r, rotation.normal(v)), 0.0, 1e-5) << v;
         if (std::isnan(fd[v].x)) continue;
         ++compared;
         worst = std::max(worst, angle_rad(t, fd[v]));
@@ -547,7 +544,7 @@ TEST(DualQuaternionSkinning, ZeroBoneAndFoldFallBackOnEveryKernel) {
         std::size_t folds = 0, zeros = 0;
         for (std::size_t v = 0; v < n; ++v) {
           folds += kind[v] == 1, zeros += kind[v] == 2;
-          const glm::dvec3 p = position_of(out, v), nrm = normal_of(out, v);
+          const glm::dvec3 p = position_of(out, v), nrm = out.normal(v);
           ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) << v;
           ASSERT_NEAR(glm::length(nrm), 1.0, 1e-5) << "vertex " << v;
           if (kind[v] == 1) {

@@ -133,6 +133,7 @@ struct JobOutput {
   glm::dvec3 cofactor_column(int c, std::size_t v) const {
     return {cofactor[3 * c][v], cofactor[3 * c + 1][v], cofactor[3 * c + 2][v]};
   }
+  glm::dvec3 normal(std::size_t v) const { return {nx[v], ny[v], nz[v]}; }
 };
 
 // The job's normal-map cofactor outputs into `o`, sized for `n` vertices.

@@ -23,9 +23,6 @@ using job_testing::runnable_kernels;
 glm::dvec3 tangent_of(const job_testing::JobOutput& o, std::size_t v) {
   return {o.tx[v], o.ty[v], o.tz[v]};
 }
-glm::dvec3 normal_of(const job_testing::JobOutput& o, std::size_t v) {
-  return {o.nx[v], o.ny[v], o.nz[v]};
-}
 
 // The rest tangent t = c t1 + d t2, in double.
 glm::dvec3 rest_tangent(const RandomRig& rig, std::size_t v) {
@@ -69,14 +66,14 @@ TEST(TangentFrames, LinearBlendTangentsMatchLiteralFormulasOnEveryKernel) {
           // instantiations: the compiler may fuse a multiply-add of the normal differently, so
           // the normals agree to float rounding, not always to the bit.
           for (std::size_t v = 0; v < rig.n; ++v)
-            ASSERT_LE(glm::length(normal_of(o, v) - normal_of(plain, v)), 1e-5) << "vertex " << v;
+            ASSERT_LE(glm::length(o.normal(v) - plain.normal(v)), 1e-5) << "vertex " << v;
           EXPECT_EQ(o.counters.tangent_fallback_vertices, 0u);
           // exact's come from the kernel itself, the others' from the scalar pass.
           EXPECT_EQ(o.counters.scalar_tangent_vertices,
                     method == NormalMethod::kExact ? 0u : rig.n);
           double worst = 0.0;
           for (std::size_t v = 0; v < rig.n; ++v) {
-            const glm::dvec3 t = rest_tangent(rig, v), n = normal_of(o, v);
+            const glm::dvec3 t = rest_tangent(rig, v), n = o.normal(v);
             glm::dvec3 expected = method == NormalMethod::kExact ? job_testing::jacobian(rig, v) * t
                                                                  : blended_matrix(rig, v) * t;
             expected -= glm::dot(expected, n) * n;
@@ -133,7 +130,7 @@ TEST(TangentFrames, CofactorColumnsAreTheLiteralCofactorOfJ) {
                                         std::max(1.0, glm::length(expected)));
           }
           // The last column is the unit exact normal the job wrote.
-          EXPECT_LT(glm::length(o.cofactor_column(2, v) - normal_of(o, v)), 1e-5) << v;
+          EXPECT_LT(glm::length(o.cofactor_column(2, v) - o.normal(v)), 1e-5) << v;
           EXPECT_LT(glm::length(tangent_of(o, v) - tangent_of(fast, v)), 1e-5) << v;
         }
         EXPECT_LT(worst, 1e-4);
@@ -160,7 +157,7 @@ TEST(TangentFrames, TangentKernelFallbacksAreTheScalarPasses) {
     EXPECT_EQ(fast.counters.scalar_tangent_vertices, rig.n);  // every one left to the scalar pass
     // With the cofactor, the frame of the fallback normal: a flat texel gives that normal.
     for (std::size_t v = 0; v < rig.n; ++v) {
-      EXPECT_EQ(scalar.cofactor_column(2, v), normal_of(scalar, v)) << v;
+      EXPECT_EQ(scalar.cofactor_column(2, v), scalar.normal(v)) << v;
       EXPECT_EQ(scalar.cofactor_column(0, v), tangent_of(scalar, v)) << v;
     }
     EXPECT_EQ(fast.tx, scalar.tx);
