@@ -133,6 +133,13 @@ void apply(CheckCase& c, const std::string& key, const json& v, const SpecFolder
     } else {
       c.character.time = number(v, key, at, -1e9, 1e9);
     }
+  } else if (key == "morph") {
+    // {"NAME": W, ...}: as --morph NAME=W for each.
+    if (!v.is_object()) at.fail("morph: expected an object of target names and weights");
+    c.character.morphs.clear();
+    for (const auto& [target, weight] : v.items())
+      c.character.morphs.push_back(
+          {target, float(number(weight, "morph." + target, at, -1e6, 1e6))});
   } else if (key == "smooth_missing_normals") {
     c.character.smooth_missing_normals = boolean(v, key, at);
   } else if (key == "skinning") {

@@ -72,7 +72,8 @@ struct CheckSpecLimits {
 // CASE KEYS: model (glTF path, relative to the model folder) or scene (built-in), bumps
 // (built-in: its normal map, true/false), normal_maps (false: --no-normal-maps),
 // normal_map_transform ("exact", "tbn"), mapped (error views of the mapped normals), animation,
-// time (seconds, "worst" (default) or "bent", as --time), smooth_missing_normals, skinning ("lbs"
+// time (seconds, "worst" (default) or "bent", as --time), morph ({"NAME": W, ...}: as --morph
+// NAME=W), smooth_missing_normals, skinning ("lbs"
 // or "dqs"; for view compare also a list, ["lbs", "dqs"] or "lbs,dqs": one row per model; default
 // `skinning`), method (the model's), view
 // ("shaded", "error", "compare"), methods (compare: more than eq2 and eq3, or than rotation

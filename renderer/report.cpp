@@ -36,6 +36,7 @@
 #include "skinning/joint_error_stats.h"
 #include "skinning/joint_regions.h"
 #include "skinning/method_agreement.h"
+#include "skinning/morph_targets.h"
 
 namespace skinray {
 
@@ -335,6 +336,16 @@ void write_report(const ReportRequest& options) {
                  {"error panels against", std::string(method_name(reference.method))},
                  {"rest normals",
                   reference.rest_normals == RestNormals::kLimit ? "limit surface" : "authored"}};
+  const std::string morphs =
+      morph_weights_text(morph_weights_at(character, loaded.animation, loaded.time));
+  if (!morphs.empty()) about.facts.push_back({"morph weights", morphs});
+  if (stats.has_morphs)
+    about.facts.push_back(
+        {"morph normal error",
+         degrees(stats.morph_normal_error.mean_deg) + " mean, " +
+             degrees(stats.morph_normal_error.max_deg) + " max degrees over " +
+             std::to_string(stats.morph_normal_error.count) +
+             " morphing vertices (the blended rest normal against the morphed surface's)"});
   if (stats.has_limit)
     about.facts.push_back(
         {"limit surface", "Loop (OpenSubdiv), " + std::to_string(stats.limit.crease_edges) +

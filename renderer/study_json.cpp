@@ -1,10 +1,12 @@
 #include "renderer/study_json.h"
 
+#include <algorithm>
 #include <array>
 #include <string>
 
 #include "scenes/builtin_characters.h"
 #include "skinning/joint_regions.h"
+#include "skinning/morph_targets.h"
 
 namespace skinray {
 
@@ -59,6 +61,23 @@ nlohmann::ordered_json over_time_to_json(std::span<const TimeErrorStats> over_ti
   return list;
 }
 
+nlohmann::ordered_json morph_to_json(const LoadedCharacter& loaded,
+                                     const CharacterErrorStats& stats) {
+  nlohmann::ordered_json nodes = nlohmann::ordered_json::array();
+  for (const NodeMorphWeights& node :
+       morph_weights_at(loaded.character, loaded.animation, loaded.time)) {
+    nlohmann::ordered_json targets = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < node.weights.size(); ++k)
+      targets.push_back({{"name", node.target_names[k]}, {"weight", node.weights[k]}});
+    nodes.push_back({{"node", node.node}, {"name", node.node_name}, {"targets", targets}});
+  }
+  nlohmann::ordered_json morph;
+  morph["weights"] = nodes;
+  morph["normal_error"] =
+      stats.has_morphs ? angle_stats_to_json(stats.morph_normal_error) : nlohmann::ordered_json();
+  return morph;
+}
+
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                      const CharacterErrorStats& stats,
                                      std::span<const NormalMethod> methods) {
@@ -89,6 +108,9 @@ nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedC
     per_method[std::string(method_name(m))] = entry;
   }
   doc["methods"] = per_method;
+  const bool morphs = std::any_of(loaded.character.nodes.begin(), loaded.character.nodes.end(),
+                                  [](const Node& n) { return !n.morph_weights.empty(); });
+  if (morphs) doc["morph"] = morph_to_json(loaded, stats);
   // {vertices, parts, <m>: {vs_exact}} of a per-vertex statistic over some parts.
   const auto against_exact = [&](std::size_t vertices, std::size_t parts,
                                  const std::array<AngleErrorStats, kMethodCount>& vs_exact) {

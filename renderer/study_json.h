@@ -29,6 +29,13 @@ namespace skinray {
 // with S = {"count", "mean_deg", "rms_deg", "p95_deg", "p99_deg", "max_deg", "over5", "over15",
 // "over30", "over90"}, for each method in `methods` (in that order; callers pass
 // skinning_methods(loaded.skinning)).
+// With morph targets (a node with morph weights), stats_to_json's "morph": {"weights": [{"node"
+// (index), "name", "targets": [{"name" ("" when unnamed), "weight"}]}] at the posed time (overrides
+// included), "normal_error": S of the morphed rest normals against the morphed surface's
+// (CharacterErrorStats::morph_normal_error), null when no weight is active}.
+nlohmann::ordered_json morph_to_json(const LoadedCharacter& loaded,
+                                     const CharacterErrorStats& stats);
+
 nlohmann::ordered_json stats_to_json(const LoadedCharacter& loaded, const PosedCharacter& posed,
                                      const CharacterErrorStats& stats,
                                      std::span<const NormalMethod> methods);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "scenes/builtin_characters.h"
@@ -63,6 +65,58 @@ void parse_time(const std::string& text, CharacterRequest& request, const std::s
   request.time = seconds;
 }
 
+MorphSetting parse_morph_setting(const std::string& text, const std::string& option) {
+  const std::size_t equals = text.rfind('=');
+  MorphSetting setting;
+  if (equals != std::string::npos && equals > 0) {
+    setting.target = text.substr(0, equals);
+    const std::string value = text.substr(equals + 1);
+    char* end = nullptr;
+    const double weight = std::strtod(value.c_str(), &end);
+    if (!value.empty() && *end == '\0' && std::isfinite(weight) && std::abs(weight) <= 1e6) {
+      setting.weight = static_cast<float>(weight);
+      return setting;
+    }
+  }
+  throw InputError(option + " '" + printable(text) +
+                   "': expected NAME=WEIGHT (a morph target's name or index, a finite weight "
+                   "within 1e6)");
+}
+
+void apply_morph_settings(Character& character, const std::vector<MorphSetting>& settings) {
+  if (settings.empty()) return;
+  std::vector<std::string> names;  // every target's name, once
+  std::size_t most_targets = 0;
+  for (const Node& node : character.nodes) {
+    most_targets = std::max(most_targets, node.morph_weights.size());
+    for (const std::string& name : node.morph_target_names)
+      if (!name.empty() && std::find(names.begin(), names.end(), name) == names.end())
+        names.push_back(name);
+  }
+  if (most_targets == 0)
+    throw InputError(character.source + ": --morph " + printable(settings.front().target) +
+                     ": it has no morph targets");
+  for (const MorphSetting& setting : settings) {
+    const std::optional<int64_t> index =
+        parse_integer(setting.target, 0, int64_t(most_targets) - 1);
+    const NameMatch match = match_name(setting.target, names);
+    bool matched = false;
+    for (Node& node : character.nodes)
+      for (std::size_t k = 0; k < node.morph_weights.size(); ++k) {
+        const bool named = match.exact && node.morph_target_names[k] == setting.target;
+        if (!named && !(!match.exact && index && std::size_t(*index) == k)) continue;
+        node.morph_weight_overrides.resize(node.morph_weights.size(),
+                                           std::numeric_limits<float>::quiet_NaN());
+        node.morph_weight_overrides[k] = setting.weight;
+        matched = true;
+      }
+    if (!matched)
+      throw InputError(character.source + ": --morph: " +
+                       unmatched_name_message("morph target", setting.target, names, match,
+                                              "skinray info " + character.source + " lists them"));
+  }
+}
+
 namespace {
 
 int resolve_animation(const Character& character, const std::string& anim) {
@@ -117,6 +171,7 @@ LoadedCharacter load_character(const CharacterRequest& request) {
   loaded.prepare_options.smooth_missing_normals = request.smooth_missing_normals;
   loaded.skinning = request.skinning();
   unweld_flat_shaded_parts(loaded.character, loaded.prepare_options);
+  apply_morph_settings(loaded.character, request.morphs);
   const Character& character = loaded.character;
   loaded.animation = resolve_animation(character, request.anim);
   if (loaded.animation < 0) {

@@ -30,6 +30,21 @@ std::string time_rule_note(TimeRule rule, SkinningModel skinning);
 // (eq2 for linear blend skinning, rotation for dual quaternions).
 NormalMethod first_approximation(SkinningModel skinning);
 
+// --morph NAME=W: weight W for the morph target NAME (a target's name, or its index) of every
+// mesh that has it, over the file's and the animation's weights.
+struct MorphSetting {
+  std::string target;
+  float weight = 0.0f;
+};
+
+// Reads "NAME=W" (W a finite number within 1e6); throws InputError naming `option` otherwise.
+MorphSetting parse_morph_setting(const std::string& text, const std::string& option);
+
+// Sets Node::morph_weight_overrides of `character` for each setting. Throws InputError naming
+// the character's source when it has no morph targets, or when a name (or index) matches no
+// target, suggesting the closest names.
+void apply_morph_settings(Character& character, const std::vector<MorphSetting>& settings);
+
 struct CharacterRequest {
   std::string model;           // glTF path; empty: built-in
   std::string scene;           // built-in name; empty with no model: the default built-in
@@ -51,6 +66,7 @@ struct CharacterRequest {
   // How the rest positions are posed (glTF: linear blend): every model asked for (compare takes a
   // list, "lbs,dqs", one row each), at least one.
   std::vector<SkinningModel> skinnings = {SkinningModel::kLinearBlend};
+  std::vector<MorphSetting> morphs;  // --morph, in the order given (a later one wins)
   // The first model: the one of a command that takes one.
   SkinningModel skinning() const { return skinnings.front(); }
 };

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "skinning/morph_targets.h"
 #include "skinning/normal_map.h"
 #include "skinning/texture_sampling.h"
 
@@ -130,6 +131,17 @@ CharacterErrorStats character_error_stats(const PreparedCharacter& prepared,
       stats.vs_limit[i] =
           summarize_angles(grouped_angles(prepared, posed, m, NormalMethod::kLimit, everything)[0]);
   }
+  std::vector<double> morph_angles;
+  for (std::size_t p = 0; p < prepared.parts.size() && p < posed.part_morph_weights.size(); ++p) {
+    const PreparedMesh& mesh = prepared.parts[p];
+    if (mesh.flat_shaded || !morph_active(mesh.morph_targets, posed.part_morph_weights[p]))
+      continue;
+    stats.has_morphs = true;
+    const std::vector<double> angles =
+        morph_normal_errors(mesh, morph_rest(mesh, posed.part_morph_weights[p]));
+    morph_angles.insert(morph_angles.end(), angles.begin(), angles.end());
+  }
+  if (stats.has_morphs) stats.morph_normal_error = summarize_angles(morph_angles);
   // Tangents: the parts whose exact tangents were posed (rest frame, not flat).
   const int exact = method_index(NormalMethod::kExact);
   for (std::size_t p = 0; p < prepared.parts.size(); ++p) {

@@ -78,6 +78,12 @@ struct CharacterErrorStats {
   std::size_t mapped_vertices = 0;
   std::size_t mapped_parts = 0;
   std::array<AngleErrorStats, kMethodCount> mapped_vs_exact;
+  // Where the pose's morph weights are active (non-flat parts): the angle between the morphed
+  // rest normal the approximations start from and the true normal of the morphed rest surface
+  // (morph_normal_errors), over the morphing vertices. How much of the error the blend shapes'
+  // normal deltas bring before any skinning.
+  bool has_morphs = false;
+  AngleErrorStats morph_normal_error;
   // vs_exact, vs_recomputed or vs_limit.
   const std::array<AngleErrorStats, kMethodCount>& against(NormalMethod reference) const {
     if (reference == NormalMethod::kRecomputed) return vs_recomputed;

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
+#include "skinning/angle_error.h"
+#include "skinning/animation.h"
 #include "skinning/rest_preparation.h"
 
 namespace skinray {
@@ -252,6 +255,51 @@ glm::vec3 morphed_surface_normal(const PreparedMesh& prepared, const MorphedRest
   const glm::vec3 normal = glm::cross(frame.t1 + morphed.dt1[i], frame.t2 + morphed.dt2[i]);
   const float length = glm::length(normal);
   return length > 0.0f && std::isfinite(length) ? normal / length : rest_normal;
+}
+
+std::vector<NodeMorphWeights> morph_weights_at(const Character& character, int animation,
+                                               double time) {
+  const std::vector<std::vector<float>> weights = sample_morph_weights(character, animation, time);
+  std::vector<NodeMorphWeights> out;
+  for (std::size_t n = 0; n < character.nodes.size(); ++n) {
+    if (weights[n].empty()) continue;
+    const Node& node = character.nodes[n];
+    NodeMorphWeights entry{static_cast<int>(n), node.name, node.morph_target_names, weights[n]};
+    entry.target_names.resize(entry.weights.size());
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+std::string morph_weights_text(const std::vector<NodeMorphWeights>& weights,
+                               std::size_t max_targets) {
+  std::string text;
+  for (const NodeMorphWeights& node : weights) {
+    text += (text.empty() ? "" : "; ") +
+            (node.node_name.empty() ? "node " + std::to_string(node.node) : node.node_name) + ":";
+    for (std::size_t k = 0; k < node.weights.size() && k < max_targets; ++k) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.3g", node.weights[k]);
+      const std::string& name = node.target_names[k];
+      text += std::string(k == 0 ? " " : ", ") + (name.empty() ? "#" + std::to_string(k) : name) +
+              " " + value;
+    }
+    if (node.weights.size() > max_targets)
+      text += " ... (" + std::to_string(node.weights.size() - max_targets) + " more)";
+  }
+  return text;
+}
+
+std::vector<double> morph_normal_errors(const PreparedMesh& prepared, const MorphedRest& morphed) {
+  std::vector<double> angles;
+  angles.reserve(morphed.region.size());
+  for (std::size_t i = 0; i < morphed.region.size(); ++i) {
+    const uint32_t v = morphed.region[i];
+    const glm::vec3 blended(morphed.nx[v], morphed.ny[v], morphed.nz[v]);
+    angles.push_back(angle_degrees(glm::dvec3(blended),
+                                   glm::dvec3(morphed_surface_normal(prepared, morphed, i))));
+  }
+  return angles;
 }
 
 }  // namespace skinray

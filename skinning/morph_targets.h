@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -63,5 +64,27 @@ MorphedRest morph_rest(const PreparedMesh& prepared, std::span<const float> weig
 // (t2 + dt2)) in the frame of the un-morphed rest normal; the rest normal where that is zero.
 glm::vec3 morphed_surface_normal(const PreparedMesh& prepared, const MorphedRest& morphed,
                                  std::size_t i);
+
+// The morph weights of every node with targets at `time` of `animation` (sample_morph_weights,
+// overrides included), with the names they go by: what stats, JSON and the report show.
+struct NodeMorphWeights {
+  int node = -1;
+  std::string node_name;
+  std::vector<std::string> target_names;  // "" where the file names none
+  std::vector<float> weights;
+};
+std::vector<NodeMorphWeights> morph_weights_at(const Character& character, int animation,
+                                               double time);
+
+// "Head: Angry 0.3, Surprised 0, #2 0; Body: ..." (unnamed targets by index, at most
+// `max_targets` per node with "... (N more)"), "" when there are none.
+std::string morph_weights_text(const std::vector<NodeMorphWeights>& weights,
+                               std::size_t max_targets = 8);
+
+// Of each morphing vertex (in the region of a non-flat part whose weights are active): the angle
+// in degrees between the morphed rest normal that engines blend (MorphedRest::nx..) and the true
+// normal of the morphed rest surface (morphed_surface_normal). How far the file's normal deltas
+// are from the shape they go with, before any skinning.
+std::vector<double> morph_normal_errors(const PreparedMesh& prepared, const MorphedRest& morphed);
 
 }  // namespace skinray

@@ -259,6 +259,7 @@ PosedCharacter pose_character(const PreparedCharacter& prepared, const FramePose
   PosedCharacter out;
   out.parts.resize(prepared.parts.size());
   out.origin = pose.origin;
+  out.part_morph_weights = pose.part_morph_weights;
   bool want[kMethodCount] = {};
   for (NormalMethod m : methods) {
     if (m == NormalMethod::kLimit && !prepared.has_limit())

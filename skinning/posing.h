@@ -123,6 +123,8 @@ struct PosedCharacter {
   std::vector<PosedPart> parts;                               // parallel to character->parts
   std::array<std::size_t, kMethodCount> fallback_vertices{};  // per method
   std::array<std::size_t, kMethodCount> tangent_fallback_vertices{};  // per method
+  // Per part: the morph weights it was posed with (FramePose::part_morph_weights).
+  std::vector<std::vector<float>> part_morph_weights;
   // The world point the positions and bounds are relative to (FramePose::origin): what the ray
   // tracer and the camera see, so that an image does not depend on where the character stands.
   glm::dvec3 origin{0.0};

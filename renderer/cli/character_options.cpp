@@ -50,6 +50,20 @@ void add_character_options(CLI::App& command, CharacterRequest& options, bool wi
             "the first approximation against exact, eq2 or rotation, searched over that range) "
             "or bent (the most bent pose)")
         ->type_name("worst|bent|SECONDS");
+  command
+      .add_option_function<std::vector<std::string>>(
+          "--morph",
+          [&options](const std::vector<std::string>& texts) {
+            try {
+              for (const std::string& text : texts)
+                options.morphs.push_back(parse_morph_setting(text, "--morph"));
+            } catch (const InputError& e) {
+              throw CLI::ValidationError(e.what());
+            }
+          },
+          "a morph target's weight, over the file's and the animation's (repeatable): NAME is "
+          "the target's name (skinray info lists them) or index, on every mesh that has it")
+      ->type_name("NAME=W");
   add_smooth_missing_normals_flag(command, options.smooth_missing_normals);
   add_model_load_options(command, options.allow_outside_uris, options.max_input_bytes);
   command

@@ -12,7 +12,7 @@
 
 namespace skinray::cli {
 
-// Adds MODEL, --scene, --anim, --time, --resolution, --bumps, --smooth-missing-normals,
+// Adds MODEL, --scene, --anim, --time, --morph, --resolution, --bumps, --smooth-missing-normals,
 // --allow-outside-uris, --max-input-mb and --skinning to `command`. With `several_skinnings`
 // (compare) --skinning takes a comma-separated list of different models.
 void add_character_options(CLI::App& command, CharacterRequest& request, bool with_time = true,

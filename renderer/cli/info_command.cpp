@@ -66,6 +66,49 @@ std::string clip_summary(const Animation& animation) {
   return summary + ")";
 }
 
+// Each node's morph targets: names, which deltas they carry (P position, N normal, T tangent),
+// the default weights, and the animations whose weights channels drive them.
+void print_morph_targets(const Character& character) {
+  std::size_t nodes = 0;
+  for (const Node& node : character.nodes) nodes += !node.morph_weights.empty();
+  if (nodes == 0) return;
+  std::printf("%-12s %zu node(s) with morph targets (--morph NAME=W sets a weight)\n", "morphs",
+              nodes);
+  for (std::size_t n = 0; n < character.nodes.size(); ++n) {
+    const Node& node = character.nodes[n];
+    if (node.morph_weights.empty()) continue;
+    // The deltas of the node's first part (every primitive of a mesh has as many targets).
+    const Part* part = nullptr;
+    for (const Part& p : character.parts)
+      if (p.node == static_cast<int>(n) && !p.mesh.morph_targets.empty()) part = &p;
+    std::string animations;
+    for (std::size_t a = 0; a < character.animations.size(); ++a)
+      for (const AnimationChannel& channel : character.animations[a].channels)
+        if (channel.path == AnimatedPath::kWeights && channel.node == static_cast<int>(n)) {
+          const std::string& name = character.animations[a].name;
+          animations += (animations.empty() ? "" : ", ") +
+                        (name.empty() ? "#" + std::to_string(a) : "'" + name + "'");
+          break;
+        }
+    std::printf("  node %zu %s: %zu target(s); animated by %s\n", n,
+                node.name.empty() ? "(unnamed)" : ("'" + node.name + "'").c_str(),
+                node.morph_weights.size(), animations.empty() ? "none" : animations.c_str());
+    for (std::size_t k = 0; k < node.morph_weights.size(); ++k) {
+      std::string deltas;
+      if (part && k < part->mesh.morph_targets.size()) {
+        const MorphTarget& target = part->mesh.morph_targets[k];
+        deltas += target.positions.empty() ? "" : "P";
+        deltas += target.normals.empty() ? "" : "N";
+        deltas += target.tangents.empty() ? "" : "T";
+      }
+      const std::string& name =
+          k < node.morph_target_names.size() ? node.morph_target_names[k] : "";
+      std::printf("    #%-3zu %-24s %-4s weight %g\n", k, name.empty() ? "(unnamed)" : name.c_str(),
+                  deltas.empty() ? "-" : deltas.c_str(), node.morph_weights[k]);
+    }
+  }
+}
+
 void print_info(const Character& character, const PreparedCharacter& prepared) {
   // Instances of one glTF mesh share its primitives: count each primitive once.
   std::map<std::pair<int, int>, std::size_t> primitives;  // (mesh, primitive) -> first part
@@ -128,6 +171,8 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
                 animation.name.empty() ? "(unnamed)" : animation.name.c_str(),
                 clip_summary(animation).c_str());
   }
+
+  print_morph_targets(character);
 
   std::printf("\nprimitives (each once; after preparation):\n");
   std::printf("  %-28s %-10s %9s %9s %9s %5s %9s %9s %9s %-9s %s\n", "name", "source", "vertices",

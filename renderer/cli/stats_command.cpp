@@ -27,6 +27,7 @@
 #include "skinning/joint_error_stats.h"
 #include "skinning/joint_regions.h"
 #include "skinning/method_agreement.h"
+#include "skinning/morph_targets.h"
 #include "skinning/posing.h"
 
 namespace skinray::cli {
@@ -190,6 +191,15 @@ void run_stats(const StatsOptions& options) {
               time_rule_note(loaded.time_rule, loaded.skinning).c_str());
   std::printf("skinning    %s (%s)\n", std::string(skinning_name(skinning)).c_str(),
               std::string(skinning_description(skinning)).c_str());
+  const std::string morphs =
+      morph_weights_text(morph_weights_at(character, loaded.animation, loaded.time));
+  if (!morphs.empty()) std::printf("morphs      %s\n", morphs.c_str());
+  if (stats.has_morphs)
+    std::printf(
+        "morph normal error  %.3g mean, %.3g p99, %.3g max degrees over %zu morphing vertices "
+        "(the blended rest normal against the morphed surface's, before skinning)\n",
+        stats.morph_normal_error.mean_deg, stats.morph_normal_error.p99_deg,
+        stats.morph_normal_error.max_deg, stats.morph_normal_error.count);
   std::printf("vertices    %zu in %zu part(s); rest normals computed for %zu part(s)\n",
               stats.vertices, character.parts.size(), totals.computed_normal_parts);
   if (stats.flat_shaded_parts > 0)
@@ -293,6 +303,8 @@ void add_stats_command(CLI::App& app) {
       "{mean_deg, rms_deg, p95_deg, max_deg, over5, over15, over30, over90}, vertices, "
       "scene, time, fallbacks.<method>, dropped_gradient.{vertices, max, sum}, "
       "flat_shaded_parts, flat_shaded_vertices, smooth_missing_normals, rest_normals; with "
+      "morph targets morph.weights[] {node, name, targets[] {name, weight}} and "
+      "morph.normal_error (null without active weights); with "
       "--by-joint joints[] {name, index, vertices, methods.<method>.vs_exact|"
       "vs_recomputed|vs_limit}, worst first; with --over-time over_time[] {time, "
       "methods.<method>.vs_exact}");
