@@ -20,7 +20,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "skinning/posing.h"
 #include "skinning/skinning_job.h"
+#include "tests/skinning/test_rigs.h"
 
 namespace skinray {
 namespace {
@@ -204,6 +206,60 @@ BENCHMARK_CAPTURE(BM_Skinning, exact_tangents, NormalMethod::kExact, false,
 BENCHMARK_CAPTURE(BM_Skinning, eq2_tangents, NormalMethod::kEq2, false, SkinningModel::kLinearBlend,
                   true)
     ->Apply(TangentArgs);
+
+// Morph targets (issue 29): a 50k-vertex two-bone sheet with 100 targets, each moving a patch of
+// about 1% of the vertices (a face's blend shapes), posed by pose_character with exact and
+// blended, with `active` of them at weight 0.5, and without targets at all (active = -1). With no
+// active target the cost must be the plain pose's; each active target adds its patch.
+void BM_MorphPose(benchmark::State& state) {
+  const int active = static_cast<int>(state.range(0));
+  constexpr int kSegments = 223;  // 224^2 = 50176 vertices
+  RestMesh mesh = testing::grid_mesh(kSegments, -1, 1, -1, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 2,
+                                     [](double s, double) {
+                                       const double w = 0.5 + 0.5 * std::tanh(3.0 * s);
+                                       return std::vector<double>{1.0 - w, w};
+                                     });
+  if (active >= 0) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> centre(-0.9f, 0.9f);
+    for (int k = 0; k < 100; ++k) {
+      MorphTarget target;
+      const glm::vec2 c(centre(rng), centre(rng));
+      target.positions.resize(mesh.positions.size(), glm::vec3(0.0f));
+      for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+        const float r2 =
+            glm::dot(glm::vec2(mesh.positions[v]) - c, glm::vec2(mesh.positions[v]) - c);
+        if (r2 < 0.01f) target.positions[v] = glm::vec3(0.0f, 0.0f, 0.1f * (0.01f - r2) / 0.01f);
+      }
+      mesh.morph_targets.push_back(std::move(target));
+    }
+  }
+  Character character =
+      testing::matrix_rig(mesh, {glm::dmat4(1.0), testing::rotation(60.0, {0.0, 1.0, 0.0})});
+  if (active >= 0) {
+    character.nodes.back().morph_weights.assign(100, 0.0f);
+    for (int k = 0; k < active; ++k) character.nodes.back().morph_weights[k] = 0.5f;
+  }
+  const PreparedCharacter prepared = prepare_character(character);
+  const FramePose pose = sample_frame_pose(character, -1, 0.0);
+  const std::vector<NormalMethod> methods = {NormalMethod::kExact, NormalMethod::kBlended};
+  for (auto _ : state) {
+    const PosedCharacter posed = pose_character(prepared, pose, methods);
+    benchmark::DoNotOptimize(posed.parts[0].normals[0].x.data());
+  }
+  state.counters["Mvert/s"] = benchmark::Counter(
+      static_cast<double>(prepared.parts[0].vertex_count) * double(state.iterations()) * 1e-6,
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MorphPose)
+    ->ArgName("active")
+    ->Arg(-1)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(100)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace skinray
