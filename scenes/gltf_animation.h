@@ -1,4 +1,5 @@
-// glTF animations (node translation, rotation, scale channels) to Character animations.
+// glTF animations (node translation, rotation, scale and morph weights channels) to Character
+// animations.
 #pragma once
 
 #include <string>
@@ -11,10 +12,12 @@
 
 namespace skinray::gltf {
 
-// Appends one Animation per glTF animation to character->animations (nodes must be read).
-// Throws InputError naming `file` (unknown path or interpolation, bad keys, a zero rotation).
-// Returns the names of animations whose morph-weight channels were ignored.
-std::vector<std::string> read_animations(const tinygltf::Model& model, AccessorReader& reader,
-                                         const std::string& file, Character* character);
+// Appends one Animation per glTF animation to character->animations (nodes and their morph
+// weights must be read: a weights channel has its node's target count). Throws InputError
+// naming `file` (unknown path or interpolation, bad keys, a zero rotation, an output count that
+// is not keys x targets). A weights channel of a node without morph targets is skipped with one
+// warning in character->notes.
+void read_animations(const tinygltf::Model& model, AccessorReader& reader, const std::string& file,
+                     Character* character);
 
 }  // namespace skinray::gltf

@@ -22,6 +22,7 @@ namespace {
 struct DracoCounts {
   uint64_t faces = 0;
   uint64_t vertices = 0;  // sequential: points; edgebreaker: connectivity vertices
+  bool edgebreaker = false;
 };
 
 class StreamReader {
@@ -78,6 +79,7 @@ std::string read_counts(const unsigned char* bytes, std::size_t length, DracoCou
   if (!vertices || !faces) return "truncated or invalid Draco header";
   counts->faces = *faces;
   counts->vertices = *vertices;
+  counts->edgebreaker = method == 1;
   return "";
 }
 
@@ -161,6 +163,15 @@ DecodedAccessors decode_draco_primitive(const tinygltf::Model& model,
   DracoCounts counts;
   if (const std::string why = read_counts(range.bytes, range.length, &counts); !why.empty())
     fail(why);
+  // The extension compresses `attributes` and `indices` only: morph targets stay plain
+  // accessors, which must follow the decoded points. Sequential encoding keeps the points in
+  // the encoder's order (gltf-transform and Blender use it for primitives with targets);
+  // edgebreaker reorders them, and nothing in the file says whether its targets were reordered
+  // too, so such a primitive is refused rather than morphed with misplaced deltas.
+  if (counts.edgebreaker && !primitive.targets.empty())
+    fail(
+        "morph targets with edgebreaker-encoded Draco data, which reorders the vertices: the "
+        "targets' order is unknown, refused (sequential encoding keeps it)");
   if (saturating_multiply(counts.faces, 3) != indices.count)
     fail("the Draco data holds " + std::to_string(counts.faces) +
          " triangles, the indices accessor " + std::to_string(indices.count) + " indices");

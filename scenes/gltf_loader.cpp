@@ -92,20 +92,12 @@ class CharacterBuilder {
   Character build() {
     note_extensions();
     read_front();
+    read_morph_meshes();
     read_nodes();
     read_skins();
     gltf::read_materials(model_, images_, options_, reader_, budget_, &character_);
     traverse_scene();
-    const std::vector<std::string> morph_animations =
-        gltf::read_animations(model_, reader_, file_, &character_);
-    if (!morph_meshes_.empty()) {
-      std::vector<std::string> labels;
-      for (int mesh : morph_meshes_) labels.push_back(mesh_label(mesh));
-      warn("morph targets ignored (rest shape used): " + join(labels));
-    }
-    if (!morph_animations.empty())
-      warn("morph target animation ignored in " + std::to_string(morph_animations.size()) +
-           " animation" + (morph_animations.size() > 1 ? "s: " : ": ") + join(morph_animations));
+    gltf::read_animations(model_, reader_, file_, &character_);
     return std::move(character_);
   }
 
@@ -156,6 +148,51 @@ class CharacterBuilder {
         model_.extensionsUsed.end();
   }
 
+  // Each mesh's morph target count (every primitive's, as glTF requires), its default
+  // weights and its target names, for the nodes that instance it.
+  void read_morph_meshes() {
+    morph_meshes_.resize(model_.meshes.size());
+    for (std::size_t m = 0; m < model_.meshes.size(); ++m) {
+      const tinygltf::Mesh& mesh = model_.meshes[m];
+      const std::string label = mesh_label(static_cast<int>(m));
+      MorphMesh& out = morph_meshes_[m];
+      out.targets = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
+      for (std::size_t p = 1; p < mesh.primitives.size(); ++p)
+        if (mesh.primitives[p].targets.size() != out.targets)
+          fail(label + ": primitive " + std::to_string(p) + " has " +
+               std::to_string(mesh.primitives[p].targets.size()) +
+               " morph targets, primitive 0 has " + std::to_string(out.targets) +
+               " (glTF: every primitive of a mesh has the same number)");
+      out.weights = morph_weights(mesh.weights, out.targets, label);
+      if (!out.targets) continue;
+      if (out.weights.empty()) out.weights.assign(out.targets, 0.0f);  // glTF's default
+      out.names.assign(out.targets, "");
+      if (!mesh.extras.Has("targetNames")) continue;
+      const tinygltf::Value& names = mesh.extras.Get("targetNames");
+      bool valid = names.IsArray() && names.ArrayLen() == out.targets;
+      for (std::size_t t = 0; valid && t < out.targets; ++t) valid = names.Get(int(t)).IsString();
+      if (!valid) {
+        warn(label + ": extras.targetNames is not an array of " + std::to_string(out.targets) +
+             " strings: its morph targets are unnamed");
+        continue;
+      }
+      // Names reach terminals as the other names do (make_names_printable).
+      for (std::size_t t = 0; t < out.targets; ++t)
+        out.names[t] = printable(names.Get(int(t)).Get<std::string>());
+    }
+  }
+
+  // A mesh's or a node's `weights`: one finite number per morph target, or none.
+  std::vector<float> morph_weights(const std::vector<double>& weights, std::size_t targets,
+                                   const std::string& label) const {
+    if (weights.empty()) return {};
+    if (weights.size() != targets)
+      fail(label + ": " + std::to_string(weights.size()) + " weights for " +
+           std::to_string(targets) + " morph targets");
+    if (!all_finite(weights)) fail(label + ": NaN or infinite morph weight");
+    return std::vector<float>(weights.begin(), weights.end());
+  }
+
   void read_nodes() {
     const int count = static_cast<int>(model_.nodes.size());
     character_.nodes.resize(count);
@@ -197,6 +234,7 @@ class CharacterBuilder {
         fail(label + ": mesh " + std::to_string(in.mesh) + " does not exist");
       if (in.skin >= static_cast<int>(model_.skins.size()))
         fail(label + ": skin " + std::to_string(in.skin) + " does not exist");
+      read_node_morph_weights(in, label, &out);
     }
     // A cycle through parents would make world matrices undefined. Each node has at most one
     // parent, so walking up until a node known to reach a root visits every node once: linear
@@ -214,6 +252,26 @@ class CharacterBuilder {
       if (n >= 0 && state[n] == kOnPath) fail("node " + std::to_string(n) + " is part of a cycle");
       for (int p : path) state[p] = kReachesRoot;
     }
+  }
+
+  // The node's weights, else its mesh's, else zeros (glTF 2.0), and the mesh's target names.
+  void read_node_morph_weights(const tinygltf::Node& in, const std::string& label, Node* out) {
+    if (in.mesh < 0) {
+      if (!in.weights.empty()) fail(label + ": has weights but no mesh");
+      return;
+    }
+    const MorphMesh& mesh = morph_meshes_[in.mesh];
+    out->morph_weights =
+        morph_weights(in.weights, mesh.targets, label + " (mesh " + std::to_string(in.mesh) + ")");
+    if (!mesh.targets) return;
+    // Every instance holds its own copy: charged as decoded data, so that many nodes on a mesh
+    // of many targets cannot make gigabytes of a small file.
+    std::size_t bytes =
+        gltf::saturating_multiply(mesh.targets, sizeof(float) + sizeof(std::string));
+    for (const std::string& name : mesh.names) bytes = gltf::saturating_add(bytes, name.size());
+    budget_.charge(bytes, true, label + " morph weights");
+    if (out->morph_weights.empty()) out->morph_weights = mesh.weights;
+    out->morph_target_names = mesh.names;
   }
 
   void read_skins() {
@@ -274,6 +332,7 @@ class CharacterBuilder {
     // Count each glTF primitive once, however many nodes instance its mesh.
     std::set<std::pair<int, int>> primitives;
     std::size_t non_indexed = 0, no_normals = 0, generated = 0, ignored_tangents = 0;
+    std::set<std::string> ignored_target_attributes;
     TangentGenerationReport generation;
     for (std::size_t i = 0; i < character_.parts.size(); ++i) {
       const Part& part = character_.parts[i];
@@ -282,6 +341,8 @@ class CharacterBuilder {
       no_normals += part.mesh.normals.empty();
       const gltf::PrimitiveRead& read = primitive_reads_.at(i);
       ignored_tangents += read.tangents_ignored;
+      ignored_target_attributes.insert(read.ignored_target_attributes.begin(),
+                                       read.ignored_target_attributes.end());
       if (part.mesh.tangent_source == RestMesh::TangentSource::kGenerated) {
         ++generated;
         generation.split_vertices += read.generated.split_vertices;
@@ -300,6 +361,10 @@ class CharacterBuilder {
     if (ignored_tangents)
       note(std::to_string(ignored_tangents) + of_all +
            " have TANGENT but no NORMAL: tangents ignored, as glTF 2.0 says");
+    if (!ignored_target_attributes.empty())
+      note("morph target deltas ignored (POSITION, NORMAL and TANGENT are read): " +
+           join(std::vector<std::string>(ignored_target_attributes.begin(),
+                                         ignored_target_attributes.end())));
     if (generated) {
       std::string line = "tangents generated (MikkTSpace) for " + std::to_string(generated) +
                          of_all + " without TANGENT";
@@ -323,11 +388,9 @@ class CharacterBuilder {
   void add_mesh_instance(int node_index) {
     const tinygltf::Node& node = model_.nodes[node_index];
     const tinygltf::Mesh& mesh = model_.meshes[node.mesh];
-    bool has_targets = false;
     for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
       const tinygltf::Primitive& primitive = mesh.primitives[p];
       const std::string label = mesh_label(node.mesh) + " primitive " + std::to_string(p);
-      has_targets |= !primitive.targets.empty();
       if (primitive.mode != TINYGLTF_MODE_TRIANGLES) {
         warn(label + ": mode " + std::to_string(primitive.mode) + " (not triangles) ignored");
         continue;
@@ -348,7 +411,6 @@ class CharacterBuilder {
       primitive_reads_[character_.parts.size()] = read;
       character_.parts.push_back(std::move(part));
     }
-    if (has_targets) morph_meshes_.insert(node.mesh);
   }
 
   const tinygltf::Model& model_;
@@ -358,7 +420,12 @@ class CharacterBuilder {
   gltf::InputBudget& budget_;
   gltf::AccessorReader reader_;
   Character character_;
-  std::set<int> morph_meshes_;
+  struct MorphMesh {
+    std::size_t targets = 0;
+    std::vector<float> weights;  // the mesh's (zeros when it has none)
+    std::vector<std::string> names;
+  };
+  std::vector<MorphMesh> morph_meshes_;  // by mesh
   std::set<std::size_t> unindexed_parts_;
   std::map<std::size_t, gltf::PrimitiveRead> primitive_reads_;  // by part
   gltf::PrimitiveCounts counts_;

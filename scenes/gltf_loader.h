@@ -43,9 +43,9 @@ struct GltfLoadOptions {
 // file, invalid JSON, JSON nested deeper than 128 levels, a buffer or image URI outside the
 // model's folder or with another scheme than data:, an invalid data URI, decoded data over the
 // budget, accessor out of buffer, index or joint out of range, NaN/inf, zero weights, missing
-// buffer, skin with no joints). Unsupported features (morph targets, KHR extensions) and
-// textures that cannot be decoded become one-line warnings in Character::notes (prefixed
-// "warning: ").
+// buffer, skin with no joints, morph targets or weights whose counts do not match).
+// Unsupported features (KHR extensions, other primitive modes) and textures that cannot be
+// decoded become one-line warnings in Character::notes (prefixed "warning: ").
 Character load_gltf(const std::filesystem::path& path, const GltfLoadOptions& options = {});
 
 }  // namespace skinray

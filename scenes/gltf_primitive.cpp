@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "scenes/gltf_draco.h"
 
@@ -12,6 +13,72 @@ namespace {
 int attribute(const tinygltf::Primitive& primitive, const char* name) {
   const auto it = primitive.attributes.find(name);
   return it == primitive.attributes.end() ? -1 : it->second;
+}
+
+// Whether the loader keeps a morph target's deltas of attribute `name`: not of other attributes
+// (TEXCOORD_n, COLOR_n), nor of NORMAL and TANGENT where the primitive has none to displace.
+bool keeps_deltas(const std::string& name, const RestMesh& mesh) {
+  return name == "POSITION" || (name == "NORMAL" && !mesh.normals.empty()) ||
+         (name == "TANGENT" && !mesh.tangents.empty());
+}
+
+std::vector<glm::vec3>& delta_array(const std::string& name, MorphTarget* target) {
+  return name == "POSITION" ? target->positions
+         : name == "NORMAL" ? target->normals
+                            : target->tangents;
+}
+
+// glTF morph targets: per-vertex VEC3 deltas of POSITION, NORMAL and TANGENT (its xyz), float or,
+// with KHR_mesh_quantization, BYTE or SHORT (normalized; POSITION also as plain integers).
+void read_morph_targets(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                        const std::string& label, AccessorReader& reader, RestMesh* mesh,
+                        std::set<std::string>* ignored) {
+  if (primitive.targets.empty()) return;
+  auto fail = [&](const std::string& what) { throw InputError(reader.file() + ": " + what); };
+  const std::size_t vertex_count = mesh->positions.size();
+  // What the targets take once read, charged before any is allocated (one small accessor can
+  // serve thousands of targets): the reader charges each accessor's own bytes as it reads it,
+  // this adds the targets themselves and the widening of integer deltas to floats.
+  std::size_t stored = saturating_multiply(primitive.targets.size(), sizeof(MorphTarget));
+  const std::size_t as_floats = saturating_multiply(vertex_count, sizeof(glm::vec3));
+  for (const auto& target : primitive.targets)
+    for (const auto& [name, index] : target) {
+      if (!keeps_deltas(name, *mesh) || index < 0 ||
+          index >= static_cast<int>(model.accessors.size()))
+        continue;
+      const tinygltf::Accessor& a = model.accessors[index];
+      const std::size_t declared = accessor_bytes(a.count, a.componentType, a.type);
+      if (as_floats > declared) stored = saturating_add(stored, as_floats - declared);
+    }
+  reader.budget().charge(stored, true, label + " morph targets");
+
+  mesh->morph_targets.resize(primitive.targets.size());
+  for (std::size_t t = 0; t < primitive.targets.size(); ++t)
+    for (const auto& [name, index] : primitive.targets[t]) {
+      if (!keeps_deltas(name, *mesh)) {
+        ignored->insert(name == "NORMAL" || name == "TANGENT"
+                            ? name + " (the primitive has no " + name + ")"
+                            : name);
+        continue;
+      }
+      const std::string what = label + " morph target " + std::to_string(t) + " " + name;
+      if (index >= 0 && index < static_cast<int>(model.accessors.size()) &&
+          model.accessors[index].count != vertex_count)
+        fail(what + " (accessor " + std::to_string(index) +
+             "): " + std::to_string(model.accessors[index].count) + " deltas for " +
+             std::to_string(vertex_count) + " vertices");
+      const auto data = reader.read(index, what, {TINYGLTF_TYPE_VEC3},
+                                    {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                     TINYGLTF_COMPONENT_TYPE_SHORT});
+      if (model.accessors[index].componentType != TINYGLTF_COMPONENT_TYPE_FLOAT &&
+          !model.accessors[index].normalized && name != "POSITION")
+        fail(what + " (accessor " + std::to_string(index) + "): integer " + name +
+             " deltas must be normalized (KHR_mesh_quantization)");
+      std::vector<glm::vec3>& deltas = delta_array(name, &mesh->morph_targets[t]);
+      deltas.resize(vertex_count);
+      for (std::size_t v = 0; v < vertex_count; ++v)
+        deltas[v] = glm::vec3(data.at(v, 0), data.at(v, 1), data.at(v, 2));
+    }
 }
 
 }  // namespace
@@ -91,6 +158,8 @@ PrimitiveRead read_primitive(const tinygltf::Model& model, const tinygltf::Primi
       mesh.tangent_source = RestMesh::TangentSource::kFile;
     }
   }
+  // Before anything copies vertices (tangent generation): the copies take their deltas along.
+  read_morph_targets(model, primitive, label, reader, &mesh, &result.ignored_target_attributes);
 
   // Last, once every per-vertex attribute is read: generation may copy vertices.
   auto finish = [&](bool indexed) {

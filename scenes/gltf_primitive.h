@@ -1,8 +1,9 @@
-// One glTF triangles primitive (positions, normals, UVs, indices, joints and weights) to a
-// Character part's rest mesh.
+// One glTF triangles primitive (positions, normals, UVs, indices, joints and weights, morph
+// targets) to a Character part's rest mesh.
 #pragma once
 
 #include <cstddef>
+#include <set>
 #include <string>
 
 #include <tiny_gltf.h>
@@ -24,6 +25,9 @@ struct PrimitiveRead {
   bool indexed = false;
   bool tangents_ignored = false;      // TANGENT without NORMAL (glTF: ignored)
   TangentGenerationReport generated;  // when tangents were generated
+  // Morph target attributes without deltas read (TEXCOORD_n, COLOR_n; NORMAL or TANGENT where
+  // the primitive has none).
+  std::set<std::string> ignored_target_attributes;
 };
 
 // Fills part->mesh (and part->skin when the primitive is skinned by `skin`, the node's skin or

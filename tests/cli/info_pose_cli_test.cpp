@@ -208,7 +208,7 @@ TEST(Cli, InfoOnSharedModelsMatchesTheManifest) {
   EXPECT_EQ(info_value(robot.out, "primitives"), 19);
   EXPECT_EQ(info_value(robot.out, "vertices"), 7214);
   EXPECT_NE(robot.out.find("skins        2 (joints: 43, 43)"), std::string::npos) << robot.out;
-  EXPECT_NE(robot.out.find("warning: morph targets ignored"), std::string::npos) << robot.out;
+  EXPECT_EQ(robot.out.find("morph targets ignored"), std::string::npos) << robot.out;
 }
 
 // Posing a real file at two times gives two different files.

@@ -404,7 +404,7 @@ TEST(GltfDraco, RandomlyDamagedDracoDataLoadsOrIsRefusedButNeverCrashes) {
 
 TEST(GltfDraco, MorphTargetOfAnotherCountThanTheDecodedPointsIsRefused) {
   test::TempDir dir;
-  Glb glb = read_glb(kData / "arm.draco.glb");
+  Glb glb = read_glb(kData / "twist.draco.glb");  // sequential: targets are allowed
   const int position = glb.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
   const int points = glb.json["accessors"][position]["count"];
   glb.json["accessors"].push_back(
@@ -417,6 +417,65 @@ TEST(GltfDraco, MorphTargetOfAnotherCountThanTheDecodedPointsIsRefused) {
   EXPECT_EQ(run.exit_code, 2) << run.message;
   EXPECT_NE(run.message.find("morph target 0 POSITION: " + std::to_string(points - 1) +
                              " elements for the " + std::to_string(points) + " decoded points"),
+            std::string::npos)
+      << run.message;
+}
+
+// The extension compresses `attributes` and `indices` only: a target is a plain accessor in
+// the decoded point order. Sequential data keeps the points in order, so the twist's targets
+// load as stored, vertex for vertex; edgebreaker data (the arm) reorders them, so its targets
+// are refused by name rather than misplaced.
+nlohmann::json position_target(Glb& glb, const std::vector<float>& deltas) {
+  while (glb.bin.size() % 4) glb.bin.push_back(0);
+  const std::size_t offset = glb.bin.size();
+  glb.bin.resize(offset + deltas.size() * sizeof(float));
+  std::memcpy(glb.bin.data() + offset, deltas.data(), deltas.size() * sizeof(float));
+  glb.json["bufferViews"].push_back(
+      {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", deltas.size() * sizeof(float)}});
+  glb.json["accessors"].push_back({{"bufferView", glb.json["bufferViews"].size() - 1},
+                                   {"componentType", test::kFloat},
+                                   {"count", deltas.size() / 3},
+                                   {"type", "VEC3"}});
+  nlohmann::json target;
+  target["POSITION"] = glb.json["accessors"].size() - 1;
+  return nlohmann::json::array({target});
+}
+
+TEST(GltfDraco, MorphTargetsOfSequentialDataFollowTheDecodedPoints) {
+  test::TempDir dir;
+  Glb glb = read_glb(kData / "twist.draco.glb");
+  ASSERT_EQ(glb.json["meshes"][0]["primitives"].size(), 1u);
+  const int position = glb.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  const std::size_t points = glb.json["accessors"][position]["count"];
+  std::vector<float> deltas(3 * points);
+  for (std::size_t i = 0; i < deltas.size(); ++i) deltas[i] = float(i) / 8;
+  glb.json["meshes"][0]["primitives"][0]["targets"] = position_target(glb, deltas);
+  write_glb(glb, dir / "target.glb");
+  const Character c = load_gltf(dir / "target.glb");
+  ASSERT_EQ(c.parts.size(), 1u);
+  const RestMesh& mesh = c.parts[0].mesh;
+  ASSERT_EQ(mesh.positions.size(), points);
+  ASSERT_EQ(mesh.morph_targets.size(), 1u);
+  ASSERT_EQ(mesh.morph_targets[0].positions.size(), points);
+  for (std::size_t v = 0; v < points; ++v)
+    ASSERT_EQ(mesh.morph_targets[0].positions[v],
+              glm::vec3(deltas[3 * v], deltas[3 * v + 1], deltas[3 * v + 2]))
+        << "point " << v;
+}
+
+TEST(GltfDraco, MorphTargetsOfEdgebreakerDataAreRefusedByName) {
+  test::TempDir dir;
+  Glb glb = read_glb(kData / "arm.draco.glb");
+  const int position = glb.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  const std::size_t points = glb.json["accessors"][position]["count"];
+  glb.json["meshes"][0]["primitives"][0]["targets"] =
+      position_target(glb, std::vector<float>(3 * points, 0.5f));
+  write_glb(glb, dir / "target.glb");
+  const test::ChildRun run = test::run_in_child([&] { load_gltf(dir / "target.glb"); }, 256);
+  EXPECT_EQ(run.exit_code, 2) << run.message;
+  EXPECT_EQ(run.message.rfind((dir / "target.glb").string() + ": mesh 0", 0), 0u) << run.message;
+  EXPECT_NE(run.message.find("KHR_draco_mesh_compression: morph targets with edgebreaker-encoded "
+                             "Draco data, which reorders the vertices"),
             std::string::npos)
       << run.message;
 }

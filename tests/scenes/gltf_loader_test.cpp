@@ -431,12 +431,15 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
 
   const Character c = load_gltf(dir / "warn.gltf");
   ASSERT_EQ(c.parts.size(), 2u);  // the points primitive is skipped
-  // The rest shape is used: morph offsets are not applied.
+  // Morph targets and their animation are read (gltf_morph_test.cpp), no longer warned about;
+  // the rest positions stay as stored.
   EXPECT_EQ(c.parts[0].mesh.positions[0], glm::vec3(1, 0, 0));
-  EXPECT_TRUE(has_note(c, "warning: morph targets ignored (rest shape used): mesh 0 'quad'"))
-      << all_notes(c);
-  EXPECT_TRUE(has_note(c, "warning: morph target animation ignored in 1 animation: blink"))
-      << all_notes(c);
+  ASSERT_EQ(c.parts[0].mesh.morph_targets.size(), 1u);
+  EXPECT_EQ(c.parts[0].mesh.morph_targets[0].positions[0], glm::vec3(0.1f));
+  EXPECT_EQ(c.nodes[0].morph_weights, std::vector<float>{0.5f});
+  ASSERT_EQ(c.animations.at(0).channels.size(), 1u);
+  EXPECT_EQ(c.animations[0].channels[0].path, AnimatedPath::kWeights);
+  EXPECT_FALSE(has_note(c, "morph")) << all_notes(c);
   EXPECT_TRUE(has_note(c, "warning: unsupported extensions ignored: KHR_materials_variants"))
       << all_notes(c);
   // A required material extension: the core material is the fallback.
@@ -455,7 +458,6 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
   EXPECT_TRUE(has_note(c, "mesh 1 'tri' primitive 1: mode 0 (not triangles) ignored"))
       << all_notes(c);
   ASSERT_EQ(c.animations.size(), 1u);
-  EXPECT_TRUE(c.animations[0].channels.empty());
   for (const std::string& note : c.notes) EXPECT_EQ(note.find('\n'), std::string::npos);
 }
 

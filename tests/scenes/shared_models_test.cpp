@@ -166,13 +166,12 @@ INSTANTIATE_TEST_SUITE_P(Manifest, SharedModel, ::testing::ValuesIn(manifest()),
 TEST(SharedModels, RobotExpressiveNotesSquareNormalizedHandWeights) {
   SKIP_WITHOUT_MODELS();
   const Character c = load_gltf(kModels / "RobotExpressive.glb");
-  bool noted = false, morph = false;
+  bool noted = false;
   for (const std::string& note : c.notes) {
     noted |= note.find("weights whose squares sum to one") != note.npos;
-    morph |= note.rfind("warning: morph targets ignored", 0) == 0;
+    EXPECT_EQ(note.find("morph"), note.npos) << note;  // its targets are read
   }
   EXPECT_TRUE(noted);
-  EXPECT_TRUE(morph);
   // Preparation normalizes the sums: every prepared vertex's weights sum to one.
   const PreparedCharacter prepared = prepare_character(c);
   for (const PreparedMesh& mesh : prepared.parts)
@@ -254,6 +253,58 @@ TEST(SharedModels, SkinTypeWeightEncodingsAgree) {
     ASSERT_EQ(actual.size(), expected.size()) << file;
     for (std::size_t i = 0; i < actual.size(); ++i)
       EXPECT_NEAR(actual[i], expected[i], tolerance + 1e-7f) << file << " weight " << i;
+  }
+}
+
+// Its head (mesh 2 'Head', three primitives, on node 13 'Head') has three named targets, zero
+// default weights and a weights channel in each of its 14 animations. Only the face (primitive
+// 2, 564 vertices) moves: the file's bounds of the other primitives' deltas are zero.
+TEST(SharedModels, RobotExpressiveHeadHasItsThreeNamedMorphTargets) {
+  SKIP_WITHOUT_MODELS();
+  const Character c = load_gltf(kModels / "RobotExpressive.glb");
+  ASSERT_GT(c.nodes.size(), 13u);
+  const Node& head = c.nodes[13];
+  EXPECT_EQ(head.name, "Head");
+  EXPECT_EQ(head.morph_target_names, (std::vector<std::string>{"Angry", "Surprised", "Sad"}));
+  EXPECT_EQ(head.morph_weights, (std::vector<float>{0, 0, 0}));
+  std::size_t head_parts = 0;
+  for (const Part& part : c.parts) {
+    if (part.node != 13) {
+      EXPECT_TRUE(part.mesh.morph_targets.empty()) << part.name;
+      continue;
+    }
+    ++head_parts;
+    ASSERT_EQ(part.mesh.morph_targets.size(), 3u) << part.name;
+    std::array<glm::vec3, 3> hi;
+    hi.fill(glm::vec3(0.0f));
+    for (int t = 0; t < 3; ++t) {
+      const MorphTarget& target = part.mesh.morph_targets[t];
+      ASSERT_EQ(target.positions.size(), part.mesh.positions.size()) << part.name;
+      EXPECT_TRUE(target.normals.empty()) << part.name;  // POSITION deltas only
+      for (const glm::vec3& d : target.positions) hi[t] = glm::max(hi[t], d);
+    }
+    if (part.source_primitive != 2) {
+      for (int t = 0; t < 3; ++t) EXPECT_EQ(hi[t], glm::vec3(0.0f)) << part.name;
+      continue;
+    }
+    EXPECT_EQ(part.mesh.positions.size(), 564u);
+    // The accessors' max, as the file states them.
+    EXPECT_EQ(hi[0], glm::vec3(0.000563774083275348, 0.000204026699066162, 0.00173872464802116));
+    EXPECT_EQ(hi[1], glm::vec3(0.000464619399281219, 3.88729567930568e-05, 0.00464962515980005));
+    EXPECT_EQ(hi[2], glm::vec3(0.000219928027945571, 8.75115365488455e-05, 0.00212142756208777));
+  }
+  EXPECT_EQ(head_parts, 3u);
+  ASSERT_EQ(c.animations.size(), 14u);
+  for (const Animation& animation : c.animations) {
+    std::size_t weights = 0;
+    for (const AnimationChannel& channel : animation.channels)
+      if (channel.path == AnimatedPath::kWeights) {
+        ++weights;
+        EXPECT_EQ(channel.node, 13) << animation.name;
+        EXPECT_EQ(channel.weight_count, 3) << animation.name;
+        EXPECT_EQ(channel.weights.size(), 3 * channel.times.size()) << animation.name;
+      }
+    EXPECT_EQ(weights, 1u) << animation.name;
   }
 }
 
