@@ -28,9 +28,12 @@ namespace {
 // Cases with equal keys pose the same character the same way.
 // (Normal maps on or off decide whether tangents are posed.)
 std::tuple<std::string, std::string, std::string, std::optional<double>, TimeRule, int, bool, bool,
-           bool, std::vector<SkinningModel>, NormalMethod, RestNormals, bool>
+           bool, std::vector<SkinningModel>, NormalMethod, RestNormals, bool,
+           std::vector<std::pair<std::string, float>>>
 pose_key(const CheckCase& c) {
   const CharacterRequest& o = c.character;
+  std::vector<std::pair<std::string, float>> morphs;
+  for (const MorphSetting& m : o.morphs) morphs.emplace_back(m.target, m.weight);
   return {o.model,
           o.scene,
           o.anim,
@@ -43,7 +46,8 @@ pose_key(const CheckCase& c) {
           c.skinnings,
           c.reference.method,
           c.reference.rest_normals,
-          c.reference.limit.hard_edge_creases};
+          c.reference.limit.hard_edge_creases,
+          morphs};
 }
 
 bool same_render(const RenderSettings& a, const RenderSettings& b) {

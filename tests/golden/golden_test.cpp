@@ -115,7 +115,8 @@ TEST_P(BuiltinGolden, EveryMethodErrorViewAndCompareStillMatch) {
   expect_matches_goldens(read_check_spec(kGoldenDir / "builtin.json"), GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(Characters, BuiltinGolden, ::testing::Values("arm", "twist", "scale"),
+INSTANTIATE_TEST_SUITE_P(Characters, BuiltinGolden,
+                         ::testing::Values("arm", "twist", "scale", "bulge"),
                          [](const auto& info) { return info.param; });
 
 // The default still's choices on the figures built for them: the worst time, the front or the

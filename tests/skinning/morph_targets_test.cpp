@@ -284,3 +284,68 @@ TEST(MorphTargets, TargetsAreStoredOnlyWhereTheyMoveTheOneRing) {
 
 }  // namespace
 }  // namespace skinray
+
+namespace skinray {
+namespace {
+
+// Morphs apply to unskinned meshes too (three.js's animals: morph-only animation): the part is
+// placed rigidly by its node's world matrix after the morph, and its exact normal is the rigid
+// turn of the morphed surface's.
+TEST(MorphTargets, UnskinnedMeshesMorphToo) {
+  RestMesh mesh = testing::grid_mesh(32, -1, 1, -1, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0,
+                                     [](double, double) { return std::vector<double>{}; });
+  MorphTarget target;
+  for (const glm::vec3& p : mesh.positions)
+    target.positions.push_back(glm::vec3(0.0f, 0.0f, 0.2f * std::sin(2.0f * p.x)));
+  mesh.morph_targets.push_back(target);
+  Character character;
+  character.name = "sheet";
+  character.source = "generated";
+  Node node;
+  node.rest.translation = glm::dvec3(1.0, 2.0, 3.0);
+  node.rest.rotation = glm::angleAxis(glm::radians(40.0), glm::dvec3(0.0, 1.0, 0.0));
+  node.morph_weights = {0.5f};
+  character.nodes.push_back(node);
+  Part part;
+  part.node = 0;
+  part.mesh = mesh;
+  character.parts.push_back(part);
+  const PreparedCharacter prepared = prepare_character(character);
+  const std::vector<NormalMethod> methods = {NormalMethod::kExact};
+  const PosedCharacter posed = pose_at(prepared, -1, 0.0, methods);
+  const glm::dmat4 world = local_matrix(node.rest);
+  double worst_position = 0.0, worst_normal = 0.0;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const glm::dvec3 rest(mesh.positions[v]);
+    const glm::dvec3 expected =
+        glm::dvec3(world * glm::dvec4(rest + 0.5 * glm::dvec3(target.positions[v]), 1.0));
+    worst_position = std::max(worst_position, glm::length(posed.world_position(0, v) - expected));
+    if (std::abs(rest.x) > 0.95 || std::abs(rest.y) > 0.95) continue;
+    // z = 0.1 sin(2x): normal (-0.2 cos(2x), 0, 1), turned by the node.
+    const glm::dvec3 normal(-0.2 * std::cos(2.0 * rest.x), 0.0, 1.0);
+    worst_normal = std::max(worst_normal, angle_rad(normal_at(posed, NormalMethod::kExact, v),
+                                                    glm::dmat3(world) * normal));
+  }
+  EXPECT_LT(worst_position, 1e-5);
+  EXPECT_LT(worst_normal, glm::radians(0.05));
+}
+
+// The limit-surface reference is built from the un-morphed mesh: with active weights it is
+// refused, naming the part, rather than measured against the wrong surface.
+TEST(MorphTargets, TheLimitReferenceIsRefusedWhileWeightsAreActive) {
+  Character bulge = make_builtin_character("bulge", 16);
+  PreparedCharacter prepared = prepare_character(bulge);
+  prepared.limit_parts = prepared.parts;  // stands in for a limit surface here
+  const std::vector<NormalMethod> methods = {NormalMethod::kExact, NormalMethod::kLimit};
+  EXPECT_NO_THROW(pose_at(prepared, 0, 0.0, methods));  // weight 0 at 0 s
+  try {
+    pose_at(prepared, 0, 1.0, methods);
+    ADD_FAILURE() << "posed the limit with an active morph";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not follow morph targets"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace skinray
