@@ -130,6 +130,66 @@ TEST(MorphTargets, ExactNormalMatchesFiniteDifferencesOfMorphThenSkin) {
   EXPECT_GT(worst_without, glm::radians(5.0));  // the frame change matters
 }
 
+// The same under dual quaternion skinning: the map's positions come from the job itself (DQS
+// positions are tested against their oracle elsewhere), on probe vertices a step along each rest
+// tangent with the analytic weights and morph; float positions, so a larger step.
+TEST(MorphTargets, DualQuaternionExactNormalMatchesFiniteDifferencesOfMorphThenSkin) {
+  const double m = 0.7;
+  const Character character = plane_character(64, float(m));
+  const PreparedCharacter prepared = prepare_character(character);
+  const PreparedMesh& mesh = prepared.parts[0];
+  const std::vector<NormalMethod> methods = {NormalMethod::kExact};
+  const FramePose pose =
+      sample_frame_pose(character, -1, 0.0, SkinningModel::kDualQuaternion, glm::dvec3(0.0));
+  const PosedCharacter posed = pose_character(prepared, pose, methods);
+
+  const double h = 2e-3;
+  std::vector<std::size_t> vertices;
+  PreparedMesh probes;
+  probes.influence_count = 3;
+  std::vector<uint16_t> joints[3];
+  std::vector<float> weights[3];
+  for (std::size_t v : mesh.morph_targets[0].vertex) {
+    const double s = mesh.x[v], t = mesh.y[v];
+    if (std::abs(s) > 0.95 || std::abs(t) > 0.95 || v % 7 != 0) continue;
+    vertices.push_back(v);
+    const TangentFrame f = tangent_frame({mesh.nx[v], mesh.ny[v], mesh.nz[v]});
+    for (const glm::dvec3 step : {h * glm::dvec3(f.t1), -h * glm::dvec3(f.t1), h * glm::dvec3(f.t2),
+                                  -h * glm::dvec3(f.t2)}) {
+      const double ps = s + step.x, pt = t + step.y;
+      const glm::dvec3 x = glm::dvec3(ps, pt, 0.0) + m * plane_delta(ps, pt);
+      probes.x.push_back(float(x.x)), probes.y.push_back(float(x.y)),
+          probes.z.push_back(float(x.z));
+      const std::vector<double> w = plane_weights(ps, pt);
+      for (int i = 0; i < 3; ++i)
+        joints[i].push_back(uint16_t(i)), weights[i].push_back(float(w[i]));
+    }
+  }
+  probes.vertex_count = probes.x.size();
+  for (int i = 0; i < 3; ++i) {
+    probes.joint.insert(probes.joint.end(), joints[i].begin(), joints[i].end());
+    probes.weight.insert(probes.weight.end(), weights[i].begin(), weights[i].end());
+  }
+  std::vector<float> px(probes.vertex_count), py(px), pz(px);
+  SkinningJob job;
+  job.skinning = SkinningModel::kDualQuaternion;
+  job.SetRest(probes);
+  job.bones = pose.part_bones[0];
+  job.bone_dqs = pose.part_bone_dqs[0];
+  job.out_x = px, job.out_y = py, job.out_z = pz;
+  ASSERT_TRUE(job.Run());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const auto at = [&](std::size_t k) {
+      return glm::dvec3(px[4 * i + k], py[4 * i + k], pz[4 * i + k]);
+    };
+    const glm::dvec3 truth = glm::cross(at(0) - at(1), at(2) - at(3));
+    worst = std::max(worst, angle_rad(normal_at(posed, NormalMethod::kExact, vertices[i]), truth));
+  }
+  EXPECT_GT(vertices.size(), 300u);
+  EXPECT_LT(worst, glm::radians(0.1));  // discrete gradients, float central differences
+}
+
 // A morph that is one rotation R of the whole surface about a point, at weight 1, then one rigid
 // bone M: the surface drawn is M R (rest), so the exact normal and tangent are M R n' and M R t.
 // The approximations start from the file's morphed rest normal, which here has no NORMAL delta:
