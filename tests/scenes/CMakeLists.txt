@@ -18,6 +18,7 @@ skinray_add_test(scenes_tests LABEL scenes
     clip_time_test.cpp
     gltf_draco_test.cpp
     gltf_meshopt_test.cpp
+    threejs_morph_test.cpp
   LIBS skinray_scenes skinray_skinning nlohmann_json::nlohmann_json ${OSD_CPU_LIBRARY}
     meshoptimizer::meshoptimizer)
 
