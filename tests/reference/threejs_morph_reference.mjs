@@ -8,12 +8,12 @@
 //   node tests/reference/threejs_morph_reference.mjs BUILD_DIR/npmtools
 //
 // Each file is parsed by three.js's GLTFLoader and its first clip played by three.js's own
-// AnimationMixer (or not at all: the rest pose with the file's default weights). Per vertex:
-//   position  Mesh/SkinnedMesh.getVertexPosition (morph, then skin, on the CPU), then the mesh's
-//             matrixWorld: world space, as skinray's PosedCharacter::world_positions
-//   normal    what three.js's shaders do: morphnormal_vertex (n + sum influence * dn, relative
-//             targets), skinnormal_vertex (the blended skin matrix on the direction:
-//             applyBoneTransform of a w = 0 vector), the world normal matrix, then normalized
+// AnimationMixer (or not at all: the rest pose with the file's default weights). Per vertex, by
+// three.js's CPU counterparts of its shaders (Mesh/SkinnedMesh.getVertexAttribute):
+//   position  morph (relative targets), then skin, then the mesh's matrixWorld: world space, as
+//             skinray's PosedCharacter::world_positions
+//   normal    as morphnormal_vertex (n + sum influence * dn) and skinnormal_vertex (the blended
+//             skin matrix on the direction) do, then the world normal matrix, then normalized
 // Output: threejs_morph.json (the cases: file, time, weights, vertex count, offset) and
 // threejs_morph.f32 (little-endian float32: per case its positions xyz, then its normals xyz).
 import fs from 'node:fs';
@@ -66,16 +66,11 @@ for (const { file, times } of cases) {
     const normalMatrix = new THREE.Matrix3().getNormalMatrix(mesh.matrixWorld);
     const count = mesh.geometry.attributes.position.count;
     const positions = [], normals = [];
-    const p = new THREE.Vector3(), n = new THREE.Vector3(), n4 = new THREE.Vector4();
+    const p = new THREE.Vector3(), n = new THREE.Vector3();
     for (let v = 0; v < count; ++v) {
       mesh.getVertexPosition(v, p).applyMatrix4(mesh.matrixWorld);
       positions.push(p.x, p.y, p.z);
-      mesh.getVertexAttribute('normal', v, n);  // n + sum influence * dn
-      if (mesh.isSkinnedMesh) {
-        mesh.applyBoneTransform(v, n4.set(n.x, n.y, n.z, 0));
-        n.set(n4.x, n4.y, n4.z);
-      }
-      n.applyMatrix3(normalMatrix).normalize();
+      mesh.getVertexAttribute('normal', v, n).applyMatrix3(normalMatrix).normalize();
       normals.push(n.x, n.y, n.z);
     }
     header.cases.push({

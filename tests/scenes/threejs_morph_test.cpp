@@ -29,8 +29,8 @@ namespace fs = std::filesystem;
 const fs::path kSource = SKINRAY_SOURCE_DIR;
 constexpr std::array<NormalMethod, 1> kBlended = {NormalMethod::kBlended};
 
-// Float precision, measured on these files (see the printed maxima): positions relative to the
-// bounding box's diagonal, normals in degrees.
+// Float precision: positions relative to the bounding box's diagonal, normals in degrees. The
+// built-in measured 6.6e-8 and 7.2e-6 (printed); the bounds leave room for the loader's rounding.
 constexpr double kPositionTolerance = 1e-5, kNormalToleranceDeg = 0.01;
 
 // One pose of one file in three.js's data.
@@ -51,8 +51,11 @@ std::vector<ThreeCase> three_cases() {
   for (float f; data.read(reinterpret_cast<char*>(&f), sizeof f);) floats.push_back(f);
   std::vector<ThreeCase> cases;
   for (const nlohmann::json& c : doc["cases"]) {
-    ThreeCase out{c["file"].get<std::string>(), c["animation"].get<int>(), c["time"].get<double>(),
-                  c["weights"].get<std::vector<float>>()};
+    ThreeCase out;
+    out.file = c["file"].get<std::string>();
+    out.animation = c["animation"];
+    out.time = c["time"];
+    out.weights = c["weights"].get<std::vector<float>>();
     const std::size_t n = c["vertices"], offset = c["offset"];
     EXPECT_LE(offset + 6 * n, floats.size()) << out.file;
     if (offset + 6 * n > floats.size()) continue;
@@ -123,12 +126,13 @@ void expect_agreement(const std::string& file, const PreparedCharacter& prepared
     if (c.file != file) continue;
     SCOPED_TRACE(label(c));
     ++compared;
-    const std::vector<std::vector<float>> weights =
-        sample_morph_weights(*prepared.character, c.animation, c.time);
-    ASSERT_EQ(weights.size(), 1u);
-    ASSERT_EQ(weights[0].size(), c.weights.size());
+    const Character& character = *prepared.character;
+    ASSERT_EQ(character.parts.size(), 1u);
+    const std::vector<float> weights =
+        sample_morph_weights(character, c.animation, c.time).at(character.parts[0].node);
+    ASSERT_EQ(weights.size(), c.weights.size()) << "the file's targets were not read";
     for (std::size_t k = 0; k < c.weights.size(); ++k)
-      EXPECT_NEAR(weights[0][k], c.weights[k], 1e-6) << "target " << k;
+      EXPECT_NEAR(weights[k], c.weights[k], 1e-6) << "target " << k;
     const Difference d = compare(prepared, c);
     EXPECT_LT(d.position, kPositionTolerance);
     EXPECT_LT(d.normal_deg, kNormalToleranceDeg);
