@@ -5,6 +5,7 @@ add_library(skinray_scenes
   camera.cpp
   gltf_accessor.cpp
   gltf_animation.cpp
+  gltf_bake.cpp
   gltf_document.cpp
   gltf_draco.cpp
   gltf_files.cpp

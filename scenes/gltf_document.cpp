@@ -26,11 +26,7 @@ uint32_t read_u32_le(const uint8_t* bytes) {
          uint32_t(bytes[3]) << 24;
 }
 
-struct GlbChunks {
-  std::string_view json;
-  const uint8_t* bin = nullptr;  // null: no BIN chunk
-  std::size_t bin_length = 0;
-};
+}  // namespace
 
 // The GLB container's own sizes, checked so that a truncated file gets a message saying so.
 GlbChunks split_glb(const std::string& file, const std::vector<uint8_t>& bytes) {
@@ -71,6 +67,8 @@ GlbChunks split_glb(const std::string& file, const std::vector<uint8_t>& bytes) 
   }
   return chunks;
 }
+
+namespace {
 
 // Refuses JSON nested deeper than kMaxJsonNesting before any parser sees it: one linear pass
 // counting brackets outside strings. (nlohmann's parse callback could count depth too, but it

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <tiny_gltf.h>
@@ -45,6 +46,15 @@ struct Document {
   std::size_t decoded_bytes = 0;   // all accessors, each once
   std::size_t unbacked_bytes = 0;  // accessors without a bufferView
 };
+
+// A .glb container's chunks (views into its bytes), its own sizes checked: throws InputError
+// naming `file` on a truncated or malformed container.
+struct GlbChunks {
+  std::string_view json;
+  const uint8_t* bin = nullptr;  // null: no BIN chunk
+  std::size_t bin_length = 0;
+};
+GlbChunks split_glb(const std::string& file, const std::vector<uint8_t>& bytes);
 
 // Reads `bytes` (the whole file: .gltf JSON or .glb container). Throws InputError naming the
 // model: truncated .glb, invalid JSON, nesting deeper than kMaxJsonNesting, a refused or

@@ -13,6 +13,7 @@ namespace skinray {
 // Which primitives without TANGENT get MikkTSpace tangents (glTF 2.0: clients should generate
 // them for normal maps).
 enum class TangentGeneration {
+  kNone,          // none: every primitive keeps the file's vertices (skinray bake)
   kNormalMapped,  // those whose material has a normal map, over the map's texture coordinates
   kTextured,      // also those with NORMAL and TEXCOORD_0 (for `pose --tangents`)
 };

@@ -165,7 +165,8 @@ PrimitiveRead read_primitive(const tinygltf::Model& model, const tinygltf::Primi
   auto finish = [&](bool indexed) {
     result.indexed = indexed;
     const bool wanted =
-        has_normal_map_uvs || (tangents == TangentGeneration::kTextured && !mesh.uvs.empty());
+        tangents != TangentGeneration::kNone &&
+        (has_normal_map_uvs || (tangents == TangentGeneration::kTextured && !mesh.uvs.empty()));
     if (mesh.tangents.empty() && !mesh.normals.empty() && wanted)
       result.generated = generate_tangents(&mesh);
     return result;

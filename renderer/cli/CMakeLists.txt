@@ -1,6 +1,7 @@
 # The skinray command: one file per subcommand, and the option parsing, progress and messages
 # they share, as a library (tests/cli/ tests it) and the executable around main.cpp.
 add_library(skinray_cli STATIC
+  bake_command.cpp
   character_options.cpp
   check_command.cpp
   command_line.cpp

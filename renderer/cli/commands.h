@@ -18,6 +18,7 @@ void add_turntable_command(CLI::App& app);
 // `command_line`: how skinray was run (shell_command_line), which a report records.
 void add_report_command(CLI::App& app, const std::string& command_line);
 void add_check_command(CLI::App& app);
+void add_bake_command(CLI::App& app);
 
 // Thrown by `check` when cases fail (its results are printed): main exits 1, not 2.
 class ChecksFailed : public std::runtime_error {

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   skinray::cli::add_turntable_command(app);
   skinray::cli::add_report_command(app, skinray::cli::shell_command_line(argc, argv));
   skinray::cli::add_check_command(app);
+  skinray::cli::add_bake_command(app);
   skinray::cli::check_output_names(app);  // a folder or a wrong extension, before any work
   try {
     // Misspelled commands and options first, with the closest name (CLI11 would misread them).

@@ -20,6 +20,7 @@ skinray_add_test(scenes_tests LABEL scenes
     gltf_meshopt_test.cpp
     gltf_morph_test.cpp
     threejs_morph_test.cpp
+    gltf_bake_test.cpp
   LIBS skinray_scenes skinray_skinning nlohmann_json::nlohmann_json ${OSD_CPU_LIBRARY}
     meshoptimizer::meshoptimizer)
 

@@ -1,0 +1,96 @@
+// skinray bake: the model written back with the exact method's data for an engine's shader
+// (scenes/gltf_bake.h; skinning/shaders/ and the README's "Exact normals in an engine").
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "renderer/cli/character_options.h"
+#include "renderer/cli/commands.h"
+#include "scenes/gltf_bake.h"
+#include "scenes/gltf_loader.h"
+#include "skinning/base/input_error.h"
+#include "skinning/base/printable.h"
+#include "skinning/posing.h"
+
+namespace skinray::cli {
+
+namespace {
+
+struct BakeCommandOptions {
+  std::string model, out, precision = "float", skinning = "lbs";
+  bool ignore_morphs = false, quiet = false, allow_outside_uris = false;
+  std::size_t max_input_bytes = std::size_t{1024} << 20;
+};
+
+void run_bake(const BakeCommandOptions& options) {
+  BakeOptions bake;
+  bake.precision = parse_bake_precision(options.precision);
+  bake.ignore_morphs = options.ignore_morphs;
+  if (options.skinning != "lbs")
+    throw InputError("--skinning " + options.skinning +
+                     ": bake writes linear blend skinning's exact data (what glTF specifies and "
+                     "engines run); dual quaternion skinning has no baked form");
+  const std::filesystem::path out(options.out);
+  std::string ext = out.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".glb" && ext != ".gltf")
+    throw InputError(printable(options.out) + ": the output must be .glb or .gltf");
+  GltfLoadOptions load = gltf_load_options(options.allow_outside_uris, options.max_input_bytes);
+  load.load_textures = false;
+  load.decode_texture_pixels = false;
+  load.tangents = TangentGeneration::kNone;  // every part keeps the file's vertices
+  LoadedCharacter loaded;
+  loaded.character = load_gltf(options.model, load);
+  print_load_warnings(loaded, options.quiet);
+  const PreparedCharacter prepared = prepare_character(loaded.character);
+  const BakeReport report = bake_gltf(options.model, loaded.character, prepared, out, bake);
+  std::printf(
+      "%s: %zu primitive(s), %zu vertices, up to %d influences per vertex (the zero-weight "
+      "bones of the one-ring included), gradients %s; %zu bytes appended",
+      printable(options.out).c_str(), report.primitives, report.vertices, report.influences,
+      bake_precision_name(bake.precision), report.bytes);
+  if (report.skipped_primitives > 0)
+    std::printf("; %zu unskinned or flat primitive(s) left as they were",
+                report.skipped_primitives);
+  std::printf("\n");
+  if (report.capped_vertices > 0)
+    std::printf(
+        "cap: %zu vertices had longer influence lists than %d: zero-weight entries dropped first "
+        "(largest dropped |gradient| %.4g)\n",
+        report.capped_vertices, kMaxInfluences, report.dropped_gradient_max);
+  if (options.ignore_morphs)
+    std::printf("morph targets ignored: the data is the skin's exact term alone (extras say so)\n");
+}
+
+}  // namespace
+
+void add_bake_command(CLI::App& app) {
+  auto options = std::make_shared<BakeCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "bake",
+      "Write MODEL back with the exact method's data for an engine's vertex shader: per\n"
+      "influence the joints, weights and two gradient scalars as glTF attributes _EXACT_*\n"
+      "(every engine ignores them unless asked), and the NORMAL they were made with; the rest\n"
+      "of the file is kept byte for byte (README: \"Exact normals in an engine\").");
+  command->add_option("MODEL", options->model, "glTF 2.0 file (.gltf or .glb)")
+      ->check(CLI::ExistingFile)
+      ->required();
+  command->add_option("-o,--out", options->out, "output file, .glb or .gltf")->required();
+  command
+      ->add_option("--precision", options->precision,
+                   "the gradient scalars: float, or snorm16 / snorm8 (normalized integers times "
+                   "the primitive's extras.skinray_exact.gradient_scale)")
+      ->type_name("float|snorm16|snorm8")
+      ->default_str("float");
+  command->add_flag("--ignore-morphs", options->ignore_morphs,
+                    "bake a file with morph targets anyway: the data is then the skin's exact "
+                    "term alone, and the file's extras say so");
+  command->add_option("--skinning", options->skinning, "lbs only (dqs is refused)")
+      ->type_name("lbs");
+  add_model_load_options(*command, options->allow_outside_uris, options->max_input_bytes);
+  add_quiet_flag(*command, options->quiet);
+  command->callback([options] { run_bake(*options); });
+}
+
+}  // namespace skinray::cli
