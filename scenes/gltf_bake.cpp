@@ -183,8 +183,20 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
 
   // The new data: where it goes. A .glb with its own BIN chunk as buffer 0 appends to it;
   // anything else gets a buffer of its own.
-  const bool append_to_bin = glb && out_ext == ".glb" && chunks.bin && doc.contains("buffers") &&
-                             doc["buffers"].is_array() && !doc["buffers"].empty() &&
+  // A .gltf whose buffer 0 is a data URI written as .glb: those bytes become the BIN chunk
+  // (a GLB should not carry data URIs), the data appended to them.
+  std::vector<uint8_t> embedded;
+  const bool has_buffer0 =
+      doc.contains("buffers") && doc["buffers"].is_array() && !doc["buffers"].empty();
+  if (!glb && out_ext == ".glb" && has_buffer0 && doc["buffers"][0].contains("uri") &&
+      doc["buffers"][0]["uri"].is_string() &&
+      gltf::is_data_uri(doc["buffers"][0]["uri"].get<std::string>())) {
+    embedded = gltf::decode_data_uri(doc["buffers"][0]["uri"].get<std::string>()).bytes;
+    doc["buffers"][0].erase("uri");
+    chunks.bin = embedded.data();
+    chunks.bin_length = embedded.size();
+  }
+  const bool append_to_bin = out_ext == ".glb" && chunks.bin && has_buffer0 &&
                              !doc["buffers"][0].contains("uri");
   std::size_t base = 0;
   int buffer = 0;
@@ -302,7 +314,7 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
     doc["buffers"].push_back({{"byteLength", data.size()},
                               {"uri", "data:application/octet-stream;base64," + base64(data)}});
     // A .glb's BIN chunk written as .gltf: buffer 0's bytes as a data URI.
-    if (glb && chunks.bin && out_ext == ".gltf" && !doc["buffers"][0].contains("uri"))
+    if (chunks.bin && out_ext == ".gltf" && !doc["buffers"][0].contains("uri"))
       doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bin);
   }
 
@@ -311,7 +323,7 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
     const std::string text = doc.dump();
     std::vector<uint8_t> json(text.begin(), text.end());
     pad_to_4(json, ' ');
-    const bool with_bin = glb && chunks.bin;  // kept (with the data appended, or as it was)
+    const bool with_bin = chunks.bin != nullptr;  // kept (with the data appended, or as it was)
     if (with_bin) pad_to_4(bin, 0);
     const std::size_t total = 12 + 8 + json.size() + (with_bin ? 8 + bin.size() : 0);
     if (total > UINT32_MAX) throw InputError(out.string() + ": over 4 GiB, too large for .glb");

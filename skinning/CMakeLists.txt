@@ -8,6 +8,7 @@ add_library(skinray_skinning
   morph_targets.cpp
   name_match.cpp
   animation.cpp
+  baked_exact.cpp
   cpu_features.cpp
   error_over_time.cpp
   animation_worst_errors.cpp

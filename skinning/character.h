@@ -88,6 +88,17 @@ struct MorphTarget {
   std::vector<glm::vec3> tangents;  // xyz only: a target does not change the handedness
 };
 
+// The exact method's data a file carries from `skinray bake` (scenes/gltf_bake.h): per vertex
+// `sets` groups of 4 slots (vertex-major: slot k of vertex v at v * 4 * sets + k) of joint,
+// weight and the gradient scalars a, b (decoded, times the gradient scale) in the frame of the
+// vertex's NORMAL. Read to check it (`stats --baked`), never to pose.
+struct BakedExact {
+  int sets = 0;
+  std::string precision;  // "float", "snorm16", "snorm8" (extras.skinray_exact.precision)
+  std::vector<uint16_t> joints;
+  std::vector<float> weights, a, b;
+};
+
 // Rest geometry of one primitive, as supplied (before welding and preparation).
 // One array per attribute; per-vertex influences are `influences_per_vertex` entries each,
 // vertex-major: joints[v * K + k].
@@ -110,6 +121,8 @@ struct RestMesh {
   // The primitive's morph targets, as many as the node's morph_weights (glTF: every primitive
   // of a mesh has the same number).
   std::vector<MorphTarget> morph_targets;
+  // A baked file's exact-normal data (`skinray bake`); nullopt when the file has none.
+  std::optional<BakedExact> baked_exact;
 
   const std::vector<glm::vec2>& normal_map_texcoords() const {
     return normal_map_uvs.empty() ? uvs : normal_map_uvs;
@@ -127,6 +140,16 @@ struct RestMesh {
     for (std::size_t i = 0; i < k; ++i) {
       joints.push_back(joints[v * k + i]);
       weights.push_back(weights[v * k + i]);
+    }
+    if (baked_exact) {
+      BakedExact& b = *baked_exact;
+      const std::size_t slots = 4 * static_cast<std::size_t>(b.sets);
+      for (std::size_t i = 0; i < slots; ++i) {
+        b.joints.push_back(b.joints[v * slots + i]);
+        b.weights.push_back(b.weights[v * slots + i]);
+        b.a.push_back(b.a[v * slots + i]);
+        b.b.push_back(b.b[v * slots + i]);
+      }
     }
     for (MorphTarget& target : morph_targets) {
       if (!target.positions.empty()) target.positions.push_back(target.positions[v]);

@@ -173,6 +173,19 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
   }
 
   print_morph_targets(character);
+  std::size_t baked = 0, baked_slots = 0;
+  std::string precision;
+  for (const auto& [key, i] : primitives)
+    if (const auto& b = character.parts[i].mesh.baked_exact) {
+      ++baked;
+      baked_slots = std::max(baked_slots, 4 * static_cast<std::size_t>(b->sets));
+      precision = b->precision;
+    }
+  if (baked > 0)
+    std::printf(
+        "%-12s exact-normal data (skinray bake) in %zu primitive(s): %zu slots per vertex, "
+        "gradients %s (stats --baked checks it)\n",
+        "baked", baked, baked_slots, precision.c_str());
 
   std::printf("\nprimitives (each once; after preparation):\n");
   std::printf("  %-28s %-10s %9s %9s %9s %5s %9s %9s %9s %-9s %s\n", "name", "source", "vertices",

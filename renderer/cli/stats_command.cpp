@@ -23,6 +23,7 @@
 #include "renderer/study_json.h"
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
+#include "skinning/baked_exact.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
 #include "skinning/joint_regions.h"
@@ -44,7 +45,43 @@ struct StatsOptions {
   std::string plot;       // .svg or .png; empty: none
   bool tangents = false;  // tangent frames for every textured primitive, not only normal-mapped
   bool quiet = false;
+  bool baked = false;  // the file's baked exact-normal data against skinray's exact normals
 };
+
+// --baked: the normals a vertex shader computes from the file's baked data (baked_exact.h) at
+// the pose, against skinray's own exact normals, over the parts that carry such data.
+struct BakedCheck {
+  std::size_t parts = 0;
+  std::string precision;
+  AngleErrorStats vs_exact;
+};
+
+BakedCheck check_baked(const LoadedCharacter& loaded, const PosedCharacter& posed) {
+  const Character& character = loaded.character;
+  const FramePose pose = sample_frame_pose(character, loaded.animation, loaded.time,
+                                           SkinningModel::kLinearBlend, posed.origin);
+  BakedCheck check;
+  std::vector<double> angles;
+  for (std::size_t p = 0; p < character.parts.size(); ++p) {
+    const RestMesh& mesh = character.parts[p].mesh;
+    if (!mesh.baked_exact || character.parts[p].skin < 0) continue;
+    ++check.parts;
+    check.precision = mesh.baked_exact->precision;
+    const std::vector<glm::vec3> normals =
+        baked_exact_normals(mesh, pose.part_bones[p], part_label(character, p));
+    const Vec3Soa& exact = posed.parts[p].normals[method_index(NormalMethod::kExact)];
+    for (std::size_t v = 0; v < normals.size() && v < exact.size(); ++v)
+      angles.push_back(normals[v] == glm::vec3(0.0f)
+                           ? 180.0
+                           : angle_degrees(glm::dvec3(normals[v]), glm::dvec3(exact[v])));
+  }
+  if (check.parts == 0)
+    throw InputError(character.source +
+                     ": --baked: no skinned primitive carries baked exact-normal data (skinray "
+                     "bake writes it)");
+  check.vs_exact = summarize_angles(angles);
+  return check;
+}
 
 constexpr std::size_t kJointsShown = 10;
 constexpr int kChartWidth = 560, kChartHeight = 400;  // each chart of --plot
@@ -147,6 +184,10 @@ void run_stats(const StatsOptions& options) {
       pose_at(prepared, loaded.animation, loaded.time, methods_with_reference(methods, reference),
               tbb_ranges(), skinning, /*tangents=*/true);
   const CharacterErrorStats stats = character_error_stats(prepared, posed, methods);
+  if (options.baked && skinning != SkinningModel::kLinearBlend)
+    throw InputError("--baked: the baked data is linear blend skinning's (--skinning lbs)");
+  std::optional<BakedCheck> baked;
+  if (options.baked) baked = check_baked(loaded, posed);
   std::vector<JointErrorStats> joints;
   if (options.by_joint) joints = joint_error_stats(prepared, posed, methods, rank_by);
   // Which methods give the same normals here (one row and one curve each), and where each flips.
@@ -174,8 +215,12 @@ void run_stats(const StatsOptions& options) {
   for (const PreparedMesh& part : prepared.parts) totals.add(part.report);
 
   if (options.json) {
-    const nlohmann::ordered_json doc = stats_document(options.character, loaded, prepared, posed,
-                                                      stats, joints, over_time, agreement);
+    nlohmann::ordered_json doc = stats_document(options.character, loaded, prepared, posed, stats,
+                                                joints, over_time, agreement);
+    if (baked)
+      doc["baked"] = {{"parts", baked->parts},
+                      {"precision", baked->precision},
+                      {"vs_exact", angle_stats_to_json(baked->vs_exact)}};
     // Written and flushed here: a full disk's error is then the one the write met (main's last
     // flush sees only the stream's error flag once a larger document was written in parts).
     const std::string text = doc.dump(2) + "\n";
@@ -276,6 +321,12 @@ void run_stats(const StatsOptions& options) {
         "\ntangents    no part has a normal map or TANGENT: --tangents generates frames for "
         "every textured primitive\n");
   }
+  if (baked)
+    std::printf(
+        "\nbaked       %zu vertices in %zu part(s), gradients %s: the baked data's normals (as a "
+        "vertex shader computes them) against exact: mean %.3g, p99 %.3g, max %.3g degrees\n",
+        baked->vs_exact.count, baked->parts, baked->precision.c_str(), baked->vs_exact.mean_deg,
+        baked->vs_exact.p99_deg, baked->vs_exact.max_deg);
   if (options.by_joint) print_joints(joints, rank_by, methods);
   if (!over_time.empty()) print_over_time(over_time, methods);
   if (plot) std::printf("\nplot        %s\n", options.plot.c_str());
@@ -312,6 +363,10 @@ void add_stats_command(CLI::App& app) {
                     "also the tangent frames of primitives without a normal map (MikkTSpace\n"
                     "over TEXCOORD_0; vertices where mirrored UVs meet are copied): the angle\n"
                     "of each method's posed tangent to exact's");
+  command->add_flag("--baked", options->baked,
+                    "a file baked by skinray bake: the normals its baked data gives (as a vertex "
+                    "shader computes them) against skinray's own exact normals; JSON baked "
+                    "{parts, precision, vs_exact}");
   command->add_flag("--by-joint", options->by_joint,
                     "per-joint errors: each joint's region is the vertices whose largest weight "
                     "is on it; prints the 10 worst joints (by p95 against exact of --rank-by); "

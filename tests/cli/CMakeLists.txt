@@ -11,7 +11,7 @@ skinray_add_test(cli_tests LABEL cli
     image_module_cli_test.cpp skinning_cli_test.cpp reference_cli_test.cpp tangents_cli_test.cpp
     normal_maps_cli_test.cpp reliability_cli_test.cpp hostile_cli_test.cpp
     worst_view_cli_test.cpp messages_cli_test.cpp pose_colours_cli_test.cpp
-    clip_time_cli_test.cpp morph_cli_test.cpp
+    clip_time_cli_test.cpp morph_cli_test.cpp bake_cli_test.cpp
   LIBS skinray_cli_runner skinray_cli skinray_renderer skinray_scenes skinray_skinning
     PkgConfig::OIIO nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests skinray)
