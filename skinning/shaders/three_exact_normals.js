@@ -10,7 +10,7 @@
 // geometry.userData.skinray_exact. EXACT_NORMAL_GLSL is the text of exact_normal.glsl beside
 // this file (a test keeps the two equal).
 
-export const EXACT_NORMAL_GLSL = `// skinray's exact normal in a vertex shader (GLSL ES 3.0), from the data \`skinray bake\` writes
+export const EXACT_NORMAL_GLSL = `// skinray's exact normal in a vertex shader (GLSL ES 3.0), from the data that skinray bake writes
 // (skinning/README.md, "The exact normal (eq. 1)" and "Exact normals in an engine").
 //
 // Per influence i of the exact list (the zero-weight bones of the one-ring included): the bone
@@ -44,7 +44,7 @@ ExactSkin exact_skin_begin() {
   return ExactSkin(vec3(0.0), mat3(0.0), vec3(0.0), vec3(0.0), 0.0, 0.0);
 }
 
-// Adds influence (M, w, a, b) at rest position \`rest\`.
+// Adds influence (M, w, a, b) at rest position "rest".
 void exact_skin_add(inout ExactSkin skin, mat4 bone, float w, float a, float b, vec3 rest) {
   vec3 p = (bone * vec4(rest, 1.0)).xyz;
   skin.position += w * p;

@@ -279,3 +279,27 @@ TEST(GltfBake, TheAttributesAreThePreparedInfluenceLists) {
 
 }  // namespace
 }  // namespace skinray
+
+namespace skinray {
+namespace {
+
+// The three.js module carries the shader file's text (skinning/shaders/README.md): one source.
+TEST(GltfBake, TheThreeJsModuleEmbedsTheShaderFile) {
+  const fs::path shaders = fs::path(SKINRAY_SOURCE_DIR) / "skinning/shaders";
+  const auto text = [](const fs::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string glsl = text(shaders / "exact_normal.glsl");
+  const std::string module = text(shaders / "three_exact_normals.js");
+  const std::string start = "export const EXACT_NORMAL_GLSL = `";
+  const std::size_t begin = module.find(start);
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = module.find("`;", begin + start.size());
+  ASSERT_NE(end, std::string::npos);
+  ASSERT_EQ(glsl.find_first_of("`\\$"), std::string::npos);  // embedded verbatim
+  EXPECT_EQ(module.substr(begin + start.size(), end - begin - start.size()), glsl);
+}
+
+}  // namespace
+}  // namespace skinray
