@@ -1,6 +1,7 @@
 add_library(skinray_scenes
   atomic_file.cpp
   builtin_characters.cpp
+  builtin_gltf.cpp
   character_request.cpp
   camera.cpp
   gltf_accessor.cpp
@@ -13,6 +14,7 @@ add_library(skinray_scenes
   gltf_materials.cpp
   gltf_meshopt.cpp
   gltf_primitive.cpp
+  gltf_writer.cpp
   lights.cpp
   limit_surface.cpp
   mesh_export.cpp

@@ -16,6 +16,7 @@
 #include "scenes/gltf_document.h"
 #include "scenes/gltf_draco.h"
 #include "scenes/gltf_files.h"
+#include "scenes/gltf_writer.h"
 #include "skinning/base/input_error.h"
 
 namespace skinray {
@@ -27,23 +28,8 @@ using Json = nlohmann::ordered_json;
 constexpr int kArrayBuffer = 34962;
 constexpr int kFloat = 5126, kShort = 5122, kByte = 5120, kUnsignedShort = 5123;
 
-// RFC 4648 base64, for the data URI of a .gltf's new buffer (tinygltf's encoder is not exported
-// by Debian's shared library).
 std::string base64(std::span<const uint8_t> bytes) {
-  static constexpr char kDigits[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t a = bytes[i], b = i + 1 < bytes.size() ? bytes[i + 1] : 0,
-                   c = i + 2 < bytes.size() ? bytes[i + 2] : 0;
-    const uint32_t triple = a << 16 | b << 8 | c;
-    out += kDigits[triple >> 18 & 63];
-    out += kDigits[triple >> 12 & 63];
-    out += i + 1 < bytes.size() ? kDigits[triple >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? kDigits[triple & 63] : '=';
-  }
-  return out;
+  return base64_encode(bytes.data(), bytes.size());
 }
 
 void put_u32(std::vector<uint8_t>& out, uint32_t value) {
@@ -136,7 +122,7 @@ BakePrecision parse_bake_precision(const std::string& text) {
 BakeReport bake_gltf(const fs::path& in, const Character& character,
                      const PreparedCharacter& prepared, const fs::path& out,
                      const BakeOptions& options) {
-  const std::string file = in.string();
+  const std::string file = options.label.empty() ? in.string() : options.label;
   const std::string out_ext = lower_extension(out);
   if (out_ext != ".glb" && out_ext != ".gltf")
     throw InputError(out.string() + ": the output must be .glb or .gltf");
@@ -196,8 +182,8 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
     chunks.bin = embedded.data();
     chunks.bin_length = embedded.size();
   }
-  const bool append_to_bin = out_ext == ".glb" && chunks.bin && has_buffer0 &&
-                             !doc["buffers"][0].contains("uri");
+  const bool append_to_bin =
+      out_ext == ".glb" && chunks.bin && has_buffer0 && !doc["buffers"][0].contains("uri");
   std::size_t base = 0;
   int buffer = 0;
   if (append_to_bin) {

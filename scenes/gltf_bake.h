@@ -35,6 +35,8 @@ struct BakeOptions {
   // Files with morph targets are refused unless this is set: the baked data is then the skin's
   // exact term alone, and extras.skinray_exact.morphs says "ignored".
   bool ignore_morphs = false;
+  // What messages call the input: "" for its path (`bake --scene` names the built-in).
+  std::string label;
 };
 
 struct BakeReport {

@@ -26,8 +26,20 @@ skinray_add_browser_test(browser_stock_arm
   --model ${PROJECT_SOURCE_DIR}/tests/data/compressed/arm.gltf --time 0.8 --method blended)
 skinray_add_browser_test(browser_stock_cesiumman
   --model ${SKINRAY_SHARED_MODELS}/CesiumMan.glb --time 1.0 --method blended)
+# skinray's exact normals in three.js (skinning/shaders/three_exact_normals.js on the baked file,
+# bake --precision float) are skinray's exact method.
+skinray_add_browser_test(browser_exact_arm
+  --model ${PROJECT_SOURCE_DIR}/tests/data/compressed/arm.gltf --time 0.8 --method exact
+  --material exact --bake float)
+skinray_add_browser_test(browser_exact_cesiumman
+  --model ${SKINRAY_SHARED_MODELS}/CesiumMan.glb --time 1.0 --method exact --material exact
+  --bake float)
 # Frames per second of the stock material on 200 skinned clones of the arm: printed, not
 # asserted (software rendering: CPU cost). Alone, so that other tests do not share its cores.
 skinray_add_browser_test(browser_stock_fps
   --model ${PROJECT_SOURCE_DIR}/tests/data/compressed/arm.gltf --time 0.8 --fps 200)
-set_tests_properties(browser_stock_fps PROPERTIES RUN_SERIAL TRUE)
+# The exact material the same way (the ratio of the two is the closing note's figure).
+skinray_add_browser_test(browser_exact_fps
+  --model ${PROJECT_SOURCE_DIR}/tests/data/compressed/arm.gltf --time 0.8 --fps 200
+  --material exact --bake float)
+set_tests_properties(browser_stock_fps browser_exact_fps PROPERTIES RUN_SERIAL TRUE)

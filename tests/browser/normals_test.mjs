@@ -5,8 +5,11 @@
 // on many clones of the model (reported, not asserted).
 //
 //   node normals_test.mjs --skinray BIN --model FILE --time S [--clip N] [--material stock]
-//     [--method blended] [--fps N] [--modules DIR ...] [--work DIR] [--timeout S]
-//     [--chromium-flag F ...]
+//     [--method blended] [--fps N] [--bake float|snorm16|snorm8] [--modules DIR ...]
+//     [--work DIR] [--timeout S] [--chromium-flag F ...]
+//
+// --bake P: the model is first baked by `skinray bake --precision P` (the exact method's data
+// for the shader) and the baked file is what both the browser and skinray pose see.
 //
 // Exit 0: passed; 1: failed (also when WebGL2 or its float render targets are unavailable);
 // 77: skipped, saying why (no chromium on PATH, three.js not installed, the model absent).
@@ -218,7 +221,8 @@ async function runPage(options, tools, work, query) {
   const { three, chromium } = tools;
   const model = path.resolve(options.model);
   const { server, port, result } = await startServer({
-    '/three/': three, '/model/': path.dirname(model), '/': path.join(here, 'page') });
+    '/three/': three, '/model/': path.dirname(model),
+    '/skinray/': path.join(here, '../../skinning/shaders'), '/': path.join(here, 'page') });
   const url = `http://127.0.0.1:${port}/index.html?model=/model/${encodeURIComponent(path.basename(model))}&${query}`;
   console.log(`page: ${url}`);
   const child = startChromium(chromium, url, work, options.chromiumFlags, options.timeout);
@@ -253,6 +257,14 @@ async function main() {
   const work = path.resolve(options.work || fs.mkdtempSync('/tmp/skinray-browser-'));
   fs.mkdirSync(work, { recursive: true });
   fs.rmSync(path.join(work, 'profile'), { recursive: true, force: true });  // a fresh profile
+  if (options.bake) {
+    const baked = path.join(work, path.parse(options.model).name + '_baked.glb');
+    const bake = spawnSync(options.skinray, ['bake', options.model, '-o', baked, '--precision',
+                                             options.bake, '--quiet'], { encoding: 'utf8' });
+    if (bake.status !== 0) throw new Error(`skinray bake failed (${bake.status}): ${bake.stdout}${bake.stderr}`);
+    console.log(bake.stdout.trim());
+    options.model = baked;
+  }
   const name = path.basename(options.model);
 
   // skinray's pose first: a model it refuses fails here, not in the browser.

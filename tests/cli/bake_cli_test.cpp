@@ -54,6 +54,18 @@ TEST(BakeCli, TheBakedArmCarriesExactNormalsToItsPrecision) {
   }
 }
 
+// bake --scene writes a built-in as glTF with its data: tests need no model.
+TEST(BakeCli, ABuiltinBakesWithoutAFile) {
+  const fs::path out = test::fresh_test_folder() / "arm.glb";
+  const CliRun bake = run_skinray("bake --scene arm --resolution 16 -o " + out.string());
+  ASSERT_EQ(bake.exit_code, 0) << bake.all();
+  EXPECT_NE(bake.out.find("626 vertices"), std::string::npos) << bake.out;
+  EXPECT_LT(baked_max_deg(out), 1e-3);
+  const CliRun morphs = run_skinray("bake --scene bulge -o " + out.string() + "x.glb");
+  EXPECT_EQ(morphs.exit_code, 2) << morphs.all();
+  EXPECT_NE(morphs.err.find("built-in bulge: morph targets"), std::string::npos) << morphs.err;
+}
+
 TEST(BakeCli, CesiumManBakesToItsExactNormals) {
   if (!fs::exists(kCesiumMan)) GTEST_SKIP() << "no shared models at " << SKINRAY_SHARED_MODELS;
   const fs::path out = test::fresh_test_folder() / "CesiumMan_baked.glb";
@@ -72,8 +84,9 @@ TEST(BakeCli, BakedFilesPassTheKhronosValidator) {
        {std::tuple{kArm, folder / "arm.gltf", ""},
         {kArm, folder / "arm.glb", " --precision snorm16"},
         {kBulge, folder / "bulge.glb", " --ignore-morphs --precision snorm8"},
-        {kCesiumMan, folder / "CesiumMan.glb", ""}}) {
-    if (!fs::exists(in)) continue;
+        {kCesiumMan, folder / "CesiumMan.glb", ""},
+        {fs::path(), folder / "twist.gltf", " --scene twist --resolution 16"}}) {
+    if (!in.empty() && !fs::exists(in)) continue;
     const CliRun bake = run_skinray("bake " + in.string() + " -o " + out.string() + extra);
     ASSERT_EQ(bake.exit_code, 0) << bake.all();
     files += " " + out.string();

@@ -14,24 +14,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "scenes/gltf_writer.h"
+
 namespace skinray::test {
 
 inline constexpr int kByte = 5120, kUnsignedByte = 5121, kShort = 5122, kUnsignedShort = 5123,
                      kUnsignedInt = 5125, kFloat = 5126;
 
 inline std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t chunk = uint32_t(bytes[i]) << 16 |
-                           (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
-                           (i + 2 < bytes.size() ? uint32_t(bytes[i + 2]) : 0);
-    out += table[chunk >> 18 & 63];
-    out += table[chunk >> 12 & 63];
-    out += i + 1 < bytes.size() ? table[chunk >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? table[chunk & 63] : '=';
-  }
-  return out;
+  return base64_encode(bytes.data(), bytes.size());
 }
 
 // A 2x1 24-bit BMP (stb_image decodes it): left pixel red, right pixel blue.
@@ -75,61 +66,10 @@ inline std::vector<uint8_t> glb_container(const nlohmann::json& doc,
   return bytes;
 }
 
-// A glTF document under construction with a single buffer.
-class GltfFile {
+// A glTF document under construction with a single buffer (scenes/gltf_writer.h), and the
+// ways the tests write it.
+class GltfFile : public GltfWriter {
  public:
-  nlohmann::json doc;
-  std::vector<uint8_t> bin;
-
-  GltfFile() {
-    doc["asset"]["version"] = "2.0";
-    doc["bufferViews"] = nlohmann::json::array();
-    doc["accessors"] = nlohmann::json::array();
-  }
-
-  // Appends raw bytes (4-byte aligned) as a bufferView; returns its index.
-  int add_view(const void* data, std::size_t size, int stride = 0) {
-    while (bin.size() % 4) bin.push_back(0);
-    nlohmann::json view = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", size}};
-    if (stride) view["byteStride"] = stride;
-    const auto* bytes = static_cast<const uint8_t*>(data);
-    bin.insert(bin.end(), bytes, bytes + size);
-    doc["bufferViews"].push_back(view);
-    return static_cast<int>(doc["bufferViews"].size()) - 1;
-  }
-  template <typename T>
-  int add_view(const std::vector<T>& values, int stride = 0) {
-    return add_view(values.data(), values.size() * sizeof(T), stride);
-  }
-
-  int add_accessor(int view, std::size_t byte_offset, int component_type, std::size_t count,
-                   const std::string& type, bool normalized = false) {
-    nlohmann::json accessor = {{"componentType", component_type}, {"count", count}, {"type", type}};
-    if (view >= 0) {
-      accessor["bufferView"] = view;
-      accessor["byteOffset"] = byte_offset;
-    }
-    if (normalized) accessor["normalized"] = true;
-    doc["accessors"].push_back(accessor);
-    return static_cast<int>(doc["accessors"].size()) - 1;
-  }
-
-  // A tightly packed accessor of `values` (count = values.size() / components).
-  template <typename T>
-  int add_data(const std::vector<T>& values, int component_type, const std::string& type,
-               bool normalized = false) {
-    const int components = type == "SCALAR" ? 1
-                           : type == "VEC2" ? 2
-                           : type == "VEC3" ? 3
-                           : type == "VEC4" ? 4
-                           : type == "MAT4" ? 16
-                                            : 0;
-    return add_accessor(add_view(values), 0, component_type, values.size() / components, type,
-                        normalized);
-  }
-
-  nlohmann::json& accessor(int index) { return doc["accessors"][index]; }
-
   // Writes a .gltf; the buffer as a data URI, or as `external_bin` beside the file.
   void write_gltf(const std::filesystem::path& path, const std::string& external_bin = "") {
     nlohmann::json out = doc;

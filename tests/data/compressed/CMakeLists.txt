@@ -3,4 +3,4 @@
 find_package(nlohmann_json REQUIRED)
 add_executable(builtin_gltf builtin_gltf.cpp)
 target_link_libraries(builtin_gltf PRIVATE skinray_scenes skinray_skinning
-  nlohmann_json::nlohmann_json GTest::gtest)
+  nlohmann_json::nlohmann_json)
