@@ -85,6 +85,8 @@ TEST(BakeCli, BakedFilesPassTheKhronosValidator) {
         {kArm, folder / "arm.glb", " --precision snorm16"},
         {kBulge, folder / "bulge.glb", " --ignore-morphs --precision snorm8"},
         {kCesiumMan, folder / "CesiumMan.glb", ""},
+        {kCesiumMan.parent_path() / "RiggedFigure.glb", folder / "RiggedFigure.glb", ""},
+        {kCesiumMan.parent_path() / "RiggedSimple.glb", folder / "RiggedSimple.gltf", ""},
         {fs::path(), folder / "twist.gltf", " --scene twist --resolution 16"}}) {
     if (!in.empty() && !fs::exists(in)) continue;
     const CliRun bake = run_skinray("bake " + in.string() + " -o " + out.string() + extra);

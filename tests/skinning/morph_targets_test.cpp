@@ -4,6 +4,7 @@
 #include "skinning/morph_targets.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -124,6 +125,10 @@ TEST(MorphTargets, ExactNormalMatchesFiniteDifferencesOfMorphThenSkin) {
         std::max(worst_derivative, glm::length(glm::dvec3(target.d_t1[i]) - analytic_t1));
     ++compared;
   }
+  std::printf(
+      "morph-then-skin, %zu vertices: exact %.3g deg from finite differences (%.3g without the "
+      "morph's frame change); |D t1| error %.3g\n",
+      compared, glm::degrees(worst_exact), glm::degrees(worst_without), worst_derivative);
   EXPECT_GT(compared, 3000u);
   EXPECT_LT(worst_derivative, 2e-3);            // discrete gradients, h = 2/64
   EXPECT_LT(worst_exact, glm::radians(0.05));   // as without morphs
@@ -186,6 +191,10 @@ TEST(MorphTargets, DualQuaternionExactNormalMatchesFiniteDifferencesOfMorphThenS
     const glm::dvec3 truth = glm::cross(at(0) - at(1), at(2) - at(3));
     worst = std::max(worst, angle_rad(normal_at(posed, NormalMethod::kExact, vertices[i]), truth));
   }
+  std::printf(
+      "dual quaternions, morph-then-skin, %zu vertices: exact %.3g deg from finite "
+      "differences\n",
+      vertices.size(), glm::degrees(worst));
   EXPECT_GT(vertices.size(), 300u);
   EXPECT_LT(worst, glm::radians(0.1));  // discrete gradients, float central differences
 }
