@@ -64,3 +64,8 @@ foreach(model kLinearBlend kDualQuaternion)
   skinray_add_kernel(skinray_kernel_avx512_${model} kernel/avx512_kernels.cpp
     SKINRAY_KERNEL_MODEL=${model})
 endforeach()
+
+# The exact normal for an engine's shader (shaders/README.md): installed beside the command, for
+# the files `skinray bake` writes.
+install(FILES shaders/exact_normal.glsl shaders/three_exact_normals.js
+  DESTINATION share/skinray/shaders)

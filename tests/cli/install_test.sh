@@ -2,7 +2,7 @@
 # skinray installed like a tool: `cmake --install BUILD --prefix DIR` and the .deb that
 # `cpack -G DEB` makes from the same rules. From each, skinray runs from another folder, loads
 # the image module installed beside it (not the build's), and writes the same comparison still
-# as the build's skinray, byte for byte.
+# as the build's skinray, byte for byte; the engine shaders are in share/skinray/shaders.
 # Usage: install_test.sh BUILD_DIR WORK_DIR
 set -euo pipefail
 build=$(readlink -f "$1")
@@ -40,8 +40,12 @@ cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
 check_installed "$work/prefix/bin/skinray" "$work/prefix/lib/skinray/libskinray_images.so" \
   prefix
 unexpected=$(cd "$work/prefix" && find . -type f | grep -v -e '^./bin/skinray$' \
-  -e '^./lib/skinray/libskinray_images.so$' || true)
-[ -z "$unexpected" ] || fail "the install holds more than skinray and its module: $unexpected"
+  -e '^./lib/skinray/libskinray_images.so$' -e '^./share/skinray/shaders/exact_normal.glsl$' \
+  -e '^./share/skinray/shaders/three_exact_normals.js$' || true)
+[ -z "$unexpected" ] || fail "the install holds more than skinray, its module and shaders: $unexpected"
+for shader in exact_normal.glsl three_exact_normals.js; do
+  [ -s "$work/prefix/share/skinray/shaders/$shader" ] || fail "the install has no $shader"
+done
 
 # The .deb, extracted (not installed: the test leaves the system as it was).
 command -v dpkg-shlibdeps > /dev/null ||
