@@ -47,7 +47,7 @@ class TemporaryFolder {
 struct BakeCommandOptions {
   std::string model, scene, out, precision = "float", skinning = "lbs";
   int resolution = 0;
-  bool ignore_morphs = false, quiet = false, allow_outside_uris = false;
+  bool ignore_morphs = false, quiet = false, allow_outside_uris = false, bumps = false;
   std::size_t max_input_bytes = std::size_t{1024} << 20;
 };
 
@@ -72,7 +72,8 @@ void run_bake(const BakeCommandOptions& options) {
     const std::string name =
         options.scene.empty() ? std::string(kDefaultBuiltinCharacter) : options.scene;
     const Character builtin = make_builtin_character(
-        name, options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution);
+        name, options.resolution > 0 ? options.resolution : kDefaultBuiltinResolution,
+        {.bumps = options.bumps});
     std::string text;
     try {
       text = builtin_to_gltf(builtin).gltf_text();
@@ -135,6 +136,11 @@ void add_bake_command(CLI::App& app) {
       ->add_option("--resolution", options->resolution,
                    "built-in character: segments around the circumference")
       ->check(CLI::Range(3, 1024));
+  command
+      ->add_flag("--bumps", options->bumps,
+                 "built-in character: with its texture coordinates and tangents (the bumps' "
+                 "frame; the file gets no normal map)")
+      ->excludes(command->get_option("MODEL"));
   command->add_option("-o,--out", options->out, "output file, .glb or .gltf")->required();
   command
       ->add_option("--precision", options->precision,

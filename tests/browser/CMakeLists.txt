@@ -34,6 +34,10 @@ skinray_add_browser_test(browser_exact_arm
 skinray_add_browser_test(browser_exact_cesiumman
   --model ${SKINRAY_SHARED_MODELS}/CesiumMan.glb --time 1.0 --method exact --material exact
   --bake float)
+# The same with three.js's tangent path compiled (a flat normal map on the bumpy built-in arm,
+# which has TANGENT): the normals stay exact.
+skinray_add_browser_test(browser_exact_tangents_arm
+  --scene arm --bumps 1 --time 0.8 --method exact --material exact_tangents)
 # Frames per second of the stock material on 200 skinned clones of the arm: printed, not
 # asserted (software rendering: CPU cost). Alone, so that other tests do not share its cores.
 skinray_add_browser_test(browser_stock_fps

@@ -7,6 +7,8 @@
 //   node normals_test.mjs --skinray BIN --model FILE --time S [--clip N] [--material stock]
 //     [--method blended] [--fps N] [--bake float|snorm16|snorm8] [--modules DIR ...]
 //     [--work DIR] [--timeout S] [--chromium-flag F ...]
+//   node normals_test.mjs --skinray BIN --scene NAME [--bumps 1] --time S ...: a built-in baked
+//     by `skinray bake --scene NAME --resolution 16` (with --bumps: its UVs and tangents).
 //
 // --bake P: the model is first baked by `skinray bake --precision P` (the exact method's data
 // for the shader) and the baked file is what both the browser and skinray pose see.
@@ -30,6 +32,10 @@ function parseArguments(argv) {
     if (name === 'modules') options.modules.push(value);
     else if (name === 'chromium-flag') options.chromiumFlags.push(value);
     else options[name] = value;
+  }
+  if (options.scene) {  // a built-in, written and baked by skinray itself
+    options.model = `(built-in ${options.scene})`;
+    options.bake = options.bake || 'float';
   }
   for (const required of ['model', 'time']) {
     if (options[required] === undefined) throw new Error(`--${required} is required`);
@@ -252,14 +258,18 @@ function fixed(x, digits) {
 
 async function main() {
   const options = parseArguments(process.argv.slice(2));
-  if (!fs.existsSync(options.model)) skip(`${options.model} is absent`);
+  if (!options.scene && !fs.existsSync(options.model)) skip(`${options.model} is absent`);
   const tools = findTools(options);
   const work = path.resolve(options.work || fs.mkdtempSync('/tmp/skinray-browser-'));
   fs.mkdirSync(work, { recursive: true });
   fs.rmSync(path.join(work, 'profile'), { recursive: true, force: true });  // a fresh profile
   if (options.bake) {
-    const baked = path.join(work, path.parse(options.model).name + '_baked.glb');
-    const bake = spawnSync(options.skinray, ['bake', options.model, '-o', baked, '--precision',
+    const stem = options.scene || path.parse(options.model).name;
+    const baked = path.join(work, stem + '_baked.glb');
+    const input = options.scene
+        ? ['--scene', options.scene, '--resolution', '16', ...(options.bumps ? ['--bumps'] : [])]
+        : [options.model];
+    const bake = spawnSync(options.skinray, ['bake', ...input, '-o', baked, '--precision',
                                              options.bake, '--quiet'], { encoding: 'utf8' });
     if (bake.status !== 0) throw new Error(`skinray bake failed (${bake.status}): ${bake.stdout}${bake.stderr}`);
     console.log(bake.stdout.trim());
