@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <map>
+#include <set>
 #include <span>
 #include <string_view>
 #include <utility>
@@ -18,6 +18,7 @@
 #include "scenes/gltf_files.h"
 #include "scenes/gltf_writer.h"
 #include "skinning/base/input_error.h"
+#include "skinning/base/printable.h"
 
 namespace skinray {
 namespace {
@@ -141,21 +142,31 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
     throw InputError(file + ": invalid JSON: " + e.what());
   }
 
-  // What cannot be baked, refused before anything is written.
+  // What cannot be baked, refused before anything is written: skinned meshes with morph targets
+  // (the baked data would miss the morph's term).
   std::vector<std::string> morph_meshes;
-  for (const Node& node : character.nodes)
-    if (!node.morph_weights.empty())
-      morph_meshes.push_back(node.name.empty() ? "(unnamed)" : node.name);
+  for (const Part& part : character.parts)
+    if (part.skin >= 0 && !part.mesh.morph_targets.empty()) {
+      // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "'" + std::string.
+      std::string name = "mesh " + std::to_string(part.source_mesh);
+      if (!part.name.empty()) {
+        name = "'";
+        name += printable(part.name);
+        name += "'";
+      }
+      if (std::find(morph_meshes.begin(), morph_meshes.end(), name) == morph_meshes.end())
+        morph_meshes.push_back(name);
+    }
   if (!morph_meshes.empty() && !options.ignore_morphs) {
     std::string names;
     for (const std::string& n : morph_meshes) names += (names.empty() ? "" : ", ") + n;
-    throw InputError(file + ": morph targets on node(s) " + names +
+    throw InputError(file + ": skinned mesh(es) with morph targets: " + names +
                      ": the baked data would be the skin's exact term alone; give --ignore-morphs "
                      "to bake it so (the file's extras then say so)");
   }
   // .gltf out in another folder: the file's relative URIs would name other files.
-  const bool same_folder =
-      fs::weakly_canonical(in).parent_path() == fs::weakly_canonical(out).parent_path();
+  const fs::path in_folder = fs::weakly_canonical(fs::absolute(in)).parent_path();
+  const bool same_folder = in_folder == fs::weakly_canonical(fs::absolute(out)).parent_path();
   bool external_uris = false;
   for (const char* list : {"buffers", "images"})
     if (doc.contains(list) && doc[list].is_array())
@@ -165,19 +176,24 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
           external_uris = true;
   if (external_uris && !same_folder)
     throw InputError(file + ": its buffers or images are files beside it: write the baked file " +
-                     "in the same folder (" + in.parent_path().string() + ")");
+                     "in the same folder (" + in_folder.string() + ")");
 
   // The new data: where it goes. A .glb with its own BIN chunk as buffer 0 appends to it;
   // anything else gets a buffer of its own.
-  // A .gltf whose buffer 0 is a data URI written as .glb: those bytes become the BIN chunk
-  // (a GLB should not carry data URIs), the data appended to them.
+  // A .gltf written as .glb: its buffer 0 (a data URI or a file) becomes the BIN chunk (a GLB
+  // should not carry data URIs), the data appended to it.
   std::vector<uint8_t> embedded;
   const bool has_buffer0 =
       doc.contains("buffers") && doc["buffers"].is_array() && !doc["buffers"].empty();
   if (!glb && out_ext == ".glb" && has_buffer0 && doc["buffers"][0].contains("uri") &&
-      doc["buffers"][0]["uri"].is_string() &&
-      gltf::is_data_uri(doc["buffers"][0]["uri"].get<std::string>())) {
-    embedded = gltf::decode_data_uri(doc["buffers"][0]["uri"].get<std::string>()).bytes;
+      doc["buffers"][0]["uri"].is_string()) {
+    // Buffer 0's bytes, from its data URI or its file (the loader read both already).
+    const std::string uri = doc["buffers"][0]["uri"].get<std::string>();
+    embedded = gltf::is_data_uri(uri)
+                   ? gltf::decode_data_uri(uri).bytes
+                   : gltf::read_regular_file(in_folder / gltf::percent_decode(uri));
+    embedded.resize(std::min<std::size_t>(embedded.size(),
+                                          doc["buffers"][0].value("byteLength", std::size_t{0})));
     doc["buffers"][0].erase("uri");
     chunks.bin = embedded.data();
     chunks.bin_length = embedded.size();
@@ -195,21 +211,24 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
   Appender appender(doc, base, buffer);
 
   BakeReport report;
-  std::map<std::pair<int, int>, bool> done;  // (mesh, primitive) baked or skipped
+  // (mesh, primitive) baked, and those of unskinned or flat instances only: a mesh is baked
+  // from its first skinned instance, wherever the traversal meets it.
+  std::set<std::pair<int, int>> baked, skipped;
   for (std::size_t p = 0; p < character.parts.size(); ++p) {
     const Part& part = character.parts[p];
     const PreparedMesh& mesh = prepared.parts[p];
     const auto key = std::make_pair(part.source_mesh, part.source_primitive);
-    if (part.source_mesh < 0 || !done.emplace(key, true).second) continue;
+    if (part.source_mesh < 0 || baked.count(key)) continue;
     Json& primitive = doc["meshes"][part.source_mesh]["primitives"][part.source_primitive];
     if (primitive.contains("extensions") && primitive["extensions"].contains(gltf::kDracoExtension))
       throw InputError(file + ": mesh " + std::to_string(part.source_mesh) + " primitive " +
                        std::to_string(part.source_primitive) +
                        " is Draco-compressed: bake the uncompressed file, then compress it");
     if (part.skin < 0 || mesh.flat_shaded) {
-      ++report.skipped_primitives;
+      skipped.insert(key);
       continue;
     }
+    baked.insert(key);
     const std::size_t n = mesh.vertex_count;
     const int position = primitive["attributes"].value("POSITION", -1);
     if (position < 0 || doc["accessors"][position].value("count", std::size_t{0}) != n)
@@ -274,7 +293,7 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
                    "a = -1 / (s + n.z), b = n.x n.y a, t1 = (1 + s n.x^2 a, s b, -s n.x), "
                    "t2 = (b, s + n.y^2 a, -n.y)"},
                   {"normal", "normalize(J t1 x J t2), J t = A t + sum_i a_i (p_i - v)"}};
-    if (!morph_meshes.empty()) exact["morphs"] = "ignored";
+    if (!part.mesh.morph_targets.empty()) exact["morphs"] = "ignored";
     primitive["extras"]["skinray_exact"] = exact;
     ++report.primitives;
     report.vertices += n;
@@ -283,6 +302,7 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
     report.dropped_gradient_max =
         std::max(report.dropped_gradient_max, mesh.report.dropped_gradient_max);
   }
+  for (const auto& key : skipped) report.skipped_primitives += baked.count(key) == 0;
   if (report.primitives == 0)
     throw InputError(file + ": no skinned primitive with normals to bake");
 
@@ -300,8 +320,13 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
     doc["buffers"].push_back({{"byteLength", data.size()},
                               {"uri", "data:application/octet-stream;base64," + base64(data)}});
     // A .glb's BIN chunk written as .gltf: buffer 0's bytes as a data URI.
-    if (chunks.bin && out_ext == ".gltf" && !doc["buffers"][0].contains("uri"))
-      doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bin);
+    if (chunks.bin && out_ext == ".gltf" && !doc["buffers"][0].contains("uri")) {
+      // The buffer's own bytes, not the chunk's padding after them.
+      const std::size_t length =
+          std::min<std::size_t>(bin.size(), doc["buffers"][0].value("byteLength", std::size_t{0}));
+      doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," +
+                                 base64(std::span<const uint8_t>(bin.data(), length));
+    }
   }
 
   std::vector<uint8_t> output;

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "scenes/gltf_draco.h"
+#include "skinning/base/printable.h"
 
 namespace skinray::gltf {
 
@@ -83,56 +85,77 @@ void read_morph_targets(const tinygltf::Model& model, const tinygltf::Primitive&
 
 // `skinray bake`'s attributes (scenes/gltf_bake.h), when the primitive has _EXACT_JOINTS_0:
 // every set n of _EXACT_JOINTS_n, _EXACT_WEIGHTS_n, _EXACT_A_n, _EXACT_B_n (VEC4), and the
-// gradient scale and precision from extras.skinray_exact.
-void read_baked_exact(const tinygltf::Primitive& primitive, const std::string& label,
-                      AccessorReader& reader, RestMesh* mesh) {
+// gradient scale and precision from extras.skinray_exact. Every accessor is read and its count
+// checked, and what is kept charged to the budget, before anything is allocated for it.
+void read_baked_exact(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                      const std::string& label, AccessorReader& reader, RestMesh* mesh) {
   if (attribute(primitive, "_EXACT_JOINTS_0") < 0) return;
   auto fail = [&](const std::string& what) { throw InputError(reader.file() + ": " + what); };
   const std::size_t vertex_count = mesh->positions.size();
   BakedExact baked;
-  double scale = 1.0;
+  std::optional<double> scale;
   const tinygltf::Value& extras = primitive.extras;
   if (extras.IsObject() && extras.Has("skinray_exact")) {
     const tinygltf::Value& exact = extras.Get("skinray_exact");
     if (exact.Has("gradient_scale") && exact.Get("gradient_scale").IsNumber())
       scale = exact.Get("gradient_scale").GetNumberAsDouble();
     if (exact.Has("precision") && exact.Get("precision").IsString())
-      baked.precision = exact.Get("precision").Get<std::string>();
+      baked.precision = printable(exact.Get("precision").Get<std::string>());
   }
-  if (!std::isfinite(scale) || !(scale > 0.0))
-    fail(label + " extras.skinray_exact.gradient_scale: not a finite positive number");
-  while (attribute(primitive, ("_EXACT_JOINTS_" + std::to_string(baked.sets)).c_str()) >= 0 &&
-         baked.sets < kMaxInfluences / 4)
+  while (baked.sets < kMaxInfluences / 4 &&
+         attribute(primitive, ("_EXACT_JOINTS_" + std::to_string(baked.sets)).c_str()) >= 0)
     ++baked.sets;
-  const std::size_t slots = 4 * static_cast<std::size_t>(baked.sets);
-  baked.joints.resize(vertex_count * slots);
-  baked.weights.resize(vertex_count * slots);
-  baked.a.resize(vertex_count * slots);
-  baked.b.resize(vertex_count * slots);
+  struct Set {
+    AccessorReader::Data joints, weights, a, b;
+  };
+  std::vector<Set> sets;
+  bool integer_gradients = false;
   for (int set = 0; set < baked.sets; ++set) {
     const std::string n = std::to_string(set);
     const auto read = [&](const std::string& name) {
       const int index = attribute(primitive, name.c_str());
       if (index < 0) fail(label + ": " + name + " is missing beside _EXACT_JOINTS_" + n);
-      const auto data = reader.read(index, label + " " + name, {TINYGLTF_TYPE_VEC4});
+      const bool gradient = name.starts_with("_EXACT_A") || name.starts_with("_EXACT_B");
+      if (gradient && index < static_cast<int>(model.accessors.size()) &&
+          model.accessors[index].componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+        integer_gradients = true;
+      AccessorReader::Data data = reader.read(index, label + " " + name, {TINYGLTF_TYPE_VEC4});
       if (data.count != vertex_count)
         fail(label + " " + name + ": " + std::to_string(data.count) + " values for " +
              std::to_string(vertex_count) + " vertices");
       return data;
     };
-    const auto joints = read("_EXACT_JOINTS_" + n), weights = read("_EXACT_WEIGHTS_" + n);
-    const auto a = read("_EXACT_A_" + n), b = read("_EXACT_B_" + n);
+    sets.push_back({read("_EXACT_JOINTS_" + n), read("_EXACT_WEIGHTS_" + n), read("_EXACT_A_" + n),
+                    read("_EXACT_B_" + n)});
+  }
+  // Integers mean nothing without their scale; floats are the values themselves.
+  if (integer_gradients && (!scale || !std::isfinite(*scale) || !(*scale > 0.0)))
+    fail(label +
+         " extras.skinray_exact.gradient_scale: normalized integer gradients need a "
+         "finite positive scale");
+  const double factor = scale && std::isfinite(*scale) && *scale > 0.0 ? *scale : 1.0;
+  const std::size_t slots = 4 * static_cast<std::size_t>(baked.sets);
+  reader.budget().charge(saturating_multiply(saturating_multiply(vertex_count, slots),
+                                             sizeof(uint16_t) + 3 * sizeof(float)),
+                         true, label + " baked exact-normal data");
+  baked.joints.resize(vertex_count * slots);
+  baked.weights.resize(vertex_count * slots);
+  baked.a.resize(vertex_count * slots);
+  baked.b.resize(vertex_count * slots);
+  for (int set = 0; set < baked.sets; ++set) {
+    const Set& data = sets[static_cast<std::size_t>(set)];
+    const std::string n = std::to_string(set);
     for (std::size_t v = 0; v < vertex_count; ++v)
       for (int c = 0; c < 4; ++c) {
         const std::size_t at = v * slots + 4 * static_cast<std::size_t>(set) + c;
-        const double joint = joints.at(v, c);
+        const double joint = data.joints.at(v, c);
         if (!(joint >= 0.0 && joint <= 65535.0) || joint != std::floor(joint))
           fail(label + " _EXACT_JOINTS_" + n + ": vertex " + std::to_string(v) +
                " has an invalid joint");
         baked.joints[at] = static_cast<uint16_t>(joint);
-        baked.weights[at] = static_cast<float>(weights.at(v, c));
-        baked.a[at] = static_cast<float>(scale * a.at(v, c));
-        baked.b[at] = static_cast<float>(scale * b.at(v, c));
+        baked.weights[at] = static_cast<float>(data.weights.at(v, c));
+        baked.a[at] = static_cast<float>(factor * data.a.at(v, c));
+        baked.b[at] = static_cast<float>(factor * data.b.at(v, c));
         if (!std::isfinite(baked.weights[at]) || !std::isfinite(baked.a[at]) ||
             !std::isfinite(baked.b[at]))
           fail(label + " _EXACT_*_" + n + ": vertex " + std::to_string(v) +
@@ -221,7 +244,7 @@ PrimitiveRead read_primitive(const tinygltf::Model& model, const tinygltf::Primi
   }
   // Before anything copies vertices (tangent generation): the copies take their deltas along.
   read_morph_targets(model, primitive, label, reader, &mesh, &result.ignored_target_attributes);
-  read_baked_exact(primitive, label, reader, &mesh);
+  read_baked_exact(model, primitive, label, reader, &mesh);
 
   // Last, once every per-vertex attribute is read: generation may copy vertices.
   auto finish = [&](bool indexed) {

@@ -57,16 +57,14 @@ std::vector<PreparedMorphTarget> prepare_morph_targets(const RestMesh& mesh,
   const std::size_t groups = prepared.weld_group_count;
   const std::vector<glm::uvec3>& triangles = prepared.triangles;
 
-  // Once for all targets: each face's gradient basis and area (0: carries no gradient), the
-  // welded points' summed face areas, and which faces touch a vertex, which vertices share a
-  // welded point.
+  // Once for all targets: each face's gradient basis and area (0: carries no gradient), which
+  // faces touch a vertex, which vertices share a welded point.
   std::vector<std::array<glm::dvec3, 3>> basis;
-  std::vector<double> face_area, group_area;
+  std::vector<double> face_area;
   std::vector<std::pair<uint32_t, uint32_t>> vertex_faces, group_vertices;
   if (!prepared.flat_shaded) {
     basis.resize(triangles.size());
     face_area.resize(triangles.size());
-    group_area.assign(groups, 0.0);
     for (std::size_t f = 0; f < triangles.size(); ++f) {
       const glm::uvec3& t = triangles[f];
       const glm::dvec3 x[3] = {glm::dvec3(mesh.positions[t[0]]), glm::dvec3(mesh.positions[t[1]]),
@@ -75,10 +73,7 @@ std::vector<PreparedMorphTarget> prepare_morph_targets(const RestMesh& mesh,
       const auto& g = prepared.weld_group;
       face_area[f] = face_gradient_basis(x, {g[t[0]], g[t[1]], g[t[2]]}, b);
       basis[f] = {b[0], b[1], b[2]};
-      for (int c = 0; c < 3; ++c) {
-        group_area[g[t[c]]] += face_area[f];
-        vertex_faces.push_back({t[c], static_cast<uint32_t>(f)});
-      }
+      for (int c = 0; c < 3; ++c) vertex_faces.push_back({t[c], static_cast<uint32_t>(f)});
     }
     for (std::size_t v = 0; v < n; ++v)
       group_vertices.push_back({prepared.weld_group[v], static_cast<uint32_t>(v)});
@@ -86,10 +81,13 @@ std::vector<PreparedMorphTarget> prepare_morph_targets(const RestMesh& mesh,
   const Adjacency faces_of(prepared.flat_shaded ? 0 : n, vertex_faces);
   const Adjacency vertices_of(prepared.flat_shaded ? 0 : groups, group_vertices);
 
-  // Reused per target: the welded points' summed area-weighted gradients (3x3: G x is the
-  // delta's derivative along x), which faces are done, and the vertices that change.
-  std::vector<glm::dmat3> group_gradient(prepared.flat_shaded ? 0 : groups, glm::dmat3(0.0));
-  std::vector<uint8_t> group_touched(group_gradient.size(), 0), face_done(triangles.size(), 0);
+  // Reused per target, per morph point (the copies of a welded point that the target moves
+  // alike, named by the first of them: copies it tears apart, such as lips welded at rest, each
+  // get the gradient of their own faces): the summed area-weighted gradients (3x3: G x is the
+  // delta's derivative along x) and face areas; which faces are done, the vertices that change.
+  std::vector<glm::dmat3> point_gradient(prepared.flat_shaded ? 0 : n, glm::dmat3(0.0));
+  std::vector<double> point_area(point_gradient.size(), 0.0);
+  std::vector<uint8_t> point_touched(point_gradient.size(), 0), face_done(triangles.size(), 0);
   std::vector<uint8_t> in_target(n, 0);
   out.reserve(mesh.morph_targets.size());
   for (std::size_t k = 0; k < mesh.morph_targets.size(); ++k) {
@@ -98,9 +96,18 @@ std::vector<PreparedMorphTarget> prepare_morph_targets(const RestMesh& mesh,
     check_deltas(target.positions, n, label + " POSITION");
     check_deltas(target.normals, n, label + " NORMAL");
     check_deltas(target.tangents, n, label + " TANGENT");
-    std::vector<uint32_t> vertices, touched_groups, touched_faces;
+    std::vector<uint32_t> vertices, touched_points, touched_faces;
     auto mark = [&](uint32_t v) {
       if (!in_target[v]) in_target[v] = 1, vertices.push_back(v);
+    };
+    // The morph point of vertex v: the first copy of its welded point with its delta.
+    const auto point_of = [&](uint32_t v) {
+      const uint32_t g = prepared.weld_group[v];
+      for (uint32_t e = vertices_of.start[g]; e < vertices_of.start[g + 1]; ++e) {
+        const uint32_t u = vertices_of.items[e];
+        if (target.positions.empty() || target.positions[u] == target.positions[v]) return u;
+      }
+      return v;
     };
     for (uint32_t v = 0; v < n; ++v)
       if (nonzero(target.positions, v) ||
@@ -122,15 +129,24 @@ std::vector<PreparedMorphTarget> prepare_morph_targets(const RestMesh& mesh,
             gradient +=
                 glm::outerProduct(glm::dvec3(target.positions[triangles[f][c]]), basis[f][c]);
           for (int c = 0; c < 3; ++c) {
-            const uint32_t g = prepared.weld_group[triangles[f][c]];
-            group_gradient[g] += face_area[f] * gradient;
-            if (!group_touched[g]) group_touched[g] = 1, touched_groups.push_back(g);
+            const uint32_t point = point_of(triangles[f][c]);
+            point_gradient[point] += face_area[f] * gradient;
+            if (!point_touched[point]) point_touched[point] = 1, touched_points.push_back(point);
           }
         }
       }
-      for (uint32_t g : touched_groups)
-        for (uint32_t e = vertices_of.start[g]; e < vertices_of.start[g + 1]; ++e)
-          mark(vertices_of.items[e]);
+      // Every copy of a touched point (its one-ring moves), and the point's whole area: the
+      // faces of all its copies, moved or not.
+      for (uint32_t point : touched_points) {
+        const uint32_t g = prepared.weld_group[point];
+        for (uint32_t e = vertices_of.start[g]; e < vertices_of.start[g + 1]; ++e) {
+          const uint32_t u = vertices_of.items[e];
+          if (point_of(u) != point) continue;
+          mark(u);
+          for (uint32_t fe = faces_of.start[u]; fe < faces_of.start[u + 1]; ++fe)
+            point_area[point] += face_area[faces_of.items[fe]];
+        }
+      }
     }
     std::sort(vertices.begin(), vertices.end());
 
@@ -149,9 +165,10 @@ std::vector<PreparedMorphTarget> prepare_morph_targets(const RestMesh& mesh,
       prepared_target.d_t1.reserve(vertices.size());
       prepared_target.d_t2.reserve(vertices.size());
       for (uint32_t v : vertices) {
-        const uint32_t g = prepared.weld_group[v];
+        const uint32_t point = point_of(v);
         glm::dmat3 gradient(0.0);
-        if (group_touched[g] && group_area[g] > 0.0) gradient = group_gradient[g] / group_area[g];
+        if (point_touched[point] && point_area[point] > 0.0)
+          gradient = point_gradient[point] / point_area[point];
         const TangentFrame frame =
             tangent_frame(glm::vec3(prepared.nx[v], prepared.ny[v], prepared.nz[v]));
         prepared_target.d_t1.push_back(glm::vec3(gradient * glm::dvec3(frame.t1)));
@@ -159,7 +176,8 @@ std::vector<PreparedMorphTarget> prepare_morph_targets(const RestMesh& mesh,
       }
     }
     for (uint32_t v : vertices) in_target[v] = 0;
-    for (uint32_t g : touched_groups) group_gradient[g] = glm::dmat3(0.0), group_touched[g] = 0;
+    for (uint32_t point : touched_points)
+      point_gradient[point] = glm::dmat3(0.0), point_area[point] = 0.0, point_touched[point] = 0;
     for (uint32_t f : touched_faces) face_done[f] = 0;
   }
   return out;

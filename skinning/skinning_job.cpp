@@ -101,11 +101,12 @@ struct TangentArgs {
   float* cofactor[9];  // exact: cof(J) t, cof(J) s, cof(J) n' (xyz each); null: not asked
 };
 
-// J n' for the exact method, with the factor the model's tangent() carries (DQS: |r|^2). The
-// weight gradients lie in the tangent plane (g_i . n' = 0), so no weight term: linear blend
-// A n', dual quaternions the blended rotation of S n'.
+// The skinning map's derivative without its weight terms, applied to `n`, with the factor the
+// model's tangent() carries (DQS: |r|^2): linear blend A n, dual quaternions the blended rotation
+// of S n. It is J n' (the weight gradients lie in the tangent plane, g_i . n' = 0), and the
+// morph's share A dt of J t.
 template <class Model, class Sums>
-kernel::Vec3<float> jacobian_times_normal(const Sums& sums, const kernel::Vec3<float>& n) {
+kernel::Vec3<float> blended_linear_map(const Sums& sums, const kernel::Vec3<float>& n) {
   if constexpr (Model::kSkinning == SkinningModel::kLinearBlend) {
     return kernel::times(sums.a, n);
   } else {
@@ -170,7 +171,7 @@ std::size_t posed_tangents(const KernelArgs& args, const TangentArgs& out, Skinn
         if (out.cofactor[0]) {
           // s = n' x t = c t2 - d t1 (t1 x t2 = n').
           js = to_glm(Model::tangent(sums, rest, p, rest_n, -out.d[v], out.c[v]));
-          jn = to_glm(jacobian_times_normal<Model>(sums, rest_n));
+          jn = to_glm(blended_linear_map<Model>(sums, rest_n));
         }
       }
       if (!write_tangent_outputs(args, out, v, to_glm(t), js, jn)) ++fallbacks;
@@ -184,22 +185,20 @@ struct MorphArgs {
   std::span<const glm::vec3> dt1, dt2;
 };
 
-// The exact method on a morphed rest surface at the morph vertices in [begin, end), after the
-// loop (which read the morphed positions) and the tangent pass: J t1 and J t2 of the loop's
-// formulas plus A dt1 and A dt2 (jacobian_times_normal: the map's part without weight terms),
-// their normal, and from the same J the tangent and cofactor when asked. A vertex whose normal
-// is then not defined keeps the loop's (its fallback chain). Returns {normal, tangent} fallbacks.
-std::pair<std::size_t, std::size_t> morph_exact_pass(const KernelArgs& args,
-                                                     const TangentArgs* tangents,
-                                                     SkinningModel skinning, int k_count,
-                                                     const MorphArgs& morph, std::size_t begin,
-                                                     std::size_t end) {
-  using Pair = std::pair<std::size_t, std::size_t>;
+// The exact method on a morphed rest surface (skinning/README.md, "Morph targets"), at the
+// morph vertices in [begin, end) after the loop, which read the morphed positions: J t1 and J t2
+// of the loop's formulas plus A dt1 and A dt2 (blended_linear_map: the map's part without weight
+// terms), their normal (zero where it is not defined, for the fallback chain after), or with
+// `tangents`, from the same J the tangent and cofactor (after the normals are final). Returns
+// how many normals were not defined, or how many tangents had no part off the normal.
+std::size_t morph_exact_pass(const KernelArgs& args, const TangentArgs* tangents,
+                             SkinningModel skinning, int k_count, const MorphArgs& morph,
+                             std::size_t begin, std::size_t end) {
   const kernel::ScalarIo<float> io{args};
   const auto first = std::lower_bound(morph.vertices.begin(), morph.vertices.end(), begin);
-  return with_model<Pair>(
-      args, skinning, k_count, NormalMethod::kExact, [&]<int K, class Model>() -> Pair {
-        Pair fallbacks{0, 0};
+  return with_model<std::size_t>(
+      args, skinning, k_count, NormalMethod::kExact, [&]<int K, class Model>() {
+        std::size_t fallbacks = 0;
         for (auto it = first; it != morph.vertices.end() && *it < end; ++it) {
           const std::size_t i = static_cast<std::size_t>(it - morph.vertices.begin()), v = *it;
           const kernel::Vec3<float> rest{args.x[v], args.y[v], args.z[v]};
@@ -210,24 +209,27 @@ std::pair<std::size_t, std::size_t> morph_exact_pass(const KernelArgs& args,
                       : Model::position(sums, rest);
           const auto frame_image = [&](float c, float d, const glm::vec3& dt) {
             return to_glm(Model::tangent(sums, rest, p, rest_n, c, d)) +
-                   to_glm(jacobian_times_normal<Model>(sums, {dt.x, dt.y, dt.z}));
+                   to_glm(blended_linear_map<Model>(sums, {dt.x, dt.y, dt.z}));
           };
           const glm::vec3 j1 = frame_image(1.0f, 0.0f, morph.dt1[i]);
           const glm::vec3 j2 = frame_image(0.0f, 1.0f, morph.dt2[i]);
-          const glm::vec3 n = glm::cross(j1, j2);
+          if (tangents) {
+            const float c = tangents->c[v], d = tangents->d[v];
+            const glm::vec3 jn = to_glm(blended_linear_map<Model>(sums, rest_n));
+            if (!write_tangent_outputs(args, *tangents, v, c * j1 + d * j2, -d * j1 + c * j2, jn))
+              ++fallbacks;
+            continue;
+          }
+          glm::vec3 n = glm::cross(j1, j2);
           const float n2 = glm::dot(n, n);
           if (kernel::normal_is_defined(n2, glm::dot(j1, j1) * glm::dot(j2, j2)) &&
               std::isfinite(n2)) {
-            const glm::vec3 unit = n / std::sqrt(n2);
-            args.onx[v] = unit.x, args.ony[v] = unit.y, args.onz[v] = unit.z;
+            n /= std::sqrt(n2);
           } else {
-            ++fallbacks.first;
+            n = glm::vec3(0.0f);
+            ++fallbacks;
           }
-          if (!tangents) continue;
-          const float c = tangents->c[v], d = tangents->d[v];
-          const glm::vec3 jn = to_glm(jacobian_times_normal<Model>(sums, rest_n));
-          if (!write_tangent_outputs(args, *tangents, v, c * j1 + d * j2, -d * j1 + c * j2, jn))
-            ++fallbacks.second;
+          args.onx[v] = n.x, args.ony[v] = n.y, args.onz[v] = n.z;
         }
         return fallbacks;
       });
@@ -438,38 +440,55 @@ bool SkinningJob::Run(std::size_t begin, std::size_t end, SkinningCounters* coun
       kernel_tangents ? out_tz.data() : nullptr};
   const SkinningKernel chosen =
       kernel == SkinningKernel::kAuto ? auto_kernel(bones.size()) : kernel;
-  const std::size_t bad =
+  std::size_t bad =
       chosen == SkinningKernel::kAvx512
           ? kernel::skin_avx512(skinning, args, influence_count, method, begin, end)
           : kernel::skin_portable(chosen, skinning, args, influence_count, method, begin, end);
+  // A morphed rest surface: its vertices' exact normals from the corrected J, then every normal
+  // left at zero (the loop's, or the morph pass's) takes its fallback chain, counted once.
+  const MorphArgs morph{morph_vertices, morph_dt1, morph_dt2};
+  const bool morphed = normals && method == NormalMethod::kExact && !morph_vertices.empty();
+  if (morphed) {
+    morph_exact_pass(args, nullptr, skinning, influence_count, morph, begin, end);
+    bad = 0;
+    for (std::size_t v = begin; v < end; ++v)
+      bad += out_nx[v] == 0.0f && out_ny[v] == 0.0f && out_nz[v] == 0.0f;
+  }
   if (bad > 0) fix_zero_normals(args, skinning, influence_count, method, begin, end);
   std::size_t tangent_fallbacks = 0, scalar_tangents = 0;
   if (!out_tx.empty()) {
     const TangentArgs tangents = tangent_args(*this);
-    if (!kernel_tangents) {
-      tangent_fallbacks =
-          posed_tangents(args, tangents, skinning, influence_count, method, begin, end);
-      scalar_tangents = end - begin;
-    } else {
-      for (std::size_t v = begin; v < end; ++v)
-        if (out_tx[v] == 0.0f && out_ty[v] == 0.0f && out_tz[v] == 0.0f) {
-          tangent_fallbacks +=
-              posed_tangents(args, tangents, skinning, influence_count, method, v, v + 1);
-          ++scalar_tangents;
-        }
+    // The vertices outside the morph's (all without a morph) by the usual passes, in the runs
+    // between morph vertices; the morph's by the morph pass, from the corrected J.
+    std::span<const uint32_t> region = morphed ? morph_vertices : std::span<const uint32_t>{};
+    auto next = std::lower_bound(region.begin(), region.end(), begin);
+    for (std::size_t from = begin; from < end;) {
+      const std::size_t to = next != region.end() && *next < end ? *next : end;
+      if (!kernel_tangents) {
+        tangent_fallbacks +=
+            posed_tangents(args, tangents, skinning, influence_count, method, from, to);
+        scalar_tangents += to - from;
+      } else {
+        for (std::size_t v = from; v < to; ++v)
+          if (out_tx[v] == 0.0f && out_ty[v] == 0.0f && out_tz[v] == 0.0f) {
+            tangent_fallbacks +=
+                posed_tangents(args, tangents, skinning, influence_count, method, v, v + 1);
+            ++scalar_tangents;
+          }
+      }
+      from = to + (to < end ? 1 : 0);  // past the morph vertex
+      if (next != region.end() && *next < end) ++next;
+    }
+    if (morphed) {
+      tangent_fallbacks +=
+          morph_exact_pass(args, &tangents, skinning, influence_count, morph, begin, end);
+      scalar_tangents +=
+          static_cast<std::size_t>(std::lower_bound(region.begin(), region.end(), end) -
+                                   std::lower_bound(region.begin(), region.end(), begin));
     }
   }
-  std::size_t morph_fallbacks = 0;
-  if (normals && method == NormalMethod::kExact && !morph_vertices.empty()) {
-    const TangentArgs tangents = tangent_args(*this);
-    const auto [normal_fallbacks, morph_tangent_fallbacks] =
-        morph_exact_pass(args, out_tx.empty() ? nullptr : &tangents, skinning, influence_count,
-                         {morph_vertices, morph_dt1, morph_dt2}, begin, end);
-    morph_fallbacks = normal_fallbacks;
-    tangent_fallbacks += morph_tangent_fallbacks;
-  }
   if (counters) {
-    counters->fallback_vertices += bad + morph_fallbacks;
+    counters->fallback_vertices += bad;
     counters->tangent_fallback_vertices += tangent_fallbacks;
     counters->scalar_tangent_vertices += scalar_tangents;
     counters->kernel = chosen;

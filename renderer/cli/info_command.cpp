@@ -11,6 +11,7 @@
 #include "renderer/cli/commands.h"
 #include "scenes/builtin_characters.h"
 #include "scenes/gltf_loader.h"
+#include "skinning/base/printable.h"
 #include "skinning/posing.h"
 
 namespace skinray::cli {
@@ -185,7 +186,7 @@ void print_info(const Character& character, const PreparedCharacter& prepared) {
     std::printf(
         "%-12s exact-normal data (skinray bake) in %zu primitive(s): %zu slots per vertex, "
         "gradients %s (stats --baked checks it)\n",
-        "baked", baked, baked_slots, precision.c_str());
+        "baked", baked, baked_slots, printable(precision).c_str());
 
   std::printf("\nprimitives (each once; after preparation):\n");
   std::printf("  %-28s %-10s %9s %9s %9s %5s %9s %9s %9s %-9s %s\n", "name", "source", "vertices",

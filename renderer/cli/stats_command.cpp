@@ -24,6 +24,7 @@
 #include "scenes/atomic_file.h"
 #include "skinning/angle_error.h"
 #include "skinning/baked_exact.h"
+#include "skinning/base/printable.h"
 #include "skinning/error_over_time.h"
 #include "skinning/joint_error_stats.h"
 #include "skinning/joint_regions.h"
@@ -325,8 +326,8 @@ void run_stats(const StatsOptions& options) {
     std::printf(
         "\nbaked       %zu vertices in %zu part(s), gradients %s: the baked data's normals (as a "
         "vertex shader computes them) against exact: mean %.3g, p99 %.3g, max %.3g degrees\n",
-        baked->vs_exact.count, baked->parts, baked->precision.c_str(), baked->vs_exact.mean_deg,
-        baked->vs_exact.p99_deg, baked->vs_exact.max_deg);
+        baked->vs_exact.count, baked->parts, printable(baked->precision).c_str(),
+        baked->vs_exact.mean_deg, baked->vs_exact.p99_deg, baked->vs_exact.max_deg);
   if (options.by_joint) print_joints(joints, rank_by, methods);
   if (!over_time.empty()) print_over_time(over_time, methods);
   if (plot) std::printf("\nplot        %s\n", options.plot.c_str());

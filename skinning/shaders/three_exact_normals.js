@@ -112,19 +112,26 @@ ${sums}\tvec3 exactRestNormal = normalize(objectNormal);
   return patched;
 }
 
-// Makes `mesh` (a SkinnedMesh from a baked file) use the exact normals: its material is cloned
-// and patched. Throws where the geometry carries no baked data.
+// Makes `mesh` (a SkinnedMesh from a baked file) use the exact normals: its material (each of
+// them, for an array) is cloned and patched, after any onBeforeCompile it already had. Returns
+// the new material (or array). Throws where the geometry carries no baked data.
 export function useExactNormals(mesh) {
   const data = mesh.geometry.userData.skinray_exact;
   if (!data || !mesh.geometry.getAttribute('_exact_joints_0'))
     throw new Error('skinray: ' + (mesh.name || 'the mesh') + ' has no baked exact-normal data (skinray bake)');
   const sets = data.sets, scale = data.gradient_scale;
-  const material = mesh.material.clone();
-  material.onBeforeCompile = (shader) => {
-    shader.uniforms.exactGradientScale = {value: scale};
-    shader.vertexShader = exactNormalShader(shader.vertexShader, sets);
+  const patch = (original) => {
+    const material = original.clone();
+    const before = original.onBeforeCompile;
+    const key = original.customProgramCacheKey.bind(original);
+    material.onBeforeCompile = (shader, renderer) => {
+      before.call(material, shader, renderer);
+      shader.uniforms.exactGradientScale = {value: scale};
+      shader.vertexShader = exactNormalShader(shader.vertexShader, sets);
+    };
+    material.customProgramCacheKey = () => `${key()}|skinray-exact-${sets}`;
+    return material;
   };
-  material.customProgramCacheKey = () => `skinray-exact-${sets}`;
-  mesh.material = material;
-  return material;
+  mesh.material = Array.isArray(mesh.material) ? mesh.material.map(patch) : patch(mesh.material);
+  return mesh.material;
 }

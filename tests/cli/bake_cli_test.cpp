@@ -63,7 +63,20 @@ TEST(BakeCli, ABuiltinBakesWithoutAFile) {
   EXPECT_LT(baked_max_deg(out), 1e-3);
   const CliRun morphs = run_skinray("bake --scene bulge -o " + out.string() + "x.glb");
   EXPECT_EQ(morphs.exit_code, 2) << morphs.all();
-  EXPECT_NE(morphs.err.find("built-in bulge: morph targets"), std::string::npos) << morphs.err;
+  EXPECT_NE(morphs.err.find("built-in bulge: skinned mesh(es) with morph targets"),
+            std::string::npos)
+      << morphs.err;
+}
+
+// A relative output path names a file in the command's folder, like any other command's.
+TEST(BakeCli, ARelativeOutputIsInTheCurrentFolder) {
+  const fs::path folder = test::fresh_test_folder();
+  fs::copy_file(kArm, folder / "arm.gltf");
+  test::CliOptions in_folder;
+  in_folder.working_directory = folder;
+  const CliRun run = run_skinray("bake arm.gltf -o arm_baked.gltf", in_folder);
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  EXPECT_TRUE(fs::exists(folder / "arm_baked.gltf"));
 }
 
 TEST(BakeCli, CesiumManBakesToItsExactNormals) {
@@ -109,7 +122,7 @@ TEST(BakeCli, WhatCannotBeBakedIsRefusedWithNoOutput) {
   const struct {
     std::string arguments, message;
   } cases[] = {
-      {"bake " + kBulge.string() + " -o " + out.string(), "morph targets on node(s)"},
+      {"bake " + kBulge.string() + " -o " + out.string(), "skinned mesh(es) with morph targets"},
       {"bake " + kArm.string() + " -o " + out.string() + " --skinning dqs",
        "dual quaternion skinning has no baked form"},
       {"bake " + kArm.string() + " -o " + (folder / "out.obj").string(),

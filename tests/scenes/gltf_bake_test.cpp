@@ -303,3 +303,80 @@ TEST(GltfBake, TheThreeJsModuleEmbedsTheShaderFile) {
 
 }  // namespace
 }  // namespace skinray
+
+namespace skinray {
+namespace {
+
+// A .gltf whose buffer is a file beside it, baked as .glb: the file's bytes become the BIN chunk
+// (no data URI in a GLB); a .glb baked as .gltf: buffer 0's data URI holds exactly its
+// byteLength, not the BIN chunk's padding.
+TEST(GltfBake, BuffersChangeContainerWhole) {
+  const fs::path folder = fresh_folder("containers");
+  json doc = json::parse(std::ifstream(kArm));
+  const std::vector<uint8_t> bin =
+      gltf::decode_data_uri(doc["buffers"][0]["uri"].get<std::string>()).bytes;
+  doc["buffers"][0]["uri"] = "arm.bin";
+  std::ofstream(folder / "arm.gltf") << doc.dump();
+  std::ofstream(folder / "arm.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
+  const auto loaded = load_for_bake(folder / "arm.gltf");
+  bake_gltf(folder / "arm.gltf", loaded->character, loaded->prepared, folder / "baked.glb", {});
+  const Parsed glb = parse(folder / "baked.glb");
+  EXPECT_FALSE(glb.doc["buffers"][0].contains("uri"));
+  EXPECT_EQ(glb.doc["buffers"].size(), 1u);
+  ASSERT_GE(glb.buffers[0].size(), bin.size());
+  EXPECT_TRUE(std::equal(bin.begin(), bin.end(), glb.buffers[0].begin()));
+
+  // Buffer 0 of a length that is no multiple of 4, as .glb, then baked back as .gltf.
+  json odd = json::parse(std::ifstream(kArm));
+  std::vector<uint8_t> odd_bin = bin;
+  odd_bin.push_back(7);
+  odd["buffers"][0].erase("uri");
+  odd["buffers"][0]["byteLength"] = odd_bin.size();
+  const std::vector<uint8_t> container = test::glb_container(odd, odd_bin);
+  std::ofstream(folder / "odd.glb", std::ios::binary)
+      .write(reinterpret_cast<const char*>(container.data()),
+             static_cast<std::streamsize>(container.size()));
+  const auto odd_loaded = load_for_bake(folder / "odd.glb");
+  bake_gltf(folder / "odd.glb", odd_loaded->character, odd_loaded->prepared, folder / "odd.gltf",
+            {});
+  const Parsed gltf = parse(folder / "odd.gltf");
+  EXPECT_EQ(gltf.buffers[0].size(), odd_bin.size());
+  EXPECT_EQ(gltf.buffers[0], odd_bin);
+}
+
+}  // namespace
+}  // namespace skinray
+
+namespace skinray {
+namespace {
+
+// A baked file read back is checked like any data: normalized gradients without their scale, or
+// an attribute of another count than the vertices, are refused naming the file.
+TEST(GltfBake, BadBakedDataIsRefusedWhenRead) {
+  const fs::path folder = fresh_folder("bad");
+  const auto loaded = load_for_bake(kArm);
+  bake_gltf(kArm, loaded->character, loaded->prepared, folder / "arm.gltf",
+            {.precision = BakePrecision::kSnorm16});
+  const json good = json::parse(std::ifstream(folder / "arm.gltf"));
+  const auto refused = [&](const json& doc, const std::string& message) {
+    std::ofstream(folder / "bad.gltf") << doc.dump();
+    try {
+      load_for_bake(folder / "bad.gltf");
+      ADD_FAILURE() << "loaded: " << message;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind((folder / "bad.gltf").string(), 0), 0u) << e.what();
+    }
+  };
+  json no_scale = good;
+  no_scale["meshes"][0]["primitives"][0]["extras"]["skinray_exact"].erase("gradient_scale");
+  refused(no_scale, "need a finite positive scale");
+  json short_joints = good;
+  const int joints = short_joints["meshes"][0]["primitives"][0]["attributes"]["_EXACT_JOINTS_0"];
+  short_joints["accessors"][joints]["count"] = 10;
+  refused(short_joints, "10 values for 626 vertices");
+}
+
+}  // namespace
+}  // namespace skinray

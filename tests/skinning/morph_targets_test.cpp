@@ -59,6 +59,9 @@ Character plane_character(int segments, float weight) {
   for (const glm::vec3& p : mesh.positions)
     target.positions.push_back(glm::vec3(plane_delta(p.x, p.y)));
   mesh.morph_targets.push_back(target);
+  // A rest tangent in the plane: for the exact tangent and the normal map's cofactor.
+  mesh.tangents.assign(mesh.positions.size(),
+                       glm::vec4(std::cos(0.4f), std::sin(0.4f), 0.0f, 1.0f));
   Character character = matrix_rig(mesh, kPlaneBones);
   character.nodes.back().morph_weights = {weight};
   character.nodes.back().morph_target_names = {"wave"};
@@ -87,7 +90,9 @@ TEST(MorphTargets, ExactNormalMatchesFiniteDifferencesOfMorphThenSkin) {
   ASSERT_EQ(mesh.morph_targets.size(), 1u);
   const PreparedMorphTarget& target = mesh.morph_targets[0];
   const std::vector<NormalMethod> methods = {NormalMethod::kExact};
-  const PosedCharacter posed = pose_at(prepared, -1, 0.0, methods);
+  const PosedCharacter posed = pose_at(prepared, -1, 0.0, methods, {}, SkinningModel::kLinearBlend,
+                                       /*tangents=*/true);
+  ASSERT_TRUE(posed.parts[0].has_exact_cofactor());
 
   // The same pose with the morph's positions but without its frame change.
   const FramePose pose = sample_frame_pose(character, -1, 0.0);
@@ -101,9 +106,16 @@ TEST(MorphTargets, ExactNormalMatchesFiniteDifferencesOfMorphThenSkin) {
   job.out_x = px, job.out_y = py, job.out_z = pz, job.out_nx = nx, job.out_ny = ny, job.out_nz = nz;
   ASSERT_TRUE(job.Run());
 
-  const double h = 1e-5;
-  double worst_exact = 0.0, worst_without = 0.0, worst_derivative = 0.0;
+  constexpr double h = 1e-5;
+  double worst_exact = 0.0, worst_without = 0.0, worst_derivative = 0.0, worst_tangent = 0.0,
+         worst_cofactor = 0.0;
   std::size_t compared = 0;
+  const glm::dvec3 rest_tangent(std::cos(0.4), std::sin(0.4), 0.0);
+  const auto along = [&](double s, double t, const glm::dvec3& d) {  // the map's derivative
+    return (morph_then_skin(s + h * d.x, t + h * d.y, m) -
+            morph_then_skin(s - h * d.x, t - h * d.y, m)) /
+           (2 * h);
+  };
   for (std::size_t i = 0; i < target.vertex.size(); ++i) {
     const std::size_t v = target.vertex[i];
     const double s = mesh.x[v], t = mesh.y[v];
@@ -123,13 +135,34 @@ TEST(MorphTargets, ExactNormalMatchesFiniteDifferencesOfMorphThenSkin) {
     const glm::dvec3 analytic_t1 = t1.x * plane_delta_ds(s, t) + t1.y * plane_delta_dt(s, t);
     worst_derivative =
         std::max(worst_derivative, glm::length(glm::dvec3(target.d_t1[i]) - analytic_t1));
+    // The exact tangent is J t, and the cofactor's columns cof(J) t = J s x J n' and cof(J) n' =
+    // J t x J s over |cof(J) n'| (s = n' x t; J n' = A n', the weights' gradients being in-plane).
+    const glm::dvec3 jt = along(s, t, rest_tangent);
+    const glm::dvec3 js = along(s, t, glm::cross(glm::dvec3(0, 0, 1), rest_tangent));
+    glm::dmat3 blend(0.0);
+    const std::vector<double> w = plane_weights(s, t);
+    for (int b = 0; b < 3; ++b) blend += w[b] * glm::dmat3(kPlaneBones[b]);
+    const glm::dvec3 jn = blend * glm::dvec3(0, 0, 1);
+    const double scale = glm::length(glm::cross(jt, js));
+    const PosedPart& part = posed.parts[0];
+    worst_tangent =
+        std::max(worst_tangent,
+                 angle_rad(glm::dvec3(part.tangents[method_index(NormalMethod::kExact)][v]), jt));
+    worst_cofactor =
+        std::max({worst_cofactor,
+                  glm::length(glm::dvec3(part.exact_cofactor[0][v]) - glm::cross(js, jn) / scale),
+                  glm::length(glm::dvec3(part.exact_cofactor[2][v]) - glm::cross(jt, js) / scale)});
     ++compared;
   }
   std::printf(
       "morph-then-skin, %zu vertices: exact %.3g deg from finite differences (%.3g without the "
       "morph's frame change); |D t1| error %.3g\n",
       compared, glm::degrees(worst_exact), glm::degrees(worst_without), worst_derivative);
+  std::printf("  exact tangent %.3g deg from J t, cofactor columns within %.3g\n",
+              glm::degrees(worst_tangent), worst_cofactor);
   EXPECT_GT(compared, 3000u);
+  EXPECT_LT(worst_tangent, glm::radians(0.05));
+  EXPECT_LT(worst_cofactor, 2e-3);
   EXPECT_LT(worst_derivative, 2e-3);            // discrete gradients, h = 2/64
   EXPECT_LT(worst_exact, glm::radians(0.05));   // as without morphs
   EXPECT_GT(worst_without, glm::radians(5.0));  // the frame change matters
@@ -414,6 +447,53 @@ TEST(MorphTargets, TheLimitReferenceIsRefusedWhileWeightsAreActive) {
     EXPECT_NE(std::string(e.what()).find("does not follow morph targets"), std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace skinray
+
+namespace skinray {
+namespace {
+
+// A target that tears apart copies welded at rest (lips, eyelids): the sheet's upper half and
+// lower half share their seam's positions and weights, the target tilts the upper half only.
+// Each copy's derivative comes from its own faces: at weight 1 the upper copies' exact normal is
+// the tilted plane's and the lower copies' the flat one's, not their average.
+TEST(MorphTargets, CopiesTheTargetTearsApartKeepTheirOwnSide) {
+  const auto one = [](double, double) { return std::vector<double>{1.0}; };
+  RestMesh upper = grid_mesh(8, -1, 1, 0, 1, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 1, one);
+  const RestMesh lower = grid_mesh(8, -1, 1, -1, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 1, one);
+  const uint32_t base = static_cast<uint32_t>(upper.positions.size());
+  MorphTarget tilt;
+  for (const glm::vec3& p : upper.positions)
+    tilt.positions.push_back({0.0f, 0.0f, 0.2f * p.y + 0.1f});
+  for (std::size_t v = 0; v < lower.positions.size(); ++v) {
+    upper.positions.push_back(lower.positions[v]);
+    upper.joints.push_back(0), upper.weights.push_back(1.0f);
+    tilt.positions.push_back(glm::vec3(0.0f));
+  }
+  for (const glm::uvec3& t : lower.triangles) upper.triangles.push_back(t + glm::uvec3(base));
+  upper.morph_targets.push_back(tilt);
+  Character character = matrix_rig(upper, {glm::dmat4(1.0)});
+  character.nodes.back().morph_weights = {1.0f};
+  const PreparedCharacter prepared = prepare_character(character);
+  const std::vector<NormalMethod> methods = {NormalMethod::kExact};
+  const PosedCharacter posed = pose_at(prepared, -1, 0.0, methods);
+  const PreparedMesh& mesh = prepared.parts[0];
+  std::size_t seam_copies = 0;
+  double worst_upper = 0.0, worst_lower = 0.0;
+  for (std::size_t v = 0; v < mesh.vertex_count; ++v) {
+    if (mesh.y[v] != 0.0f || std::abs(mesh.x[v]) > 0.8f) continue;  // the seam, inside
+    ++seam_copies;
+    const glm::dvec3 n = normal_at(posed, NormalMethod::kExact, v);
+    if (v < base)
+      worst_upper = std::max(worst_upper, angle_rad(n, {0.0, -0.2, 1.0}));
+    else
+      worst_lower = std::max(worst_lower, angle_rad(n, {0.0, 0.0, 1.0}));
+  }
+  EXPECT_EQ(seam_copies, 2u * 7u);  // both copies of the seam's inner vertices
+  EXPECT_LT(worst_upper, 1e-5);
+  EXPECT_LT(worst_lower, 1e-5);
 }
 
 }  // namespace
