@@ -293,7 +293,7 @@ BakeReport bake_gltf(const fs::path& in, const Character& character,
                    "a = -1 / (s + n.z), b = n.x n.y a, t1 = (1 + s n.x^2 a, s b, -s n.x), "
                    "t2 = (b, s + n.y^2 a, -n.y)"},
                   {"normal", "normalize(J t1 x J t2), J t = A t + sum_i a_i (p_i - v)"}};
-    if (!part.mesh.morph_targets.empty()) exact["morphs"] = "ignored";
+    if (!part.mesh.morph_targets.empty()) exact["morphs"] = "ignored", ++report.morph_primitives;
     primitive["extras"]["skinray_exact"] = exact;
     ++report.primitives;
     report.vertices += n;

@@ -42,6 +42,7 @@ struct BakeOptions {
 struct BakeReport {
   std::size_t primitives = 0, vertices = 0;  // baked (each glTF primitive once)
   std::size_t skipped_primitives = 0;        // unskinned or without NORMAL (flat)
+  std::size_t morph_primitives = 0;          // baked with their morph targets ignored
   int influences = 0;                        // most slots per vertex over the baked primitives
   std::size_t capped_vertices = 0;           // extended lists longer than the cap
   double dropped_gradient_max = 0.0;         // largest |g| the cap dropped

@@ -56,7 +56,7 @@ void run_bake(const BakeCommandOptions& options) {
   bake.precision = parse_bake_precision(options.precision);
   bake.ignore_morphs = options.ignore_morphs;
   if (options.skinning != "lbs")
-    throw InputError("--skinning " + options.skinning +
+    throw InputError("--skinning " + printable(options.skinning) +
                      ": bake writes linear blend skinning's exact data (what glTF specifies and "
                      "engines run); dual quaternion skinning has no baked form");
   const std::filesystem::path out(options.out);
@@ -64,6 +64,7 @@ void run_bake(const BakeCommandOptions& options) {
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext != ".glb" && ext != ".gltf")
     throw InputError(printable(options.out) + ": the output must be .glb or .gltf");
+  const AtomicOutput probe(out);  // a missing or unwritable folder is refused before any work
   // A built-in is written as glTF first (scenes/builtin_gltf.h), into a private folder that
   // goes with this scope, and baked from there like any file.
   std::optional<TemporaryFolder> folder;
@@ -110,7 +111,7 @@ void run_bake(const BakeCommandOptions& options) {
         "cap: %zu vertices had longer influence lists than %d: zero-weight entries dropped first "
         "(largest dropped |gradient| %.4g)\n",
         report.capped_vertices, kMaxInfluences, report.dropped_gradient_max);
-  if (options.ignore_morphs)
+  if (report.morph_primitives > 0)
     std::printf("morph targets ignored: the data is the skin's exact term alone (extras say so)\n");
 }
 

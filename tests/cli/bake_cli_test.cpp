@@ -130,6 +130,7 @@ TEST(BakeCli, WhatCannotBeBakedIsRefusedWithNoOutput) {
       {"bake " + kArm.string() + " -o " + out.string() + " --precision half",
        "one of float, snorm16, snorm8"},
       {"stats " + kArm.string() + " --baked", "no skinned primitive carries baked"},
+      {"bake " + kArm.string() + " -o " + (folder / "missing/out.glb").string(), "missing"},
   };
   for (const auto& c : cases) {
     const CliRun run = run_skinray(c.arguments);
