@@ -120,13 +120,18 @@ BakePrecision parse_bake_precision(const std::string& text) {
   throw InputError("--precision " + text + ": one of float, snorm16, snorm8");
 }
 
+void check_bake_output(const fs::path& out) {
+  const std::string ext = lower_extension(out);
+  if (ext != ".glb" && ext != ".gltf")
+    throw InputError(printable(out.string()) + ": the output must be .glb or .gltf");
+}
+
 BakeReport bake_gltf(const fs::path& in, const Character& character,
                      const PreparedCharacter& prepared, const fs::path& out,
                      const BakeOptions& options) {
   const std::string file = options.label.empty() ? in.string() : options.label;
+  check_bake_output(out);
   const std::string out_ext = lower_extension(out);
-  if (out_ext != ".glb" && out_ext != ".gltf")
-    throw InputError(out.string() + ": the output must be .glb or .gltf");
   const std::vector<uint8_t> bytes = gltf::read_regular_file(in);
   const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   gltf::GlbChunks chunks;

@@ -49,6 +49,10 @@ struct BakeReport {
   std::size_t bytes = 0;                     // appended data
 };
 
+// Throws InputError unless `out` ends in .glb or .gltf (any case): what bake_gltf writes, checked
+// by the command before any work.
+void check_bake_output(const std::filesystem::path& out);
+
 // Writes `out` (.glb or .gltf) from `in`, the file `character` was loaded from with
 // TangentGeneration::kNone (so that every part's vertices are the file's), and `prepared`, its
 // rest data. Throws InputError (nothing written) on a file it cannot bake: morph targets

@@ -60,10 +60,7 @@ void run_bake(const BakeCommandOptions& options) {
                      ": bake writes linear blend skinning's exact data (what glTF specifies and "
                      "engines run); dual quaternion skinning has no baked form");
   const std::filesystem::path out(options.out);
-  std::string ext = out.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".glb" && ext != ".gltf")
-    throw InputError(printable(options.out) + ": the output must be .glb or .gltf");
+  check_bake_output(out);
   const AtomicOutput probe(out);  // a missing or unwritable folder is refused before any work
   // A built-in is written as glTF first (scenes/builtin_gltf.h), into a private folder that
   // goes with this scope, and baked from there like any file.

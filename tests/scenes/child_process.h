@@ -13,6 +13,16 @@
 
 namespace skinray::test {
 
+// What a bounded load may take in its child: CPU seconds and peak resident megabytes (the
+// sanitizer build is several times slower, and its shadow memory is resident too).
+#ifdef __SANITIZE_ADDRESS__
+inline constexpr double kBoundedLoadSeconds = 10.0;
+inline constexpr long kBoundedLoadMegabytes = 2048;
+#else
+inline constexpr double kBoundedLoadSeconds = 2.0;
+inline constexpr long kBoundedLoadMegabytes = 1024;
+#endif
+
 struct ChildRun {
   int exit_code = -1;   // 0: body returned, 2: InputError, 3: another exception; -1: killed
   int signal = 0;       // the signal that killed it, if one did

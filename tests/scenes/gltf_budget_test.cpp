@@ -35,13 +35,8 @@ nlohmann::json zero_filled_file(int accessors) {
   return doc;
 }
 
-#ifdef __SANITIZE_ADDRESS__  // several times slower, and its shadow memory is resident too
-constexpr double kMaxSeconds = 10.0;
-constexpr long kMaxMegabytes = 2048;
-#else
-constexpr double kMaxSeconds = 2.0;
-constexpr long kMaxMegabytes = 1024;
-#endif
+constexpr double kMaxSeconds = test::kBoundedLoadSeconds;
+constexpr long kMaxMegabytes = test::kBoundedLoadMegabytes;
 
 void expect_bounded(const test::ChildRun& run) {
   EXPECT_EQ(run.signal, 0) << "killed by signal " << run.signal;

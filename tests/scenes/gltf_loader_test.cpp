@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/scenes/character_notes.h"
 #include "tests/scenes/gltf_model.h"
 
 namespace skinray {
@@ -16,16 +17,8 @@ using test::GltfFile;
 using test::ModelSpec;
 using test::TempDir;
 
-bool has_note(const Character& character, const std::string& text) {
-  return std::any_of(character.notes.begin(), character.notes.end(),
-                     [&](const std::string& note) { return note.find(text) != std::string::npos; });
-}
-
-std::string all_notes(const Character& character) {
-  std::string out;
-  for (const std::string& note : character.notes) out += note + "\n";
-  return out;
-}
+using test::all_notes;
+using test::note_contains;
 
 void expect_vec3(glm::vec3 actual, glm::vec3 expected, float tolerance = 0.0f) {
   EXPECT_NEAR(actual.x, expected.x, tolerance);
@@ -84,7 +77,8 @@ TEST(GltfLoader, ReadsNodesSkinsAndPartsInTraversalOrder) {
   ASSERT_EQ(tri.mesh.normals.size(), 3u);
   expect_vec3(tri.mesh.normals[2], {0, 0, 1});
   EXPECT_EQ(tri.mesh.triangles, (std::vector<glm::uvec3>{{0, 1, 2}}));
-  EXPECT_TRUE(has_note(c, "1 of 2 primitives have no NORMAL: flat-shaded as glTF 2.0 requires"))
+  EXPECT_TRUE(
+      note_contains(c, "1 of 2 primitives have no NORMAL: flat-shaded as glTF 2.0 requires"))
       << all_notes(c);
 }
 
@@ -247,7 +241,7 @@ TEST(GltfLoader, MissingIndicesGiveSequentialTriangles) {
   ASSERT_EQ(mesh.positions.size(), 6u);
   EXPECT_EQ(mesh.triangles, (std::vector<glm::uvec3>{{0, 1, 2}, {3, 4, 5}}));
   expect_vec3(mesh.positions[4], {1, 1.5f, 0});  // corner 4 is quad vertex 1
-  EXPECT_TRUE(has_note(c, "1 of 2 primitives not indexed")) << all_notes(c);
+  EXPECT_TRUE(note_contains(c, "1 of 2 primitives not indexed")) << all_notes(c);
 }
 
 TEST(GltfLoader, GlbAndExternalBufferReadTheSameData) {
@@ -401,9 +395,9 @@ TEST(GltfLoader, TextureTransformsAreReadAndApplyAsTheExtensionWrites) {
   EXPECT_EQ(t.scale, glm::vec2(2.0f, 3.0f));
   EXPECT_EQ(c.materials[0].base_color_texture, 0);
   EXPECT_EQ(c.materials[1].base_color_texture, -1);
-  EXPECT_TRUE(has_note(c, "material 1: base color texture uses TEXCOORD_1")) << all_notes(c);
+  EXPECT_TRUE(note_contains(c, "material 1: base color texture uses TEXCOORD_1")) << all_notes(c);
   EXPECT_TRUE(c.materials[2].base_color_transform.identity());
-  EXPECT_TRUE(has_note(c, "material 2: base color texture: malformed KHR_texture_transform"))
+  EXPECT_TRUE(note_contains(c, "material 2: base color texture: malformed KHR_texture_transform"))
       << all_notes(c);
   ASSERT_EQ(c.extensions.size(), 1u);
   EXPECT_TRUE(c.extensions[0].supported);
@@ -439,13 +433,13 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
   EXPECT_EQ(c.nodes[0].morph_weights, std::vector<float>{0.5f});
   ASSERT_EQ(c.animations.at(0).channels.size(), 1u);
   EXPECT_EQ(c.animations[0].channels[0].path, AnimatedPath::kWeights);
-  EXPECT_FALSE(has_note(c, "morph")) << all_notes(c);
-  EXPECT_TRUE(has_note(c, "warning: unsupported extensions ignored: KHR_materials_variants"))
+  EXPECT_FALSE(note_contains(c, "morph")) << all_notes(c);
+  EXPECT_TRUE(note_contains(c, "warning: unsupported extensions ignored: KHR_materials_variants"))
       << all_notes(c);
   // A required material extension: the core material is the fallback.
-  EXPECT_TRUE(has_note(c,
-                       "warning: required extensions not supported, shading falls back to the "
-                       "core material: KHR_materials_pbrSpecularGlossiness"))
+  EXPECT_TRUE(note_contains(c,
+                            "warning: required extensions not supported, shading falls back to the "
+                            "core material: KHR_materials_pbrSpecularGlossiness"))
       << all_notes(c);
   ASSERT_EQ(c.extensions.size(), 4u);
   EXPECT_EQ(c.extensions[1].name, "KHR_materials_pbrSpecularGlossiness");
@@ -453,9 +447,10 @@ TEST(GltfLoader, UnsupportedFeaturesBecomeOneLineWarnings) {
   EXPECT_FALSE(c.extensions[1].supported);
   EXPECT_TRUE(c.extensions[2].supported);  // KHR_mesh_quantization
   EXPECT_FALSE(c.extensions[2].required);
-  EXPECT_FALSE(has_note(c, "KHR_mesh_quantization")) << all_notes(c);
-  EXPECT_FALSE(has_note(c, "KHR_draco_mesh_compression")) << all_notes(c);  // used by none here
-  EXPECT_TRUE(has_note(c, "mesh 1 'tri' primitive 1: mode 0 (not triangles) ignored"))
+  EXPECT_FALSE(note_contains(c, "KHR_mesh_quantization")) << all_notes(c);
+  EXPECT_FALSE(note_contains(c, "KHR_draco_mesh_compression"))
+      << all_notes(c);  // used by none here
+  EXPECT_TRUE(note_contains(c, "mesh 1 'tri' primitive 1: mode 0 (not triangles) ignored"))
       << all_notes(c);
   ASSERT_EQ(c.animations.size(), 1u);
   for (const std::string& note : c.notes) EXPECT_EQ(note.find('\n'), std::string::npos);
@@ -475,7 +470,8 @@ TEST(GltfLoader, Vrm0AvatarsFaceMinusZ) {
   file.write_gltf(dir / "vrm0.gltf");
   const Character vrm0 = load_gltf(dir / "vrm0.gltf");
   EXPECT_TRUE(vrm0.front_faces_minus_z);
-  EXPECT_TRUE(has_note(vrm0, "warning: unsupported extensions ignored: KHR_materials_unlit, VRM"))
+  EXPECT_TRUE(
+      note_contains(vrm0, "warning: unsupported extensions ignored: KHR_materials_unlit, VRM"))
       << all_notes(vrm0);
 }
 
@@ -491,7 +487,7 @@ TEST(GltfLoader, FileWithoutSkinLoadsRigidParts) {
   EXPECT_EQ(c.parts[0].skin, -1);
   EXPECT_EQ(c.parts[0].node, 0);
   EXPECT_EQ(c.parts[0].mesh.influences_per_vertex, 0);
-  EXPECT_TRUE(has_note(c, "has JOINTS_0 but its node has no skin")) << all_notes(c);
+  EXPECT_TRUE(note_contains(c, "has JOINTS_0 but its node has no skin")) << all_notes(c);
 }
 
 TEST(GltfLoader, SeveralSkinsAndNoSceneListTraversesRoots) {

@@ -14,6 +14,7 @@
 
 #include "scenes/gltf_loader.h"
 #include "skinning/animation.h"
+#include "tests/scenes/character_notes.h"
 #include "tests/scenes/child_process.h"
 #include "tests/scenes/gltf_meshopt_file.h"
 #include "tests/scenes/gltf_model.h"
@@ -29,16 +30,8 @@ using test::kShort;
 using test::kUnsignedByte;
 using test::TempDir;
 
-bool has_note(const Character& character, const std::string& text) {
-  return std::any_of(character.notes.begin(), character.notes.end(),
-                     [&](const std::string& note) { return note.find(text) != std::string::npos; });
-}
-
-std::string all_notes(const Character& character) {
-  std::string out;
-  for (const std::string& note : character.notes) out += note + "\n";
-  return out;
-}
+using test::all_notes;
+using test::note_contains;
 
 // The dequantization of KHR_mesh_quantization (glTF 2.0, "Animations" and accessors): signed
 // normalized integers are c / (2^(n-1) - 1), at least -1.
@@ -149,9 +142,9 @@ TEST(GltfMorph, DeltasOfEveryStoredFormReadBackExactly) {
   // The second instance reads the same deltas.
   EXPECT_EQ(part_of_node(c, 4).mesh.morph_targets[1].positions, sparse.positions);
 
-  EXPECT_TRUE(has_note(c,
-                       "morph target deltas ignored (POSITION, NORMAL and TANGENT are read): "
-                       "NORMAL (the primitive has no NORMAL), TEXCOORD_0"))
+  EXPECT_TRUE(note_contains(c,
+                            "morph target deltas ignored (POSITION, NORMAL and TANGENT are read): "
+                            "NORMAL (the primitive has no NORMAL), TEXCOORD_0"))
       << all_notes(c);
   for (const std::string& warning : load_warnings(c))
     EXPECT_EQ(warning.find("morph targets ignored"), std::string::npos) << warning;
@@ -171,9 +164,10 @@ TEST(GltfMorph, DefaultWeightsAreTheNodesElseTheMeshsElseZerosAndNamesTheMeshs) 
   EXPECT_EQ(c.nodes[4].morph_target_names, (std::vector<std::string>{"", ""}));
   EXPECT_TRUE(c.nodes[1].morph_target_names.empty());
   for (const Node& node : c.nodes) EXPECT_TRUE(node.morph_weight_overrides.empty());
-  EXPECT_TRUE(has_note(c,
-                       "warning: mesh 1 'tri': extras.targetNames is not an array of 2 strings: "
-                       "its morph targets are unnamed"))
+  EXPECT_TRUE(
+      note_contains(c,
+                    "warning: mesh 1 'tri': extras.targetNames is not an array of 2 strings: "
+                    "its morph targets are unnamed"))
       << all_notes(c);
   // The rest pose's weights are the defaults.
   const auto rest = sample_morph_weights(c, -1, 0.0);
@@ -232,9 +226,9 @@ TEST(GltfMorph, WeightsChannelsAreReadAndSampledAsGltfSays) {
   ASSERT_EQ(c.animations.size(), 1u);
   const Animation& face = c.animations[0];
   ASSERT_EQ(face.channels.size(), 4u);  // the weights of node 1 (no mesh) skipped
-  EXPECT_TRUE(has_note(c,
-                       "warning: weights channels of nodes without morph targets skipped: "
-                       "animation 0 'face' channel 4 (node 1)"))
+  EXPECT_TRUE(note_contains(c,
+                            "warning: weights channels of nodes without morph targets skipped: "
+                            "animation 0 'face' channel 4 (node 1)"))
       << all_notes(c);
   const AnimationChannel& linear = face.channels[0];
   EXPECT_EQ(linear.path, AnimatedPath::kWeights);
@@ -402,12 +396,10 @@ std::vector<BadMorph> bad_morphs() {
   };
 }
 
-class BadMorphFile : public ::testing::TestWithParam<BadMorph> {};
-
-TEST_P(BadMorphFile, IsRefusedNamingTheFileAndTheProblem) {
+// `file` written and loaded: refused with an InputError that starts with the file's path and
+// names `problem`.
+void expect_refused(GltfFile file, const std::string& problem) {
   TempDir dir;
-  GltfFile file = morph_model();
-  GetParam().edit(file);
   const auto path = dir / "bad.gltf";
   file.write_gltf(path);
   try {
@@ -416,8 +408,16 @@ TEST_P(BadMorphFile, IsRefusedNamingTheFileAndTheProblem) {
   } catch (const InputError& e) {
     const std::string message = e.what();
     EXPECT_EQ(message.rfind(path.string() + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find(GetParam().problem), std::string::npos) << message;
+    EXPECT_NE(message.find(problem), std::string::npos) << message;
   }
+}
+
+class BadMorphFile : public ::testing::TestWithParam<BadMorph> {};
+
+TEST_P(BadMorphFile, IsRefusedNamingTheFileAndTheProblem) {
+  GltfFile file = morph_model();
+  GetParam().edit(file);
+  expect_refused(file, GetParam().problem);
 }
 
 INSTANTIATE_TEST_SUITE_P(Morph, BadMorphFile, ::testing::ValuesIn(bad_morphs()),
@@ -469,31 +469,16 @@ std::vector<BadChannel> bad_channels() {
 class BadWeightsChannel : public ::testing::TestWithParam<BadChannel> {};
 
 TEST_P(BadWeightsChannel, IsRefusedNamingTheFileAndTheChannel) {
-  TempDir dir;
   GltfFile file = animated_morph_model();
   GetParam().edit(file);
-  const auto path = dir / "bad.gltf";
-  file.write_gltf(path);
-  try {
-    load_gltf(path);
-    FAIL() << "loaded";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind(path.string() + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find(GetParam().problem), std::string::npos) << message;
-  }
+  expect_refused(file, GetParam().problem);
 }
 
 INSTANTIATE_TEST_SUITE_P(Morph, BadWeightsChannel, ::testing::ValuesIn(bad_channels()),
                          [](const auto& info) { return info.param.name; });
 
-#ifdef __SANITIZE_ADDRESS__  // several times slower, and its shadow memory is resident too
-constexpr double kMaxSeconds = 10.0;
-constexpr long kMaxMegabytes = 2048;
-#else
-constexpr double kMaxSeconds = 2.0;
-constexpr long kMaxMegabytes = 1024;
-#endif
+constexpr double kMaxSeconds = test::kBoundedLoadSeconds;
+constexpr long kMaxMegabytes = test::kBoundedLoadMegabytes;
 
 // One mesh of `vertices` vertices (a strip of triangles) with `targets` targets, each with its
 // own float POSITION and NORMAL deltas, and an animation of their weights over `keys` keys.

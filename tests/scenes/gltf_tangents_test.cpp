@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "scenes/gltf_loader.h"
+#include "tests/scenes/character_notes.h"
 #include "tests/scenes/gltf_sheet_model.h"
 
 namespace skinray {
@@ -24,11 +25,7 @@ Character load(GltfFile file, const TempDir& dir, GltfLoadOptions options = {}) 
   return load_gltf(dir / "sheet.gltf", options);
 }
 
-std::string all_notes(const Character& c) {
-  std::string out;
-  for (const std::string& note : c.notes) out += note + "\n";
-  return out;
-}
+using test::all_notes;
 
 // The tangent each corner of the loaded part reads through its vertex.
 std::vector<glm::vec4> corner_tangents(const RestMesh& mesh) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "scenes/gltf_loader.h"
+#include "tests/scenes/character_notes.h"
 #include "tests/scenes/gltf_model.h"
 
 namespace skinray {
@@ -46,11 +47,7 @@ GltfFile textured_model(const nlohmann::json& texture,
   return file;
 }
 
-std::string all_notes(const Character& c) {
-  std::string out;
-  for (const std::string& note : c.notes) out += note + "\n";
-  return out;
-}
+using test::all_notes;
 
 bool has_note(const Character& c, const std::string& note) {
   return std::find(c.notes.begin(), c.notes.end(), note) != c.notes.end();
