@@ -83,6 +83,22 @@ TEST_F(FullDisk, RenderFailsCleanlyInEveryFormat) {
   }
 }
 
+TEST_F(FullDisk, BakeFailsCleanlyInBothFormats) {
+  const std::string model = std::string(SKINRAY_SOURCE_DIR) + "/tests/data/compressed/arm.gltf";
+  for (const std::string name : {"baked.glb", "baked.gltf"}) {
+    const std::string arguments = "bake " + model + " -o ";
+    const std::size_t bytes = size_of_output(arguments, name);
+    for (std::size_t room : failing_rooms(bytes)) {
+      const CliRun run = run_with_room(arguments + (dir() / name).string(), room);
+      EXPECT_EQ(run.exit_code, 2) << name << " room " << room << ": " << run.all();
+      EXPECT_NE(run.err.find((dir() / name).string() + ": cannot write: " + cause()),
+                std::string::npos)
+          << run.err;
+      EXPECT_EQ(files(), std::vector<std::string>{}) << name << " room " << room;
+    }
+  }
+}
+
 TEST_F(FullDisk, AFileThatExistedIsLeftAsItWas) {
   const fs::path image = dir() / "x.png";
   { std::ofstream(image) << "the old image"; }
